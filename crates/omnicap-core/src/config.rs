@@ -1,0 +1,298 @@
+//! Settings as documented data (model.md section 2).
+//!
+//! [`Config`] is what users write in TOML; [`Config::validate`] checks it once
+//! and yields the [`Model`](crate::Model) and [`Grid`](crate::Grid) that the
+//! solver and controller use. Field names carry their units.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{CoreError, Result};
+use crate::grid::Grid;
+use crate::model::Model;
+
+/// Largest grid resolution accepted: the level table is `(M+1)^4` bytes and
+/// the solver packs cell indices into 16 bits.
+pub const MAX_GRID: u32 = 127;
+
+/// Zero-step set P0 (model.md section 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, Hash)]
+#[serde(rename_all = "lowercase")]
+pub enum ZeroStep {
+    /// The paper's eq. 21: the ICP after the step lies strictly inside the new
+    /// support disk, `r_cp' < w`.
+    #[default]
+    Disk,
+    /// What the authors' public code does: the ICP after the step lies within
+    /// `w` of the segment joining the new and the previous support foot (the
+    /// double-support hull of two disks).
+    Capsule,
+}
+
+impl ZeroStep {
+    /// Lower-case name as used in TOML and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ZeroStep::Disk => "disk",
+            ZeroStep::Capsule => "capsule",
+        }
+    }
+}
+
+impl std::str::FromStr for ZeroStep {
+    type Err = CoreError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "disk" => Ok(ZeroStep::Disk),
+            "capsule" => Ok(ZeroStep::Capsule),
+            other => Err(CoreError::invalid(
+                "analysis.zero_step",
+                format!("expected \"disk\" or \"capsule\", got {other:?}"),
+            )),
+        }
+    }
+}
+
+/// Physical parameters of the robot (paper Table I).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    /// w: radius of the disk that approximates each foot, in metres.
+    pub foot_radius_m: f64,
+    /// z0: constant height of the centre of mass, in metres.
+    pub com_height_m: f64,
+    /// g: gravitational acceleration, in m/s^2.
+    pub gravity_mps2: f64,
+    /// v_max: swing foot speed, in m/s (eq. 7).
+    pub swing_speed_mps: f64,
+    /// dt_min: minimum step duration (lift-off, acceleration, landing), in s (eq. 7).
+    pub min_step_duration_s: f64,
+    /// r_f,min: smallest landing distance from the support foot, in metres.
+    pub step_length_min_m: f64,
+    /// r_f,max: largest landing distance from the support foot, in metres.
+    pub step_length_max_m: f64,
+    /// theta_f,min: smallest landing direction, degrees from +x (counter-clockwise).
+    pub theta_f_min_deg: f64,
+    /// theta_f,max: largest landing direction, degrees from +x (counter-clockwise).
+    pub theta_f_max_deg: f64,
+}
+
+/// Settings of the capturability analysis (domain and discretisation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisConfig {
+    /// r_cp,max: largest ICP distance from the support foot in the state domain, in metres (eq. 26).
+    pub icp_max_m: f64,
+    /// M: grid resolution, intervals per axis (eq. 27). States: (M+1)^4.
+    pub grid: u32,
+    /// Zero-step set P0: `"disk"` (eq. 21, default) or `"capsule"`.
+    #[serde(default)]
+    pub zero_step: ZeroStep,
+}
+
+/// A whole omnicap configuration: robot and analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Optional human-readable name (for reports).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Physical robot parameters.
+    pub robot: RobotConfig,
+    /// Domain and grid of the analysis.
+    pub analysis: AnalysisConfig,
+}
+
+/// Names of the presets built into omnicap.
+pub const PRESET_NAMES: &[&str] = &["nao-paper"];
+
+impl Config {
+    /// The paper's Table I (a NAO-sized humanoid).
+    pub fn nao_paper() -> Self {
+        Config {
+            name: Some("nao-paper".into()),
+            robot: RobotConfig {
+                foot_radius_m: 0.04,
+                com_height_m: 0.3,
+                gravity_mps2: 9.81,
+                swing_speed_mps: 1.0,
+                min_step_duration_s: 0.1,
+                step_length_min_m: 0.09,
+                step_length_max_m: 0.22,
+                theta_f_min_deg: 20.0,
+                theta_f_max_deg: 160.0,
+            },
+            analysis: AnalysisConfig {
+                icp_max_m: 0.2,
+                grid: 20,
+                zero_step: ZeroStep::Disk,
+            },
+        }
+    }
+
+    /// A built-in preset by name.
+    pub fn preset(name: &str) -> Result<Self> {
+        match name {
+            "nao-paper" => Ok(Self::nao_paper()),
+            other => Err(CoreError::UnknownPreset {
+                name: other.to_string(),
+                known: PRESET_NAMES.join(", "),
+            }),
+        }
+    }
+
+    /// Checks every field once (model.md section 2) and builds the checked
+    /// model and grid. Errors name the offending field.
+    pub fn validate(&self) -> Result<(Model, Grid)> {
+        let r = &self.robot;
+        let a = &self.analysis;
+        positive("robot.foot_radius_m", r.foot_radius_m)?;
+        positive("robot.com_height_m", r.com_height_m)?;
+        positive("robot.gravity_mps2", r.gravity_mps2)?;
+        positive("robot.swing_speed_mps", r.swing_speed_mps)?;
+        finite("robot.min_step_duration_s", r.min_step_duration_s)?;
+        if r.min_step_duration_s < 0.0 {
+            return Err(CoreError::invalid(
+                "robot.min_step_duration_s",
+                format!("must be >= 0, got {}", r.min_step_duration_s),
+            ));
+        }
+        positive("robot.step_length_min_m", r.step_length_min_m)?;
+        positive("robot.step_length_max_m", r.step_length_max_m)?;
+        if r.step_length_min_m >= r.step_length_max_m {
+            return Err(CoreError::invalid(
+                "robot.step_length_min_m",
+                format!(
+                    "must be < robot.step_length_max_m ({}), got {}",
+                    r.step_length_max_m, r.step_length_min_m
+                ),
+            ));
+        }
+        finite("robot.theta_f_min_deg", r.theta_f_min_deg)?;
+        finite("robot.theta_f_max_deg", r.theta_f_max_deg)?;
+        for (field, v) in [
+            ("robot.theta_f_min_deg", r.theta_f_min_deg),
+            ("robot.theta_f_max_deg", r.theta_f_max_deg),
+        ] {
+            if !(v > 0.0 && v < 180.0) {
+                return Err(CoreError::invalid(
+                    field,
+                    format!("must lie in (0, 180) degrees, got {v}"),
+                ));
+            }
+        }
+        if r.theta_f_min_deg >= r.theta_f_max_deg {
+            return Err(CoreError::invalid(
+                "robot.theta_f_min_deg",
+                format!(
+                    "must be < robot.theta_f_max_deg ({}), got {}",
+                    r.theta_f_max_deg, r.theta_f_min_deg
+                ),
+            ));
+        }
+        finite("analysis.icp_max_m", a.icp_max_m)?;
+        if a.icp_max_m <= r.foot_radius_m {
+            return Err(CoreError::invalid(
+                "analysis.icp_max_m",
+                format!(
+                    "must be > robot.foot_radius_m ({}), got {}",
+                    r.foot_radius_m, a.icp_max_m
+                ),
+            ));
+        }
+        if a.grid < 2 || a.grid > MAX_GRID {
+            return Err(CoreError::invalid(
+                "analysis.grid",
+                format!("must lie in 2..={MAX_GRID}, got {}", a.grid),
+            ));
+        }
+        let model = Model::new_unchecked(self);
+        let grid = Grid::new(&model, a.grid);
+        Ok((model, grid))
+    }
+}
+
+fn finite(field: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(CoreError::invalid(
+            field,
+            format!("must be finite, got {v}"),
+        ))
+    }
+}
+
+fn positive(field: &'static str, v: f64) -> Result<()> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(CoreError::invalid(field, format!("must be > 0, got {v}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of(err: CoreError) -> String {
+        match err {
+            CoreError::InvalidConfig { field, .. } => field.to_string(),
+            other => panic!("expected InvalidConfig, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn preset_validates() {
+        let (model, grid) = Config::nao_paper().validate().unwrap();
+        assert!((model.omega0 - (9.81f64 / 0.3).sqrt()).abs() < 1e-15);
+        assert_eq!(grid.m(), 20);
+    }
+
+    #[test]
+    fn each_rule_names_its_field() {
+        type Edit = fn(&mut Config);
+        let cases: &[(Edit, &str)] = &[
+            (|c| c.robot.foot_radius_m = 0.0, "robot.foot_radius_m"),
+            (|c| c.robot.foot_radius_m = f64::NAN, "robot.foot_radius_m"),
+            (|c| c.robot.com_height_m = -1.0, "robot.com_height_m"),
+            (
+                |c| c.robot.gravity_mps2 = f64::INFINITY,
+                "robot.gravity_mps2",
+            ),
+            (|c| c.robot.swing_speed_mps = 0.0, "robot.swing_speed_mps"),
+            (
+                |c| c.robot.min_step_duration_s = -0.1,
+                "robot.min_step_duration_s",
+            ),
+            (
+                |c| c.robot.step_length_min_m = 0.3,
+                "robot.step_length_min_m",
+            ),
+            (|c| c.robot.theta_f_min_deg = 0.0, "robot.theta_f_min_deg"),
+            (|c| c.robot.theta_f_max_deg = 180.0, "robot.theta_f_max_deg"),
+            (|c| c.robot.theta_f_min_deg = 170.0, "robot.theta_f_min_deg"),
+            (|c| c.analysis.icp_max_m = 0.04, "analysis.icp_max_m"),
+            (|c| c.analysis.grid = 1, "analysis.grid"),
+            (|c| c.analysis.grid = 1000, "analysis.grid"),
+        ];
+        for (edit, field) in cases {
+            let mut c = Config::nao_paper();
+            edit(&mut c);
+            assert_eq!(field_of(c.validate().unwrap_err()), *field);
+        }
+    }
+
+    #[test]
+    fn zero_dt_min_is_allowed() {
+        let mut c = Config::nao_paper();
+        c.robot.min_step_duration_s = 0.0;
+        assert!(c.validate().is_ok());
+    }
+
+    #[test]
+    fn unknown_preset_lists_known() {
+        let e = Config::preset("asimo").unwrap_err();
+        assert!(e.to_string().contains("nao-paper"));
+    }
+}

@@ -1,0 +1,51 @@
+//! The one error type of `omnicap-core`.
+
+/// Everything that can go wrong in the model and solver.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum CoreError {
+    /// A configuration field is out of its allowed range.
+    #[error("invalid configuration: `{field}` {reason}")]
+    InvalidConfig {
+        /// Dotted path of the field, e.g. `robot.foot_radius_m`.
+        field: &'static str,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// No preset of that name is built in.
+    #[error("unknown preset {name:?} (known: {known})")]
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+        /// The names that exist.
+        known: String,
+    },
+    /// A level table does not match the grid it is used with.
+    #[error("level table has {got} entries, the grid needs {expected}")]
+    TableSize {
+        /// Entries the grid needs, `(M+1)^4`.
+        expected: usize,
+        /// Entries supplied.
+        got: usize,
+    },
+    /// The basin recursion needs more levels than the u8 table can hold.
+    #[error("the basin recursion did not converge within {0} levels")]
+    LevelOverflow(u8),
+    /// The caller cancelled the computation.
+    #[error("computation cancelled")]
+    Cancelled,
+    /// A thread pool could not be built.
+    #[error("thread pool: {0}")]
+    ThreadPool(String),
+}
+
+impl CoreError {
+    pub(crate) fn invalid(field: &'static str, reason: impl Into<String>) -> Self {
+        CoreError::InvalidConfig {
+            field,
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Result with [`CoreError`].
+pub type Result<T, E = CoreError> = std::result::Result<T, E>;

@@ -1,0 +1,512 @@
+//! The state and input grids and the surrounding set B(p) (model.md section 5,
+//! paper eqs. 26-27 and Algorithm 1 line 17).
+
+use std::f64::consts::{PI, TAU};
+
+use crate::model::{Model, Polar, State, wrap_angle};
+
+/// A value within this many cells of a grid line lies *on* it (model.md section 5).
+pub const ON_GRID_TOLERANCE: f64 = 1e-6;
+
+/// One axis of eq. 27: `M+1` points `min + (max - min) * i / M`, `i = 0..=M`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    min: f64,
+    max: f64,
+    m: u32,
+    h: f64,
+}
+
+/// The grid indices one axis contributes to a surrounding set: `lo` alone,
+/// or `lo` and `lo + 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct AxisSpan {
+    /// First index.
+    pub lo: u16,
+    /// True when `lo + 1` belongs to the set too.
+    pub two: bool,
+}
+
+impl AxisSpan {
+    /// Number of indices, 1 or 2.
+    #[inline]
+    pub fn len(self) -> usize {
+        1 + self.two as usize
+    }
+    /// Never empty.
+    pub fn is_empty(self) -> bool {
+        false
+    }
+    /// The indices.
+    #[inline]
+    pub fn indices(self) -> impl Iterator<Item = u32> {
+        (self.lo as u32)..(self.lo as u32 + 1 + self.two as u32)
+    }
+}
+
+impl Axis {
+    /// An axis over `[min, max]` with `m` intervals.
+    pub fn new(min: f64, max: f64, m: u32) -> Self {
+        Axis {
+            min,
+            max,
+            m,
+            h: (max - min) / m as f64,
+        }
+    }
+    /// Lower end.
+    pub fn min(&self) -> f64 {
+        self.min
+    }
+    /// Upper end.
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+    /// Grid spacing `(max - min) / M`.
+    pub fn spacing(&self) -> f64 {
+        self.h
+    }
+    /// Grid value at index `i` (eq. 27).
+    #[inline]
+    pub fn value(&self, i: u32) -> f64 {
+        self.min + (self.max - self.min) * i as f64 / self.m as f64
+    }
+    /// `q = (v - min) / h`, the fractional index of `v`.
+    #[inline]
+    pub fn fractional_index(&self, v: f64) -> f64 {
+        (v - self.min) / self.h
+    }
+    /// The indices surrounding `v` (model.md section 5): one index when `v`
+    /// lies within [`ON_GRID_TOLERANCE`] cells of a grid line, two otherwise;
+    /// `None` outside `[min, max]` (up to the same tolerance) or for NaN.
+    #[inline]
+    pub fn span(&self, v: f64) -> Option<AxisSpan> {
+        span_of_q(self.fractional_index(v), self.m)
+    }
+    /// Index of the nearest grid point, clamped to the axis (eq. 28 per axis).
+    /// NaN gives `None`.
+    #[inline]
+    pub fn nearest(&self, v: f64) -> Option<u32> {
+        let q = self.fractional_index(v);
+        if q.is_nan() {
+            return None;
+        }
+        Some(q.round().clamp(0.0, self.m as f64) as u32)
+    }
+}
+
+#[inline]
+fn span_of_q(q: f64, m: u32) -> Option<AxisSpan> {
+    let mf = m as f64;
+    // NaN fails both comparisons.
+    if !(q >= -ON_GRID_TOLERANCE && q <= mf + ON_GRID_TOLERANCE) {
+        return None;
+    }
+    // q >= -1e-6 here, so truncation of q + 0.5 is round() and truncation
+    // of q is floor() wherever the two-index branch can be taken.
+    let k = (q + 0.5) as u32;
+    if (q - k as f64).abs() <= ON_GRID_TOLERANCE {
+        Some(AxisSpan {
+            lo: k.min(m) as u16,
+            two: false,
+        })
+    } else {
+        Some(AxisSpan {
+            lo: q as u16,
+            two: true,
+        })
+    }
+}
+
+/// A surrounding set B(p): the product of one span per axis, 1 to 16 grid states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Cell {
+    /// Spans for `(r_cp, theta_cp, r_sw, theta_sw)`.
+    pub spans: [AxisSpan; 4],
+}
+
+/// The 4-D state grid and the 2-D input grid (model.md section 5).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    m: u32,
+    axes: [Axis; 4],
+    /// [`ATAN2_APPROX_MARGIN_RAD`] in theta_cp cells.
+    theta_margin_cells: f64,
+    /// `1 / h` of the r_cp and theta_cp axes.
+    inv_spacing: [f64; 2],
+}
+
+/// Bound used for [`atan2_approx`]: its error is below 1e-5 rad (Hastings'
+/// minimax polynomial; checked by a test), the margin is ten times that.
+pub const ATAN2_APPROX_MARGIN_RAD: f64 = 1e-4;
+
+/// `atan2(y, x)` within 1e-5 rad, about ten times faster than libm's. Used
+/// only where a margin proves that the exact value falls in the same cell.
+#[inline]
+pub fn atan2_approx(y: f64, x: f64) -> f64 {
+    use std::f64::consts::FRAC_PI_2;
+    let (ax, ay) = (x.abs(), y.abs());
+    let (mn, mx) = if ax < ay { (ax, ay) } else { (ay, ax) };
+    let z = mn / mx;
+    let z2 = z * z;
+    let mut a = z
+        * (0.999_866_0
+            + z2 * (-0.330_299_5 + z2 * (0.180_141_0 + z2 * (-0.085_133_0 + z2 * 0.020_835_1))));
+    if ay > ax {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
+}
+
+impl Grid {
+    /// The grid of eq. 26 for a model and resolution `m` (validated by the caller).
+    pub(crate) fn new(model: &Model, m: u32) -> Self {
+        let theta_cp = Axis::new(0.0, TAU, m);
+        let r_cp = Axis::new(model.w, model.r_cp_max, m);
+        Grid {
+            m,
+            inv_spacing: [1.0 / r_cp.spacing(), 1.0 / theta_cp.spacing()],
+            theta_margin_cells: ATAN2_APPROX_MARGIN_RAD / theta_cp.spacing(),
+            axes: [
+                Axis::new(model.w, model.r_cp_max, m),
+                Axis::new(0.0, TAU, m),
+                Axis::new(model.r_f_min, model.r_f_max, m),
+                Axis::new(model.theta_f_min, model.theta_f_max, m),
+            ],
+        }
+    }
+
+    /// M, intervals per axis.
+    pub fn m(&self) -> u32 {
+        self.m
+    }
+    /// Points per axis, M + 1.
+    #[inline]
+    pub fn side(&self) -> usize {
+        self.m as usize + 1
+    }
+    /// The axes `(r_cp, theta_cp, r_sw, theta_sw)`.
+    pub fn axes(&self) -> &[Axis; 4] {
+        &self.axes
+    }
+    /// Number of grid states, (M+1)^4.
+    pub fn state_count(&self) -> usize {
+        self.side().pow(4)
+    }
+    /// Number of grid inputs, (M+1)^2 (the `r_f x theta_f` box).
+    pub fn input_count(&self) -> usize {
+        self.side().pow(2)
+    }
+
+    /// Linear index of a grid state, C order over `(r_cp, theta_cp, r_sw, theta_sw)`.
+    #[inline]
+    pub fn state_index(&self, i: [u32; 4]) -> usize {
+        let s = self.side();
+        ((i[0] as usize * s + i[1] as usize) * s + i[2] as usize) * s + i[3] as usize
+    }
+    /// Inverse of [`Grid::state_index`].
+    #[inline]
+    pub fn state_coords(&self, index: usize) -> [u32; 4] {
+        let s = self.side();
+        [
+            (index / (s * s * s)) as u32,
+            (index / (s * s) % s) as u32,
+            (index / s % s) as u32,
+            (index % s) as u32,
+        ]
+    }
+    /// The grid state at an index.
+    pub fn state(&self, index: usize) -> State {
+        let i = self.state_coords(index);
+        State::new(
+            self.axes[0].value(i[0]),
+            self.axes[1].value(i[1]),
+            self.axes[2].value(i[2]),
+            self.axes[3].value(i[3]),
+        )
+    }
+    /// Linear index of a grid input `(i_r, i_theta)`.
+    #[inline]
+    pub fn input_index(&self, i_r: u32, i_theta: u32) -> usize {
+        i_r as usize * self.side() + i_theta as usize
+    }
+    /// The grid input at an index, a landing point in the support frame.
+    #[inline]
+    pub fn input(&self, j: usize) -> Polar {
+        let s = self.side();
+        Polar::new(
+            self.axes[2].value((j / s) as u32),
+            self.axes[3].value((j % s) as u32),
+        )
+    }
+
+    /// Spans of the swing coordinates after a step to `u` (eqs. 16-17):
+    /// `(r_u, pi - theta_u)`. `None` when they leave the swing box.
+    #[inline]
+    pub fn swing_after(&self, u: Polar) -> Option<[AxisSpan; 2]> {
+        Some([self.axes[2].span(u.r)?, self.axes[3].span(PI - u.theta)?])
+    }
+
+    /// Spans of an ICP position in the support frame: `None` when
+    /// `r > r_cp,max`, `r < w`, or non-finite. `theta` is periodic.
+    #[inline]
+    pub fn icp_spans(&self, icp: Polar) -> Option<[AxisSpan; 2]> {
+        let r_axis = &self.axes[0];
+        if !(icp.r >= r_axis.min && icp.r <= r_axis.max && icp.theta.is_finite()) {
+            return None;
+        }
+        let theta = if (0.0..TAU).contains(&icp.theta) {
+            icp.theta
+        } else {
+            icp.theta.rem_euclid(TAU)
+        };
+        Some([r_axis.span(icp.r)?, self.axes[1].span(theta)?])
+    }
+
+    /// Spans of the ICP after a reset, given in Cartesian form `(alpha, beta)`
+    /// with radius `r` already inside `[w, r_cp,max]`: the same result as
+    /// [`Grid::icp_spans`] of `(r, atan2(beta, alpha))` mapped to `[0, 2 pi)`
+    /// (model.md section 3), computed with [`atan2_approx`] wherever its
+    /// error margin proves the cell, and with libm's `atan2` elsewhere.
+    #[inline]
+    pub fn icp_spans_xy(&self, icp: [f64; 2], r: f64) -> Option<[AxisSpan; 2]> {
+        let [ax_r, ax_t] = [&self.axes[0], &self.axes[1]];
+        if !(r >= ax_r.min && r <= ax_r.max) {
+            return None;
+        }
+        let mf = self.m as f64;
+        // r_cp: a product with the reciprocal is within 1e-12 cells of the
+        // quotient; outside that band around the tolerance it decides alike.
+        let qr = (r - ax_r.min) * self.inv_spacing[0];
+        let kr = (qr + 0.5) as u32 as f64;
+        let a = if (qr - kr).abs() > ON_GRID_TOLERANCE + 1e-9 && qr < mf {
+            AxisSpan {
+                lo: qr as u16,
+                two: true,
+            }
+        } else {
+            ax_r.span(r)?
+        };
+        let qt = wrap_angle(atan2_approx(icp[1], icp[0])) * self.inv_spacing[1];
+        let kt = (qt + 0.5) as u32 as f64;
+        if (qt - kt).abs() > ON_GRID_TOLERANCE + self.theta_margin_cells && qt < mf {
+            let b = AxisSpan {
+                lo: qt as u16,
+                two: true,
+            };
+            return Some([a, b]);
+        }
+        let theta = wrap_angle(icp[1].atan2(icp[0]));
+        let theta = if theta < TAU {
+            theta
+        } else {
+            theta.rem_euclid(TAU)
+        };
+        Some([a, ax_t.span(theta)?])
+    }
+
+    /// The surrounding set B(p) of any point (model.md section 5), `None`
+    /// outside the domain.
+    pub fn surrounding(&self, p: &State) -> Option<Cell> {
+        let [a, b] = self.icp_spans(p.icp)?;
+        let c = self.axes[2].span(p.swing.r)?;
+        let d = self.axes[3].span(p.swing.theta)?;
+        Some(Cell {
+            spans: [a, b, c, d],
+        })
+    }
+
+    /// The grid state nearest to `p` (eq. 28): per-axis nearest, clamped to the
+    /// domain, `theta_cp` periodic. `None` for non-finite input.
+    pub fn nearest_state(&self, p: &State) -> Option<[u32; 4]> {
+        if !p.is_finite() {
+            return None;
+        }
+        let theta = p.icp.theta.rem_euclid(TAU);
+        let mut i1 = self.axes[1].nearest(theta)?;
+        // periodic: a value nearer to 2 pi than to the last interior line rounds
+        // to index M, which eq. 27 keeps as its own state.
+        if i1 > self.m {
+            i1 = self.m;
+        }
+        Some([
+            self.axes[0].nearest(p.icp.r)?,
+            i1,
+            self.axes[2].nearest(p.swing.r)?,
+            self.axes[3].nearest(p.swing.theta)?,
+        ])
+    }
+
+    /// Maximum stored level over the grid states of a cell; `255` as soon as
+    /// any is not capturable. `table` must have [`Grid::state_count`] entries.
+    #[inline]
+    pub fn max_level(&self, cell: &Cell, table: &[u8]) -> u8 {
+        let [a, b, c, d] = cell.spans;
+        let mut max = 0u8;
+        for i0 in a.indices() {
+            for i1 in b.indices() {
+                for i2 in c.indices() {
+                    for i3 in d.indices() {
+                        let idx = self.state_index([i0, i1, i2, i3]);
+                        let level = table.get(idx).copied().unwrap_or(u8::MAX);
+                        if level > max {
+                            max = level;
+                            if max == u8::MAX {
+                                return max;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        max
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    fn grid() -> Grid {
+        Config::nao_paper().validate().unwrap().1
+    }
+
+    #[test]
+    fn axis_values_eq27() {
+        let g = grid();
+        let r = g.axes()[0];
+        assert_eq!(r.value(0), 0.04);
+        assert!((r.value(20) - 0.2).abs() < 1e-15);
+        assert!((r.value(10) - 0.12).abs() < 1e-15);
+        let th = g.axes()[1];
+        assert_eq!(th.value(20), TAU);
+        assert_eq!(g.state_count(), 194_481);
+        assert_eq!(g.input_count(), 441);
+    }
+
+    #[test]
+    fn span_on_grid_line_is_single() {
+        let r = grid().axes()[0];
+        // 0.12 m is line 10 (h = 0.008)
+        assert_eq!(r.span(0.12), Some(AxisSpan { lo: 10, two: false }));
+        // within 1e-6 cells of line 10: still single
+        assert_eq!(
+            r.span(0.12 + 0.5e-6 * 0.008),
+            Some(AxisSpan { lo: 10, two: false })
+        );
+        // inside a cell: two
+        assert_eq!(r.span(0.123), Some(AxisSpan { lo: 10, two: true }));
+        // ends
+        assert_eq!(r.span(0.04), Some(AxisSpan { lo: 0, two: false }));
+        assert_eq!(r.span(0.2), Some(AxisSpan { lo: 20, two: false }));
+    }
+
+    #[test]
+    fn icp_spans_outside_and_nan() {
+        let g = grid();
+        assert_eq!(g.icp_spans(Polar::new(0.2000001, 1.0)), None);
+        assert_eq!(g.icp_spans(Polar::new(0.039, 1.0)), None);
+        assert_eq!(g.icp_spans(Polar::new(f64::NAN, 1.0)), None);
+        assert_eq!(g.icp_spans(Polar::new(0.1, f64::NAN)), None);
+        assert_eq!(g.icp_spans(Polar::new(0.1, f64::INFINITY)), None);
+        assert!(g.axes()[2].span(f64::NAN).is_none());
+        assert!(g.axes()[3].span(-0.5).is_none());
+    }
+
+    #[test]
+    fn theta_seam_near_two_pi() {
+        let g = grid();
+        let h = TAU / 20.0;
+        // just below 2 pi, inside the last cell: indices 19 and 20
+        let s = g.icp_spans(Polar::new(0.1, TAU - 0.3 * h)).unwrap();
+        assert_eq!(s[1], AxisSpan { lo: 19, two: true });
+        // within tolerance of 2 pi: index 20 alone (its own grid state)
+        let s = g.icp_spans(Polar::new(0.1, TAU - 1e-9)).unwrap();
+        assert_eq!(s[1], AxisSpan { lo: 20, two: false });
+        // exactly 2 pi reduces to 0 first
+        let s = g.icp_spans(Polar::new(0.1, TAU)).unwrap();
+        assert_eq!(s[1], AxisSpan { lo: 0, two: false });
+        // negative and > 2 pi angles are reduced
+        let s = g.icp_spans(Polar::new(0.1, -0.5 * h)).unwrap();
+        assert_eq!(s[1], AxisSpan { lo: 19, two: true });
+        let s = g.icp_spans(Polar::new(0.1, TAU + 2.5 * h)).unwrap();
+        assert_eq!(s[1], AxisSpan { lo: 2, two: true });
+    }
+
+    #[test]
+    fn swing_after_symmetric_range_is_on_grid() {
+        let g = grid();
+        for j in 0..g.input_count() {
+            let u = g.input(j);
+            let s = g.swing_after(u).unwrap();
+            assert!(!s[0].two && !s[1].two, "input {j} gives {s:?}");
+            // theta index mirrors: k -> M - k
+            assert_eq!(s[1].lo as usize, 20 - j % 21);
+            assert_eq!(s[0].lo as usize, j / 21);
+        }
+    }
+
+    #[test]
+    fn atan2_approx_error_below_bound() {
+        let mut worst = 0.0f64;
+        for i in 0..200_000u32 {
+            // deterministic spread over all directions and radii
+            let t = i as f64 * 0.000_031_415_9 - 3.2;
+            let r = 1e-3 + (i % 97) as f64 * 0.01;
+            let (y, x) = (r * t.sin(), r * t.cos());
+            worst = worst.max((atan2_approx(y, x) - y.atan2(x)).abs());
+        }
+        for (y, x) in [
+            (0.0, 1.0),
+            (1.0, 0.0),
+            (0.0, -1.0),
+            (-1.0, 0.0),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+        ] {
+            worst = worst.max((atan2_approx(y, x) - f64::atan2(y, x)).abs());
+        }
+        assert!(worst < 1.2e-5, "worst error {worst}");
+        assert!(worst * 5.0 < ATAN2_APPROX_MARGIN_RAD);
+    }
+
+    #[test]
+    fn icp_spans_xy_matches_exact_path() {
+        let g = grid();
+        let mut n = 0;
+        for i in 0..100_000u32 {
+            let t = i as f64 * 0.000_062_83;
+            let r = 0.04 + (i % 101) as f64 * 0.0016;
+            let icp = [r * t.cos(), r * t.sin()];
+            let rr = crate::model::radius(icp);
+            let exact = g.icp_spans(Polar::new(rr, wrap_angle(icp[1].atan2(icp[0]))));
+            assert_eq!(g.icp_spans_xy(icp, rr), exact, "at {icp:?}");
+            n += exact.is_some() as u32;
+        }
+        assert!(n > 90_000);
+    }
+
+    #[test]
+    fn state_index_round_trip() {
+        let g = grid();
+        for idx in [0, 1, 21, 9260, 194_480, 12345] {
+            assert_eq!(g.state_index(g.state_coords(idx)), idx);
+        }
+    }
+
+    #[test]
+    fn nearest_state_clamps_and_wraps() {
+        let g = grid();
+        let p = State::new(0.5, TAU - 1e-3, 0.0, 10.0);
+        assert_eq!(g.nearest_state(&p), Some([20, 20, 0, 20]));
+        let p = State::new(0.121, 0.01, 0.15, 1.0);
+        let n = g.nearest_state(&p).unwrap();
+        assert_eq!(n[0], 10);
+        assert_eq!(n[1], 0);
+        assert_eq!(g.nearest_state(&State::new(f64::NAN, 0.0, 0.1, 1.0)), None);
+    }
+}

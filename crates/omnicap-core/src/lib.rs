@@ -1,0 +1,33 @@
+//! # omnicap-core
+//!
+//! The model and solver of omnicap: the linear-inverted-pendulum biped of
+//! the paper *Omni-directional Fall Avoidance of Bipedal Robots with Variable
+//! Stride Length and Step Duration*, its step map f (eqs. 7-17), the 4-D
+//! state grid (eqs. 26-27) and the N-step capture basins of Algorithm 1,
+//! exactly as `shared/spec/model.md` defines them.
+//!
+//! This crate knows nothing of files or terminals: it takes a [`Config`],
+//! validates it into a [`Problem`], and [`solve`]s it into a [`Basin`].
+//!
+//! ```
+//! use omnicap_core::{Config, Problem, SolveOptions, solve};
+//! let mut config = Config::nao_paper();
+//! config.analysis.grid = 6;
+//! let problem = Problem::new(&config).unwrap();
+//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! assert!(basin.capturable() > 0);
+//! ```
+
+pub mod config;
+pub mod error;
+pub mod grid;
+pub mod model;
+pub mod problem;
+pub mod solver;
+
+pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
+pub use error::{CoreError, Result};
+pub use grid::{Axis, AxisSpan, Cell, Grid};
+pub use model::{Model, Polar, State, Step, polar_distance, wrap_angle};
+pub use problem::{MAX_LEVEL, Problem, Successor, UNCAPTURABLE};
+pub use solver::{Basin, SolveEvent, SolveOptions, Sweeper, solve};

@@ -1,0 +1,416 @@
+//! The checked robot model and the step map f (model.md sections 1-4,
+//! paper eqs. 7-17).
+
+use std::f64::consts::{PI, TAU};
+
+use crate::config::{Config, ZeroStep};
+
+/// A point in polar coordinates of a support frame: `r` in metres, `theta`
+/// in radians measured from +x, counter-clockwise (model.md section 1).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Polar {
+    /// Distance from the support foot centre, m.
+    pub r: f64,
+    /// Direction from +x, rad.
+    pub theta: f64,
+}
+
+impl Polar {
+    /// A polar point.
+    pub const fn new(r: f64, theta: f64) -> Self {
+        Polar { r, theta }
+    }
+
+    /// From Cartesian `(x, y)`; `theta` in `[0, 2 pi)`.
+    pub fn from_xy(x: f64, y: f64) -> Self {
+        Polar {
+            r: x.hypot(y),
+            theta: wrap_angle(y.atan2(x)),
+        }
+    }
+
+    /// Cartesian `(x, y)`.
+    pub fn to_xy(self) -> [f64; 2] {
+        [self.r * self.theta.cos(), self.r * self.theta.sin()]
+    }
+}
+
+/// Maps an `atan2` result in `[-pi, pi]` to `[0, 2 pi]` (model.md section 3, step 3).
+#[inline]
+pub fn wrap_angle(theta: f64) -> f64 {
+    if theta < 0.0 { theta + TAU } else { theta }
+}
+
+/// Distance of two points given in polar coordinates (eq. 8).
+///
+/// `sqrt(r1^2 + r2^2 - 2 r1 r2 cos(theta1 - theta2))`, with the radicand
+/// clamped at zero so that coincident points give exactly 0, never NaN.
+#[inline]
+pub fn polar_distance(a: Polar, b: Polar) -> f64 {
+    (a.r * a.r + b.r * b.r - 2.0 * a.r * b.r * (a.theta - b.theta).cos())
+        .max(0.0)
+        .sqrt()
+}
+
+/// Length of a 2-D vector, `sqrt(x^2 + y^2)`: the `hypot` of model.md
+/// section 3, evaluated this one way everywhere so that the solver's lookup
+/// tables and the direct step map agree to the bit.
+#[inline]
+pub fn radius(v: [f64; 2]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1]).sqrt()
+}
+
+/// State x = (d_cp, d_sw): ICP and swing foot relative to the support foot,
+/// in the (mirrored) support frame (eq. 5).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct State {
+    /// ICP in the support frame, `(r_cp, theta_cp)`.
+    pub icp: Polar,
+    /// Swing foot in the support frame, `(r_sw, theta_sw)`.
+    pub swing: Polar,
+}
+
+impl State {
+    /// `(r_cp, theta_cp, r_sw, theta_sw)`.
+    pub const fn new(r_cp: f64, theta_cp: f64, r_sw: f64, theta_sw: f64) -> Self {
+        State {
+            icp: Polar::new(r_cp, theta_cp),
+            swing: Polar::new(r_sw, theta_sw),
+        }
+    }
+
+    /// True when all four coordinates are finite.
+    pub fn is_finite(&self) -> bool {
+        self.icp.r.is_finite()
+            && self.icp.theta.is_finite()
+            && self.swing.r.is_finite()
+            && self.swing.theta.is_finite()
+    }
+}
+
+/// The result of one step of the exact step map f (eqs. 7-17).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// Step duration tau (eq. 7), s.
+    pub duration_s: f64,
+    /// ICP at touchdown in the *old* support frame, `(r_hat, theta_hat)` (eqs. 10-11).
+    pub icp_at_touchdown: Polar,
+    /// ICP after the reset, Cartesian `(alpha, beta)` in the new mirrored
+    /// support frame (eqs. 14-15).
+    pub icp_next_xy: [f64; 2],
+    /// The state after the reset (eqs. 14-17).
+    pub next: State,
+}
+
+/// The checked robot model. Build it with [`Config::validate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// w: foot disk radius, m.
+    pub(crate) w: f64,
+    /// z0: CoM height, m.
+    pub(crate) z0: f64,
+    /// g: gravity, m/s^2.
+    pub(crate) g: f64,
+    /// omega0 = sqrt(g / z0), 1/s.
+    pub(crate) omega0: f64,
+    /// v_max: swing foot speed, m/s.
+    pub(crate) v_max: f64,
+    /// dt_min: minimum step duration, s.
+    pub(crate) dt_min: f64,
+    /// r_cp,max, m.
+    pub(crate) r_cp_max: f64,
+    /// r_f,min, m.
+    pub(crate) r_f_min: f64,
+    /// r_f,max, m.
+    pub(crate) r_f_max: f64,
+    /// theta_f,min, rad.
+    pub(crate) theta_f_min: f64,
+    /// theta_f,max, rad.
+    pub(crate) theta_f_max: f64,
+    /// Zero-step set.
+    pub(crate) zero_step: ZeroStep,
+}
+
+impl Model {
+    pub(crate) fn new_unchecked(c: &Config) -> Self {
+        let r = &c.robot;
+        Model {
+            w: r.foot_radius_m,
+            z0: r.com_height_m,
+            g: r.gravity_mps2,
+            omega0: (r.gravity_mps2 / r.com_height_m).sqrt(),
+            v_max: r.swing_speed_mps,
+            dt_min: r.min_step_duration_s,
+            r_cp_max: c.analysis.icp_max_m,
+            r_f_min: r.step_length_min_m,
+            r_f_max: r.step_length_max_m,
+            theta_f_min: r.theta_f_min_deg.to_radians(),
+            theta_f_max: r.theta_f_max_deg.to_radians(),
+            zero_step: c.analysis.zero_step,
+        }
+    }
+
+    /// w: foot radius, m.
+    pub fn foot_radius_m(&self) -> f64 {
+        self.w
+    }
+    /// z0: CoM height, m.
+    pub fn com_height_m(&self) -> f64 {
+        self.z0
+    }
+    /// g, m/s^2.
+    pub fn gravity_mps2(&self) -> f64 {
+        self.g
+    }
+    /// omega0 = sqrt(g / z0), 1/s.
+    pub fn omega0(&self) -> f64 {
+        self.omega0
+    }
+    /// v_max, m/s.
+    pub fn swing_speed_mps(&self) -> f64 {
+        self.v_max
+    }
+    /// dt_min, s.
+    pub fn min_step_duration_s(&self) -> f64 {
+        self.dt_min
+    }
+    /// r_cp,max, m.
+    pub fn icp_max_m(&self) -> f64 {
+        self.r_cp_max
+    }
+    /// `(r_f,min, r_f,max)`, m.
+    pub fn step_length_range_m(&self) -> (f64, f64) {
+        (self.r_f_min, self.r_f_max)
+    }
+    /// `(theta_f,min, theta_f,max)`, rad.
+    pub fn step_angle_range_rad(&self) -> (f64, f64) {
+        (self.theta_f_min, self.theta_f_max)
+    }
+    /// The zero-step set in use.
+    pub fn zero_step(&self) -> ZeroStep {
+        self.zero_step
+    }
+
+    /// True when a landing position (support frame) lies in the admissible
+    /// fan of eq. 19: `r_f,min <= r <= r_f,max`, `theta_f,min <= theta <= theta_f,max`.
+    pub fn is_admissible(&self, u: Polar) -> bool {
+        u.r >= self.r_f_min
+            && u.r <= self.r_f_max
+            && u.theta >= self.theta_f_min
+            && u.theta <= self.theta_f_max
+    }
+
+    /// Step duration tau = dist(d_sw, u) / v_max + dt_min (eqs. 7, 8), s.
+    #[inline]
+    pub fn step_duration_s(&self, swing: Polar, u: Polar) -> f64 {
+        polar_distance(swing, u) / self.v_max + self.dt_min
+    }
+
+    /// ICP growth factor over a single-support phase of `tau` seconds,
+    /// `exp(omega0 tau)` (eq. 4).
+    #[inline]
+    pub fn growth(&self, duration_s: f64) -> f64 {
+        (self.omega0 * duration_s).exp()
+    }
+
+    /// ICP distance at touchdown (eq. 10 with the CoP at the point of the
+    /// support disk nearest the ICP): `(r_cp - w) e^{omega0 tau} + w` when
+    /// `r_cp > w`; otherwise the CoP sits on the ICP and it stays put.
+    #[inline]
+    pub fn icp_radius_at_touchdown(&self, r_cp: f64, growth: f64) -> f64 {
+        if r_cp > self.w {
+            (r_cp - self.w) * growth + self.w
+        } else {
+            r_cp
+        }
+    }
+
+    /// Translate-and-mirror reset (eqs. 14-15) in Cartesian form: given the
+    /// ICP at touchdown `r_hat` along `(cos theta_cp, sin theta_cp)` and the
+    /// landing point `u_xy = (r_u cos theta_u, r_u sin theta_u)`, returns
+    /// `(alpha, beta)`, the ICP in the new mirrored support frame.
+    #[inline]
+    pub fn reset_icp(r_hat: f64, cos_theta: f64, sin_theta: f64, u_xy: [f64; 2]) -> [f64; 2] {
+        let alpha = r_hat * cos_theta - u_xy[0];
+        let beta = u_xy[1] - r_hat * sin_theta;
+        [alpha, beta]
+    }
+
+    /// Zero-step test P0 (model.md section 4) on the exact image: `icp` is
+    /// `(alpha, beta)` in the new support frame, `u_xy` the landing point in the
+    /// old frame (the previous support foot lies at `(-u_x, u_y)` in the new one).
+    #[inline]
+    pub fn in_zero_step(&self, icp: [f64; 2], u_xy: [f64; 2]) -> bool {
+        match self.zero_step {
+            ZeroStep::Disk => radius(icp) < self.w,
+            ZeroStep::Capsule => {
+                let (sx, sy) = (-u_xy[0], u_xy[1]);
+                let ss = sx * sx + sy * sy;
+                let t = if ss > 0.0 {
+                    ((icp[0] * sx + icp[1] * sy) / ss).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                radius([icp[0] - t * sx, icp[1] - t * sy]) < self.w
+            }
+        }
+    }
+
+    /// The exact step map f(x, u) (eqs. 7-17), model.md section 3.
+    pub fn step(&self, x: &State, u: Polar) -> Step {
+        let duration_s = self.step_duration_s(x.swing, u);
+        let r_hat = self.icp_radius_at_touchdown(x.icp.r, self.growth(duration_s));
+        let u_xy = [u.r * u.theta.cos(), u.r * u.theta.sin()];
+        let icp_next_xy = Self::reset_icp(r_hat, x.icp.theta.cos(), x.icp.theta.sin(), u_xy);
+        let next = State {
+            icp: Polar::new(
+                radius(icp_next_xy),
+                wrap_angle(icp_next_xy[1].atan2(icp_next_xy[0])),
+            ),
+            swing: Polar::new(u.r, PI - u.theta),
+        };
+        Step {
+            duration_s,
+            icp_at_touchdown: Polar::new(r_hat, x.icp.theta),
+            icp_next_xy,
+            next,
+        }
+    }
+
+    /// True when the state after a step with landing `u` lies in P0.
+    pub fn captures(&self, x: &State, u: Polar) -> bool {
+        let s = self.step(x, u);
+        self.in_zero_step(s.icp_next_xy, [u.r * u.theta.cos(), u.r * u.theta.sin()])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    fn model() -> Model {
+        Config::nao_paper().validate().unwrap().0
+    }
+
+    fn close(a: f64, b: f64, tol: f64) {
+        assert!((a - b).abs() <= tol, "{a} vs {b}");
+    }
+
+    #[test]
+    fn polar_distance_eq8_by_hand() {
+        // (0.1, 0) and (0.1, pi/2): sqrt(0.01 + 0.01) = 0.141421356...
+        close(
+            polar_distance(Polar::new(0.1, 0.0), Polar::new(0.1, PI / 2.0)),
+            0.02f64.sqrt(),
+            1e-15,
+        );
+        // coincident points: exactly zero, not NaN
+        let p = Polar::new(0.13, 1.234);
+        assert_eq!(polar_distance(p, p), 0.0);
+        // opposite points: r1 + r2
+        close(
+            polar_distance(Polar::new(0.1, 0.3), Polar::new(0.05, 0.3 + PI)),
+            0.15,
+            1e-15,
+        );
+    }
+
+    #[test]
+    fn step_duration_eq7_by_hand() {
+        let m = model();
+        // swing (0.1, 90 deg) to (0.2, 90 deg): dist 0.1 m at 1 m/s + 0.1 s = 0.2 s
+        close(
+            m.step_duration_s(Polar::new(0.1, PI / 2.0), Polar::new(0.2, PI / 2.0)),
+            0.2,
+            1e-15,
+        );
+        // zero stride: dt_min
+        let p = Polar::new(0.15, 1.0);
+        assert_eq!(m.step_duration_s(p, p), 0.1);
+    }
+
+    #[test]
+    fn icp_at_touchdown_eq10_by_hand() {
+        let m = model();
+        let omega0 = (9.81f64 / 0.3).sqrt(); // 5.71839...
+        let tau = 0.2;
+        // r_cp = 0.05: (0.05 - 0.04) e^{omega0 * 0.2} + 0.04 = 0.01 * 3.13829... + 0.04
+        let expected = 0.01 * (omega0 * tau).exp() + 0.04;
+        close(expected, 0.071_382_9, 1e-6);
+        close(
+            m.icp_radius_at_touchdown(0.05, m.growth(tau)),
+            expected,
+            1e-16,
+        );
+        // ICP inside the foot (r_cp <= w) stays put: CoP on the ICP
+        assert_eq!(m.icp_radius_at_touchdown(0.03, m.growth(tau)), 0.03);
+        assert_eq!(m.icp_radius_at_touchdown(0.04, m.growth(tau)), 0.04);
+    }
+
+    #[test]
+    fn reset_translate_and_mirror_eqs14_17_by_hand() {
+        let m = model();
+        // ICP at touchdown (0.2, 0) in the old frame, landing u = (0.1, pi/2),
+        // i.e. (0, 0.1). Relative: (0.2, -0.1); mirrored y: (0.2, 0.1).
+        // zero-length step from the same swing position: tau = dt_min.
+        let u = Polar::new(0.1, PI / 2.0);
+        let g = m.growth(0.1);
+        // choose r_cp so that r_hat = 0.2 exactly in real arithmetic
+        let r_cp = (0.2 - 0.04) / g + 0.04;
+        let x = State::new(r_cp, 0.0, 0.1, PI / 2.0);
+        let s = m.step(&x, u);
+        close(s.duration_s, 0.1, 1e-15);
+        close(s.icp_at_touchdown.r, 0.2, 1e-15);
+        close(s.icp_next_xy[0], 0.2, 1e-15);
+        close(s.icp_next_xy[1], 0.1, 1e-15);
+        close(s.next.icp.r, 0.05f64.sqrt(), 1e-15); // hypot(0.2, 0.1)
+        close(s.next.icp.theta, (0.1f64).atan2(0.2), 1e-15);
+        // swing after reset: (r_u, pi - theta_u) (eqs. 16-17)
+        assert_eq!(s.next.swing.r, 0.1);
+        close(s.next.swing.theta, PI / 2.0, 1e-15);
+        // beta < 0 maps theta to [pi, 2 pi) as eq. 15's second branch
+        let x2 = State::new(r_cp, PI / 2.0, 0.1, 0.0);
+        let u2 = Polar::new(0.1, 0.0); // landing (0.1, 0); ICP (0, 0.2) -> rel (-0.1, 0.2) -> mirrored (-0.1, -0.2)
+        let s2 = m.step(&x2, u2);
+        close(s2.icp_next_xy[0], -0.1, 1e-12);
+        close(s2.icp_next_xy[1], -0.2, 1e-12);
+        close(s2.next.icp.theta, TAU + (-0.2f64).atan2(-0.1), 1e-12);
+        assert!(s2.next.icp.theta > PI && s2.next.icp.theta < TAU);
+        close(s2.next.swing.theta, PI, 1e-15);
+    }
+
+    #[test]
+    fn icp_inside_foot_does_not_move() {
+        let m = model();
+        // r_cp = 0.03 <= w: r_hat = r_cp for any tau
+        let x = State::new(0.03, 0.0, 0.2, 2.0);
+        let s = m.step(&x, Polar::new(0.09, PI / 2.0));
+        assert_eq!(s.icp_at_touchdown.r, 0.03);
+        close(s.icp_next_xy[0], 0.03 - 0.09 * (PI / 2.0).cos(), 1e-15);
+        close(s.icp_next_xy[1], 0.09, 1e-15);
+    }
+
+    #[test]
+    fn zero_step_disk_and_capsule() {
+        let mut c = Config::nao_paper();
+        let disk = c.validate().unwrap().0;
+        c.analysis.zero_step = ZeroStep::Capsule;
+        let capsule = c.validate().unwrap().0;
+        let u_xy = [0.0, 0.1]; // previous support at (0, 0.1) in the new frame
+        // on the new foot centre: both
+        assert!(disk.in_zero_step([0.0, 0.0], u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.0], u_xy));
+        // midway between the feet: capsule only
+        assert!(!disk.in_zero_step([0.0, 0.05], u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.05], u_xy));
+        // 0.039 to the side of the segment: capsule only; 0.041: neither
+        assert!(capsule.in_zero_step([0.039, 0.07], u_xy));
+        assert!(!capsule.in_zero_step([0.041, 0.07], u_xy));
+        // beyond the old foot: distance to its centre counts
+        assert!(capsule.in_zero_step([0.0, 0.139], u_xy));
+        assert!(!capsule.in_zero_step([0.0, 0.141], u_xy));
+        // boundary is open: exactly w is outside
+        assert!(!disk.in_zero_step([0.04, 0.0], u_xy));
+    }
+}

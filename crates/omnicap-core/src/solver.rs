@@ -1,0 +1,671 @@
+//! The N-step capture-basin solver (paper Algorithm 1, model.md section 6).
+//!
+//! [`Sweeper`] holds the lookup tables and performs one level of the basin
+//! recursion as a pure function of the previous level table
+//! ([`Sweeper::sweep`]); [`solve`] is the driver that owns the loop, the
+//! progress callback and cancellation.
+//!
+//! # Algorithm
+//! Level 1 evaluates every (state, input) pair once through
+//! [`Problem::classify`]. A state with a pair in P0 gets level 1; for the
+//! others the pairs that land inside the domain are kept as packed
+//! surrounding-set codes (4 bytes each) so that every further level is a
+//! table lookup, not a step-map evaluation. Pairs that leave the domain are
+//! dropped for good. If the codes would exceed
+//! [`SolveOptions::cache_budget_bytes`], further levels recompute the step
+//! map instead (same results, slower).
+//!
+//! Level N >= 2 assigns N to every unassigned state with an input whose
+//! surrounding set lies in P_{N-1}. Each state reads only the previous
+//! table, so the result does not depend on scheduling: tables are
+//! bit-identical for any thread count.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::error::{CoreError, Result};
+use crate::grid::{AxisSpan, Cell};
+use crate::problem::{MAX_LEVEL, Problem, Successor, UNCAPTURABLE};
+
+/// States per parallel work item.
+const CHUNK_STATES: usize = 512;
+
+/// How the solver runs. None of it changes the result.
+#[derive(Debug, Clone)]
+pub struct SolveOptions {
+    /// Worker threads; `None` uses rayon's global pool.
+    pub threads: Option<usize>,
+    /// Memory the solver may use to cache surrounding-set codes, bytes.
+    pub cache_budget_bytes: usize,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            threads: None,
+            cache_budget_bytes: 4 << 30,
+        }
+    }
+}
+
+/// Progress reports from [`solve`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SolveEvent {
+    /// A level sweep begins over `pending` unassigned states.
+    LevelStarted {
+        /// Level N being computed.
+        level: u8,
+        /// States still without a level.
+        pending: usize,
+    },
+    /// Part of the sweep is done (called from worker threads).
+    Progress {
+        /// Level N being computed.
+        level: u8,
+        /// States processed so far in this sweep.
+        done: usize,
+        /// States this sweep processes.
+        total: usize,
+    },
+    /// A level sweep ended.
+    LevelFinished {
+        /// Level N computed.
+        level: u8,
+        /// States that got level N.
+        new_states: usize,
+        /// Wall time of the sweep, s.
+        seconds: f64,
+    },
+}
+
+/// The result of the basin recursion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Basin {
+    /// N(x) for every grid state in [`crate::Grid::state_index`] order;
+    /// [`UNCAPTURABLE`] outside P_inf.
+    pub levels: Vec<u8>,
+    /// |P_N \ P_{N-1}| for N = 1, 2, ..., up to the last level that added states.
+    pub new_states_per_level: Vec<u64>,
+}
+
+impl Basin {
+    /// Rebuilds the per-level counts from a level table.
+    pub fn from_levels(levels: Vec<u8>) -> Self {
+        let mut counts = vec![0u64; MAX_LEVEL as usize + 1];
+        for &l in &levels {
+            if l != UNCAPTURABLE {
+                counts[l as usize] += 1;
+            }
+        }
+        let last = counts.iter().rposition(|&c| c > 0).unwrap_or(0);
+        Basin {
+            levels,
+            new_states_per_level: counts[1..=last].to_vec(),
+        }
+    }
+    /// The last level that added states (0 when P_1 is empty).
+    pub fn converged_at(&self) -> usize {
+        self.new_states_per_level.len()
+    }
+    /// Cumulative |P_N| for N = 1, 2, ....
+    pub fn basin_sizes(&self) -> Vec<u64> {
+        self.new_states_per_level
+            .iter()
+            .scan(0u64, |acc, &n| {
+                *acc += n;
+                Some(*acc)
+            })
+            .collect()
+    }
+    /// |P_inf|.
+    pub fn capturable(&self) -> u64 {
+        self.new_states_per_level.iter().sum()
+    }
+}
+
+/// Packed surrounding set: input index (14 bits), r_cp span (7 + 1 bits),
+/// theta_cp span (7 + 1 bits). The swing spans follow from the input.
+#[inline]
+fn pack(j: usize, a: AxisSpan, b: AxisSpan) -> u32 {
+    j as u32
+        | (a.lo as u32) << 14
+        | (a.two as u32) << 21
+        | (b.lo as u32) << 22
+        | (b.two as u32) << 29
+}
+
+/// Lookup tables holding exactly the values [`Problem::successor`] computes
+/// for grid states and grid inputs.
+#[derive(Debug)]
+pub struct Sweeper<'p> {
+    problem: &'p Problem,
+    side: usize,
+    inputs: usize,
+    /// exp(omega0 tau) for `[swing index * inputs + j]`.
+    growth: Vec<f64>,
+    r_cp: Vec<f64>,
+    cos_theta: Vec<f64>,
+    sin_theta: Vec<f64>,
+    ux: Vec<f64>,
+    uy: Vec<f64>,
+    swing_next: Vec<Option<[AxisSpan; 2]>>,
+    /// Squared radii below which the disk test is certain (with margin).
+    captured_r2: f64,
+    /// Per input: squared radius above which the reset ICP is certainly
+    /// outside r_cp,max and outside P0 (disk, or capsule of length r_u).
+    dead_r2: Vec<f64>,
+}
+
+/// Per-thread scratch for one state's row of inputs.
+#[derive(Debug, Default)]
+struct Row {
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    r2: Vec<f64>,
+}
+
+/// The cached surrounding sets of one chunk of [`CHUNK_STATES`] states.
+#[derive(Debug, Default)]
+struct ChunkCache {
+    /// `offsets[k]..offsets[k+1]` indexes `codes` for the chunk's state k.
+    offsets: Vec<u32>,
+    codes: Vec<u32>,
+}
+
+/// Table value of a state still without a level during a cached solve.
+const PENDING: u8 = UNCAPTURABLE - 1;
+/// Table value of a state proven uncapturable during a cached solve.
+const DEAD: u8 = UNCAPTURABLE;
+
+enum CodeStatus {
+    /// Every grid state of the set is in P_limit.
+    Within,
+    /// Some grid state is not (yet).
+    Blocked,
+    /// Some grid state is proven uncapturable.
+    Dead,
+}
+
+impl<'p> Sweeper<'p> {
+    /// Builds the lookup tables: O((M+1)^4) memory and time.
+    pub fn new(problem: &'p Problem) -> Self {
+        let grid = problem.grid();
+        let model = problem.model();
+        let side = grid.side();
+        let inputs = grid.input_count();
+        let [ax_r, ax_th, ax_rs, ax_ts] = *grid.axes();
+        let input_list: Vec<_> = (0..inputs).map(|j| grid.input(j)).collect();
+        let mut growth = Vec::with_capacity(side * side * inputs);
+        for i2 in 0..side as u32 {
+            for i3 in 0..side as u32 {
+                let swing = crate::Polar::new(ax_rs.value(i2), ax_ts.value(i3));
+                growth.extend(
+                    input_list
+                        .iter()
+                        .map(|&u| model.growth(model.step_duration_s(swing, u))),
+                );
+            }
+        }
+        let w = model.foot_radius_m();
+        let r_max = model.icp_max_m();
+        Sweeper {
+            problem,
+            side,
+            inputs,
+            growth,
+            r_cp: (0..side as u32).map(|i| ax_r.value(i)).collect(),
+            cos_theta: (0..side as u32).map(|i| ax_th.value(i).cos()).collect(),
+            sin_theta: (0..side as u32).map(|i| ax_th.value(i).sin()).collect(),
+            ux: input_list
+                .iter()
+                .map(|&u| Problem::input_xy(u)[0])
+                .collect(),
+            uy: input_list
+                .iter()
+                .map(|&u| Problem::input_xy(u)[1])
+                .collect(),
+            swing_next: input_list.iter().map(|&u| grid.swing_after(u)).collect(),
+            captured_r2: (w * (1.0 - 1e-9)).powi(2),
+            dead_r2: input_list
+                .iter()
+                .map(|u| {
+                    let reach = match model.zero_step() {
+                        crate::ZeroStep::Disk => r_max,
+                        crate::ZeroStep::Capsule => r_max.max(u.r + w),
+                    };
+                    (reach * (1.0 + 1e-9)).powi(2)
+                })
+                .collect(),
+        }
+    }
+
+    /// The problem swept.
+    pub fn problem(&self) -> &Problem {
+        self.problem
+    }
+
+    /// Fills `row` with the reset ICP `(alpha, beta)` and its squared radius
+    /// for grid state `coords` and every grid input (eqs. 7-15 from the
+    /// tables; a branch-free loop the compiler vectorises).
+    fn fill_row(&self, coords: [u32; 4], row: &mut Row) {
+        let model = self.problem.model();
+        let w = model.foot_radius_m();
+        let r_cp = self.r_cp[coords[0] as usize];
+        let c = self.cos_theta[coords[1] as usize];
+        let s = self.sin_theta[coords[1] as usize];
+        let growth = self.growth_row(coords);
+        row.alpha.resize(self.inputs, 0.0);
+        row.beta.resize(self.inputs, 0.0);
+        row.r2.resize(self.inputs, 0.0);
+        let it = row
+            .alpha
+            .iter_mut()
+            .zip(row.beta.iter_mut())
+            .zip(row.r2.iter_mut())
+            .zip(growth.iter().zip(self.ux.iter().zip(self.uy.iter())));
+        // Same operations as Model::icp_radius_at_touchdown and Model::reset_icp.
+        if r_cp > w {
+            let a = r_cp - w;
+            for (((al, be), r2), (&g, (&ux, &uy))) in it {
+                let r_hat = a * g + w;
+                *al = r_hat * c - ux;
+                *be = uy - r_hat * s;
+                *r2 = *al * *al + *be * *be;
+            }
+        } else {
+            for (((al, be), r2), (_, (&ux, &uy))) in it {
+                *al = r_cp * c - ux;
+                *be = uy - r_cp * s;
+                *r2 = *al * *al + *be * *be;
+            }
+        }
+    }
+
+    /// [`Problem::successor`] of the row's state and grid input `j`. Quick
+    /// decisions on the squared radius are taken only where they are
+    /// certain; everything else goes through [`Problem::classify_reset`].
+    #[inline]
+    fn successor(&self, row: &Row, j: usize) -> Successor {
+        let r2 = row.r2[j];
+        if r2 > self.dead_r2[j] {
+            return Successor::Outside;
+        }
+        if r2 < self.captured_r2 {
+            return Successor::Captured;
+        }
+        self.problem.classify_reset(
+            [row.alpha[j], row.beta[j]],
+            [self.ux[j], self.uy[j]],
+            self.swing_next[j],
+        )
+    }
+
+    /// Indices of the inputs that may not lead outside, in increasing order.
+    #[inline]
+    fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
+        row.r2
+            .iter()
+            .zip(self.dead_r2.iter())
+            .enumerate()
+            .filter(|(_, (r2, dead))| r2 <= dead)
+            .map(|(j, _)| j)
+    }
+
+    #[inline]
+    fn growth_row(&self, coords: [u32; 4]) -> &[f64] {
+        let s = coords[2] as usize * self.side + coords[3] as usize;
+        &self.growth[s * self.inputs..(s + 1) * self.inputs]
+    }
+
+    /// True when every grid state of `cell` has a level `<= limit`.
+    #[inline]
+    fn cell_within(&self, cell: &Cell, table: &[u8], limit: u8) -> bool {
+        let grid = self.problem.grid();
+        let [a, b, c, d] = cell.spans;
+        for i0 in a.indices() {
+            for i1 in b.indices() {
+                for i2 in c.indices() {
+                    for i3 in d.indices() {
+                        if table[grid.state_index([i0, i1, i2, i3])] > limit {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    #[inline]
+    fn decode(&self, code: u32) -> Cell {
+        let j = (code & 0x3fff) as usize;
+        let a = AxisSpan {
+            lo: ((code >> 14) & 0x7f) as u16,
+            two: (code >> 21) & 1 == 1,
+        };
+        let b = AxisSpan {
+            lo: ((code >> 22) & 0x7f) as u16,
+            two: (code >> 29) & 1 == 1,
+        };
+        // Codes are only made for inputs whose swing spans exist.
+        let [c, d] = self.swing_next[j].unwrap_or([AxisSpan { lo: 0, two: false }; 2]);
+        Cell {
+            spans: [a, b, c, d],
+        }
+    }
+
+    /// Does state `idx` have an input of level <= `level` given the table of
+    /// P_{level-1}? Recomputes the step map (no cache).
+    fn state_reaches(&self, idx: usize, table: &[u8], level: u8, row: &mut Row) -> bool {
+        let coords = self.problem.grid().state_coords(idx);
+        self.fill_row(coords, row);
+        self.candidates(row).any(|j| match self.successor(row, j) {
+            Successor::Captured => true,
+            Successor::Outside => false,
+            Successor::Cell(cell) => level > 1 && self.cell_within(&cell, table, level - 1),
+        })
+    }
+
+    /// One level of the basin recursion as a pure function: from the table of
+    /// P_{level-1} (unassigned states hold [`UNCAPTURABLE`]) to the table of
+    /// P_level. Evaluates the step map for every pending pair.
+    pub fn sweep(&self, table: &[u8], level: u8) -> Vec<u8> {
+        self.sweep_streaming(table, level, &|_| {})
+    }
+
+    fn sweep_streaming(
+        &self,
+        table: &[u8],
+        level: u8,
+        on_chunk: &(dyn Fn(usize) + Sync),
+    ) -> Vec<u8> {
+        let mut next = table.to_vec();
+        next.par_chunks_mut(CHUNK_STATES)
+            .enumerate()
+            .for_each(|(ci, chunk)| {
+                let base = ci * CHUNK_STATES;
+                let mut row = Row::default();
+                for (k, out) in chunk.iter_mut().enumerate() {
+                    let idx = base + k;
+                    if table[idx] == UNCAPTURABLE && self.state_reaches(idx, table, level, &mut row)
+                    {
+                        *out = level;
+                    }
+                }
+                on_chunk(chunk.len());
+            });
+        next
+    }
+
+    /// Status of a cached code against the table of P_{limit}.
+    #[inline]
+    fn code_status(&self, code: u32, table: &[u8], limit: u8) -> CodeStatus {
+        let grid = self.problem.grid();
+        let [a, b, c, d] = self.decode(code).spans;
+        for i0 in a.indices() {
+            for i1 in b.indices() {
+                for i2 in c.indices() {
+                    for i3 in d.indices() {
+                        let l = table[grid.state_index([i0, i1, i2, i3])];
+                        if l > limit {
+                            return if l == DEAD {
+                                CodeStatus::Dead
+                            } else {
+                                CodeStatus::Blocked
+                            };
+                        }
+                    }
+                }
+            }
+        }
+        CodeStatus::Within
+    }
+
+    /// A level sweep over the code cache. Codes that touch a dead state are
+    /// dropped for good; a pending state left without codes is dead (every
+    /// input leads outside or to a dead state).
+    fn sweep_cached(
+        &self,
+        table: &[u8],
+        level: u8,
+        cache: &mut [ChunkCache],
+        on_chunk: &(dyn Fn(usize) + Sync),
+    ) -> Vec<u8> {
+        let mut next = table.to_vec();
+        next.par_chunks_mut(CHUNK_STATES)
+            .zip(cache.par_iter_mut())
+            .enumerate()
+            .for_each(|(ci, (out, cc))| {
+                let base = ci * CHUNK_STATES;
+                let mut write = 0usize;
+                for k in 0..out.len() {
+                    let (lo, hi) = (cc.offsets[k] as usize, cc.offsets[k + 1] as usize);
+                    cc.offsets[k] = write as u32;
+                    if table[base + k] != PENDING {
+                        continue;
+                    }
+                    let start = write;
+                    let mut hit = false;
+                    for p in lo..hi {
+                        let code = cc.codes[p];
+                        match self.code_status(code, table, level - 1) {
+                            CodeStatus::Within => {
+                                hit = true;
+                                break;
+                            }
+                            CodeStatus::Blocked => {
+                                cc.codes[write] = code;
+                                write += 1;
+                            }
+                            CodeStatus::Dead => {}
+                        }
+                    }
+                    if hit {
+                        out[k] = level;
+                        write = start;
+                    } else if write == start {
+                        out[k] = DEAD;
+                    }
+                }
+                cc.offsets[out.len()] = write as u32;
+                cc.codes.truncate(write);
+                on_chunk(out.len());
+            });
+        next
+    }
+
+    /// Level 1 with the code cache built on the way. Returns the table
+    /// (pending states hold [`PENDING`], states without any input inside the
+    /// domain [`DEAD`]) and the cache (`None` when it would exceed the budget;
+    /// the table then holds [`UNCAPTURABLE`] for every state without level 1).
+    fn first_level(
+        &self,
+        budget_codes: usize,
+        on_chunk: &(dyn Fn(usize) + Sync),
+    ) -> (Vec<u8>, Option<Vec<ChunkCache>>) {
+        let n = self.problem.grid().state_count();
+        let stored = AtomicUsize::new(0);
+        let over = AtomicBool::new(false);
+        let parts: Vec<(Vec<u8>, ChunkCache)> = (0..n.div_ceil(CHUNK_STATES))
+            .into_par_iter()
+            .map(|ci| {
+                let lo = ci * CHUNK_STATES;
+                let hi = (lo + CHUNK_STATES).min(n);
+                let mut levels = vec![PENDING; hi - lo];
+                let mut cc = ChunkCache {
+                    offsets: Vec::with_capacity(hi - lo + 1),
+                    codes: Vec::new(),
+                };
+                cc.offsets.push(0);
+                let mut row = Row::default();
+                for idx in lo..hi {
+                    let coords = self.problem.grid().state_coords(idx);
+                    self.fill_row(coords, &mut row);
+                    let start = cc.codes.len();
+                    let mut captured = false;
+                    for j in self.candidates(&row) {
+                        match self.successor(&row, j) {
+                            Successor::Captured => {
+                                captured = true;
+                                break;
+                            }
+                            Successor::Outside => {}
+                            Successor::Cell(c) => {
+                                cc.codes.push(pack(j, c.spans[0], c.spans[1]));
+                            }
+                        }
+                    }
+                    if captured {
+                        levels[idx - lo] = 1;
+                        cc.codes.truncate(start);
+                    } else if cc.codes.len() == start {
+                        levels[idx - lo] = DEAD;
+                    }
+                    cc.offsets.push(cc.codes.len() as u32);
+                }
+                let total = stored.fetch_add(cc.codes.len(), Ordering::Relaxed) + cc.codes.len();
+                if total > budget_codes || over.load(Ordering::Relaxed) {
+                    over.store(true, Ordering::Relaxed);
+                    cc = ChunkCache::default();
+                }
+                on_chunk(hi - lo);
+                (levels, cc)
+            })
+            .collect();
+        let over = over.load(Ordering::Relaxed);
+        let mut table = Vec::with_capacity(n);
+        let mut cache = Vec::with_capacity(if over { 0 } else { parts.len() });
+        for (levels, cc) in parts {
+            table.extend_from_slice(&levels);
+            if !over {
+                cache.push(cc);
+            }
+        }
+        if over {
+            for l in &mut table {
+                if *l != 1 {
+                    *l = UNCAPTURABLE;
+                }
+            }
+        }
+        (table, (!over).then_some(cache))
+    }
+}
+
+/// Solves the basin recursion to its fixed point (Algorithm 1 with the
+/// stopping rule P_N = P_{N-1}), reporting progress through `on_event` and
+/// stopping early with [`CoreError::Cancelled`] when `cancel` becomes true.
+pub fn solve(
+    problem: &Problem,
+    options: &SolveOptions,
+    on_event: &(dyn Fn(SolveEvent) + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Result<Basin> {
+    match options.threads {
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| CoreError::ThreadPool(e.to_string()))?
+            .install(|| solve_in_pool(problem, options, on_event, cancel)),
+        None => solve_in_pool(problem, options, on_event, cancel),
+    }
+}
+
+fn solve_in_pool(
+    problem: &Problem,
+    options: &SolveOptions,
+    on_event: &(dyn Fn(SolveEvent) + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Result<Basin> {
+    let is_cancelled = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let sweeper = Sweeper::new(problem);
+    let n = problem.grid().state_count();
+    let mut counts = Vec::new();
+
+    let started = Instant::now();
+    on_event(SolveEvent::LevelStarted {
+        level: 1,
+        pending: n,
+    });
+    let done = AtomicUsize::new(0);
+    let report = |level: u8, total: usize| {
+        let done = &done;
+        move |k: usize| {
+            let d = done.fetch_add(k, Ordering::Relaxed) + k;
+            on_event(SolveEvent::Progress {
+                level,
+                done: d,
+                total,
+            });
+        }
+    };
+    let (mut table, mut cache) = sweeper.first_level(options.cache_budget_bytes / 4, &report(1, n));
+    let added = table.iter().filter(|&&l| l == 1).count();
+    tracing::debug!(
+        level = 1,
+        added,
+        cached_codes = cache
+            .as_ref()
+            .map(|c| c.iter().map(|cc| cc.codes.len()).sum::<usize>()),
+        "level finished"
+    );
+    on_event(SolveEvent::LevelFinished {
+        level: 1,
+        new_states: added,
+        seconds: started.elapsed().as_secs_f64(),
+    });
+    if cache.is_none() {
+        tracing::info!(
+            "surrounding-set cache exceeds its budget; recomputing the step map per level"
+        );
+    }
+    let mut pending = n - added;
+    if added > 0 {
+        counts.push(added as u64);
+    }
+    let mut level = 1u8;
+    while added_last(&counts, level) {
+        if is_cancelled() {
+            return Err(CoreError::Cancelled);
+        }
+        if level >= MAX_LEVEL {
+            return Err(CoreError::LevelOverflow(MAX_LEVEL));
+        }
+        level += 1;
+        let started = Instant::now();
+        on_event(SolveEvent::LevelStarted { level, pending });
+        done.store(0, Ordering::Relaxed);
+        let next = match cache.as_mut() {
+            Some(c) => sweeper.sweep_cached(&table, level, c, &report(level, n)),
+            None => sweeper.sweep_streaming(&table, level, &report(level, n)),
+        };
+        let added = next.iter().filter(|&&l| l == level).count();
+        table = next;
+        pending -= added;
+        tracing::debug!(level, added, "level finished");
+        on_event(SolveEvent::LevelFinished {
+            level,
+            new_states: added,
+            seconds: started.elapsed().as_secs_f64(),
+        });
+        if added > 0 {
+            counts.push(added as u64);
+        }
+    }
+    for l in &mut table {
+        if *l == PENDING {
+            *l = UNCAPTURABLE;
+        }
+    }
+    Ok(Basin {
+        levels: table,
+        new_states_per_level: counts,
+    })
+}
+
+/// True when level `level` added states (so level + 1 must be computed).
+fn added_last(counts: &[u64], level: u8) -> bool {
+    counts.len() == level as usize
+}
