@@ -2,6 +2,8 @@
 //! model.md sections 3-6, written here from the spec alone (it shares no code
 //! with the crate beyond reading the configuration's numbers).
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
 use std::f64::consts::{PI, TAU};
 
@@ -193,7 +195,7 @@ fn check(config: &Config) {
         basin.levels[differing[0]]
     );
     assert!(
-        naive.iter().any(|&l| l == 2),
+        naive.contains(&2),
         "test grid too coarse to exercise level 2"
     );
 }

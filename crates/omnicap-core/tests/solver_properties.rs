@@ -1,5 +1,7 @@
 //! Invariants of the basin recursion (model.md section 6).
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use omnicap_core::{Basin, Config, Problem, SolveOptions, Sweeper, UNCAPTURABLE, ZeroStep, solve};
 use proptest::prelude::*;
 
