@@ -19,6 +19,7 @@
 //! ```
 
 pub mod config;
+pub mod conventional;
 pub mod error;
 pub mod grid;
 pub mod model;
