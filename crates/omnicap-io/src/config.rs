@@ -1,0 +1,152 @@
+//! TOML configuration files (model.md section 2).
+
+use std::path::Path;
+
+use omnicap_core::{Config, Problem};
+
+use crate::{IoError, Result};
+
+/// Parses and validates a TOML configuration. `origin` names the source in
+/// errors (a file name, `<preset>`, `<database>`).
+pub fn parse_config(text: &str, origin: &str) -> Result<Config> {
+    let config: Config = toml::from_str(text).map_err(|e| IoError::ConfigSyntax {
+        origin: origin.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    Problem::new(&config).map_err(|source| IoError::ConfigInvalid {
+        origin: origin.to_string(),
+        source,
+    })?;
+    Ok(config)
+}
+
+/// Reads, parses and validates a configuration file.
+pub fn load_config(path: &Path) -> Result<Config> {
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_config(&text, &path.display().to_string())
+}
+
+/// `f64` as a TOML float that parses back to the same bits.
+fn float(v: f64) -> String {
+    let s = format!("{v:?}");
+    if s.contains(['.', 'e', 'E']) || !v.is_finite() {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// Renders a configuration as a commented TOML file for users to start
+/// from; [`parse_config`] reads it back to an equal [`Config`].
+pub fn render_config(c: &Config) -> String {
+    let r = &c.robot;
+    let a = &c.analysis;
+    let name = match &c.name {
+        Some(n) => format!("name = {n:?}\n\n"),
+        None => String::new(),
+    };
+    format!(
+        r#"# omnicap robot and analysis configuration.
+# Symbols refer to the paper "Omni-directional Fall Avoidance of Bipedal
+# Robots with Variable Stride Length and Step Duration" (Table I).
+# Every key is required except `name` and `analysis.zero_step`.
+
+{name}[robot]
+# w: radius of the disk that approximates each foot [m]
+foot_radius_m = {w}
+# z0: constant height of the centre of mass [m]
+com_height_m = {z0}
+# g: gravitational acceleration [m/s^2]
+gravity_mps2 = {g}
+# v_max: swing foot speed; step duration tau = dist / v_max + dt_min (eq. 7) [m/s]
+swing_speed_mps = {v}
+# dt_min: minimum step duration (lift-off, acceleration, landing) [s]
+min_step_duration_s = {dt}
+# r_f,min: smallest landing distance from the support foot (self-collision) [m]
+step_length_min_m = {rmin}
+# r_f,max: largest landing distance from the support foot [m]
+step_length_max_m = {rmax}
+# theta_f,min / theta_f,max: landing directions, counter-clockwise from +x,
+# in the support frame mirrored so that the swing foot is on the +y side [deg]
+theta_f_min_deg = {tmin}
+theta_f_max_deg = {tmax}
+
+[analysis]
+# r_cp,max: largest ICP distance from the support foot in the state domain
+# (eq. 26); it must contain the whole capture basin [m]
+icp_max_m = {icp}
+# M: grid resolution, intervals per axis (eq. 27); (M+1)^4 states, (M+1)^2 inputs
+grid = {m}
+# zero-step set P0: "disk" (the paper's eq. 21, r_cp' < w) or "capsule"
+# (ICP within w of the segment joining both feet, as the authors' code does)
+zero_step = "{zs}"
+"#,
+        w = float(r.foot_radius_m),
+        z0 = float(r.com_height_m),
+        g = float(r.gravity_mps2),
+        v = float(r.swing_speed_mps),
+        dt = float(r.min_step_duration_s),
+        rmin = float(r.step_length_min_m),
+        rmax = float(r.step_length_max_m),
+        tmin = float(r.theta_f_min_deg),
+        tmax = float(r.theta_f_max_deg),
+        icp = float(a.icp_max_m),
+        m = a.grid,
+        zs = a.zero_step.as_str(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preset_renders_and_parses_back() {
+        let c = Config::nao_paper();
+        let text = render_config(&c);
+        assert!(text.contains("foot_radius_m = 0.04"));
+        assert!(text.contains("theta_f_max_deg = 160.0"));
+        assert_eq!(parse_config(&text, "<preset>").unwrap(), c);
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let text = render_config(&Config::nao_paper()).replace("grid = 20", "grid = 20\nfoo = 1");
+        let e = parse_config(&text, "robot.toml").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("robot.toml") && msg.contains("foo"), "{msg}");
+    }
+
+    #[test]
+    fn missing_key_is_named() {
+        let text = render_config(&Config::nao_paper()).replace("com_height_m = 0.3\n", "");
+        let msg = parse_config(&text, "r.toml").unwrap_err().to_string();
+        assert!(msg.contains("com_height_m"), "{msg}");
+    }
+
+    #[test]
+    fn invalid_value_is_named() {
+        let text = render_config(&Config::nao_paper())
+            .replace("step_length_min_m = 0.09", "step_length_min_m = 0.5");
+        let msg = parse_config(&text, "r.toml").unwrap_err().to_string();
+        assert!(
+            msg.contains("r.toml") && msg.contains("robot.step_length_min_m"),
+            "{msg}"
+        );
+        let text = render_config(&Config::nao_paper())
+            .replace("zero_step = \"disk\"", "zero_step = \"square\"");
+        let msg = parse_config(&text, "r.toml").unwrap_err().to_string();
+        assert!(msg.contains("zero_step"), "{msg}");
+    }
+
+    #[test]
+    fn integers_for_floats_are_accepted() {
+        let text = render_config(&Config::nao_paper())
+            .replace("theta_f_max_deg = 160.0", "theta_f_max_deg = 160");
+        let c = parse_config(&text, "r.toml").unwrap();
+        assert_eq!(c.robot.theta_f_max_deg, 160.0);
+    }
+}

@@ -1,0 +1,459 @@
+//! The capture-basin database file.
+//!
+//! All integers little-endian. Layout of format version 1:
+//!
+//! ```text
+//! file header, 32 bytes
+//!   0..8    magic  "OMNICAP\x1a"
+//!   8..12   format version (u32) = 1
+//!   12..16  number of sections (u32)
+//!   16..28  reserved, must be zero
+//!   28..32  CRC-32 of bytes 0..28
+//! then each section: a 24-byte header and its payload
+//!   0..4    tag: "CONF" | "GRID" | "LEVL" | "STAT"
+//!   4..12   payload length (u64)
+//!   12..16  CRC-32 of the payload
+//!   16..24  reserved, must be zero
+//! sections
+//!   CONF    the configuration as TOML text (UTF-8)
+//!   GRID    M (u32), reserved u32 = 0, then min and max (f64) of the four
+//!           axes r_cp, theta_cp, r_sw, theta_sw: 72 bytes
+//!   LEVL    the (M+1)^4 level table, u8, C order over
+//!           (r_cp, theta_cp, r_sw, theta_sw); 255 = not capturable
+//!   STAT    number of levels L (u32), then |P_N \ P_{N-1}| (u64) for N = 1..=L
+//! ```
+//! The file ends right after the last section. A reader checks, in this
+//! order: magic ([`IoError::NotOurs`]), version ([`IoError::TooOld`],
+//! [`IoError::TooNew`]), lengths ([`IoError::Truncated`]), checksums
+//! ([`IoError::Checksum`]), structure ([`IoError::Corrupt`]) and agreement
+//! of the parts ([`IoError::Mismatch`]).
+
+use std::io::Write;
+use std::path::Path;
+
+use omnicap_core::{Basin, Config, MAX_LEVEL, Problem, UNCAPTURABLE};
+
+use crate::config::{parse_config, render_config};
+use crate::{IoError, Result};
+
+/// First eight bytes of every omnicap database.
+pub const MAGIC: [u8; 8] = *b"OMNICAP\x1a";
+/// Format version this build writes.
+pub const FORMAT_VERSION: u32 = 1;
+/// Oldest format version this build reads.
+pub const MIN_FORMAT_VERSION: u32 = 1;
+
+const FILE_HEADER: usize = 32;
+const SECTION_HEADER: usize = 24;
+const GRID_PAYLOAD: usize = 72;
+
+/// A solved analysis: the configuration and its level table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Database {
+    /// The configuration the table was computed for.
+    pub config: Config,
+    /// The level table and per-level counts.
+    pub basin: Basin,
+}
+
+impl Database {
+    /// A database from a solved basin. Fails when the table does not fit
+    /// the configuration's grid.
+    pub fn new(config: Config, basin: Basin) -> Result<Self> {
+        let problem = Problem::new(&config).map_err(|source| IoError::ConfigInvalid {
+            origin: "<database>".into(),
+            source,
+        })?;
+        problem
+            .check_table(&basin.levels)
+            .map_err(|e| IoError::Mismatch(e.to_string()))?;
+        Ok(Database { config, basin })
+    }
+
+    /// The validated problem of this database.
+    pub fn problem(&self) -> Result<Problem> {
+        Problem::new(&self.config).map_err(|source| IoError::ConfigInvalid {
+            origin: "<database>".into(),
+            source,
+        })
+    }
+
+    /// Serialises to the format described in the module docs.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let conf = render_config(&self.config).into_bytes();
+        let grid = grid_payload(&self.config);
+        let counts = &self.basin.new_states_per_level;
+        let mut stat = Vec::with_capacity(4 + 8 * counts.len());
+        stat.extend_from_slice(&(counts.len() as u32).to_le_bytes());
+        for c in counts {
+            stat.extend_from_slice(&c.to_le_bytes());
+        }
+        let sections: [(&[u8; 4], &[u8]); 4] = [
+            (b"CONF", &conf),
+            (b"GRID", &grid),
+            (b"LEVL", &self.basin.levels),
+            (b"STAT", &stat),
+        ];
+        let total: usize = FILE_HEADER
+            + sections
+                .iter()
+                .map(|(_, p)| SECTION_HEADER + p.len())
+                .sum::<usize>();
+        let mut out = Vec::with_capacity(total);
+        out.extend_from_slice(&MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(sections.len() as u32).to_le_bytes());
+        out.extend_from_slice(&[0u8; 12]);
+        let crc = crc32fast::hash(&out[..28]);
+        out.extend_from_slice(&crc.to_le_bytes());
+        for (tag, payload) in sections {
+            out.extend_from_slice(tag);
+            out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+            out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+            out.extend_from_slice(&[0u8; 8]);
+            out.extend_from_slice(payload);
+        }
+        out
+    }
+
+    /// Parses and checks a database (see the module docs for the checks).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let len = bytes.len() as u64;
+        if bytes.len() < MAGIC.len() || bytes[..8] != MAGIC {
+            return Err(IoError::NotOurs {
+                found: bytes[..bytes.len().min(8)].to_vec(),
+            });
+        }
+        let truncated = |what: &str, offset: usize, needed: usize| IoError::Truncated {
+            what: what.to_string(),
+            offset: offset as u64,
+            needed: needed as u64,
+            len,
+        };
+        if bytes.len() < 12 {
+            return Err(truncated("file header", 0, FILE_HEADER));
+        }
+        let version = u32_at(bytes, 8);
+        if version < MIN_FORMAT_VERSION {
+            return Err(IoError::TooOld {
+                found: version,
+                min: MIN_FORMAT_VERSION,
+                max: FORMAT_VERSION,
+            });
+        }
+        if version > FORMAT_VERSION {
+            return Err(IoError::TooNew {
+                found: version,
+                max: FORMAT_VERSION,
+            });
+        }
+        if bytes.len() < FILE_HEADER {
+            return Err(truncated("file header", 0, FILE_HEADER));
+        }
+        check_crc("file header", &bytes[..28], u32_at(bytes, 28))?;
+        if bytes[16..28].iter().any(|&b| b != 0) {
+            return Err(IoError::Corrupt(
+                "reserved bytes of the file header are not zero".into(),
+            ));
+        }
+        let count = u32_at(bytes, 12) as usize;
+        let mut conf = None;
+        let mut grid = None;
+        let mut levl = None;
+        let mut stat = None;
+        let mut at = FILE_HEADER;
+        for i in 0..count {
+            if bytes.len() - at < SECTION_HEADER {
+                return Err(truncated(
+                    &format!("header of section {i}"),
+                    at,
+                    SECTION_HEADER,
+                ));
+            }
+            let tag: [u8; 4] = [bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]];
+            let tag_txt = String::from_utf8_lossy(&tag).into_owned();
+            let plen = u64_at(bytes, at + 4);
+            let crc = u32_at(bytes, at + 12);
+            if bytes[at + 16..at + 24].iter().any(|&b| b != 0) {
+                return Err(IoError::Corrupt(format!(
+                    "reserved bytes of section {tag_txt:?} are not zero"
+                )));
+            }
+            let start = at + SECTION_HEADER;
+            let available = (bytes.len() - start) as u64;
+            if plen > available {
+                return Err(IoError::Truncated {
+                    what: format!("section {tag_txt:?}"),
+                    offset: start as u64,
+                    needed: plen,
+                    len,
+                });
+            }
+            let payload = &bytes[start..start + plen as usize];
+            check_crc(&format!("section {tag_txt:?}"), payload, crc)?;
+            let slot = match &tag {
+                b"CONF" => &mut conf,
+                b"GRID" => &mut grid,
+                b"LEVL" => &mut levl,
+                b"STAT" => &mut stat,
+                _ => return Err(IoError::Corrupt(format!("unknown section {tag_txt:?}"))),
+            };
+            if slot.replace(payload).is_some() {
+                return Err(IoError::Corrupt(format!(
+                    "section {tag_txt:?} appears twice"
+                )));
+            }
+            at = start + plen as usize;
+        }
+        if at != bytes.len() {
+            return Err(IoError::Corrupt(format!(
+                "{} bytes after the last section",
+                bytes.len() - at
+            )));
+        }
+        let missing = |t: &str| IoError::Corrupt(format!("section {t:?} is missing"));
+        let conf = conf.ok_or_else(|| missing("CONF"))?;
+        let grid = grid.ok_or_else(|| missing("GRID"))?;
+        let levl = levl.ok_or_else(|| missing("LEVL"))?;
+        let stat = stat.ok_or_else(|| missing("STAT"))?;
+
+        let text = std::str::from_utf8(conf)
+            .map_err(|_| IoError::Corrupt("configuration is not UTF-8".into()))?;
+        let config = parse_config(text, "<database>")?;
+        if grid != grid_payload(&config).as_slice() {
+            return Err(IoError::Mismatch(
+                "the stored grid differs from the grid of the stored configuration".into(),
+            ));
+        }
+        let problem = Problem::new(&config).map_err(|source| IoError::ConfigInvalid {
+            origin: "<database>".into(),
+            source,
+        })?;
+        problem
+            .check_table(levl)
+            .map_err(|e| IoError::Mismatch(e.to_string()))?;
+        if let Some(bad) = levl
+            .iter()
+            .find(|&&l| l == 0 || (l > MAX_LEVEL && l != UNCAPTURABLE))
+        {
+            return Err(IoError::Corrupt(format!(
+                "level table holds the invalid level {bad}"
+            )));
+        }
+        if stat.len() < 4 {
+            return Err(IoError::Corrupt("section \"STAT\" is too short".into()));
+        }
+        let n = u32_at(stat, 0) as usize;
+        if stat.len() != 4 + 8 * n {
+            return Err(IoError::Corrupt(format!(
+                "section \"STAT\" has {} bytes for {n} levels",
+                stat.len()
+            )));
+        }
+        let counts: Vec<u64> = (0..n).map(|i| u64_at(stat, 4 + 8 * i)).collect();
+        let basin = Basin::from_levels(levl.to_vec());
+        if basin.new_states_per_level != counts {
+            return Err(IoError::Mismatch(
+                "per-level counts disagree with the level table".into(),
+            ));
+        }
+        Ok(Database { config, basin })
+    }
+
+    /// Writes the database to `path` (through a temporary file and a rename,
+    /// so a crash never leaves half a database under that name).
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let file_err = |source| IoError::File {
+            path: path.to_path_buf(),
+            source,
+        };
+        let tmp = path.with_extension("tmp-omnicap");
+        {
+            let mut f = std::fs::File::create(&tmp).map_err(file_err)?;
+            f.write_all(&self.to_bytes()).map_err(file_err)?;
+            f.sync_all().map_err(file_err)?;
+        }
+        std::fs::rename(&tmp, path).map_err(file_err)?;
+        tracing::debug!(path = %path.display(), "database written");
+        Ok(())
+    }
+
+    /// Reads and checks a database file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|source| IoError::File {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_bytes(&bytes)
+    }
+}
+
+fn grid_payload(config: &Config) -> Vec<u8> {
+    let mut out = Vec::with_capacity(GRID_PAYLOAD);
+    out.extend_from_slice(&config.analysis.grid.to_le_bytes());
+    out.extend_from_slice(&0u32.to_le_bytes());
+    if let Ok(problem) = Problem::new(config) {
+        for axis in problem.grid().axes() {
+            out.extend_from_slice(&axis.min().to_le_bytes());
+            out.extend_from_slice(&axis.max().to_le_bytes());
+        }
+    }
+    out
+}
+
+fn check_crc(what: &str, data: &[u8], expected: u32) -> Result<()> {
+    let found = crc32fast::hash(data);
+    if found == expected {
+        Ok(())
+    } else {
+        Err(IoError::Checksum {
+            section: what.to_string(),
+            found,
+            expected,
+        })
+    }
+}
+
+fn u32_at(b: &[u8], at: usize) -> u32 {
+    let mut a = [0u8; 4];
+    a.copy_from_slice(&b[at..at + 4]);
+    u32::from_le_bytes(a)
+}
+
+fn u64_at(b: &[u8], at: usize) -> u64 {
+    let mut a = [0u8; 8];
+    a.copy_from_slice(&b[at..at + 8]);
+    u64::from_le_bytes(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use omnicap_core::{SolveOptions, solve};
+
+    fn small() -> Database {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 6;
+        let p = Problem::new(&c).unwrap();
+        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        Database::new(c, basin).unwrap()
+    }
+
+    fn with_header_crc(mut b: Vec<u8>) -> Vec<u8> {
+        let crc = crc32fast::hash(&b[..28]);
+        b[28..32].copy_from_slice(&crc.to_le_bytes());
+        b
+    }
+
+    #[test]
+    fn round_trip() {
+        let db = small();
+        let bytes = db.to_bytes();
+        assert_eq!(Database::from_bytes(&bytes).unwrap(), db);
+        // deterministic bytes
+        assert_eq!(small().to_bytes(), bytes);
+        let dir = std::env::temp_dir().join(format!("omnicap-db-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("t.ocdb");
+        db.save(&path).unwrap();
+        assert_eq!(Database::load(&path).unwrap(), db);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn wrong_magic_is_not_ours() {
+        let mut b = small().to_bytes();
+        b[0] = b'X';
+        assert!(matches!(
+            Database::from_bytes(&b),
+            Err(IoError::NotOurs { .. })
+        ));
+        assert!(matches!(
+            Database::from_bytes(b"PK\x03\x04"),
+            Err(IoError::NotOurs { .. })
+        ));
+        assert!(matches!(
+            Database::from_bytes(b""),
+            Err(IoError::NotOurs { .. })
+        ));
+    }
+
+    #[test]
+    fn future_and_old_versions() {
+        let mut b = small().to_bytes();
+        b[8..12].copy_from_slice(&2u32.to_le_bytes());
+        let b = with_header_crc(b);
+        assert!(matches!(
+            Database::from_bytes(&b),
+            Err(IoError::TooNew { found: 2, max: 1 })
+        ));
+        let mut b = small().to_bytes();
+        b[8..12].copy_from_slice(&0u32.to_le_bytes());
+        let b = with_header_crc(b);
+        assert!(matches!(
+            Database::from_bytes(&b),
+            Err(IoError::TooOld { found: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn every_truncation_is_reported() {
+        let b = small().to_bytes();
+        for cut in [9, 20, 31, 40, 60, 500, b.len() - 1] {
+            match Database::from_bytes(&b[..cut]) {
+                Err(IoError::Truncated { .. }) => {}
+                other => panic!("cut at {cut}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn every_bit_flip_is_caught() {
+        let b = small().to_bytes();
+        // flip one bit in every byte of the file (past the magic and version)
+        for at in 12..b.len() {
+            let mut c = b.clone();
+            c[at] ^= 0x10;
+            let r = Database::from_bytes(&c);
+            assert!(r.is_err(), "flip at {at} went unnoticed");
+        }
+        // a flip in the level table is a checksum error naming LEVL
+        let levl_at = b.len() - (4 + 8 * small().basin.new_states_per_level.len()) - 24 - 100;
+        let mut c = b.clone();
+        c[levl_at] ^= 1;
+        match Database::from_bytes(&c) {
+            Err(IoError::Checksum { section, .. }) => assert!(section.contains("LEVL")),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn reserved_bytes_and_trailing_garbage() {
+        let mut b = small().to_bytes();
+        b[20] = 1;
+        let b = with_header_crc(b);
+        assert!(matches!(Database::from_bytes(&b), Err(IoError::Corrupt(_))));
+        let mut b = small().to_bytes();
+        b.push(0);
+        assert!(matches!(Database::from_bytes(&b), Err(IoError::Corrupt(_))));
+    }
+
+    #[test]
+    fn mismatched_table_is_rejected() {
+        let mut db = small();
+        db.basin.levels.pop();
+        assert!(matches!(
+            Database::new(db.config.clone(), db.basin.clone()),
+            Err(IoError::Mismatch(_))
+        ));
+    }
+
+    #[test]
+    fn preset_file_is_small() {
+        let c = Config::nao_paper();
+        let p = Problem::new(&c).unwrap();
+        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let bytes = Database::new(c, basin).unwrap().to_bytes();
+        assert!(bytes.len() < 1_000_000, "{} bytes", bytes.len());
+    }
+}

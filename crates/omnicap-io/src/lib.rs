@@ -1,0 +1,101 @@
+//! # omnicap-io
+//!
+//! Everything omnicap reads and writes: robot configurations in TOML
+//! ([`config`]), the versioned binary capture-basin database ([`db`]) and the
+//! NumPy export of the level table ([`npy`]).
+
+pub mod config;
+pub mod db;
+pub mod npy;
+
+pub use config::{load_config, parse_config, render_config};
+pub use db::{Database, FORMAT_VERSION, MAGIC};
+
+use std::path::PathBuf;
+
+/// The one error type of `omnicap-io`.
+#[derive(Debug, thiserror::Error)]
+pub enum IoError {
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What the OS said.
+        source: std::io::Error,
+    },
+    /// A TOML configuration does not parse (unknown key, wrong type, syntax).
+    #[error("{origin}: {message}")]
+    ConfigSyntax {
+        /// File name or "<preset>" / "<database>".
+        origin: String,
+        /// The parser's message, naming the key and position.
+        message: String,
+    },
+    /// A configuration parses but a value is out of range.
+    #[error("{origin}: {source}")]
+    ConfigInvalid {
+        /// File name or "<database>".
+        origin: String,
+        /// The failed check, naming the field.
+        source: omnicap_core::CoreError,
+    },
+    /// The file is not an omnicap database (wrong magic).
+    #[error("not an omnicap database (magic bytes {found:02x?})")]
+    NotOurs {
+        /// The first bytes found.
+        found: Vec<u8>,
+    },
+    /// The database was written in a format this reader no longer reads.
+    #[error("database format version {found} is too old (this reader reads {min}..={max})")]
+    TooOld {
+        /// Version in the file.
+        found: u32,
+        /// Oldest readable version.
+        min: u32,
+        /// Newest readable version.
+        max: u32,
+    },
+    /// The database was written by a newer omnicap.
+    #[error(
+        "database format version {found} is newer than this reader (reads up to {max}); upgrade omnicap"
+    )]
+    TooNew {
+        /// Version in the file.
+        found: u32,
+        /// Newest readable version.
+        max: u32,
+    },
+    /// The file ends before its structure says it should.
+    #[error("database truncated: {what} needs {needed} bytes at offset {offset}, file has {len}")]
+    Truncated {
+        /// The part that is cut off.
+        what: String,
+        /// Offset of that part.
+        offset: u64,
+        /// Bytes it needs.
+        needed: u64,
+        /// File length.
+        len: u64,
+    },
+    /// A checksum does not match: the bytes were altered.
+    #[error("database corrupt: checksum of {section} is {found:08x}, expected {expected:08x}")]
+    Checksum {
+        /// Header or section tag.
+        section: String,
+        /// CRC-32 computed.
+        found: u32,
+        /// CRC-32 stored.
+        expected: u32,
+    },
+    /// The structure is wrong although checksums match (reserved bytes set,
+    /// sections missing or repeated, values out of range, trailing bytes).
+    #[error("database corrupt: {0}")]
+    Corrupt(String),
+    /// The parts of the database disagree (grid vs configuration, table size).
+    #[error("database inconsistent: {0}")]
+    Mismatch(String),
+}
+
+/// Result with [`IoError`].
+pub type Result<T, E = IoError> = std::result::Result<T, E>;
