@@ -24,6 +24,7 @@ pub mod error;
 pub mod grid;
 pub mod model;
 pub mod problem;
+pub mod region;
 pub mod solver;
 
 pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
@@ -31,4 +32,5 @@ pub use error::{CoreError, Result};
 pub use grid::{Axis, AxisSpan, Cell, Grid};
 pub use model::{Model, Polar, State, Step, polar_distance, wrap_angle};
 pub use problem::{MAX_LEVEL, Problem, Successor, UNCAPTURABLE};
+pub use region::{Candidate, StateParts, candidates, level_counts};
 pub use solver::{Basin, SolveEvent, SolveOptions, Sweeper, solve};

@@ -29,7 +29,9 @@ impl Polar {
         }
     }
 
-    /// Cartesian `(x, y)`.
+    /// Cartesian `(x, y) = (r cos theta, r sin theta)`, evaluated this one
+    /// way everywhere.
+    #[inline]
     pub fn to_xy(self) -> [f64; 2] {
         [self.r * self.theta.cos(), self.r * self.theta.sin()]
     }
@@ -201,9 +203,20 @@ impl Model {
     }
 
     /// Step duration tau = dist(d_sw, u) / v_max + dt_min (eqs. 7, 8), s.
+    ///
+    /// The distance of eq. 8 is evaluated in Cartesian form, `|p_sw - p_u|`
+    /// with `p = (r cos theta, r sin theta)`: equal in exact arithmetic,
+    /// better conditioned for nearby points, and cheap when the Cartesian
+    /// points are at hand (see [`Model::step_duration_xy`]).
     #[inline]
     pub fn step_duration_s(&self, swing: Polar, u: Polar) -> f64 {
-        polar_distance(swing, u) / self.v_max + self.dt_min
+        self.step_duration_xy(swing.to_xy(), u.to_xy())
+    }
+
+    /// [`Model::step_duration_s`] from Cartesian support-frame points.
+    #[inline]
+    pub fn step_duration_xy(&self, swing_xy: [f64; 2], u_xy: [f64; 2]) -> f64 {
+        radius([swing_xy[0] - u_xy[0], swing_xy[1] - u_xy[1]]) / self.v_max + self.dt_min
     }
 
     /// ICP growth factor over a single-support phase of `tau` seconds,
@@ -260,7 +273,7 @@ impl Model {
     pub fn step(&self, x: &State, u: Polar) -> Step {
         let duration_s = self.step_duration_s(x.swing, u);
         let r_hat = self.icp_radius_at_touchdown(x.icp.r, self.growth(duration_s));
-        let u_xy = [u.r * u.theta.cos(), u.r * u.theta.sin()];
+        let u_xy = u.to_xy();
         let icp_next_xy = Self::reset_icp(r_hat, x.icp.theta.cos(), x.icp.theta.sin(), u_xy);
         let next = State {
             icp: Polar::new(
@@ -280,7 +293,7 @@ impl Model {
     /// True when the state after a step with landing `u` lies in P0.
     pub fn captures(&self, x: &State, u: Polar) -> bool {
         let s = self.step(x, u);
-        self.in_zero_step(s.icp_next_xy, [u.r * u.theta.cos(), u.r * u.theta.sin()])
+        self.in_zero_step(s.icp_next_xy, u.to_xy())
     }
 }
 

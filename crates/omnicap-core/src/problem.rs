@@ -76,19 +76,14 @@ impl Problem {
     /// Landing point in Cartesian support-frame coordinates.
     #[inline]
     pub fn input_xy(u: Polar) -> [f64; 2] {
-        [u.r * u.theta.cos(), u.r * u.theta.sin()]
+        u.to_xy()
     }
 
     /// Where the step from `x` to `u` leads (model.md sections 3-5).
     pub fn successor(&self, x: &State, u: Polar) -> Successor {
-        let growth = self.model.growth(self.model.step_duration_s(x.swing, u));
-        self.classify(
-            x.icp.r,
-            x.icp.theta.cos(),
-            x.icp.theta.sin(),
-            growth,
-            Self::input_xy(u),
-            self.grid.swing_after(u),
+        self.candidate_successor(
+            &crate::region::StateParts::new(x),
+            &crate::region::Candidate::new(self, u, None),
         )
     }
 

@@ -1,0 +1,197 @@
+//! The fall-avoidance controller (model.md section 7).
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::{controller, fig6, random_situation, solved};
+use omnicap_control::{Lookup, Outcome, Side, Situation};
+use omnicap_core::UNCAPTURABLE;
+use rand::SeedableRng;
+
+#[test]
+fn chosen_step_is_smallest_level_then_nearest() {
+    for (lookup, refine) in [
+        (Lookup::Exact, 1),
+        (Lookup::NearestGrid, 1),
+        (Lookup::Exact, 2),
+    ] {
+        let ctl = controller(12, lookup, refine);
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(7);
+        let mut region = vec![0u8; ctl.candidates().len()];
+        let mut steps_seen = [0usize; 8];
+        for _ in 0..400 {
+            let s = random_situation(&mut rng, Side::Right);
+            let d = ctl.decide_with_region(&s, &mut region);
+            let d_plain = ctl.decide(&s);
+            assert_eq!(d, d_plain, "the region must not change the decision");
+            match d.outcome {
+                Outcome::Step => {
+                    let n = d.steps.unwrap();
+                    steps_seen[n.min(7) as usize] += 1;
+                    assert_eq!(region.iter().copied().min(), Some(n));
+                    let k = d.candidate.unwrap();
+                    assert_eq!(region[k], n);
+                    let (_, _, reference) = ctl.state_of(&s);
+                    let dist = |k: usize| {
+                        let u = ctl.candidates()[k].input_xy;
+                        (u[0] - reference[0]).hypot(u[1] - reference[1])
+                    };
+                    for (j, &l) in region.iter().enumerate() {
+                        if l == n {
+                            assert!(dist(j) >= dist(k), "candidate {j} is nearer");
+                        }
+                    }
+                    assert!(d.step_duration_s.unwrap() >= 0.1);
+                    let w = d.landing_world.unwrap();
+                    let u = ctl.candidates()[k].input_xy;
+                    assert!((w[0] - s.support_world[0] - u[0]).abs() < 1e-12);
+                    assert!((w[1] - s.support_world[1] - u[1]).abs() < 1e-12);
+                }
+                Outcome::NotCapturable => {
+                    assert!(region.iter().all(|&l| l == UNCAPTURABLE));
+                    assert!(d.landing_world.is_some() && d.steps.is_none());
+                }
+                Outcome::Balanced => assert_eq!(d.steps, Some(0)),
+                Outcome::InvalidInput => panic!("finite input rejected"),
+            }
+        }
+        assert!(steps_seen[1] > 0 && steps_seen[2] > 0, "{steps_seen:?}");
+    }
+}
+
+#[test]
+fn every_capturable_grid_state_gets_its_stored_level() {
+    let (problem, levels) = solved(20);
+    for lookup in [Lookup::Exact, Lookup::NearestGrid] {
+        let ctl = controller(20, lookup, 1);
+        let grid = problem.grid();
+        let mut checked = 0;
+        for (idx, &level) in levels.iter().enumerate() {
+            if level == UNCAPTURABLE {
+                continue;
+            }
+            let x = grid.state(idx);
+            let d = ctl.decide_state(&x, [0.0, 0.1], None);
+            assert_eq!(
+                d.steps,
+                Some(levels[idx]),
+                "{lookup:?} at {:?}",
+                grid.state_coords(idx)
+            );
+            checked += 1;
+        }
+        assert_eq!(checked, 40_692);
+    }
+}
+
+fn mirror(s: &Situation) -> Situation {
+    let m = |p: [f64; 2]| [p[0], -p[1]];
+    Situation {
+        com_world: m(s.com_world),
+        com_vel_world: m(s.com_vel_world),
+        support_side: s.support_side.other(),
+        support_world: m(s.support_world),
+        swing_world: m(s.swing_world),
+        reference_world: m(s.reference_world),
+    }
+}
+
+#[test]
+fn left_support_mirrors_right_support() {
+    for lookup in [Lookup::Exact, Lookup::NearestGrid] {
+        let ctl = controller(12, lookup, 1);
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(11);
+        for _ in 0..300 {
+            let right = random_situation(&mut rng, Side::Right);
+            let left = mirror(&right);
+            let (a, b) = (ctl.decide(&right), ctl.decide(&left));
+            assert_eq!(a.outcome, b.outcome);
+            assert_eq!(a.steps, b.steps);
+            assert_eq!(a.candidate, b.candidate);
+            assert_eq!(a.step_duration_s, b.step_duration_s);
+            assert_eq!(a.state, b.state);
+            if let (Some(p), Some(q)) = (a.landing_world, b.landing_world) {
+                assert_eq!(p[0], q[0]);
+                assert_eq!(p[1], -q[1]);
+            }
+        }
+    }
+}
+
+#[test]
+fn fig6_situation() {
+    // Paper Fig. 6: the analysis says two steps are needed.
+    let ctl = controller(20, Lookup::Exact, 1);
+    let d = ctl.decide(&fig6());
+    assert_eq!(d.outcome, Outcome::Step);
+    assert_eq!(d.steps, Some(2), "{d:?}");
+    let land = d.landing_world.unwrap();
+    // the push is to -x, -y: the left foot lands behind the robot
+    assert!(land[0] < 0.0, "{land:?}");
+    let tau = d.step_duration_s.unwrap();
+    assert!(tau > 0.1 && tau < 0.35, "{tau}");
+    let paper = controller(20, Lookup::NearestGrid, 1).decide(&fig6());
+    assert_eq!(paper.outcome, Outcome::Step);
+    assert!(paper.steps.is_some());
+}
+
+#[test]
+fn balanced_when_icp_inside_the_foot() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let mut s = fig6();
+    s.com_vel_world = [0.05, 0.02]; // ICP 0.0094 m away: inside w = 0.04
+    let d = ctl.decide(&s);
+    assert_eq!(d.outcome, Outcome::Balanced);
+    assert_eq!((d.steps, d.landing_world), (Some(0), None));
+}
+
+#[test]
+fn far_outside_is_not_capturable_with_best_effort() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let mut s = fig6();
+    s.com_vel_world = [3.0, 0.0];
+    let d = ctl.decide(&s);
+    assert_eq!(d.outcome, Outcome::NotCapturable);
+    assert_eq!((d.steps, d.input_level), (None, UNCAPTURABLE));
+    // best effort (spec 7.5): the candidate minimising r_cp' of the exact step map
+    let model = ctl.problem().model();
+    let r_next = |u| model.step(&d.state, u).next.icp.r;
+    let chosen = r_next(d.landing_support.unwrap());
+    for c in ctl.candidates() {
+        assert!(r_next(c.input) >= chosen);
+    }
+    // with the ICP 0.52 m ahead, speed beats reach: the quickest step wins
+    assert!(d.step_duration_s.unwrap() < 0.11, "{d:?}");
+}
+
+#[test]
+fn non_finite_and_absurd_inputs_never_panic() {
+    for lookup in [Lookup::Exact, Lookup::NearestGrid] {
+        let ctl = controller(8, lookup, 1);
+        for bad in [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e300,
+            -1e300,
+            0.0,
+        ] {
+            for field in 0..10 {
+                let mut s = fig6();
+                let slot = match field / 2 {
+                    0 => &mut s.com_world,
+                    1 => &mut s.com_vel_world,
+                    2 => &mut s.support_world,
+                    3 => &mut s.swing_world,
+                    _ => &mut s.reference_world,
+                };
+                slot[field % 2] = bad;
+                let d = ctl.decide(&s);
+                if !bad.is_finite() {
+                    assert_eq!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,186 @@
+//! Capture regions of any state (model.md section 6, paper eq. 24):
+//! U_N(x) = {u : L(x, u) = N}, derived from the level table with the same
+//! [`Problem::input_level`] the solver's fixed point satisfies.
+
+use crate::grid::AxisSpan;
+use crate::model::{Polar, State};
+use crate::problem::{Problem, Successor, UNCAPTURABLE};
+
+/// One candidate landing position, with everything about it that does not
+/// depend on the state, precomputed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// Landing position in the support frame.
+    pub input: Polar,
+    /// The same in Cartesian coordinates, `input.to_xy()`.
+    pub input_xy: [f64; 2],
+    /// Spans of the swing coordinates after the step (eqs. 16-17).
+    pub swing_next: Option<[AxisSpan; 2]>,
+    /// Index in U_grid when the candidate is a grid input.
+    pub grid_input: Option<usize>,
+}
+
+impl Candidate {
+    /// Precomputes a candidate.
+    pub fn new(problem: &Problem, input: Polar, grid_input: Option<usize>) -> Self {
+        Candidate {
+            input,
+            input_xy: input.to_xy(),
+            swing_next: problem.grid().swing_after(input),
+            grid_input,
+        }
+    }
+}
+
+/// The candidate landing set: U_grid refined `refine` times per axis, i.e.
+/// `(refine M + 1)^2` points over the same `r_f x theta_f` box. Points that
+/// coincide with grid inputs carry exactly the grid values. `refine = 1`
+/// gives U_grid in its own order.
+pub fn candidates(problem: &Problem, refine: u32) -> Vec<Candidate> {
+    let grid = problem.grid();
+    let k = refine.max(1);
+    let m = grid.m();
+    let [_, _, ax_r, ax_t] = *grid.axes();
+    let fine = |axis: &crate::Axis, i: u32| {
+        if i.is_multiple_of(k) {
+            axis.value(i / k)
+        } else {
+            axis.min() + (axis.max() - axis.min()) * i as f64 / (k * m) as f64
+        }
+    };
+    let n = k * m + 1;
+    let mut out = Vec::with_capacity((n * n) as usize);
+    for i in 0..n {
+        for t in 0..n {
+            let grid_input = (i.is_multiple_of(k) && t.is_multiple_of(k))
+                .then(|| grid.input_index(i / k, t / k));
+            out.push(Candidate::new(
+                problem,
+                Polar::new(fine(&ax_r, i), fine(&ax_t, t)),
+                grid_input,
+            ));
+        }
+    }
+    out
+}
+
+/// Per-state parts of the step map that all candidates share.
+#[derive(Debug, Clone, Copy)]
+pub struct StateParts {
+    r_cp: f64,
+    cos_theta: f64,
+    sin_theta: f64,
+    swing_xy: [f64; 2],
+}
+
+impl StateParts {
+    /// Precomputes the parts of a state.
+    #[inline]
+    pub fn new(x: &State) -> Self {
+        StateParts {
+            r_cp: x.icp.r,
+            cos_theta: x.icp.theta.cos(),
+            sin_theta: x.icp.theta.sin(),
+            swing_xy: x.swing.to_xy(),
+        }
+    }
+}
+
+impl Problem {
+    /// [`Problem::successor`] for a precomputed state and candidate: the same
+    /// numbers, without recomputing what does not change.
+    #[inline]
+    pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
+        self.classify_reset(self.candidate_reset_icp(x, c), c.input_xy, c.swing_next)
+    }
+
+    /// The ICP after the step to `c`, `(alpha, beta)` in the new support
+    /// frame (eqs. 7-15): the first half of [`Problem::classify`].
+    #[inline]
+    pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate) -> [f64; 2] {
+        let model = self.model();
+        let tau = model.step_duration_xy(x.swing_xy, c.input_xy);
+        let r_hat = model.icp_radius_at_touchdown(x.r_cp, model.growth(tau));
+        crate::Model::reset_icp(r_hat, x.cos_theta, x.sin_theta, c.input_xy)
+    }
+
+    /// L(x, u) of one candidate.
+    #[inline]
+    pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
+        self.successor_level(&self.candidate_successor(x, c), table)
+    }
+
+    /// The capture regions of `x` over `candidates`: every candidate with its
+    /// level, in candidate order. `table` must fit the grid.
+    pub fn capture_regions(
+        &self,
+        table: &[u8],
+        x: &State,
+        candidates: &[Candidate],
+    ) -> Vec<(Polar, u8)> {
+        let parts = StateParts::new(x);
+        candidates
+            .iter()
+            .map(|c| (c.input, self.candidate_level(table, &parts, c)))
+            .collect()
+    }
+}
+
+/// Counts of candidates per level: `counts[N]` for N = 1..=254, and
+/// `counts[255]` for the not-capturable ones.
+pub fn level_counts(levels: impl IntoIterator<Item = u8>) -> [u32; 256] {
+    let mut counts = [0u32; 256];
+    for l in levels {
+        counts[l as usize] += 1;
+    }
+    counts
+}
+
+/// True for a level that is a finite N.
+#[inline]
+pub fn is_finite_level(level: u8) -> bool {
+    level != UNCAPTURABLE && level != 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Config, SolveOptions, solve};
+
+    #[test]
+    fn refined_candidates_keep_grid_inputs_exact() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        let plain = candidates(&p, 1);
+        assert_eq!(plain.len(), 441);
+        for (j, c) in plain.iter().enumerate() {
+            assert_eq!(c.input, p.grid().input(j));
+            assert_eq!(c.grid_input, Some(j));
+        }
+        let fine = candidates(&p, 3);
+        assert_eq!(fine.len(), 61 * 61);
+        let on_grid: Vec<_> = fine.iter().filter(|c| c.grid_input.is_some()).collect();
+        assert_eq!(on_grid.len(), 441);
+        for c in on_grid {
+            assert_eq!(c.input, p.grid().input(c.grid_input.unwrap()));
+        }
+    }
+
+    #[test]
+    fn candidate_level_is_input_level() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 8;
+        let p = Problem::new(&c).unwrap();
+        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let cands = candidates(&p, 2);
+        for x in [
+            State::new(0.07, 4.0, 0.12, 1.2),
+            State::new(0.05, 0.3, 0.1, 1.9),
+            p.grid().state(1234),
+        ] {
+            let regions = p.capture_regions(&basin.levels, &x, &cands);
+            for (u, l) in regions {
+                assert_eq!(l, p.input_level(&basin.levels, &x, u));
+            }
+        }
+    }
+}
