@@ -1,0 +1,46 @@
+//! # omnicap-plot
+//!
+//! Figures of omnicap, rendered headless to SVG (a `String`) and PNG (bytes),
+//! with an embedded font so that the output does not depend on the machine:
+//!
+//! * [`RegionFigure`]: the N-step capture regions of one state (paper Fig. 4);
+//! * [`ConventionalFigure`]: the conventional, constant-step-time regions of
+//!   model.md section 8 (paper Fig. 5);
+//! * [`BasinFigure`]: a polar heat map of the stored level over
+//!   `(r_cp, theta_cp)` at one swing-foot grid point.
+//!
+//! Every figure is plain data: build it by hand or from a solved level
+//! table, then call `to_svg` or `to_png`. The same data always gives the same
+//! bytes. All drawing is in the support frame, metres on both axes, with
+//! equal aspect.
+//!
+//! ```
+//! use omnicap_core::{Config, Problem, SolveOptions, State, solve};
+//! use omnicap_plot::{RegionFigure, Size};
+//! let mut config = Config::nao_paper();
+//! config.analysis.grid = 6;
+//! let problem = Problem::new(&config).unwrap();
+//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let state = State::new(0.06, 1.2, 0.15, 1.8);
+//! let figure = RegionFigure::from_table(&problem, &basin.levels, &state, "Case 1").unwrap();
+//! let svg = figure.to_svg(Size::default()).unwrap();
+//! assert!(svg.contains("<svg"));
+//! ```
+
+mod basin;
+mod conventional;
+mod error;
+mod geometry;
+mod region;
+mod render;
+mod style;
+
+pub use basin::BasinFigure;
+pub use conventional::ConventionalFigure;
+pub use error::{PlotError, Result};
+pub use geometry::Geometry;
+pub use region::RegionFigure;
+pub use style::{
+    BACKGROUND_RGB, FAN_FILL_RGB, FONT_FAMILY, LEVEL_PALETTE, NOT_CAPTURABLE_RGB, SUPPORT_FOOT_RGB,
+    Size, TOUCHDOWN_RGB, level_rgb,
+};

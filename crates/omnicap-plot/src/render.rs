@@ -1,0 +1,523 @@
+//! Shared rendering machinery: the page layout (title, equal-aspect chart,
+//! legend panel), SVG and PNG output, and drawing helpers in data units.
+
+use std::f64::consts::TAU;
+
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::error::{DrawResult, PlotError, Result};
+use crate::style::{FONT_FAMILY, Size, ensure_font, rgb};
+
+/// The chart type all figures draw on: metres on both axes.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Pixel sizes derived from the image size.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Metrics {
+    pub font: u32,
+    pub title_font: u32,
+    pub marker: i32,
+    pub margin: u32,
+    pub stroke: u32,
+}
+
+impl Metrics {
+    pub fn new(size: Size) -> Self {
+        let side = f64::from(size.width.min(size.height));
+        let font = (side * 0.027).round().clamp(10.0, 48.0) as u32;
+        Metrics {
+            font,
+            title_font: (f64::from(font) * 1.3).round() as u32,
+            marker: (side / 220.0).round().clamp(2.0, 12.0) as i32,
+            margin: (side * 0.02).round().clamp(6.0, 40.0) as u32,
+            stroke: (side / 400.0).round().clamp(1.0, 6.0) as u32,
+        }
+    }
+}
+
+/// How a legend entry is drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Mark {
+    /// A filled marker.
+    Dot(RGBColor),
+    /// A circle outline.
+    Ring(RGBColor),
+    /// A dashed circle outline.
+    DashedRing(RGBColor),
+    /// A cross.
+    Cross(RGBColor),
+    /// A filled square with an outline.
+    Patch(RGBColor),
+}
+
+/// One legend row.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LegendEntry {
+    pub label: String,
+    pub mark: Mark,
+}
+
+impl LegendEntry {
+    pub fn new(label: impl Into<String>, mark: Mark) -> Self {
+        LegendEntry {
+            label: label.into(),
+            mark,
+        }
+    }
+}
+
+/// What the layout needs to know of a figure.
+#[derive(Debug, Clone)]
+pub(crate) struct Scene {
+    pub title: String,
+    /// Data bounding box `[x_min, x_max, y_min, y_max]`, m, before padding.
+    pub bbox: [f64; 4],
+    pub x_desc: String,
+    pub y_desc: String,
+    pub legend_title: Option<String>,
+    pub legend: Vec<LegendEntry>,
+}
+
+/// A figure the renderer can draw.
+pub(crate) trait Figure {
+    /// Validates the data and describes the page.
+    fn scene(&self) -> Result<Scene>;
+    /// Draws the data on the chart (after the mesh).
+    fn draw_data<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, m: &Metrics) -> Result<()>;
+}
+
+/// Renders to an SVG document.
+pub(crate) fn svg<F: Figure>(figure: &F, size: Size) -> Result<String> {
+    size.validate()?;
+    ensure_font()?;
+    let scene = figure.scene()?;
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (size.width, size.height)).into_drawing_area();
+        draw_page(figure, &scene, &root, size)?;
+        root.present().drawing()?;
+    }
+    tracing::debug!(
+        width = size.width,
+        height = size.height,
+        bytes = out.len(),
+        "rendered SVG"
+    );
+    Ok(out)
+}
+
+/// Renders to PNG bytes (8-bit RGB, no metadata chunks: same input, same bytes).
+pub(crate) fn png<F: Figure>(figure: &F, size: Size) -> Result<Vec<u8>> {
+    size.validate()?;
+    ensure_font()?;
+    let scene = figure.scene()?;
+    let (w, h) = (size.width as usize, size.height as usize);
+    let mut pixels = vec![0u8; w * h * 3];
+    {
+        let backend = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
+            &mut pixels,
+            (size.width, size.height),
+        )
+        .map_err(|e| PlotError::Drawing(e.to_string()))?;
+        let root = backend.into_drawing_area();
+        draw_page(figure, &scene, &root, size)?;
+        root.present().drawing()?;
+    }
+    let mut out = Vec::new();
+    {
+        let mut encoder = ::png::Encoder::new(&mut out, size.width, size.height);
+        encoder.set_color(::png::ColorType::Rgb);
+        encoder.set_depth(::png::BitDepth::Eight);
+        encoder.set_compression(::png::Compression::Default);
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| PlotError::Png(e.to_string()))?;
+        writer
+            .write_image_data(&pixels)
+            .map_err(|e| PlotError::Png(e.to_string()))?;
+        writer.finish().map_err(|e| PlotError::Png(e.to_string()))?;
+    }
+    tracing::debug!(
+        width = size.width,
+        height = size.height,
+        bytes = out.len(),
+        "rendered PNG"
+    );
+    Ok(out)
+}
+
+/// The pixel (SVG user units and PNG pixels alike) where the data point
+/// `(x, y)` (m) lands in a figure of this size.
+pub(crate) fn pixel_of<F: Figure>(figure: &F, size: Size, x: f64, y: f64) -> Result<(i32, i32)> {
+    size.validate()?;
+    ensure_font()?;
+    if !(x.is_finite() && y.is_finite()) {
+        return Err(PlotError::data(
+            "point",
+            format!("must be finite, got ({x}, {y})"),
+        ));
+    }
+    let scene = figure.scene()?;
+    let mut sink = String::new();
+    let root = SVGBackend::with_string(&mut sink, (size.width, size.height)).into_drawing_area();
+    let m = Metrics::new(size);
+    let (chart, _legend) = layout(&scene, &root, &m)?;
+    Ok(chart.backend_coord(&(x, y)))
+}
+
+/// Builds the title, the equal-aspect chart and the legend panel.
+fn layout<'a, DB: DrawingBackend + 'a>(
+    scene: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    m: &Metrics,
+) -> Result<(Chart<'a, DB>, DrawingArea<DB, Shift>)> {
+    let body = if scene.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&scene.title, (FONT_FAMILY, m.title_font))
+            .drawing()?
+    };
+    let (aw, ah) = body.dim_in_pixel();
+    let text = (FONT_FAMILY, m.font).into_text_style(root);
+    let mut widest = 0u32;
+    for label in scene
+        .legend
+        .iter()
+        .map(|e| e.label.as_str())
+        .chain(scene.legend_title.as_deref())
+    {
+        let (tw, _) = root.estimate_text_size(label, &text).drawing()?;
+        widest = widest.max(tw);
+    }
+    let legend_w = (widest + 3 * m.font + 2 * m.margin).min(aw * 9 / 20);
+    let (plot_area, legend_area) = body.split_horizontally(aw.saturating_sub(legend_w));
+
+    let x_label_area = 3 * m.font;
+    let y_label_area = 4 * m.font + m.font / 2;
+    let (pw, _) = plot_area.dim_in_pixel();
+    let pw = f64::from(pw) - f64::from(2 * m.margin + y_label_area);
+    let ph = f64::from(ah) - f64::from(2 * m.margin + x_label_area);
+    if pw < 40.0 || ph < 40.0 {
+        return Err(PlotError::InvalidSize {
+            width: root.dim_in_pixel().0,
+            height: root.dim_in_pixel().1,
+            reason: "too small for the plot and its legend".into(),
+        });
+    }
+    let [x0, x1, y0, y1] = equal_aspect(scene.bbox, pw, ph)?;
+    let chart = ChartBuilder::on(&plot_area)
+        .margin(m.margin)
+        .x_label_area_size(x_label_area)
+        .y_label_area_size(y_label_area)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .drawing()?;
+    Ok((chart, legend_area))
+}
+
+/// Pads the bounding box by 6 % and widens one side so that one metre has
+/// the same length in pixels on both axes.
+fn equal_aspect(bbox: [f64; 4], pw: f64, ph: f64) -> Result<[f64; 4]> {
+    let [x0, x1, y0, y1] = bbox;
+    if !bbox.iter().all(|v| v.is_finite()) || x1 < x0 || y1 < y0 {
+        return Err(PlotError::data(
+            "bbox",
+            format!("no finite extent: {bbox:?}"),
+        ));
+    }
+    let span = (x1 - x0).max(y1 - y0).max(1e-6);
+    let pad = 0.06 * span;
+    let (dx, dy) = ((x1 - x0) + 2.0 * pad, (y1 - y0) + 2.0 * pad);
+    let scale = (dx / pw).max(dy / ph);
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let (hx, hy) = (scale * pw / 2.0, scale * ph / 2.0);
+    Ok([cx - hx, cx + hx, cy - hy, cy + hy])
+}
+
+/// Decimal places for tick labels of an axis spanning `span` metres.
+fn decimals(span: f64) -> usize {
+    if span >= 0.5 {
+        2
+    } else if span >= 0.05 {
+        3
+    } else {
+        4
+    }
+}
+
+/// A tick label with `d` decimals; values that round to zero print as
+/// `0.00...`, never `-0.00...`.
+fn tick_label(v: f64, d: usize) -> String {
+    let half_ulp = 0.5 * 10f64.powi(-(d as i32));
+    let v = if v.abs() < half_ulp { 0.0 } else { v };
+    format!("{v:.d$}")
+}
+
+fn draw_page<DB: DrawingBackend, F: Figure>(
+    figure: &F,
+    scene: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    size: Size,
+) -> Result<()> {
+    let m = Metrics::new(size);
+    root.fill(&rgb(crate::style::BACKGROUND_RGB)).drawing()?;
+    let (mut chart, legend_area) = layout(scene, root, &m)?;
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let (dx, dy) = (decimals(xr.end - xr.start), decimals(yr.end - yr.start));
+    let fx = move |v: &f64| tick_label(*v, dx);
+    let fy = move |v: &f64| tick_label(*v, dy);
+    chart
+        .configure_mesh()
+        .x_desc(scene.x_desc.as_str())
+        .y_desc(scene.y_desc.as_str())
+        .label_style((FONT_FAMILY, m.font))
+        .axis_desc_style((FONT_FAMILY, m.font))
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .light_line_style(RGBColor(243, 243, 243))
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .drawing()?;
+    figure.draw_data(&mut chart, &m)?;
+    draw_legend(scene, &legend_area, &m)
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    scene: &Scene,
+    area: &DrawingArea<DB, Shift>,
+    m: &Metrics,
+) -> Result<()> {
+    let font = m.font as i32;
+    let row = font * 8 / 5;
+    let x0 = m.margin as i32 / 2;
+    let mark_w = 2 * font;
+    let mut y = m.margin as i32 + font / 2;
+    let style = (FONT_FAMILY, m.font)
+        .into_text_style(area)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let rows = scene.legend.len() as i32 + i32::from(scene.legend_title.is_some());
+    if rows == 0 {
+        return Ok(());
+    }
+    let (aw, _) = area.dim_in_pixel();
+    let box_right = aw as i32 - m.margin as i32 / 2;
+    area.draw(&Rectangle::new(
+        [
+            (x0 - font / 3, y - row / 2 - font / 4),
+            (box_right, y + rows * row - row / 2 + font / 4),
+        ],
+        RGBColor(160, 160, 160).stroke_width(1),
+    ))
+    .drawing()?;
+    if let Some(t) = &scene.legend_title {
+        area.draw(&Text::new(t.clone(), (x0, y), style.clone()))
+            .drawing()?;
+        y += row;
+    }
+    for entry in &scene.legend {
+        let cx = x0 + mark_w / 2;
+        let half = font / 2;
+        match &entry.mark {
+            Mark::Dot(c) => area
+                .draw(&Circle::new(
+                    (cx, y),
+                    m.marker.max(half * 2 / 3),
+                    c.filled(),
+                ))
+                .drawing()?,
+            Mark::Ring(c) => area
+                .draw(&Circle::new((cx, y), half, c.stroke_width(2 * m.stroke)))
+                .drawing()?,
+            Mark::DashedRing(c) => {
+                let n = 12;
+                for k in (0..n).step_by(2) {
+                    let pts: Vec<(i32, i32)> = (0..=3)
+                        .map(|s| {
+                            let t = TAU * (f64::from(k) + f64::from(s) / 3.0) / f64::from(n);
+                            (
+                                cx + (f64::from(half) * t.cos()).round() as i32,
+                                y + (f64::from(half) * t.sin()).round() as i32,
+                            )
+                        })
+                        .collect();
+                    area.draw(&PathElement::new(pts, c.stroke_width(m.stroke)))
+                        .drawing()?;
+                }
+            }
+            Mark::Cross(c) => area
+                .draw(&Cross::new((cx, y), half, c.stroke_width(2 * m.stroke)))
+                .drawing()?,
+            Mark::Patch(c) => {
+                let rect = [(cx - half, y - half), (cx + half, y + half)];
+                area.draw(&Rectangle::new(rect, c.filled())).drawing()?;
+                area.draw(&Rectangle::new(rect, BLACK.stroke_width(1)))
+                    .drawing()?;
+            }
+        }
+        area.draw(&Text::new(
+            entry.label.clone(),
+            (x0 + mark_w + font / 2, y),
+            style.clone(),
+        ))
+        .drawing()?;
+        y += row;
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// Drawing helpers in data units (metres).
+
+/// Points of an arc of radius `r` about `c` from `t0` to `t1` (rad),
+/// about one point per `step` radians, both ends included.
+pub(crate) fn arc(c: (f64, f64), r: f64, t0: f64, t1: f64, step: f64) -> Vec<(f64, f64)> {
+    let n = (((t1 - t0).abs() / step).ceil() as usize).clamp(1, 4096);
+    (0..=n)
+        .map(|k| {
+            let t = t0 + (t1 - t0) * k as f64 / n as f64;
+            (c.0 + r * t.cos(), c.1 + r * t.sin())
+        })
+        .collect()
+}
+
+/// Closed outline of the annular sector `r0..r1 x t0..t1` about the origin.
+pub(crate) fn sector(r0: f64, r1: f64, t0: f64, t1: f64, step: f64) -> Vec<(f64, f64)> {
+    let mut pts = arc((0.0, 0.0), r1, t0, t1, step);
+    let mut inner = arc((0.0, 0.0), r0, t1, t0, step);
+    pts.append(&mut inner);
+    pts
+}
+
+/// Draws a closed polyline.
+pub(crate) fn outline<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    mut pts: Vec<(f64, f64)>,
+    style: ShapeStyle,
+) -> Result<()> {
+    if let Some(&first) = pts.first() {
+        pts.push(first);
+    }
+    chart
+        .draw_series(std::iter::once(PathElement::new(pts, style)))
+        .drawing()?;
+    Ok(())
+}
+
+/// Fills a polygon.
+pub(crate) fn fill<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    pts: Vec<(f64, f64)>,
+    color: RGBColor,
+) -> Result<()> {
+    chart
+        .draw_series(std::iter::once(Polygon::new(pts, color.filled())))
+        .drawing()?;
+    Ok(())
+}
+
+/// A circle of radius `r` (m) drawn as a polyline.
+pub(crate) fn circle<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    c: (f64, f64),
+    r: f64,
+    style: ShapeStyle,
+) -> Result<()> {
+    let mut pts = arc(c, r, 0.0, TAU, TAU / 180.0);
+    pts.pop();
+    outline(chart, pts, style)
+}
+
+/// A dashed circle of radius `r` (m): 24 dashes and gaps.
+pub(crate) fn dashed_circle<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    c: (f64, f64),
+    r: f64,
+    style: ShapeStyle,
+) -> Result<()> {
+    let n = 48;
+    let dashes = (0..n).step_by(2).map(|k| {
+        let t0 = TAU * f64::from(k) / f64::from(n);
+        let t1 = TAU * f64::from(k + 1) / f64::from(n);
+        PathElement::new(arc(c, r, t0, t1, TAU / 360.0), style)
+    });
+    chart.draw_series(dashes).drawing()?;
+    Ok(())
+}
+
+/// Filled disk of radius `r` (m) with a black outline.
+pub(crate) fn disk<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    c: (f64, f64),
+    r: f64,
+    color: RGBColor,
+    m: &Metrics,
+) -> Result<()> {
+    let mut pts = arc(c, r, 0.0, TAU, TAU / 180.0);
+    pts.pop();
+    fill(chart, pts, color)?;
+    circle(chart, c, r, BLACK.stroke_width(m.stroke))
+}
+
+/// Filled markers of `m.marker` pixels at the given points.
+pub(crate) fn dots<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    pts: &[(f64, f64)],
+    color: RGBColor,
+    m: &Metrics,
+) -> Result<()> {
+    let r = m.marker;
+    chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, r, color.filled())))
+        .drawing()?;
+    Ok(())
+}
+
+/// A cross marker.
+pub(crate) fn cross<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    p: (f64, f64),
+    m: &Metrics,
+) -> Result<()> {
+    let size = m.marker * 2 + 2;
+    chart
+        .draw_series(std::iter::once(Cross::new(
+            p,
+            size,
+            BLACK.stroke_width(2 * m.stroke),
+        )))
+        .drawing()?;
+    Ok(())
+}
+
+/// Grows `bbox` to contain `(x, y)`.
+pub(crate) fn include(bbox: &mut [f64; 4], x: f64, y: f64) {
+    bbox[0] = bbox[0].min(x);
+    bbox[1] = bbox[1].max(x);
+    bbox[2] = bbox[2].min(y);
+    bbox[3] = bbox[3].max(y);
+}
+
+/// An empty bounding box for [`include`].
+pub(crate) const EMPTY_BBOX: [f64; 4] = [
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+];
+
+/// Checks that every value is finite.
+pub(crate) fn finite(field: &'static str, values: &[f64]) -> Result<()> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(PlotError::data(
+            field,
+            format!("must be finite, got {values:?}"),
+        ))
+    }
+}

@@ -1,0 +1,404 @@
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! Structural and determinism tests of the three figures.
+
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+use omnicap_core::conventional::Conventional;
+use omnicap_core::{Config, Polar, Problem, SolveOptions, State, UNCAPTURABLE, solve};
+use omnicap_plot::{
+    BACKGROUND_RGB, BasinFigure, ConventionalFigure, Geometry, NOT_CAPTURABLE_RGB, PlotError,
+    RegionFigure, SUPPORT_FOOT_RGB, Size, TOUCHDOWN_RGB, level_rgb,
+};
+
+/// The preset at M = 10, solved once.
+fn solved() -> &'static (Problem, Vec<u8>) {
+    static SOLVED: OnceLock<(Problem, Vec<u8>)> = OnceLock::new();
+    SOLVED.get_or_init(|| {
+        let mut config = Config::nao_paper();
+        config.analysis.grid = 10;
+        let problem = Problem::new(&config).unwrap();
+        let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+        (problem, basin.levels)
+    })
+}
+
+/// Paper Fig. 4 Case 1-like state: ICP ahead and to the swing side, swing foot near it.
+fn case1_state() -> State {
+    State::new(0.07, 60f64.to_radians(), 0.15, 80f64.to_radians())
+}
+
+/// A realistic region figure from the solved M = 10 preset.
+fn region_figure(state: &State) -> RegionFigure {
+    let (problem, levels) = solved();
+    RegionFigure::from_table(problem, levels, state, "Capture regions (M = 10)").unwrap()
+}
+
+fn conventional_figure(tau_s: f64) -> ConventionalFigure {
+    let (problem, _) = solved();
+    let conv = Conventional::new(problem.model(), tau_s).unwrap();
+    let s = case1_state();
+    ConventionalFigure::new(
+        &conv,
+        s.icp,
+        s.swing,
+        4,
+        format!("Conventional, tau_s = {tau_s} s"),
+    )
+}
+
+fn basin_figure() -> BasinFigure {
+    let (problem, levels) = solved();
+    BasinFigure::from_table(problem, levels, [5, 5], "Basin at swing (0.155 m, 90 deg)").unwrap()
+}
+
+/// Decodes a PNG into (width, height, RGB bytes).
+fn decode(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(bytes);
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+fn pixel(img: &(u32, u32, Vec<u8>), x: i32, y: i32) -> (u8, u8, u8) {
+    let i = (y as usize * img.0 as usize + x as usize) * 3;
+    (img.2[i], img.2[i + 1], img.2[i + 2])
+}
+
+/// True when the SVG has a `<text>` element with exactly this content.
+fn has_text(svg: &str, text: &str) -> bool {
+    svg.contains(&format!(">\n{text}\n</text>"))
+}
+
+fn count(haystack: &str, needle: &str) -> usize {
+    haystack.matches(needle).count()
+}
+
+#[test]
+fn region_figure_has_inputs_of_several_levels() {
+    let fig = region_figure(&case1_state());
+    let present = fig.levels_present();
+    assert!(!present.is_empty(), "case 1 must have a capture region");
+    assert_eq!(present[0], 1, "case 1 has a 1-step region: {present:?}");
+    assert_eq!(fig.inputs.len(), 121);
+}
+
+#[test]
+fn region_svg_structure() {
+    let fig = region_figure(&case1_state());
+    let svg = fig.to_svg(Size::default()).unwrap();
+    assert!(svg.starts_with("<svg"));
+    assert!(svg.trim_end().ends_with("</svg>"));
+    for text in [
+        "Capture regions (M = 10)",
+        "x [m]",
+        "y [m]",
+        "admissible landing",
+        "support foot",
+        "swing foot",
+        "ICP",
+    ] {
+        assert!(has_text(&svg, text), "missing {text:?}");
+    }
+    for level in fig.levels_present() {
+        assert!(
+            has_text(&svg, &format!("{level}-step")),
+            "missing {level}-step"
+        );
+    }
+    assert!(!svg.contains("255-step"));
+    // one marker per drawn input, plus legend dots and the ICP centre
+    let drawn = fig
+        .inputs
+        .iter()
+        .filter(|(_, l)| *l != UNCAPTURABLE)
+        .count();
+    let circles = count(&svg, "<circle");
+    assert!(circles > drawn, "{circles} circles for {drawn} inputs");
+    assert!(circles <= drawn + 20);
+    // fan fill and support foot fill
+    assert!(count(&svg, "<polygon") >= 2);
+    // the markers use the palette colour of level 1
+    let (r, g, b) = level_rgb(1);
+    assert!(svg.contains(&format!("#{r:02X}{g:02X}{b:02X}")));
+}
+
+#[test]
+fn region_png_pixels() {
+    let fig = region_figure(&case1_state());
+    let size = Size::new(800, 600);
+    let img = decode(&fig.to_png(size).unwrap());
+    assert_eq!((img.0, img.1), (800, 600));
+    assert_eq!(pixel(&img, 0, 0), BACKGROUND_RGB);
+    assert_eq!(pixel(&img, 799, 599), BACKGROUND_RGB);
+    let (ox, oy) = fig.pixel_of(size, 0.0, 0.0).unwrap();
+    assert!((0..800).contains(&ox) && (0..600).contains(&oy));
+    assert_eq!(pixel(&img, ox, oy), SUPPORT_FOOT_RGB);
+    // a 1-step input marker is drawn in the level-1 colour at its centre
+    let (u, _) = fig.inputs.iter().find(|(_, l)| *l == 1).unwrap();
+    let [x, y] = u.to_xy();
+    let (px, py) = fig.pixel_of(size, x, y).unwrap();
+    assert_eq!(pixel(&img, px, py), level_rgb(1));
+    // y grows upward: a point above the origin is drawn higher in the image
+    let (_, up) = fig.pixel_of(size, 0.0, 0.1).unwrap();
+    assert!(up < oy);
+    // equal aspect: 0.1 m is the same number of pixels on both axes
+    let (right, _) = fig.pixel_of(size, 0.1, 0.0).unwrap();
+    assert!(((right - ox) - (oy - up)).abs() <= 1);
+}
+
+#[test]
+fn same_input_same_bytes() {
+    let fig = region_figure(&case1_state());
+    let size = Size::new(640, 480);
+    assert_eq!(fig.to_svg(size).unwrap(), fig.to_svg(size).unwrap());
+    assert_eq!(fig.to_png(size).unwrap(), fig.to_png(size).unwrap());
+    let conv = conventional_figure(0.1);
+    assert_eq!(conv.to_svg(size).unwrap(), conv.to_svg(size).unwrap());
+    assert_eq!(conv.to_png(size).unwrap(), conv.to_png(size).unwrap());
+    let basin = basin_figure();
+    assert_eq!(basin.to_svg(size).unwrap(), basin.to_svg(size).unwrap());
+    assert_eq!(basin.to_png(size).unwrap(), basin.to_png(size).unwrap());
+    // and a rebuilt figure with equal data renders identically
+    assert_eq!(
+        region_figure(&case1_state()).to_png(size).unwrap(),
+        fig.to_png(size).unwrap()
+    );
+}
+
+#[test]
+fn region_case3_only_multi_step() {
+    // ICP on the side opposite the swing foot (paper Fig. 4, Case 3)
+    let fig = region_figure(&State::new(
+        0.06,
+        280f64.to_radians(),
+        0.12,
+        90f64.to_radians(),
+    ));
+    let svg = fig.to_svg(Size::default()).unwrap();
+    assert!(svg.contains("<svg"));
+    assert!(!fig.levels_present().contains(&1));
+}
+
+#[test]
+fn region_touchdown_markers() {
+    let mut fig = region_figure(&case1_state());
+    fig.touchdown_icps = vec![Polar::new(0.12, 1.0), Polar::new(0.13, 1.1)];
+    let svg = fig.to_svg(Size::default()).unwrap();
+    assert!(svg.contains("ICP at touchdown"));
+    let size = Size::new(800, 600);
+    let img = decode(&fig.to_png(size).unwrap());
+    let [x, y] = Polar::new(0.12, 1.0).to_xy();
+    let (px, py) = fig.pixel_of(size, x, y).unwrap();
+    assert_eq!(pixel(&img, px, py), TOUCHDOWN_RGB);
+}
+
+#[test]
+fn conventional_svg_and_png() {
+    for tau in [0.1, 0.32, 0.52] {
+        let fig = conventional_figure(tau);
+        assert_eq!(fig.radii.len(), 4);
+        assert_eq!(fig.radii[0], 0.04);
+        let svg = fig.to_svg(Size::default()).unwrap();
+        for text in [
+            "1-step",
+            "2-step",
+            "3-step",
+            "4-step",
+            "x [m]",
+            "y [m]",
+            "ICP at touchdown",
+        ] {
+            assert!(svg.contains(text), "tau {tau}: missing {text:?}");
+        }
+        assert!(svg.contains(&format!("{tau:.2} s")));
+        // 4 nested circles, the fan, the foot outline, 24 ICP dashes: polylines
+        assert!(count(&svg, "<polyline") >= 4 + 1 + 1 + 24);
+        let size = Size::new(900, 700);
+        let img = decode(&fig.to_png(size).unwrap());
+        assert_eq!((img.0, img.1), (900, 700));
+        assert_eq!(pixel(&img, 0, 0), BACKGROUND_RGB);
+        let [x, y] = fig.touchdown_icps[0].to_xy();
+        let (px, py) = fig.pixel_of(size, x, y).unwrap();
+        assert_eq!(pixel(&img, px, py), TOUCHDOWN_RGB);
+        let (ox, oy) = fig.pixel_of(size, 0.0, 0.0).unwrap();
+        assert_eq!(pixel(&img, ox, oy), SUPPORT_FOOT_RGB);
+    }
+}
+
+#[test]
+fn basin_svg_and_png() {
+    let fig = basin_figure();
+    assert_eq!(fig.levels.len(), 121);
+    let svg = fig.to_svg(Size::default()).unwrap();
+    // one polygon per cell, plus the foot
+    assert!(count(&svg, "<polygon") >= 121);
+    assert!(svg.contains("[m]"));
+    assert!(svg.contains("swing foot"));
+    let size = Size::new(800, 800);
+    let img = decode(&fig.to_png(size).unwrap());
+    assert_eq!((img.0, img.1), (800, 800));
+    assert_eq!(pixel(&img, 0, 0), BACKGROUND_RGB);
+    let (ox, oy) = fig.pixel_of(size, 0.0, 0.0).unwrap();
+    assert_eq!(pixel(&img, ox, oy), SUPPORT_FOOT_RGB);
+    // a cell centre shows its level's colour (pick one away from grid lines)
+    let n_t = fig.theta_cp.len();
+    for (k, &level) in fig.levels.iter().enumerate() {
+        let (i, j) = (k / n_t, k % n_t);
+        if i == 0 || i + 1 == fig.r_cp.len() || j == 0 || j + 1 == n_t {
+            continue;
+        }
+        let [x, y] = Polar::new(fig.r_cp[i], fig.theta_cp[j]).to_xy();
+        let (px, py) = fig.pixel_of(size, x, y).unwrap();
+        let want = if level == UNCAPTURABLE {
+            NOT_CAPTURABLE_RGB
+        } else {
+            level_rgb(u32::from(level))
+        };
+        let got = pixel(&img, px, py);
+        // the swing cross or the fan outline may cover a cell centre
+        if got != (0, 0, 0) {
+            assert_eq!(got, want, "cell ({i}, {j}) level {level}");
+        }
+    }
+    for level in fig.levels.iter().copied().filter(|&l| l != UNCAPTURABLE) {
+        assert!(svg.contains(&format!("N = {level}")));
+    }
+    if fig.levels.contains(&UNCAPTURABLE) {
+        assert!(svg.contains("not capturable"));
+    }
+}
+
+#[test]
+fn hand_built_region_figure() {
+    let fig = RegionFigure {
+        title: "hand".into(),
+        geometry: Geometry {
+            foot_radius_m: 0.04,
+            step_length_min_m: 0.09,
+            step_length_max_m: 0.22,
+            step_angle_min_rad: 20f64.to_radians(),
+            step_angle_max_rad: 160f64.to_radians(),
+        },
+        icp: Polar::new(0.1, PI / 3.0),
+        swing: Polar::new(0.1, PI / 2.0),
+        inputs: vec![
+            (Polar::new(0.15, 1.0), 1),
+            (Polar::new(0.15, 1.2), 3),
+            (Polar::new(0.15, 1.4), UNCAPTURABLE),
+        ],
+        touchdown_icps: vec![],
+    };
+    let svg = fig.to_svg(Size::default()).unwrap();
+    assert!(has_text(&svg, "1-step"));
+    assert!(has_text(&svg, "3-step"));
+    assert!(!has_text(&svg, "2-step"));
+    assert!(!svg.contains("255"));
+    assert_eq!(fig.levels_present(), vec![1, 3]);
+}
+
+#[test]
+fn bad_inputs_are_errors_not_panics() {
+    let good = region_figure(&case1_state());
+    let size = Size::default();
+
+    let mut f = good.clone();
+    f.icp.r = f64::NAN;
+    assert!(matches!(
+        f.to_svg(size),
+        Err(PlotError::InvalidData { field: "icp", .. })
+    ));
+
+    let mut f = good.clone();
+    f.geometry.foot_radius_m = -1.0;
+    assert!(matches!(f.to_png(size), Err(PlotError::InvalidData { .. })));
+
+    let mut f = good.clone();
+    f.inputs.push((Polar::new(0.1, 1.0), 0));
+    assert!(matches!(
+        f.to_svg(size),
+        Err(PlotError::InvalidData {
+            field: "inputs",
+            ..
+        })
+    ));
+
+    let mut f = good.clone();
+    f.inputs.push((Polar::new(f64::INFINITY, 1.0), 1));
+    assert!(f.to_svg(size).is_err());
+
+    assert!(matches!(
+        good.to_svg(Size::new(10, 10)),
+        Err(PlotError::InvalidSize { .. })
+    ));
+    assert!(good.to_png(Size::new(100_000, 600)).is_err());
+    assert!(good.pixel_of(size, f64::NAN, 0.0).is_err());
+
+    let (problem, levels) = solved();
+    assert!(matches!(
+        RegionFigure::from_table(problem, &levels[1..], &case1_state(), ""),
+        Err(PlotError::Core(_))
+    ));
+    assert!(BasinFigure::from_table(problem, levels, [11, 0], "").is_err());
+
+    let mut b = basin_figure();
+    b.levels.pop();
+    assert!(matches!(
+        b.to_svg(size),
+        Err(PlotError::InvalidData {
+            field: "levels",
+            ..
+        })
+    ));
+    let mut b = basin_figure();
+    b.theta_cp.reverse();
+    assert!(b.to_png(size).is_err());
+
+    let mut c = conventional_figure(0.1);
+    c.radii.push(f64::NAN);
+    assert!(c.to_svg(size).is_err());
+    let mut c = conventional_figure(0.1);
+    c.tau_s = f64::INFINITY;
+    assert!(c.to_svg(size).is_err());
+}
+
+#[test]
+fn empty_title_and_empty_inputs_render() {
+    let mut fig = region_figure(&case1_state());
+    fig.title.clear();
+    fig.inputs.clear();
+    let svg = fig.to_svg(Size::new(400, 300)).unwrap();
+    assert!(svg.contains("<svg"));
+    assert!(!svg.contains("-step"));
+    let img = decode(&fig.to_png(Size::new(400, 300)).unwrap());
+    assert_eq!((img.0, img.1), (400, 300));
+}
+
+/// Writes the figures to `$OMNICAP_PLOT_DUMP` for a look by eye (no-op when unset).
+#[test]
+fn dump_for_inspection() {
+    let Some(dir) = std::env::var_os("OMNICAP_PLOT_DUMP") else {
+        return;
+    };
+    let dir = std::path::PathBuf::from(dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let size = Size::default();
+    let write = |name: &str, svg: String, png: Vec<u8>| {
+        std::fs::write(dir.join(format!("{name}.svg")), svg).unwrap();
+        std::fs::write(dir.join(format!("{name}.png")), png).unwrap();
+    };
+    let r = region_figure(&case1_state());
+    write("region", r.to_svg(size).unwrap(), r.to_png(size).unwrap());
+    let c = conventional_figure(0.1);
+    write(
+        "conventional",
+        c.to_svg(size).unwrap(),
+        c.to_png(size).unwrap(),
+    );
+    let b = basin_figure();
+    write("basin", b.to_svg(size).unwrap(), b.to_png(size).unwrap());
+}
