@@ -401,4 +401,22 @@ fn dump_for_inspection() {
     );
     let b = basin_figure();
     write("basin", b.to_svg(size).unwrap(), b.to_png(size).unwrap());
+    let small = Size::new(Size::MIN_WIDTH, Size::MIN_HEIGHT);
+    let r3 = region_figure(&State::new(
+        0.06,
+        280f64.to_radians(),
+        0.12,
+        90f64.to_radians(),
+    ));
+    write(
+        "region_case3_small",
+        r3.to_svg(small).unwrap(),
+        r3.to_png(small).unwrap(),
+    );
+    let c52 = conventional_figure(0.52);
+    write(
+        "conventional_052",
+        c52.to_svg(size).unwrap(),
+        c52.to_png(size).unwrap(),
+    );
 }
