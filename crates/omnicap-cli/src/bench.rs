@@ -27,6 +27,24 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Latency of the whole controller call on random states inside the
+    /// domain, on this thread, for each lookup mode.
+    Query {
+        #[command(flatten)]
+        db: crate::query::DbArgs,
+        /// Number of random situations.
+        #[arg(long, default_value_t = 100_000)]
+        samples: usize,
+        /// Candidate refinement factor.
+        #[arg(long, default_value_t = 1)]
+        refine: u32,
+        /// Seed of the random situations.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 pub fn run(cmd: BenchCommand) -> Result<()> {
@@ -38,6 +56,13 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             threads,
             json,
         } => bench_solve(&robot, &grids, runs.max(1), threads, json),
+        BenchCommand::Query {
+            db,
+            samples,
+            refine,
+            seed,
+            json,
+        } => bench_query(&db, samples.max(1), refine, seed, json),
     }
 }
 
@@ -122,6 +147,130 @@ fn bench_solve(
     }
     if json {
         crate::print_json(&json!({"threads": threads_used, "results": rows}))?;
+    }
+    Ok(())
+}
+
+/// Random situations whose state lies inside the grid domain (ICP radius in
+/// [w, r_cp,max], any direction; swing foot in the landing fan), alternating
+/// support sides, with the reference landing anywhere in the fan.
+fn random_situations(
+    problem: &omnicap_core::Problem,
+    n: usize,
+    seed: u64,
+) -> Vec<omnicap_control::Situation> {
+    use omnicap_control::{Side, Situation};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
+    let m = problem.model();
+    let (r_min, r_max) = m.step_length_range_m();
+    let (t_min, t_max) = m.step_angle_range_rad();
+    let omega0 = m.omega0();
+    (0..n)
+        .map(|i| {
+            let side = if i % 2 == 0 { Side::Right } else { Side::Left };
+            let sgn = if side == Side::Right { 1.0 } else { -1.0 };
+            let support = [rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)];
+            let r_cp = rng.gen_range(m.foot_radius_m()..m.icp_max_m());
+            let t_cp: f64 = rng.gen_range(0.0..std::f64::consts::TAU);
+            let r_sw = rng.gen_range(r_min..r_max);
+            let t_sw: f64 = rng.gen_range(t_min..t_max);
+            let r_ref = rng.gen_range(r_min..r_max);
+            let t_ref: f64 = rng.gen_range(t_min..t_max);
+            Situation {
+                com_world: support,
+                com_vel_world: [r_cp * t_cp.cos() * omega0, sgn * r_cp * t_cp.sin() * omega0],
+                support_side: side,
+                support_world: support,
+                swing_world: [
+                    support[0] + r_sw * t_sw.cos(),
+                    support[1] + sgn * r_sw * t_sw.sin(),
+                ],
+                reference_world: [
+                    support[0] + r_ref * t_ref.cos(),
+                    support[1] + sgn * r_ref * t_ref.sin(),
+                ],
+            }
+        })
+        .collect()
+}
+
+/// Percentile of sorted data (nearest rank).
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+fn bench_query(
+    db: &crate::query::DbArgs,
+    samples: usize,
+    refine: u32,
+    seed: u64,
+    json: bool,
+) -> Result<()> {
+    use omnicap_control::{Controller, ControllerOptions, Lookup, Outcome};
+    use std::time::Instant;
+    let db = db.database(json)?;
+    let problem = db.problem()?;
+    let situations = random_situations(&problem, samples, seed);
+    let mut modes = Vec::new();
+    if !json {
+        println!("{samples} random situations, one thread, candidate refinement {refine}");
+        println!(
+            "{:>13} {:>9} {:>9} {:>9} {:>9} {:>12}",
+            "lookup", "p50 us", "p99 us", "max us", "mean us", "capturable"
+        );
+    }
+    for lookup in [Lookup::Exact, Lookup::NearestGrid] {
+        let ctl = Controller::new(
+            problem.clone(),
+            db.basin.levels.clone(),
+            ControllerOptions { lookup, refine },
+        )?;
+        // warm-up
+        let mut sink = 0u64;
+        for s in situations.iter().take(1000) {
+            sink += ctl.decide(s).input_level as u64;
+        }
+        let mut times = Vec::with_capacity(samples);
+        let mut capturable = 0usize;
+        for s in &situations {
+            let t = Instant::now();
+            let d = std::hint::black_box(ctl.decide(std::hint::black_box(s)));
+            times.push(t.elapsed().as_secs_f64() * 1e6);
+            capturable += matches!(d.outcome, Outcome::Step | Outcome::Balanced) as usize;
+        }
+        std::hint::black_box(sink);
+        times.sort_by(f64::total_cmp);
+        let mean = times.iter().sum::<f64>() / times.len() as f64;
+        let row = json!({
+            "lookup": lookup.as_str(),
+            "samples": samples,
+            "p50_us": percentile(&times, 50.0),
+            "p99_us": percentile(&times, 99.0),
+            "max_us": times.last().copied().unwrap_or(f64::NAN),
+            "mean_us": mean,
+            "capturable_fraction": capturable as f64 / samples as f64,
+            "candidates": ctl.candidates().len(),
+        });
+        if !json {
+            println!(
+                "{:>13} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>11.1}%",
+                lookup.as_str(),
+                row["p50_us"].as_f64().unwrap_or(f64::NAN),
+                row["p99_us"].as_f64().unwrap_or(f64::NAN),
+                row["max_us"].as_f64().unwrap_or(f64::NAN),
+                mean,
+                100.0 * capturable as f64 / samples as f64
+            );
+        }
+        modes.push(row);
+    }
+    if json {
+        crate::print_json(&json!({"grid": problem.grid().m(), "refine": refine, "modes": modes}))?;
     }
     Ok(())
 }

@@ -2,6 +2,7 @@
 //! robots, from the command line.
 
 mod bench;
+mod query;
 mod robot;
 mod solve;
 
@@ -70,6 +71,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// One fall-avoidance decision for a world-frame situation.
+    Query(query::QueryArgs),
     /// Benchmarks (medians of several runs).
     Bench {
         #[command(subcommand)]
@@ -126,6 +129,7 @@ fn run(command: Command) -> Result<()> {
                 Ok(())
             }
         }
+        Command::Query(args) => query::run(&args),
         Command::Bench { what } => bench::run(what),
     }
 }

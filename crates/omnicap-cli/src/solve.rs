@@ -62,7 +62,6 @@ pub fn solve_with_progress(
 
 /// Where the database of a configuration is cached between runs:
 /// `$OMNICAP_CACHE_DIR`, else `$XDG_CACHE_HOME/omnicap`, else `~/.cache/omnicap`.
-#[allow(dead_code)] // used by `omnicap query`, next
 pub fn cache_path(config: &Config) -> Option<PathBuf> {
     let dir = std::env::var_os("OMNICAP_CACHE_DIR")
         .map(PathBuf::from)
@@ -78,7 +77,6 @@ pub fn cache_path(config: &Config) -> Option<PathBuf> {
 
 /// The database for `config`: loaded from the cache when present and
 /// intact, computed (and cached) otherwise.
-#[allow(dead_code)] // used by `omnicap query`, next
 pub fn cached_database(config: &Config, quiet: bool) -> Result<Database> {
     let path = cache_path(config);
     if let Some(p) = path.as_ref().filter(|p| p.exists()) {

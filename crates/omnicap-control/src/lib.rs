@@ -391,7 +391,17 @@ impl Controller {
             if !want_region && best.0 == 1 && d2 >= best.1 {
                 continue;
             }
-            let level = self.problem.candidate_level(&self.levels, &parts, c);
+            let tau = self.problem.candidate_duration_s(&parts, c);
+            let bound = self.problem.candidate_radius_lower_bound(&parts, c, tau);
+            // Farther from the reference, this candidate must reach P0 to matter.
+            let hopeless = bound > c.reach_m
+                || (!want_region && d2 >= best.1 && best.0 == 2 && bound >= c.capture_reach_m);
+            let level = if hopeless {
+                UNCAPTURABLE
+            } else {
+                self.problem
+                    .candidate_level_with_duration(&self.levels, &parts, c, tau)
+            };
             if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
                 *r = level;
             }
@@ -406,7 +416,14 @@ impl Controller {
             // Best effort: the candidate that minimises r_cp' from the true state.
             let mut arg = (f64::INFINITY, 0usize);
             for (k, c) in self.candidates.iter().enumerate() {
-                let icp = self.problem.candidate_reset_icp(&true_parts, c);
+                let tau = self.problem.candidate_duration_s(&true_parts, c);
+                let bound = self
+                    .problem
+                    .candidate_radius_lower_bound(&true_parts, c, tau);
+                if bound > 0.0 && bound * bound >= arg.0 {
+                    continue;
+                }
+                let icp = self.problem.candidate_reset_icp(&true_parts, c, tau);
                 let r2 = icp[0] * icp[0] + icp[1] * icp[1];
                 if r2 < arg.0 {
                     arg = (r2, k);

@@ -18,16 +18,30 @@ pub struct Candidate {
     pub swing_next: Option<[AxisSpan; 2]>,
     /// Index in U_grid when the candidate is a grid input.
     pub grid_input: Option<usize>,
+    /// Largest r_cp' at which the step can still matter: r_cp,max, or for
+    /// the capsule P0 `max(r_cp,max, r_u + w)`; beyond it L = inf.
+    pub reach_m: f64,
+    /// Largest r_cp' at which the step can reach P0 (w, or `r_u + w` for
+    /// the capsule); beyond it L > 1.
+    pub capture_reach_m: f64,
 }
 
 impl Candidate {
     /// Precomputes a candidate.
     pub fn new(problem: &Problem, input: Polar, grid_input: Option<usize>) -> Self {
+        let model = problem.model();
+        let w = model.foot_radius_m();
+        let capture_reach_m = match model.zero_step() {
+            crate::ZeroStep::Disk => w,
+            crate::ZeroStep::Capsule => input.r + w,
+        };
         Candidate {
             input,
             input_xy: input.to_xy(),
             swing_next: problem.grid().swing_after(input),
             grid_input,
+            reach_m: model.icp_max_m().max(capture_reach_m),
+            capture_reach_m,
         }
     }
 }
@@ -91,23 +105,80 @@ impl Problem {
     /// numbers, without recomputing what does not change.
     #[inline]
     pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
-        self.classify_reset(self.candidate_reset_icp(x, c), c.input_xy, c.swing_next)
+        let tau = self.candidate_duration_s(x, c);
+        self.classify_reset(
+            self.candidate_reset_icp(x, c, tau),
+            c.input_xy,
+            c.swing_next,
+        )
     }
 
-    /// The ICP after the step to `c`, `(alpha, beta)` in the new support
-    /// frame (eqs. 7-15): the first half of [`Problem::classify`].
+    /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.
     #[inline]
-    pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate) -> [f64; 2] {
+    pub fn candidate_duration_s(&self, x: &StateParts, c: &Candidate) -> f64 {
+        self.model().step_duration_xy(x.swing_xy, c.input_xy)
+    }
+
+    /// The ICP after the step to `c` taking `tau` seconds (from
+    /// [`Problem::candidate_duration_s`]), `(alpha, beta)` in the new support
+    /// frame (eqs. 10-15): the first half of [`Problem::classify`].
+    #[inline]
+    pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate, tau: f64) -> [f64; 2] {
         let model = self.model();
-        let tau = model.step_duration_xy(x.swing_xy, c.input_xy);
         let r_hat = model.icp_radius_at_touchdown(x.r_cp, model.growth(tau));
         crate::Model::reset_icp(r_hat, x.cos_theta, x.sin_theta, c.input_xy)
+    }
+
+    /// A lower bound on r_cp' after the step to `c` taking `tau` seconds,
+    /// without the exponential: `e^x >= (T4(x/4))^4` with T4 the 4th-order
+    /// Taylor sum (x >= 0) bounds r_hat from below, and r_cp' is at least the
+    /// distance from `u` to the ray of ICP positions beyond that bound. A
+    /// relative margin of 1e-9 covers rounding, so `bound <= r_cp'` holds for
+    /// the computed r_cp' too.
+    #[inline]
+    pub fn candidate_radius_lower_bound(&self, x: &StateParts, c: &Candidate, tau: f64) -> f64 {
+        let model = self.model();
+        let w = model.foot_radius_m();
+        let r_hat_lb = if x.r_cp > w {
+            let y = 0.25 * model.omega0() * tau;
+            let t4 = 1.0 + y * (1.0 + y * (0.5 + y * (1.0 / 6.0 + y * (1.0 / 24.0))));
+            let e_lb = (t4 * t4) * (t4 * t4);
+            (x.r_cp - w) * e_lb + w
+        } else {
+            x.r_cp
+        };
+        let [ux, uy] = c.input_xy;
+        let along = ux * x.cos_theta + uy * x.sin_theta;
+        let d = if along >= r_hat_lb {
+            (ux * x.sin_theta - uy * x.cos_theta).abs()
+        } else {
+            crate::model::radius([r_hat_lb * x.cos_theta - ux, r_hat_lb * x.sin_theta - uy])
+        };
+        d * (1.0 - 1e-9) - 1e-12
     }
 
     /// L(x, u) of one candidate.
     #[inline]
     pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
         self.successor_level(&self.candidate_successor(x, c), table)
+    }
+
+    /// [`Problem::candidate_level`] given the step duration already computed
+    /// by [`Problem::candidate_duration_s`].
+    #[inline]
+    pub fn candidate_level_with_duration(
+        &self,
+        table: &[u8],
+        x: &StateParts,
+        c: &Candidate,
+        tau: f64,
+    ) -> u8 {
+        let successor = self.classify_reset(
+            self.candidate_reset_icp(x, c, tau),
+            c.input_xy,
+            c.swing_next,
+        );
+        self.successor_level(&successor, table)
     }
 
     /// The capture regions of `x` over `candidates`: every candidate with its
@@ -163,6 +234,35 @@ mod tests {
         for c in on_grid {
             assert_eq!(c.input, p.grid().input(c.grid_input.unwrap()));
         }
+    }
+
+    #[test]
+    fn radius_lower_bound_holds() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        let cands = candidates(&p, 2);
+        let mut tight = 0;
+        for i in 0..400u32 {
+            let f = i as f64;
+            let x = State::new(
+                0.02 + (f * 0.37) % 0.2,
+                f * 0.71,
+                0.09 + (f * 0.13) % 0.13,
+                0.3 + (f * 0.29) % 2.5,
+            );
+            let parts = StateParts::new(&x);
+            for c in &cands {
+                let tau = p.candidate_duration_s(&parts, c);
+                let icp = p.candidate_reset_icp(&parts, c, tau);
+                let r = crate::model::radius(icp);
+                let lb = p.candidate_radius_lower_bound(&parts, c, tau);
+                assert!(lb <= r, "bound {lb} > r {r} at {x:?} {c:?}");
+                tight += (lb > 0.9 * r) as u32;
+            }
+        }
+        assert!(
+            tight > 400 * cands.len() as u32 / 2,
+            "bound too loose: {tight}"
+        );
     }
 
     #[test]

@@ -1,0 +1,206 @@
+//! `omnicap query`: one controller decision for a world-frame situation.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, Side, Situation};
+use omnicap_io::Database;
+use serde_json::json;
+
+use crate::robot::RobotArgs;
+
+/// Parses `X,Y` into a point.
+pub fn parse_xy(s: &str) -> Result<[f64; 2], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y] = parts.as_slice() else {
+        return Err(format!(
+            "expected X,Y (two numbers separated by a comma), got {s:?}"
+        ));
+    };
+    let num = |t: &str| t.parse::<f64>().map_err(|e| format!("{t:?}: {e}"));
+    let p = [num(x)?, num(y)?];
+    if p.iter().all(|v| v.is_finite()) {
+        Ok(p)
+    } else {
+        Err(format!("coordinates must be finite, got {s:?}"))
+    }
+}
+
+/// Which database to use: `--db FILE`, or the robot options (cached).
+#[derive(Debug, Clone, Args)]
+pub struct DbArgs {
+    /// Database file from `omnicap compute` (default: the robot below,
+    /// computed once and cached).
+    #[arg(long, value_name = "FILE")]
+    pub db: Option<PathBuf>,
+    #[command(flatten)]
+    pub robot: RobotArgs,
+}
+
+impl DbArgs {
+    /// Loads or computes the database.
+    pub fn database(&self, quiet: bool) -> Result<Database> {
+        match &self.db {
+            Some(path) => {
+                anyhow::ensure!(
+                    self.robot.preset.is_none() && self.robot.config.is_none(),
+                    "--db and --preset/--config are exclusive: the database holds its own configuration"
+                );
+                Database::load(path).with_context(|| format!("reading {}", path.display()))
+            }
+            None => crate::solve::cached_database(&self.robot.config()?, quiet),
+        }
+    }
+}
+
+/// The controller's inputs on the command line.
+#[derive(Debug, Clone, Args)]
+pub struct SituationArgs {
+    /// CoM position X,Y in world coordinates [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub com: [f64; 2],
+    /// CoM velocity VX,VY [m/s].
+    #[arg(long, value_name = "VX,VY", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub com_vel: [f64; 2],
+    /// Support foot.
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(["right", "left"]))]
+    pub support: String,
+    /// Support foot centre X,Y [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub support_pos: [f64; 2],
+    /// Swing foot position X,Y [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub swing: [f64; 2],
+    /// The footstep planner's reference landing position X,Y [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub reference: [f64; 2],
+}
+
+impl SituationArgs {
+    /// The situation.
+    pub fn situation(&self) -> Result<Situation> {
+        let support_side: Side = self.support.parse().map_err(anyhow::Error::msg)?;
+        Ok(Situation {
+            com_world: self.com,
+            com_vel_world: self.com_vel,
+            support_side,
+            support_world: self.support_pos,
+            swing_world: self.swing,
+            reference_world: self.reference,
+        })
+    }
+}
+
+/// `omnicap query` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct QueryArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    #[command(flatten)]
+    pub situation: SituationArgs,
+    /// State lookup: the true state, or the paper's nearest grid state (eq. 28).
+    #[arg(long, default_value = "exact", value_parser = parse_lookup)]
+    pub lookup: Lookup,
+    /// Refine the candidate landing grid this many times per axis.
+    #[arg(long, default_value_t = 1)]
+    pub refine: u32,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_lookup(s: &str) -> Result<Lookup, String> {
+    s.parse()
+}
+
+/// The JSON report of a decision (shared with other commands).
+pub fn decision_json(ctl: &Controller, d: &Decision, region: Option<&[u8]>) -> serde_json::Value {
+    let regions = region.map(|r| {
+        let counts = omnicap_core::level_counts(r.iter().copied());
+        let per_level: serde_json::Map<String, serde_json::Value> = (1..=254usize)
+            .filter(|&n| counts[n] > 0)
+            .map(|n| (n.to_string(), json!(counts[n])))
+            .collect();
+        json!(per_level)
+    });
+    json!({
+        "outcome": d.outcome,
+        "capturable": matches!(d.outcome, omnicap_control::Outcome::Step | omnicap_control::Outcome::Balanced),
+        "steps": d.steps,
+        "landing": d.landing_world,
+        "landing_support_polar": d.landing_support.map(|u| [u.r, u.theta]),
+        "step_duration_s": d.step_duration_s,
+        "icp": d.icp_world,
+        "state": {
+            "r_cp_m": d.state.icp.r, "theta_cp_rad": d.state.icp.theta,
+            "r_sw_m": d.state.swing.r, "theta_sw_rad": d.state.swing.theta,
+        },
+        "input_level": d.input_level,
+        "lookup": ctl.options().lookup.as_str(),
+        "refine": ctl.options().refine,
+        "candidates": ctl.candidates().len(),
+        "regions": regions,
+    })
+}
+
+pub fn run(args: &QueryArgs) -> Result<()> {
+    let db = args.db.database(args.json)?;
+    let ctl = Controller::new(
+        db.problem()?,
+        db.basin.levels.clone(),
+        ControllerOptions {
+            lookup: args.lookup,
+            refine: args.refine,
+        },
+    )?;
+    let situation = args.situation.situation()?;
+    let mut region = vec![0u8; ctl.candidates().len()];
+    let d = ctl.decide_with_region(&situation, &mut region);
+    let balanced = d.outcome == omnicap_control::Outcome::Balanced;
+    let report = decision_json(&ctl, &d, (!balanced).then_some(region.as_slice()));
+    if args.json {
+        return crate::print_json(&report);
+    }
+    println!(
+        "ICP ({:.4}, {:.4}) m; support frame: r_cp {:.4} m, theta_cp {:.1} deg, swing ({:.4} m, {:.1} deg)",
+        d.icp_world[0],
+        d.icp_world[1],
+        d.state.icp.r,
+        d.state.icp.theta.to_degrees(),
+        d.state.swing.r,
+        d.state.swing.theta.to_degrees()
+    );
+    match d.outcome {
+        omnicap_control::Outcome::Balanced => {
+            println!("balanced: the ICP is inside the support foot, no step needed (N = 0)")
+        }
+        omnicap_control::Outcome::InvalidInput => println!("invalid input"),
+        outcome => {
+            let land = d.landing_world.unwrap_or([f64::NAN; 2]);
+            let tau = d.step_duration_s.unwrap_or(f64::NAN);
+            if outcome == omnicap_control::Outcome::Step {
+                println!(
+                    "capturable in N = {} steps: land the swing foot at ({:.4}, {:.4}) m, step duration {tau:.3} s",
+                    d.steps.unwrap_or(0),
+                    land[0],
+                    land[1]
+                );
+            } else {
+                println!(
+                    "NOT capturable; best effort: land at ({:.4}, {:.4}) m, step duration {tau:.3} s",
+                    land[0], land[1]
+                );
+            }
+            if let Some(r) = report["regions"].as_object() {
+                let txt: Vec<String> = r.iter().map(|(n, c)| format!("{n}-step: {c}")).collect();
+                println!(
+                    "capture regions ({} candidates): {}",
+                    ctl.candidates().len(),
+                    txt.join(", ")
+                );
+            }
+        }
+    }
+    Ok(())
+}
