@@ -1,0 +1,312 @@
+//! Stepping controllers the simulator runs in its loop: the omnicap
+//! controller (either lookup mode) and two baselines.
+//!
+//! All controllers see the same [`Situation`] (world xy) and answer with a
+//! [`Plan`]: stand, or land the swing foot at a point. The simulator derives
+//! the step duration from eq. 7 for every controller alike (the swing foot
+//! cannot move faster), so controllers differ only in where they step.
+
+use std::f64::consts::PI;
+
+use omnicap_control::{Controller, Lookup, Outcome, Situation};
+use omnicap_core::{Model, Polar};
+
+use crate::dynamics::cop_in_disk;
+
+/// What a controller wants the swing foot to do.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Plan {
+    /// Landing position of the swing foot in world xy, m; `None` = stand.
+    pub landing_world: Option<[f64; 2]>,
+    /// Steps to capture the controller predicts (counting this one), when it
+    /// predicts any.
+    pub predicted_steps: Option<u8>,
+}
+
+impl Plan {
+    /// Stand still: no step.
+    pub const STAND: Plan = Plan {
+        landing_world: None,
+        predicted_steps: None,
+    };
+}
+
+/// A stepping controller the simulator can run in its loop.
+///
+/// `plan` is called at the control instants the simulator's re-planning rule
+/// allows (see [`crate::sim`]); it must be deterministic.
+pub trait StepController: Sync {
+    /// A short name for reports, e.g. `omnicap-exact`.
+    fn name(&self) -> String;
+    /// The robot model the controller assumes.
+    fn model(&self) -> &Model;
+    /// The plan for a situation.
+    fn plan(&self, s: &Situation) -> Plan;
+}
+
+/// The omnicap fall-avoidance controller (model.md section 7).
+#[derive(Debug, Clone)]
+pub struct OmnicapStepper {
+    controller: Controller,
+}
+
+impl OmnicapStepper {
+    /// Wraps a controller.
+    pub fn new(controller: Controller) -> Self {
+        OmnicapStepper { controller }
+    }
+    /// The wrapped controller.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+}
+
+impl StepController for OmnicapStepper {
+    fn name(&self) -> String {
+        match self.controller.options().lookup {
+            Lookup::Exact => "omnicap-exact".into(),
+            Lookup::NearestGrid => "omnicap-nearest-grid".into(),
+        }
+    }
+    fn model(&self) -> &Model {
+        self.controller.problem().model()
+    }
+    fn plan(&self, s: &Situation) -> Plan {
+        let d = self.controller.decide(s);
+        match d.outcome {
+            Outcome::Balanced => Plan::STAND,
+            Outcome::InvalidInput => {
+                tracing::warn!(?s, "controller rejected a non-finite situation; standing");
+                Plan::STAND
+            }
+            Outcome::Step | Outcome::NotCapturable => Plan {
+                landing_world: d.landing_world,
+                predicted_steps: d.steps,
+            },
+        }
+    }
+}
+
+/// The point of the admissible landing fan (eq. 19, support frame) nearest
+/// to `p` (support-frame xy).
+pub fn clip_to_fan(model: &Model, p: [f64; 2]) -> [f64; 2] {
+    let (r_min, r_max) = model.step_length_range_m();
+    let (t_min, t_max) = model.step_angle_range_rad();
+    let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+    let theta = p[1].atan2(p[0]);
+    let mut best: Option<([f64; 2], f64)> = None;
+    let mut consider = |q: [f64; 2]| {
+        let d = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+        if best.is_none_or(|(_, bd)| d < bd) {
+            best = Some((q, d));
+        }
+    };
+    if r > 0.0 && (t_min..=t_max).contains(&theta) {
+        if (r_min..=r_max).contains(&r) {
+            return p;
+        }
+        let rc = r.clamp(r_min, r_max);
+        consider([rc * theta.cos(), rc * theta.sin()]);
+    }
+    for t in [t_min, t_max] {
+        let (c, s) = (t.cos(), t.sin());
+        let along = (p[0] * c + p[1] * s).clamp(r_min, r_max);
+        consider([along * c, along * s]);
+    }
+    best.map_or(p, |(q, _)| q)
+}
+
+/// ICP (support frame) after `tau` with the CoP at the nearest point of the
+/// support disk (eq. 10 in Cartesian form).
+fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
+    let w = model.foot_radius_m();
+    let cop = cop_in_disk(icp, [0.0, 0.0], w);
+    crate::dynamics::icp_after(icp, cop, model.omega0(), tau)
+}
+
+fn support_frame_parts(model: &Model, s: &Situation) -> ([f64; 2], [f64; 2]) {
+    let f = s.frame();
+    let omega0 = model.omega0();
+    let icp_w = [
+        s.com_world[0] + s.com_vel_world[0] / omega0,
+        s.com_world[1] + s.com_vel_world[1] / omega0,
+    ];
+    (
+        f.support_from_world(icp_w),
+        f.support_from_world(s.swing_world),
+    )
+}
+
+/// The conventional constant-step-time capture stepper (Koolen et al.,
+/// model.md section 8): it assumes every step takes `tau_s` and steps toward
+/// the ICP predicted `tau_s` ahead, clipped to the admissible fan.
+#[derive(Debug, Clone)]
+pub struct ConventionalStepper {
+    model: Model,
+    tau_s: f64,
+}
+
+impl ConventionalStepper {
+    /// A stepper with assumed step time `tau_s` (s, finite and > 0).
+    pub fn new(model: Model, tau_s: f64) -> crate::Result<Self> {
+        if !(tau_s.is_finite() && tau_s > 0.0) {
+            return Err(crate::SimError::invalid(
+                "tau_s",
+                format!("must be finite and > 0, got {tau_s}"),
+            ));
+        }
+        Ok(ConventionalStepper { model, tau_s })
+    }
+    /// The assumed step time, s.
+    pub fn tau_s(&self) -> f64 {
+        self.tau_s
+    }
+}
+
+impl StepController for ConventionalStepper {
+    fn name(&self) -> String {
+        format!("conventional-tau{:.2}", self.tau_s)
+    }
+    fn model(&self) -> &Model {
+        &self.model
+    }
+    fn plan(&self, s: &Situation) -> Plan {
+        let (icp, _) = support_frame_parts(&self.model, s);
+        if icp[0].hypot(icp[1]) < self.model.foot_radius_m() {
+            return Plan::STAND;
+        }
+        let target = clip_to_fan(&self.model, icp_predicted(&self.model, icp, self.tau_s));
+        Plan {
+            landing_world: Some(s.frame().world_from_support(target)),
+            predicted_steps: None,
+        }
+    }
+}
+
+/// A one-step heuristic: step onto the ICP predicted at touchdown with the
+/// real step duration of eq. 7 (clipped to the fan). The landing point `u`
+/// solves `u = clip(icp(tau(u)))`, found by bisection on tau.
+#[derive(Debug, Clone)]
+pub struct OneStepStepper {
+    model: Model,
+}
+
+impl OneStepStepper {
+    /// A heuristic for a model.
+    pub fn new(model: Model) -> Self {
+        OneStepStepper { model }
+    }
+
+    /// The landing point (support frame) for an ICP and swing foot (support frame).
+    pub fn landing_support(&self, icp: [f64; 2], swing: [f64; 2]) -> [f64; 2] {
+        let m = &self.model;
+        let target = |tau: f64| clip_to_fan(m, icp_predicted(m, icp, tau));
+        let excess = |tau: f64| m.step_duration_xy(swing, target(tau)) - tau;
+        let (_, r_max) = m.step_length_range_m();
+        // No fan point is farther from the swing foot than |swing| + r_max.
+        let mut lo = m.min_step_duration_s();
+        let mut hi = lo + (swing[0].hypot(swing[1]) + r_max) / m.swing_speed_mps() + 1e-3;
+        if excess(lo) <= 0.0 {
+            return target(lo);
+        }
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if excess(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        target(hi)
+    }
+}
+
+impl StepController for OneStepStepper {
+    fn name(&self) -> String {
+        "one-step".into()
+    }
+    fn model(&self) -> &Model {
+        &self.model
+    }
+    fn plan(&self, s: &Situation) -> Plan {
+        let (icp, swing) = support_frame_parts(&self.model, s);
+        if icp[0].hypot(icp[1]) < self.model.foot_radius_m() {
+            return Plan::STAND;
+        }
+        let u = self.landing_support(icp, swing);
+        Plan {
+            landing_world: Some(s.frame().world_from_support(u)),
+            predicted_steps: None,
+        }
+    }
+}
+
+/// True when a support-frame landing point lies in the admissible fan, with
+/// a tolerance of `1e-9` m / rad for points produced by clipping.
+pub fn in_fan(model: &Model, u: [f64; 2]) -> bool {
+    let p = Polar::from_xy(u[0], u[1]);
+    let (r_min, r_max) = model.step_length_range_m();
+    let (t_min, t_max) = model.step_angle_range_rad();
+    let theta = if p.theta > PI + 1.0 {
+        p.theta - 2.0 * PI
+    } else {
+        p.theta
+    };
+    let eps = 1e-9;
+    p.r >= r_min - eps && p.r <= r_max + eps && theta >= t_min - eps && theta <= t_max + eps
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    fn model() -> Model {
+        omnicap_core::Config::nao_paper().validate().unwrap().0
+    }
+
+    #[test]
+    fn fan_clipping() {
+        let m = model();
+        // inside: unchanged
+        let p = [0.0, 0.15];
+        assert_eq!(clip_to_fan(&m, p), p);
+        // too far along +y: radius clamped
+        let q = clip_to_fan(&m, [0.0, 0.5]);
+        assert!((q[1] - 0.22).abs() < 1e-12 && q[0].abs() < 1e-12);
+        // behind (-y): onto an edge ray
+        let q = clip_to_fan(&m, [-0.1, -0.1]);
+        assert!(in_fan(&m, q));
+        let t = q[1].atan2(q[0]);
+        assert!((t - 160f64.to_radians()).abs() < 1e-9, "{q:?}");
+        // the origin: an edge point at r_min
+        let q = clip_to_fan(&m, [0.0, 0.0]);
+        assert!((q[0].hypot(q[1]) - 0.09).abs() < 1e-12);
+    }
+
+    #[test]
+    fn one_step_hits_the_touchdown_icp() {
+        let m = model();
+        let h = OneStepStepper::new(m.clone());
+        let swing = [0.0, 0.1];
+        // clipped: u = clip(icp(tau(u)))
+        let icp = [0.02, 0.09];
+        let u = h.landing_support(icp, swing);
+        let tau = m.step_duration_xy(swing, u);
+        let icp_td = clip_to_fan(&m, icp_predicted(&m, icp, tau));
+        assert!(
+            (icp_td[0] - u[0]).hypot(icp_td[1] - u[1]) < 1e-9,
+            "{u:?} {icp_td:?}"
+        );
+        // unclipped: the landing point is the touchdown ICP itself
+        let icp = [0.0, 0.075];
+        let u = h.landing_support(icp, swing);
+        let tau = m.step_duration_xy(swing, u);
+        let icp_td = icp_predicted(&m, icp, tau);
+        assert!(in_fan(&m, icp_td), "{icp_td:?}");
+        assert!(
+            (icp_td[0] - u[0]).hypot(icp_td[1] - u[1]) < 1e-9,
+            "{u:?} {icp_td:?}"
+        );
+    }
+}

@@ -1,0 +1,167 @@
+//! Closed-form dynamics: the LIPM of eq. 1 with a fixed CoP, the ICP of
+//! eq. 4, the CoP of a disk foot, and the cubic swing-foot trajectory.
+//!
+//! With the CoP `p` fixed, eq. 1 (`x'' = omega0^2 (x - p)`) has the solution
+//! `x(t) = p + A e^{omega0 t} + B e^{-omega0 t}` with
+//! `A = (x0 - p + v0 / omega0) / 2 = (icp0 - p) / 2` and
+//! `B = (x0 - p - v0 / omega0) / 2`, so the ICP `x + x' / omega0 = p + 2 A e^{omega0 t}`
+//! follows eq. 4 exactly. [`Lipm::advance`] evaluates this per axis.
+
+/// CoM position and velocity in world xy.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Lipm {
+    /// CoM position, m.
+    pub com: [f64; 2],
+    /// CoM velocity, m/s.
+    pub vel: [f64; 2],
+}
+
+impl Lipm {
+    /// The ICP `com + vel / omega0` (eq. 2), m.
+    #[inline]
+    pub fn icp(&self, omega0: f64) -> [f64; 2] {
+        [
+            self.com[0] + self.vel[0] / omega0,
+            self.com[1] + self.vel[1] / omega0,
+        ]
+    }
+
+    /// The state after `dt` seconds with the CoP fixed at `cop`, in closed form.
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    pub fn advance(&self, cop: [f64; 2], omega0: f64, dt: f64) -> Lipm {
+        let e = (omega0 * dt).exp();
+        let ei = 1.0 / e;
+        let mut out = Lipm::default();
+        for k in 0..2 {
+            let d = self.com[k] - cop[k];
+            let s = self.vel[k] / omega0;
+            let a = 0.5 * (d + s);
+            let b = 0.5 * (d - s);
+            out.com[k] = cop[k] + a * e + b * ei;
+            out.vel[k] = omega0 * (a * e - b * ei);
+        }
+        out
+    }
+}
+
+/// The ICP after `dt` seconds with the CoP fixed at `cop` (eq. 4).
+#[inline]
+pub fn icp_after(icp: [f64; 2], cop: [f64; 2], omega0: f64, dt: f64) -> [f64; 2] {
+    let e = (omega0 * dt).exp();
+    [
+        cop[0] + (icp[0] - cop[0]) * e,
+        cop[1] + (icp[1] - cop[1]) * e,
+    ]
+}
+
+/// The CoP of a disk foot of radius `w` centred at `centre`: the point of the
+/// disk nearest the ICP (the ICP itself when it lies inside the disk).
+///
+/// With this CoP the ICP moves radially away from the foot centre (eq. 4), so
+/// the nearest point stays the same along the way: a CoP held fixed over a
+/// control period is exactly the continuous policy.
+#[inline]
+pub fn cop_in_disk(icp: [f64; 2], centre: [f64; 2], w: f64) -> [f64; 2] {
+    let d = [icp[0] - centre[0], icp[1] - centre[1]];
+    let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    if r <= w {
+        icp
+    } else {
+        let s = w / r;
+        [centre[0] + d[0] * s, centre[1] + d[1] * s]
+    }
+}
+
+/// A cubic (Hermite) swing-foot trajectory in world xy from `from` with
+/// velocity `from_vel` at `t0` to `to` at rest at `t0 + duration`. A step that
+/// starts at rest is the third-order polynomial `from + (to - from)(3 s^2 - 2 s^3)`,
+/// `s = (t - t0) / duration`, with zero start and end velocity.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SwingCubic {
+    /// Start time, s.
+    pub t0: f64,
+    /// Duration, s (> 0).
+    pub duration: f64,
+    /// Start position, m.
+    pub from: [f64; 2],
+    /// Start velocity, m/s.
+    pub from_vel: [f64; 2],
+    /// Target (landing) position, m.
+    pub to: [f64; 2],
+}
+
+impl SwingCubic {
+    /// End time `t0 + duration`, s.
+    pub fn t_end(&self) -> f64 {
+        self.t0 + self.duration
+    }
+
+    fn s(&self, t: f64) -> f64 {
+        ((t - self.t0) / self.duration).clamp(0.0, 1.0)
+    }
+
+    /// Position at `t` (clamped to the segment), m.
+    pub fn position(&self, t: f64) -> [f64; 2] {
+        let s = self.s(t);
+        let (s2, s3) = (s * s, s * s * s);
+        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+        let h10 = s3 - 2.0 * s2 + s;
+        let h01 = -2.0 * s3 + 3.0 * s2;
+        let mut p = [0.0; 2];
+        for (k, pk) in p.iter_mut().enumerate() {
+            *pk = h00 * self.from[k] + h10 * self.duration * self.from_vel[k] + h01 * self.to[k];
+        }
+        p
+    }
+
+    /// Velocity at `t` (zero outside the segment), m/s.
+    pub fn velocity(&self, t: f64) -> [f64; 2] {
+        if t >= self.t_end() {
+            return [0.0, 0.0];
+        }
+        let s = self.s(t);
+        let s2 = s * s;
+        let d00 = 6.0 * s2 - 6.0 * s;
+        let d10 = 3.0 * s2 - 4.0 * s + 1.0;
+        let d01 = -6.0 * s2 + 6.0 * s;
+        let mut v = [0.0; 2];
+        for (k, vk) in v.iter_mut().enumerate() {
+            *vk = (d00 * self.from[k] + d01 * self.to[k]) / self.duration + d10 * self.from_vel[k];
+        }
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cubic_endpoints_and_velocities() {
+        let c = SwingCubic {
+            t0: 1.0,
+            duration: 0.2,
+            from: [0.0, 0.1],
+            from_vel: [0.0, 0.0],
+            to: [0.1, 0.3],
+        };
+        assert_eq!(c.position(1.0), [0.0, 0.1]);
+        let e = c.position(1.2);
+        assert!((e[0] - 0.1).abs() < 1e-15 && (e[1] - 0.3).abs() < 1e-15);
+        assert_eq!(c.velocity(1.0), [0.0, 0.0]);
+        assert_eq!(c.velocity(1.2), [0.0, 0.0]);
+        // midpoint: half way, peak speed 1.5 * distance / duration
+        let m = c.position(1.1);
+        assert!((m[0] - 0.05).abs() < 1e-15);
+        let v = c.velocity(1.1);
+        assert!((v[0] - 1.5 * 0.1 / 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cop_nearest_point() {
+        assert_eq!(cop_in_disk([0.01, 0.0], [0.0, 0.0], 0.04), [0.01, 0.0]);
+        let c = cop_in_disk([0.0, -0.1], [0.0, 0.0], 0.04);
+        assert!((c[1] + 0.04).abs() < 1e-15 && c[0] == 0.0);
+    }
+}

@@ -1,0 +1,46 @@
+//! # omnicap-sim
+//!
+//! A push-recovery simulator for omnicap (paper Sec. VI-C, Fig. 6): the
+//! LIPM of eq. 1 in world xy, integrated exactly in closed form over each
+//! control period, with a stepping controller in the loop.
+//!
+//! * [`dynamics`]: the closed-form LIPM, the ICP of eq. 4, the CoP of a disk
+//!   foot and the cubic swing-foot trajectory;
+//! * [`sim`]: the simulation loop, its re-planning rule and its results;
+//! * [`controllers`]: the [`StepController`] trait, the omnicap controller
+//!   and two baselines (a conventional constant-step-time capture stepper
+//!   and a one-step heuristic);
+//! * [`scenario`]: TOML scenarios and the built-in `fig6`;
+//! * [`sweep`]: the push sweep (largest recoverable push per direction);
+//! * [`check`]: predicted against simulated step counts;
+//! * [`plot`]: the figures (Fig. 6 style feet and top views, sweep polar plot).
+//!
+//! ```
+//! use omnicap_core::{Config, Problem, SolveOptions, solve};
+//! use omnicap_control::{Controller, ControllerOptions};
+//! use omnicap_sim::{OmnicapStepper, Scenario, simulate};
+//! let mut config = Config::nao_paper();
+//! config.analysis.grid = 8;
+//! let problem = Problem::new(&config).unwrap();
+//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let ctl = OmnicapStepper::new(Controller::new(problem, basin.levels, ControllerOptions::default()).unwrap());
+//! let s = Scenario::fig6();
+//! let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();
+//! assert!(r.steps >= 1);
+//! ```
+
+pub mod check;
+pub mod controllers;
+pub mod dynamics;
+mod error;
+pub mod plot;
+pub mod scenario;
+pub mod sim;
+pub mod sweep;
+
+pub use controllers::{
+    ConventionalStepper, OmnicapStepper, OneStepStepper, Plan, StepController, clip_to_fan,
+};
+pub use error::{Result, SimError};
+pub use scenario::{BUILTIN_SCENARIOS, Scenario};
+pub use sim::{Failure, Impulse, InitialState, PlanReason, SimOptions, SimResult, simulate};

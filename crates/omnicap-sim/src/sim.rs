@@ -1,0 +1,740 @@
+//! The push-recovery simulator: the LIPM of eq. 1 in world xy with a
+//! stepping controller in the loop.
+//!
+//! # The loop
+//!
+//! Time advances in control periods of `control_period_s` (default 1 ms).
+//! At each control instant (every period boundary, and the instant of each
+//! touchdown):
+//!
+//! 1. impulses whose time has come are applied as CoM velocity jumps
+//!    (an impulse at time t takes effect at the first control instant >= t);
+//! 2. the ICP is measured; farther than `fall_icp_m` from the support foot
+//!    centre means the robot fell;
+//! 3. the controller is consulted (see *re-planning* below);
+//! 4. the plant is integrated exactly to the next control instant: the CoP
+//!    is the point of the support disk nearest the ICP, held fixed over the
+//!    interval (which is exact: the ICP moves radially away from the foot,
+//!    so the nearest point does not change), the CoM follows the closed-form
+//!    LIPM solution and the ICP eq. 4; the swing foot follows its cubic.
+//!    A touchdown inside a period splits the period at the touchdown time.
+//!
+//! At touchdown the swing foot becomes the support foot, and the old support
+//! foot lifts (it is the new swing foot, at rest where it stood).
+//!
+//! # Re-planning: when a step under way may change
+//!
+//! * **No step under way** (standing, or the instant of a touchdown): the
+//!   controller is asked every control instant. A plan with a landing point
+//!   starts a step at once: the swing foot leaves from where it is, at rest,
+//!   and takes the duration of eq. 7 (`|swing - landing| / v_max + dt_min`).
+//! * **A step under way**: the step is kept, and the controller is not
+//!   asked, as long as the measured ICP agrees with the ICP the model
+//!   predicted when the step was planned (eq. 4 from that instant with the
+//!   CoP at the nearest disk point), to within `replan_tolerance_m`. Only a
+//!   disturbance the prediction did not contain (an impulse) breaks that
+//!   agreement. Then the controller re-plans **with the elapsed swing time
+//!   kept consistent**: it is shown the step as if it had just lifted off,
+//!   the swing foot at its lift-off point and the ICP moved back along its
+//!   path to the lift-off instant (`cop + (icp - cop) e^{-omega0 t_e}`, the
+//!   ICP that the model maps onto the measured one after the elapsed time
+//!   `t_e`). Its new step duration `tau'` (eq. 7 from the lift-off point) then
+//!   counts from the lift-off: the foot is sent from its current position
+//!   and velocity to the new landing point along a cubic that ends at rest
+//!   after `max(tau' - t_e, control_period_s)`. A re-plan that says
+//!   "stand" cancels the step (the foot stops where it is, lifted).
+//!
+//! So an undisturbed run takes exactly the steps the controller plans at
+//! each touchdown: the simulated ICP at touchdown equals the step map's
+//! (model.md section 3) to rounding.
+//!
+//! # Success
+//!
+//! The robot is captured when the ICP comes to rest inside the support foot
+//! (the disk P0: distance to the foot centre < w) with no step under way,
+//! within `max_steps` steps and with every landing inside the admissible fan.
+
+use omnicap_control::{Side, Situation};
+use omnicap_core::Model;
+
+use crate::controllers::{StepController, in_fan};
+use crate::dynamics::{Lipm, SwingCubic, cop_in_disk, icp_after};
+use crate::{Result, SimError};
+
+/// Times closer than this are one instant, s.
+const EPS_T: f64 = 1e-12;
+
+/// Simulation settings.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimOptions {
+    /// Control period, s (default 0.001).
+    pub control_period_s: f64,
+    /// Longest simulated time, s (default 5).
+    pub duration_s: f64,
+    /// Most steps allowed before the run counts as failed (default 10).
+    pub max_steps: u32,
+    /// Time simulated after capture (with no impulse pending) before the run
+    /// stops, s (default 0.3; 0 stops at capture).
+    pub settle_s: f64,
+    /// ICP distance from the support foot centre at which the robot has
+    /// fallen, m (default 0.5).
+    pub fall_icp_m: f64,
+    /// Disagreement between measured and predicted ICP that counts as an
+    /// unforeseen disturbance and triggers a re-plan, m (default 1e-6).
+    pub replan_tolerance_m: f64,
+    /// Record a sample at every control instant (for plots).
+    pub record: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            control_period_s: 1e-3,
+            duration_s: 5.0,
+            max_steps: 10,
+            settle_s: 0.3,
+            fall_icp_m: 0.5,
+            replan_tolerance_m: 1e-6,
+            record: false,
+        }
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::invalid(
+            field,
+            format!("must be finite and > 0, got {v}"),
+        ))
+    }
+}
+
+impl SimOptions {
+    /// Checks every field; errors name the field.
+    pub fn validate(&self) -> Result<()> {
+        positive("sim.control_period_s", self.control_period_s)?;
+        positive("sim.duration_s", self.duration_s)?;
+        positive("sim.fall_icp_m", self.fall_icp_m)?;
+        positive("sim.replan_tolerance_m", self.replan_tolerance_m)?;
+        if !(self.settle_s.is_finite() && self.settle_s >= 0.0) {
+            return Err(SimError::invalid(
+                "sim.settle_s",
+                format!("must be finite and >= 0, got {}", self.settle_s),
+            ));
+        }
+        if self.control_period_s > 0.1 {
+            return Err(SimError::invalid(
+                "sim.control_period_s",
+                format!("must be at most 0.1 s, got {}", self.control_period_s),
+            ));
+        }
+        if self.duration_s / self.control_period_s > 1e8 {
+            return Err(SimError::invalid(
+                "sim.duration_s",
+                "more than 1e8 control periods",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The robot at t = 0, all in world xy (m, m/s).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct InitialState {
+    /// CoM position, m.
+    pub com_world: [f64; 2],
+    /// CoM velocity, m/s.
+    pub com_vel_world: [f64; 2],
+    /// Which foot supports.
+    pub support_side: Side,
+    /// Support foot centre, m.
+    pub support_world: [f64; 2],
+    /// Swing foot position (lifted, at rest), m.
+    pub swing_world: [f64; 2],
+    /// Nominal (reference) foothold of the left foot from the footstep
+    /// planner, m: the reference landing point of every left step.
+    pub nominal_left: [f64; 2],
+    /// Nominal foothold of the right foot, m.
+    pub nominal_right: [f64; 2],
+}
+
+impl InitialState {
+    /// The paper's Fig. 6 posture (model.md section 9): right foot at the
+    /// origin, CoM at rest above it, left foot lifted at (0, 0.10) m, which
+    /// is also its reference landing point.
+    pub fn fig6() -> Self {
+        InitialState {
+            com_world: [0.0, 0.0],
+            com_vel_world: [0.0, 0.0],
+            support_side: Side::Right,
+            support_world: [0.0, 0.0],
+            swing_world: [0.0, 0.10],
+            nominal_left: [0.0, 0.10],
+            nominal_right: [0.0, 0.0],
+        }
+    }
+
+    /// The mirror image in the x axis (y -> -y, left <-> right).
+    pub fn mirrored(&self) -> Self {
+        let m = |p: [f64; 2]| [p[0], -p[1]];
+        InitialState {
+            com_world: m(self.com_world),
+            com_vel_world: m(self.com_vel_world),
+            support_side: self.support_side.other(),
+            support_world: m(self.support_world),
+            swing_world: m(self.swing_world),
+            nominal_left: m(self.nominal_right),
+            nominal_right: m(self.nominal_left),
+        }
+    }
+
+    /// The nominal foothold of a foot.
+    pub fn nominal(&self, foot: Side) -> [f64; 2] {
+        match foot {
+            Side::Left => self.nominal_left,
+            Side::Right => self.nominal_right,
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        let fields = [
+            ("initial.com_m", self.com_world),
+            ("initial.com_velocity_mps", self.com_vel_world),
+            ("initial.support_foot_m", self.support_world),
+            ("initial.swing_foot_m", self.swing_world),
+            ("nominal.left_m", self.nominal_left),
+            ("nominal.right_m", self.nominal_right),
+        ];
+        for (f, v) in fields {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(SimError::invalid(f, format!("must be finite, got {v:?}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// An impulse: a CoM velocity change at a set time.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Impulse {
+    /// When it acts, s (>= 0).
+    pub time_s: f64,
+    /// CoM velocity change, m/s (a force F for a duration d on a mass m
+    /// gives F d / m).
+    pub delta_velocity_mps: [f64; 2],
+}
+
+impl Impulse {
+    /// An impulse from a force (N) acting for `duration_s` on `mass_kg`.
+    pub fn from_force(time_s: f64, force_n: [f64; 2], duration_s: f64, mass_kg: f64) -> Self {
+        Impulse {
+            time_s,
+            delta_velocity_mps: [
+                force_n[0] * duration_s / mass_kg,
+                force_n[1] * duration_s / mass_kg,
+            ],
+        }
+    }
+
+    /// The mirror image in the x axis.
+    pub fn mirrored(&self) -> Self {
+        Impulse {
+            time_s: self.time_s,
+            delta_velocity_mps: [self.delta_velocity_mps[0], -self.delta_velocity_mps[1]],
+        }
+    }
+}
+
+/// Why the controller was asked for a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlanReason {
+    /// No step under way, between touchdowns (standing).
+    Standing,
+    /// At the instant of a touchdown.
+    Touchdown,
+    /// A disturbance during a step (measured ICP off the prediction).
+    Disturbance,
+}
+
+/// One plan the controller made.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PlanRecord {
+    /// When, s.
+    pub time_s: f64,
+    /// Why.
+    pub reason: PlanReason,
+    /// The swing foot.
+    pub foot: Side,
+    /// Its nominal (reference) landing position, m.
+    pub nominal_world: [f64; 2],
+    /// The landing position chosen, m (`None`: stand / step cancelled).
+    pub landing_world: Option<[f64; 2]>,
+    /// Step duration from lift-off (eq. 7), s.
+    pub step_duration_s: Option<f64>,
+    /// Steps to capture the controller predicted.
+    pub predicted_steps: Option<u8>,
+}
+
+/// Why a run failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Failure {
+    /// The ICP went farther than `fall_icp_m` from the support foot.
+    Fell,
+    /// A step beyond `max_steps` was needed.
+    TooManySteps,
+    /// A controller asked for a landing point outside the admissible fan.
+    LeftFan,
+    /// The time ran out before the ICP came to rest in a support foot.
+    NotCapturedInTime,
+}
+
+/// One recorded instant.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// CoM position, m.
+    pub com: [f64; 2],
+    /// CoM velocity, m/s.
+    pub com_vel: [f64; 2],
+    /// ICP, m.
+    pub icp: [f64; 2],
+    /// CoP over the following interval, m.
+    pub cop: [f64; 2],
+    /// Support foot.
+    pub support: Side,
+    /// Left foot position, m.
+    pub left: [f64; 2],
+    /// Right foot position, m.
+    pub right: [f64; 2],
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SimResult {
+    /// The controller's name.
+    pub controller: String,
+    /// The ICP came to rest inside a support foot (within `max_steps`, in the fan).
+    pub captured: bool,
+    /// Why not, when not.
+    pub failure: Option<Failure>,
+    /// Steps taken (support exchanges).
+    pub steps: usize,
+    /// Times of the support exchanges, s.
+    pub support_exchanges_s: Vec<f64>,
+    /// Landing positions, m, in order.
+    pub landings: Vec<[f64; 2]>,
+    /// Which foot landed, in order.
+    pub landing_feet: Vec<Side>,
+    /// Durations of the completed steps (lift-off to touchdown), s.
+    pub step_durations_s: Vec<f64>,
+    /// Steps the controller predicted at the first step it planned (the push).
+    pub predicted_steps: Option<u8>,
+    /// Every plan, in order.
+    pub plans: Vec<PlanRecord>,
+    /// Re-plans during steps (disturbances).
+    pub replans: usize,
+    /// When the ICP came to rest in the support foot for good, s.
+    pub capture_time_s: Option<f64>,
+    /// Simulated time at the end, s.
+    pub end_time_s: f64,
+    /// Final CoM position and velocity.
+    pub final_state: Lipm,
+    /// Final ICP, m.
+    pub final_icp: [f64; 2],
+    /// Final support foot and its centre.
+    pub final_support: (Side, [f64; 2]),
+    /// Recorded samples (empty unless `record`).
+    #[serde(skip)]
+    pub trace: Vec<Sample>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Prediction {
+    t0: f64,
+    icp0: [f64; 2],
+    cop: [f64; 2],
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ActiveStep {
+    lift_time: f64,
+    lift_pos: [f64; 2],
+    cubic: SwingCubic,
+    prediction: Prediction,
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Runs one simulation.
+pub fn simulate(
+    ctl: &dyn StepController,
+    init: &InitialState,
+    impulses: &[Impulse],
+    opts: &SimOptions,
+) -> Result<SimResult> {
+    opts.validate()?;
+    init.validate()?;
+    for (i, imp) in impulses.iter().enumerate() {
+        if !(imp.time_s.is_finite() && imp.time_s >= 0.0) {
+            return Err(SimError::invalid(
+                format!("impulse[{i}].time_s"),
+                format!("must be finite and >= 0, got {}", imp.time_s),
+            ));
+        }
+        if !imp.delta_velocity_mps.iter().all(|v| v.is_finite()) {
+            return Err(SimError::invalid(
+                format!("impulse[{i}].delta_velocity_mps"),
+                "must be finite",
+            ));
+        }
+    }
+    let mut imps = impulses.to_vec();
+    imps.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    Ok(Run::new(ctl, init, opts).run(&imps))
+}
+
+struct Run<'a> {
+    ctl: &'a dyn StepController,
+    model: &'a Model,
+    init: &'a InitialState,
+    opts: &'a SimOptions,
+    omega0: f64,
+    w: f64,
+    lipm: Lipm,
+    support_side: Side,
+    support: [f64; 2],
+    swing: [f64; 2],
+    swing_vel: [f64; 2],
+    step: Option<ActiveStep>,
+    res: SimResult,
+}
+
+impl<'a> Run<'a> {
+    fn new(ctl: &'a dyn StepController, init: &'a InitialState, opts: &'a SimOptions) -> Self {
+        let model = ctl.model();
+        let lipm = Lipm {
+            com: init.com_world,
+            vel: init.com_vel_world,
+        };
+        Run {
+            ctl,
+            model,
+            init,
+            opts,
+            omega0: model.omega0(),
+            w: model.foot_radius_m(),
+            lipm,
+            support_side: init.support_side,
+            support: init.support_world,
+            swing: init.swing_world,
+            swing_vel: [0.0, 0.0],
+            step: None,
+            res: SimResult {
+                controller: ctl.name(),
+                captured: false,
+                failure: None,
+                steps: 0,
+                support_exchanges_s: Vec::new(),
+                landings: Vec::new(),
+                landing_feet: Vec::new(),
+                step_durations_s: Vec::new(),
+                predicted_steps: None,
+                plans: Vec::new(),
+                replans: 0,
+                capture_time_s: None,
+                end_time_s: 0.0,
+                final_state: lipm,
+                final_icp: lipm.icp(model.omega0()),
+                final_support: (init.support_side, init.support_world),
+                trace: Vec::new(),
+            },
+        }
+    }
+
+    fn swing_side(&self) -> Side {
+        self.support_side.other()
+    }
+
+    fn situation(&self, icp: [f64; 2], swing: [f64; 2]) -> Situation {
+        let com = self.lipm.com;
+        Situation {
+            com_world: com,
+            com_vel_world: [
+                (icp[0] - com[0]) * self.omega0,
+                (icp[1] - com[1]) * self.omega0,
+            ],
+            support_side: self.support_side,
+            support_world: self.support,
+            swing_world: swing,
+            reference_world: self.init.nominal(self.swing_side()),
+        }
+    }
+
+    fn prediction(&self, t: f64, icp: [f64; 2]) -> Prediction {
+        Prediction {
+            t0: t,
+            icp0: icp,
+            cop: cop_in_disk(icp, self.support, self.w),
+        }
+    }
+
+    fn record(&mut self, t: f64) {
+        if !self.opts.record {
+            return;
+        }
+        let icp = self.lipm.icp(self.omega0);
+        let (left, right) = match self.support_side {
+            Side::Right => (self.swing, self.support),
+            Side::Left => (self.support, self.swing),
+        };
+        self.res.trace.push(Sample {
+            t,
+            com: self.lipm.com,
+            com_vel: self.lipm.vel,
+            icp,
+            cop: cop_in_disk(icp, self.support, self.w),
+            support: self.support_side,
+            left,
+            right,
+        });
+    }
+
+    /// Checks a landing point; returns the step duration from `from` (eq. 7).
+    fn check_landing(&mut self, landing: [f64; 2], from: [f64; 2]) -> Option<f64> {
+        let frame = omnicap_control::SupportFrame {
+            origin_world: self.support,
+            side: self.support_side,
+        };
+        let u = frame.support_from_world(landing);
+        if !landing.iter().all(|v| v.is_finite()) || !in_fan(self.model, u) {
+            tracing::debug!(?landing, "landing outside the admissible fan");
+            self.res.failure = Some(Failure::LeftFan);
+            return None;
+        }
+        let tau = self
+            .model
+            .step_duration_xy(frame.support_from_world(from), u);
+        Some(tau)
+    }
+
+    /// Control with no step under way. Returns false when the run failed.
+    fn control_idle(&mut self, t: f64, icp: [f64; 2], at_touchdown: bool) -> bool {
+        let plan = self.ctl.plan(&self.situation(icp, self.swing));
+        let reason = if at_touchdown {
+            PlanReason::Touchdown
+        } else {
+            PlanReason::Standing
+        };
+        let Some(landing) = plan.landing_world else {
+            if dist(icp, self.support) < self.w {
+                if self.res.capture_time_s.is_none() {
+                    self.res.capture_time_s = Some(t);
+                }
+            } else {
+                self.res.capture_time_s = None;
+            }
+            return true;
+        };
+        self.res.capture_time_s = None;
+        if self.res.steps >= self.opts.max_steps as usize {
+            self.res.failure = Some(Failure::TooManySteps);
+            return false;
+        }
+        let Some(tau) = self.check_landing(landing, self.swing) else {
+            return false;
+        };
+        if self.res.predicted_steps.is_none()
+            && !self.res.plans.iter().any(|p| p.landing_world.is_some())
+        {
+            self.res.predicted_steps = plan.predicted_steps;
+        }
+        self.res.plans.push(PlanRecord {
+            time_s: t,
+            reason,
+            foot: self.swing_side(),
+            nominal_world: self.init.nominal(self.swing_side()),
+            landing_world: Some(landing),
+            step_duration_s: Some(tau),
+            predicted_steps: plan.predicted_steps,
+        });
+        self.step = Some(ActiveStep {
+            lift_time: t,
+            lift_pos: self.swing,
+            cubic: SwingCubic {
+                t0: t,
+                duration: tau,
+                from: self.swing,
+                from_vel: [0.0, 0.0],
+                to: landing,
+            },
+            prediction: self.prediction(t, icp),
+        });
+        true
+    }
+
+    /// Control during a step. Returns false when the run failed.
+    fn control_swing(&mut self, t: f64, icp: [f64; 2], st: ActiveStep) -> bool {
+        let p = st.prediction;
+        let predicted = icp_after(p.icp0, p.cop, self.omega0, t - p.t0);
+        if dist(icp, predicted) <= self.opts.replan_tolerance_m {
+            return true;
+        }
+        self.res.replans += 1;
+        let elapsed = t - st.lift_time;
+        let icp_virtual = if dist(icp, self.support) > self.w {
+            let cop = cop_in_disk(icp, self.support, self.w);
+            icp_after(icp, cop, self.omega0, -elapsed)
+        } else {
+            icp
+        };
+        let plan = self.ctl.plan(&self.situation(icp_virtual, st.lift_pos));
+        tracing::debug!(
+            t,
+            ?icp,
+            ?predicted,
+            ?plan,
+            "disturbance during a step: re-plan"
+        );
+        let Some(landing) = plan.landing_world else {
+            self.res.plans.push(PlanRecord {
+                time_s: t,
+                reason: PlanReason::Disturbance,
+                foot: self.swing_side(),
+                nominal_world: self.init.nominal(self.swing_side()),
+                landing_world: None,
+                step_duration_s: None,
+                predicted_steps: plan.predicted_steps,
+            });
+            self.step = None;
+            self.swing_vel = [0.0, 0.0];
+            return true;
+        };
+        let Some(tau) = self.check_landing(landing, st.lift_pos) else {
+            return false;
+        };
+        let remaining = (tau - elapsed).max(self.opts.control_period_s);
+        self.res.plans.push(PlanRecord {
+            time_s: t,
+            reason: PlanReason::Disturbance,
+            foot: self.swing_side(),
+            nominal_world: self.init.nominal(self.swing_side()),
+            landing_world: Some(landing),
+            step_duration_s: Some(elapsed + remaining),
+            predicted_steps: plan.predicted_steps,
+        });
+        self.step = Some(ActiveStep {
+            lift_time: st.lift_time,
+            lift_pos: st.lift_pos,
+            cubic: SwingCubic {
+                t0: t,
+                duration: remaining,
+                from: self.swing,
+                from_vel: self.swing_vel,
+                to: landing,
+            },
+            prediction: self.prediction(t, icp),
+        });
+        true
+    }
+
+    fn run(mut self, imps: &[Impulse]) -> SimResult {
+        let h = self.opts.control_period_s;
+        let mut t = 0.0f64;
+        let mut k: u64 = 0;
+        let mut next_imp = 0usize;
+        let mut at_touchdown = false;
+        self.record(t);
+        loop {
+            while let Some(imp) = imps.get(next_imp).filter(|i| i.time_s <= t + EPS_T) {
+                self.lipm.vel[0] += imp.delta_velocity_mps[0];
+                self.lipm.vel[1] += imp.delta_velocity_mps[1];
+                next_imp += 1;
+            }
+            let icp = self.lipm.icp(self.omega0);
+            if dist(icp, self.support) > self.opts.fall_icp_m {
+                self.res.failure = Some(Failure::Fell);
+                break;
+            }
+            let ok = match self.step {
+                None => self.control_idle(t, icp, at_touchdown),
+                Some(st) => self.control_swing(t, icp, st),
+            };
+            at_touchdown = false;
+            if !ok {
+                break;
+            }
+            if self.step.is_none()
+                && next_imp == imps.len()
+                && self
+                    .res
+                    .capture_time_s
+                    .is_some_and(|c| t - c >= self.opts.settle_s - EPS_T)
+            {
+                break;
+            }
+            if t >= self.opts.duration_s - EPS_T {
+                break;
+            }
+            // Integrate to the next control instant.
+            let t_b = (k + 1) as f64 * h;
+            let touchdown = self
+                .step
+                .map(|s| s.cubic.t_end())
+                .filter(|&te| te <= t_b + EPS_T);
+            let t_end = match touchdown {
+                Some(te) if te < t_b - EPS_T => te.max(t),
+                _ => t_b,
+            };
+            let cop = cop_in_disk(icp, self.support, self.w);
+            self.lipm = self.lipm.advance(cop, self.omega0, t_end - t);
+            if let Some(st) = &self.step {
+                self.swing = st.cubic.position(t_end);
+                self.swing_vel = st.cubic.velocity(t_end);
+            }
+            if touchdown.is_some()
+                && let Some(st) = self.step.take()
+            {
+                let landing = st.cubic.to;
+                self.swing = self.support;
+                self.swing_vel = [0.0, 0.0];
+                self.support = landing;
+                self.support_side = self.support_side.other();
+                self.res.steps += 1;
+                self.res.support_exchanges_s.push(t_end);
+                self.res.landings.push(landing);
+                self.res.landing_feet.push(self.support_side);
+                self.res.step_durations_s.push(t_end - st.lift_time);
+                at_touchdown = true;
+            }
+            if t_end >= t_b - EPS_T {
+                k += 1;
+                t = t_b;
+            } else {
+                t = t_end;
+            }
+            self.record(t);
+        }
+        let icp = self.lipm.icp(self.omega0);
+        self.res.end_time_s = t;
+        self.res.final_state = self.lipm;
+        self.res.final_icp = icp;
+        self.res.final_support = (self.support_side, self.support);
+        if self.res.failure.is_none() && (self.step.is_some() || self.res.capture_time_s.is_none())
+        {
+            self.res.failure = Some(Failure::NotCapturedInTime);
+        }
+        if self.res.failure.is_some() {
+            self.res.capture_time_s = None;
+        }
+        self.res.captured = self.res.failure.is_none();
+        self.res
+    }
+}
