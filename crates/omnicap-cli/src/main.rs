@@ -2,6 +2,7 @@
 //! robots, from the command line.
 
 mod bench;
+mod figures;
 mod query;
 mod robot;
 mod solve;
@@ -73,6 +74,17 @@ enum Command {
     },
     /// One fall-avoidance decision for a world-frame situation.
     Query(query::QueryArgs),
+    /// The conventional analysis (eq. 29): radii r_N, r_inf, the ICP at touchdown.
+    Conventional(figures::ConventionalArgs),
+    /// Draw one figure (PNG or SVG): capture regions, conventional regions, basin map.
+    Plot {
+        #[command(subcommand)]
+        what: figures::PlotCommand,
+    },
+    /// Regenerate the paper's Fig. 4 and Fig. 5, a basin map and a report with the comparison.
+    Figures(figures::FiguresArgs),
+    /// Do the claims "N steps suffice" hold? omnicap vs the conventional analysis, rolled out exactly.
+    Compare(figures::CompareArgs),
     /// Benchmarks (medians of several runs).
     Bench {
         #[command(subcommand)]
@@ -130,6 +142,10 @@ fn run(command: Command) -> Result<()> {
             }
         }
         Command::Query(args) => query::run(&args),
+        Command::Conventional(args) => figures::conventional(&args),
+        Command::Plot { what } => figures::plot(&what),
+        Command::Figures(args) => figures::figures(&args),
+        Command::Compare(args) => figures::compare(&args),
         Command::Bench { what } => bench::run(what),
     }
 }

@@ -1,0 +1,40 @@
+//! # omnicap-study
+//!
+//! The case studies of the paper's Section VI, as library code that the CLI
+//! (`omnicap figures`, `omnicap compare`) and the tests share:
+//!
+//! * [`conventional_plan`]: what the conventional analysis (model.md
+//!   section 8, eq. 29) says at one state: the ICP at touchdown after the
+//!   constant step time, the nearest admissible landing and the claimed N;
+//! * [`cases`]: the three Fig. 4 states, found in the solved basin by
+//!   documented criteria rather than picked by hand;
+//! * [`compare()`]: how often each method's claim "N steps suffice" holds
+//!   when the steps it implies are rolled forward with the exact step map.
+//!
+//! Everything is deterministic (integer tallies, fixed orders), whatever the
+//! number of threads.
+//!
+//! ```
+//! use omnicap_core::{Config, Problem, SolveOptions, solve};
+//! use omnicap_study::{CompareOptions, compare};
+//! let mut config = Config::nao_paper();
+//! config.analysis.grid = 6;
+//! let problem = Problem::new(&config).unwrap();
+//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let c = compare(&problem, &basin.levels, &CompareOptions::default(), &|_, _| {}).unwrap();
+//! for m in &c.methods {
+//!     assert_eq!(m.total.made, m.total.held + m.total.failed);
+//! }
+//! ```
+
+pub mod cases;
+pub mod compare;
+pub mod plan;
+
+pub use cases::{Fig4Case, fig4_cases, region_sizes};
+pub use compare::{
+    ClaimCounts, CompareOptions, Comparison, Failure, MethodKind, MethodReport, PAPER_TAU_S, PerN,
+    Population, Reference, Rollout, StudyError, compare, conventional_rollout, omnicap_rollout,
+    population_states,
+};
+pub use plan::{ConventionalPlan, conventional_plan, nearest_admissible};
