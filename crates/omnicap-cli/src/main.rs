@@ -5,6 +5,7 @@ mod bench;
 mod figures;
 mod query;
 mod robot;
+mod sim;
 mod solve;
 
 use std::path::PathBuf;
@@ -85,6 +86,12 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Do the claims "N steps suffice" hold? omnicap vs the conventional analysis, rolled out exactly.
     Compare(figures::CompareArgs),
+    /// Simulate a push recovery with a controller in the loop (paper Fig. 6).
+    Simulate(sim::SimulateArgs),
+    /// Push sweep: the largest recoverable push per direction, four controllers.
+    Sweep(sim::SweepArgs),
+    /// Predicted against simulated step counts over random capturable states.
+    PredictCheck(sim::CheckArgs),
     /// Benchmarks (medians of several runs).
     Bench {
         #[command(subcommand)]
@@ -146,6 +153,9 @@ fn run(command: Command) -> Result<()> {
         Command::Plot { what } => figures::plot(&what),
         Command::Figures(args) => figures::figures(&args),
         Command::Compare(args) => figures::compare(&args),
+        Command::Simulate(args) => sim::run_simulate(&args),
+        Command::Sweep(args) => sim::run_sweep(&args),
+        Command::PredictCheck(args) => sim::run_check(&args),
         Command::Bench { what } => bench::run(what),
     }
 }

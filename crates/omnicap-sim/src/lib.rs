@@ -38,9 +38,11 @@ pub mod scenario;
 pub mod sim;
 pub mod sweep;
 
+pub use check::{CheckOptions, CheckReport, prediction_check};
 pub use controllers::{
     ConventionalStepper, OmnicapStepper, OneStepStepper, Plan, StepController, clip_to_fan,
 };
 pub use error::{Result, SimError};
 pub use scenario::{BUILTIN_SCENARIOS, Scenario};
 pub use sim::{Failure, Impulse, InitialState, PlanReason, SimOptions, SimResult, simulate};
+pub use sweep::{SweepOptions, SweepReport, push_sweep};

@@ -1,1 +1,477 @@
-//! placeholder
+//! Figures of simulations and sweeps, as SVG text and PNG bytes, with the
+//! embedded DejaVu Sans of omnicap-plot (so output does not depend on the
+//! machine's fonts):
+//!
+//! * [`feet`]: x and y of both feet over time, support exchanges marked
+//!   (paper Fig. 6a);
+//! * [`top_view`]: CoM and ICP paths with the nominal (reference), modified
+//!   (planned) and actual footprints and the initial swing foot (Fig. 6b);
+//! * [`sweep_polar`]: the largest recoverable push per direction and
+//!   controller, in m/s and over sqrt(g z0).
+
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+
+use crate::sim::{InitialState, SimResult};
+use crate::sweep::SweepReport;
+use crate::{Result, SimError};
+
+/// Font family of all text (the embedded DejaVu Sans).
+const FONT: &str = "sans-serif";
+static FONT_BYTES: &[u8] = include_bytes!("../../omnicap-plot/assets/DejaVuSans.ttf");
+
+const BLUE: RGBColor = RGBColor(0, 114, 178);
+const VERMILLION: RGBColor = RGBColor(213, 94, 0);
+const GREEN: RGBColor = RGBColor(0, 158, 115);
+const PURPLE: RGBColor = RGBColor(204, 121, 167);
+const ORANGE: RGBColor = RGBColor(230, 159, 0);
+const GRAY: RGBColor = RGBColor(150, 150, 150);
+const PALETTE: [RGBColor; 6] = [BLUE, VERMILLION, GREEN, PURPLE, ORANGE, BLACK];
+
+/// A rendered figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rendered {
+    /// SVG document.
+    pub svg: String,
+    /// PNG file bytes (8-bit RGB).
+    pub png: Vec<u8>,
+}
+
+fn ensure_font() -> Result<()> {
+    static OK: OnceLock<bool> = OnceLock::new();
+    if *OK.get_or_init(|| register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()) {
+        Ok(())
+    } else {
+        Err(SimError::Plot(
+            "the embedded font could not be registered".into(),
+        ))
+    }
+}
+
+trait Fail<T> {
+    fn plot(self) -> Result<T>;
+}
+impl<T, E: std::fmt::Display> Fail<T> for std::result::Result<T, E> {
+    fn plot(self) -> Result<T> {
+        self.map_err(|e| SimError::Plot(e.to_string()))
+    }
+}
+
+trait Draw {
+    fn size(&self) -> (u32, u32);
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>;
+}
+
+fn render<F: Draw>(f: &F) -> Result<Rendered> {
+    ensure_font()?;
+    let (w, h) = f.size();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).plot()?;
+        f.draw(&root)?;
+        root.present().plot()?;
+    }
+    let mut pixels = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
+            &mut pixels,
+            (w, h),
+        )
+        .plot()?
+        .into_drawing_area();
+        root.fill(&WHITE).plot()?;
+        f.draw(&root)?;
+        root.present().plot()?;
+    }
+    let mut png = Vec::new();
+    {
+        let mut enc = ::png::Encoder::new(&mut png, w, h);
+        enc.set_color(::png::ColorType::Rgb);
+        enc.set_depth(::png::BitDepth::Eight);
+        let mut writer = enc.write_header().plot()?;
+        writer.write_image_data(&pixels).plot()?;
+        writer.finish().plot()?;
+    }
+    Ok(Rendered { svg, png })
+}
+
+fn circle_points(c: [f64; 2], r: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|i| {
+            let a = f64::from(i) * std::f64::consts::TAU / 72.0;
+            (c[0] + r * a.cos(), c[1] + r * a.sin())
+        })
+        .collect()
+}
+
+/// Ranges of `[x0, x1] x [y0, y1]`, padded, widened so that a metre has the
+/// same length on both axes in a plot area of `pw x ph` pixels.
+fn equal_aspect(mut b: [f64; 4], pw: f64, ph: f64) -> [f64; 4] {
+    let span = (b[1] - b[0]).max(b[3] - b[2]).max(1e-3);
+    let pad = 0.08 * span;
+    b = [b[0] - pad, b[1] + pad, b[2] - pad, b[3] + pad];
+    let scale = ((b[1] - b[0]) / pw).max((b[3] - b[2]) / ph);
+    let (cx, cy) = ((b[0] + b[1]) / 2.0, (b[2] + b[3]) / 2.0);
+    [
+        cx - scale * pw / 2.0,
+        cx + scale * pw / 2.0,
+        cy - scale * ph / 2.0,
+        cy + scale * ph / 2.0,
+    ]
+}
+
+struct Feet<'a> {
+    r: &'a SimResult,
+    title: String,
+}
+
+impl Draw for Feet<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1100, 800)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let tr = &self.r.trace;
+        if tr.is_empty() {
+            return Err(SimError::Plot(
+                "no samples recorded (record = false)".into(),
+            ));
+        }
+        let body = root.titled(&self.title, (FONT, 26)).plot()?;
+        let areas = body.split_evenly((2, 1));
+        let t_end = tr.last().map_or(1.0, |s| s.t).max(1e-3);
+        for (k, area) in areas.iter().enumerate() {
+            let axis = if k == 0 { "x" } else { "y" };
+            let vals = tr.iter().flat_map(|s| [s.left[k], s.right[k]]);
+            let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+            let pad = ((hi - lo) * 0.1).max(0.01);
+            let mut chart = ChartBuilder::on(area)
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
+                .plot()?;
+            chart
+                .configure_mesh()
+                .x_desc("time t [s]")
+                .y_desc(format!("foot {axis} [m]"))
+                .label_style((FONT, 16))
+                .axis_desc_style((FONT, 18))
+                .light_line_style(RGBColor(240, 240, 240))
+                .draw()
+                .plot()?;
+            for (i, &te) in self.r.support_exchanges_s.iter().enumerate() {
+                let s = chart
+                    .draw_series(DashedLineSeries::new(
+                        [(te, lo - pad), (te, hi + pad)],
+                        6,
+                        4,
+                        GRAY.stroke_width(1),
+                    ))
+                    .plot()?;
+                if i == 0 && k == 0 {
+                    s.label("support exchange").legend(|(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], GRAY.stroke_width(1))
+                    });
+                }
+            }
+            for (name, color, pick) in [
+                ("left foot", BLUE, 0usize),
+                ("right foot", VERMILLION, 1usize),
+            ] {
+                let pts = tr.iter().map(|s| {
+                    let p = if pick == 0 { s.left } else { s.right };
+                    (s.t, p[k])
+                });
+                let s = chart
+                    .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                    .plot()?;
+                if k == 0 {
+                    s.label(name).legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+            }
+            if k == 0 {
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.9))
+                    .border_style(BLACK)
+                    .label_font((FONT, 16))
+                    .position(SeriesLabelPosition::UpperRight)
+                    .draw()
+                    .plot()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Foot trajectories over time (needs a result recorded with `record = true`).
+pub fn feet(r: &SimResult, title: &str) -> Result<Rendered> {
+    render(&Feet {
+        r,
+        title: title.to_string(),
+    })
+}
+
+struct TopView<'a> {
+    r: &'a SimResult,
+    init: &'a InitialState,
+    w: f64,
+    title: String,
+}
+
+impl Draw for TopView<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 900)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let r = self.r;
+        let tr = &r.trace;
+        if tr.is_empty() {
+            return Err(SimError::Plot(
+                "no samples recorded (record = false)".into(),
+            ));
+        }
+        let w = self.w;
+        let mut actual = vec![self.init.support_world];
+        actual.extend(r.landings.iter().copied());
+        let nominal: Vec<[f64; 2]> = r.plans.iter().map(|p| p.nominal_world).collect();
+        let modified: Vec<[f64; 2]> = r.plans.iter().filter_map(|p| p.landing_world).collect();
+        let mut b = [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mut grow = |p: [f64; 2], pad: f64| {
+            b[0] = b[0].min(p[0] - pad);
+            b[1] = b[1].max(p[0] + pad);
+            b[2] = b[2].min(p[1] - pad);
+            b[3] = b[3].max(p[1] + pad);
+        };
+        for s in tr {
+            grow(s.com, 0.0);
+            grow(s.icp, 0.0);
+        }
+        for p in actual.iter().chain(&nominal).chain(&modified) {
+            grow(*p, w);
+        }
+        grow(self.init.swing_world, w);
+        let (width, height) = self.size();
+        let (x_lab, y_lab, margin, title_h) = (50u32, 75u32, 15u32, 40u32);
+        let pw = f64::from(width - y_lab - 2 * margin);
+        let ph = f64::from(height - x_lab - 2 * margin - title_h);
+        let [x0, x1, y0, y1] = equal_aspect(b, pw, ph);
+        let body = root.titled(&self.title, (FONT, 26)).plot()?;
+        let mut chart = ChartBuilder::on(&body)
+            .margin(margin)
+            .x_label_area_size(x_lab)
+            .y_label_area_size(y_lab)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .plot()?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m]")
+            .y_desc("y [m]")
+            .label_style((FONT, 16))
+            .axis_desc_style((FONT, 18))
+            .light_line_style(RGBColor(240, 240, 240))
+            .draw()
+            .plot()?;
+        let legend_line = |c: RGBColor, wd: u32| {
+            move |(x, y): (i32, i32)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(wd))
+        };
+        // actual footprints: gray disks
+        for (i, p) in actual.iter().enumerate() {
+            let s = chart
+                .draw_series(std::iter::once(Polygon::new(
+                    circle_points(*p, w),
+                    GRAY.mix(0.55).filled(),
+                )))
+                .plot()?;
+            if i == 0 {
+                s.label("actual footprint")
+                    .legend(|(x, y)| Circle::new((x + 10, y), 7, GRAY.mix(0.55).filled()));
+            }
+        }
+        // nominal (reference) footprints: white circles
+        for (i, p) in nominal.iter().enumerate() {
+            let s = chart
+                .draw_series(LineSeries::new(circle_points(*p, w), BLACK.stroke_width(1)))
+                .plot()?;
+            if i == 0 {
+                s.label("nominal (reference) footprint")
+                    .legend(|(x, y)| Circle::new((x + 10, y), 7, BLACK.stroke_width(1)));
+            }
+        }
+        // modified (planned) footprints: dashed circles
+        for (i, p) in modified.iter().enumerate() {
+            let s = chart
+                .draw_series(DashedLineSeries::new(
+                    circle_points(*p, w),
+                    5,
+                    4,
+                    BLACK.stroke_width(2),
+                ))
+                .plot()?;
+            if i == 0 {
+                s.label("modified (planned) footprint")
+                    .legend(|(x, y)| PathElement::new([(x, y), (x + 6, y)], BLACK.stroke_width(2)));
+            }
+        }
+        chart
+            .draw_series(LineSeries::new(
+                tr.iter().map(|s| (s.com[0], s.com[1])),
+                BLUE.stroke_width(2),
+            ))
+            .plot()?
+            .label("CoM path")
+            .legend(legend_line(BLUE, 2));
+        chart
+            .draw_series(LineSeries::new(
+                tr.iter().map(|s| (s.icp[0], s.icp[1])),
+                ORANGE.stroke_width(2),
+            ))
+            .plot()?
+            .label("ICP path")
+            .legend(legend_line(ORANGE, 2));
+        let sw = self.init.swing_world;
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                (sw[0], sw[1]),
+                8,
+                BLACK.stroke_width(2),
+            )))
+            .plot()?
+            .label("initial swing foot")
+            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font((FONT, 16))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .plot()?;
+        Ok(())
+    }
+}
+
+/// Top view of the CoM and ICP paths and the footprints (foot radius `w`, m).
+pub fn top_view(r: &SimResult, init: &InitialState, w: f64, title: &str) -> Result<Rendered> {
+    render(&TopView {
+        r,
+        init,
+        w,
+        title: title.to_string(),
+    })
+}
+
+struct Polar<'a> {
+    rep: &'a SweepReport,
+    title: String,
+}
+
+impl Draw for Polar<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 1000)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let rep = self.rep;
+        let r_max = rep
+            .controllers
+            .iter()
+            .flat_map(|c| &c.rows)
+            .map(|r| r.max_dv_mps)
+            .fold(0.1f64, f64::max);
+        let ring = if r_max > 1.0 { 0.25 } else { 0.1 };
+        let lim = (r_max / ring).ceil() * ring * 1.12;
+        let body = root.titled(&self.title, (FONT, 26)).plot()?;
+        let mut chart = ChartBuilder::on(&body)
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-lim..lim, -lim..lim)
+            .plot()?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("push dv_x [m/s]")
+            .y_desc("push dv_y [m/s]")
+            .label_style((FONT, 16))
+            .axis_desc_style((FONT, 18))
+            .draw()
+            .plot()?;
+        let light = RGBColor(215, 215, 215);
+        let mut k = 1;
+        while f64::from(k) * ring < lim {
+            let rr = f64::from(k) * ring;
+            chart
+                .draw_series(LineSeries::new(circle_points([0.0, 0.0], rr), light))
+                .plot()?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{rr:.2} m/s ({:.3})", rr / rep.sqrt_g_z0_mps),
+                    (rr * 0.2588, rr * 0.9659), // at 75 deg
+                    (FONT, 14).into_font().color(&RGBColor(110, 110, 110)),
+                )))
+                .plot()?;
+            k += 1;
+        }
+        for a in (0..360).step_by(30) {
+            let (s, c) = f64::from(a).to_radians().sin_cos();
+            chart
+                .draw_series(LineSeries::new([(0.0, 0.0), (lim * c, lim * s)], light))
+                .plot()?;
+        }
+        for (i, c) in rep.controllers.iter().enumerate() {
+            let color = PALETTE[i % PALETTE.len()];
+            let mut pts: Vec<(f64, f64)> = c
+                .rows
+                .iter()
+                .map(|r| {
+                    let (s, co) = r.direction_deg.to_radians().sin_cos();
+                    (r.max_dv_mps * co, r.max_dv_mps * s)
+                })
+                .collect();
+            if let Some(&p) = pts.first() {
+                pts.push(p);
+            }
+            chart
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                .plot()?
+                .label(format!("{} (mean {:.3} m/s)", c.controller, c.mean_dv_mps))
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .plot()?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font((FONT, 16))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .plot()?;
+        Ok(())
+    }
+}
+
+/// Polar plot of a push sweep: recoverable dv per direction per controller
+/// (rings labelled in m/s and, in brackets, over sqrt(g z0)).
+pub fn sweep_polar(rep: &SweepReport, title: &str) -> Result<Rendered> {
+    render(&Polar {
+        rep,
+        title: title.to_string(),
+    })
+}

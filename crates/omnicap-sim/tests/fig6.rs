@@ -196,3 +196,19 @@ fn a_push_during_a_step_triggers_one_replan() {
     assert_eq!(q.replans, 0);
     assert_eq!(q.steps, 2);
 }
+
+#[test]
+fn fig6_figures_render() {
+    let ctl = omnicap(20, Lookup::Exact);
+    let mut s = Scenario::fig6();
+    s.sim.record = true;
+    let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();
+    assert!(!r.trace.is_empty());
+    let feet = omnicap_sim::plot::feet(&r, "feet").unwrap();
+    let top = omnicap_sim::plot::top_view(&r, &s.initial, 0.04, "top").unwrap();
+    for f in [&feet, &top] {
+        assert!(f.svg.contains("<svg") && f.svg.contains("[m]"));
+        assert!(f.png.starts_with(b"\x89PNG"));
+    }
+    assert!(feet.svg.contains("left foot") && top.svg.contains("ICP path"));
+}

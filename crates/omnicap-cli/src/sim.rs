@@ -1,0 +1,437 @@
+//! `omnicap simulate`, `omnicap sweep` and `omnicap predict-check`: the
+//! push-recovery simulator of omnicap-sim from the command line.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use omnicap_control::{Controller, ControllerOptions, Lookup};
+use omnicap_io::Database;
+use omnicap_sim::{
+    CheckOptions, ConventionalStepper, OmnicapStepper, OneStepStepper, Scenario, StepController,
+    SweepOptions, plot, prediction_check, push_sweep, simulate,
+};
+use serde_json::json;
+
+use crate::query::DbArgs;
+
+fn parse_lookup(s: &str) -> Result<Lookup, String> {
+    s.parse()
+}
+
+/// The paper's Fig. 6 timings (Sec. VI-C), for comparison.
+const PAPER_EXCHANGES_S: [f64; 2] = [0.16, 0.37];
+const PAPER_STEP_DURATIONS_S: [f64; 2] = [0.16, 0.21];
+
+/// `omnicap simulate` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// Built-in scenario (fig6, fig6-mirrored) or a scenario TOML file
+    /// (see crates/omnicap-sim/src/scenario.rs and scenarios/).
+    #[arg(long, default_value = "fig6", value_name = "NAME|FILE")]
+    pub scenario: String,
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The controller in the loop.
+    #[arg(long, default_value = "omnicap", value_parser = clap::builder::PossibleValuesParser::new(["omnicap", "conventional", "one-step"]))]
+    pub controller: String,
+    /// omnicap state lookup: the true state, or the paper's nearest grid state (eq. 28).
+    #[arg(long, default_value = "exact", value_parser = parse_lookup)]
+    pub lookup: Lookup,
+    /// omnicap candidate refinement per axis.
+    #[arg(long, default_value_t = 1)]
+    pub refine: u32,
+    /// Assumed step time of the conventional stepper [s].
+    #[arg(long, default_value_t = 0.32)]
+    pub tau_s: f64,
+    /// Write the foot-trajectory and top-view figures (SVG and PNG) here.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `omnicap sweep` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// Number of push directions (every 360/N degrees from +x).
+    #[arg(long, default_value_t = 24)]
+    pub directions: u32,
+    /// Bisection resolution [m/s].
+    #[arg(long, default_value_t = 0.005)]
+    pub tolerance: f64,
+    /// Upper end of the bisection bracket [m/s].
+    #[arg(long, default_value_t = 1.5)]
+    pub max_dv: f64,
+    /// Step of the coarse monotonicity scan [m/s] (0: no scan).
+    #[arg(long, default_value_t = 0.02)]
+    pub scan_step: f64,
+    /// Assumed step time of the conventional stepper [s].
+    #[arg(long, default_value_t = 0.32)]
+    pub tau_s: f64,
+    /// omnicap candidate refinement per axis.
+    #[arg(long, default_value_t = 1)]
+    pub refine: u32,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Write the polar plot (SVG and PNG) here.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `omnicap predict-check` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// omnicap state lookup.
+    #[arg(long, default_value = "exact", value_parser = parse_lookup)]
+    pub lookup: Lookup,
+    /// omnicap candidate refinement per axis.
+    #[arg(long, default_value_t = 1)]
+    pub refine: u32,
+    /// Number of capturable random states.
+    #[arg(long, default_value_t = 2000)]
+    pub samples: usize,
+    /// Seed of the random states.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn omnicap(db: &Database, lookup: Lookup, refine: u32) -> Result<OmnicapStepper> {
+    Ok(OmnicapStepper::new(Controller::new(
+        db.problem()?,
+        db.basin.levels.clone(),
+        ControllerOptions { lookup, refine },
+    )?))
+}
+
+fn load_scenario(spec: &str) -> Result<Scenario> {
+    if let Some(s) = Scenario::builtin(spec) {
+        return Ok(s);
+    }
+    let path = Path::new(spec);
+    anyhow::ensure!(
+        path.exists(),
+        "no built-in scenario {spec:?} (built in: {}) and no such file",
+        omnicap_sim::BUILTIN_SCENARIOS.join(", ")
+    );
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    Scenario::from_toml(&text).with_context(|| format!("in {}", path.display()))
+}
+
+fn write_figure(dir: &Path, stem: &str, fig: &plot::Rendered) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let svg = dir.join(format!("{stem}.svg"));
+    let png = dir.join(format!("{stem}.png"));
+    std::fs::write(&svg, &fig.svg).with_context(|| format!("writing {}", svg.display()))?;
+    std::fs::write(&png, &fig.png).with_context(|| format!("writing {}", png.display()))?;
+    Ok(vec![svg, png])
+}
+
+fn fmt_points(p: &[[f64; 2]]) -> String {
+    p.iter()
+        .map(|q| format!("({:.4}, {:.4})", q[0], q[1]))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn fmt_times(t: &[f64]) -> String {
+    t.iter()
+        .map(|v| format!("{v:.3}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `omnicap simulate`.
+pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
+    let mut scenario = load_scenario(&args.scenario)?;
+    scenario.sim.record = true;
+    let db = args.db.database(args.json)?;
+    let problem = db.problem()?;
+    let model = problem.model().clone();
+    let ctl: Box<dyn StepController> = match args.controller.as_str() {
+        "conventional" => Box::new(ConventionalStepper::new(model.clone(), args.tau_s)?),
+        "one-step" => Box::new(OneStepStepper::new(model.clone())),
+        _ => Box::new(omnicap(&db, args.lookup, args.refine)?),
+    };
+    let r = simulate(
+        ctl.as_ref(),
+        &scenario.initial,
+        &scenario.impulses,
+        &scenario.sim,
+    )?;
+    let mut plots = Vec::new();
+    if let Some(dir) = &args.plot {
+        let title = format!("{}: {}", scenario.name, r.controller);
+        let feet = plot::feet(&r, &format!("Foot trajectories, {title}"))?;
+        plots.extend(write_figure(
+            dir,
+            &format!("{}-feet", scenario.name),
+            &feet,
+        )?);
+        let top = plot::top_view(
+            &r,
+            &scenario.initial,
+            model.foot_radius_m(),
+            &format!("Top view, {title}"),
+        )?;
+        plots.extend(write_figure(dir, &format!("{}-top", scenario.name), &top)?);
+    }
+    let paper = (scenario.name == "fig6").then(|| {
+        json!({
+            "support_exchanges_s": PAPER_EXCHANGES_S,
+            "step_durations_s": PAPER_STEP_DURATIONS_S,
+            "predicted_steps": 2,
+        })
+    });
+    if args.json {
+        return crate::print_json(&json!({
+            "scenario": scenario.name,
+            "description": scenario.description,
+            "controller": r.controller,
+            "grid": problem.grid().m(),
+            "captured": r.captured,
+            "failure": r.failure,
+            "steps": r.steps,
+            "predicted_steps": r.predicted_steps,
+            "support_exchanges_s": r.support_exchanges_s,
+            "step_durations_s": r.step_durations_s,
+            "landings": r.landings,
+            "landing_feet": r.landing_feet,
+            "plans": r.plans,
+            "replans": r.replans,
+            "capture_time_s": r.capture_time_s,
+            "end_time_s": r.end_time_s,
+            "final_icp": r.final_icp,
+            "final_support": r.final_support,
+            "impulses": scenario.impulses,
+            "initial": scenario.initial,
+            "sim": scenario.sim,
+            "paper": paper,
+            "plots": plots,
+        }));
+    }
+    println!(
+        "{} ({}), controller {}, M = {}",
+        scenario.name,
+        scenario.description,
+        r.controller,
+        problem.grid().m()
+    );
+    for imp in &scenario.impulses {
+        println!(
+            "  push at {:.3} s: dv = ({:.4}, {:.4}) m/s",
+            imp.time_s, imp.delta_velocity_mps[0], imp.delta_velocity_mps[1]
+        );
+    }
+    match r.predicted_steps {
+        Some(n) => println!("  predicted at the push: {n} steps"),
+        None => println!("  predicted at the push: (no prediction)"),
+    }
+    println!(
+        "  {}: {} steps, support exchanges at [{}] s, step durations [{}] s",
+        if r.captured {
+            "captured".to_string()
+        } else {
+            format!("NOT captured ({:?})", r.failure)
+        },
+        r.steps,
+        fmt_times(&r.support_exchanges_s),
+        fmt_times(&r.step_durations_s)
+    );
+    println!("  landings: {}", fmt_points(&r.landings));
+    if r.replans > 0 {
+        println!("  re-plans after unforeseen disturbances: {}", r.replans);
+    }
+    if paper.is_some() {
+        println!(
+            "  paper (Choreonoid): exchanges at [{}] s, step durations [{}] s",
+            fmt_times(&PAPER_EXCHANGES_S),
+            fmt_times(&PAPER_STEP_DURATIONS_S)
+        );
+    }
+    for p in &plots {
+        println!("  wrote {}", p.display());
+    }
+    Ok(())
+}
+
+/// `omnicap sweep`.
+pub fn run_sweep(args: &SweepArgs) -> Result<()> {
+    let db = args.db.database(args.json)?;
+    let problem = db.problem()?;
+    let model = problem.model().clone();
+    let exact = omnicap(&db, Lookup::Exact, args.refine)?;
+    let grid = omnicap(&db, Lookup::NearestGrid, args.refine)?;
+    let conv = ConventionalStepper::new(model.clone(), args.tau_s)?;
+    let one = OneStepStepper::new(model);
+    let controllers: [&dyn StepController; 4] = [&exact, &grid, &conv, &one];
+    let opts = SweepOptions {
+        directions: args.directions,
+        tolerance_mps: args.tolerance,
+        max_dv_mps: args.max_dv,
+        scan_step_mps: args.scan_step,
+        threads: args.threads,
+        ..SweepOptions::default()
+    };
+    let total = controllers.len() as u64 * u64::from(args.directions);
+    let bar = if args.json {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "sweep [{bar:32}] {pos}/{len} directions x controllers ({elapsed})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    let start = std::time::Instant::now();
+    let initial = omnicap_sim::InitialState::fig6();
+    let rep = push_sweep(&initial, &controllers, &opts, &|done, _| {
+        bar.set_position(done as u64)
+    })?;
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    tracing::info!(seconds, simulations = rep.simulations, "sweep done");
+    let mut plots = Vec::new();
+    if let Some(dir) = &args.plot {
+        let fig = plot::sweep_polar(
+            &rep,
+            &format!(
+                "Largest recoverable push from the Fig. 6 posture (M = {})",
+                problem.grid().m()
+            ),
+        )?;
+        plots.extend(write_figure(dir, "sweep-polar", &fig)?);
+    }
+    if args.json {
+        return crate::print_json(&json!({
+            "grid": problem.grid().m(),
+            "initial": initial,
+            "report": rep,
+            "plots": plots,
+        }));
+    }
+    println!(
+        "push sweep from the Fig. 6 posture, M = {}: largest recoverable CoM velocity change [m/s] (dv / sqrt(g z0))",
+        problem.grid().m()
+    );
+    print!("{:>7}", "dir");
+    for c in &rep.controllers {
+        print!(" {:>24}", c.controller);
+    }
+    println!();
+    for d in 0..args.directions as usize {
+        let deg = rep
+            .controllers
+            .first()
+            .map_or(0.0, |c| c.rows[d].direction_deg);
+        print!("{deg:>6.0}°");
+        for c in &rep.controllers {
+            let r = &c.rows[d];
+            let flag = match r.scan {
+                Some(s) if !s.monotonic => "*",
+                _ => " ",
+            };
+            print!(
+                " {:>15.3} ({:.3}){flag}",
+                r.max_dv_mps, r.max_dv_dimensionless
+            );
+        }
+        println!();
+    }
+    print!("{:>7}", "mean");
+    for c in &rep.controllers {
+        print!(
+            " {:>15.3} ({:.3}) ",
+            c.mean_dv_mps,
+            c.mean_dv_mps / rep.sqrt_g_z0_mps
+        );
+    }
+    println!();
+    print!("{:>7}", "min");
+    for c in &rep.controllers {
+        print!(
+            " {:>15.3} ({:.3}) ",
+            c.min_dv_mps,
+            c.min_dv_mps / rep.sqrt_g_z0_mps
+        );
+    }
+    println!();
+    if opts.scan_step_mps > 0.0 {
+        println!(
+            "monotonicity scan every {} m/s: {} direction(s) not monotone (marked *; a larger scanned push succeeded after a failure)",
+            opts.scan_step_mps, rep.non_monotonic
+        );
+    }
+    println!("{} simulations in {seconds:.1} s", rep.simulations);
+    for p in &plots {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+/// `omnicap predict-check`.
+pub fn run_check(args: &CheckArgs) -> Result<()> {
+    let db = args.db.database(args.json)?;
+    let ctl = omnicap(&db, args.lookup, args.refine)?;
+    let opts = CheckOptions {
+        samples: args.samples,
+        seed: args.seed,
+        threads: args.threads,
+        ..CheckOptions::default()
+    };
+    let start = std::time::Instant::now();
+    let rep = prediction_check(&ctl, &opts)?;
+    let seconds = start.elapsed().as_secs_f64();
+    tracing::info!(seconds, "prediction check done");
+    if args.json {
+        let mut v = serde_json::to_value(&rep)?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("grid".into(), json!(db.config.analysis.grid));
+        }
+        return crate::print_json(&v);
+    }
+    let t = &rep.total;
+    println!(
+        "{}: {} capturable random states ({} drawn), undisturbed runs:",
+        rep.controller, t.states, rep.drawn
+    );
+    println!(
+        "  agree {} ({:.2} %), fewer steps {}, more steps {}, fell {}, too many steps {}, other {}",
+        t.agree,
+        100.0 * rep.agreement,
+        t.fewer,
+        t.more,
+        t.fell,
+        t.too_many_steps,
+        t.other_failure
+    );
+    println!("  predicted  states   agree  fewer   more   fell  >max  other");
+    for (n, s) in &rep.by_predicted {
+        println!(
+            "  {n:>9} {:>7} {:>7} {:>6} {:>6} {:>6} {:>5} {:>6}",
+            s.states, s.agree, s.fewer, s.more, s.fell, s.too_many_steps, s.other_failure
+        );
+    }
+    println!("  ({seconds:.1} s)");
+    Ok(())
+}
