@@ -99,6 +99,22 @@ fn render<F: Draw>(f: &F) -> Result<Rendered> {
     Ok(Rendered { svg, png })
 }
 
+/// A tick label for an axis spanning `span`: enough decimals, never `-0.00`.
+fn tick(v: f64, span: f64) -> String {
+    let d: i32 = if span >= 0.9 {
+        1
+    } else if span >= 0.09 {
+        2
+    } else if span >= 0.009 {
+        3
+    } else {
+        4
+    };
+    let half = 0.5 * 10f64.powi(-d);
+    let v = if v.abs() < half { 0.0 } else { v };
+    format!("{v:.*}", d as usize)
+}
+
 fn circle_points(c: [f64; 2], r: f64) -> Vec<(f64, f64)> {
     (0..=72)
         .map(|i| {
@@ -156,8 +172,13 @@ impl Draw for Feet<'_> {
                 .y_label_area_size(70)
                 .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
                 .plot()?;
+            let (sx, sy) = (t_end, hi - lo + 2.0 * pad);
+            let fx = move |v: &f64| tick(*v, sx);
+            let fy = move |v: &f64| tick(*v, sy);
             chart
                 .configure_mesh()
+                .x_label_formatter(&fx)
+                .y_label_formatter(&fy)
                 .x_desc("time t [s]")
                 .y_desc(format!("foot {axis} [m]"))
                 .label_style((FONT, 16))
@@ -276,8 +297,13 @@ impl Draw for TopView<'_> {
             .y_label_area_size(y_lab)
             .build_cartesian_2d(x0..x1, y0..y1)
             .plot()?;
+        let (sx, sy) = (x1 - x0, y1 - y0);
+        let fx = move |v: &f64| tick(*v, sx);
+        let fy = move |v: &f64| tick(*v, sy);
         chart
             .configure_mesh()
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
             .x_desc("x [m]")
             .y_desc("y [m]")
             .label_style((FONT, 16))
@@ -400,8 +426,12 @@ impl Draw for Polar<'_> {
             .y_label_area_size(70)
             .build_cartesian_2d(-lim..lim, -lim..lim)
             .plot()?;
+        let span = 2.0 * lim;
+        let f = move |v: &f64| tick(*v, span);
         chart
             .configure_mesh()
+            .x_label_formatter(&f)
+            .y_label_formatter(&f)
             .disable_mesh()
             .x_desc("push dv_x [m/s]")
             .y_desc("push dv_y [m/s]")
@@ -425,6 +455,16 @@ impl Draw for Polar<'_> {
                 .plot()?;
             k += 1;
         }
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!(
+                    "rings: dv [m/s] (dv / sqrt(g z0), sqrt(g z0) = {:.3} m/s)",
+                    rep.sqrt_g_z0_mps
+                ),
+                (-lim * 0.97, -lim * 0.93),
+                (FONT, 15).into_font().color(&RGBColor(90, 90, 90)),
+            )))
+            .plot()?;
         for a in (0..360).step_by(30) {
             let (s, c) = f64::from(a).to_radians().sin_cos();
             chart

@@ -33,7 +33,10 @@ fn sweep_is_deterministic_and_bounded_below_by_the_foot() {
     .unwrap();
     let b = push_sweep(&InitialState::fig6(), &ctls, &opts(2), &|_, _| {}).unwrap();
     assert_eq!(calls.into_inner(), 18);
-    assert_eq!(a.controllers, b.controllers, "thread count changed the result");
+    assert_eq!(
+        a.controllers, b.controllers,
+        "thread count changed the result"
+    );
     assert_eq!(a.simulations, b.simulations);
     // a push that leaves the ICP inside the foot needs no step: every
     // controller recovers at least w omega0 (to the bisection resolution)
