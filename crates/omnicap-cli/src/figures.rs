@@ -968,6 +968,11 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
         r["comparison"]["seconds"].as_f64().unwrap_or(f64::NAN)
     ));
     s.push_str(&c.markdown_table(6));
+    s.push_str(
+        "\n*held early*: P0 reached in fewer steps than claimed. *failed: out of fan*: a step \
+         outside the admissible landing fan (eq. 19). *no claim*: start states at which the \
+         method claims no finite N. A claim that is neither held nor out of fan ran out of steps.\n",
+    );
     s.push_str("\n## Files\n\n");
     for name in r["files"].as_array().into_iter().flatten() {
         s.push_str(&format!("- `{}`\n", name.as_str().unwrap_or("")));
@@ -1073,6 +1078,7 @@ mod tests {
 
         let md = std::fs::read_to_string(out.join("report.md")).unwrap();
         assert!(md.contains("| method | claimed N | claims made | hold | fail |"));
+        assert!(md.contains("| **omnicap exact** | all | 40692 |"));
         for m in [
             "| omnicap exact | 1 |",
             "| omnicap nearest-grid | 2 |",

@@ -571,18 +571,19 @@ pub fn compare(
 
 impl Comparison {
     /// The comparison as a Markdown table: one row per method and claimed N
-    /// (N above `max_n` pooled into one `> max_n` row), then the method's total.
+    /// (N above `max_n` pooled into one `> max_n` row), then the method's
+    /// total with the number of start states at which it made no claim.
     pub fn markdown_table(&self, max_n: u32) -> String {
         let mut out = String::from(
-            "| method | claimed N | claims made | hold | fail | hold % | held early | failed: out of fan |\n\
-             |---|---:|---:|---:|---:|---:|---:|---:|\n",
+            "| method | claimed N | claims made | hold | fail | hold % | held early | failed: out of fan | no claim |\n\
+             |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         );
-        let row = |out: &mut String, method: &str, n: &str, c: &ClaimCounts| {
+        let row = |out: &mut String, method: &str, n: &str, c: &ClaimCounts, no_claim: &str| {
             let pct = c
                 .held_fraction()
                 .map_or_else(|| "-".to_string(), |f| format!("{:.1}", 100.0 * f));
             out.push_str(&format!(
-                "| {method} | {n} | {} | {} | {} | {pct} | {} | {} |\n",
+                "| {method} | {n} | {} | {} | {} | {pct} | {} | {} | {no_claim} |\n",
                 c.made, c.held, c.failed, c.held_early, c.failed_out_of_fan
             ));
         };
@@ -590,19 +591,21 @@ impl Comparison {
             let mut beyond = ClaimCounts::default();
             for p in &m.per_n {
                 if p.n <= max_n {
-                    row(&mut out, &m.method, &p.n.to_string(), &p.counts);
+                    row(&mut out, &m.method, &p.n.to_string(), &p.counts, "");
                 } else {
                     beyond.add(&p.counts);
                 }
             }
             if beyond.made > 0 {
-                row(&mut out, &m.method, &format!("> {max_n}"), &beyond);
+                row(&mut out, &m.method, &format!("> {max_n}"), &beyond, "");
             }
-            row(&mut out, &format!("**{}**", m.method), "all", &m.total);
-            out.push_str(&format!(
-                "| {} | no claim | {} | | | | | |\n",
-                m.method, m.no_claim
-            ));
+            row(
+                &mut out,
+                &format!("**{}**", m.method),
+                "all",
+                &m.total,
+                &m.no_claim.to_string(),
+            );
         }
         out
     }
