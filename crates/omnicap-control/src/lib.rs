@@ -14,7 +14,7 @@
 
 use std::str::FromStr;
 
-use omnicap_core::{Candidate, Polar, Problem, State, StateParts, UNCAPTURABLE};
+use omnicap_core::{Candidate, Polar, Problem, ResetSlices, State, StateParts, UNCAPTURABLE};
 
 /// Errors building a controller.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -250,6 +250,16 @@ pub struct Controller {
     problem: Problem,
     levels: Vec<u8>,
     candidates: Vec<Candidate>,
+    /// `candidates[k].input_xy`, as two arrays for block evaluation.
+    ux: Vec<f64>,
+    uy: Vec<f64>,
+    /// Squared r_cp' beyond which candidate k certainly leaves the domain
+    /// and misses P0 (with a relative margin of 1e-9).
+    dead_r2: Vec<f64>,
+    /// Squared r_cp' from which every grid state at candidate k's swing
+    /// coordinates after the step is not capturable in the level table, so
+    /// L = inf unless the step reaches P0 (infinity where no such radius).
+    hopeless_r2: Vec<f64>,
     options: ControllerOptions,
 }
 
@@ -268,9 +278,17 @@ impl Controller {
             });
         }
         let candidates = omnicap_core::candidates(&problem, options.refine);
+        let hopeless_r2 = hopeless_radii(&problem, &levels, &candidates);
         Ok(Controller {
+            hopeless_r2,
             problem,
             levels,
+            ux: candidates.iter().map(|c| c.input_xy[0]).collect(),
+            uy: candidates.iter().map(|c| c.input_xy[1]).collect(),
+            dead_r2: candidates
+                .iter()
+                .map(|c| (c.reach_m * (1.0 + 1e-9)).powi(2))
+                .collect(),
             candidates,
             options,
         })
@@ -380,57 +398,8 @@ impl Controller {
             },
         };
         let parts = StateParts::new(&lookup_state);
-        let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
-        let want_region = region.is_some();
-        let mut region = region;
-        for (k, c) in self.candidates.iter().enumerate() {
-            let dx = c.input_xy[0] - reference[0];
-            let dy = c.input_xy[1] - reference[1];
-            let d2 = dx * dx + dy * dy;
-            // Nothing beats a nearer candidate of level 1.
-            if !want_region && best.0 == 1 && d2 >= best.1 {
-                continue;
-            }
-            let tau = self.problem.candidate_duration_s(&parts, c);
-            let bound = self.problem.candidate_radius_lower_bound(&parts, c, tau);
-            // Farther from the reference, this candidate must reach P0 to matter.
-            let hopeless = bound > c.reach_m
-                || (!want_region && d2 >= best.1 && best.0 == 2 && bound >= c.capture_reach_m);
-            let level = if hopeless {
-                UNCAPTURABLE
-            } else {
-                self.problem
-                    .candidate_level_with_duration(&self.levels, &parts, c, tau)
-            };
-            if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
-                *r = level;
-            }
-            if level < best.0 || (level == best.0 && d2 < best.1) {
-                best = (level, d2, k);
-            }
-        }
-        let true_parts = StateParts::new(x);
-        let (outcome, k) = if best.0 != UNCAPTURABLE {
-            (Outcome::Step, best.2)
-        } else {
-            // Best effort: the candidate that minimises r_cp' from the true state.
-            let mut arg = (f64::INFINITY, 0usize);
-            for (k, c) in self.candidates.iter().enumerate() {
-                let tau = self.problem.candidate_duration_s(&true_parts, c);
-                let bound = self
-                    .problem
-                    .candidate_radius_lower_bound(&true_parts, c, tau);
-                if bound > 0.0 && bound * bound >= arg.0 {
-                    continue;
-                }
-                let icp = self.problem.candidate_reset_icp(&true_parts, c, tau);
-                let r2 = icp[0] * icp[0] + icp[1] * icp[1];
-                if r2 < arg.0 {
-                    arg = (r2, k);
-                }
-            }
-            (Outcome::NotCapturable, arg.1)
-        };
+        let (outcome, best) = self.choose(&parts, x, reference, region);
+        let k = best.2;
         let Some(c) = self.candidates.get(k) else {
             return invalid(*x, icp_xy);
         };
@@ -450,6 +419,249 @@ impl Controller {
                 UNCAPTURABLE
             },
         }
+    }
+}
+
+/// Candidates evaluated per block (stack buffers of about 18 KB).
+const BLOCK: usize = 512;
+/// Distance buckets of the per-block visiting order.
+const BUCKETS: usize = 64;
+
+/// Per-block scratch on the stack.
+struct Scratch {
+    alpha: [f64; BLOCK],
+    beta: [f64; BLOCK],
+    r2: [f64; BLOCK],
+    dist2: [f64; BLOCK],
+    /// block indices of the candidates whose level may be finite
+    live: [u16; BLOCK],
+    order: [u16; BLOCK],
+}
+
+impl Scratch {
+    fn new() -> Self {
+        Scratch {
+            alpha: [0.0; BLOCK],
+            beta: [0.0; BLOCK],
+            r2: [0.0; BLOCK],
+            dist2: [0.0; BLOCK],
+            live: [0; BLOCK],
+            order: [0; BLOCK],
+        }
+    }
+
+    /// Fills the reset ICPs of candidates `start..end` (at most BLOCK).
+    fn reset(&mut self, ctl: &Controller, parts: &StateParts, start: usize, end: usize) {
+        let len = end - start;
+        ctl.problem.reset_icps(
+            parts,
+            &ctl.ux[start..end],
+            &ctl.uy[start..end],
+            ResetSlices {
+                alpha: &mut self.alpha[..len],
+                beta: &mut self.beta[..len],
+                r2: &mut self.r2[..len],
+            },
+        );
+    }
+}
+
+impl Controller {
+    /// Picks the candidate: smallest level, then nearest to `reference`,
+    /// then lowest index (model.md section 7.4); without a finite level, the
+    /// one that minimises r_cp' from the true state `x` (7.5). Returns the
+    /// outcome and `(level, squared distance, index)`.
+    ///
+    /// Per block of candidates, one vectorised pass computes every reset
+    /// ICP exactly ([`Problem::reset_icps`]); those certainly outside the
+    /// domain and P0 get L = inf at once, as in the solver. The others are
+    /// visited nearest to the reference first (a counting sort on the
+    /// squared distance), so that the best so far prunes the rest: a farther
+    /// candidate matters only with a smaller level, i.e. never after level 1,
+    /// and after level 2 only if it reaches P0. The choice does not depend on
+    /// the visiting order: comparisons are exact and ties go to the lowest
+    /// index.
+    fn choose(
+        &self,
+        parts: &StateParts,
+        x: &State,
+        reference: [f64; 2],
+        mut region: Option<&mut [u8]>,
+    ) -> (Outcome, (u8, f64, usize)) {
+        let want_region = region.is_some();
+        let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
+        // minimum r_cp'^2 (index order), for the best effort
+        let mut nearest = (f64::INFINITY, usize::MAX);
+        let mut sc = Scratch::new();
+        let n = self.candidates.len();
+        let mut start = 0;
+        while start < n {
+            let end = (start + BLOCK).min(n);
+            sc.reset(self, parts, start, end);
+            let mut n_live = 0;
+            for i in 0..end - start {
+                let k = start + i;
+                let r2 = sc.r2[i];
+                if r2 < nearest.0 {
+                    nearest = (r2, k);
+                }
+                let hopeless = r2 > self.dead_r2[k]
+                    || (r2 >= self.hopeless_r2[k]
+                        && (self.problem.model().zero_step() == omnicap_core::ZeroStep::Disk
+                            || !self.problem.model().in_zero_step(
+                                [sc.alpha[i], sc.beta[i]],
+                                self.candidates[k].input_xy,
+                            )));
+                if hopeless {
+                    if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
+                        *r = UNCAPTURABLE;
+                    }
+                } else {
+                    let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
+                    sc.dist2[n_live] = dx * dx + dy * dy;
+                    sc.live[n_live] = i as u16;
+                    n_live += 1;
+                }
+            }
+            visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
+            for &o in &sc.order[..n_live] {
+                let i = sc.live[o as usize] as usize;
+                let k = start + i;
+                let Some(c) = self.candidates.get(k) else {
+                    continue;
+                };
+                let d2 = sc.dist2[o as usize];
+                let farther = d2 > best.1 || (d2 == best.1 && k > best.2);
+                let icp = [sc.alpha[i], sc.beta[i]];
+                let level = if want_region || !farther || best.0 > 2 {
+                    let successor = self.problem.classify_reset(icp, c.input_xy, c.swing_next);
+                    self.problem.successor_level(&successor, &self.levels)
+                } else if best.0 == 2 && self.problem.model().in_zero_step(icp, c.input_xy) {
+                    // only level 1 beats level 2 from farther away: the P0
+                    // test that opens Problem::classify_reset
+                    1
+                } else {
+                    continue;
+                };
+                if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
+                    *r = level;
+                }
+                if level < best.0 || (level == best.0 && !farther) {
+                    best = (level, d2, k);
+                }
+            }
+            start = end;
+        }
+        if best.0 != UNCAPTURABLE {
+            return (Outcome::Step, best);
+        }
+        let k = match self.options.lookup {
+            Lookup::Exact => nearest.1,
+            Lookup::NearestGrid => self.best_effort(x, &mut sc),
+        };
+        (Outcome::NotCapturable, (UNCAPTURABLE, f64::INFINITY, k))
+    }
+
+    /// The candidate that minimises r_cp' of the exact step map from the
+    /// true state (model.md section 7.5), lowest index on ties.
+    fn best_effort(&self, x: &State, sc: &mut Scratch) -> usize {
+        let parts = StateParts::new(x);
+        let mut arg = (f64::INFINITY, usize::MAX);
+        let n = self.candidates.len();
+        let mut start = 0;
+        while start < n {
+            let end = (start + BLOCK).min(n);
+            sc.reset(self, &parts, start, end);
+            for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
+                if r2 < arg.0 {
+                    arg = (r2, start + i);
+                }
+            }
+            start = end;
+        }
+        arg.1
+    }
+}
+
+/// Per candidate, the squared r_cp' from which the surrounding set after the
+/// step surely holds a state that is not capturable: for swing coordinates
+/// (c, d) after the step, i0(c, d) is one past the largest r_cp index with a
+/// capturable state at any theta_cp; an ICP at r_cp' >= r(i0) puts the
+/// lower r_cp corner of B at index >= i0 (the on-grid tolerance only rounds
+/// up to i0), so L = inf unless P0 is reached first.
+fn hopeless_radii(problem: &Problem, levels: &[u8], candidates: &[Candidate]) -> Vec<f64> {
+    let grid = problem.grid();
+    let side = grid.side();
+    // i0 per swing grid point (c, d)
+    let mut i0 = vec![0u32; side * side];
+    for (idx, &l) in levels.iter().enumerate() {
+        if l != UNCAPTURABLE {
+            let [a, _, c, d] = grid.state_coords(idx);
+            let slot = &mut i0[c as usize * side + d as usize];
+            *slot = (*slot).max(a + 1);
+        }
+    }
+    let r_axis = grid.axes()[0];
+    candidates
+        .iter()
+        .map(|cand| {
+            let Some([c, d]) = cand.swing_next else {
+                return f64::INFINITY;
+            };
+            let mut thr = u32::MAX;
+            for ic in c.indices() {
+                for id in d.indices() {
+                    thr = thr.min(
+                        i0.get(ic as usize * side + id as usize)
+                            .copied()
+                            .unwrap_or(u32::MAX),
+                    );
+                }
+            }
+            if thr > grid.m() {
+                f64::INFINITY
+            } else {
+                (r_axis.value(thr) * (1.0 + 1e-9)).powi(2)
+            }
+        })
+        .collect()
+}
+
+/// Writes into `order` the indices `0..dist2.len()` sorted by `dist2` into
+/// [`BUCKETS`] equal-width buckets (a counting sort; index order within a
+/// bucket). Non-finite distances go last.
+fn visiting_order(dist2: &[f64], order: &mut [u16]) {
+    let len = dist2.len().min(order.len()).min(BLOCK);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &d in &dist2[..len] {
+        lo = lo.min(d);
+        hi = hi.max(d);
+    }
+    let scale = if hi > lo && (hi - lo).is_finite() {
+        (BUCKETS - 1) as f64 / (hi - lo)
+    } else {
+        0.0
+    };
+    let mut bucket = [0u8; BLOCK];
+    let mut first = [0u16; BUCKETS + 1];
+    for (b, &d) in bucket[..len].iter_mut().zip(&dist2[..len]) {
+        let q = (d - lo) * scale;
+        // NaN and out-of-range values land in the last bucket
+        *b = if q >= 0.0 && q < BUCKETS as f64 {
+            q as u8
+        } else {
+            (BUCKETS - 1) as u8
+        };
+        first[*b as usize + 1] += 1;
+    }
+    for b in 0..BUCKETS {
+        first[b + 1] += first[b];
+    }
+    for (i, &b) in bucket[..len].iter().enumerate() {
+        if let Some(slot) = order.get_mut(first[b as usize] as usize) {
+            *slot = i as u16;
+        }
+        first[b as usize] += 1;
     }
 }
 

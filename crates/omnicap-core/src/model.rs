@@ -54,6 +54,48 @@ pub fn polar_distance(a: Polar, b: Polar) -> f64 {
         .sqrt()
 }
 
+/// `e^x` to within one unit in the last place, evaluated by this crate
+/// rather than the platform's libm, for two reasons: results (the level
+/// table, the controller's choices) are then the same on every platform, and
+/// the branch-free form vectorises in the solver's and the controller's
+/// inner loops.
+///
+/// Cody-Waite reduction `x = k ln 2 + r`, `|r| <= ln 2 / 2`, then the
+/// degree-13 Taylor polynomial of `e^r` (truncation error below 5e-18
+/// relative) and an exact scaling by `2^k`. Arguments are clamped to
+/// `[-708, 709]`, where `e^x` is a normal number; NaN gives NaN.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    const LOG2_E: f64 = std::f64::consts::LOG2_E;
+    // ln 2 split so that k * LN2_HI is exact for |k| < 2^20
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    // 1.5 * 2^52: adding and subtracting it rounds to the nearest integer
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let x = x.clamp(-708.0, 709.0);
+    let k = (x * LOG2_E + ROUND) - ROUND;
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    // Horner form of sum r^n / n!, n = 0..=13
+    let mut p = 1.0 / 6_227_020_800.0;
+    p = p * r + 1.0 / 479_001_600.0;
+    p = p * r + 1.0 / 39_916_800.0;
+    p = p * r + 1.0 / 3_628_800.0;
+    p = p * r + 1.0 / 362_880.0;
+    p = p * r + 1.0 / 40_320.0;
+    p = p * r + 1.0 / 5_040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // 2^k from the bits of k + 1023 in the exponent field; k + 1023 + 2^52
+    // holds k + 1023 in its low mantissa bits (k in [-1022, 1023] here).
+    let biased = (k + (1023.0 + 4_503_599_627_370_496.0)).to_bits() << 52;
+    p * f64::from_bits(biased)
+}
+
 /// Length of a 2-D vector, `sqrt(x^2 + y^2)`: the `hypot` of model.md
 /// section 3, evaluated this one way everywhere so that the solver's lookup
 /// tables and the direct step map agree to the bit.
@@ -223,7 +265,7 @@ impl Model {
     /// `exp(omega0 tau)` (eq. 4).
     #[inline]
     pub fn growth(&self, duration_s: f64) -> f64 {
-        (self.omega0 * duration_s).exp()
+        exp(self.omega0 * duration_s)
     }
 
     /// ICP distance at touchdown (eq. 10 with the CoP at the point of the
@@ -308,6 +350,32 @@ mod tests {
 
     fn close(a: f64, b: f64, tol: f64) {
         assert!((a - b).abs() <= tol, "{a} vs {b}");
+    }
+
+    #[test]
+    fn exp_within_one_ulp_of_libm() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+        let mut worst = 0;
+        for i in 0..400_000 {
+            let x = -30.0 + i as f64 * 1.5e-4; // [-30, 30]
+            worst = worst.max(ulps(exp(x), x.exp()));
+        }
+        for x in [
+            0.0,
+            1.0,
+            -1.0,
+            0.5,
+            700.0,
+            -700.0,
+            1e-300,
+            std::f64::consts::LN_2,
+        ] {
+            worst = worst.max(ulps(exp(x), x.exp()));
+        }
+        assert!(worst <= 1, "{worst} ulps");
+        assert_eq!(exp(0.0), 1.0);
+        assert!(exp(f64::NAN).is_nan());
+        assert!(exp(1e9).is_finite() && exp(-1e9) >= 0.0);
     }
 
     #[test]

@@ -21,9 +21,6 @@ pub struct Candidate {
     /// Largest r_cp' at which the step can still matter: r_cp,max, or for
     /// the capsule P0 `max(r_cp,max, r_u + w)`; beyond it L = inf.
     pub reach_m: f64,
-    /// Largest r_cp' at which the step can reach P0 (w, or `r_u + w` for
-    /// the capsule); beyond it L > 1.
-    pub capture_reach_m: f64,
 }
 
 impl Candidate {
@@ -41,7 +38,6 @@ impl Candidate {
             swing_next: problem.grid().swing_after(input),
             grid_input,
             reach_m: model.icp_max_m().max(capture_reach_m),
-            capture_reach_m,
         }
     }
 }
@@ -76,6 +72,17 @@ pub fn candidates(problem: &Problem, refine: u32) -> Vec<Candidate> {
         }
     }
     out
+}
+
+/// Output buffers of [`Problem::reset_icps`].
+#[derive(Debug)]
+pub struct ResetSlices<'a> {
+    /// alpha: x of the ICP in the new support frame, m.
+    pub alpha: &'a mut [f64],
+    /// beta: y of the ICP in the new support frame, m.
+    pub beta: &'a mut [f64],
+    /// alpha^2 + beta^2, m^2.
+    pub r2: &'a mut [f64],
 }
 
 /// Per-state parts of the step map that all candidates share.
@@ -129,32 +136,43 @@ impl Problem {
         crate::Model::reset_icp(r_hat, x.cos_theta, x.sin_theta, c.input_xy)
     }
 
-    /// A lower bound on r_cp' after the step to `c` taking `tau` seconds,
-    /// without the exponential: `e^x >= (T4(x/4))^4` with T4 the 4th-order
-    /// Taylor sum (x >= 0) bounds r_hat from below, and r_cp' is at least the
-    /// distance from `u` to the ray of ICP positions beyond that bound. A
-    /// relative margin of 1e-9 covers rounding, so `bound <= r_cp'` holds for
-    /// the computed r_cp' too.
+    /// For landing points `(ux[i], uy[i])`, the reset ICP `(alpha[i],
+    /// beta[i])` after the step from `x` and its squared radius `r2[i]`: bit
+    /// for bit [`Problem::candidate_reset_icp`] with the duration of
+    /// [`Problem::candidate_duration_s`], in a branch-free loop over slices
+    /// that the compiler vectorises. The shortest slice sets the length.
     #[inline]
-    pub fn candidate_radius_lower_bound(&self, x: &StateParts, c: &Candidate, tau: f64) -> f64 {
+    pub fn reset_icps(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: ResetSlices<'_>) {
         let model = self.model();
         let w = model.foot_radius_m();
-        let r_hat_lb = if x.r_cp > w {
-            let y = 0.25 * model.omega0() * tau;
-            let t4 = 1.0 + y * (1.0 + y * (0.5 + y * (1.0 / 6.0 + y * (1.0 / 24.0))));
-            let e_lb = (t4 * t4) * (t4 * t4);
-            (x.r_cp - w) * e_lb + w
+        let (v, dt, omega0) = (
+            model.swing_speed_mps(),
+            model.min_step_duration_s(),
+            model.omega0(),
+        );
+        // Model::icp_radius_at_touchdown as gain * growth + base: (r_cp - w) g + w
+        // outside the foot, and 0 g + r_cp = r_cp (exactly) inside.
+        let (gain, base) = if x.r_cp > w {
+            (x.r_cp - w, w)
         } else {
-            x.r_cp
+            (0.0, x.r_cp)
         };
-        let [ux, uy] = c.input_xy;
-        let along = ux * x.cos_theta + uy * x.sin_theta;
-        let d = if along >= r_hat_lb {
-            (ux * x.sin_theta - uy * x.cos_theta).abs()
-        } else {
-            crate::model::radius([r_hat_lb * x.cos_theta - ux, r_hat_lb * x.sin_theta - uy])
-        };
-        d * (1.0 - 1e-9) - 1e-12
+        let (c, s) = (x.cos_theta, x.sin_theta);
+        let [sx, sy] = x.swing_xy;
+        let ResetSlices { alpha, beta, r2 } = out;
+        let it = ux
+            .iter()
+            .zip(uy)
+            .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut()));
+        for ((&ux, &uy), ((alpha, beta), r2)) in it {
+            let t = crate::model::radius([sx - ux, sy - uy]) / v + dt;
+            let r_hat = gain * crate::model::exp(omega0 * t) + base;
+            let a = r_hat * c - ux;
+            let b = uy - r_hat * s;
+            *alpha = a;
+            *beta = b;
+            *r2 = a * a + b * b;
+        }
     }
 
     /// L(x, u) of one candidate.
@@ -237,11 +255,14 @@ mod tests {
     }
 
     #[test]
-    fn radius_lower_bound_holds() {
+    fn block_resets_equal_single_resets() {
         let p = Problem::new(&Config::nao_paper()).unwrap();
         let cands = candidates(&p, 2);
-        let mut tight = 0;
-        for i in 0..400u32 {
+        let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
+        let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
+        let n = cands.len();
+        let (mut a, mut b, mut r2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for i in 0..200u32 {
             let f = i as f64;
             let x = State::new(
                 0.02 + (f * 0.37) % 0.2,
@@ -250,19 +271,19 @@ mod tests {
                 0.3 + (f * 0.29) % 2.5,
             );
             let parts = StateParts::new(&x);
-            for c in &cands {
+            let out = ResetSlices {
+                alpha: &mut a,
+                beta: &mut b,
+                r2: &mut r2,
+            };
+            p.reset_icps(&parts, &ux, &uy, out);
+            for (k, c) in cands.iter().enumerate() {
                 let tau = p.candidate_duration_s(&parts, c);
                 let icp = p.candidate_reset_icp(&parts, c, tau);
-                let r = crate::model::radius(icp);
-                let lb = p.candidate_radius_lower_bound(&parts, c, tau);
-                assert!(lb <= r, "bound {lb} > r {r} at {x:?} {c:?}");
-                tight += (lb > 0.9 * r) as u32;
+                assert_eq!((a[k], b[k]), (icp[0], icp[1]));
+                assert_eq!(r2[k], icp[0] * icp[0] + icp[1] * icp[1]);
             }
         }
-        assert!(
-            tight > 400 * cands.len() as u32 / 2,
-            "bound too loose: {tight}"
-        );
     }
 
     #[test]
