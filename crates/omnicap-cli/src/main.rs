@@ -124,9 +124,15 @@ fn init_tracing(verbose: u8) {
 }
 
 /// Prints a JSON value on stdout.
+/// A closed pipe (`omnicap ... --json | head`) ends the output quietly.
 pub(crate) fn print_json(v: &serde_json::Value) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(v)?);
-    Ok(())
+    use std::io::Write;
+    let text = serde_json::to_string_pretty(v)?;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|_| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
 }
 
 fn run(command: Command) -> Result<()> {
