@@ -493,11 +493,17 @@ impl Controller {
         // minimum r_cp'^2 (index order), for the best effort
         let mut nearest = (f64::INFINITY, usize::MAX);
         let mut sc = Scratch::new();
+        let model = self.problem.model();
+        let disk = model.zero_step() == omnicap_core::ZeroStep::Disk;
         let n = self.candidates.len();
         let mut start = 0;
         while start < n {
             let end = (start + BLOCK).min(n);
             sc.reset(self, parts, start, end);
+            if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(start..end)) {
+                // overwritten below for the candidates that may be finite
+                r.fill(UNCAPTURABLE);
+            }
             let mut n_live = 0;
             for i in 0..end - start {
                 let k = start + i;
@@ -505,18 +511,14 @@ impl Controller {
                 if r2 < nearest.0 {
                     nearest = (r2, k);
                 }
-                let hopeless = r2 > self.dead_r2[k]
+                let dead = r2 > self.dead_r2[k]
                     || (r2 >= self.hopeless_r2[k]
-                        && (self.problem.model().zero_step() == omnicap_core::ZeroStep::Disk
-                            || !self.problem.model().in_zero_step(
+                        && (disk
+                            || !model.in_zero_step(
                                 [sc.alpha[i], sc.beta[i]],
                                 self.candidates[k].input_xy,
                             )));
-                if hopeless {
-                    if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
-                        *r = UNCAPTURABLE;
-                    }
-                } else {
+                if !dead {
                     let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
                     sc.dist2[n_live] = dx * dx + dy * dy;
                     sc.live[n_live] = i as u16;

@@ -159,6 +159,8 @@ pub struct Model {
     pub(crate) omega0: f64,
     /// v_max: swing foot speed, m/s.
     pub(crate) v_max: f64,
+    /// 1 / v_max, s/m: eq. 7 is evaluated as a product with it.
+    pub(crate) inv_v_max: f64,
     /// dt_min: minimum step duration, s.
     pub(crate) dt_min: f64,
     /// r_cp,max, m.
@@ -184,6 +186,7 @@ impl Model {
             g: r.gravity_mps2,
             omega0: (r.gravity_mps2 / r.com_height_m).sqrt(),
             v_max: r.swing_speed_mps,
+            inv_v_max: 1.0 / r.swing_speed_mps,
             dt_min: r.min_step_duration_s,
             r_cp_max: c.analysis.icp_max_m,
             r_f_min: r.step_length_min_m,
@@ -213,6 +216,10 @@ impl Model {
     /// v_max, m/s.
     pub fn swing_speed_mps(&self) -> f64 {
         self.v_max
+    }
+    /// 1 / v_max, s/m, as used by [`Model::step_duration_xy`].
+    pub fn inv_swing_speed_spm(&self) -> f64 {
+        self.inv_v_max
     }
     /// dt_min, s.
     pub fn min_step_duration_s(&self) -> f64 {
@@ -255,10 +262,12 @@ impl Model {
         self.step_duration_xy(swing.to_xy(), u.to_xy())
     }
 
-    /// [`Model::step_duration_s`] from Cartesian support-frame points.
+    /// [`Model::step_duration_s`] from Cartesian support-frame points. The
+    /// division by v_max is a product with its reciprocal (this one way
+    /// everywhere, so that all paths agree to the bit).
     #[inline]
     pub fn step_duration_xy(&self, swing_xy: [f64; 2], u_xy: [f64; 2]) -> f64 {
-        radius([swing_xy[0] - u_xy[0], swing_xy[1] - u_xy[1]]) / self.v_max + self.dt_min
+        radius([swing_xy[0] - u_xy[0], swing_xy[1] - u_xy[1]]) * self.inv_v_max + self.dt_min
     }
 
     /// ICP growth factor over a single-support phase of `tau` seconds,

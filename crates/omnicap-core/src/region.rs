@@ -145,8 +145,8 @@ impl Problem {
     pub fn reset_icps(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: ResetSlices<'_>) {
         let model = self.model();
         let w = model.foot_radius_m();
-        let (v, dt, omega0) = (
-            model.swing_speed_mps(),
+        let (inv_v, dt, omega0) = (
+            model.inv_swing_speed_spm(),
             model.min_step_duration_s(),
             model.omega0(),
         );
@@ -165,7 +165,7 @@ impl Problem {
             .zip(uy)
             .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut()));
         for ((&ux, &uy), ((alpha, beta), r2)) in it {
-            let t = crate::model::radius([sx - ux, sy - uy]) / v + dt;
+            let t = crate::model::radius([sx - ux, sy - uy]) * inv_v + dt;
             let r_hat = gain * crate::model::exp(omega0 * t) + base;
             let a = r_hat * c - ux;
             let b = uy - r_hat * s;
