@@ -180,8 +180,10 @@ fn compute(
     db.save(&out)?;
     let file_bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
     let b = &db.basin;
+    let on_face = b.capturable_on_outer_face(problem.grid());
     if json {
         print_json(&json!({
+            "capturable_on_outer_face": on_face,
             "config": config.name,
             "grid": config.analysis.grid,
             "zero_step": config.analysis.zero_step.as_str(),

@@ -123,6 +123,17 @@ impl Basin {
     pub fn capturable(&self) -> u64 {
         self.new_states_per_level.iter().sum()
     }
+    /// Capturable grid states on the outer face r_cp = r_cp,max. More than
+    /// zero means the domain of eq. 26 may be too small to contain P_inf
+    /// (the paper asks the designer to choose r_cp,max so that it does).
+    pub fn capturable_on_outer_face(&self, grid: &crate::Grid) -> u64 {
+        let face = grid.m();
+        self.levels
+            .iter()
+            .enumerate()
+            .filter(|&(i, &l)| l != UNCAPTURABLE && grid.state_coords(i)[0] == face)
+            .count() as u64
+    }
 }
 
 /// Packed surrounding set: input index (14 bits), r_cp span (7 + 1 bits),
@@ -659,10 +670,18 @@ fn solve_in_pool(
             *l = UNCAPTURABLE;
         }
     }
-    Ok(Basin {
+    let basin = Basin {
         levels: table,
         new_states_per_level: counts,
-    })
+    };
+    let on_face = basin.capturable_on_outer_face(problem.grid());
+    if on_face > 0 {
+        tracing::info!(
+            on_face,
+            "capturable states on the r_cp = r_cp,max face: analysis.icp_max_m may be too small to contain the basin"
+        );
+    }
+    Ok(basin)
 }
 
 /// True when level `level` added states (so level + 1 must be computed).

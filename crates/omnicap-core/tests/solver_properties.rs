@@ -148,6 +148,14 @@ fn paper_preset_converges_past_level_four() {
         .filter(|&i| grid.state_coords(i)[0] == 20 && basin.levels[i] != UNCAPTURABLE)
         .count();
     assert_eq!(on_face, 0);
+    assert_eq!(basin.capturable_on_outer_face(grid), 0);
+    // a domain too small for the basin is noticed
+    let mut c = Config::nao_paper();
+    c.analysis.icp_max_m = 0.1;
+    c.analysis.grid = 10;
+    let small = Problem::new(&c).unwrap();
+    let b = solve_with(&small, None, usize::MAX);
+    assert!(b.capturable_on_outer_face(small.grid()) > 0);
 }
 
 proptest! {
