@@ -41,6 +41,10 @@ pub enum BenchCommand {
         /// Seed of the random situations.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Calls per situation: the first gives the raw latency, the fastest
+        /// the latency without operating-system interruptions.
+        #[arg(long, default_value_t = 3)]
+        repeats: usize,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -61,8 +65,9 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             samples,
             refine,
             seed,
+            repeats,
             json,
-        } => bench_query(&db, samples.max(1), refine, seed, json),
+        } => bench_query(&db, samples.max(1), refine, seed, repeats.max(1), json),
     }
 }
 
@@ -209,6 +214,7 @@ fn bench_query(
     samples: usize,
     refine: u32,
     seed: u64,
+    repeats: usize,
     json: bool,
 ) -> Result<()> {
     use omnicap_control::{Controller, ControllerOptions, Lookup, Outcome};
@@ -235,16 +241,29 @@ fn bench_query(
         for s in situations.iter().take(1000) {
             sink += ctl.decide(s).input_level as u64;
         }
+        // Each situation is decided `repeats` times in a row: the first call
+        // is the raw latency; the fastest of the repeats is the call's own
+        // cost with the operating system's interruptions filtered out.
         let mut times = Vec::with_capacity(samples);
+        let mut best_times = Vec::with_capacity(samples);
         let mut capturable = 0usize;
         for s in &situations {
-            let t = Instant::now();
-            let d = std::hint::black_box(ctl.decide(std::hint::black_box(s)));
-            times.push(t.elapsed().as_secs_f64() * 1e6);
-            capturable += matches!(d.outcome, Outcome::Step | Outcome::Balanced) as usize;
+            let mut best = f64::INFINITY;
+            for r in 0..repeats {
+                let t = Instant::now();
+                let d = std::hint::black_box(ctl.decide(std::hint::black_box(s)));
+                let us = t.elapsed().as_secs_f64() * 1e6;
+                if r == 0 {
+                    times.push(us);
+                    capturable += matches!(d.outcome, Outcome::Step | Outcome::Balanced) as usize;
+                }
+                best = best.min(us);
+            }
+            best_times.push(best);
         }
         std::hint::black_box(sink);
         times.sort_by(f64::total_cmp);
+        best_times.sort_by(f64::total_cmp);
         let mean = times.iter().sum::<f64>() / times.len() as f64;
         let row = json!({
             "lookup": lookup.as_str(),
@@ -253,18 +272,27 @@ fn bench_query(
             "p99_us": percentile(&times, 99.0),
             "max_us": times.last().copied().unwrap_or(f64::NAN),
             "mean_us": mean,
+            "repeats": repeats,
+            "best_of_repeats": {
+                "p50_us": percentile(&best_times, 50.0),
+                "p99_us": percentile(&best_times, 99.0),
+                "max_us": best_times.last().copied().unwrap_or(f64::NAN),
+            },
             "capturable_fraction": capturable as f64 / samples as f64,
             "candidates": ctl.candidates().len(),
         });
         if !json {
             println!(
-                "{:>13} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>11.1}%",
+                "{:>13} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>11.1}% {:>14.2}",
                 lookup.as_str(),
                 row["p50_us"].as_f64().unwrap_or(f64::NAN),
                 row["p99_us"].as_f64().unwrap_or(f64::NAN),
                 row["max_us"].as_f64().unwrap_or(f64::NAN),
                 mean,
-                100.0 * capturable as f64 / samples as f64
+                100.0 * capturable as f64 / samples as f64,
+                row["best_of_repeats"]["p99_us"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN),
             );
         }
         modes.push(row);

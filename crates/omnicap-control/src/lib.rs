@@ -256,10 +256,12 @@ pub struct Controller {
     /// Squared r_cp' beyond which candidate k certainly leaves the domain
     /// and misses P0 (with a relative margin of 1e-9).
     dead_r2: Vec<f64>,
-    /// Squared r_cp' from which every grid state at candidate k's swing
-    /// coordinates after the step is not capturable in the level table, so
-    /// L = inf unless the step reaches P0 (infinity where no such radius).
-    hopeless_r2: Vec<f64>,
+    /// Candidate k may have a finite level only if r_cp'^2 < `live_r2[k]`
+    /// (or, with the capsule P0, if the step reaches P0): the smaller of the
+    /// domain's reach (just above `dead_r2`) and the squared r_cp' from which
+    /// every grid state at the swing coordinates after the step is not
+    /// capturable in the level table.
+    live_r2: Vec<f64>,
     options: ControllerOptions,
 }
 
@@ -279,8 +281,17 @@ impl Controller {
         }
         let candidates = omnicap_core::candidates(&problem, options.refine);
         let hopeless_r2 = hopeless_radii(&problem, &levels, &candidates);
+        let dead_r2: Vec<f64> = candidates
+            .iter()
+            .map(|c| (c.reach_m * (1.0 + 1e-9)).powi(2))
+            .collect();
+        let live_r2 = dead_r2
+            .iter()
+            .zip(&hopeless_r2)
+            .map(|(d, h)| d.next_up().min(*h))
+            .collect();
         Ok(Controller {
-            hopeless_r2,
+            live_r2,
             problem,
             levels,
             ux: candidates.iter().map(|c| c.input_xy[0]).collect(),
@@ -504,21 +515,27 @@ impl Controller {
                 // overwritten below for the candidates that may be finite
                 r.fill(UNCAPTURABLE);
             }
+            let len = end - start;
+            // nearest for the best effort: the first minimum of r_cp'^2
+            let min_r2 = sc.r2[..len].iter().copied().fold(f64::INFINITY, f64::min);
+            if let Some(i) = sc.r2[..len]
+                .iter()
+                .position(|&r2| r2 == min_r2 && r2 < nearest.0)
+            {
+                nearest = (min_r2, start + i);
+            }
             let mut n_live = 0;
-            for i in 0..end - start {
+            let limits = &self.live_r2[start..end];
+            for (i, (&r2, &limit)) in sc.r2[..len].iter().zip(limits).enumerate() {
                 let k = start + i;
-                let r2 = sc.r2[i];
-                if r2 < nearest.0 {
-                    nearest = (r2, k);
-                }
-                let dead = r2 > self.dead_r2[k]
-                    || (r2 >= self.hopeless_r2[k]
-                        && (disk
-                            || !model.in_zero_step(
-                                [sc.alpha[i], sc.beta[i]],
-                                self.candidates[k].input_xy,
-                            )));
-                if !dead {
+                // disk: live iff r2 < limit; capsule: a step into P0 is
+                // live up to the domain's reach whatever the level table says
+                let live = r2 < limit
+                    || (!disk
+                        && r2 <= self.dead_r2[k]
+                        && model
+                            .in_zero_step([sc.alpha[i], sc.beta[i]], self.candidates[k].input_xy));
+                if live {
                     let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
                     sc.dist2[n_live] = dx * dx + dy * dy;
                     sc.live[n_live] = i as u16;

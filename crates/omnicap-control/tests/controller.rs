@@ -195,3 +195,89 @@ fn non_finite_and_absurd_inputs_never_panic() {
         }
     }
 }
+
+/// The decision rule of model.md section 7, written out over all candidates
+/// with the canonical `Problem::candidate_level`, without any pruning.
+fn brute_force(
+    ctl: &omnicap_control::Controller,
+    s: &Situation,
+) -> (Outcome, Option<usize>, Option<u8>) {
+    use omnicap_core::StateParts;
+    let (x, _, reference) = ctl.state_of(s);
+    let p = ctl.problem();
+    if x.icp.r < p.model().foot_radius_m() {
+        return (Outcome::Balanced, None, Some(0));
+    }
+    let lookup = match ctl.options().lookup {
+        Lookup::Exact => x,
+        Lookup::NearestGrid => p
+            .grid()
+            .state(p.grid().state_index(p.grid().nearest_state(&x).unwrap())),
+    };
+    let parts = StateParts::new(&lookup);
+    let mut best: Option<(u8, f64, usize)> = None;
+    for (k, c) in ctl.candidates().iter().enumerate() {
+        let l = p.candidate_level(ctl.levels(), &parts, c);
+        let d2 = (c.input_xy[0] - reference[0]).powi(2) + (c.input_xy[1] - reference[1]).powi(2);
+        if l != UNCAPTURABLE && best.is_none_or(|b| (l, d2) < (b.0, b.1)) {
+            best = Some((l, d2, k));
+        }
+    }
+    match best {
+        Some((l, _, k)) => (Outcome::Step, Some(k), Some(l)),
+        None => {
+            let true_parts = StateParts::new(&x);
+            let mut arg = (f64::INFINITY, 0);
+            for (k, c) in ctl.candidates().iter().enumerate() {
+                let tau = p.candidate_duration_s(&true_parts, c);
+                let icp = p.candidate_reset_icp(&true_parts, c, tau);
+                let r2 = icp[0] * icp[0] + icp[1] * icp[1];
+                if r2 < arg.0 {
+                    arg = (r2, k);
+                }
+            }
+            (Outcome::NotCapturable, Some(arg.1), None)
+        }
+    }
+}
+
+#[test]
+fn pruned_decisions_equal_brute_force() {
+    use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
+    for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 10;
+        c.analysis.zero_step = zero_step;
+        let p = Problem::new(&c).unwrap();
+        let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
+            .unwrap()
+            .levels;
+        for (lookup, refine) in [
+            (Lookup::Exact, 1),
+            (Lookup::NearestGrid, 1),
+            (Lookup::Exact, 2),
+        ] {
+            let options = omnicap_control::ControllerOptions { lookup, refine };
+            let ctl = omnicap_control::Controller::new(p.clone(), levels.clone(), options).unwrap();
+            let mut rng = rand::rngs::SmallRng::seed_from_u64(5);
+            let mut kinds = [0usize; 3];
+            for i in 0..300 {
+                let side = if i % 2 == 0 { Side::Right } else { Side::Left };
+                let s = random_situation(&mut rng, side);
+                let d = ctl.decide(&s);
+                let (outcome, k, n) = brute_force(&ctl, &s);
+                assert_eq!(
+                    (d.outcome, d.candidate, d.steps),
+                    (outcome, k, n),
+                    "{zero_step:?} {lookup:?} {s:?}"
+                );
+                kinds[match outcome {
+                    Outcome::Step => 0,
+                    Outcome::NotCapturable => 1,
+                    _ => 2,
+                }] += 1;
+            }
+            assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
+        }
+    }
+}
