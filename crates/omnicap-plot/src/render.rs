@@ -126,20 +126,7 @@ pub(crate) fn png<F: Figure>(figure: &F, size: Size) -> Result<Vec<u8>> {
         draw_page(figure, &scene, &root, size)?;
         root.present().drawing()?;
     }
-    let mut out = Vec::new();
-    {
-        let mut encoder = ::png::Encoder::new(&mut out, size.width, size.height);
-        encoder.set_color(::png::ColorType::Rgb);
-        encoder.set_depth(::png::BitDepth::Eight);
-        encoder.set_compression(::png::Compression::Default);
-        let mut writer = encoder
-            .write_header()
-            .map_err(|e| PlotError::Png(e.to_string()))?;
-        writer
-            .write_image_data(&pixels)
-            .map_err(|e| PlotError::Png(e.to_string()))?;
-        writer.finish().map_err(|e| PlotError::Png(e.to_string()))?;
-    }
+    let out = encode_png_rgb(size.width, size.height, &pixels)?;
     tracing::debug!(
         width = size.width,
         height = size.height,
@@ -520,4 +507,24 @@ pub(crate) fn finite(field: &'static str, values: &[f64]) -> Result<()> {
             format!("must be finite, got {values:?}"),
         ))
     }
+}
+
+/// Encodes 8-bit RGB pixels (row-major, `3 * width * height` bytes) as a PNG
+/// file without metadata chunks, so equal pixels give equal bytes.
+pub fn encode_png_rgb(width: u32, height: u32, pixels: &[u8]) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    {
+        let mut encoder = ::png::Encoder::new(&mut out, width, height);
+        encoder.set_color(::png::ColorType::Rgb);
+        encoder.set_depth(::png::BitDepth::Eight);
+        encoder.set_compression(::png::Compression::Default);
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| PlotError::Png(e.to_string()))?;
+        writer
+            .write_image_data(pixels)
+            .map_err(|e| PlotError::Png(e.to_string()))?;
+        writer.finish().map_err(|e| PlotError::Png(e.to_string()))?;
+    }
+    Ok(out)
 }

@@ -14,8 +14,10 @@ pub const FONT_FAMILY: &str = "sans-serif";
 /// The embedded font file (DejaVu Sans, see `assets/DejaVuSans-LICENSE.txt`).
 static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
-/// Registers the embedded font once per process.
-pub(crate) fn ensure_font() -> Result<()> {
+/// Registers the embedded font with plotters once per process, under
+/// [`FONT_FAMILY`] and `"DejaVu Sans"`. Other crates drawing with plotters
+/// call it too, so that their text does not depend on the machine's fonts.
+pub fn ensure_font() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         let a = register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES).is_ok();

@@ -9,19 +9,15 @@
 //! * [`sweep_polar`]: the largest recoverable push per direction and
 //!   controller, in m/s and over sqrt(g z0).
 
-use std::sync::OnceLock;
-
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 
 use crate::sim::{InitialState, SimResult};
 use crate::sweep::SweepReport;
 use crate::{Result, SimError};
 
-/// Font family of all text (the embedded DejaVu Sans).
-const FONT: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../../omnicap-plot/assets/DejaVuSans.ttf");
+/// Font family of all text (omnicap-plot's embedded DejaVu Sans).
+const FONT: &str = omnicap_plot::FONT_FAMILY;
 
 const BLUE: RGBColor = RGBColor(0, 114, 178);
 const VERMILLION: RGBColor = RGBColor(213, 94, 0);
@@ -41,14 +37,7 @@ pub struct Rendered {
 }
 
 fn ensure_font() -> Result<()> {
-    static OK: OnceLock<bool> = OnceLock::new();
-    if *OK.get_or_init(|| register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()) {
-        Ok(())
-    } else {
-        Err(SimError::Plot(
-            "the embedded font could not be registered".into(),
-        ))
-    }
+    omnicap_plot::ensure_font().map_err(|e| SimError::Plot(e.to_string()))
 }
 
 trait Fail<T> {
@@ -87,15 +76,7 @@ fn render<F: Draw>(f: &F) -> Result<Rendered> {
         f.draw(&root)?;
         root.present().plot()?;
     }
-    let mut png = Vec::new();
-    {
-        let mut enc = ::png::Encoder::new(&mut png, w, h);
-        enc.set_color(::png::ColorType::Rgb);
-        enc.set_depth(::png::BitDepth::Eight);
-        let mut writer = enc.write_header().plot()?;
-        writer.write_image_data(&pixels).plot()?;
-        writer.finish().plot()?;
-    }
+    let png = omnicap_plot::encode_png_rgb(w, h, &pixels).plot()?;
     Ok(Rendered { svg, png })
 }
 
