@@ -100,11 +100,25 @@ enum Command {
 }
 
 fn main() {
+    restore_sigpipe();
     let cli = Cli::parse();
     init_tracing(cli.verbose);
     if let Err(e) = run(cli.command) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+/// Rust starts programs with SIGPIPE ignored, so printing into a closed pipe
+/// (`omnicap info FILE | head`) would panic; command-line tools are expected
+/// to end quietly instead, which the default disposition does.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    #[allow(unsafe_code)]
+    // SAFETY: called first thing in main, before any other thread exists;
+    // it only restores the default disposition of one signal.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 
