@@ -340,29 +340,49 @@ impl Grid {
         ])
     }
 
-    /// Maximum stored level over the grid states of a cell; `255` as soon as
-    /// any is not capturable. `table` must have [`Grid::state_count`] entries.
+    /// Calls `f` with the stored level of each grid state of a cell (255 for
+    /// an index past the table) until `f` returns false.
     #[inline]
-    pub fn max_level(&self, cell: &Cell, table: &[u8]) -> u8 {
+    fn scan_levels(&self, cell: &Cell, table: &[u8], mut f: impl FnMut(u8) -> bool) {
         let [a, b, c, d] = cell.spans;
-        let mut max = 0u8;
         for i0 in a.indices() {
             for i1 in b.indices() {
                 for i2 in c.indices() {
                     for i3 in d.indices() {
                         let idx = self.state_index([i0, i1, i2, i3]);
-                        let level = table.get(idx).copied().unwrap_or(u8::MAX);
-                        if level > max {
-                            max = level;
-                            if max == u8::MAX {
-                                return max;
-                            }
+                        if !f(table.get(idx).copied().unwrap_or(u8::MAX)) {
+                            return;
                         }
                     }
                 }
             }
         }
+    }
+
+    /// Maximum stored level over the grid states of a cell; `255` as soon as
+    /// any is not capturable.
+    #[inline]
+    pub fn max_level(&self, cell: &Cell, table: &[u8]) -> u8 {
+        let mut max = 0u8;
+        self.scan_levels(cell, table, |l| {
+            max = max.max(l);
+            max != u8::MAX
+        });
         max
+    }
+
+    /// The first stored level above `limit` among the grid states of a cell
+    /// (`None`: all of them are in P_limit).
+    #[inline]
+    pub fn first_level_above(&self, cell: &Cell, table: &[u8], limit: u8) -> Option<u8> {
+        let mut found = None;
+        self.scan_levels(cell, table, |l| {
+            if l > limit {
+                found = Some(l);
+            }
+            found.is_none()
+        });
+        found
     }
 }
 

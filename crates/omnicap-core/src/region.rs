@@ -4,7 +4,7 @@
 
 use crate::grid::AxisSpan;
 use crate::model::{Polar, State};
-use crate::problem::{Problem, Successor, UNCAPTURABLE};
+use crate::problem::{Problem, Successor};
 
 /// One candidate landing position, with everything about it that does not
 /// depend on the state, precomputed.
@@ -181,24 +181,6 @@ impl Problem {
         self.successor_level(&self.candidate_successor(x, c), table)
     }
 
-    /// [`Problem::candidate_level`] given the step duration already computed
-    /// by [`Problem::candidate_duration_s`].
-    #[inline]
-    pub fn candidate_level_with_duration(
-        &self,
-        table: &[u8],
-        x: &StateParts,
-        c: &Candidate,
-        tau: f64,
-    ) -> u8 {
-        let successor = self.classify_reset(
-            self.candidate_reset_icp(x, c, tau),
-            c.input_xy,
-            c.swing_next,
-        );
-        self.successor_level(&successor, table)
-    }
-
     /// The capture regions of `x` over `candidates`: every candidate with its
     /// level, in candidate order. `table` must fit the grid.
     pub fn capture_regions(
@@ -223,12 +205,6 @@ pub fn level_counts(levels: impl IntoIterator<Item = u8>) -> [u32; 256] {
         counts[l as usize] += 1;
     }
     counts
-}
-
-/// True for a level that is a finite N.
-#[inline]
-pub fn is_finite_level(level: u8) -> bool {
-    level != UNCAPTURABLE && level != 0
 }
 
 #[cfg(test)]

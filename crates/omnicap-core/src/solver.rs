@@ -330,25 +330,6 @@ impl<'p> Sweeper<'p> {
         &self.growth[s * self.inputs..(s + 1) * self.inputs]
     }
 
-    /// True when every grid state of `cell` has a level `<= limit`.
-    #[inline]
-    fn cell_within(&self, cell: &Cell, table: &[u8], limit: u8) -> bool {
-        let grid = self.problem.grid();
-        let [a, b, c, d] = cell.spans;
-        for i0 in a.indices() {
-            for i1 in b.indices() {
-                for i2 in c.indices() {
-                    for i3 in d.indices() {
-                        if table[grid.state_index([i0, i1, i2, i3])] > limit {
-                            return false;
-                        }
-                    }
-                }
-            }
-        }
-        true
-    }
-
     #[inline]
     fn decode(&self, code: u32) -> Cell {
         let j = (code & 0x3fff) as usize;
@@ -375,7 +356,14 @@ impl<'p> Sweeper<'p> {
         self.candidates(row).any(|j| match self.successor(row, j) {
             Successor::Captured => true,
             Successor::Outside => false,
-            Successor::Cell(cell) => level > 1 && self.cell_within(&cell, table, level - 1),
+            Successor::Cell(cell) => {
+                level > 1
+                    && self
+                        .problem
+                        .grid()
+                        .first_level_above(&cell, table, level - 1)
+                        .is_none()
+            }
         })
     }
 
@@ -413,25 +401,15 @@ impl<'p> Sweeper<'p> {
     /// Status of a cached code against the table of P_{limit}.
     #[inline]
     fn code_status(&self, code: u32, table: &[u8], limit: u8) -> CodeStatus {
-        let grid = self.problem.grid();
-        let [a, b, c, d] = self.decode(code).spans;
-        for i0 in a.indices() {
-            for i1 in b.indices() {
-                for i2 in c.indices() {
-                    for i3 in d.indices() {
-                        let l = table[grid.state_index([i0, i1, i2, i3])];
-                        if l > limit {
-                            return if l == DEAD {
-                                CodeStatus::Dead
-                            } else {
-                                CodeStatus::Blocked
-                            };
-                        }
-                    }
-                }
-            }
+        match self
+            .problem
+            .grid()
+            .first_level_above(&self.decode(code), table, limit)
+        {
+            None => CodeStatus::Within,
+            Some(DEAD) => CodeStatus::Dead,
+            Some(_) => CodeStatus::Blocked,
         }
-        CodeStatus::Within
     }
 
     /// A level sweep over the code cache. Codes that touch a dead state are
