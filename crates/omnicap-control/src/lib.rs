@@ -262,6 +262,9 @@ pub struct Controller {
     /// every grid state at the swing coordinates after the step is not
     /// capturable in the level table.
     live_r2: Vec<f64>,
+    /// Candidate k can reach P0 only if r_cp'^2 < `capture_r2[k]`: w, or
+    /// `r_u + w` for the capsule, squared with a relative margin of 1e-9.
+    capture_r2: Vec<f64>,
     options: ControllerOptions,
 }
 
@@ -290,7 +293,19 @@ impl Controller {
             .zip(&hopeless_r2)
             .map(|(d, h)| d.next_up().min(*h))
             .collect();
+        let w = problem.model().foot_radius_m();
+        let capture_r2 = candidates
+            .iter()
+            .map(|c| {
+                let reach = match problem.model().zero_step() {
+                    omnicap_core::ZeroStep::Disk => w,
+                    omnicap_core::ZeroStep::Capsule => c.input.r + w,
+                };
+                (reach * (1.0 + 1e-9)).powi(2)
+            })
+            .collect();
         Ok(Controller {
+            capture_r2,
             live_r2,
             problem,
             levels,
@@ -484,14 +499,20 @@ impl Controller {
     /// outcome and `(level, squared distance, index)`.
     ///
     /// Per block of candidates, one vectorised pass computes every reset
-    /// ICP exactly ([`Problem::reset_icps`]); those certainly outside the
-    /// domain and P0 get L = inf at once, as in the solver. The others are
-    /// visited nearest to the reference first (a counting sort on the
-    /// squared distance), so that the best so far prunes the rest: a farther
-    /// candidate matters only with a smaller level, i.e. never after level 1,
-    /// and after level 2 only if it reaches P0. The choice does not depend on
-    /// the visiting order: comparisons are exact and ties go to the lowest
-    /// index.
+    /// ICP exactly ([`Problem::reset_icps`]).
+    ///
+    /// 1. A step into P0 has level 1, the least there is: if any exists, the
+    ///    nearest one is the decision, found without a single level lookup.
+    /// 2. Otherwise steps certainly outside the domain, or into swing
+    ///    coordinates where the table holds no capturable state from that
+    ///    radius on, get L = inf at once (as in the solver). The others are
+    ///    visited nearest to the reference first (a counting sort on the
+    ///    squared distance); once a level 2 is found nothing farther can
+    ///    beat it.
+    ///
+    /// With a region requested every level is computed. Comparisons are
+    /// exact and ties go to the lowest index, so the choice is the rule's,
+    /// whatever the visiting order (a brute-force test checks it).
     fn choose(
         &self,
         parts: &StateParts,
@@ -500,17 +521,52 @@ impl Controller {
         mut region: Option<&mut [u8]>,
     ) -> (Outcome, (u8, f64, usize)) {
         let want_region = region.is_some();
-        let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
-        // minimum r_cp'^2 (index order), for the best effort
-        let mut nearest = (f64::INFINITY, usize::MAX);
         let mut sc = Scratch::new();
         let model = self.problem.model();
         let disk = model.zero_step() == omnicap_core::ZeroStep::Disk;
         let n = self.candidates.len();
+        // the block whose reset ICPs `sc` holds
+        let mut in_scratch = None;
+        if !want_region {
+            // A step into P0 has level 1, the least there is: the nearest
+            // such step is the decision, with no level lookups at all. P0 is
+            // the test that opens Problem::classify_reset.
+            let mut best1 = (f64::INFINITY, usize::MAX);
+            let mut start = 0;
+            while start < n {
+                let end = (start + BLOCK).min(n);
+                sc.reset(self, parts, start, end);
+                in_scratch = Some(start);
+                for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
+                    let k = start + i;
+                    if r2 < self.capture_r2[k]
+                        && model
+                            .in_zero_step([sc.alpha[i], sc.beta[i]], self.candidates[k].input_xy)
+                    {
+                        let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
+                        let d2 = dx * dx + dy * dy;
+                        if d2 < best1.0 {
+                            best1 = (d2, k);
+                        }
+                    }
+                }
+                start = end;
+            }
+            if best1.1 < n {
+                return (Outcome::Step, (1, best1.0, best1.1));
+            }
+        }
+        // No step reaches P0 (or every level is wanted): levels from the table.
+        let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
+        // minimum r_cp'^2 (index order), for the best effort
+        let mut nearest = (f64::INFINITY, usize::MAX);
         let mut start = 0;
         while start < n {
             let end = (start + BLOCK).min(n);
-            sc.reset(self, parts, start, end);
+            if in_scratch != Some(start) {
+                sc.reset(self, parts, start, end);
+                in_scratch = Some(start);
+            }
             if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(start..end)) {
                 // overwritten below for the candidates that may be finite
                 r.fill(UNCAPTURABLE);
@@ -551,17 +607,13 @@ impl Controller {
                 };
                 let d2 = sc.dist2[o as usize];
                 let farther = d2 > best.1 || (d2 == best.1 && k > best.2);
-                let icp = [sc.alpha[i], sc.beta[i]];
-                let level = if want_region || !farther || best.0 > 2 {
-                    let successor = self.problem.classify_reset(icp, c.input_xy, c.swing_next);
-                    self.problem.successor_level(&successor, &self.levels)
-                } else if best.0 == 2 && self.problem.model().in_zero_step(icp, c.input_xy) {
-                    // only level 1 beats level 2 from farther away: the P0
-                    // test that opens Problem::classify_reset
-                    1
-                } else {
+                // Without level-1 steps, nothing farther beats a level 2.
+                if !want_region && farther && best.0 == 2 {
                     continue;
-                };
+                }
+                let icp = [sc.alpha[i], sc.beta[i]];
+                let successor = self.problem.classify_reset(icp, c.input_xy, c.swing_next);
+                let level = self.problem.successor_level(&successor, &self.levels);
                 if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
                     *r = level;
                 }
