@@ -527,10 +527,11 @@ impl Controller {
         let n = self.candidates.len();
         // the block whose reset ICPs `sc` holds
         let mut in_scratch = None;
-        if !want_region {
-            // A step into P0 has level 1, the least there is: the nearest
-            // such step is the decision, with no level lookups at all. P0 is
-            // the test that opens Problem::classify_reset.
+        // A step into P0 has level 1, the least there is: the nearest such
+        // step is the decision, with no level lookups at all. P0 is the test
+        // that opens Problem::classify_reset. With one block it is found
+        // during the triage below; with several, first, over all of them.
+        if !want_region && n > BLOCK {
             let mut best1 = (f64::INFINITY, usize::MAX);
             let mut start = 0;
             while start < n {
@@ -581,22 +582,30 @@ impl Controller {
                 nearest = (min_r2, start + i);
             }
             let mut n_live = 0;
+            let mut best1 = (f64::INFINITY, usize::MAX);
             let limits = &self.live_r2[start..end];
             for (i, (&r2, &limit)) in sc.r2[..len].iter().zip(limits).enumerate() {
                 let k = start + i;
+                let icp = [sc.alpha[i], sc.beta[i]];
+                let u_xy = self.candidates[k].input_xy;
                 // disk: live iff r2 < limit; capsule: a step into P0 is
                 // live up to the domain's reach whatever the level table says
-                let live = r2 < limit
-                    || (!disk
-                        && r2 <= self.dead_r2[k]
-                        && model
-                            .in_zero_step([sc.alpha[i], sc.beta[i]], self.candidates[k].input_xy));
+                let live =
+                    r2 < limit || (!disk && r2 <= self.dead_r2[k] && model.in_zero_step(icp, u_xy));
                 if live {
                     let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
-                    sc.dist2[n_live] = dx * dx + dy * dy;
+                    let d2 = dx * dx + dy * dy;
+                    // every step into P0 is live
+                    if d2 < best1.0 && r2 < self.capture_r2[k] && model.in_zero_step(icp, u_xy) {
+                        best1 = (d2, k);
+                    }
+                    sc.dist2[n_live] = d2;
                     sc.live[n_live] = i as u16;
                     n_live += 1;
                 }
+            }
+            if !want_region && best1.1 < n {
+                return (Outcome::Step, (1, best1.0, best1.1));
             }
             visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
             for &o in &sc.order[..n_live] {
