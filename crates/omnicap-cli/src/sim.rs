@@ -113,6 +113,13 @@ pub struct CheckArgs {
 }
 
 fn omnicap(db: &Database, lookup: Lookup, refine: u32) -> Result<OmnicapStepper> {
+    if db.config.analysis.zero_step == omnicap_core::ZeroStep::Capsule {
+        // The simulator has no double-support phase: it counts a capture
+        // only with the ICP inside one foot (the disk P0).
+        tracing::warn!(
+            "the database uses the capsule P0, the simulator the disk: predicted and simulated steps may differ"
+        );
+    }
     Ok(OmnicapStepper::new(Controller::new(
         db.problem()?,
         db.basin.levels.clone(),

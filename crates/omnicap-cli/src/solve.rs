@@ -67,8 +67,14 @@ pub fn cache_path(config: &Config) -> Option<PathBuf> {
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("XDG_CACHE_HOME").map(|d| PathBuf::from(d).join("omnicap")))
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/omnicap")))?;
-    // The file name carries a hash of the whole configuration text.
-    let text = omnicap_io::render_config(config);
+    // The file name carries a hash of the whole configuration text and of
+    // this build's version, so a newer solver never reuses an older table.
+    let text = format!(
+        "{}\nomnicap {} format {}",
+        omnicap_io::render_config(config),
+        env!("CARGO_PKG_VERSION"),
+        omnicap_io::FORMAT_VERSION
+    );
     let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
         (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
     });

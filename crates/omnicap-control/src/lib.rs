@@ -568,9 +568,12 @@ impl Controller {
                 sc.reset(self, parts, start, end);
                 in_scratch = Some(start);
             }
-            if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(start..end)) {
+            if let Some(r) = region.as_deref_mut() {
                 // overwritten below for the candidates that may be finite
-                r.fill(UNCAPTURABLE);
+                let stop = end.min(r.len());
+                if let Some(r) = r.get_mut(start.min(stop)..stop) {
+                    r.fill(UNCAPTURABLE);
+                }
             }
             let len = end - start;
             // nearest for the best effort: the first minimum of r_cp'^2
@@ -636,8 +639,8 @@ impl Controller {
             return (Outcome::Step, best);
         }
         let k = match self.options.lookup {
-            Lookup::Exact => nearest.1,
-            Lookup::NearestGrid => self.best_effort(x, &mut sc),
+            Lookup::Exact if nearest.1 < n => nearest.1,
+            _ => self.best_effort(x, &mut sc),
         };
         (Outcome::NotCapturable, (UNCAPTURABLE, f64::INFINITY, k))
     }
@@ -647,6 +650,9 @@ impl Controller {
     fn best_effort(&self, x: &State, sc: &mut Scratch) -> usize {
         let parts = StateParts::new(x);
         let mut arg = (f64::INFINITY, usize::MAX);
+        // when r_cp'^2 overflows everywhere (absurd but finite inputs), the
+        // overflow-safe hypot decides; NaN counts as infinitely far
+        let mut arg_far = (f64::INFINITY, 0usize);
         let n = self.candidates.len();
         let mut start = 0;
         while start < n {
@@ -655,11 +661,16 @@ impl Controller {
             for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
                 if r2 < arg.0 {
                     arg = (r2, start + i);
+                } else if arg.1 == usize::MAX {
+                    let r = sc.alpha[i].hypot(sc.beta[i]);
+                    if r < arg_far.0 {
+                        arg_far = (r, start + i);
+                    }
                 }
             }
             start = end;
         }
-        arg.1
+        if arg.1 < n { arg.1 } else { arg_far.1 }
     }
 }
 

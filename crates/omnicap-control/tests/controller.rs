@@ -133,7 +133,9 @@ fn fig6_situation() {
     assert!(tau > 0.1 && tau < 0.35, "{tau}");
     let paper = controller(20, Lookup::NearestGrid, 1).decide(&fig6());
     assert_eq!(paper.outcome, Outcome::Step);
-    assert!(paper.steps.is_some());
+    assert_eq!(paper.steps, Some(2), "{paper:?}");
+    // the paper's lookup picks the same first step here
+    assert_eq!(paper.candidate, d.candidate);
 }
 
 #[test]
@@ -188,7 +190,13 @@ fn non_finite_and_absurd_inputs_never_panic() {
                 };
                 slot[field % 2] = bad;
                 let d = ctl.decide(&s);
-                if !bad.is_finite() {
+                if bad.is_finite() {
+                    // absurd but finite: a decision, never "invalid" (spec 7.5)
+                    assert_ne!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    if d.outcome == Outcome::NotCapturable {
+                        assert!(d.landing_world.is_some() && d.candidate.is_some());
+                    }
+                } else {
                     assert_eq!(d.outcome, Outcome::InvalidInput, "{s:?}");
                 }
             }
@@ -279,5 +287,39 @@ fn pruned_decisions_equal_brute_force() {
             }
             assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
         }
+    }
+}
+
+#[test]
+fn preset_with_refinement_spans_blocks_and_equals_brute_force() {
+    // M = 20, refine 2: 1681 candidates in four blocks
+    let ctl = controller(20, Lookup::Exact, 2);
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(9);
+    let mut steps = 0;
+    for i in 0..150 {
+        let side = if i % 2 == 0 { Side::Right } else { Side::Left };
+        let s = random_situation(&mut rng, side);
+        let d = ctl.decide(&s);
+        let (outcome, k, n) = brute_force(&ctl, &s);
+        assert_eq!((d.outcome, d.candidate, d.steps), (outcome, k, n), "{s:?}");
+        steps += (outcome == Outcome::Step) as usize;
+    }
+    assert!(steps > 10);
+}
+
+#[test]
+fn short_region_slice_receives_a_prefix() {
+    let ctl = controller(10, Lookup::Exact, 3); // 961 candidates, two blocks
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(21);
+    let mut full = vec![0u8; ctl.candidates().len()];
+    for _ in 0..50 {
+        let s = random_situation(&mut rng, Side::Right);
+        let d = ctl.decide_with_region(&s, &mut full);
+        if matches!(d.outcome, Outcome::Balanced | Outcome::InvalidInput) {
+            continue;
+        }
+        let mut short = vec![77u8; 600];
+        ctl.decide_with_region(&s, &mut short);
+        assert_eq!(&short[..], &full[..600]);
     }
 }

@@ -3,7 +3,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::model::{Model, Polar, State, wrap_angle};
+use crate::model::{Model, Polar, State, reduce_angle, wrap_angle};
 
 /// A value within this many cells of a grid line lies *on* it (model.md section 5).
 pub const ON_GRID_TOLERANCE: f64 = 1e-6;
@@ -258,11 +258,7 @@ impl Grid {
         if !(icp.r >= r_axis.min && icp.r <= r_axis.max && icp.theta.is_finite()) {
             return None;
         }
-        let theta = if (0.0..TAU).contains(&icp.theta) {
-            icp.theta
-        } else {
-            icp.theta.rem_euclid(TAU)
-        };
+        let theta = reduce_angle(icp.theta);
         Some([r_axis.span(icp.r)?, self.axes[1].span(theta)?])
     }
 
@@ -300,11 +296,6 @@ impl Grid {
             return Some([a, b]);
         }
         let theta = wrap_angle(icp[1].atan2(icp[0]));
-        let theta = if theta < TAU {
-            theta
-        } else {
-            theta.rem_euclid(TAU)
-        };
         Some([a, ax_t.span(theta)?])
     }
 
@@ -325,18 +316,29 @@ impl Grid {
         if !p.is_finite() {
             return None;
         }
-        let theta = p.icp.theta.rem_euclid(TAU);
+        let theta = reduce_angle(p.icp.theta);
         let mut i1 = self.axes[1].nearest(theta)?;
         // periodic: a value nearer to 2 pi than to the last interior line rounds
         // to index M, which eq. 27 keeps as its own state.
         if i1 > self.m {
             i1 = self.m;
         }
+        // The swing direction is an angle too: take the branch nearest the
+        // middle of the landing fan before clamping, so that a foot just
+        // across the -y side goes to theta_f,min, not theta_f,max.
+        let fan = &self.axes[3];
+        let mid = 0.5 * (fan.min + fan.max);
+        let mut t_sw = p.swing.theta;
+        if t_sw > mid + PI {
+            t_sw -= TAU;
+        } else if t_sw < mid - PI {
+            t_sw += TAU;
+        }
         Some([
             self.axes[0].nearest(p.icp.r)?,
             i1,
             self.axes[2].nearest(p.swing.r)?,
-            self.axes[3].nearest(p.swing.theta)?,
+            fan.nearest(t_sw)?,
         ])
     }
 
@@ -511,6 +513,26 @@ mod tests {
     }
 
     #[test]
+    fn icp_spans_xy_matches_exact_path_near_grid_lines() {
+        let g = grid();
+        let h = TAU / 20.0;
+        let margin = ATAN2_APPROX_MARGIN_RAD / h;
+        for k in 0..=20 {
+            for d in [0.0, 0.5e-6, 1e-6, 2e-6, margin, 1.5 * margin, 0.3] {
+                for sign in [-1.0, 1.0] {
+                    let t = (k as f64 + sign * d) * h;
+                    for r in [0.04, 0.1, 0.123_456, 0.2] {
+                        let icp = [r * t.cos(), r * t.sin()];
+                        let rr = crate::model::radius(icp);
+                        let exact = g.icp_spans(Polar::new(rr, wrap_angle(icp[1].atan2(icp[0]))));
+                        assert_eq!(g.icp_spans_xy(icp, rr), exact, "k {k} d {d} r {r}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn state_index_round_trip() {
         let g = grid();
         for idx in [0, 1, 21, 9260, 194_480, 12345] {
@@ -528,5 +550,10 @@ mod tests {
         assert_eq!(n[0], 10);
         assert_eq!(n[1], 0);
         assert_eq!(g.nearest_state(&State::new(f64::NAN, 0.0, 0.1, 1.0)), None);
+        // a swing foot just across to -y (354 deg) is nearest to theta_f,min
+        let p = State::new(0.1, 1.0, 0.1, (354.0f64).to_radians());
+        assert_eq!(g.nearest_state(&p).unwrap()[3], 0);
+        let p = State::new(0.1, 1.0, 0.1, (186.0f64).to_radians());
+        assert_eq!(g.nearest_state(&p).unwrap()[3], 20);
     }
 }

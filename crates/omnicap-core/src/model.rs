@@ -37,10 +37,24 @@ impl Polar {
     }
 }
 
-/// Maps an `atan2` result in `[-pi, pi]` to `[0, 2 pi]` (model.md section 3, step 3).
+/// Maps an `atan2` result in `[-pi, pi]` to `[0, 2 pi)` (model.md section 3,
+/// step 3): negative angles gain 2 pi, a sum that rounds up to 2 pi itself is
+/// 0, and -0 is +0.
 #[inline]
 pub fn wrap_angle(theta: f64) -> f64 {
-    if theta < 0.0 { theta + TAU } else { theta }
+    let t = if theta < 0.0 { theta + TAU } else { theta };
+    if t >= TAU { 0.0 } else { t + 0.0 }
+}
+
+/// Reduces any angle to `[0, 2 pi)` (model.md section 5: "reduce to
+/// [0, 2 pi) first"), the same way [`wrap_angle`] ends. NaN stays NaN.
+#[inline]
+pub fn reduce_angle(theta: f64) -> f64 {
+    if (0.0..TAU).contains(&theta) {
+        theta + 0.0
+    } else {
+        wrap_angle(theta.rem_euclid(TAU))
+    }
 }
 
 /// Distance of two points given in polar coordinates (eq. 8).
@@ -55,9 +69,9 @@ pub fn polar_distance(a: Polar, b: Polar) -> f64 {
 }
 
 /// `e^x` to within one unit in the last place, evaluated by this crate
-/// rather than the platform's libm, for two reasons: results (the level
-/// table, the controller's choices) are then the same on every platform, and
-/// the branch-free form vectorises in the solver's and the controller's
+/// rather than the platform's libm, for two reasons: one platform
+/// dependence fewer in the results (sin, cos and atan2 still come from libm),
+/// and the branch-free form vectorises in the solver's and the controller's
 /// inner loops.
 ///
 /// Cody-Waite reduction `x = k ln 2 + r`, `|r| <= ln 2 / 2`, then the
@@ -359,6 +373,20 @@ mod tests {
 
     fn close(a: f64, b: f64, tol: f64) {
         assert!((a - b).abs() <= tol, "{a} vs {b}");
+    }
+
+    #[test]
+    fn angles_wrap_into_half_open_range() {
+        assert_eq!(wrap_angle(-1e-300), 0.0);
+        assert_eq!(wrap_angle(-0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(wrap_angle(-PI / 2.0), 1.5 * PI);
+        assert_eq!(wrap_angle(1.0), 1.0);
+        assert_eq!(reduce_angle(TAU), 0.0);
+        assert_eq!(reduce_angle(-1e-20), 0.0);
+        assert!((reduce_angle(-0.5) - (TAU - 0.5)).abs() < 1e-15);
+        assert!((reduce_angle(3.0 * TAU + 1.0) - 1.0).abs() < 1e-14);
+        assert!(reduce_angle(f64::NAN).is_nan());
+        assert_eq!(Polar::from_xy(1.0, -1e-300).theta, 0.0);
     }
 
     #[test]

@@ -93,7 +93,7 @@ pub struct Basin {
 impl Basin {
     /// Rebuilds the per-level counts from a level table.
     pub fn from_levels(levels: Vec<u8>) -> Self {
-        let mut counts = vec![0u64; MAX_LEVEL as usize + 1];
+        let mut counts = vec![0u64; 256];
         for &l in &levels {
             if l != UNCAPTURABLE {
                 counts[l as usize] += 1;

@@ -267,7 +267,7 @@ impl Database {
             path: path.to_path_buf(),
             source,
         };
-        let tmp = path.with_extension("tmp-omnicap");
+        let tmp = path.with_extension(format!("tmp-omnicap-{}", std::process::id()));
         {
             let mut f = std::fs::File::create(&tmp).map_err(file_err)?;
             f.write_all(&self.to_bytes()).map_err(file_err)?;
