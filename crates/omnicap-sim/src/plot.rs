@@ -10,6 +10,7 @@
 //!   controller, in m/s and over sqrt(g z0).
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::sim::{InitialState, SimResult};
@@ -78,6 +79,20 @@ fn render<F: Draw>(f: &F) -> Result<Rendered> {
     }
     let png = omnicap_plot::encode_png_rgb(w, h, &pixels).plot()?;
     Ok(Rendered { svg, png })
+}
+
+/// The series legend of every figure: upper right, on a light box.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, 16))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .plot()
 }
 
 /// A tick label for an axis spanning `span`: enough decimals, never `-0.00`.
@@ -200,14 +215,7 @@ impl Draw for Feet<'_> {
                 }
             }
             if k == 0 {
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.9))
-                    .border_style(BLACK)
-                    .label_font((FONT, 16))
-                    .position(SeriesLabelPosition::UpperRight)
-                    .draw()
-                    .plot()?;
+                legend(&mut chart)?;
             }
         }
         Ok(())
@@ -359,14 +367,7 @@ impl Draw for TopView<'_> {
             .plot()?
             .label("initial swing foot")
             .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 16))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .plot()?;
+        legend(&mut chart)?;
         Ok(())
     }
 }
@@ -476,14 +477,7 @@ impl Draw for Polar<'_> {
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .plot()?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 16))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .plot()?;
+        legend(&mut chart)?;
         Ok(())
     }
 }
