@@ -271,7 +271,12 @@ fn pruned_decisions_equal_brute_force() {
             let mut kinds = [0usize; 3];
             for i in 0..300 {
                 let side = if i % 2 == 0 { Side::Right } else { Side::Left };
-                let s = random_situation(&mut rng, side);
+                let mut s = random_situation(&mut rng, side);
+                if i % 3 == 0 {
+                    // reference on the support foot: every candidate of a ring
+                    // is (nearly) equally far, so ties decide
+                    s.reference_world = s.support_world;
+                }
                 let d = ctl.decide(&s);
                 let (outcome, k, n) = brute_force(&ctl, &s);
                 assert_eq!(
