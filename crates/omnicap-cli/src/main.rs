@@ -49,6 +49,10 @@ enum Command {
     Info {
         /// The database.
         file: PathBuf,
+        /// Also re-solve the stored configuration and check that the table
+        /// equals it (checksums only prove the bytes intact).
+        #[arg(long)]
+        verify: bool,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -157,7 +161,7 @@ fn run(command: Command) -> Result<()> {
             threads,
             json,
         } => compute(&robot, out, threads, json),
-        Command::Info { file, json } => info(&file, json),
+        Command::Info { file, verify, json } => info(&file, verify, json),
         Command::Export { file, npy, json } => export(&file, &npy, json),
         Command::Config { robot, json } => {
             let config = robot.config()?;
@@ -246,8 +250,16 @@ fn print_levels(b: &omnicap_core::Basin) {
     );
 }
 
-fn info(file: &std::path::Path, json: bool) -> Result<()> {
+fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
     let db = Database::load(file).with_context(|| format!("reading {}", file.display()))?;
+    let verified = if verify {
+        Some(
+            db.verify()
+                .with_context(|| format!("verifying {}", file.display()))?,
+        )
+    } else {
+        None
+    };
     let problem = db.problem()?;
     let grid = problem.grid();
     let axes: Vec<_> = grid
@@ -270,6 +282,7 @@ fn info(file: &std::path::Path, json: bool) -> Result<()> {
             "basin_sizes": db.basin.basin_sizes(),
             "capturable": db.basin.capturable(),
             "converged_at": db.basin.converged_at(),
+            "verified_states": verified,
         }))
     } else {
         println!(
@@ -277,6 +290,9 @@ fn info(file: &std::path::Path, json: bool) -> Result<()> {
             file.display(),
             omnicap_io::FORMAT_VERSION
         );
+        if let Some(n) = verified {
+            println!("verified: all {n} levels equal a fresh solve of the stored configuration");
+        }
         println!(
             "grid: M = {}, {} states, {} inputs",
             grid.m(),

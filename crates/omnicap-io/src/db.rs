@@ -78,6 +78,33 @@ impl Database {
         })
     }
 
+    /// Checks the level table against a fresh solve of the stored
+    /// configuration (checksums prove the bytes intact, this proves them
+    /// right). Returns the number of grid states compared.
+    pub fn verify(&self) -> Result<usize> {
+        let problem = self.problem()?;
+        let fresh = omnicap_core::solve(
+            &problem,
+            &omnicap_core::SolveOptions::default(),
+            &|_| {},
+            None,
+        )
+        .map_err(|e| IoError::Mismatch(format!("re-solving failed: {e}")))?;
+        let differing = fresh
+            .levels
+            .iter()
+            .zip(&self.basin.levels)
+            .filter(|(a, b)| a != b)
+            .count();
+        if differing > 0 {
+            return Err(IoError::Mismatch(format!(
+                "{differing} of {} stored levels differ from a fresh solve of the stored configuration",
+                fresh.levels.len()
+            )));
+        }
+        Ok(fresh.levels.len())
+    }
+
     /// Serialises to the format described in the module docs.
     pub fn to_bytes(&self) -> Vec<u8> {
         let conf = render_config(&self.config).into_bytes();
@@ -446,6 +473,20 @@ mod tests {
             Database::new(db.config.clone(), db.basin.clone()),
             Err(IoError::Mismatch(_))
         ));
+    }
+
+    #[test]
+    fn verify_detects_a_wrong_but_well_formed_table() {
+        let db = small();
+        assert_eq!(db.verify().unwrap(), 7usize.pow(4));
+        let mut wrong = db.clone();
+        let i = wrong.basin.levels.iter().position(|&l| l == 2).unwrap();
+        wrong.basin.levels[i] = 1;
+        let wrong =
+            Database::new(wrong.config.clone(), Basin::from_levels(wrong.basin.levels)).unwrap();
+        // well formed: it round-trips through the file format
+        let reread = Database::from_bytes(&wrong.to_bytes()).unwrap();
+        assert!(matches!(reread.verify(), Err(IoError::Mismatch(_))));
     }
 
     #[test]
