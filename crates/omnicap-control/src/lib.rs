@@ -253,18 +253,12 @@ pub struct Controller {
     /// `candidates[k].input_xy`, as two arrays for block evaluation.
     ux: Vec<f64>,
     uy: Vec<f64>,
-    /// Squared r_cp' beyond which candidate k certainly leaves the domain
-    /// and misses P0 (with a relative margin of 1e-9).
-    dead_r2: Vec<f64>,
     /// Candidate k may have a finite level only if r_cp'^2 < `live_r2[k]`
     /// (or, with the capsule P0, if the step reaches P0): the smaller of the
     /// domain's reach (just above `dead_r2`) and the squared r_cp' from which
     /// every grid state at the swing coordinates after the step is not
     /// capturable in the level table.
     live_r2: Vec<f64>,
-    /// Candidate k can reach P0 only if r_cp'^2 < `capture_r2[k]`: w, or
-    /// `r_u + w` for the capsule, squared with a relative margin of 1e-9.
-    capture_r2: Vec<f64>,
     options: ControllerOptions,
 }
 
@@ -284,37 +278,18 @@ impl Controller {
         }
         let candidates = omnicap_core::candidates(&problem, options.refine);
         let hopeless_r2 = hopeless_radii(&problem, &levels, &candidates);
-        let dead_r2: Vec<f64> = candidates
-            .iter()
-            .map(|c| (c.reach_m * (1.0 + 1e-9)).powi(2))
-            .collect();
-        let live_r2 = dead_r2
+        // live iff r2 <= dead_r2 and r2 < hopeless_r2
+        let live_r2 = candidates
             .iter()
             .zip(&hopeless_r2)
-            .map(|(d, h)| d.next_up().min(*h))
-            .collect();
-        let w = problem.model().foot_radius_m();
-        let capture_r2 = candidates
-            .iter()
-            .map(|c| {
-                let reach = match problem.model().zero_step() {
-                    omnicap_core::ZeroStep::Disk => w,
-                    omnicap_core::ZeroStep::Capsule => c.input.r + w,
-                };
-                (reach * (1.0 + 1e-9)).powi(2)
-            })
+            .map(|(c, h)| c.dead_r2.next_up().min(*h))
             .collect();
         Ok(Controller {
-            capture_r2,
             live_r2,
             problem,
             levels,
             ux: candidates.iter().map(|c| c.input_xy[0]).collect(),
             uy: candidates.iter().map(|c| c.input_xy[1]).collect(),
-            dead_r2: candidates
-                .iter()
-                .map(|c| (c.reach_m * (1.0 + 1e-9)).powi(2))
-                .collect(),
             candidates,
             options,
         })
@@ -540,7 +515,7 @@ impl Controller {
                 in_scratch = Some(start);
                 for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
                     let k = start + i;
-                    if r2 < self.capture_r2[k]
+                    if r2 < self.candidates[k].capture_r2
                         && model
                             .in_zero_step([sc.alpha[i], sc.beta[i]], self.candidates[k].input_xy)
                     {
@@ -593,13 +568,16 @@ impl Controller {
                 let u_xy = self.candidates[k].input_xy;
                 // disk: live iff r2 < limit; capsule: a step into P0 is
                 // live up to the domain's reach whatever the level table says
-                let live =
-                    r2 < limit || (!disk && r2 <= self.dead_r2[k] && model.in_zero_step(icp, u_xy));
+                let live = r2 < limit
+                    || (!disk && r2 <= self.candidates[k].dead_r2 && model.in_zero_step(icp, u_xy));
                 if live {
                     let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
                     let d2 = dx * dx + dy * dy;
                     // every step into P0 is live
-                    if d2 < best1.0 && r2 < self.capture_r2[k] && model.in_zero_step(icp, u_xy) {
+                    if d2 < best1.0
+                        && r2 < self.candidates[k].capture_r2
+                        && model.in_zero_step(icp, u_xy)
+                    {
                         best1 = (d2, k);
                     }
                     sc.dist2[n_live] = d2;

@@ -73,12 +73,6 @@ impl Problem {
         Ok(())
     }
 
-    /// Landing point in Cartesian support-frame coordinates.
-    #[inline]
-    pub fn input_xy(u: Polar) -> [f64; 2] {
-        u.to_xy()
-    }
-
     /// Where the step from `x` to `u` leads (model.md sections 3-5).
     pub fn successor(&self, x: &State, u: Polar) -> Successor {
         self.candidate_successor(

@@ -18,9 +18,13 @@ pub struct Candidate {
     pub swing_next: Option<[AxisSpan; 2]>,
     /// Index in U_grid when the candidate is a grid input.
     pub grid_input: Option<usize>,
-    /// Largest r_cp' at which the step can still matter: r_cp,max, or for
-    /// the capsule P0 `max(r_cp,max, r_u + w)`; beyond it L = inf.
-    pub reach_m: f64,
+    /// Squared r_cp' above which the step certainly leaves the domain and
+    /// misses P0, so L = inf: r_cp,max, or for the capsule P0
+    /// `max(r_cp,max, r_u + w)`, squared with a relative margin of 1e-9.
+    pub dead_r2: f64,
+    /// Squared r_cp' from which the step certainly misses P0: w, or `r_u + w`
+    /// for the capsule, squared with a relative margin of 1e-9.
+    pub capture_r2: f64,
 }
 
 impl Candidate {
@@ -32,12 +36,14 @@ impl Candidate {
             crate::ZeroStep::Disk => w,
             crate::ZeroStep::Capsule => input.r + w,
         };
+        let squared_with_margin = |r: f64| (r * (1.0 + 1e-9)).powi(2);
         Candidate {
             input,
             input_xy: input.to_xy(),
             swing_next: problem.grid().swing_after(input),
             grid_input,
-            reach_m: model.icp_max_m().max(capture_reach_m),
+            dead_r2: squared_with_margin(model.icp_max_m().max(capture_reach_m)),
+            capture_r2: squared_with_margin(capture_reach_m),
         }
     }
 }

@@ -207,20 +207,20 @@ impl<'p> Sweeper<'p> {
         let side = grid.side();
         let inputs = grid.input_count();
         let [ax_r, ax_th, ax_rs, ax_ts] = *grid.axes();
-        let input_list: Vec<_> = (0..inputs).map(|j| grid.input(j)).collect();
+        // U_grid in input order, with the per-input parts precomputed
+        let cands = crate::region::candidates(problem, 1);
         let mut growth = Vec::with_capacity(side * side * inputs);
         for i2 in 0..side as u32 {
             for i3 in 0..side as u32 {
                 let swing = crate::Polar::new(ax_rs.value(i2), ax_ts.value(i3));
                 growth.extend(
-                    input_list
+                    cands
                         .iter()
-                        .map(|&u| model.growth(model.step_duration_s(swing, u))),
+                        .map(|c| model.growth(model.step_duration_s(swing, c.input))),
                 );
             }
         }
         let w = model.foot_radius_m();
-        let r_max = model.icp_max_m();
         Sweeper {
             problem,
             side,
@@ -229,26 +229,11 @@ impl<'p> Sweeper<'p> {
             r_cp: (0..side as u32).map(|i| ax_r.value(i)).collect(),
             cos_theta: (0..side as u32).map(|i| ax_th.value(i).cos()).collect(),
             sin_theta: (0..side as u32).map(|i| ax_th.value(i).sin()).collect(),
-            ux: input_list
-                .iter()
-                .map(|&u| Problem::input_xy(u)[0])
-                .collect(),
-            uy: input_list
-                .iter()
-                .map(|&u| Problem::input_xy(u)[1])
-                .collect(),
-            swing_next: input_list.iter().map(|&u| grid.swing_after(u)).collect(),
+            ux: cands.iter().map(|c| c.input_xy[0]).collect(),
+            uy: cands.iter().map(|c| c.input_xy[1]).collect(),
+            swing_next: cands.iter().map(|c| c.swing_next).collect(),
             captured_r2: (w * (1.0 - 1e-9)).powi(2),
-            dead_r2: input_list
-                .iter()
-                .map(|u| {
-                    let reach = match model.zero_step() {
-                        crate::ZeroStep::Disk => r_max,
-                        crate::ZeroStep::Capsule => r_max.max(u.r + w),
-                    };
-                    (reach * (1.0 + 1e-9)).powi(2)
-                })
-                .collect(),
+            dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
         }
     }
 
