@@ -4,7 +4,7 @@
 //! the paper *Omni-directional Fall Avoidance of Bipedal Robots with Variable
 //! Stride Length and Step Duration*, its step map f (eqs. 7-17), the 4-D
 //! state grid (eqs. 26-27) and the N-step capture basins of Algorithm 1,
-//! exactly as `shared/spec/model.md` defines them.
+//! exactly as `docs/model.md` in the repository describes them.
 //!
 //! This crate knows nothing of files or terminals: it takes a [`Config`],
 //! validates it into a [`Problem`], and [`solve`]s it into a [`Basin`].
