@@ -29,6 +29,9 @@ pub enum PlotError {
     /// The drawing backend reported an error.
     #[error("drawing failed: {0}")]
     Drawing(String),
+    /// An SVG document could not be parsed for rasterizing.
+    #[error("SVG could not be parsed for rasterizing: {0}")]
+    Svg(String),
     /// PNG encoding failed.
     #[error("PNG encoding failed: {0}")]
     Png(String),

@@ -40,7 +40,7 @@ pub use conventional::ConventionalFigure;
 pub use error::{PlotError, Result};
 pub use geometry::Geometry;
 pub use region::RegionFigure;
-pub use render::encode_png_rgb;
+pub use render::{encode_png_rgb, svg_to_png};
 pub use style::{
     BACKGROUND_RGB, FAN_FILL_RGB, FONT_FAMILY, LEVEL_PALETTE, NOT_CAPTURABLE_RGB, SUPPORT_FOOT_RGB,
     Size, TOUCHDOWN_RGB, ensure_font, level_rgb,

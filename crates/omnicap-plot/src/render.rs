@@ -2,6 +2,9 @@
 //! legend panel), SVG and PNG output, and drawing helpers in data units.
 
 use std::f64::consts::TAU;
+use std::sync::{Arc, OnceLock};
+
+use resvg::{tiny_skia, usvg};
 
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -9,7 +12,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{DrawResult, PlotError, Result};
-use crate::style::{FONT_FAMILY, Size, ensure_font, rgb};
+use crate::style::{EMBEDDED_FONT_NAME, FONT_BYTES, FONT_FAMILY, Size, ensure_font, rgb};
 
 /// The chart type all figures draw on: metres on both axes.
 pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -109,30 +112,66 @@ pub(crate) fn svg<F: Figure>(figure: &F, size: Size) -> Result<String> {
     Ok(out)
 }
 
-/// Renders to PNG bytes (8-bit RGB, no metadata chunks: same input, same bytes).
+/// Renders to PNG bytes: the SVG of [`svg`] rasterized by [`svg_to_png`],
+/// so the PNG is the same (anti-aliased) picture as the SVG.
 pub(crate) fn png<F: Figure>(figure: &F, size: Size) -> Result<Vec<u8>> {
-    size.validate()?;
-    ensure_font()?;
-    let scene = figure.scene()?;
-    let (w, h) = (size.width as usize, size.height as usize);
-    let mut pixels = vec![0u8; w * h * 3];
-    {
-        let backend = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
-            &mut pixels,
-            (size.width, size.height),
-        )
-        .map_err(|e| PlotError::Drawing(e.to_string()))?;
-        let root = backend.into_drawing_area();
-        draw_page(figure, &scene, &root, size)?;
-        root.present().drawing()?;
-    }
-    let out = encode_png_rgb(size.width, size.height, &pixels)?;
-    tracing::debug!(
-        width = size.width,
-        height = size.height,
-        bytes = out.len(),
-        "rendered PNG"
+    let svg = svg(figure, size)?;
+    svg_to_png(&svg)
+}
+
+/// The font database of the rasterizer: only the embedded DejaVu Sans,
+/// which also stands for the generic families, so no system font is ever
+/// consulted and the pixels do not depend on the machine.
+fn font_database() -> Arc<usvg::fontdb::Database> {
+    static DB: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
+    DB.get_or_init(|| {
+        let mut db = usvg::fontdb::Database::new();
+        db.load_font_data(FONT_BYTES.to_vec());
+        db.set_sans_serif_family(EMBEDDED_FONT_NAME);
+        db.set_serif_family(EMBEDDED_FONT_NAME);
+        db.set_monospace_family(EMBEDDED_FONT_NAME);
+        db.set_cursive_family(EMBEDDED_FONT_NAME);
+        db.set_fantasy_family(EMBEDDED_FONT_NAME);
+        Arc::new(db)
+    })
+    .clone()
+}
+
+/// Rasterizes an SVG document with resvg (anti-aliased) on a white page and
+/// encodes it as an 8-bit RGB PNG without metadata chunks. Text uses only
+/// the embedded font: the same SVG gives the same bytes on every machine.
+///
+/// The image has the SVG's own size (`width` / `height` attributes, px).
+pub fn svg_to_png(svg: &str) -> Result<Vec<u8>> {
+    let options = usvg::Options {
+        fontdb: font_database(),
+        font_family: EMBEDDED_FONT_NAME.to_owned(),
+        ..usvg::Options::default()
+    };
+    let tree = usvg::Tree::from_str(svg, &options).map_err(|e| PlotError::Svg(e.to_string()))?;
+    let size = tree.size().to_int_size();
+    let (w, h) = (size.width(), size.height());
+    Size::new(w, h).validate()?;
+    let mut pixmap = tiny_skia::Pixmap::new(w, h).ok_or_else(|| PlotError::InvalidSize {
+        width: w,
+        height: h,
+        reason: "no pixel buffer of this size".into(),
+    })?;
+    let (br, bg, bb) = crate::style::BACKGROUND_RGB;
+    pixmap.fill(tiny_skia::Color::from_rgba8(br, bg, bb, 255));
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::identity(),
+        &mut pixmap.as_mut(),
     );
+    // The page is opaque, so premultiplied RGBA is plain RGBA: drop alpha.
+    let rgb: Vec<u8> = pixmap
+        .data()
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    let out = encode_png_rgb(w, h, &rgb)?;
+    tracing::debug!(width = w, height = h, bytes = out.len(), "rasterized SVG");
     Ok(out)
 }
 

@@ -12,7 +12,10 @@ use crate::error::{PlotError, Result};
 pub const FONT_FAMILY: &str = "sans-serif";
 
 /// The embedded font file (DejaVu Sans, see `assets/DejaVuSans-LICENSE.txt`).
-static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+pub(crate) static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// Family name of the embedded font.
+pub(crate) const EMBEDDED_FONT_NAME: &str = "DejaVu Sans";
 
 /// Registers the embedded font with plotters once per process, under
 /// [`FONT_FAMILY`] and `"DejaVu Sans"`. Other crates drawing with plotters
@@ -21,7 +24,7 @@ pub fn ensure_font() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         let a = register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES).is_ok();
-        let b = register_font("DejaVu Sans", FontStyle::Normal, FONT_BYTES).is_ok();
+        let b = register_font(EMBEDDED_FONT_NAME, FontStyle::Normal, FONT_BYTES).is_ok();
         a && b
     });
     if ok { Ok(()) } else { Err(PlotError::Font) }

@@ -170,6 +170,72 @@ fn same_input_same_bytes() {
     );
 }
 
+/// The PNG is the SVG rasterized (issue 11, item 17): one picture, not two
+/// renderers' idea of it.
+#[test]
+fn png_is_the_svg_rasterized() {
+    let size = Size::new(640, 480);
+    let fig = region_figure(&case1_state());
+    let png = fig.to_png(size).unwrap();
+    assert_eq!(
+        png,
+        omnicap_plot::svg_to_png(&fig.to_svg(size).unwrap()).unwrap()
+    );
+    let conv = conventional_figure(0.32);
+    assert_eq!(
+        conv.to_png(size).unwrap(),
+        omnicap_plot::svg_to_png(&conv.to_svg(size).unwrap()).unwrap()
+    );
+}
+
+/// Circles are anti-aliased: across the support-foot outline at 45 degrees
+/// the pixels pass through shades between the outline's black and the
+/// background, and the text of the title is drawn (with the embedded font).
+#[test]
+fn png_is_antialiased_and_has_text() {
+    let size = Size::new(800, 600);
+    let fig = region_figure(&case1_state());
+    let img = decode(&fig.to_png(size).unwrap());
+    let r = fig.geometry.foot_radius_m;
+    let d = r * std::f64::consts::FRAC_1_SQRT_2;
+    let (cx, cy) = fig.pixel_of(size, d, d).unwrap();
+    let mut shades = std::collections::BTreeSet::new();
+    for k in -4..=4 {
+        shades.insert(pixel(&img, cx + k, cy - k));
+    }
+    let partial = shades
+        .iter()
+        .filter(|&&c| c != (0, 0, 0) && c != BACKGROUND_RGB && c != SUPPORT_FOOT_RGB)
+        .count();
+    assert!(
+        partial >= 1,
+        "no intermediate shades across the outline: {shades:?}"
+    );
+    // the title row (top 5 % of the page) has dark glyph pixels
+    let dark = (0..30)
+        .flat_map(|y| (0..800).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let (r, g, b) = pixel(&img, x, y);
+            u32::from(r) + u32::from(g) + u32::from(b) < 200
+        })
+        .count();
+    assert!(dark > 50, "title not drawn: {dark} dark pixels");
+}
+
+#[test]
+fn svg_to_png_rejects_bad_svg() {
+    assert!(matches!(
+        omnicap_plot::svg_to_png("<svg"),
+        Err(PlotError::Svg(_))
+    ));
+    assert!(matches!(
+        omnicap_plot::svg_to_png(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"></svg>"#
+        ),
+        Err(PlotError::InvalidSize { .. })
+    ));
+}
+
 #[test]
 fn region_case3_only_multi_step() {
     // ICP on the side opposite the swing foot (paper Fig. 4, Case 3)

@@ -33,7 +33,7 @@ const PALETTE: [RGBColor; 6] = [BLUE, VERMILLION, GREEN, PURPLE, ORANGE, BLACK];
 pub struct Rendered {
     /// SVG document.
     pub svg: String,
-    /// PNG file bytes (8-bit RGB).
+    /// PNG file bytes (8-bit RGB): the SVG rasterized by resvg.
     pub png: Vec<u8>,
 }
 
@@ -65,19 +65,8 @@ fn render<F: Draw>(f: &F) -> Result<Rendered> {
         f.draw(&root)?;
         root.present().plot()?;
     }
-    let mut pixels = vec![0u8; w as usize * h as usize * 3];
-    {
-        let root = BitMapBackend::<plotters::backend::RGBPixel>::with_buffer_and_format(
-            &mut pixels,
-            (w, h),
-        )
-        .plot()?
-        .into_drawing_area();
-        root.fill(&WHITE).plot()?;
-        f.draw(&root)?;
-        root.present().plot()?;
-    }
-    let png = omnicap_plot::encode_png_rgb(w, h, &pixels).plot()?;
+    // The PNG is the SVG rasterized (anti-aliased, embedded font only).
+    let png = omnicap_plot::svg_to_png(&svg).plot()?;
     Ok(Rendered { svg, png })
 }
 
