@@ -656,16 +656,34 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
     Ok(())
 }
 
+/// The swing grid point `[i_r_sw, i_theta_sw]` nearest to `swing`: the
+/// angle is first reduced to `[0, 2 pi)` (so 400 deg is 40 deg), then
+/// [`omnicap_core::Grid::nearest_state`] picks the branch nearest the middle
+/// of the landing fan and the nearest grid line on each swing axis.
+/// Without `swing`, the middle of the swing grid.
 fn swing_index(problem: &Problem, swing: Option<Polar>) -> Result<[u32; 2]> {
     let grid = problem.grid();
     let m = grid.m();
     let Some(s) = swing else {
         return Ok([m / 2, m / 2]);
     };
-    let axes = grid.axes();
-    match (axes[2].nearest(s.r), axes[3].nearest(s.theta)) {
-        (Some(a), Some(b)) => Ok([a, b]),
-        _ => bail!("--swing must be finite"),
+    if !(s.r.is_finite() && s.theta.is_finite()) {
+        bail!("--swing must be finite, got ({}, {})", s.r, s.theta);
+    }
+    // Any finite ICP will do: only the swing indices are used.
+    let probe = State::new(
+        0.0,
+        0.0,
+        s.r,
+        omnicap_core::wrap_angle(s.theta.rem_euclid(TAU)),
+    );
+    match grid.nearest_state(&probe) {
+        Some([_, _, a, b]) => Ok([a, b]),
+        None => bail!(
+            "--swing ({}, {}) has no nearest swing grid point",
+            s.r,
+            s.theta
+        ),
     }
 }
 
@@ -1000,6 +1018,37 @@ mod tests {
         assert_eq!(parse_size("640x480").unwrap(), Size::new(640, 480));
         assert!(parse_size("10x10").is_err());
         assert!(parse_size("640").is_err());
+    }
+
+    /// `plot basin --swing 0.155,400` is the swing foot at 40 deg (issue 11,
+    /// item 12): the angle is reduced before snapping, as
+    /// `Grid::nearest_state` does, never clamped to the fan's far end.
+    #[test]
+    fn swing_index_reduces_the_angle() {
+        let mut config = omnicap_core::Config::nao_paper();
+        config.analysis.grid = 8;
+        let problem = Problem::new(&config).unwrap();
+        let axes = problem.grid().axes();
+        let at = |deg: f64| {
+            let i = swing_index(
+                &problem,
+                Some(parse_polar_deg(&format!("0.155,{deg}")).unwrap()),
+            )
+            .unwrap();
+            (axes[2].value(i[0]), axes[3].value(i[1]).to_degrees())
+        };
+        let (r40, t40) = at(40.0);
+        assert_eq!(at(400.0), (r40, t40));
+        assert_eq!(at(-320.0), (r40, t40));
+        assert_eq!(at(40.0 + 3.0 * 360.0), (r40, t40));
+        // the nearest fan line to 40 deg on this grid (20..160 deg, 8 cells)
+        assert!((t40 - 37.5).abs() < 1e-9, "{t40}");
+        assert!((r40 - axes[2].value(axes[2].nearest(0.155).unwrap())).abs() < 1e-15);
+        // a foot just across the -y side goes to the fan's near end, 20 deg
+        assert!((at(-30.0).1 - 20.0).abs() < 1e-9);
+        // the default is the middle of the swing grid
+        assert_eq!(swing_index(&problem, None).unwrap(), [4, 4]);
+        assert!(swing_index(&problem, Some(Polar::new(f64::NAN, 0.0))).is_err());
     }
 
     fn has_text(svg: &str, text: &str) -> bool {
