@@ -774,17 +774,31 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     let size = a.size;
     let mut files: Vec<String> = Vec::new();
 
+    // What cannot be drawn on this basin (a small grid): figure stem -> why.
+    let mut skipped: Vec<Value> = Vec::new();
+
     // Fig. 4
-    let cases = omnicap_study::fig4_cases(&problem, levels)?;
+    let cases = omnicap_study::fig4_search(&problem, levels)?;
     let mut fig4 = Vec::new();
-    for (case, letter) in cases.iter().zip(['a', 'b', 'c']) {
+    for ((found, letter), name) in cases
+        .iter()
+        .zip(['a', 'b', 'c'])
+        .zip(["Case 1", "Case 2", "Case 3"])
+    {
+        let stem = format!("fig4{letter}_{}", name.to_lowercase().replace(' ', ""));
+        let case = match found {
+            Ok(case) => case,
+            Err(e) => {
+                skipped.push(json!({"figure": stem, "case": name, "reason": e.to_string()}));
+                continue;
+            }
+        };
         let title = format!(
             "Fig. 4({letter}) {}: {}",
             case.name,
             state_label(&case.state)
         );
         let fig = RegionFigure::from_table(&problem, levels, &case.state, title)?;
-        let stem = format!("fig4{letter}_{}", case.name.to_lowercase().replace(' ', ""));
         files.extend(Drawing::Region(fig).write_both(dir, &stem, size)?);
         let sizes: BTreeMap<u32, u32> = case
             .region
@@ -804,48 +818,69 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         }));
     }
 
-    // Fig. 5 at Case 1's ICP
-    let case1 = &cases[0];
+    // Fig. 5 and the basin map are drawn at Case 1's state.
     let mut fig5 = Vec::new();
-    for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
-        let conv = Conventional::new(problem.model(), *tau)?;
-        let title =
-            format!("Fig. 5({letter}) conventional regions, \u{3c4}_s = {tau} s (Case 1 ICP)");
-        let fig = ConventionalFigure::new(&conv, case1.state.icp, case1.state.swing, 4, title);
-        let stem = format!("fig5{letter}_tau{tau:.2}");
-        files.extend(Drawing::Conventional(fig).write_both(dir, &stem, size)?);
-        let plan = conventional_plan(&conv, &case1.state);
-        let sizes = conventional_region_sizes(&problem, &conv, case1.state.icp);
-        fig5.push(json!({
-            "figure": stem,
-            "tau_s": tau,
-            "radii": (1..=4).map(|n| conv.radius(n)).collect::<Vec<_>>(),
-            "r_inf": conv.r_inf(),
-            "icp": polar_json(case1.state.icp),
-            "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
-            "claimed_steps": plan.claim,
-            "region_sizes": counts_json(&sizes),
-            "region_total": sizes.values().sum::<u32>(),
-        }));
-    }
+    let mut basin = Value::Null;
+    match &cases[0] {
+        Err(e) => {
+            let reason = format!("drawn at Fig. 4 Case 1's state, which this basin lacks ({e})");
+            for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
+                skipped
+                    .push(json!({"figure": format!("fig5{letter}_tau{tau:.2}"), "reason": reason}));
+            }
+            skipped.push(json!({"figure": "basin_case1_swing", "reason": reason}));
+        }
+        Ok(case1) => {
+            for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
+                let conv = Conventional::new(problem.model(), *tau)?;
+                let title = format!(
+                    "Fig. 5({letter}) conventional regions, \u{3c4}_s = {tau} s (Case 1 ICP)"
+                );
+                let fig =
+                    ConventionalFigure::new(&conv, case1.state.icp, case1.state.swing, 4, title);
+                let stem = format!("fig5{letter}_tau{tau:.2}");
+                files.extend(Drawing::Conventional(fig).write_both(dir, &stem, size)?);
+                let plan = conventional_plan(&conv, &case1.state);
+                let sizes = conventional_region_sizes(&problem, &conv, case1.state.icp);
+                fig5.push(json!({
+                    "figure": stem,
+                    "tau_s": tau,
+                    "radii": (1..=4).map(|n| conv.radius(n)).collect::<Vec<_>>(),
+                    "r_inf": conv.r_inf(),
+                    "icp": polar_json(case1.state.icp),
+                    "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
+                    "claimed_steps": plan.claim,
+                    "region_sizes": counts_json(&sizes),
+                    "region_total": sizes.values().sum::<u32>(),
+                }));
+            }
 
-    // Basin map at Case 1's swing foot
-    let idx = [case1.index[2], case1.index[3]];
-    let title = format!(
-        "Level N over the ICP, swing foot at ({:.4} m, {:.0}\u{b0})",
-        case1.state.swing.r,
-        case1.state.swing.theta.to_degrees()
-    );
-    let bfig = BasinFigure::from_table(&problem, levels, idx, title)?;
-    let (bcounts, bdead) = basin_counts(&bfig);
-    files.extend(Drawing::Basin(bfig).write_both(dir, "basin_case1_swing", size)?);
-    let basin = json!({
-        "figure": "basin_case1_swing",
-        "swing_index": idx,
-        "swing": polar_json(case1.state.swing),
-        "states_per_level": counts_json(&bcounts),
-        "not_capturable": bdead,
-    });
+            // Basin map at Case 1's swing foot
+            let idx = [case1.index[2], case1.index[3]];
+            let title = format!(
+                "Level N over the ICP, swing foot at ({:.4} m, {:.0}\u{b0})",
+                case1.state.swing.r,
+                case1.state.swing.theta.to_degrees()
+            );
+            let bfig = BasinFigure::from_table(&problem, levels, idx, title)?;
+            let (bcounts, bdead) = basin_counts(&bfig);
+            files.extend(Drawing::Basin(bfig).write_both(dir, "basin_case1_swing", size)?);
+            basin = json!({
+                "figure": "basin_case1_swing",
+                "swing_index": idx,
+                "swing": polar_json(case1.state.swing),
+                "states_per_level": counts_json(&bcounts),
+                "not_capturable": bdead,
+            });
+        }
+    }
+    for s in skipped.iter().filter(|_| a.json) {
+        tracing::warn!(
+            figure = s["figure"].as_str().unwrap_or(""),
+            reason = s["reason"].as_str().unwrap_or(""),
+            "figure skipped"
+        );
+    }
 
     // The comparison
     let (comparison, compare_s) = run_compare(&problem, levels, &a.study, a.json)?;
@@ -863,6 +898,7 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         "basin": basin,
         "comparison": comparison_json,
         "files": files,
+        "skipped": skipped,
         "seconds": start.elapsed().as_secs_f64(),
     });
     let md = report_markdown(&report, &comparison);
@@ -881,6 +917,20 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         dir.display(),
         start.elapsed().as_secs_f64()
     );
+    if !skipped.is_empty() {
+        println!(
+            "skipped {} of the 7 figures, which this basin cannot show (M = {}; the paper's cases need a finer grid):",
+            skipped.len(),
+            problem.grid().m()
+        );
+        for s in &skipped {
+            println!(
+                "  {}: {}",
+                s["figure"].as_str().unwrap_or(""),
+                s["reason"].as_str().unwrap_or("")
+            );
+        }
+    }
     Ok(())
 }
 
@@ -960,8 +1010,14 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
             row["region_total"]
         ));
     }
+    if r["fig5"].as_array().is_none_or(Vec::is_empty) {
+        s.push_str("(not drawn: see *Skipped* below)\n");
+    }
     let b = &r["basin"];
-    s.push_str(&format!(
+    if b.is_null() {
+        s.push_str("\n## Basin map\n\n(not drawn: see *Skipped* below)\n");
+    } else {
+        s.push_str(&format!(
         "\n## Basin map\n\n`{}`: the stored level N over (r_cp, theta_cp) with the swing foot at Case 1's \
          grid point ({} m, {} deg): {}; not capturable: {}.\n",
         b["figure"].as_str().unwrap_or(""),
@@ -970,6 +1026,7 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
         sizes_text(&b["states_per_level"]).replace("-step", " steps"),
         b["not_capturable"]
     ));
+    }
     s.push_str(&format!(
         "\n## Do the claims \"N steps suffice\" hold?\n\n\
          Start states: {} grid states ({}). Each method's claim at a start state is checked by \
@@ -991,6 +1048,20 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
          outside the admissible landing fan (eq. 19). *no claim*: start states at which the \
          method claims no finite N. A claim that is neither held nor out of fan ran out of steps.\n",
     );
+    if let Some(skipped) = r["skipped"].as_array().filter(|v| !v.is_empty()) {
+        s.push_str(&format!(
+            "\n## Skipped\n\nOn this basin (M = {}) no grid state meets some of the case criteria, \
+             so these figures are not drawn (a finer grid, e.g. the preset's M = 20, has them):\n\n",
+            r["grid"]
+        ));
+        for k in skipped {
+            s.push_str(&format!(
+                "- `{}`: {}\n",
+                k["figure"].as_str().unwrap_or(""),
+                k["reason"].as_str().unwrap_or("")
+            ));
+        }
+    }
     s.push_str("\n## Files\n\n");
     for name in r["files"].as_array().into_iter().flatten() {
         s.push_str(&format!("- `{}`\n", name.as_str().unwrap_or("")));
@@ -1182,6 +1253,101 @@ mod tests {
                 .write(&dir.join("x.jpg"), Size::default())
                 .is_err()
         );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// `omnicap figures` on small grids draws what the basin has and lists
+    /// the rest with the reason (issue 11, item 10), instead of aborting.
+    #[test]
+    fn figures_on_small_grids_skip_what_they_cannot_draw() {
+        let dir =
+            std::env::temp_dir().join(format!("omnicap-figures-small-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (m, drawn, missing) in [
+            (
+                6,
+                &[
+                    "fig4a_case1",
+                    "fig4b_case2",
+                    "fig5a_tau0.10",
+                    "fig5b_tau0.32",
+                    "fig5c_tau0.52",
+                    "basin_case1_swing",
+                ][..],
+                &["fig4c_case3"][..],
+            ),
+            (
+                4,
+                &[][..],
+                &[
+                    "fig4a_case1",
+                    "fig4b_case2",
+                    "fig4c_case3",
+                    "fig5a_tau0.10",
+                    "fig5b_tau0.32",
+                    "fig5c_tau0.52",
+                    "basin_case1_swing",
+                ][..],
+            ),
+        ] {
+            let mut config = omnicap_core::Config::nao_paper();
+            config.analysis.grid = m;
+            let (basin, _) = crate::solve::solve_with_progress(&config, None, true).unwrap();
+            let db_path = dir.join(format!("m{m}.ocdb"));
+            omnicap_io::Database::new(config, basin)
+                .unwrap()
+                .save(&db_path)
+                .unwrap();
+            let out = dir.join(format!("figs{m}"));
+            figures(&FiguresArgs {
+                db: DbArgs {
+                    db: Some(db_path),
+                    robot: RobotArgs {
+                        preset: None,
+                        config: None,
+                        grid: None,
+                        zero_step: None,
+                    },
+                },
+                out: out.clone(),
+                size: Size::new(640, 480),
+                study: StudyArgs {
+                    tau_s: PAPER_TAU_S.to_vec(),
+                    population: Population::Basin,
+                    reference: Reference::Icp,
+                    refine: 1,
+                    threads: None,
+                },
+                json: true,
+            })
+            .unwrap();
+            for stem in drawn {
+                assert!(out.join(format!("{stem}.png")).is_file(), "M = {m}: {stem}");
+            }
+            for stem in missing {
+                assert!(!out.join(format!("{stem}.png")).exists(), "M = {m}: {stem}");
+            }
+            let report: Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                    .unwrap();
+            let skipped: Vec<&str> = report["skipped"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s["figure"].as_str().unwrap())
+                .collect();
+            assert_eq!(skipped, missing, "M = {m}");
+            for s in report["skipped"].as_array().unwrap() {
+                assert!(s["reason"].as_str().unwrap().contains("Case"), "{s}");
+            }
+            assert_eq!(report["files"].as_array().unwrap().len(), 2 * drawn.len());
+            assert_eq!(report["comparison"]["methods"].as_array().unwrap().len(), 5);
+            let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+            assert!(md.contains("## Skipped"), "M = {m}");
+            for stem in missing {
+                assert!(md.contains(&format!("- `{stem}`: ")), "M = {m}: {stem}");
+            }
+        }
         std::fs::remove_dir_all(&dir).ok();
     }
 

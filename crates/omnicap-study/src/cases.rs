@@ -81,7 +81,25 @@ fn total(r: &BTreeMap<u8, u32>) -> u32 {
 ///
 /// [`StudyError::Core`] when the table does not fit; [`StudyError::NotFound`]
 /// when no grid state meets a case's criteria (a tiny grid, another robot).
+/// [`fig4_search`] gives the cases that exist when some do not.
 pub fn fig4_cases(problem: &Problem, levels: &[u8]) -> Result<[Fig4Case; 3], StudyError> {
+    let [a, b, c] = fig4_search(problem, levels)?;
+    Ok([a?, b?, c?])
+}
+
+/// Searches the three Fig. 4 states by the criteria of this module, each on
+/// its own: `[Case 1, Case 2, Case 3]`, each the case or the
+/// [`StudyError::NotFound`] that says which criterion no grid state meets
+/// (on a small grid some cases do not exist while others do). Cases 1 and
+/// 2 are found together, so they are found or missing together.
+///
+/// # Errors
+///
+/// [`StudyError::Core`] when the table does not fit the grid.
+pub fn fig4_search(
+    problem: &Problem,
+    levels: &[u8],
+) -> Result<[Result<Fig4Case, StudyError>; 3], StudyError> {
     problem.check_table(levels)?;
     let grid = problem.grid();
     let m = grid.m();
@@ -150,7 +168,7 @@ pub fn fig4_cases(problem: &Problem, levels: &[u8]) -> Result<[Fig4Case; 3], Stu
             StudyError::NotFound(
                 "Fig. 4 Cases 1 and 2: no ICP on the swing side with a 1-step region".into(),
             )
-        })?;
+        });
     // Case 3.
     let opposite: Vec<[u32; 4]> = (0..=m)
         .flat_map(|a| (0..=m).map(move |b| [a, b]))
@@ -189,25 +207,31 @@ pub fn fig4_cases(problem: &Problem, levels: &[u8]) -> Result<[Fig4Case; 3], Stu
             StudyError::NotFound(
                 "Fig. 4 Case 3: no state opposite the swing foot with only a 2-step region".into(),
             )
-        })?;
-    Ok([
-        make(
-            "Case 1",
-            "swing foot close to the ICP: a wide capture region",
-            best12.0,
-            best12.1,
+        });
+    let (case1, case2) = match best12 {
+        Ok((i1, r1, i2, r2)) => (
+            Ok(make(
+                "Case 1",
+                "swing foot close to the ICP: a wide capture region",
+                i1,
+                r1,
+            )),
+            Ok(make(
+                "Case 2",
+                "same ICP, swing foot far from it: a much smaller capture region",
+                i2,
+                r2,
+            )),
         ),
-        make(
-            "Case 2",
-            "same ICP, swing foot far from it: a much smaller capture region",
-            best12.2,
-            best12.3,
-        ),
+        Err(e) => (Err(e.clone()), Err(e)),
+    };
+    let case3 = best3.map(|(i, r, _)| {
         make(
             "Case 3",
             "ICP on the side opposite the swing foot: no 1-step region, only a small 2-step region",
-            best3.0,
-            best3.1,
-        ),
-    ])
+            i,
+            r,
+        )
+    });
+    Ok([case1, case2, case3])
 }

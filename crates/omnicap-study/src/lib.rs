@@ -31,7 +31,7 @@ pub mod cases;
 pub mod compare;
 pub mod plan;
 
-pub use cases::{Fig4Case, fig4_cases, region_sizes};
+pub use cases::{Fig4Case, fig4_cases, fig4_search, region_sizes};
 pub use compare::{
     ClaimCounts, CompareOptions, Comparison, Failure, MethodKind, MethodReport, PAPER_TAU_S, PerN,
     Population, Reference, Rollout, StudyError, compare, conventional_rollout, omnicap_rollout,

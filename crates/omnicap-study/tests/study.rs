@@ -10,7 +10,7 @@ use omnicap_core::conventional::Conventional;
 use omnicap_core::{Config, Problem, SolveOptions, UNCAPTURABLE, ZeroStep, solve};
 use omnicap_study::{
     CompareOptions, Comparison, MethodKind, Population, Reference, Rollout, compare,
-    conventional_rollout, fig4_cases, omnicap_rollout, population_states,
+    conventional_rollout, fig4_cases, fig4_search, omnicap_rollout, population_states,
 };
 
 type Solved = Vec<((u32, ZeroStep), Problem, Vec<u8>)>;
@@ -235,4 +235,33 @@ fn fig4_cases_meet_their_criteria() {
         }
         assert_eq!(c.level, c.region.keys().next().copied().unwrap());
     }
+}
+
+/// On small grids some Fig. 4 cases exist and others do not: the search
+/// says which, case by case, instead of failing as a whole (issue 11,
+/// item 10), and agrees with `fig4_cases` where all exist.
+#[test]
+fn fig4_search_reports_each_case() {
+    let (p, levels) = solved(6, ZeroStep::Disk);
+    let [c1, c2, c3] = fig4_search(&p, &levels).unwrap();
+    let (c1, c2) = (c1.unwrap(), c2.unwrap());
+    assert_eq!(c1.name, "Case 1");
+    assert_eq!(c2.name, "Case 2");
+    assert!(c1.region.contains_key(&1));
+    let missing = c3.unwrap_err();
+    assert!(
+        matches!(&missing, omnicap_study::StudyError::NotFound(m) if m.contains("Case 3")),
+        "{missing}"
+    );
+    assert!(fig4_cases(&p, &levels).is_err());
+
+    let (p, levels) = solved(4, ZeroStep::Disk);
+    let found = fig4_search(&p, &levels).unwrap();
+    assert!(found.iter().all(Result::is_err), "{found:?}");
+
+    let (p, levels) = solved(20, ZeroStep::Disk);
+    let all = fig4_cases(&p, &levels).unwrap();
+    let each = fig4_search(&p, &levels).unwrap().map(Result::unwrap);
+    assert_eq!(all, each);
+    assert!(fig4_search(&p, &levels[1..]).is_err());
 }
