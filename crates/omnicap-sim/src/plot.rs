@@ -5,13 +5,21 @@
 //! * [`feet`]: x and y of both feet over time, support exchanges marked
 //!   (paper Fig. 6a);
 //! * [`top_view`]: CoM and ICP paths with the nominal (reference), modified
-//!   (planned) and actual footprints and the initial swing foot (Fig. 6b);
+//!   (planned) and actual footprints, numbered by step (0: the initial
+//!   support foot), and the initial swing foot (Fig. 6b);
 //! * [`sweep_polar`]: the largest recoverable push per direction and
-//!   controller, in m/s and over sqrt(g z0).
+//!   controller, in m/s and over sqrt(g z0); directions whose coarse scan
+//!   was not monotone are marked (a ring on the bisection result, a cross on
+//!   the larger push the scan recovered).
+//!
+//! The top view and the polar plot keep their legend in a panel right of
+//! the chart, so it covers no data. The PNG is the SVG rasterized
+//! ([`omnicap_plot::svg_to_png`]).
 
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::sim::{InitialState, SimResult};
 use crate::sweep::SweepReport;
@@ -82,6 +90,84 @@ fn legend<'a, DB: DrawingBackend + 'a>(
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .plot()
+}
+
+/// Width of the legend panel right of the top view and the polar plot, px.
+const PANEL_W: u32 = 330;
+
+/// How a legend row of the side panel is drawn.
+#[derive(Debug, Clone, Copy)]
+enum Glyph {
+    /// A line segment of this colour and width.
+    Line(RGBColor, u32),
+    /// A filled disk.
+    Disk(RGBColor),
+    /// A circle outline of this width.
+    Ring(RGBColor, u32),
+    /// A dashed circle outline.
+    DashedRing(RGBColor),
+    /// A cross.
+    Cross(RGBColor),
+}
+
+/// The legend in its own panel beside the chart, so it never covers data:
+/// a box with one row per entry, from the top.
+fn legend_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Glyph)],
+) -> Result<()> {
+    let row = 28i32;
+    let (x0, mut y) = (10i32, 30i32);
+    let (aw, _) = area.dim_in_pixel();
+    area.draw(&Rectangle::new(
+        [
+            (x0 - 4, y - row / 2 - 4),
+            (aw as i32 - 8, y + entries.len() as i32 * row - row / 2 + 4),
+        ],
+        RGBColor(160, 160, 160).stroke_width(1),
+    ))
+    .plot()?;
+    let style = (FONT, 16)
+        .into_text_style(area)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    for (label, glyph) in entries {
+        let cx = x0 + 16;
+        match *glyph {
+            Glyph::Line(c, w) => area
+                .draw(&PathElement::new(
+                    [(x0 + 2, y), (x0 + 30, y)],
+                    c.stroke_width(w),
+                ))
+                .plot()?,
+            Glyph::Disk(c) => area.draw(&Circle::new((cx, y), 8, c.filled())).plot()?,
+            Glyph::Ring(c, w) => area
+                .draw(&Circle::new((cx, y), 8, c.stroke_width(w)))
+                .plot()?,
+            Glyph::DashedRing(c) => {
+                for k in (0..12).step_by(2) {
+                    let pts: Vec<(i32, i32)> = (0..=3)
+                        .map(|j| {
+                            let t =
+                                std::f64::consts::TAU * (f64::from(k) + f64::from(j) / 3.0) / 12.0;
+                            (
+                                cx + (9.0 * t.cos()).round() as i32,
+                                y + (9.0 * t.sin()).round() as i32,
+                            )
+                        })
+                        .collect();
+                    area.draw(&PathElement::new(pts, c.stroke_width(2)))
+                        .plot()?;
+                }
+            }
+            Glyph::Cross(c) => area
+                .draw(&Cross::new((cx, y), 6, c.stroke_width(2)))
+                .plot()?,
+        }
+        area.draw(&Text::new(label.clone(), (x0 + 40, y), style.clone()))
+            .plot()?;
+        y += row;
+    }
+    Ok(())
 }
 
 /// A tick label for an axis spanning `span`: enough decimals, never `-0.00`.
@@ -228,7 +314,7 @@ struct TopView<'a> {
 
 impl Draw for TopView<'_> {
     fn size(&self) -> (u32, u32) {
-        (1000, 900)
+        (1000 + PANEL_W, 900)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let r = self.r;
@@ -263,13 +349,18 @@ impl Draw for TopView<'_> {
             grow(*p, w);
         }
         grow(self.init.swing_world, w);
+        let labels = step_label_positions(&actual, w);
+        for p in &labels {
+            grow(*p, 0.5 * w);
+        }
         let (width, height) = self.size();
         let (x_lab, y_lab, margin, title_h) = (50u32, 75u32, 15u32, 40u32);
-        let pw = f64::from(width - y_lab - 2 * margin);
+        let pw = f64::from(width - PANEL_W - y_lab - 2 * margin);
         let ph = f64::from(height - x_lab - 2 * margin - title_h);
         let [x0, x1, y0, y1] = equal_aspect(b, pw, ph);
         let body = root.titled(&self.title, (FONT, 26)).plot()?;
-        let mut chart = ChartBuilder::on(&body)
+        let (plot_area, panel) = body.split_horizontally(width - PANEL_W);
+        let mut chart = ChartBuilder::on(&plot_area)
             .margin(margin)
             .x_label_area_size(x_lab)
             .y_label_area_size(y_lab)
@@ -289,35 +380,23 @@ impl Draw for TopView<'_> {
             .light_line_style(RGBColor(240, 240, 240))
             .draw()
             .plot()?;
-        let legend_line = |c: RGBColor, wd: u32| {
-            move |(x, y): (i32, i32)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(wd))
-        };
         // actual footprints: gray disks
-        for (i, p) in actual.iter().enumerate() {
-            let s = chart
-                .draw_series(std::iter::once(Polygon::new(
-                    circle_points(*p, w),
-                    GRAY.mix(0.55).filled(),
-                )))
-                .plot()?;
-            if i == 0 {
-                s.label("actual footprint")
-                    .legend(|(x, y)| Circle::new((x + 10, y), 7, GRAY.mix(0.55).filled()));
-            }
-        }
-        // nominal (reference) footprints: white circles
-        for (i, p) in nominal.iter().enumerate() {
-            let s = chart
+        chart
+            .draw_series(
+                actual
+                    .iter()
+                    .map(|p| Polygon::new(circle_points(*p, w), GRAY.mix(0.55).filled())),
+            )
+            .plot()?;
+        // nominal (reference) footprints: circles
+        for p in &nominal {
+            chart
                 .draw_series(LineSeries::new(circle_points(*p, w), BLACK.stroke_width(1)))
                 .plot()?;
-            if i == 0 {
-                s.label("nominal (reference) footprint")
-                    .legend(|(x, y)| Circle::new((x + 10, y), 7, BLACK.stroke_width(1)));
-            }
         }
         // modified (planned) footprints: dashed circles
-        for (i, p) in modified.iter().enumerate() {
-            let s = chart
+        for p in &modified {
+            chart
                 .draw_series(DashedLineSeries::new(
                     circle_points(*p, w),
                     5,
@@ -325,27 +404,19 @@ impl Draw for TopView<'_> {
                     BLACK.stroke_width(2),
                 ))
                 .plot()?;
-            if i == 0 {
-                s.label("modified (planned) footprint")
-                    .legend(|(x, y)| PathElement::new([(x, y), (x + 6, y)], BLACK.stroke_width(2)));
-            }
         }
         chart
             .draw_series(LineSeries::new(
                 tr.iter().map(|s| (s.com[0], s.com[1])),
                 BLUE.stroke_width(2),
             ))
-            .plot()?
-            .label("CoM path")
-            .legend(legend_line(BLUE, 2));
+            .plot()?;
         chart
             .draw_series(LineSeries::new(
                 tr.iter().map(|s| (s.icp[0], s.icp[1])),
                 ORANGE.stroke_width(2),
             ))
-            .plot()?
-            .label("ICP path")
-            .legend(legend_line(ORANGE, 2));
+            .plot()?;
         let sw = self.init.swing_world;
         chart
             .draw_series(std::iter::once(Cross::new(
@@ -353,12 +424,73 @@ impl Draw for TopView<'_> {
                 8,
                 BLACK.stroke_width(2),
             )))
-            .plot()?
-            .label("initial swing foot")
-            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
-        legend(&mut chart)?;
-        Ok(())
+            .plot()?;
+        // step numbers: 0 on the initial support foot, k on the k-th landing
+        let number = (FONT, 17)
+            .into_font()
+            .style(FontStyle::Bold)
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart
+            .draw_series(
+                labels
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| Text::new(k.to_string(), (p[0], p[1]), number.clone())),
+            )
+            .plot()?;
+        legend_panel(
+            &panel,
+            &[
+                (
+                    "actual footprint".into(),
+                    Glyph::Disk(RGBColor(195, 195, 195)),
+                ),
+                (
+                    "  number: step (0 = initial support)".into(),
+                    Glyph::Line(WHITE, 1),
+                ),
+                (
+                    "nominal (reference) footprint".into(),
+                    Glyph::Ring(BLACK, 1),
+                ),
+                (
+                    "modified (planned) footprint".into(),
+                    Glyph::DashedRing(BLACK),
+                ),
+                ("CoM path".into(), Glyph::Line(BLUE, 2)),
+                ("ICP path".into(), Glyph::Line(ORANGE, 2)),
+                ("initial swing foot".into(), Glyph::Cross(BLACK)),
+            ],
+        )
     }
+}
+
+/// Where the step numbers of the footprints `feet` (radius `w`, m) go: the
+/// centre of each disk, unless an earlier number is nearer than `w` there;
+/// then beside the disk (right, left, above, below), the first free place.
+fn step_label_positions(feet: &[[f64; 2]], w: f64) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(feet.len());
+    for c in feet {
+        let free = |p: [f64; 2], out: &[[f64; 2]]| {
+            out.iter().all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= w)
+        };
+        let d = 1.45 * w;
+        let spots = [
+            *c,
+            [c[0] + d, c[1]],
+            [c[0] - d, c[1]],
+            [c[0], c[1] + d],
+            [c[0], c[1] - d],
+        ];
+        let p = spots
+            .iter()
+            .copied()
+            .find(|&p| free(p, &out))
+            .unwrap_or([c[0] + d, c[1] + d]);
+        out.push(p);
+    }
+    out
 }
 
 /// Top view of the CoM and ICP paths and the footprints (foot radius `w`, m).
@@ -378,7 +510,7 @@ struct Polar<'a> {
 
 impl Draw for Polar<'_> {
     fn size(&self) -> (u32, u32) {
-        (1000, 1000)
+        (1000 + PANEL_W, 1000)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let rep = self.rep;
@@ -391,7 +523,8 @@ impl Draw for Polar<'_> {
         let ring = if r_max > 1.0 { 0.25 } else { 0.1 };
         let lim = (r_max / ring).ceil() * ring * 1.12;
         let body = root.titled(&self.title, (FONT, 26)).plot()?;
-        let mut chart = ChartBuilder::on(&body)
+        let (plot_area, panel) = body.split_horizontally(self.size().0 - PANEL_W);
+        let mut chart = ChartBuilder::on(&plot_area)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(70)
@@ -442,32 +575,64 @@ impl Draw for Polar<'_> {
                 .draw_series(LineSeries::new([(0.0, 0.0), (lim * c, lim * s)], light))
                 .plot()?;
         }
+        let mut entries: Vec<(String, Glyph)> = Vec::new();
+        let mut any_non_monotone = false;
         for (i, c) in rep.controllers.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
+            let at = |dv: f64, deg: f64| {
+                let (s, co) = deg.to_radians().sin_cos();
+                (dv * co, dv * s)
+            };
             let mut pts: Vec<(f64, f64)> = c
                 .rows
                 .iter()
-                .map(|r| {
-                    let (s, co) = r.direction_deg.to_radians().sin_cos();
-                    (r.max_dv_mps * co, r.max_dv_mps * s)
-                })
+                .map(|r| at(r.max_dv_mps, r.direction_deg))
                 .collect();
             if let Some(&p) = pts.first() {
                 pts.push(p);
             }
             chart
                 .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-                .plot()?
-                .label(format!("{} (mean {:.3} m/s)", c.controller, c.mean_dv_mps))
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .plot()?;
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .plot()?;
+            entries.push((
+                format!("{} (mean {:.3} m/s)", c.controller, c.mean_dv_mps),
+                Glyph::Line(color, 2),
+            ));
+            // Directions where the coarse scan found a success above the
+            // first failure: a ring on the bisection result and a cross
+            // on the largest scanned success, joined by a dotted ray.
+            for r in &c.rows {
+                let Some(scan) = r.scan.filter(|s| !s.monotonic) else {
+                    continue;
+                };
+                any_non_monotone = true;
+                let a = at(r.max_dv_mps, r.direction_deg);
+                let b = at(scan.largest_success_mps, r.direction_deg);
+                chart
+                    .draw_series(DashedLineSeries::new([a, b], 3, 3, color.stroke_width(1)))
+                    .plot()?;
+                chart
+                    .draw_series(std::iter::once(Circle::new(a, 8, color.stroke_width(2))))
+                    .plot()?;
+                chart
+                    .draw_series(std::iter::once(Cross::new(b, 6, color.stroke_width(2))))
+                    .plot()?;
+            }
         }
-        legend(&mut chart)?;
-        Ok(())
+        if any_non_monotone {
+            entries.push((
+                "non-monotone direction: bisection".into(),
+                Glyph::Ring(BLACK, 2),
+            ));
+            entries.push((
+                "  larger push recovered in the scan".into(),
+                Glyph::Cross(BLACK),
+            ));
+        }
+        legend_panel(&panel, &entries)
     }
 }
 
