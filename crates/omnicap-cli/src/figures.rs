@@ -13,7 +13,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_control::{Side, SupportFrame};
 use omnicap_core::conventional::Conventional;
 use omnicap_core::{Model, Polar, Problem, State, UNCAPTURABLE};
-use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size};
+use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size, TAU_S};
 use omnicap_study::{
     CompareOptions, Comparison, PAPER_TAU_S, Population, Reference, conventional_plan,
 };
@@ -621,7 +621,7 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
     let title = a
         .title
         .clone()
-        .unwrap_or_else(|| format!("Conventional capture regions, \u{3c4}_s = {} s", a.tau_s));
+        .unwrap_or_else(|| format!("Conventional capture regions, {TAU_S} = {} s", a.tau_s));
     let fig = ConventionalFigure::new(&conv, a.icp, a.swing, steps, title);
     Drawing::Conventional(fig.clone()).write(&a.out.out, a.out.size)?;
     let x = State {
@@ -834,7 +834,7 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
             for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
                 let conv = Conventional::new(problem.model(), *tau)?;
                 let title = format!(
-                    "Fig. 5({letter}) conventional regions, \u{3c4}_s = {tau} s (Case 1 ICP)"
+                    "Fig. 5({letter}) conventional regions, {TAU_S} = {tau} s (Case 1 ICP)"
                 );
                 let fig =
                     ConventionalFigure::new(&conv, case1.state.icp, case1.state.swing, 4, title);
@@ -1193,6 +1193,9 @@ mod tests {
         assert!(has_text(&case3, "2-step") && !has_text(&case3, "1-step"));
         let fig5 = std::fs::read_to_string(out.join("fig5a_tau0.10.svg")).unwrap();
         assert!(has_text(&fig5, "ICP at touchdown") && has_text(&fig5, "4-step"));
+        // tau_s typeset with a subscript in the title and the legend
+        assert!(fig5.contains(&format!("{TAU_S} = 0.1 s (Case 1 ICP)")));
+        assert!(!fig5.contains("_s") && !fig5.contains("tau"));
         let basin = std::fs::read_to_string(out.join("basin_case1_swing.svg")).unwrap();
         assert!(has_text(&basin, "N = 1") && has_text(&basin, "not capturable"));
 

@@ -10,7 +10,11 @@ use crate::geometry::{Geometry, draw_swing_and_icp, include_swing_icp, swing_icp
 use crate::render::{
     Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, circle, dots, finite, include,
 };
-use crate::style::{Size, TOUCHDOWN_RGB, level_rgb, rgb};
+use crate::style::{Size, TAU_S, TOUCHDOWN_RGB, level_rgb, rgb};
+
+/// Smallest gap between neighbouring rings, as a fraction of the larger side
+/// of the data's bounding box, for the outer ring to be drawn.
+const RING_GAP: f64 = 0.005;
 
 /// Data of a conventional-analysis figure (paper Fig. 5), support frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -73,6 +77,23 @@ impl ConventionalFigure {
         crate::render::pixel_of(self, size, x, y)
     }
 
+    /// Which of the rings `N = 1..=K` can be told apart from the ring inside
+    /// them: ring N (radius `r_{N-1}`) is drawn when
+    /// `r_{N-1} - r_{N-2} >= RING_GAP * max(bbox width, height)`, which is
+    /// about 3 px in the default size. Eq. 29 converges geometrically to
+    /// `r_inf`, so at long step times the outer rings coincide with an inner
+    /// one: the figure does not draw them and its legend says "no claim"
+    /// for them instead of listing rings nobody can see.
+    fn distinct_rings(&self, bbox: &[f64; 4]) -> Vec<bool> {
+        let span = (bbox[1] - bbox[0]).max(bbox[3] - bbox[2]);
+        let mut out = Vec::with_capacity(self.radii.len());
+        for (k, &r) in self.radii.iter().enumerate() {
+            let shown = k == 0 || r - self.radii[k - 1] >= RING_GAP * span;
+            out.push(shown);
+        }
+        out
+    }
+
     fn centres(&self) -> Result<Vec<(f64, f64)>> {
         self.touchdown_icps
             .iter()
@@ -107,27 +128,35 @@ impl Figure for ConventionalFigure {
             "ICP at touchdown",
             Mark::Dot(rgb(TOUCHDOWN_RGB)),
         ));
-        for n in 1..=self.radii.len() as u32 {
-            legend.push(LegendEntry::new(
-                format!("{n}-step"),
-                Mark::Ring(rgb(level_rgb(n))),
-            ));
+        let distinct = self.distinct_rings(&bbox);
+        for (k, &shown) in distinct.iter().enumerate() {
+            let n = k as u32 + 1;
+            let label = if shown {
+                format!("{n}-step")
+            } else {
+                format!("{n}-step: no claim (= {}-step)", n - 1)
+            };
+            legend.push(LegendEntry::new(label, Mark::Ring(rgb(level_rgb(n)))));
         }
         Ok(Scene {
             title: self.title.clone(),
             bbox,
             x_desc: "x [m]".into(),
             y_desc: "y [m]".into(),
-            legend_title: Some(format!("\u{3c4}_s = {:.2} s", self.tau_s)),
+            legend_title: Some(format!("{TAU_S} = {:.2} s", self.tau_s)),
             legend,
         })
     }
 
     fn draw_data<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, m: &Metrics) -> Result<()> {
         let centres = self.centres()?;
+        let distinct = self.distinct_rings(&self.scene()?.bbox);
         self.geometry.draw(chart, m, false)?;
         for &c in &centres {
             for (k, &r) in self.radii.iter().enumerate().rev() {
+                if !distinct[k] {
+                    continue;
+                }
                 let color = rgb(level_rgb(k as u32 + 1));
                 circle(chart, c, r, color.stroke_width(2 * m.stroke))?;
             }

@@ -43,5 +43,5 @@ pub use region::RegionFigure;
 pub use render::{encode_png_rgb, svg_to_png};
 pub use style::{
     BACKGROUND_RGB, FAN_FILL_RGB, FONT_FAMILY, LEVEL_PALETTE, NOT_CAPTURABLE_RGB, SUPPORT_FOOT_RGB,
-    Size, TOUCHDOWN_RGB, ensure_font, level_rgb,
+    Size, TAU_S, TOUCHDOWN_RGB, ensure_font, level_rgb,
 };

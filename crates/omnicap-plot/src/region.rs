@@ -7,7 +7,9 @@ use plotters::prelude::*;
 
 use crate::error::{PlotError, Result};
 use crate::geometry::{Geometry, draw_swing_and_icp, include_swing_icp, swing_icp_legend, xy};
-use crate::render::{Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, dots, include};
+use crate::render::{
+    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, dots, halos, include,
+};
 use crate::style::{Size, TOUCHDOWN_RGB, level_rgb, rgb};
 
 /// Data of a capture-region figure (paper Fig. 4), all in the support frame.
@@ -159,6 +161,18 @@ impl Figure for RegionFigure {
     fn draw_data<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, m: &Metrics) -> Result<()> {
         let by_level = self.checked_inputs()?;
         self.geometry.draw(chart, m, true)?;
+        // The swing cross and the ICP circle first: the inputs go on top, each
+        // with a white halo, so that a small region next to the swing foot
+        // (paper Fig. 4, Case 3) is not hidden under the cross.
+        draw_swing_and_icp(
+            chart,
+            m,
+            self.geometry.foot_radius_m,
+            xy("swing", self.swing)?,
+            xy("icp", self.icp)?,
+        )?;
+        let all: Vec<(f64, f64)> = by_level.values().flatten().copied().collect();
+        halos(chart, &all, m)?;
         for (&level, pts) in &by_level {
             dots(chart, pts, rgb(level_rgb(u32::from(level))), m)?;
         }
@@ -167,13 +181,7 @@ impl Figure for RegionFigure {
             .iter()
             .map(|&p| xy("touchdown_icps", p))
             .collect::<Result<_>>()?;
-        dots(chart, &td, rgb(TOUCHDOWN_RGB), m)?;
-        draw_swing_and_icp(
-            chart,
-            m,
-            self.geometry.foot_radius_m,
-            xy("swing", self.swing)?,
-            xy("icp", self.icp)?,
-        )
+        halos(chart, &td, m)?;
+        dots(chart, &td, rgb(TOUCHDOWN_RGB), m)
     }
 }

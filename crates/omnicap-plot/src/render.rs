@@ -503,6 +503,20 @@ pub(crate) fn dots<DB: DrawingBackend>(
     Ok(())
 }
 
+/// White disks one stroke wider than the markers of [`dots`], drawn under
+/// them so that markers stand out over lines and crosses.
+pub(crate) fn halos<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    pts: &[(f64, f64)],
+    m: &Metrics,
+) -> Result<()> {
+    let r = m.marker + m.stroke as i32 + 1;
+    chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, r, WHITE.filled())))
+        .drawing()?;
+    Ok(())
+}
+
 /// A cross marker.
 pub(crate) fn cross<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,

@@ -14,6 +14,10 @@ pub const FONT_FAMILY: &str = "sans-serif";
 /// The embedded font file (DejaVu Sans, see `assets/DejaVuSans-LICENSE.txt`).
 pub(crate) static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
+/// `tau_s` as figure text: a Greek tau with a subscript s (U+03C4 U+209B,
+/// both in the embedded font), never the literal `tau_s`.
+pub const TAU_S: &str = "\u{3c4}\u{209b}";
+
 /// Family name of the embedded font.
 pub(crate) const EMBEDDED_FONT_NAME: &str = "DejaVu Sans";
 

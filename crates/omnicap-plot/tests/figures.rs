@@ -43,7 +43,7 @@ fn conventional_figure(tau_s: f64) -> ConventionalFigure {
         s.icp,
         s.swing,
         4,
-        format!("Conventional, tau_s = {tau_s} s"),
+        format!("Conventional, {} = {tau_s} s", omnicap_plot::TAU_S),
     )
 }
 
@@ -111,15 +111,16 @@ fn region_svg_structure() {
         );
     }
     assert!(!svg.contains("255-step"));
-    // one marker per drawn input, plus legend dots and the ICP centre
+    // one marker and one white halo per drawn input, plus legend dots and
+    // the ICP centre
     let drawn = fig
         .inputs
         .iter()
         .filter(|(_, l)| *l != UNCAPTURABLE)
         .count();
     let circles = count(&svg, "<circle");
-    assert!(circles > drawn, "{circles} circles for {drawn} inputs");
-    assert!(circles <= drawn + 20);
+    assert!(circles > 2 * drawn, "{circles} circles for {drawn} inputs");
+    assert!(circles <= 2 * drawn + 20);
     // fan fill and support foot fill
     assert!(count(&svg, "<polygon") >= 2);
     // the markers use the palette colour of level 1
@@ -234,6 +235,71 @@ fn svg_to_png_rejects_bad_svg() {
         ),
         Err(PlotError::InvalidSize { .. })
     ));
+}
+
+/// An input under the swing-foot cross (paper Fig. 4, Case 3: a tiny
+/// 2-step region next to the swing foot) is drawn above the cross, not
+/// hidden by it (issue 11, item 18).
+#[test]
+fn inputs_are_drawn_above_the_swing_cross() {
+    let (problem, _) = solved();
+    let swing = Polar::new(0.11, 160f64.to_radians());
+    let fig = RegionFigure {
+        title: "Case 3 like".into(),
+        geometry: Geometry::from_model(problem.model()),
+        icp: Polar::new(0.08, 198f64.to_radians()),
+        swing,
+        inputs: vec![(swing, 2), (Polar::new(0.1, 162f64.to_radians()), 2)],
+        touchdown_icps: vec![],
+    };
+    let size = Size::new(800, 600);
+    let img = decode(&fig.to_png(size).unwrap());
+    let [x, y] = swing.to_xy();
+    let (px, py) = fig.pixel_of(size, x, y).unwrap();
+    assert_eq!(pixel(&img, px, py), level_rgb(2));
+}
+
+/// Tau_s is typeset as a subscript in figure text, never `tau_s` or `τ_s`.
+#[test]
+fn tau_s_is_typeset_as_a_subscript() {
+    let svg = conventional_figure(0.32).to_svg(Size::default()).unwrap();
+    assert!(svg.contains(&format!("{} = 0.32 s", omnicap_plot::TAU_S)));
+    assert!(!svg.contains("_s"));
+}
+
+/// Rings that eq. 29's convergence puts on top of an inner ring are not
+/// drawn, and the legend says "no claim" for them (paper Fig. 5(c): the 3-
+/// and 4-step rings at tau_s = 0.52 s); at tau_s = 0.1 s every ring is drawn.
+#[test]
+fn indistinct_conventional_rings_say_no_claim() {
+    let long = conventional_figure(0.52);
+    let svg = long.to_svg(Size::default()).unwrap();
+    assert!(
+        has_text(&svg, "1-step") && has_text(&svg, "2-step"),
+        "{svg}"
+    );
+    assert!(has_text(&svg, "3-step: no claim (= 2-step)"));
+    assert!(has_text(&svg, "4-step: no claim (= 3-step)"));
+    let ring = |n: u32| {
+        let (r, g, b) = level_rgb(n);
+        format!("stroke=\"#{r:02X}{g:02X}{b:02X}\"")
+    };
+    // the 3- and 4-step rings are not drawn (only their legend marks)
+    let drawn = |svg: &str, n: u32| {
+        svg.split("<polyline")
+            .skip(1)
+            .filter(|el| el.split("/>").next().unwrap_or("").contains(&ring(n)))
+            .count()
+    };
+    assert_eq!(drawn(&svg, 3), 0);
+    assert_eq!(drawn(&svg, 4), 0);
+    assert_eq!(drawn(&svg, 2), 1);
+    let short = conventional_figure(0.1).to_svg(Size::default()).unwrap();
+    assert!(!short.contains("no claim"));
+    for n in 1..=4 {
+        assert!(has_text(&short, &format!("{n}-step")));
+        assert_eq!(drawn(&short, n), 1, "ring {n}");
+    }
 }
 
 #[test]
