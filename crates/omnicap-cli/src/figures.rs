@@ -10,10 +10,11 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use omnicap_control::{Side, SupportFrame};
+use omnicap_control::{Controller, ControllerOptions, Lookup, Side, SupportFrame};
 use omnicap_core::conventional::Conventional;
 use omnicap_core::{Model, Polar, Problem, State, UNCAPTURABLE};
 use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size, TAU_S};
+use omnicap_sim::{CheckOptions, OmnicapStepper, Scenario, prediction_check, simulate};
 use omnicap_study::{
     CompareOptions, Comparison, PAPER_TAU_S, Population, Reference, conventional_plan,
 };
@@ -886,6 +887,7 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     let (comparison, compare_s) = run_compare(&problem, levels, &a.study, a.json)?;
     let mut comparison_json = serde_json::to_value(&comparison)?;
     comparison_json["seconds"] = json!(compare_s);
+    let off_grid = off_grid_evidence(&problem, levels, &a.study)?;
 
     let report = json!({
         "config": db.config.name,
@@ -897,6 +899,7 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         "fig5": fig5,
         "basin": basin,
         "comparison": comparison_json,
+        "off_grid": off_grid,
         "files": files,
         "skipped": skipped,
         "seconds": start.elapsed().as_secs_f64(),
@@ -932,6 +935,86 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// What the grid-start comparison cannot show: exact and nearest-grid
+/// lookup from states off the grid. For each lookup, the prediction check
+/// (`omnicap predict-check` with its defaults: 2000 random capturable
+/// states, seed 1, undisturbed runs in the simulator: does the robot
+/// capture in the predicted number of steps, or fall?) and the paper's own
+/// Fig. 6 push (`omnicap simulate`, scenario `fig6`).
+fn off_grid_evidence(problem: &Problem, levels: &[u8], study: &StudyArgs) -> Result<Value> {
+    let options = CheckOptions {
+        threads: study.threads,
+        ..CheckOptions::default()
+    };
+    let scenario = Scenario::fig6();
+    let mut out = serde_json::Map::new();
+    for (key, lookup) in [
+        ("exact", Lookup::Exact),
+        ("nearest_grid", Lookup::NearestGrid),
+    ] {
+        let stepper = OmnicapStepper::new(Controller::new(
+            problem.clone(),
+            levels.to_vec(),
+            ControllerOptions {
+                lookup,
+                refine: study.refine,
+            },
+        )?);
+        let check = prediction_check(&stepper, &options)?;
+        let t = &check.total;
+        let fraction = |k: usize| k as f64 / t.states.max(1) as f64;
+        let run = simulate(
+            &stepper,
+            &scenario.initial,
+            &scenario.impulses,
+            &scenario.sim,
+        )?;
+        out.insert(
+            key.into(),
+            json!({
+                "controller": check.controller,
+                "prediction_check": {
+                    "samples": t.states,
+                    "seed": options.seed,
+                    "agree": t.agree,
+                    "agreement": fraction(t.agree),
+                    "fell": t.fell,
+                    "fell_fraction": fraction(t.fell),
+                    "not_captured": t.fell + t.too_many_steps + t.other_failure,
+                },
+                "fig6_push": {
+                    "captured": run.captured,
+                    "failure": run.failure,
+                    "steps": run.steps,
+                },
+            }),
+        );
+    }
+    Ok(Value::Object(out))
+}
+
+/// The outcome of a Fig. 6 run in words: "recovers in 2 steps", "falls
+/// after 7 steps", ...
+fn run_words(run: &Value) -> String {
+    let steps = run["steps"].as_u64().unwrap_or(0);
+    let plural = if steps == 1 { "" } else { "s" };
+    if run["captured"].as_bool() == Some(true) {
+        return format!("recovers in {steps} step{plural}");
+    }
+    let how = match run["failure"].as_str() {
+        Some("fell") => "falls",
+        Some("too-many-steps") => "is still stepping (step limit)",
+        Some("left-fan") => "asks for a step outside the fan",
+        _ => "is not captured in time",
+    };
+    format!("{how} after {steps} step{plural}")
+}
+
+fn percent(v: &Value) -> String {
+    v.as_f64()
+        .map_or_else(|| "-".into(), |x| format!("{:.1} %", 100.0 * x))
 }
 
 fn sizes_text(v: &Value) -> String {
@@ -1048,6 +1131,38 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
          outside the admissible landing fan (eq. 19). *no claim*: start states at which the \
          method claims no finite N. A claim that is neither held nor out of fan ran out of steps.\n",
     );
+    let (ex, ng) = (&r["off_grid"]["exact"], &r["off_grid"]["nearest_grid"]);
+    let ng_held = c
+        .methods
+        .iter()
+        .find(|m| m.lookup == Some(Lookup::NearestGrid))
+        .and_then(|m| m.total.held_fraction());
+    if let Some(held) = ng_held {
+        let (pe, pn) = (&ex["prediction_check"], &ng["prediction_check"]);
+        s.push_str(&format!(
+            "\n### Grid-point starts favour nearest-grid lookup\n\n\
+             Every start state above is a grid state, where nearest-grid lookup (eq. 28) is exact on \
+             the first step: there it holds {:.1} % of its claims. Off the grid, from the \
+             prediction check (`omnicap predict-check`: {} random capturable states, seed {}, \
+             undisturbed runs in the simulator):\n\n\
+             | lookup | prediction agrees | falls | not captured, any reason (states) |\n|---|---:|---:|---:|\n\
+             | omnicap exact | {} | {} | {} |\n\
+             | omnicap nearest-grid | {} | {} | {} |\n\n\
+             On the paper's own Fig. 6 push (`omnicap simulate`), nearest-grid lookup {} while exact \
+             lookup {}.\n",
+            100.0 * held,
+            pn["samples"],
+            pn["seed"],
+            percent(&pe["agreement"]),
+            percent(&pe["fell_fraction"]),
+            pe["not_captured"],
+            percent(&pn["agreement"]),
+            percent(&pn["fell_fraction"]),
+            pn["not_captured"],
+            run_words(&ng["fig6_push"]),
+            run_words(&ex["fig6_push"]),
+        ));
+    }
     if let Some(skipped) = r["skipped"].as_array().filter(|v| !v.is_empty()) {
         s.push_str(&format!(
             "\n## Skipped\n\nOn this basin (M = {}) no grid state meets some of the case criteria, \
@@ -1226,6 +1341,47 @@ mod tests {
             );
         }
         assert_eq!(report["files"].as_array().unwrap().len(), 14);
+        // the off-grid evidence beside nearest-grid's grid-start figure is
+        // computed: the prediction check and the Fig. 6 push, rerun here
+        let (problem, levels) = {
+            let db = omnicap_io::Database::load(&db_path).unwrap();
+            (db.problem().unwrap(), db.basin.levels)
+        };
+        for (key, lookup) in [
+            ("exact", Lookup::Exact),
+            ("nearest_grid", Lookup::NearestGrid),
+        ] {
+            let stepper = OmnicapStepper::new(
+                Controller::new(
+                    problem.clone(),
+                    levels.clone(),
+                    ControllerOptions { lookup, refine: 1 },
+                )
+                .unwrap(),
+            );
+            let check = prediction_check(&stepper, &CheckOptions::default()).unwrap();
+            let got = &report["off_grid"][key];
+            assert_eq!(got["prediction_check"]["agree"], check.total.agree, "{key}");
+            assert_eq!(got["prediction_check"]["fell"], check.total.fell, "{key}");
+            let s = Scenario::fig6();
+            let run = simulate(&stepper, &s.initial, &s.impulses, &s.sim).unwrap();
+            assert_eq!(got["fig6_push"]["steps"], run.steps, "{key}");
+            assert_eq!(got["fig6_push"]["captured"], run.captured, "{key}");
+        }
+        let ng = &report["off_grid"]["nearest_grid"];
+        let ex = &report["off_grid"]["exact"];
+        // the paper's Fig. 6 push: nearest-grid falls, exact recovers
+        assert_eq!(ng["fig6_push"]["failure"], "fell");
+        assert_eq!(ex["fig6_push"]["captured"], true);
+        assert!(md.contains(&format!(
+            "nearest-grid lookup falls after {} steps while exact lookup recovers in {} steps",
+            ng["fig6_push"]["steps"], ex["fig6_push"]["steps"]
+        )));
+        assert!(md.contains("there it holds 98.7 % of its claims"));
+        assert!(md.contains(&format!(
+            "| omnicap nearest-grid | {} |",
+            percent(&ng["prediction_check"]["agreement"])
+        )));
         // the same inputs give the same bytes
         let again = dir.join("again");
         figures(&FiguresArgs {
