@@ -214,6 +214,23 @@ impl Figure for BasinFigure {
         chart
             .draw_series(cells)
             .map_err(|e| PlotError::Drawing(e.to_string()))?;
+        // Each cell outlined in its own colour: anti-aliased neighbours of one
+        // colour would otherwise leave faint light seams between them.
+        let seams = r_edges.iter().enumerate().flat_map(|(i, &(r0, r1))| {
+            t_edges.iter().enumerate().map(move |(j, &(t0, t1))| {
+                let mut pts = sector(r0, r1, t0, t1, step);
+                if let Some(&first) = pts.first() {
+                    pts.push(first);
+                }
+                PathElement::new(
+                    pts,
+                    Self::color_of(self.levels[i * n_t + j]).stroke_width(1),
+                )
+            })
+        });
+        chart
+            .draw_series(seams)
+            .map_err(|e| PlotError::Drawing(e.to_string()))?;
         // Outline of the domain, the fan for reference, the foot, the swing foot.
         let (r_lo, r_hi) = (self.r_cp[0], self.r_cp[self.r_cp.len() - 1]);
         let (t_lo, t_hi) = (self.theta_cp[0], self.theta_cp[n_t - 1]);

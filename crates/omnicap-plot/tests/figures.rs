@@ -405,6 +405,41 @@ fn basin_svg_and_png() {
     }
 }
 
+/// Neighbouring cells of one level show no seam between them: the pixel
+/// on their shared edge has their colour, not a lighter blend with the
+/// background (anti-aliased polygons alone leave one).
+#[test]
+fn basin_cells_have_no_seams() {
+    let fig = basin_figure();
+    let size = Size::new(800, 800);
+    let img = decode(&fig.to_png(size).unwrap());
+    let n_t = fig.theta_cp.len();
+    let level = |i: usize, j: usize| fig.levels[i * n_t + j];
+    let mut checked = 0;
+    for i in 1..fig.r_cp.len() - 1 {
+        for j in 1..n_t - 2 {
+            if level(i, j) != UNCAPTURABLE || level(i, j + 1) != UNCAPTURABLE {
+                continue;
+            }
+            // the edge between theta_j and theta_j+1, halfway out the cell
+            let t = 0.5 * (fig.theta_cp[j] + fig.theta_cp[j + 1]);
+            let [x, y] = Polar::new(fig.r_cp[i], t).to_xy();
+            let (px, py) = fig.pixel_of(size, x, y).unwrap();
+            let got = pixel(&img, px, py);
+            if got != (0, 0, 0) {
+                assert_eq!(
+                    got,
+                    NOT_CAPTURABLE_RGB,
+                    "seam at cells ({i}, {j}|{})",
+                    j + 1
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 10, "{checked} seams checked");
+}
+
 #[test]
 fn hand_built_region_figure() {
     let fig = RegionFigure {
