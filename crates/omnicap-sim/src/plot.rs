@@ -186,10 +186,11 @@ fn tick(v: f64, span: f64) -> String {
     format!("{v:.*}", d as usize)
 }
 
+/// A closed circle as a polyline of 180 segments (smooth at the figure sizes).
 fn circle_points(c: [f64; 2], r: f64) -> Vec<(f64, f64)> {
-    (0..=72)
+    (0..=180)
         .map(|i| {
-            let a = f64::from(i) * std::f64::consts::TAU / 72.0;
+            let a = f64::from(i) * std::f64::consts::TAU / 180.0;
             (c[0] + r * a.cos(), c[1] + r * a.sin())
         })
         .collect()
