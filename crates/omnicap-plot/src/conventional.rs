@@ -8,7 +8,8 @@ use plotters::prelude::*;
 use crate::error::{PlotError, Result};
 use crate::geometry::{Geometry, draw_swing_and_icp, include_swing_icp, swing_icp_legend, xy};
 use crate::render::{
-    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, circle, dots, finite, include,
+    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, circle, dots, finite, halos,
+    include,
 };
 use crate::style::{Size, TAU_S, TOUCHDOWN_RGB, level_rgb, rgb};
 
@@ -161,13 +162,15 @@ impl Figure for ConventionalFigure {
                 circle(chart, c, r, color.stroke_width(2 * m.stroke))?;
             }
         }
-        dots(chart, &centres, rgb(TOUCHDOWN_RGB), m)?;
         draw_swing_and_icp(
             chart,
             m,
             self.geometry.foot_radius_m,
             xy("swing", self.swing)?,
             xy("icp", self.icp)?,
-        )
+        )?;
+        // the touchdown ICP above the swing cross (they are often close)
+        halos(chart, &centres, m)?;
+        dots(chart, &centres, rgb(TOUCHDOWN_RGB), m)
     }
 }

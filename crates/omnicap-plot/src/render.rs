@@ -446,14 +446,15 @@ pub(crate) fn fill<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A circle of radius `r` (m) drawn as a polyline.
+/// A circle of radius `r` (m) drawn as a polyline of 720 segments (smooth
+/// even for the wide rings of Fig. 5).
 pub(crate) fn circle<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     c: (f64, f64),
     r: f64,
     style: ShapeStyle,
 ) -> Result<()> {
-    let mut pts = arc(c, r, 0.0, TAU, TAU / 180.0);
+    let mut pts = arc(c, r, 0.0, TAU, TAU / 720.0);
     pts.pop();
     outline(chart, pts, style)
 }

@@ -259,6 +259,19 @@ fn inputs_are_drawn_above_the_swing_cross() {
     assert_eq!(pixel(&img, px, py), level_rgb(2));
 }
 
+/// The ICP at touchdown is drawn above the swing cross (Fig. 5(a): they
+/// nearly coincide).
+#[test]
+fn touchdown_icp_drawn_above_the_swing_cross() {
+    let mut fig = conventional_figure(0.1);
+    fig.swing = fig.touchdown_icps[0];
+    let size = Size::new(800, 600);
+    let img = decode(&fig.to_png(size).unwrap());
+    let [x, y] = fig.swing.to_xy();
+    let (px, py) = fig.pixel_of(size, x, y).unwrap();
+    assert_eq!(pixel(&img, px, py), TOUCHDOWN_RGB);
+}
+
 /// Tau_s is typeset as a subscript in figure text, never `tau_s` or `τ_s`.
 #[test]
 fn tau_s_is_typeset_as_a_subscript() {
