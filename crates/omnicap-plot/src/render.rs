@@ -446,15 +446,16 @@ pub(crate) fn fill<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A circle of radius `r` (m) drawn as a polyline of 720 segments (smooth
-/// even for the wide rings of Fig. 5).
+/// A circle of radius `r` (m) drawn as a polyline of 360 segments: smooth
+/// for the wide rings of Fig. 5, yet long enough chords that plotters'
+/// whole-pixel vertices do not make the outline fuzzy.
 pub(crate) fn circle<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     c: (f64, f64),
     r: f64,
     style: ShapeStyle,
 ) -> Result<()> {
-    let mut pts = arc(c, r, 0.0, TAU, TAU / 720.0);
+    let mut pts = arc(c, r, 0.0, TAU, TAU / 360.0);
     pts.pop();
     outline(chart, pts, style)
 }
