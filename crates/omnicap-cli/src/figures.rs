@@ -10,10 +10,11 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use omnicap_control::{Side, SupportFrame};
+use omnicap_control::{Controller, ControllerOptions, Lookup, Side, SupportFrame};
 use omnicap_core::conventional::Conventional;
 use omnicap_core::{Model, Polar, Problem, State, UNCAPTURABLE};
-use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size};
+use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size, TAU_S};
+use omnicap_sim::{CheckOptions, OmnicapStepper, Scenario, prediction_check, simulate};
 use omnicap_study::{
     CompareOptions, Comparison, PAPER_TAU_S, Population, Reference, conventional_plan,
 };
@@ -621,7 +622,7 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
     let title = a
         .title
         .clone()
-        .unwrap_or_else(|| format!("Conventional capture regions, \u{3c4}_s = {} s", a.tau_s));
+        .unwrap_or_else(|| format!("Conventional capture regions, {TAU_S} = {} s", a.tau_s));
     let fig = ConventionalFigure::new(&conv, a.icp, a.swing, steps, title);
     Drawing::Conventional(fig.clone()).write(&a.out.out, a.out.size)?;
     let x = State {
@@ -656,16 +657,34 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
     Ok(())
 }
 
+/// The swing grid point `[i_r_sw, i_theta_sw]` nearest to `swing`: the
+/// angle is first reduced to `[0, 2 pi)` (so 400 deg is 40 deg), then
+/// [`omnicap_core::Grid::nearest_state`] picks the branch nearest the middle
+/// of the landing fan and the nearest grid line on each swing axis.
+/// Without `swing`, the middle of the swing grid.
 fn swing_index(problem: &Problem, swing: Option<Polar>) -> Result<[u32; 2]> {
     let grid = problem.grid();
     let m = grid.m();
     let Some(s) = swing else {
         return Ok([m / 2, m / 2]);
     };
-    let axes = grid.axes();
-    match (axes[2].nearest(s.r), axes[3].nearest(s.theta)) {
-        (Some(a), Some(b)) => Ok([a, b]),
-        _ => bail!("--swing must be finite"),
+    if !(s.r.is_finite() && s.theta.is_finite()) {
+        bail!("--swing must be finite, got ({}, {})", s.r, s.theta);
+    }
+    // Any finite ICP will do: only the swing indices are used.
+    let probe = State::new(
+        0.0,
+        0.0,
+        s.r,
+        omnicap_core::wrap_angle(s.theta.rem_euclid(TAU)),
+    );
+    match grid.nearest_state(&probe) {
+        Some([_, _, a, b]) => Ok([a, b]),
+        None => bail!(
+            "--swing ({}, {}) has no nearest swing grid point",
+            s.r,
+            s.theta
+        ),
     }
 }
 
@@ -756,17 +775,31 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     let size = a.size;
     let mut files: Vec<String> = Vec::new();
 
+    // What cannot be drawn on this basin (a small grid): figure stem -> why.
+    let mut skipped: Vec<Value> = Vec::new();
+
     // Fig. 4
-    let cases = omnicap_study::fig4_cases(&problem, levels)?;
+    let cases = omnicap_study::fig4_search(&problem, levels)?;
     let mut fig4 = Vec::new();
-    for (case, letter) in cases.iter().zip(['a', 'b', 'c']) {
+    for ((found, letter), name) in cases
+        .iter()
+        .zip(['a', 'b', 'c'])
+        .zip(["Case 1", "Case 2", "Case 3"])
+    {
+        let stem = format!("fig4{letter}_{}", name.to_lowercase().replace(' ', ""));
+        let case = match found {
+            Ok(case) => case,
+            Err(e) => {
+                skipped.push(json!({"figure": stem, "case": name, "reason": e.to_string()}));
+                continue;
+            }
+        };
         let title = format!(
             "Fig. 4({letter}) {}: {}",
             case.name,
             state_label(&case.state)
         );
         let fig = RegionFigure::from_table(&problem, levels, &case.state, title)?;
-        let stem = format!("fig4{letter}_{}", case.name.to_lowercase().replace(' ', ""));
         files.extend(Drawing::Region(fig).write_both(dir, &stem, size)?);
         let sizes: BTreeMap<u32, u32> = case
             .region
@@ -786,53 +819,75 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         }));
     }
 
-    // Fig. 5 at Case 1's ICP
-    let case1 = &cases[0];
+    // Fig. 5 and the basin map are drawn at Case 1's state.
     let mut fig5 = Vec::new();
-    for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
-        let conv = Conventional::new(problem.model(), *tau)?;
-        let title =
-            format!("Fig. 5({letter}) conventional regions, \u{3c4}_s = {tau} s (Case 1 ICP)");
-        let fig = ConventionalFigure::new(&conv, case1.state.icp, case1.state.swing, 4, title);
-        let stem = format!("fig5{letter}_tau{tau:.2}");
-        files.extend(Drawing::Conventional(fig).write_both(dir, &stem, size)?);
-        let plan = conventional_plan(&conv, &case1.state);
-        let sizes = conventional_region_sizes(&problem, &conv, case1.state.icp);
-        fig5.push(json!({
-            "figure": stem,
-            "tau_s": tau,
-            "radii": (1..=4).map(|n| conv.radius(n)).collect::<Vec<_>>(),
-            "r_inf": conv.r_inf(),
-            "icp": polar_json(case1.state.icp),
-            "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
-            "claimed_steps": plan.claim,
-            "region_sizes": counts_json(&sizes),
-            "region_total": sizes.values().sum::<u32>(),
-        }));
-    }
+    let mut basin = Value::Null;
+    match &cases[0] {
+        Err(e) => {
+            let reason = format!("drawn at Fig. 4 Case 1's state, which this basin lacks ({e})");
+            for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
+                skipped
+                    .push(json!({"figure": format!("fig5{letter}_tau{tau:.2}"), "reason": reason}));
+            }
+            skipped.push(json!({"figure": "basin_case1_swing", "reason": reason}));
+        }
+        Ok(case1) => {
+            for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
+                let conv = Conventional::new(problem.model(), *tau)?;
+                let title = format!(
+                    "Fig. 5({letter}) conventional regions, {TAU_S} = {tau} s (Case 1 ICP)"
+                );
+                let fig =
+                    ConventionalFigure::new(&conv, case1.state.icp, case1.state.swing, 4, title);
+                let stem = format!("fig5{letter}_tau{tau:.2}");
+                files.extend(Drawing::Conventional(fig).write_both(dir, &stem, size)?);
+                let plan = conventional_plan(&conv, &case1.state);
+                let sizes = conventional_region_sizes(&problem, &conv, case1.state.icp);
+                fig5.push(json!({
+                    "figure": stem,
+                    "tau_s": tau,
+                    "radii": (1..=4).map(|n| conv.radius(n)).collect::<Vec<_>>(),
+                    "r_inf": conv.r_inf(),
+                    "icp": polar_json(case1.state.icp),
+                    "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
+                    "claimed_steps": plan.claim,
+                    "region_sizes": counts_json(&sizes),
+                    "region_total": sizes.values().sum::<u32>(),
+                }));
+            }
 
-    // Basin map at Case 1's swing foot
-    let idx = [case1.index[2], case1.index[3]];
-    let title = format!(
-        "Level N over the ICP, swing foot at ({:.4} m, {:.0}\u{b0})",
-        case1.state.swing.r,
-        case1.state.swing.theta.to_degrees()
-    );
-    let bfig = BasinFigure::from_table(&problem, levels, idx, title)?;
-    let (bcounts, bdead) = basin_counts(&bfig);
-    files.extend(Drawing::Basin(bfig).write_both(dir, "basin_case1_swing", size)?);
-    let basin = json!({
-        "figure": "basin_case1_swing",
-        "swing_index": idx,
-        "swing": polar_json(case1.state.swing),
-        "states_per_level": counts_json(&bcounts),
-        "not_capturable": bdead,
-    });
+            // Basin map at Case 1's swing foot
+            let idx = [case1.index[2], case1.index[3]];
+            let title = format!(
+                "Level N over the ICP, swing foot at ({:.4} m, {:.0}\u{b0})",
+                case1.state.swing.r,
+                case1.state.swing.theta.to_degrees()
+            );
+            let bfig = BasinFigure::from_table(&problem, levels, idx, title)?;
+            let (bcounts, bdead) = basin_counts(&bfig);
+            files.extend(Drawing::Basin(bfig).write_both(dir, "basin_case1_swing", size)?);
+            basin = json!({
+                "figure": "basin_case1_swing",
+                "swing_index": idx,
+                "swing": polar_json(case1.state.swing),
+                "states_per_level": counts_json(&bcounts),
+                "not_capturable": bdead,
+            });
+        }
+    }
+    for s in skipped.iter().filter(|_| a.json) {
+        tracing::warn!(
+            figure = s["figure"].as_str().unwrap_or(""),
+            reason = s["reason"].as_str().unwrap_or(""),
+            "figure skipped"
+        );
+    }
 
     // The comparison
     let (comparison, compare_s) = run_compare(&problem, levels, &a.study, a.json)?;
     let mut comparison_json = serde_json::to_value(&comparison)?;
     comparison_json["seconds"] = json!(compare_s);
+    let off_grid = off_grid_evidence(&problem, levels, &a.study)?;
 
     let report = json!({
         "config": db.config.name,
@@ -844,7 +899,9 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         "fig5": fig5,
         "basin": basin,
         "comparison": comparison_json,
+        "off_grid": off_grid,
         "files": files,
+        "skipped": skipped,
         "seconds": start.elapsed().as_secs_f64(),
     });
     let md = report_markdown(&report, &comparison);
@@ -863,7 +920,101 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
         dir.display(),
         start.elapsed().as_secs_f64()
     );
+    if !skipped.is_empty() {
+        println!(
+            "skipped {} of the 7 figures, which this basin cannot show (M = {}; the paper's cases need a finer grid):",
+            skipped.len(),
+            problem.grid().m()
+        );
+        for s in &skipped {
+            println!(
+                "  {}: {}",
+                s["figure"].as_str().unwrap_or(""),
+                s["reason"].as_str().unwrap_or("")
+            );
+        }
+    }
     Ok(())
+}
+
+/// What the grid-start comparison cannot show: exact and nearest-grid
+/// lookup from states off the grid. For each lookup, the prediction check
+/// (`omnicap predict-check` with its defaults: 2000 random capturable
+/// states, seed 1, undisturbed runs in the simulator: does the robot
+/// capture in the predicted number of steps, or fall?) and the paper's own
+/// Fig. 6 push (`omnicap simulate`, scenario `fig6`).
+fn off_grid_evidence(problem: &Problem, levels: &[u8], study: &StudyArgs) -> Result<Value> {
+    let options = CheckOptions {
+        threads: study.threads,
+        ..CheckOptions::default()
+    };
+    let scenario = Scenario::fig6();
+    let mut out = serde_json::Map::new();
+    for (key, lookup) in [
+        ("exact", Lookup::Exact),
+        ("nearest_grid", Lookup::NearestGrid),
+    ] {
+        let stepper = OmnicapStepper::new(Controller::new(
+            problem.clone(),
+            levels.to_vec(),
+            ControllerOptions {
+                lookup,
+                refine: study.refine,
+            },
+        )?);
+        let check = prediction_check(&stepper, &options)?;
+        let t = &check.total;
+        let fraction = |k: usize| k as f64 / t.states.max(1) as f64;
+        let run = simulate(
+            &stepper,
+            &scenario.initial,
+            &scenario.impulses,
+            &scenario.sim,
+        )?;
+        out.insert(
+            key.into(),
+            json!({
+                "controller": check.controller,
+                "prediction_check": {
+                    "samples": t.states,
+                    "seed": options.seed,
+                    "agree": t.agree,
+                    "agreement": fraction(t.agree),
+                    "fell": t.fell,
+                    "fell_fraction": fraction(t.fell),
+                    "not_captured": t.fell + t.too_many_steps + t.other_failure,
+                },
+                "fig6_push": {
+                    "captured": run.captured,
+                    "failure": run.failure,
+                    "steps": run.steps,
+                },
+            }),
+        );
+    }
+    Ok(Value::Object(out))
+}
+
+/// The outcome of a Fig. 6 run in words: "recovers in 2 steps", "falls
+/// after 7 steps", ...
+fn run_words(run: &Value) -> String {
+    let steps = run["steps"].as_u64().unwrap_or(0);
+    let plural = if steps == 1 { "" } else { "s" };
+    if run["captured"].as_bool() == Some(true) {
+        return format!("recovers in {steps} step{plural}");
+    }
+    let how = match run["failure"].as_str() {
+        Some("fell") => "falls",
+        Some("too-many-steps") => "is still stepping (step limit)",
+        Some("left-fan") => "asks for a step outside the fan",
+        _ => "is not captured in time",
+    };
+    format!("{how} after {steps} step{plural}")
+}
+
+fn percent(v: &Value) -> String {
+    v.as_f64()
+        .map_or_else(|| "-".into(), |x| format!("{:.1} %", 100.0 * x))
 }
 
 fn sizes_text(v: &Value) -> String {
@@ -942,8 +1093,14 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
             row["region_total"]
         ));
     }
+    if r["fig5"].as_array().is_none_or(Vec::is_empty) {
+        s.push_str("(not drawn: see *Skipped* below)\n");
+    }
     let b = &r["basin"];
-    s.push_str(&format!(
+    if b.is_null() {
+        s.push_str("\n## Basin map\n\n(not drawn: see *Skipped* below)\n");
+    } else {
+        s.push_str(&format!(
         "\n## Basin map\n\n`{}`: the stored level N over (r_cp, theta_cp) with the swing foot at Case 1's \
          grid point ({} m, {} deg): {}; not capturable: {}.\n",
         b["figure"].as_str().unwrap_or(""),
@@ -952,6 +1109,7 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
         sizes_text(&b["states_per_level"]).replace("-step", " steps"),
         b["not_capturable"]
     ));
+    }
     s.push_str(&format!(
         "\n## Do the claims \"N steps suffice\" hold?\n\n\
          Start states: {} grid states ({}). Each method's claim at a start state is checked by \
@@ -973,6 +1131,52 @@ fn report_markdown(r: &Value, c: &Comparison) -> String {
          outside the admissible landing fan (eq. 19). *no claim*: start states at which the \
          method claims no finite N. A claim that is neither held nor out of fan ran out of steps.\n",
     );
+    let (ex, ng) = (&r["off_grid"]["exact"], &r["off_grid"]["nearest_grid"]);
+    let ng_held = c
+        .methods
+        .iter()
+        .find(|m| m.lookup == Some(Lookup::NearestGrid))
+        .and_then(|m| m.total.held_fraction());
+    if let Some(held) = ng_held {
+        let (pe, pn) = (&ex["prediction_check"], &ng["prediction_check"]);
+        s.push_str(&format!(
+            "\n### Grid-point starts favour nearest-grid lookup\n\n\
+             Every start state above is a grid state, where nearest-grid lookup (eq. 28) is exact on \
+             the first step: there it holds {:.1} % of its claims. Off the grid, from the \
+             prediction check (`omnicap predict-check`: {} random capturable states, seed {}, \
+             undisturbed runs in the simulator):\n\n\
+             | lookup | prediction agrees | falls | not captured, any reason (states) |\n|---|---:|---:|---:|\n\
+             | omnicap exact | {} | {} | {} |\n\
+             | omnicap nearest-grid | {} | {} | {} |\n\n\
+             On the paper's own Fig. 6 push (`omnicap simulate`), nearest-grid lookup {} while exact \
+             lookup {}.\n",
+            100.0 * held,
+            pn["samples"],
+            pn["seed"],
+            percent(&pe["agreement"]),
+            percent(&pe["fell_fraction"]),
+            pe["not_captured"],
+            percent(&pn["agreement"]),
+            percent(&pn["fell_fraction"]),
+            pn["not_captured"],
+            run_words(&ng["fig6_push"]),
+            run_words(&ex["fig6_push"]),
+        ));
+    }
+    if let Some(skipped) = r["skipped"].as_array().filter(|v| !v.is_empty()) {
+        s.push_str(&format!(
+            "\n## Skipped\n\nOn this basin (M = {}) no grid state meets some of the case criteria, \
+             so these figures are not drawn (a finer grid, e.g. the preset's M = 20, has them):\n\n",
+            r["grid"]
+        ));
+        for k in skipped {
+            s.push_str(&format!(
+                "- `{}`: {}\n",
+                k["figure"].as_str().unwrap_or(""),
+                k["reason"].as_str().unwrap_or("")
+            ));
+        }
+    }
     s.push_str("\n## Files\n\n");
     for name in r["files"].as_array().into_iter().flatten() {
         s.push_str(&format!("- `{}`\n", name.as_str().unwrap_or("")));
@@ -1000,6 +1204,37 @@ mod tests {
         assert_eq!(parse_size("640x480").unwrap(), Size::new(640, 480));
         assert!(parse_size("10x10").is_err());
         assert!(parse_size("640").is_err());
+    }
+
+    /// `plot basin --swing 0.155,400` is the swing foot at 40 deg (issue 11,
+    /// item 12): the angle is reduced before snapping, as
+    /// `Grid::nearest_state` does, never clamped to the fan's far end.
+    #[test]
+    fn swing_index_reduces_the_angle() {
+        let mut config = omnicap_core::Config::nao_paper();
+        config.analysis.grid = 8;
+        let problem = Problem::new(&config).unwrap();
+        let axes = problem.grid().axes();
+        let at = |deg: f64| {
+            let i = swing_index(
+                &problem,
+                Some(parse_polar_deg(&format!("0.155,{deg}")).unwrap()),
+            )
+            .unwrap();
+            (axes[2].value(i[0]), axes[3].value(i[1]).to_degrees())
+        };
+        let (r40, t40) = at(40.0);
+        assert_eq!(at(400.0), (r40, t40));
+        assert_eq!(at(-320.0), (r40, t40));
+        assert_eq!(at(40.0 + 3.0 * 360.0), (r40, t40));
+        // the nearest fan line to 40 deg on this grid (20..160 deg, 8 cells)
+        assert!((t40 - 37.5).abs() < 1e-9, "{t40}");
+        assert!((r40 - axes[2].value(axes[2].nearest(0.155).unwrap())).abs() < 1e-15);
+        // a foot just across the -y side goes to the fan's near end, 20 deg
+        assert!((at(-30.0).1 - 20.0).abs() < 1e-9);
+        // the default is the middle of the swing grid
+        assert_eq!(swing_index(&problem, None).unwrap(), [4, 4]);
+        assert!(swing_index(&problem, Some(Polar::new(f64::NAN, 0.0))).is_err());
     }
 
     fn has_text(svg: &str, text: &str) -> bool {
@@ -1073,6 +1308,9 @@ mod tests {
         assert!(has_text(&case3, "2-step") && !has_text(&case3, "1-step"));
         let fig5 = std::fs::read_to_string(out.join("fig5a_tau0.10.svg")).unwrap();
         assert!(has_text(&fig5, "ICP at touchdown") && has_text(&fig5, "4-step"));
+        // tau_s typeset with a subscript in the title and the legend
+        assert!(fig5.contains(&format!("{TAU_S} = 0.1 s (Case 1 ICP)")));
+        assert!(!fig5.contains("_s") && !fig5.contains("tau"));
         let basin = std::fs::read_to_string(out.join("basin_case1_swing.svg")).unwrap();
         assert!(has_text(&basin, "N = 1") && has_text(&basin, "not capturable"));
 
@@ -1103,6 +1341,47 @@ mod tests {
             );
         }
         assert_eq!(report["files"].as_array().unwrap().len(), 14);
+        // the off-grid evidence beside nearest-grid's grid-start figure is
+        // computed: the prediction check and the Fig. 6 push, rerun here
+        let (problem, levels) = {
+            let db = omnicap_io::Database::load(&db_path).unwrap();
+            (db.problem().unwrap(), db.basin.levels)
+        };
+        for (key, lookup) in [
+            ("exact", Lookup::Exact),
+            ("nearest_grid", Lookup::NearestGrid),
+        ] {
+            let stepper = OmnicapStepper::new(
+                Controller::new(
+                    problem.clone(),
+                    levels.clone(),
+                    ControllerOptions { lookup, refine: 1 },
+                )
+                .unwrap(),
+            );
+            let check = prediction_check(&stepper, &CheckOptions::default()).unwrap();
+            let got = &report["off_grid"][key];
+            assert_eq!(got["prediction_check"]["agree"], check.total.agree, "{key}");
+            assert_eq!(got["prediction_check"]["fell"], check.total.fell, "{key}");
+            let s = Scenario::fig6();
+            let run = simulate(&stepper, &s.initial, &s.impulses, &s.sim).unwrap();
+            assert_eq!(got["fig6_push"]["steps"], run.steps, "{key}");
+            assert_eq!(got["fig6_push"]["captured"], run.captured, "{key}");
+        }
+        let ng = &report["off_grid"]["nearest_grid"];
+        let ex = &report["off_grid"]["exact"];
+        // the paper's Fig. 6 push: nearest-grid falls, exact recovers
+        assert_eq!(ng["fig6_push"]["failure"], "fell");
+        assert_eq!(ex["fig6_push"]["captured"], true);
+        assert!(md.contains(&format!(
+            "nearest-grid lookup falls after {} steps while exact lookup recovers in {} steps",
+            ng["fig6_push"]["steps"], ex["fig6_push"]["steps"]
+        )));
+        assert!(md.contains("there it holds 98.7 % of its claims"));
+        assert!(md.contains(&format!(
+            "| omnicap nearest-grid | {} |",
+            percent(&ng["prediction_check"]["agreement"])
+        )));
         // the same inputs give the same bytes
         let again = dir.join("again");
         figures(&FiguresArgs {
@@ -1133,6 +1412,101 @@ mod tests {
                 .write(&dir.join("x.jpg"), Size::default())
                 .is_err()
         );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// `omnicap figures` on small grids draws what the basin has and lists
+    /// the rest with the reason (issue 11, item 10), instead of aborting.
+    #[test]
+    fn figures_on_small_grids_skip_what_they_cannot_draw() {
+        let dir =
+            std::env::temp_dir().join(format!("omnicap-figures-small-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (m, drawn, missing) in [
+            (
+                6,
+                &[
+                    "fig4a_case1",
+                    "fig4b_case2",
+                    "fig5a_tau0.10",
+                    "fig5b_tau0.32",
+                    "fig5c_tau0.52",
+                    "basin_case1_swing",
+                ][..],
+                &["fig4c_case3"][..],
+            ),
+            (
+                4,
+                &[][..],
+                &[
+                    "fig4a_case1",
+                    "fig4b_case2",
+                    "fig4c_case3",
+                    "fig5a_tau0.10",
+                    "fig5b_tau0.32",
+                    "fig5c_tau0.52",
+                    "basin_case1_swing",
+                ][..],
+            ),
+        ] {
+            let mut config = omnicap_core::Config::nao_paper();
+            config.analysis.grid = m;
+            let (basin, _) = crate::solve::solve_with_progress(&config, None, true).unwrap();
+            let db_path = dir.join(format!("m{m}.ocdb"));
+            omnicap_io::Database::new(config, basin)
+                .unwrap()
+                .save(&db_path)
+                .unwrap();
+            let out = dir.join(format!("figs{m}"));
+            figures(&FiguresArgs {
+                db: DbArgs {
+                    db: Some(db_path),
+                    robot: RobotArgs {
+                        preset: None,
+                        config: None,
+                        grid: None,
+                        zero_step: None,
+                    },
+                },
+                out: out.clone(),
+                size: Size::new(640, 480),
+                study: StudyArgs {
+                    tau_s: PAPER_TAU_S.to_vec(),
+                    population: Population::Basin,
+                    reference: Reference::Icp,
+                    refine: 1,
+                    threads: None,
+                },
+                json: true,
+            })
+            .unwrap();
+            for stem in drawn {
+                assert!(out.join(format!("{stem}.png")).is_file(), "M = {m}: {stem}");
+            }
+            for stem in missing {
+                assert!(!out.join(format!("{stem}.png")).exists(), "M = {m}: {stem}");
+            }
+            let report: Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                    .unwrap();
+            let skipped: Vec<&str> = report["skipped"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| s["figure"].as_str().unwrap())
+                .collect();
+            assert_eq!(skipped, missing, "M = {m}");
+            for s in report["skipped"].as_array().unwrap() {
+                assert!(s["reason"].as_str().unwrap().contains("Case"), "{s}");
+            }
+            assert_eq!(report["files"].as_array().unwrap().len(), 2 * drawn.len());
+            assert_eq!(report["comparison"]["methods"].as_array().unwrap().len(), 5);
+            let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+            assert!(md.contains("## Skipped"), "M = {m}");
+            for stem in missing {
+                assert!(md.contains(&format!("- `{stem}`: ")), "M = {m}: {stem}");
+            }
+        }
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -43,7 +43,7 @@ fn conventional_figure(tau_s: f64) -> ConventionalFigure {
         s.icp,
         s.swing,
         4,
-        format!("Conventional, tau_s = {tau_s} s"),
+        format!("Conventional, {} = {tau_s} s", omnicap_plot::TAU_S),
     )
 }
 
@@ -111,15 +111,16 @@ fn region_svg_structure() {
         );
     }
     assert!(!svg.contains("255-step"));
-    // one marker per drawn input, plus legend dots and the ICP centre
+    // one marker and one white halo per drawn input, plus legend dots and
+    // the ICP centre
     let drawn = fig
         .inputs
         .iter()
         .filter(|(_, l)| *l != UNCAPTURABLE)
         .count();
     let circles = count(&svg, "<circle");
-    assert!(circles > drawn, "{circles} circles for {drawn} inputs");
-    assert!(circles <= drawn + 20);
+    assert!(circles > 2 * drawn, "{circles} circles for {drawn} inputs");
+    assert!(circles <= 2 * drawn + 20);
     // fan fill and support foot fill
     assert!(count(&svg, "<polygon") >= 2);
     // the markers use the palette colour of level 1
@@ -168,6 +169,150 @@ fn same_input_same_bytes() {
         region_figure(&case1_state()).to_png(size).unwrap(),
         fig.to_png(size).unwrap()
     );
+}
+
+/// The PNG is the SVG rasterized (issue 11, item 17): one picture, not two
+/// renderers' idea of it.
+#[test]
+fn png_is_the_svg_rasterized() {
+    let size = Size::new(640, 480);
+    let fig = region_figure(&case1_state());
+    let png = fig.to_png(size).unwrap();
+    assert_eq!(
+        png,
+        omnicap_plot::svg_to_png(&fig.to_svg(size).unwrap()).unwrap()
+    );
+    let conv = conventional_figure(0.32);
+    assert_eq!(
+        conv.to_png(size).unwrap(),
+        omnicap_plot::svg_to_png(&conv.to_svg(size).unwrap()).unwrap()
+    );
+}
+
+/// Circles are anti-aliased: across the support-foot outline at 45 degrees
+/// the pixels pass through shades between the outline's black and the
+/// background, and the text of the title is drawn (with the embedded font).
+#[test]
+fn png_is_antialiased_and_has_text() {
+    let size = Size::new(800, 600);
+    let fig = region_figure(&case1_state());
+    let img = decode(&fig.to_png(size).unwrap());
+    let r = fig.geometry.foot_radius_m;
+    let d = r * std::f64::consts::FRAC_1_SQRT_2;
+    let (cx, cy) = fig.pixel_of(size, d, d).unwrap();
+    let mut shades = std::collections::BTreeSet::new();
+    for k in -4..=4 {
+        shades.insert(pixel(&img, cx + k, cy - k));
+    }
+    let partial = shades
+        .iter()
+        .filter(|&&c| c != (0, 0, 0) && c != BACKGROUND_RGB && c != SUPPORT_FOOT_RGB)
+        .count();
+    assert!(
+        partial >= 1,
+        "no intermediate shades across the outline: {shades:?}"
+    );
+    // the title row (top 5 % of the page) has dark glyph pixels
+    let dark = (0..30)
+        .flat_map(|y| (0..800).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let (r, g, b) = pixel(&img, x, y);
+            u32::from(r) + u32::from(g) + u32::from(b) < 200
+        })
+        .count();
+    assert!(dark > 50, "title not drawn: {dark} dark pixels");
+}
+
+#[test]
+fn svg_to_png_rejects_bad_svg() {
+    assert!(matches!(
+        omnicap_plot::svg_to_png("<svg"),
+        Err(PlotError::Svg(_))
+    ));
+    assert!(matches!(
+        omnicap_plot::svg_to_png(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"></svg>"#
+        ),
+        Err(PlotError::InvalidSize { .. })
+    ));
+}
+
+/// An input under the swing-foot cross (paper Fig. 4, Case 3: a tiny
+/// 2-step region next to the swing foot) is drawn above the cross, not
+/// hidden by it (issue 11, item 18).
+#[test]
+fn inputs_are_drawn_above_the_swing_cross() {
+    let (problem, _) = solved();
+    let swing = Polar::new(0.11, 160f64.to_radians());
+    let fig = RegionFigure {
+        title: "Case 3 like".into(),
+        geometry: Geometry::from_model(problem.model()),
+        icp: Polar::new(0.08, 198f64.to_radians()),
+        swing,
+        inputs: vec![(swing, 2), (Polar::new(0.1, 162f64.to_radians()), 2)],
+        touchdown_icps: vec![],
+    };
+    let size = Size::new(800, 600);
+    let img = decode(&fig.to_png(size).unwrap());
+    let [x, y] = swing.to_xy();
+    let (px, py) = fig.pixel_of(size, x, y).unwrap();
+    assert_eq!(pixel(&img, px, py), level_rgb(2));
+}
+
+/// The ICP at touchdown is drawn above the swing cross (Fig. 5(a): they
+/// nearly coincide).
+#[test]
+fn touchdown_icp_drawn_above_the_swing_cross() {
+    let mut fig = conventional_figure(0.1);
+    fig.swing = fig.touchdown_icps[0];
+    let size = Size::new(800, 600);
+    let img = decode(&fig.to_png(size).unwrap());
+    let [x, y] = fig.swing.to_xy();
+    let (px, py) = fig.pixel_of(size, x, y).unwrap();
+    assert_eq!(pixel(&img, px, py), TOUCHDOWN_RGB);
+}
+
+/// Tau_s is typeset as a subscript in figure text, never `tau_s` or `τ_s`.
+#[test]
+fn tau_s_is_typeset_as_a_subscript() {
+    let svg = conventional_figure(0.32).to_svg(Size::default()).unwrap();
+    assert!(svg.contains(&format!("{} = 0.32 s", omnicap_plot::TAU_S)));
+    assert!(!svg.contains("_s"));
+}
+
+/// Rings that eq. 29's convergence puts on top of an inner ring are not
+/// drawn, and the legend says "no claim" for them (paper Fig. 5(c): the 3-
+/// and 4-step rings at tau_s = 0.52 s); at tau_s = 0.1 s every ring is drawn.
+#[test]
+fn indistinct_conventional_rings_say_no_claim() {
+    let long = conventional_figure(0.52);
+    let svg = long.to_svg(Size::default()).unwrap();
+    assert!(
+        has_text(&svg, "1-step") && has_text(&svg, "2-step"),
+        "{svg}"
+    );
+    assert!(has_text(&svg, "3-step: no claim (= 2-step)"));
+    assert!(has_text(&svg, "4-step: no claim (= 3-step)"));
+    let ring = |n: u32| {
+        let (r, g, b) = level_rgb(n);
+        format!("stroke=\"#{r:02X}{g:02X}{b:02X}\"")
+    };
+    // the 3- and 4-step rings are not drawn (only their legend marks)
+    let drawn = |svg: &str, n: u32| {
+        svg.split("<polyline")
+            .skip(1)
+            .filter(|el| el.split("/>").next().unwrap_or("").contains(&ring(n)))
+            .count()
+    };
+    assert_eq!(drawn(&svg, 3), 0);
+    assert_eq!(drawn(&svg, 4), 0);
+    assert_eq!(drawn(&svg, 2), 1);
+    let short = conventional_figure(0.1).to_svg(Size::default()).unwrap();
+    assert!(!short.contains("no claim"));
+    for n in 1..=4 {
+        assert!(has_text(&short, &format!("{n}-step")));
+        assert_eq!(drawn(&short, n), 1, "ring {n}");
+    }
 }
 
 #[test]
@@ -271,6 +416,41 @@ fn basin_svg_and_png() {
     if fig.levels.contains(&UNCAPTURABLE) {
         assert!(svg.contains("not capturable"));
     }
+}
+
+/// Neighbouring cells of one level show no seam between them: the pixel
+/// on their shared edge has their colour, not a lighter blend with the
+/// background (anti-aliased polygons alone leave one).
+#[test]
+fn basin_cells_have_no_seams() {
+    let fig = basin_figure();
+    let size = Size::new(800, 800);
+    let img = decode(&fig.to_png(size).unwrap());
+    let n_t = fig.theta_cp.len();
+    let level = |i: usize, j: usize| fig.levels[i * n_t + j];
+    let mut checked = 0;
+    for i in 1..fig.r_cp.len() - 1 {
+        for j in 1..n_t - 2 {
+            if level(i, j) != UNCAPTURABLE || level(i, j + 1) != UNCAPTURABLE {
+                continue;
+            }
+            // the edge between theta_j and theta_j+1, halfway out the cell
+            let t = 0.5 * (fig.theta_cp[j] + fig.theta_cp[j + 1]);
+            let [x, y] = Polar::new(fig.r_cp[i], t).to_xy();
+            let (px, py) = fig.pixel_of(size, x, y).unwrap();
+            let got = pixel(&img, px, py);
+            if got != (0, 0, 0) {
+                assert_eq!(
+                    got,
+                    NOT_CAPTURABLE_RGB,
+                    "seam at cells ({i}, {j}|{})",
+                    j + 1
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 10, "{checked} seams checked");
 }
 
 #[test]
