@@ -505,7 +505,11 @@ pub unsafe extern "C" fn omnicap_database_load(
                 OMNICAP_OK
             }
             Err(e) => {
-                set_error(format!("{}: {e}", path.display()));
+                // a file error names the path itself
+                set_error(match e {
+                    IoError::File { .. } => format!("omnicap_database_load: {e}"),
+                    _ => format!("omnicap_database_load: {}: {e}", path.display()),
+                });
                 status_of_io_error(&e)
             }
         }

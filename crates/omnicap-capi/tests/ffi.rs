@@ -315,10 +315,15 @@ fn each_database_error_kind_has_its_status() {
     // SAFETY: valid path and out.
     let status = unsafe { omnicap_database_load(c_path(&missing).as_ptr(), &mut db) };
     assert_eq!(status, OMNICAP_FILE_ERROR);
-    assert!(last_error().contains("no-such-file"), "{}", last_error());
+    let message = last_error();
+    assert_eq!(message.matches("no-such-file").count(), 1, "{message}");
 
     let (status, message) = load_status(b"PK\x03\x04 a zip file, not ours", "magic");
     assert_eq!(status, OMNICAP_NOT_A_DATABASE, "{message}");
+    assert!(
+        message.contains("bad-magic.ocdb: not an omnicap database"),
+        "{message}"
+    );
 
     let mut newer = good.clone();
     newer[8..12].copy_from_slice(&2u32.to_le_bytes());
