@@ -29,23 +29,22 @@ pub fn load_config(path: &Path) -> Result<Config> {
     parse_config(&text, &path.display().to_string())
 }
 
-/// `f64` as a TOML float that parses back to the same bits.
-fn float(v: f64) -> String {
-    let s = format!("{v:?}");
-    if s.contains(['.', 'e', 'E']) || !v.is_finite() {
-        s
-    } else {
-        format!("{s}.0")
-    }
+/// One TOML value as the `toml` serializer writes it (strings escaped as
+/// TOML requires, floats with the digits that parse back to the same bits).
+fn value(v: impl Into<toml::Value>) -> String {
+    v.into().to_string()
 }
 
 /// Renders a configuration as a commented TOML file for users to start
-/// from; [`parse_config`] reads it back to an equal [`Config`].
+/// from; [`parse_config`] reads it back to an equal [`Config`] (for every
+/// configuration that validates, whatever characters its `name` holds:
+/// every value is written by the `toml` serializer, only the comments and
+/// the layout are fixed text).
 pub fn render_config(c: &Config) -> String {
     let r = &c.robot;
     let a = &c.analysis;
     let name = match &c.name {
-        Some(n) => format!("name = {n:?}\n\n"),
+        Some(n) => format!("name = {}\n\n", value(n.as_str())),
         None => String::new(),
     };
     format!(
@@ -82,20 +81,20 @@ icp_max_m = {icp}
 grid = {m}
 # zero-step set P0: "disk" (the paper's eq. 21, r_cp' < w) or "capsule"
 # (ICP within w of the segment joining both feet, as the authors' code does)
-zero_step = "{zs}"
+zero_step = {zs}
 "#,
-        w = float(r.foot_radius_m),
-        z0 = float(r.com_height_m),
-        g = float(r.gravity_mps2),
-        v = float(r.swing_speed_mps),
-        dt = float(r.min_step_duration_s),
-        rmin = float(r.step_length_min_m),
-        rmax = float(r.step_length_max_m),
-        tmin = float(r.theta_f_min_deg),
-        tmax = float(r.theta_f_max_deg),
-        icp = float(a.icp_max_m),
-        m = a.grid,
-        zs = a.zero_step.as_str(),
+        w = value(r.foot_radius_m),
+        z0 = value(r.com_height_m),
+        g = value(r.gravity_mps2),
+        v = value(r.swing_speed_mps),
+        dt = value(r.min_step_duration_s),
+        rmin = value(r.step_length_min_m),
+        rmax = value(r.step_length_max_m),
+        tmin = value(r.theta_f_min_deg),
+        tmax = value(r.theta_f_max_deg),
+        icp = value(a.icp_max_m),
+        m = value(i64::from(a.grid)),
+        zs = value(a.zero_step.as_str()),
     )
 }
 
