@@ -141,6 +141,16 @@ fn init_tracing(verbose: u8) {
         .init();
 }
 
+/// Loads a database; errors name the file once (errors about the file
+/// itself name it already, errors about its content get it as context).
+pub(crate) fn load_database(path: &std::path::Path) -> Result<Database> {
+    use omnicap_io::IoError;
+    Database::load(path).map_err(|e| match e {
+        IoError::File { .. } | IoError::NotRegular { .. } | IoError::TooLarge { .. } => e.into(),
+        other => anyhow::Error::new(other).context(format!("reading {}", path.display())),
+    })
+}
+
 /// Prints a JSON value on stdout.
 /// A closed pipe (`omnicap ... --json | head`) ends the output quietly.
 pub(crate) fn print_json(v: &serde_json::Value) -> Result<()> {
@@ -251,7 +261,7 @@ fn print_levels(b: &omnicap_core::Basin) {
 }
 
 fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
-    let db = Database::load(file).with_context(|| format!("reading {}", file.display()))?;
+    let db = load_database(file)?;
     let verified = if verify {
         Some(
             db.verify()
@@ -317,7 +327,7 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
 }
 
 fn export(file: &std::path::Path, npy: &std::path::Path, json: bool) -> Result<()> {
-    let db = Database::load(file).with_context(|| format!("reading {}", file.display()))?;
+    let db = load_database(file)?;
     let side = db.config.analysis.grid as usize + 1;
     let shape = [side; 4];
     omnicap_io::npy::write_u8(npy, &shape, &db.basin.levels)?;

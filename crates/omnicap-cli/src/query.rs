@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, Side, Situation};
 use omnicap_io::Database;
@@ -47,7 +47,7 @@ impl DbArgs {
                     self.robot.preset.is_none() && self.robot.config.is_none(),
                     "--db and --preset/--config are exclusive: the database holds its own configuration"
                 );
-                Database::load(path).with_context(|| format!("reading {}", path.display()))
+                crate::load_database(path)
             }
             None => crate::solve::cached_database(&self.robot.config()?, quiet),
         }

@@ -23,6 +23,7 @@ pub fn parse_config(text: &str, origin: &str) -> Result<Config> {
 /// Reads, parses and validates a configuration file.
 pub fn load_config(path: &Path) -> Result<Config> {
     let text = std::fs::read_to_string(path).map_err(|source| IoError::File {
+        action: "reading",
         path: path.to_path_buf(),
         source,
     })?;
@@ -102,6 +103,18 @@ zero_step = {zs}
 mod tests {
     use super::*;
 
+    /// The message with its causes, as the CLI prints it.
+    fn chain(e: &IoError) -> String {
+        let mut s = e.to_string();
+        let mut cause = std::error::Error::source(e);
+        while let Some(c) = cause {
+            s.push_str(": ");
+            s.push_str(&c.to_string());
+            cause = c.source();
+        }
+        s
+    }
+
     #[test]
     fn preset_renders_and_parses_back() {
         let c = Config::nao_paper();
@@ -130,14 +143,14 @@ mod tests {
     fn invalid_value_is_named() {
         let text = render_config(&Config::nao_paper())
             .replace("step_length_min_m = 0.09", "step_length_min_m = 0.5");
-        let msg = parse_config(&text, "r.toml").unwrap_err().to_string();
+        let msg = chain(&parse_config(&text, "r.toml").unwrap_err());
         assert!(
             msg.contains("r.toml") && msg.contains("robot.step_length_min_m"),
             "{msg}"
         );
         let text = render_config(&Config::nao_paper())
             .replace("zero_step = \"disk\"", "zero_step = \"square\"");
-        let msg = parse_config(&text, "r.toml").unwrap_err().to_string();
+        let msg = chain(&parse_config(&text, "r.toml").unwrap_err());
         assert!(msg.contains("zero_step"), "{msg}");
     }
 

@@ -28,9 +28,10 @@
 //! ([`IoError::Checksum`]), structure ([`IoError::Corrupt`]) and agreement
 //! of the parts ([`IoError::Mismatch`]).
 
-use std::io::Write;
+use std::io::Read;
 use std::path::Path;
 
+use omnicap_core::config::MAX_GRID;
 use omnicap_core::{Basin, Config, MAX_LEVEL, Problem, UNCAPTURABLE};
 
 use crate::config::{parse_config, render_config};
@@ -46,6 +47,23 @@ pub const MIN_FORMAT_VERSION: u32 = 1;
 const FILE_HEADER: usize = 32;
 const SECTION_HEADER: usize = 24;
 const GRID_PAYLOAD: usize = 72;
+const SECTIONS: usize = 4;
+
+/// Largest `CONF` section (the configuration's TOML text) written or read,
+/// bytes: room for a name of many thousand characters.
+pub const MAX_CONF_BYTES: usize = 1 << 20;
+
+/// Largest size a valid database can have, bytes: the file header, four
+/// section headers, the largest `CONF`, the `GRID` payload, the level table
+/// at the largest grid (`(MAX_GRID + 1)^4` bytes) and `STAT` with every
+/// level. [`Database::load`] reads no more than this.
+pub const MAX_FILE_BYTES: u64 = (FILE_HEADER
+    + SECTIONS * SECTION_HEADER
+    + MAX_CONF_BYTES
+    + GRID_PAYLOAD
+    + (MAX_GRID as usize + 1).pow(4)
+    + 4
+    + 8 * MAX_LEVEL as usize) as u64;
 
 /// A solved analysis: the configuration and its level table.
 #[derive(Debug, Clone, PartialEq)]
@@ -146,9 +164,12 @@ impl Database {
     /// Parses and checks a database (see the module docs for the checks).
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
         let len = bytes.len() as u64;
-        if bytes.len() < MAGIC.len() || bytes[..8] != MAGIC {
-            return Err(IoError::NotOurs {
-                found: bytes[..bytes.len().min(8)].to_vec(),
+        check_magic(bytes)?;
+        if len > MAX_FILE_BYTES {
+            return Err(IoError::TooLarge {
+                what: "the database".into(),
+                len,
+                max: MAX_FILE_BYTES,
             });
         }
         let truncated = |what: &str, offset: usize, needed: usize| IoError::Truncated {
@@ -244,6 +265,13 @@ impl Database {
         let levl = levl.ok_or_else(|| missing("LEVL"))?;
         let stat = stat.ok_or_else(|| missing("STAT"))?;
 
+        if conf.len() > MAX_CONF_BYTES {
+            return Err(IoError::TooLarge {
+                what: "section \"CONF\"".into(),
+                len: conf.len() as u64,
+                max: MAX_CONF_BYTES as u64,
+            });
+        }
         let text = std::str::from_utf8(conf)
             .map_err(|_| IoError::Corrupt("configuration is not UTF-8".into()))?;
         let config = parse_config(text, "<database>")?;
@@ -288,30 +316,107 @@ impl Database {
     }
 
     /// Writes the database to `path` (through a temporary file and a rename,
-    /// so a crash never leaves half a database under that name).
+    /// so a crash never leaves half a database under that name; the
+    /// temporary file is removed when writing fails).
     pub fn save(&self, path: &Path) -> Result<()> {
-        let file_err = |source| IoError::File {
-            path: path.to_path_buf(),
-            source,
-        };
-        let tmp = path.with_extension(format!("tmp-omnicap-{}", std::process::id()));
-        {
-            let mut f = std::fs::File::create(&tmp).map_err(file_err)?;
-            f.write_all(&self.to_bytes()).map_err(file_err)?;
-            f.sync_all().map_err(file_err)?;
+        let bytes = self.to_bytes();
+        let conf_len = render_config(&self.config).len();
+        if conf_len > MAX_CONF_BYTES {
+            return Err(IoError::TooLarge {
+                what: "the configuration text (section \"CONF\")".into(),
+                len: conf_len as u64,
+                max: MAX_CONF_BYTES as u64,
+            });
         }
-        std::fs::rename(&tmp, path).map_err(file_err)?;
+        crate::fsutil::write_atomic(path, &bytes)?;
         tracing::debug!(path = %path.display(), "database written");
         Ok(())
     }
 
-    /// Reads and checks a database file.
+    /// Reads and checks a database file. Refuses what is not a regular
+    /// file (a FIFO or device would block or never end), checks the magic
+    /// from the first bytes before reading on, and reads at most
+    /// [`MAX_FILE_BYTES`].
     pub fn load(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|source| IoError::File {
+        let read_err = |source| IoError::File {
+            action: "reading",
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        let meta = std::fs::metadata(path).map_err(read_err)?;
+        if !meta.is_file() {
+            return Err(IoError::NotRegular {
+                path: path.to_path_buf(),
+                kind: file_kind(&meta.file_type()),
+            });
+        }
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(IoError::TooLarge {
+                what: path.display().to_string(),
+                len: meta.len(),
+                max: MAX_FILE_BYTES,
+            });
+        }
+        let file = std::fs::File::open(path).map_err(read_err)?;
+        let mut head = Vec::with_capacity(MAGIC.len());
+        let mut reader = file.take(MAGIC.len() as u64);
+        reader.read_to_end(&mut head).map_err(read_err)?;
+        check_magic(&head)?;
+        // The length can change after the metadata was read: never read
+        // more than one byte past the limit.
+        let mut rest = reader
+            .into_inner()
+            .take(MAX_FILE_BYTES + 1 - MAGIC.len() as u64);
+        let mut bytes = head;
+        bytes.reserve(
+            usize::try_from(meta.len())
+                .unwrap_or(0)
+                .saturating_sub(MAGIC.len()),
+        );
+        rest.read_to_end(&mut bytes).map_err(read_err)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(IoError::TooLarge {
+                what: path.display().to_string(),
+                len: bytes.len() as u64,
+                max: MAX_FILE_BYTES,
+            });
+        }
         Self::from_bytes(&bytes)
+    }
+}
+
+/// The first bytes must be [`MAGIC`].
+fn check_magic(bytes: &[u8]) -> Result<()> {
+    if bytes.len() < MAGIC.len() || bytes[..MAGIC.len()] != MAGIC {
+        return Err(IoError::NotOurs {
+            found: bytes[..bytes.len().min(MAGIC.len())].to_vec(),
+        });
+    }
+    Ok(())
+}
+
+/// What a non-regular file is, in words.
+fn file_kind(t: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a directory"
+    } else {
+        "not a regular file"
     }
 }
 
@@ -487,6 +592,93 @@ mod tests {
         // well formed: it round-trips through the file format
         let reread = Database::from_bytes(&wrong.to_bytes()).unwrap();
         assert!(matches!(reread.verify(), Err(IoError::Mismatch(_))));
+    }
+
+    #[test]
+    fn save_onto_a_directory_fails_and_leaves_no_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("omnicap-db-dir-{}", std::process::id()));
+        let target = dir.join("out.ocdb");
+        std::fs::create_dir_all(&target).unwrap();
+        let e = small().save(&target).unwrap_err();
+        assert!(e.to_string().contains("out.ocdb"), "{e}");
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left, ["out.ocdb"], "temporary file left behind");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn non_regular_files_are_refused_without_reading() {
+        // /dev/zero never ends: the old loader read it until memory ran out
+        match Database::load(Path::new("/dev/zero")) {
+            Err(IoError::NotRegular { kind, .. }) => assert_eq!(kind, "a character device"),
+            other => panic!("{other:?}"),
+        }
+        let dir = std::env::temp_dir().join(format!("omnicap-db-fifo-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("f.ocdb");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            // opening a FIFO for reading would block forever without a writer
+            match Database::load(&fifo) {
+                Err(IoError::NotRegular { kind, .. }) => assert_eq!(kind, "a FIFO"),
+                other => panic!("{other:?}"),
+            }
+        }
+        match Database::load(&dir) {
+            Err(IoError::NotRegular { kind, .. }) => assert_eq!(kind, "a directory"),
+            other => panic!("{other:?}"),
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn foreign_files_are_rejected_from_the_magic_and_large_ones_by_size() {
+        let dir = std::env::temp_dir().join(format!("omnicap-db-big-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.ocdb");
+        // a sparse file just over the limit, with a valid magic
+        let f = std::fs::File::create(&path).unwrap();
+        f.set_len(MAX_FILE_BYTES + 1).unwrap();
+        drop(f);
+        {
+            use std::io::{Seek, Write};
+            let mut f = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+            f.seek(std::io::SeekFrom::Start(0)).unwrap();
+            f.write_all(&MAGIC).unwrap();
+        }
+        assert!(matches!(
+            Database::load(&path),
+            Err(IoError::TooLarge { .. })
+        ));
+        std::fs::write(&path, b"PK\x03\x04 not ours").unwrap();
+        assert!(matches!(
+            Database::load(&path),
+            Err(IoError::NotOurs { .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_limit_admits_the_largest_valid_table() {
+        let side = MAX_GRID as u64 + 1;
+        assert!(MAX_FILE_BYTES > side.pow(4) + MAX_CONF_BYTES as u64);
+        assert!(MAX_FILE_BYTES < side.pow(4) + 2 * MAX_CONF_BYTES as u64);
+    }
+
+    #[test]
+    fn oversized_configuration_text_is_refused_on_save() {
+        let mut db = small();
+        db.config.name = Some("x".repeat(MAX_CONF_BYTES));
+        let dir = std::env::temp_dir().join(format!("omnicap-db-conf-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("c.ocdb");
+        assert!(matches!(db.save(&path), Err(IoError::TooLarge { .. })));
+        assert!(!path.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -6,6 +6,7 @@
 
 pub mod config;
 pub mod db;
+mod fsutil;
 pub mod npy;
 
 pub use config::{load_config, parse_config, render_config};
@@ -14,15 +15,39 @@ pub use db::{Database, FORMAT_VERSION, MAGIC};
 use std::path::PathBuf;
 
 /// The one error type of `omnicap-io`.
+///
+/// Messages never repeat their `source` (it is in the error chain:
+/// print with `{:#}` in `anyhow`, or walk [`std::error::Error::source`]).
 #[derive(Debug, thiserror::Error)]
 pub enum IoError {
     /// Reading or writing a file failed.
-    #[error("{path}: {source}")]
+    #[error("{action} {path}")]
     File {
+        /// `"reading"` or `"writing"`.
+        action: &'static str,
         /// The file.
         path: PathBuf,
         /// What the OS said.
         source: std::io::Error,
+    },
+    /// The path names something that is not a regular file (a directory, a
+    /// FIFO, a device): omnicap reads databases only from regular files.
+    #[error("{path} is not a regular file (it is {kind})")]
+    NotRegular {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead ("a directory", "a FIFO", ...).
+        kind: &'static str,
+    },
+    /// The input is larger than any valid file of its kind can be.
+    #[error("{what} is {len} bytes, more than a valid one can have ({max} bytes)")]
+    TooLarge {
+        /// The file or section.
+        what: String,
+        /// Its length, bytes (at least; reading stops past the limit).
+        len: u64,
+        /// The largest valid length, bytes.
+        max: u64,
     },
     /// A TOML configuration does not parse (unknown key, wrong type, syntax).
     #[error("{origin}: {message}")]
@@ -33,7 +58,7 @@ pub enum IoError {
         message: String,
     },
     /// A configuration parses but a value is out of range.
-    #[error("{origin}: {source}")]
+    #[error("{origin}")]
     ConfigInvalid {
         /// File name or "<database>".
         origin: String,

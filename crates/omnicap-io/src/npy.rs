@@ -1,6 +1,5 @@
 //! NumPy `.npy` (format 1.0) export of the level table.
 
-use std::io::Write;
 use std::path::Path;
 
 use crate::{IoError, Result};
@@ -30,7 +29,9 @@ pub fn to_bytes_u8(shape: &[usize], data: &[u8]) -> Vec<u8> {
     out
 }
 
-/// Writes a `uint8` array to `path` as `.npy`.
+/// Writes a `uint8` array to `path` as `.npy`, through a temporary file and
+/// a rename (a failed export leaves the previous file intact and no
+/// temporary file behind).
 pub fn write_u8(path: &Path, shape: &[usize], data: &[u8]) -> Result<()> {
     let expected: usize = shape.iter().product();
     if expected != data.len() {
@@ -39,13 +40,7 @@ pub fn write_u8(path: &Path, shape: &[usize], data: &[u8]) -> Result<()> {
             data.len()
         )));
     }
-    let file = |source| IoError::File {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut f = std::fs::File::create(path).map_err(file)?;
-    f.write_all(&to_bytes_u8(shape, data)).map_err(file)?;
-    f.sync_all().map_err(file)
+    crate::fsutil::write_atomic(path, &to_bytes_u8(shape, data))
 }
 
 #[cfg(test)]
@@ -64,5 +59,26 @@ mod tests {
         assert!(header.ends_with('\n'));
         assert_eq!(bytes.len(), 10 + hlen + 81);
         assert!(bytes[10 + hlen..].iter().all(|&b| b == 7));
+    }
+
+    #[test]
+    fn a_failed_export_keeps_the_previous_file_and_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("omnicap-npy-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = dir.join("levels.npy");
+        write_u8(&good, &[2], &[1, 2]).unwrap();
+        // the target is a directory: refused, nothing left behind
+        let sub = dir.join("sub.npy");
+        std::fs::create_dir(&sub).unwrap();
+        assert!(write_u8(&sub, &[2], &[1, 2]).is_err());
+        let mut left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["levels.npy", "sub.npy"]);
+        assert!(std::fs::read_dir(&sub).unwrap().next().is_none());
+        assert_eq!(std::fs::read(&good).unwrap(), to_bytes_u8(&[2], &[1, 2]));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
