@@ -105,10 +105,16 @@ fn bench_solve(
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let mut rows = Vec::new();
     if !json {
-        println!("threads: {threads_used}, runs per M: {runs} (median)");
-        println!(
+        outln!("threads: {threads_used}, runs per M: {runs} (median)");
+        outln!(
             "{:>4} {:>10} {:>8} {:>10} {:>10} {:>12} {:>12}",
-            "M", "states", "inputs", "median s", "min s", "peak RSS MB", "file bytes"
+            "M",
+            "states",
+            "inputs",
+            "median s",
+            "min s",
+            "peak RSS MB",
+            "file bytes"
         );
     }
     for &m in grids {
@@ -131,7 +137,7 @@ fn bench_solve(
         let med = median(&mut times);
         let rss = peak_rss_bytes();
         if !json {
-            println!(
+            outln!(
                 "{m:>4} {states:>10} {inputs:>8} {med:>10.4} {min:>10.4} {:>12.1} {file_bytes:>12}",
                 rss.map_or(f64::NAN, |b| b as f64 / 1e6)
             );
@@ -224,10 +230,19 @@ fn bench_query(
     let situations = random_situations(&problem, samples, seed);
     let mut modes = Vec::new();
     if !json {
-        println!("{samples} random situations, one thread, candidate refinement {refine}");
-        println!(
-            "{:>13} {:>9} {:>9} {:>9} {:>9} {:>12}",
-            "lookup", "p50 us", "p99 us", "max us", "mean us", "capturable"
+        outln!("{samples} random situations, one thread, candidate refinement {refine}");
+        outln!(
+            "{:>13} {:>9} {:>9} {:>9} {:>9} {:>12} {:>14}",
+            "lookup",
+            "p50 us",
+            "p99 us",
+            "max us",
+            "mean us",
+            "capturable",
+            "best p99 us"
+        );
+        outln!(
+            "  (best p99 us: p99 of the fastest of {repeats} calls per situation, without operating-system interruptions)"
         );
     }
     for lookup in [Lookup::Exact, Lookup::NearestGrid] {
@@ -282,7 +297,7 @@ fn bench_query(
             "candidates": ctl.candidates().len(),
         });
         if !json {
-            println!(
+            outln!(
                 "{:>13} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>11.1}% {:>14.2}",
                 lookup.as_str(),
                 row["p50_us"].as_f64().unwrap_or(f64::NAN),

@@ -1,6 +1,23 @@
 //! `omnicap`: capture basins, capture regions and fall avoidance for bipedal
 //! robots, from the command line.
 
+/// `println!` that fails with an error, instead of panicking, when
+/// standard output cannot be written (`omnicap info F > /dev/full`).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err($crate::stdout_error)?
+    }};
+}
+
+/// `print!` that fails with an error when standard output cannot be written.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*).map_err($crate::stdout_error)?
+    }};
+}
+
 mod bench;
 mod figures;
 mod query;
@@ -11,7 +28,7 @@ mod solve;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use omnicap_io::Database;
 use serde_json::json;
 
@@ -41,6 +58,12 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Replace an existing --out file that holds a different
+        /// configuration (or is not a database).
+        #[arg(long)]
+        force: bool,
+        #[command(flatten)]
+        budget: solve::BudgetArgs,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -64,7 +87,13 @@ enum Command {
         /// Write the (M+1)^4 table as a NumPy uint8 array, axes
         /// (r_cp, theta_cp, r_sw, theta_sw), 255 = not capturable.
         #[arg(long, value_name = "OUT.npy")]
-        npy: PathBuf,
+        npy: Option<PathBuf>,
+        /// Write a NumPy .npz archive: `levels` (as --npy) and the axis
+        /// values `r_cp_m`, `theta_cp_rad`, `r_sw_m`, `theta_sw_rad`
+        /// (float64). theta_cp = 0 and 2 pi are the same direction; the grid
+        /// keeps both ends, as the paper's eq. 27 does.
+        #[arg(long, value_name = "OUT.npz")]
+        npz: Option<PathBuf>,
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
@@ -105,12 +134,62 @@ enum Command {
 
 fn main() {
     restore_sigpipe();
-    let cli = Cli::parse();
+    let cli = match harden(Cli::command())
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m))
+    {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     init_tracing(cli.verbose);
-    if let Err(e) = run(cli.command) {
+    let result = run(cli.command).and_then(|()| {
+        use std::io::Write as _;
+        std::io::stdout().flush().map_err(stdout_error)
+    });
+    if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
+}
+
+/// Settings every subcommand shares, applied to the whole command tree:
+/// values may be negative numbers (`--tau-s -1` reaches the validation
+/// error instead of "unexpected argument"), and `--threads` is at least 1
+/// wherever it appears.
+fn harden(cmd: clap::Command) -> clap::Command {
+    let cmd = cmd.mut_args(|a| {
+        let a = if a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        };
+        if a.get_id() == "threads" {
+            a.value_parser(parse_threads)
+        } else {
+            a
+        }
+    });
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|c| c.get_name().to_string())
+        .collect();
+    names
+        .iter()
+        .fold(cmd, |cmd, name| cmd.mut_subcommand(name, harden))
+}
+
+/// `--threads N`: a positive number of worker threads.
+fn parse_threads(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (leave --threads out to use all cores)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("{s:?}: {e}")),
+    }
+}
+
+/// The error for a failed write to standard output.
+pub(crate) fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    anyhow::Error::new(e).context("writing to standard output")
 }
 
 /// Rust starts programs with SIGPIPE ignored, so printing into a closed pipe
@@ -135,9 +214,12 @@ fn init_tracing(verbose: u8) {
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
+    // colour codes only for a terminal, never into a pipe or a file
+    use std::io::IsTerminal as _;
     tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
         .init();
 }
 
@@ -159,8 +241,39 @@ pub(crate) fn print_json(v: &serde_json::Value) -> Result<()> {
     let mut out = std::io::stdout().lock();
     match writeln!(out, "{text}").and_then(|_| out.flush()) {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        other => Ok(other?),
+        Err(e) => Err(stdout_error(e)),
+        Ok(()) => Ok(()),
     }
+}
+
+/// Prints warnings on stderr (text mode; JSON carries them as `warnings`).
+pub(crate) fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// What a user should know about a solved basin: an empty basin, and
+/// capturable states on the domain's outer face (the domain may cut it).
+pub(crate) fn basin_warnings(
+    problem: &omnicap_core::Problem,
+    basin: &omnicap_core::Basin,
+) -> Vec<String> {
+    let mut w = Vec::new();
+    if basin.capturable() == 0 {
+        w.push(format!(
+            "the basin is empty: no grid state is capturable at M = {} (the grid is too coarse to resolve the foot; use a larger --grid)",
+            problem.grid().m()
+        ));
+    }
+    let on_face = basin.capturable_on_outer_face(problem.grid());
+    if on_face > 0 {
+        w.push(format!(
+            "{on_face} capturable states lie on the outer face r_cp = r_cp,max = {} m: the domain may cut the basin; raise analysis.icp_max_m",
+            problem.grid().axes()[0].max()
+        ));
+    }
+    w
 }
 
 fn run(command: Command) -> Result<()> {
@@ -169,16 +282,23 @@ fn run(command: Command) -> Result<()> {
             robot,
             out,
             threads,
+            force,
+            budget,
             json,
-        } => compute(&robot, out, threads, json),
+        } => compute(&robot, out, threads, force, &budget, json),
         Command::Info { file, verify, json } => info(&file, verify, json),
-        Command::Export { file, npy, json } => export(&file, &npy, json),
+        Command::Export {
+            file,
+            npy,
+            npz,
+            json,
+        } => export(&file, npy.as_deref(), npz.as_deref(), json),
         Command::Config { robot, json } => {
             let config = robot.config()?;
             if json {
                 print_json(&serde_json::to_value(&config)?)
             } else {
-                print!("{}", omnicap_io::render_config(&config));
+                out!("{}", omnicap_io::render_config(&config));
                 Ok(())
             }
         }
@@ -198,17 +318,23 @@ fn compute(
     robot: &RobotArgs,
     out: Option<PathBuf>,
     threads: Option<usize>,
+    force: bool,
+    budget: &solve::BudgetArgs,
     json: bool,
 ) -> Result<()> {
     let config = robot.config()?;
     let problem = omnicap_core::Problem::new(&config)?;
-    let (basin, seconds) = solve::solve_with_progress(&config, threads, json)?;
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}.ocdb", robot::slug(&config))));
+    if !force {
+        check_replace(&out, &config)?;
+    }
+    let (basin, seconds) = solve::solve_with_budget(&config, threads, budget, json)?;
     let db = Database::new(config.clone(), basin)?;
     db.save(&out)?;
     let file_bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
     let b = &db.basin;
     let on_face = b.capturable_on_outer_face(problem.grid());
+    let warnings = basin_warnings(&problem, b);
     if json {
         print_json(&json!({
             "capturable_on_outer_face": on_face,
@@ -224,9 +350,11 @@ fn compute(
             "seconds": seconds,
             "out": out,
             "file_bytes": file_bytes,
+            "warnings": warnings,
         }))
     } else {
-        println!(
+        print_warnings(&warnings);
+        outln!(
             "{}: M = {}, {} states x {} inputs, zero step {}",
             config.name.as_deref().unwrap_or("robot"),
             config.analysis.grid,
@@ -234,8 +362,8 @@ fn compute(
             problem.grid().input_count(),
             config.analysis.zero_step.as_str()
         );
-        print_levels(b);
-        println!(
+        print_levels(b)?;
+        outln!(
             "solved in {seconds:.3} s; wrote {} ({file_bytes} bytes)",
             out.display()
         );
@@ -243,21 +371,86 @@ fn compute(
     }
 }
 
-fn print_levels(b: &omnicap_core::Basin) {
-    println!("  N   new states   |P_N|");
+/// Refuses to replace `out` unless it is absent or a database of the same
+/// configuration (`--force` skips this check).
+fn check_replace(out: &std::path::Path, config: &omnicap_core::Config) -> Result<()> {
+    if std::fs::symlink_metadata(out).is_err() {
+        return Ok(());
+    }
+    match Database::load(out) {
+        Ok(db) if &db.config == config => Ok(()),
+        Ok(db) => anyhow::bail!(
+            "{} holds a database for a different configuration ({}); pass --force to replace it, or --out to write elsewhere",
+            out.display(),
+            config_diff(&db.config, config)
+        ),
+        Err(e) => anyhow::bail!(
+            "{} exists and is not a readable omnicap database ({e}); pass --force to replace it",
+            out.display()
+        ),
+    }
+}
+
+/// The fields in which two configurations differ, `field: old -> new`.
+fn config_diff(old: &omnicap_core::Config, new: &omnicap_core::Config) -> String {
+    fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, v) in m {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flatten(&key, v, out);
+                }
+            }
+            other => out.push((prefix.to_string(), other.to_string())),
+        }
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    flatten("", &serde_json::to_value(old).unwrap_or_default(), &mut a);
+    flatten("", &serde_json::to_value(new).unwrap_or_default(), &mut b);
+    let get = |v: &[(String, String)], k: &str| {
+        v.iter()
+            .find(|(key, _)| key == k)
+            .map_or_else(|| "(none)".to_string(), |(_, val)| val.clone())
+    };
+    let mut keys: Vec<&String> = a.iter().chain(b.iter()).map(|(k, _)| k).collect();
+    keys.sort();
+    keys.dedup();
+    let diffs: Vec<String> = keys
+        .into_iter()
+        .filter(|k| get(&a, k) != get(&b, k))
+        .map(|k| format!("{k}: {} in the file, {} now", get(&a, k), get(&b, k)))
+        .collect();
+    if diffs.is_empty() {
+        "same values, different representation".into()
+    } else {
+        diffs.join(", ")
+    }
+}
+
+fn print_levels(b: &omnicap_core::Basin) -> Result<()> {
+    if b.new_states_per_level.is_empty() {
+        outln!("  no capturable states (every level is empty)");
+        return Ok(());
+    }
+    outln!("  N   new states   |P_N|");
     for (i, (n, size)) in b
         .new_states_per_level
         .iter()
         .zip(b.basin_sizes())
         .enumerate()
     {
-        println!("{:>3} {:>12} {:>9}", i + 1, n, size);
+        outln!("{:>3} {:>12} {:>9}", i + 1, n, size);
     }
-    println!(
+    outln!(
         "converged at N = {} (P_inf = P_{})",
         b.converged_at(),
         b.converged_at()
     );
+    Ok(())
 }
 
 fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
@@ -272,13 +465,15 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
     };
     let problem = db.problem()?;
     let grid = problem.grid();
+    let names = ["r_cp_m", "theta_cp_rad", "r_sw_m", "theta_sw_rad"];
     let axes: Vec<_> = grid
         .axes()
         .iter()
-        .zip(["r_cp_m", "theta_cp_rad", "r_sw_m", "theta_sw_rad"])
+        .zip(names)
         .map(|(a, name)| json!({"axis": name, "min": a.min(), "max": a.max(), "points": grid.side()}))
         .collect();
     let file_bytes = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
+    let warnings = basin_warnings(&problem, &db.basin);
     if json {
         print_json(&json!({
             "file": file,
@@ -293,32 +488,38 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
             "capturable": db.basin.capturable(),
             "converged_at": db.basin.converged_at(),
             "verified_states": verified,
+            "warnings": warnings,
         }))
     } else {
-        println!(
+        print_warnings(&warnings);
+        outln!(
             "{} ({file_bytes} bytes, format {})",
             file.display(),
             omnicap_io::FORMAT_VERSION
         );
         if let Some(n) = verified {
-            println!("verified: all {n} levels equal a fresh solve of the stored configuration");
+            outln!("verified: all {n} levels equal a fresh solve of the stored configuration");
         }
-        println!(
+        outln!(
             "grid: M = {}, {} states, {} inputs",
             grid.m(),
             grid.state_count(),
             grid.input_count()
         );
-        for a in &axes {
-            println!(
-                "  {:<13} [{}, {}]",
-                a["axis"].as_str().unwrap_or(""),
-                a["min"],
-                a["max"]
-            );
+        // lengths in metres, angles in degrees (as everywhere in text output)
+        for (a, name) in grid.axes().iter().zip(names) {
+            match name.strip_suffix("_rad") {
+                Some(angle) => outln!(
+                    "  {:<13} [{:.4}, {:.4}] deg",
+                    format!("{angle}_deg"),
+                    a.min().to_degrees(),
+                    a.max().to_degrees()
+                ),
+                None => outln!("  {name:<13} [{}, {}] m", a.min(), a.max()),
+            }
         }
-        print_levels(&db.basin);
-        println!(
+        print_levels(&db.basin)?;
+        outln!(
             "\nconfiguration:\n{}",
             omnicap_io::render_config(&db.config)
         );
@@ -326,24 +527,49 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
     }
 }
 
-fn export(file: &std::path::Path, npy: &std::path::Path, json: bool) -> Result<()> {
+fn export(
+    file: &std::path::Path,
+    npy: Option<&std::path::Path>,
+    npz: Option<&std::path::Path>,
+    json: bool,
+) -> Result<()> {
+    anyhow::ensure!(
+        npy.is_some() || npz.is_some(),
+        "nothing to export: give --npy OUT.npy and/or --npz OUT.npz"
+    );
     let db = load_database(file)?;
     let side = db.config.analysis.grid as usize + 1;
     let shape = [side; 4];
-    omnicap_io::npy::write_u8(npy, &shape, &db.basin.levels)?;
+    if let Some(npy) = npy {
+        omnicap_io::npy::write_u8(npy, &shape, &db.basin.levels)?;
+    }
+    if let Some(npz) = npz {
+        let problem = db.problem()?;
+        omnicap_io::npy::write_npz(npz, problem.grid(), &db.basin.levels)?;
+    }
     if json {
         print_json(&json!({
             "npy": npy,
+            "npz": npz,
+            "npz_arrays": npz.map(|_| omnicap_io::npy::NPZ_ARRAYS),
             "shape": shape,
             "dtype": "uint8",
             "axes": ["r_cp", "theta_cp", "r_sw", "theta_sw"],
             "not_capturable": 255,
         }))
     } else {
-        println!(
-            "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable)",
-            npy.display()
-        );
+        for p in [npy, npz].into_iter().flatten() {
+            outln!(
+                "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable)",
+                p.display()
+            );
+        }
+        if npz.is_some() {
+            outln!(
+                "  {} hold the axis values (m, rad); theta_cp = 0 and 2 pi are the same direction (both kept, as in the paper's eq. 27)",
+                omnicap_io::npy::NPZ_ARRAYS[1..].join(", ")
+            );
+        }
         Ok(())
     }
 }

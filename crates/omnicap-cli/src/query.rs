@@ -43,9 +43,20 @@ impl DbArgs {
     pub fn database(&self, quiet: bool) -> Result<Database> {
         match &self.db {
             Some(path) => {
+                let r = &self.robot;
+                let given: Vec<&str> = [
+                    ("--preset", r.preset.is_some()),
+                    ("--config", r.config.is_some()),
+                    ("--grid", r.grid.is_some()),
+                    ("--zero-step", r.zero_step.is_some()),
+                ]
+                .into_iter()
+                .filter_map(|(flag, set)| set.then_some(flag))
+                .collect();
                 anyhow::ensure!(
-                    self.robot.preset.is_none() && self.robot.config.is_none(),
-                    "--db and --preset/--config are exclusive: the database holds its own configuration"
+                    given.is_empty(),
+                    "--db cannot be combined with {}: the database holds its own configuration",
+                    given.join(", ")
                 );
                 crate::load_database(path)
             }
@@ -162,7 +173,7 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     if args.json {
         return crate::print_json(&report);
     }
-    println!(
+    outln!(
         "ICP ({:.4}, {:.4}) m; support frame: r_cp {:.4} m, theta_cp {:.1} deg, swing ({:.4} m, {:.1} deg)",
         d.icp_world[0],
         d.icp_world[1],
@@ -173,28 +184,33 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     );
     match d.outcome {
         omnicap_control::Outcome::Balanced => {
-            println!("balanced: the ICP is inside the support foot, no step needed (N = 0)")
+            outln!("balanced: the ICP is inside the support foot, no step needed (N = 0)")
         }
-        omnicap_control::Outcome::InvalidInput => println!("invalid input"),
+        omnicap_control::Outcome::InvalidInput => outln!("invalid input"),
         outcome => {
             let land = d.landing_world.unwrap_or([f64::NAN; 2]);
             let tau = d.step_duration_s.unwrap_or(f64::NAN);
             if outcome == omnicap_control::Outcome::Step {
-                println!(
+                outln!(
                     "capturable in N = {} steps: land the swing foot at ({:.4}, {:.4}) m, step duration {tau:.3} s",
                     d.steps.unwrap_or(0),
                     land[0],
                     land[1]
                 );
             } else {
-                println!(
+                outln!(
                     "NOT capturable; best effort: land at ({:.4}, {:.4}) m, step duration {tau:.3} s",
-                    land[0], land[1]
+                    land[0],
+                    land[1]
                 );
             }
             if let Some(r) = report["regions"].as_object() {
-                let txt: Vec<String> = r.iter().map(|(n, c)| format!("{n}-step: {c}")).collect();
-                println!(
+                let mut txt: Vec<String> =
+                    r.iter().map(|(n, c)| format!("{n}-step: {c}")).collect();
+                if txt.is_empty() {
+                    txt.push("none (no candidate landing is in a capture region)".into());
+                }
+                outln!(
                     "capture regions ({} candidates): {}",
                     ctl.candidates().len(),
                     txt.join(", ")

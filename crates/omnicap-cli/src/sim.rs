@@ -152,6 +152,9 @@ fn write_figure(dir: &Path, stem: &str, fig: &plot::Rendered) -> Result<Vec<Path
 }
 
 fn fmt_points(p: &[[f64; 2]]) -> String {
+    if p.is_empty() {
+        return "none".into();
+    }
     p.iter()
         .map(|q| format!("({:.4}, {:.4})", q[0], q[1]))
         .collect::<Vec<_>>()
@@ -159,6 +162,9 @@ fn fmt_points(p: &[[f64; 2]]) -> String {
 }
 
 fn fmt_times(t: &[f64]) -> String {
+    if t.is_empty() {
+        return "none".into();
+    }
     t.iter()
         .map(|v| format!("{v:.3}"))
         .collect::<Vec<_>>()
@@ -234,7 +240,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
             "plots": plots,
         }));
     }
-    println!(
+    outln!(
         "{} ({}), controller {}, M = {}",
         scenario.name,
         scenario.description,
@@ -242,39 +248,44 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         problem.grid().m()
     );
     for imp in &scenario.impulses {
-        println!(
+        outln!(
             "  push at {:.3} s: dv = ({:.4}, {:.4}) m/s",
-            imp.time_s, imp.delta_velocity_mps[0], imp.delta_velocity_mps[1]
+            imp.time_s,
+            imp.delta_velocity_mps[0],
+            imp.delta_velocity_mps[1]
         );
     }
     match r.predicted_steps {
-        Some(n) => println!("  predicted at the push: {n} steps"),
-        None => println!("  predicted at the push: (no prediction)"),
+        Some(n) => outln!("  predicted at the push: {n} steps"),
+        None => outln!("  predicted at the push: (no prediction)"),
     }
-    println!(
-        "  {}: {} steps, support exchanges at [{}] s, step durations [{}] s",
+    outln!(
+        "  {}: {} steps, support exchanges at: {} (s), step durations: {} (s)",
         if r.captured {
             "captured".to_string()
         } else {
-            format!("NOT captured ({:?})", r.failure)
+            match r.failure {
+                Some(f) => format!("NOT captured ({f})"),
+                None => "NOT captured".to_string(),
+            }
         },
         r.steps,
         fmt_times(&r.support_exchanges_s),
         fmt_times(&r.step_durations_s)
     );
-    println!("  landings: {}", fmt_points(&r.landings));
+    outln!("  landings: {}", fmt_points(&r.landings));
     if r.replans > 0 {
-        println!("  re-plans after unforeseen disturbances: {}", r.replans);
+        outln!("  re-plans after unforeseen disturbances: {}", r.replans);
     }
     if paper.is_some() {
-        println!(
+        outln!(
             "  paper (Choreonoid): exchanges at [{}] s, step durations [{}] s",
             fmt_times(&PAPER_EXCHANGES_S),
             fmt_times(&PAPER_STEP_DURATIONS_S)
         );
     }
     for p in &plots {
-        println!("  wrote {}", p.display());
+        outln!("  wrote {}", p.display());
     }
     Ok(())
 }
@@ -337,61 +348,63 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
             "plots": plots,
         }));
     }
-    println!(
+    outln!(
         "push sweep from the Fig. 6 posture, M = {}: largest recoverable CoM velocity change [m/s] (dv / sqrt(g z0))",
         problem.grid().m()
     );
-    print!("{:>7}", "dir");
+    out!("{:>7}", "dir");
     for c in &rep.controllers {
-        print!(" {:>24}", c.controller);
+        out!(" {:>24}", c.controller);
     }
-    println!();
+    outln!();
     for d in 0..args.directions as usize {
         let deg = rep
             .controllers
             .first()
             .map_or(0.0, |c| c.rows[d].direction_deg);
-        print!("{deg:>6.0}°");
+        out!("{deg:>6.0}°");
         for c in &rep.controllers {
             let r = &c.rows[d];
             let flag = match r.scan {
                 Some(s) if !s.monotonic => "*",
                 _ => " ",
             };
-            print!(
+            out!(
                 " {:>15.3} ({:.3}){flag}",
-                r.max_dv_mps, r.max_dv_dimensionless
+                r.max_dv_mps,
+                r.max_dv_dimensionless
             );
         }
-        println!();
+        outln!();
     }
-    print!("{:>7}", "mean");
+    out!("{:>7}", "mean");
     for c in &rep.controllers {
-        print!(
+        out!(
             " {:>15.3} ({:.3}) ",
             c.mean_dv_mps,
             c.mean_dv_mps / rep.sqrt_g_z0_mps
         );
     }
-    println!();
-    print!("{:>7}", "min");
+    outln!();
+    out!("{:>7}", "min");
     for c in &rep.controllers {
-        print!(
+        out!(
             " {:>15.3} ({:.3}) ",
             c.min_dv_mps,
             c.min_dv_mps / rep.sqrt_g_z0_mps
         );
     }
-    println!();
+    outln!();
     if opts.scan_step_mps > 0.0 {
-        println!(
+        outln!(
             "monotonicity scan every {} m/s: {} direction(s) not monotone (marked *; a larger scanned push succeeded after a failure)",
-            opts.scan_step_mps, rep.non_monotonic
+            opts.scan_step_mps,
+            rep.non_monotonic
         );
     }
-    println!("{} simulations in {seconds:.1} s", rep.simulations);
+    outln!("{} simulations in {seconds:.1} s", rep.simulations);
     for p in &plots {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     Ok(())
 }
@@ -418,11 +431,13 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
         return crate::print_json(&v);
     }
     let t = &rep.total;
-    println!(
+    outln!(
         "{}: {} capturable random states ({} drawn), undisturbed runs:",
-        rep.controller, t.states, rep.drawn
+        rep.controller,
+        t.states,
+        rep.drawn
     );
-    println!(
+    outln!(
         "  agree {} ({:.2} %), fewer steps {}, more steps {}, fell {}, too many steps {}, other {}",
         t.agree,
         100.0 * rep.agreement,
@@ -432,13 +447,19 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
         t.too_many_steps,
         t.other_failure
     );
-    println!("  predicted  states   agree  fewer   more   fell  >max  other");
+    outln!("  predicted  states   agree  fewer   more   fell  >max  other");
     for (n, s) in &rep.by_predicted {
-        println!(
+        outln!(
             "  {n:>9} {:>7} {:>7} {:>6} {:>6} {:>6} {:>5} {:>6}",
-            s.states, s.agree, s.fewer, s.more, s.fell, s.too_many_steps, s.other_failure
+            s.states,
+            s.agree,
+            s.fewer,
+            s.more,
+            s.fell,
+            s.too_many_steps,
+            s.other_failure
         );
     }
-    println!("  ({seconds:.1} s)");
+    outln!("  ({seconds:.1} s)");
     Ok(())
 }

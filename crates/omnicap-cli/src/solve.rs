@@ -9,14 +9,138 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_core::{Basin, Config, Problem, SolveEvent, SolveOptions, solve};
 use omnicap_io::Database;
 
+/// The memory limit of a solve.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct BudgetArgs {
+    /// Refuse to solve when the estimated peak memory exceeds this many
+    /// bytes (suffixes K, M, G, T; powers of 1024). Default: half of the
+    /// available memory (MemAvailable in /proc/meminfo), else 4G.
+    #[arg(long, value_name = "BYTES", value_parser = parse_bytes)]
+    pub max_memory: Option<u64>,
+}
+
+/// `123`, `512M`, `4G`, `1.5G` as bytes.
+fn parse_bytes(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let (num, mult) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let mult: u64 = match c.to_ascii_uppercase() {
+                'K' => 1 << 10,
+                'M' => 1 << 20,
+                'G' => 1 << 30,
+                'T' => 1 << 40,
+                _ => return Err(format!("{s:?}: unknown suffix {c:?} (use K, M, G or T)")),
+            };
+            (&t[..i], mult)
+        }
+        _ => (t, 1),
+    };
+    let v: f64 = num.parse().map_err(|e| format!("{s:?}: {e}"))?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(format!("{s:?}: must be a positive size"));
+    }
+    Ok((v * mult as f64).min(u64::MAX as f64) as u64)
+}
+
+/// Half of `MemAvailable` from /proc/meminfo, bytes.
+fn default_max_memory() -> (u64, &'static str) {
+    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
+        let line = t.lines().find(|l| l.starts_with("MemAvailable:"))?;
+        let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kb * 1024)
+    });
+    match avail {
+        Some(b) => (b / 2, "half of MemAvailable"),
+        None => (4 << 30, "default 4 GiB"),
+    }
+}
+
+/// Bytes in MiB or GiB.
+fn gib(b: u64) -> String {
+    let mib = b as f64 / f64::from(1u32 << 20);
+    if mib < 1024.0 {
+        format!("{mib:.1} MiB")
+    } else {
+        format!("{:.2} GiB", mib / 1024.0)
+    }
+}
+
+/// Estimates the solve (omnicap_core::budget) and refuses it above the
+/// memory limit; the cache budget is lowered to fit the limit where that
+/// suffices (later levels then recompute: slower, same table).
+fn plan_solve(
+    problem: &Problem,
+    threads: Option<usize>,
+    budget: &BudgetArgs,
+) -> Result<SolveOptions> {
+    let (limit, origin) = match budget.max_memory {
+        Some(b) => (b, "--max-memory"),
+        None => default_max_memory(),
+    };
+    let mut options = SolveOptions {
+        threads,
+        ..SolveOptions::default()
+    };
+    let mut est = omnicap_core::budget::estimate(problem, &options);
+    if est.peak_bytes > limit {
+        let fixed = est.peak_bytes - est.cache_bytes;
+        if fixed < limit {
+            // let the code cache take what is left, or nothing
+            options.cache_budget_bytes =
+                ((limit - fixed) as f64 / omnicap_core::budget::CODE_SLACK * 0.9) as usize;
+            est = omnicap_core::budget::estimate(problem, &options);
+        }
+    }
+    tracing::info!(
+        peak_bytes = est.peak_bytes,
+        seconds = est.seconds,
+        codes = est.codes,
+        cache_fits = est.cache_fits,
+        "solve estimate"
+    );
+    anyhow::ensure!(
+        est.peak_bytes <= limit,
+        "M = {}: the solve needs an estimated {} (step-growth table {}, level tables {}, surrounding-set cache {}) and about {:.0} s, more than the limit of {} ({origin}); use a smaller --grid or raise --max-memory",
+        problem.grid().m(),
+        gib(est.peak_bytes),
+        gib(est.growth_bytes),
+        gib(est.table_bytes),
+        gib(est.cache_bytes),
+        est.seconds,
+        gib(limit)
+    );
+    if est.seconds > 30.0 {
+        tracing::warn!(
+            "M = {}: estimated {:.0} s and {} of memory for this solve",
+            problem.grid().m(),
+            est.seconds,
+            gib(est.peak_bytes)
+        );
+    }
+    Ok(options)
+}
+
 /// Solves `config`, showing one progress bar per level on stderr unless
-/// `quiet`. Returns the basin and the solver's wall time in seconds.
+/// `quiet`, with the default memory limit. Returns the basin and the
+/// solver's wall time in seconds.
 pub fn solve_with_progress(
     config: &Config,
     threads: Option<usize>,
     quiet: bool,
 ) -> Result<(Basin, f64)> {
+    solve_with_budget(config, threads, &BudgetArgs::default(), quiet)
+}
+
+/// [`solve_with_progress`] after checking the estimated memory against
+/// `budget`.
+pub fn solve_with_budget(
+    config: &Config,
+    threads: Option<usize>,
+    budget: &BudgetArgs,
+    quiet: bool,
+) -> Result<(Basin, f64)> {
     let problem = Problem::new(config)?;
+    let options = plan_solve(&problem, threads, budget)?;
     let bar: Mutex<Option<ProgressBar>> = Mutex::new(None);
     let style = ProgressStyle::with_template(
         "{prefix:>9} [{bar:32}] {pos:>9}/{len} states {msg} ({elapsed})",
@@ -50,10 +174,6 @@ pub fn solve_with_progress(
                 }
             }
         }
-    };
-    let options = SolveOptions {
-        threads,
-        ..SolveOptions::default()
     };
     let start = Instant::now();
     let basin = solve(&problem, &options, &on_event, None)?;

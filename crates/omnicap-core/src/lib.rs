@@ -18,6 +18,7 @@
 //! assert!(basin.capturable() > 0);
 //! ```
 
+pub mod budget;
 pub mod config;
 pub mod conventional;
 pub mod error;

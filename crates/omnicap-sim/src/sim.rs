@@ -293,6 +293,17 @@ pub enum Failure {
     NotCapturedInTime,
 }
 
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Failure::Fell => "fell: the ICP left the fall radius",
+            Failure::TooManySteps => "needed more than max_steps steps",
+            Failure::LeftFan => "a landing point outside the admissible fan",
+            Failure::NotCapturedInTime => "not at rest in a support foot when the time ran out",
+        })
+    }
+}
+
 /// One recorded instant.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Sample {

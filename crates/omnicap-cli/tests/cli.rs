@@ -1,0 +1,257 @@
+//! The `omnicap` binary from the outside: error messages, refusals and
+//! warnings a user sees (issue 11).
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn omnicap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_omnicap"))
+        .args(args)
+        .env_remove("RUST_LOG")
+        .env(
+            "OMNICAP_CACHE_DIR",
+            std::env::temp_dir().join("omnicap-cli-test-cache"),
+        )
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A fresh directory for one test.
+fn dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("omnicap-cli-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn compute_small(d: &Path, grid: &str) -> PathBuf {
+    let db = d.join(format!("m{grid}.ocdb"));
+    let o = omnicap(&["compute", "--grid", grid, "--out", s(&db)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    db
+}
+
+#[test]
+fn every_cause_is_printed_once() {
+    let o = omnicap(&["info", "/nonexistent/x.ocdb"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert_eq!(e.matches("No such file or directory").count(), 1, "{e}");
+    assert_eq!(e.matches("/nonexistent/x.ocdb").count(), 1, "{e}");
+}
+
+#[test]
+fn a_different_configuration_is_not_overwritten_without_force() {
+    let d = dir("force");
+    let db = compute_small(&d, "4");
+    let before = std::fs::read(&db).unwrap();
+    // same configuration: recomputing in place is fine
+    let o = omnicap(&["compute", "--grid", "4", "--out", s(&db)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // a different one is refused, naming the file and the difference
+    let o = omnicap(&["compute", "--grid", "5", "--out", s(&db)]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains(s(&db)) && e.contains("analysis.grid") && e.contains("--force"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(&db).unwrap(), before);
+    // something that is not a database is refused too
+    let other = d.join("notes.txt");
+    std::fs::write(&other, "my notes").unwrap();
+    let o = omnicap(&["compute", "--grid", "4", "--out", s(&other)]);
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read_to_string(&other).unwrap(), "my notes");
+    // --force replaces
+    let o = omnicap(&["compute", "--grid", "5", "--out", s(&db), "--force"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read(&db).unwrap(), before);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn text_into_a_full_stdout_is_an_error_not_a_panic() {
+    let d = dir("full");
+    let db = compute_small(&d, "4");
+    for args in [
+        vec!["config"],
+        vec!["info", s(&db)],
+        vec!["info", s(&db), "--json"],
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_omnicap"))
+            .args(&args)
+            .stdout(full)
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{args:?}: {e}");
+        assert!(e.contains("writing to standard output"), "{args:?}: {e}");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn an_empty_basin_warns_in_text_and_json() {
+    let d = dir("empty");
+    let db = d.join("g2.ocdb");
+    let o = omnicap(&["compute", "--grid", "2", "--out", s(&db)]);
+    assert!(o.status.success());
+    assert!(
+        stderr(&o).contains("warning: the basin is empty"),
+        "{}",
+        stderr(&o)
+    );
+    let o = omnicap(&["info", s(&db)]);
+    assert!(stderr(&o).contains("warning: the basin is empty"));
+    assert!(stdout(&o).contains("no capturable states"));
+    let o = omnicap(&["info", s(&db), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn robot_flags_with_db_are_rejected() {
+    let d = dir("dbflags");
+    let db = compute_small(&d, "4");
+    for extra in [["--grid", "10"], ["--zero-step", "capsule"]] {
+        let mut args = vec![
+            "query",
+            "--db",
+            s(&db),
+            "--com",
+            "0,0",
+            "--com-vel",
+            "0,0",
+            "--support",
+            "right",
+            "--support-pos",
+            "0,0",
+            "--swing",
+            "0,0.1",
+            "--reference",
+            "0,0.1",
+        ];
+        args.extend(extra);
+        let o = omnicap(&args);
+        assert!(!o.status.success());
+        assert!(stderr(&o).contains(extra[0]), "{}", stderr(&o));
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn negative_numbers_are_values() {
+    let o = omnicap(&["conventional", "--tau-s", "-1"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(!e.contains("unexpected argument"), "{e}");
+    assert!(e.contains("tau_s") && e.contains("-1"), "{e}");
+    let o = omnicap(&["compute", "--grid", "-3"]);
+    let e = stderr(&o);
+    assert!(
+        !e.contains("unexpected argument") && e.contains("-3"),
+        "{e}"
+    );
+}
+
+#[test]
+fn zero_threads_are_refused_the_same_everywhere() {
+    for args in [
+        vec!["compute", "--threads", "0"],
+        vec!["sweep", "--threads", "0"],
+        vec!["predict-check", "--threads", "0"],
+        vec!["bench", "solve", "--threads", "0"],
+    ] {
+        let o = omnicap(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(
+            stderr(&o).contains("must be at least 1"),
+            "{args:?}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn logs_into_a_pipe_carry_no_colour_codes() {
+    let d = dir("ansi");
+    let db = d.join("m4.ocdb");
+    let o = omnicap(&["-v", "compute", "--grid", "4", "--out", s(&db)]);
+    assert!(o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("INFO"), "{e}");
+    assert!(!e.contains('\u{1b}'), "{e:?}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn info_shows_angles_in_degrees() {
+    let d = dir("deg");
+    let db = compute_small(&d, "4");
+    let t = stdout(&omnicap(&["info", s(&db)]));
+    assert!(
+        t.contains("theta_cp_deg") && t.contains("360.0000] deg"),
+        "{t}"
+    );
+    assert!(!t.contains("6.283"), "{t}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn too_large_a_solve_is_refused_with_its_estimate() {
+    let o = omnicap(&["compute", "--grid", "40", "--max-memory", "1M"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("M = 40") && e.contains("estimated") && e.contains("--max-memory"),
+        "{e}"
+    );
+}
+
+#[test]
+fn export_npz_and_npy() {
+    let d = dir("npz");
+    let db = compute_small(&d, "4");
+    let npz = d.join("l.npz");
+    let npy = d.join("l.npy");
+    let o = omnicap(&["export", s(&db), "--npz", s(&npz), "--npy", s(&npy)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let z = std::fs::read(&npz).unwrap();
+    assert_eq!(&z[..4], b"PK\x03\x04");
+    assert!(std::fs::read(&npy).unwrap().starts_with(b"\x93NUMPY"));
+    // into a directory: refused, nothing left behind
+    let sub = d.join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let o = omnicap(&["export", s(&db), "--npz", s(&sub)]);
+    assert!(!o.status.success());
+    let mut names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["l.npy", "l.npz", "m4.ocdb", "sub"]);
+    // nothing to export
+    assert!(!omnicap(&["export", s(&db)]).status.success());
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -1,0 +1,165 @@
+//! What a solve will cost, estimated before solving: peak memory from the
+//! sizes of the allocations [`crate::solve`] makes, and a rough time from a
+//! timed sample of the step map.
+//!
+//! # Memory
+//! With `S = (M+1)^4` grid states, `I = (M+1)^2` grid inputs and `C` the
+//! number of cached surrounding-set codes (in-domain (state, input) pairs
+//! of states without level 1), the solver holds at its peak (level 1):
+//!
+//! * the step-growth table `exp(omega0 tau)` per (swing state, input):
+//!   `8 (M+1)^2 I = 8 S` bytes;
+//! * two level tables (the one being read and the one being written):
+//!   `2 S` bytes;
+//! * the code cache: 4 bytes per code, grown by doubling (so up to twice
+//!   that; [`CODE_SLACK`] = 1.5 is the expected factor), plus a 4-byte
+//!   offset per state, all within [`SolveOptions::cache_budget_bytes`]
+//!   (past the budget the cache is dropped and later levels recompute);
+//! * per-input tables, `~64 I` bytes.
+//!
+//! `C` is estimated by evaluating [`Problem::successor`] (the values the
+//! solver's tables hold) for every input of `SAMPLE_STATES` states spread
+//! over the grid: `C ~ S * (codes per sampled state)`, a state with a
+//! captured input counting zero (the solver drops its codes).
+//!
+//! # Time
+//! The same sample is timed: `t_pair` seconds per (state, input) pair.
+//! Level 1 evaluates `S I` pairs, each later level looks up at most `C`
+//! codes (about as costly as a pair); the estimate is
+//! `(S I + 4 C) t_pair / threads`. The solver's vectorised sweep is faster
+//! than the scalar sample, so this errs long; it is a guide to the order
+//! of magnitude, not a promise.
+
+use std::time::Instant;
+
+use crate::problem::{Problem, Successor};
+use crate::solver::SolveOptions;
+
+/// States whose every input is sampled for the estimate.
+const SAMPLE_STATES: usize = 64;
+
+/// Expected capacity over length of the code vectors (grown by doubling).
+pub const CODE_SLACK: f64 = 1.5;
+
+/// The estimated cost of solving one problem.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SolveEstimate {
+    /// Grid states S = (M+1)^4.
+    pub states: usize,
+    /// Grid inputs I = (M+1)^2.
+    pub inputs: usize,
+    /// Step-growth table, bytes (8 S).
+    pub growth_bytes: u64,
+    /// Level tables at the peak, bytes (2 S).
+    pub table_bytes: u64,
+    /// Estimated surrounding-set codes C.
+    pub codes: u64,
+    /// Code cache at its peak, bytes (codes with slack and offsets, capped
+    /// by the cache budget).
+    pub cache_bytes: u64,
+    /// The codes fit the cache budget (else later levels recompute the
+    /// step map: slower, same result).
+    pub cache_fits: bool,
+    /// Estimated peak of the solver's heap, bytes.
+    pub peak_bytes: u64,
+    /// Worker threads assumed.
+    pub threads: usize,
+    /// Estimated wall time, s (order of magnitude).
+    pub seconds: f64,
+}
+
+/// Estimates memory and time of [`crate::solve`] for `problem` with
+/// `options` (see the module docs for the formulas). Costs about
+/// `64 (M+1)^2` step-map evaluations.
+pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
+    let grid = problem.grid();
+    let s = grid.state_count();
+    let inputs = grid.input_count();
+    let k = SAMPLE_STATES.min(s);
+    let inputs_polar: Vec<_> = (0..inputs).map(|j| grid.input(j)).collect();
+    let started = Instant::now();
+    let mut codes_sampled = 0u64;
+    let mut pairs = 0u64;
+    // golden-ratio spread of state indices over the whole table
+    let phi = 0.618_033_988_749_894_9_f64;
+    for i in 0..k {
+        let idx = (((i as f64 + 0.5) * phi).fract() * s as f64) as usize;
+        let x = grid.state(idx.min(s - 1));
+        let mut here = 0u64;
+        for u in &inputs_polar {
+            pairs += 1;
+            match problem.successor(&x, *u) {
+                Successor::Captured => {
+                    here = 0;
+                    break;
+                }
+                Successor::Outside => {}
+                Successor::Cell(_) => here += 1,
+            }
+        }
+        codes_sampled += here;
+    }
+    let t_pair = started.elapsed().as_secs_f64() / pairs.max(1) as f64;
+    let codes = (codes_sampled as f64 * s as f64 / k.max(1) as f64).round() as u64;
+    let growth_bytes = 8 * s as u64;
+    let table_bytes = 2 * s as u64;
+    let code_bytes = codes as f64 * 4.0 * CODE_SLACK;
+    let budget = options.cache_budget_bytes as f64;
+    let cache_fits = (codes as f64) * 4.0 <= budget;
+    let cache_bytes = (code_bytes.min(budget * CODE_SLACK) + 4.0 * s as f64) as u64;
+    let peak_bytes = growth_bytes + table_bytes + cache_bytes + 64 * inputs as u64;
+    let threads = options
+        .threads
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
+    let later = if cache_fits {
+        4.0 * codes as f64
+    } else {
+        // recomputing the step map per level, a handful of levels
+        4.0 * (s as f64) * inputs as f64
+    };
+    let seconds = ((s as f64) * inputs as f64 + later) * t_pair / threads as f64;
+    SolveEstimate {
+        states: s,
+        inputs,
+        growth_bytes,
+        table_bytes,
+        codes,
+        cache_bytes,
+        cache_fits,
+        peak_bytes,
+        threads,
+        seconds,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::Config;
+
+    #[test]
+    fn estimate_grows_with_the_grid_and_respects_the_cache_budget() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 8;
+        let small = estimate(&Problem::new(&c).unwrap(), &SolveOptions::default());
+        c.analysis.grid = 16;
+        let p = Problem::new(&c).unwrap();
+        let big = estimate(&p, &SolveOptions::default());
+        assert_eq!(big.states, 17usize.pow(4));
+        assert!(big.peak_bytes > 8 * small.peak_bytes, "{small:?} {big:?}");
+        assert!(big.codes > 0 && big.cache_fits);
+        // a cache budget below the codes caps the cache part
+        let tight = estimate(
+            &p,
+            &SolveOptions {
+                cache_budget_bytes: 1 << 10,
+                ..SolveOptions::default()
+            },
+        );
+        assert!(!tight.cache_fits);
+        assert!(tight.cache_bytes < big.cache_bytes);
+        assert!(tight.peak_bytes >= tight.growth_bytes + tight.table_bytes);
+    }
+}
