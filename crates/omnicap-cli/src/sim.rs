@@ -183,6 +183,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         "one-step" => Box::new(OneStepStepper::new(model.clone())),
         _ => Box::new(omnicap(&db, args.lookup, args.refine)?),
     };
+    let warnings = scenario.initial.check(&model)?;
     let r = simulate(
         ctl.as_ref(),
         &scenario.initial,
@@ -238,8 +239,11 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
             "sim": scenario.sim,
             "paper": paper,
             "plots": plots,
+            "trace_every": r.trace_every,
+            "warnings": warnings,
         }));
     }
+    crate::print_warnings(&warnings);
     outln!(
         "{} ({}), controller {}, M = {}",
         scenario.name,
@@ -282,6 +286,13 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
             "  paper (Choreonoid): exchanges at [{}] s, step durations [{}] s",
             fmt_times(&PAPER_EXCHANGES_S),
             fmt_times(&PAPER_STEP_DURATIONS_S)
+        );
+    }
+    if r.trace_every > 1 && !plots.is_empty() {
+        outln!(
+            "  the plots show every {}-th control instant (the recorded trace is capped at {} samples)",
+            r.trace_every,
+            omnicap_sim::sim::MAX_TRACE_SAMPLES
         );
     }
     for p in &plots {

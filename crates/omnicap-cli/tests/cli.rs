@@ -255,3 +255,49 @@ fn export_npz_and_npy() {
     assert!(!omnicap(&["export", s(&db)]).status.success());
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn simulate_rejects_bad_scenarios_with_the_field() {
+    let d = dir("scen");
+    let db = compute_small(&d, "6");
+    let head = "[initial]\nsupport = \"right\"\n";
+    for (body, want) in [
+        (
+            "support_foot_m = [0, 0, 5]\nswing_foot_m = [0.0, 0.1]\n",
+            "two numbers",
+        ),
+        (
+            "support_foot_m = [0.0, 0.0]\nswing_foot_m = [0.0, 0.0]\n",
+            "overlap",
+        ),
+        (
+            "support_foot_m = [0.0, 0.0]\nswing_foot_m = [0.0, 0.1]\n[sim]\ncontrol_period_s = 1e-9\n",
+            "sim.control_period_s",
+        ),
+        (
+            "support_foot_m = [0.0, 0.0]\nswing_foot_m = [0.0, 0.1]\n[[impulse]]\ntime_s = 10.0\ndelta_velocity_mps = [0.1, 0.0]\n",
+            "never act",
+        ),
+    ] {
+        let f = d.join("s.toml");
+        std::fs::write(&f, format!("{head}{body}")).unwrap();
+        let o = omnicap(&["simulate", "--db", s(&db), "--scenario", s(&f)]);
+        assert!(!o.status.success(), "{body}");
+        assert!(stderr(&o).contains(want), "{body}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+    let f = d.join("far.toml");
+    std::fs::write(
+        &f,
+        format!("{head}support_foot_m = [0.0, 0.0]\nswing_foot_m = [0.0, 3.0]\n"),
+    )
+    .unwrap();
+    let o = omnicap(&["simulate", "--db", s(&db), "--scenario", s(&f)]);
+    assert!(
+        stderr(&o).contains("warning: initial.swing_foot_m"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stdout(&o).contains("Some("), "{}", stdout(&o));
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -37,9 +37,30 @@
 //! ```
 
 use omnicap_control::Side;
+use serde::{Deserialize, Deserializer};
 
 use crate::sim::{Impulse, InitialState, SimOptions};
 use crate::{Result, SimError};
+
+/// A point `[x, y]`: exactly two numbers (TOML arrays with more elements
+/// are rejected rather than cut to two).
+fn xy<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    match v.as_slice() {
+        [x, y] => Ok([*x, *y]),
+        _ => Err(serde::de::Error::invalid_length(
+            v.len(),
+            &"a point [x, y] of exactly two numbers",
+        )),
+    }
+}
+
+/// An optional point `[x, y]` (see [`xy`]).
+fn opt_xy<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Option<[f64; 2]>, D::Error> {
+    #[derive(Deserialize)]
+    struct P(#[serde(deserialize_with = "xy")] [f64; 2]);
+    Ok(Option::<P>::deserialize(d)?.map(|p| p.0))
+}
 
 /// The file form of a scenario.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -71,14 +92,16 @@ pub struct InitialFile {
     /// `"right"` or `"left"`.
     pub support: Side,
     /// Support foot centre, m.
+    #[serde(deserialize_with = "xy")]
     pub support_foot_m: [f64; 2],
     /// Swing foot position (lifted, at rest), m.
+    #[serde(deserialize_with = "xy")]
     pub swing_foot_m: [f64; 2],
     /// CoM position, m (default: the support foot centre).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_xy")]
     pub com_m: Option<[f64; 2]>,
     /// CoM velocity, m/s (default: at rest).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_xy")]
     pub com_velocity_mps: Option<[f64; 2]>,
 }
 
@@ -87,10 +110,10 @@ pub struct InitialFile {
 #[serde(deny_unknown_fields)]
 pub struct NominalFile {
     /// Left foot reference foothold, m (default: its initial position).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_xy")]
     pub left_m: Option<[f64; 2]>,
     /// Right foot reference foothold, m (default: its initial position).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_xy")]
     pub right_m: Option<[f64; 2]>,
 }
 
@@ -101,10 +124,10 @@ pub struct ImpulseFile {
     /// When, s.
     pub time_s: f64,
     /// CoM velocity change, m/s.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_xy")]
     pub delta_velocity_mps: Option<[f64; 2]>,
     /// Force, N.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "opt_xy")]
     pub force_n: Option<[f64; 2]>,
     /// How long the force acts, s.
     #[serde(default)]
@@ -203,6 +226,15 @@ impl Scenario {
                     format!("must be finite and >= 0, got {}", imp.time_s),
                 ));
             }
+            if imp.time_s >= f.sim.duration_s {
+                return Err(SimError::invalid(
+                    field("time_s"),
+                    format!(
+                        "{} s is not before the end of the run (sim.duration_s = {} s): the impulse would never act",
+                        imp.time_s, f.sim.duration_s
+                    ),
+                ));
+            }
             let dv = match (
                 imp.delta_velocity_mps,
                 imp.force_n,
@@ -289,6 +321,54 @@ duration_s = 0.001
 mass_kg = 2.498
 ";
         assert_eq!(Scenario::from_toml(text).unwrap(), Scenario::fig6());
+    }
+
+    const HEAD: &str = "[initial]\nsupport = \"right\"\n";
+
+    #[test]
+    fn points_with_extra_elements_are_rejected() {
+        for (key, section) in [
+            ("support_foot_m", "initial"),
+            ("swing_foot_m", "initial"),
+            ("com_m", "initial"),
+            ("com_velocity_mps", "initial"),
+        ] {
+            let mut text = String::from(HEAD);
+            for k in ["support_foot_m", "swing_foot_m"] {
+                if k != key {
+                    text.push_str(&format!("{k} = [0.0, 0.1]\n"));
+                }
+            }
+            text.push_str(&format!("{key} = [0, 0, 5]\n"));
+            let e = Scenario::from_toml(&text).unwrap_err().to_string();
+            assert!(
+                e.contains(key) && e.contains("two numbers"),
+                "{section}.{key}: {e}"
+            );
+        }
+        let base = "[initial]\nsupport = \"right\"\nsupport_foot_m = [0.0, 0.0]\nswing_foot_m = [0.0, 0.1]\n";
+        for extra in [
+            "[nominal]\nleft_m = [0.0, 0.1, 0.0]\n",
+            "[[impulse]]\ntime_s = 0.0\ndelta_velocity_mps = [1.0]\n",
+            "[[impulse]]\ntime_s = 0.0\nforce_n = [1.0, 2.0, 3.0]\nduration_s = 0.1\nmass_kg = 1.0\n",
+        ] {
+            let e = Scenario::from_toml(&format!("{base}{extra}"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("two numbers"), "{extra}: {e}");
+        }
+        let ok = format!("{base}[nominal]\nleft_m = [0.0, 0.1]\n");
+        assert!(Scenario::from_toml(&ok).is_ok());
+    }
+
+    #[test]
+    fn impulses_after_the_end_are_rejected() {
+        let text = "[initial]\nsupport = \"right\"\nsupport_foot_m = [0.0, 0.0]\nswing_foot_m = [0.0, 0.1]\n[[impulse]]\ntime_s = 9.0\ndelta_velocity_mps = [0.1, 0.0]\n[sim]\nduration_s = 2.0\n";
+        let e = Scenario::from_toml(text).unwrap_err().to_string();
+        assert!(
+            e.contains("impulse[0].time_s") && e.contains("never act"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -64,6 +64,19 @@ use crate::{Result, SimError};
 /// Times closer than this are one instant, s.
 const EPS_T: f64 = 1e-12;
 
+/// Shortest control period accepted, s.
+pub const MIN_CONTROL_PERIOD_S: f64 = 1e-6;
+/// Longest control period accepted, s.
+pub const MAX_CONTROL_PERIOD_S: f64 = 0.1;
+/// Longest simulated time accepted, s.
+pub const MAX_DURATION_S: f64 = 3600.0;
+/// Most control periods in one run (`duration_s / control_period_s`).
+pub const MAX_CONTROL_PERIODS: f64 = 1e7;
+/// Most samples a recorded trace keeps: longer runs record every k-th
+/// control instant (`SimResult::trace_every`), so memory stays bounded
+/// (about 17 MB at most).
+pub const MAX_TRACE_SAMPLES: usize = 100_000;
+
 /// Simulation settings.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -125,16 +138,32 @@ impl SimOptions {
                 format!("must be finite and >= 0, got {}", self.settle_s),
             ));
         }
-        if self.control_period_s > 0.1 {
+        if !(MIN_CONTROL_PERIOD_S..=MAX_CONTROL_PERIOD_S).contains(&self.control_period_s) {
             return Err(SimError::invalid(
                 "sim.control_period_s",
-                format!("must be at most 0.1 s, got {}", self.control_period_s),
+                format!(
+                    "must lie in [{MIN_CONTROL_PERIOD_S}, {MAX_CONTROL_PERIOD_S}] s, got {}",
+                    self.control_period_s
+                ),
             ));
         }
-        if self.duration_s / self.control_period_s > 1e8 {
+        if self.duration_s > MAX_DURATION_S {
             return Err(SimError::invalid(
                 "sim.duration_s",
-                "more than 1e8 control periods",
+                format!(
+                    "must be at most {MAX_DURATION_S} s, got {}",
+                    self.duration_s
+                ),
+            ));
+        }
+        let periods = self.duration_s / self.control_period_s;
+        if periods > MAX_CONTROL_PERIODS {
+            return Err(SimError::invalid(
+                "sim.duration_s",
+                format!(
+                    "{} s at sim.control_period_s = {} s is {periods:.3e} control periods, more than {MAX_CONTROL_PERIODS:e}; shorten the run or lengthen the period",
+                    self.duration_s, self.control_period_s
+                ),
             ));
         }
         Ok(())
@@ -197,6 +226,33 @@ impl InitialState {
             Side::Left => self.nominal_left,
             Side::Right => self.nominal_right,
         }
+    }
+
+    /// Checks the posture against the robot: feet closer than two foot
+    /// radii overlap (an error); a swing foot farther from the support foot
+    /// than the longest step `r_f,max` lies outside every grid state (a
+    /// warning, returned). Errors and warnings name the fields.
+    pub fn check(&self, model: &Model) -> Result<Vec<String>> {
+        self.validate()?;
+        let w = model.foot_radius_m();
+        let d = dist(self.support_world, self.swing_world);
+        if d < 2.0 * w {
+            return Err(SimError::invalid(
+                "initial.swing_foot_m",
+                format!(
+                    "the feet overlap: the swing foot is {d:.4} m from the support foot centre, two feet of radius {w} m need at least {:.4} m",
+                    2.0 * w
+                ),
+            ));
+        }
+        let mut warnings = Vec::new();
+        let (_, r_max) = model.step_length_range_m();
+        if d > r_max {
+            warnings.push(format!(
+                "initial.swing_foot_m is {d:.3} m from the support foot, farther than the longest step r_f,max = {r_max} m: no grid state has such a swing foot, the controller decides from outside its table"
+            ));
+        }
+        Ok(warnings)
     }
 
     fn validate(&self) -> Result<()> {
@@ -363,6 +419,9 @@ pub struct SimResult {
     /// Recorded samples (empty unless `record`).
     #[serde(skip)]
     pub trace: Vec<Sample>,
+    /// The trace keeps every `trace_every`-th control instant (1: all of
+    /// them; more when the run has over [`MAX_TRACE_SAMPLES`] instants).
+    pub trace_every: usize,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -392,7 +451,9 @@ pub fn simulate(
     opts: &SimOptions,
 ) -> Result<SimResult> {
     opts.validate()?;
-    init.validate()?;
+    for w in init.check(ctl.model())? {
+        tracing::debug!("{w}");
+    }
     for (i, imp) in impulses.iter().enumerate() {
         if !(imp.time_s.is_finite() && imp.time_s >= 0.0) {
             return Err(SimError::invalid(
@@ -426,6 +487,16 @@ struct Run<'a> {
     swing_vel: [f64; 2],
     step: Option<ActiveStep>,
     res: SimResult,
+    /// Control instants seen by `record`.
+    instants: usize,
+}
+
+/// Decimation of the trace: control instants per kept sample. A run has at
+/// most `duration_s / control_period_s` period boundaries plus one
+/// touchdown instant per step (and one per re-plan cancellation).
+fn trace_every(opts: &SimOptions) -> usize {
+    let instants = opts.duration_s / opts.control_period_s + 2.0 * f64::from(opts.max_steps) + 2.0;
+    ((instants / MAX_TRACE_SAMPLES as f64).ceil() as usize).max(1)
 }
 
 impl<'a> Run<'a> {
@@ -466,7 +537,9 @@ impl<'a> Run<'a> {
                 final_icp: lipm.icp(model.omega0()),
                 final_support: (init.support_side, init.support_world),
                 trace: Vec::new(),
+                trace_every: trace_every(opts),
             },
+            instants: 0,
         }
     }
 
@@ -499,6 +572,11 @@ impl<'a> Run<'a> {
 
     fn record(&mut self, t: f64) {
         if !self.opts.record {
+            return;
+        }
+        let keep = self.instants.is_multiple_of(self.res.trace_every);
+        self.instants += 1;
+        if !keep || self.res.trace.len() >= MAX_TRACE_SAMPLES {
             return;
         }
         let icp = self.lipm.icp(self.omega0);
