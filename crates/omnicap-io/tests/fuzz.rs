@@ -108,12 +108,12 @@ enum Edit {
 fn edit() -> impl Strategy<Value = Edit> {
     let at = any::<usize>();
     prop_oneof![
-        (at.clone(), 0u8..8).prop_map(|(at, bit)| Edit::Flip { at, bit }),
-        (at.clone(), any::<u8>()).prop_map(|(at, value)| Edit::Set { at, value }),
-        (at.clone(), proptest::collection::vec(any::<u8>(), 1..16))
+        (at, 0u8..8).prop_map(|(at, bit)| Edit::Flip { at, bit }),
+        (at, any::<u8>()).prop_map(|(at, value)| Edit::Set { at, value }),
+        (at, proptest::collection::vec(any::<u8>(), 1..16))
             .prop_map(|(at, bytes)| Edit::Insert { at, bytes }),
-        (at.clone(), 1usize..64).prop_map(|(at, len)| Edit::Delete { at, len }),
-        at.clone().prop_map(|at| Edit::Truncate { at }),
+        (at, 1usize..64).prop_map(|(at, len)| Edit::Delete { at, len }),
+        at.prop_map(|at| Edit::Truncate { at }),
         proptest::collection::vec(any::<u8>(), 1..16).prop_map(|bytes| Edit::Append { bytes }),
         (
             at,
