@@ -301,3 +301,37 @@ fn simulate_rejects_bad_scenarios_with_the_field() {
     assert!(!stdout(&o).contains("Some("), "{}", stdout(&o));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// The `.npz` export opens in NumPy (when a Python with NumPy is at hand:
+/// `$OMNICAP_PYTHON`, else `python3`; skipped otherwise).
+#[test]
+fn npz_loads_in_numpy_when_available() {
+    let python = std::env::var("OMNICAP_PYTHON").unwrap_or_else(|_| "python3".into());
+    let has_numpy = Command::new(&python)
+        .args(["-c", "import numpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_numpy {
+        eprintln!("skipped: no NumPy for {python}");
+        return;
+    }
+    let d = dir("numpy");
+    let db = compute_small(&d, "6");
+    let npz = d.join("l.npz");
+    assert!(
+        omnicap(&["export", s(&db), "--npz", s(&npz)])
+            .status
+            .success()
+    );
+    let script = format!(
+        "import numpy as np, math\nz = np.load({:?})\nassert z['levels'].shape == (7,)*4 and z['levels'].dtype == np.uint8\nassert z['theta_cp_rad'][0] == 0 and abs(z['theta_cp_rad'][-1] - 2*math.pi) < 1e-12\nassert (z['levels'][:, 0] == z['levels'][:, -1]).all()\nprint(sorted(z.files))",
+        s(&npz)
+    );
+    let o = Command::new(&python)
+        .args(["-c", &script])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("theta_sw_rad"));
+    std::fs::remove_dir_all(&d).unwrap();
+}

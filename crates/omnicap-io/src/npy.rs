@@ -126,8 +126,9 @@ fn stored_zip(members: &[(&str, Vec<u8>)]) -> Result<Vec<u8>> {
         central.extend_from_slice(&size.to_le_bytes());
         central.extend_from_slice(&size.to_le_bytes());
         central.extend_from_slice(&name_len.to_le_bytes());
-        central.extend_from_slice(&[0u8; 8]); // extra, comment, disk number
-        central.extend_from_slice(&[0u8; 6]); // internal and external attributes
+        // extra and comment lengths, disk number, internal attributes (2 each),
+        // external attributes (4)
+        central.extend_from_slice(&[0u8; 12]);
         central.extend_from_slice(&offset.to_le_bytes());
         central.extend_from_slice(file_name.as_bytes());
     }
@@ -198,6 +199,19 @@ mod tests {
             at += 30 + name_len + size;
         }
         assert_eq!(u32_at(eocd + 16), at, "central directory offset");
+        // the central directory: one 46-byte header plus name per member,
+        // pointing at its local header, and ending at the end record
+        let mut cd = at;
+        for (k, (name, _)) in out.iter().enumerate() {
+            assert_eq!(u32_at(cd), 0x0201_4b50, "central entry {k}");
+            assert_eq!(u16_at(cd + 28), name.len());
+            assert_eq!(&b[cd + 46..cd + 46 + name.len()], name.as_bytes());
+            let local = u32_at(cd + 42);
+            assert_eq!(u32_at(local), 0x0403_4b50);
+            cd += 46 + name.len();
+        }
+        assert_eq!(cd, eocd);
+        assert_eq!(u32_at(eocd + 12), eocd - at, "central directory size");
         out
     }
 
