@@ -1,5 +1,9 @@
 //! `omnicap`: capture basins, capture regions and fall avoidance for bipedal
 //! robots, from the command line.
+// The doc comments of this crate's argument structs are clap's `--help`
+// text, read in a terminal: units such as `[m]` and placeholders such as
+// `<name>` are meant literally there, not as rustdoc links or HTML.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
 /// `println!` that fails with an error, instead of panicking, when
 /// standard output cannot be written (`omnicap info F > /dev/full`).

@@ -52,7 +52,7 @@ pub enum IoError {
     /// A TOML configuration does not parse (unknown key, wrong type, syntax).
     #[error("{origin}: {message}")]
     ConfigSyntax {
-        /// File name or "<preset>" / "<database>".
+        /// File name or `<preset>` / `<database>`.
         origin: String,
         /// The parser's message, naming the key and position.
         message: String,
@@ -60,7 +60,7 @@ pub enum IoError {
     /// A configuration parses but a value is out of range.
     #[error("{origin}")]
     ConfigInvalid {
-        /// File name or "<database>".
+        /// File name or `<database>`.
         origin: String,
         /// The failed check, naming the field.
         source: omnicap_core::CoreError,
