@@ -1,6 +1,6 @@
 //! What a solve will cost, estimated before solving: peak memory from the
-//! sizes of the allocations [`crate::solve`] makes, and a rough time from a
-//! timed sample of the step map.
+//! sizes of the allocations [`crate::solve`] makes, and the time from a
+//! timed solve of the same configuration on a small grid.
 //!
 //! # Memory
 //! With `S = (M+1)^4` grid states, `I = (M+1)^2` grid inputs and `C` the
@@ -23,12 +23,14 @@
 //! captured input counting zero (the solver drops its codes).
 //!
 //! # Time
-//! The same sample is timed: `t_pair` seconds per (state, input) pair.
-//! Level 1 evaluates `S I` pairs, each later level looks up at most `C`
-//! codes (about as costly as a pair); the estimate is
-//! `(S I + 4 C) t_pair / threads`. The solver's vectorised sweep is faster
-//! than the scalar sample, so this errs long; it is a guide to the order
-//! of magnitude, not a promise.
+//! The solver's time grows as the number of (state, input) pairs `S I`
+//! (level 1 visits each once; later levels visit the cached codes, a
+//! fraction of them). The estimate times a real solve of the same
+//! configuration at `M = CALIBRATION_GRID` with the same options and
+//! scales it by the ratio of `S I`:
+//! `t(M) = t(m) (M+1)^6 / (m+1)^6`. Measured on two cores for the paper's
+//! robot, `t / (S I)` is 1.5e-8 s at M = 20, 30 and 40 alike; a small grid
+//! carries more fixed overhead, so the estimate errs long.
 
 use std::time::Instant;
 
@@ -38,8 +40,14 @@ use crate::solver::SolveOptions;
 /// States whose every input is sampled for the estimate.
 const SAMPLE_STATES: usize = 64;
 
-/// Expected capacity over length of the code vectors (grown by doubling).
-pub const CODE_SLACK: f64 = 1.5;
+/// Memory of the code vectors over their length: they grow by doubling,
+/// but the untouched part of the capacity costs no resident memory, so the
+/// resident factor is near 1 (RSS at M = 40: 2.35 GB for 2.75 GB of codes
+/// and 0.2 GB of tables) while the allocated one is up to 2.
+pub const CODE_SLACK: f64 = 1.25;
+
+/// Grid of the timed calibration solve.
+pub const CALIBRATION_GRID: u32 = 10;
 
 /// The estimated cost of solving one problem.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -70,16 +78,15 @@ pub struct SolveEstimate {
 
 /// Estimates memory and time of [`crate::solve`] for `problem` with
 /// `options` (see the module docs for the formulas). Costs about
-/// `64 (M+1)^2` step-map evaluations.
+/// `64 (M+1)^2` step-map evaluations and one solve at
+/// [`CALIBRATION_GRID`] (tens of milliseconds).
 pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let grid = problem.grid();
     let s = grid.state_count();
     let inputs = grid.input_count();
     let k = SAMPLE_STATES.min(s);
     let inputs_polar: Vec<_> = (0..inputs).map(|j| grid.input(j)).collect();
-    let started = Instant::now();
     let mut codes_sampled = 0u64;
-    let mut pairs = 0u64;
     // golden-ratio spread of state indices over the whole table
     let phi = 0.618_033_988_749_894_9_f64;
     for i in 0..k {
@@ -87,7 +94,6 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
         let x = grid.state(idx.min(s - 1));
         let mut here = 0u64;
         for u in &inputs_polar {
-            pairs += 1;
             match problem.successor(&x, *u) {
                 Successor::Captured => {
                     here = 0;
@@ -99,7 +105,6 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
         }
         codes_sampled += here;
     }
-    let t_pair = started.elapsed().as_secs_f64() / pairs.max(1) as f64;
     let codes = (codes_sampled as f64 * s as f64 / k.max(1) as f64).round() as u64;
     let growth_bytes = 8 * s as u64;
     let table_bytes = 2 * s as u64;
@@ -112,13 +117,11 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
         .threads
         .unwrap_or_else(rayon::current_num_threads)
         .max(1);
-    let later = if cache_fits {
-        4.0 * codes as f64
-    } else {
-        // recomputing the step map per level, a handful of levels
-        4.0 * (s as f64) * inputs as f64
-    };
-    let seconds = ((s as f64) * inputs as f64 + later) * t_pair / threads as f64;
+    let pairs_here = s as f64 * inputs as f64;
+    let seconds = calibration_seconds(problem, options)
+        .map_or(f64::NAN, |(t, pairs_small)| t * pairs_here / pairs_small)
+        // without the cache every level recomputes the step map
+        * if cache_fits { 1.0 } else { 4.0 };
     SolveEstimate {
         states: s,
         inputs,
@@ -131,6 +134,19 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
         threads,
         seconds,
     }
+}
+
+/// Wall time of a solve of the same configuration at the calibration grid
+/// (or the problem's own, if smaller), and its number of pairs `S I`.
+fn calibration_seconds(problem: &Problem, options: &SolveOptions) -> Option<(f64, f64)> {
+    let mut config = problem.config().clone();
+    config.analysis.grid = config.analysis.grid.min(CALIBRATION_GRID);
+    let small = Problem::new(&config).ok()?;
+    let started = Instant::now();
+    crate::solve(&small, options, &|_| {}, None).ok()?;
+    let t = started.elapsed().as_secs_f64();
+    let g = small.grid();
+    Some((t, g.state_count() as f64 * g.input_count() as f64))
 }
 
 #[cfg(test)]
@@ -150,6 +166,10 @@ mod tests {
         assert_eq!(big.states, 17usize.pow(4));
         assert!(big.peak_bytes > 8 * small.peak_bytes, "{small:?} {big:?}");
         assert!(big.codes > 0 && big.cache_fits);
+        assert!(
+            big.seconds.is_finite() && big.seconds > small.seconds,
+            "{small:?} {big:?}"
+        );
         // a cache budget below the codes caps the cache part
         let tight = estimate(
             &p,
