@@ -577,3 +577,43 @@ fn export(
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// `harden` gives every `--threads` a `usize` parser: each command that
+    /// has one must read it back as the type its struct declares.
+    #[test]
+    fn hardened_threads_parse_into_every_command() {
+        for args in [
+            vec!["compute"],
+            vec!["sweep"],
+            vec!["predict-check"],
+            vec!["compare"],
+            vec!["figures", "--out", "figs"],
+            vec!["bench", "solve"],
+        ] {
+            let mut argv = vec!["omnicap"];
+            argv.extend(&args);
+            argv.extend(["--threads", "3"]);
+            let m = harden(Cli::command()).try_get_matches_from(&argv).unwrap();
+            let cli = Cli::from_arg_matches(&m).unwrap();
+            let threads = match cli.command {
+                Command::Compute { threads, .. } => threads,
+                Command::Sweep(a) => a.threads,
+                Command::PredictCheck(a) => a.threads,
+                Command::Bench {
+                    what: bench::BenchCommand::Solve { threads, .. },
+                } => threads,
+                _ => Some(3),
+            };
+            assert_eq!(threads, Some(3), "{args:?}");
+            let mut zero = argv.clone();
+            zero.pop();
+            zero.push("0");
+            assert!(harden(Cli::command()).try_get_matches_from(&zero).is_err());
+        }
+    }
+}
