@@ -1,0 +1,315 @@
+//! `omnicap.Config`: the robot and analysis configuration (model.md
+//! section 2), with the TOML keys as attributes.
+//!
+//! A `Config` is always valid: every setter validates the whole
+//! configuration and leaves it unchanged (raising `ValueError` naming the
+//! field) when the new value would make it invalid.
+
+use std::path::PathBuf;
+
+use pyo3::exceptions::{PyAttributeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyBool;
+
+use crate::errors::{core_error, io_error};
+
+/// Keys of the `[robot]` table, in TOML order.
+const ROBOT_KEYS: [&str; 9] = [
+    "foot_radius_m",
+    "com_height_m",
+    "gravity_mps2",
+    "swing_speed_mps",
+    "min_step_duration_s",
+    "step_length_min_m",
+    "step_length_max_m",
+    "theta_f_min_deg",
+    "theta_f_max_deg",
+];
+/// Keys of the `[analysis]` table, in TOML order.
+const ANALYSIS_KEYS: [&str; 3] = ["icp_max_m", "grid", "zero_step"];
+
+/// The robot and analysis configuration (model.md section 2; the paper's
+/// Table I for the `nao-paper` preset).
+///
+/// Attributes mirror the TOML keys: `config.robot.foot_radius_m`,
+/// `config.analysis.grid`, ... (units in the names: `_m` metres, `_s`
+/// seconds, `_mps` m/s, `_mps2` m/s^2, `_deg` degrees). They are settable;
+/// a value that makes the configuration invalid raises `ValueError` naming
+/// the field and leaves the configuration unchanged.
+#[pyclass(module = "omnicap", eq)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    pub(crate) inner: omnicap_core::Config,
+}
+
+impl Config {
+    pub(crate) fn new(inner: omnicap_core::Config) -> Self {
+        Config { inner }
+    }
+}
+
+/// Applies `edit` to a copy of `config`, validates it and stores it.
+fn edit_validated(
+    config: &mut omnicap_core::Config,
+    edit: impl FnOnce(&mut omnicap_core::Config) -> PyResult<()>,
+) -> PyResult<()> {
+    let mut candidate = config.clone();
+    edit(&mut candidate)?;
+    candidate.validate().map_err(core_error)?;
+    *config = candidate;
+    Ok(())
+}
+
+/// A Python number as `f64` (bools are rejected).
+fn float_field(field: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if value.is_instance_of::<PyBool>() {
+        return Err(PyTypeError::new_err(format!(
+            "`{field}` must be a number, got a bool"
+        )));
+    }
+    value
+        .extract::<f64>()
+        .map_err(|_| PyTypeError::new_err(format!("`{field}` must be a number")))
+}
+
+#[pymethods]
+impl Config {
+    /// A built-in preset by name (`"nao-paper"`: the paper's Table I, M = 20).
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        omnicap_core::Config::preset(name)
+            .map(Config::new)
+            .map_err(core_error)
+    }
+
+    /// Parses and validates a TOML configuration (the format
+    /// `omnicap config` prints). Unknown keys, missing keys and invalid
+    /// values raise `ValueError` naming the key.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        omnicap_io::parse_config(text, "<toml>")
+            .map(Config::new)
+            .map_err(io_error)
+    }
+
+    /// Reads a TOML configuration file (`OSError` when it cannot be read,
+    /// `ValueError` naming the file and key when it is invalid).
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        omnicap_io::load_config(&path)
+            .map(Config::new)
+            .map_err(io_error)
+    }
+
+    /// The configuration as a commented TOML document;
+    /// `Config.from_toml(c.to_toml()) == c`.
+    fn to_toml(&self) -> String {
+        omnicap_io::render_config(&self.inner)
+    }
+
+    /// An independent copy.
+    fn copy(&self) -> Self {
+        self.clone()
+    }
+
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.clone()
+    }
+
+    /// The optional name (`"nao-paper"` for the preset).
+    #[getter]
+    fn name(&self) -> Option<String> {
+        self.inner.name.clone()
+    }
+
+    #[setter]
+    fn set_name(&mut self, name: Option<String>) {
+        self.inner.name = name;
+    }
+
+    /// The `[robot]` table: a live view, `config.robot.foot_radius_m = 0.05`
+    /// changes `config`.
+    #[getter]
+    fn robot(slf: Bound<'_, Self>) -> RobotSection {
+        RobotSection {
+            parent: slf.unbind(),
+        }
+    }
+
+    /// The `[analysis]` table: a live view, `config.analysis.grid = 10`
+    /// changes `config`.
+    #[getter]
+    fn analysis(slf: Bound<'_, Self>) -> AnalysisSection {
+        AnalysisSection {
+            parent: slf.unbind(),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        let r = &self.inner.robot;
+        let a = &self.inner.analysis;
+        format!(
+            "Config(name={:?}, foot_radius_m={}, com_height_m={}, step_length_m=({}, {}), theta_f_deg=({}, {}), icp_max_m={}, grid={}, zero_step={:?})",
+            self.inner.name.as_deref().unwrap_or(""),
+            r.foot_radius_m,
+            r.com_height_m,
+            r.step_length_min_m,
+            r.step_length_max_m,
+            r.theta_f_min_deg,
+            r.theta_f_max_deg,
+            a.icp_max_m,
+            a.grid,
+            a.zero_step.as_str()
+        )
+    }
+}
+
+/// The `[robot]` table of a `Config` (a live view; see `Config`).
+#[pyclass(module = "omnicap")]
+pub struct RobotSection {
+    parent: Py<Config>,
+}
+
+#[pymethods]
+impl RobotSection {
+    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<f64> {
+        let c = self.parent.borrow(py);
+        let r = &c.inner.robot;
+        Ok(match name {
+            "foot_radius_m" => r.foot_radius_m,
+            "com_height_m" => r.com_height_m,
+            "gravity_mps2" => r.gravity_mps2,
+            "swing_speed_mps" => r.swing_speed_mps,
+            "min_step_duration_s" => r.min_step_duration_s,
+            "step_length_min_m" => r.step_length_min_m,
+            "step_length_max_m" => r.step_length_max_m,
+            "theta_f_min_deg" => r.theta_f_min_deg,
+            "theta_f_max_deg" => r.theta_f_max_deg,
+            _ => return Err(no_key("robot", name, &ROBOT_KEYS)),
+        })
+    }
+
+    fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let field = format!("robot.{name}");
+        if !ROBOT_KEYS.contains(&name) {
+            return Err(no_key("robot", name, &ROBOT_KEYS));
+        }
+        let v = float_field(&field, value)?;
+        let mut c = self.parent.borrow_mut(py);
+        edit_validated(&mut c.inner, |c| {
+            let r = &mut c.robot;
+            let slot = match name {
+                "foot_radius_m" => &mut r.foot_radius_m,
+                "com_height_m" => &mut r.com_height_m,
+                "gravity_mps2" => &mut r.gravity_mps2,
+                "swing_speed_mps" => &mut r.swing_speed_mps,
+                "min_step_duration_s" => &mut r.min_step_duration_s,
+                "step_length_min_m" => &mut r.step_length_min_m,
+                "step_length_max_m" => &mut r.step_length_max_m,
+                "theta_f_min_deg" => &mut r.theta_f_min_deg,
+                "theta_f_max_deg" => &mut r.theta_f_max_deg,
+                _ => return Err(no_key("robot", name, &ROBOT_KEYS)),
+            };
+            *slot = v;
+            Ok(())
+        })
+    }
+
+    fn __dir__(&self) -> Vec<&'static str> {
+        ROBOT_KEYS.to_vec()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let parts = ROBOT_KEYS
+            .iter()
+            .map(|k| Ok(format!("{k}={}", self.__getattr__(py, k)?)))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(format!("RobotSection({})", parts.join(", ")))
+    }
+}
+
+/// The `[analysis]` table of a `Config` (a live view; see `Config`).
+#[pyclass(module = "omnicap")]
+pub struct AnalysisSection {
+    parent: Py<Config>,
+}
+
+#[pymethods]
+impl AnalysisSection {
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let c = self.parent.borrow(py);
+        let a = &c.inner.analysis;
+        Ok(match name {
+            "icp_max_m" => a.icp_max_m.into_pyobject(py)?.into_any(),
+            "grid" => a.grid.into_pyobject(py)?.into_any(),
+            "zero_step" => a.zero_step.as_str().into_pyobject(py)?.into_any(),
+            _ => return Err(no_key("analysis", name, &ANALYSIS_KEYS)),
+        })
+    }
+
+    fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let field = format!("analysis.{name}");
+        let mut c = self.parent.borrow_mut(py);
+        match name {
+            "icp_max_m" => {
+                let v = float_field(&field, value)?;
+                edit_validated(&mut c.inner, |c| {
+                    c.analysis.icp_max_m = v;
+                    Ok(())
+                })
+            }
+            "grid" => {
+                if value.is_instance_of::<PyBool>() {
+                    return Err(PyTypeError::new_err("`analysis.grid` must be an int"));
+                }
+                let v: i64 = value
+                    .extract()
+                    .map_err(|_| PyTypeError::new_err("`analysis.grid` must be an int"))?;
+                let v = u32::try_from(v).map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "invalid configuration: `analysis.grid` must lie in 2..={}, got {v}",
+                        omnicap_core::config::MAX_GRID
+                    ))
+                })?;
+                edit_validated(&mut c.inner, |c| {
+                    c.analysis.grid = v;
+                    Ok(())
+                })
+            }
+            "zero_step" => {
+                let s: String = value.extract().map_err(|_| {
+                    PyTypeError::new_err("`analysis.zero_step` must be \"disk\" or \"capsule\"")
+                })?;
+                let z: omnicap_core::ZeroStep = s.parse().map_err(core_error)?;
+                edit_validated(&mut c.inner, |c| {
+                    c.analysis.zero_step = z;
+                    Ok(())
+                })
+            }
+            _ => Err(no_key("analysis", name, &ANALYSIS_KEYS)),
+        }
+    }
+
+    fn __dir__(&self) -> Vec<&'static str> {
+        ANALYSIS_KEYS.to_vec()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let parts = ANALYSIS_KEYS
+            .iter()
+            .map(|k| Ok(format!("{k}={}", self.__getattr__(py, k)?.repr()?)))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(format!("AnalysisSection({})", parts.join(", ")))
+    }
+}
+
+fn no_key(table: &str, name: &str, keys: &[&str]) -> PyErr {
+    PyAttributeError::new_err(format!(
+        "[{table}] has no key {name:?} (keys: {})",
+        keys.join(", ")
+    ))
+}

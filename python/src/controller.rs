@@ -1,0 +1,548 @@
+//! `omnicap.Controller` and `omnicap.Decision`: the fall-avoidance
+//! controller of the paper's Section V (model.md section 7).
+
+use std::sync::{Arc, OnceLock};
+
+use numpy::ndarray::Array2;
+use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use omnicap_control::{Decision as RustDecision, Outcome, Side, Situation};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use rayon::prelude::*;
+
+use crate::convert::{self, SituationArgs};
+use crate::database::Database;
+use crate::errors::control_error;
+
+/// The fall-avoidance controller over a database's level table.
+///
+/// `lookup`: `"exact"` (L(x, u) at the true state, default) or
+/// `"nearest-grid"` (the paper's eq. 28); `refine`: the candidate landing
+/// grid refined this many times per axis, 1..=16 (1 = the input grid
+/// U_grid, (M+1)^2 candidates).
+#[pyclass(module = "omnicap", frozen)]
+pub struct Controller {
+    inner: Arc<omnicap_control::Controller>,
+}
+
+#[pymethods]
+impl Controller {
+    #[new]
+    #[pyo3(signature = (db, lookup="exact", refine=1))]
+    fn new(py: Python<'_>, db: &Database, lookup: &str, refine: i64) -> PyResult<Self> {
+        let options = convert::controller_options(lookup, refine)?;
+        let problem = db.problem.clone();
+        let levels = db.inner.basin.levels.clone();
+        let ctl = py
+            .detach(move || omnicap_control::Controller::new(problem, levels, options))
+            .map_err(control_error)?;
+        Ok(Controller {
+            inner: Arc::new(ctl),
+        })
+    }
+
+    /// `"exact"` or `"nearest-grid"`.
+    #[getter]
+    fn lookup(&self) -> &'static str {
+        self.inner.options().lookup.as_str()
+    }
+
+    /// Candidate refinement per axis.
+    #[getter]
+    fn refine(&self) -> u32 {
+        self.inner.options().refine
+    }
+
+    /// Number of candidate landing positions.
+    #[getter]
+    fn candidates(&self) -> usize {
+        self.inner.candidates().len()
+    }
+
+    /// Decides the next step for one situation, all in world xy: CoM
+    /// position `com` [m] and velocity `com_vel` [m/s], the support foot
+    /// (`"right"` or `"left"`) and its centre `support_pos` [m], the swing
+    /// foot `swing` [m] and the footstep planner's reference landing
+    /// position `reference` [m] (`swing` and `reference` are required).
+    /// Non-finite input gives `outcome == "invalid-input"`.
+    #[pyo3(signature = (com, com_vel, support=None, support_pos=None, swing=None, reference=None))]
+    fn decide(
+        &self,
+        com: &Bound<'_, PyAny>,
+        com_vel: &Bound<'_, PyAny>,
+        support: Option<&Bound<'_, PyAny>>,
+        support_pos: Option<&Bound<'_, PyAny>>,
+        swing: Option<&Bound<'_, PyAny>>,
+        reference: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Decision> {
+        let s = self.situation(com, com_vel, support, support_pos, swing, reference)?;
+        let d = self.inner.decide(&s);
+        Ok(Decision {
+            ctl: Arc::clone(&self.inner),
+            situation: s,
+            d,
+            region: OnceLock::new(),
+        })
+    }
+
+    /// The capture region of one situation (same arguments as `decide`),
+    /// for plotting: `(landings, levels)`, the candidate landing positions
+    /// in world xy [m] as a `float64` array of shape `(k, 2)` and their
+    /// levels L(x, u) as `uint8` of shape `(k,)` (255 = not capturable).
+    /// Balanced and invalid situations evaluate no region: every level is
+    /// 255.
+    #[pyo3(signature = (com, com_vel, support=None, support_pos=None, swing=None, reference=None))]
+    // The Python signature fixes the arguments.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    fn capture_region<'py>(
+        &self,
+        py: Python<'py>,
+        com: &Bound<'py, PyAny>,
+        com_vel: &Bound<'py, PyAny>,
+        support: Option<&Bound<'py, PyAny>>,
+        support_pos: Option<&Bound<'py, PyAny>>,
+        swing: Option<&Bound<'py, PyAny>>,
+        reference: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>)> {
+        let s = self.situation(com, com_vel, support, support_pos, swing, reference)?;
+        let candidates = self.inner.candidates();
+        let mut region = vec![omnicap_core::UNCAPTURABLE; candidates.len()];
+        self.inner.decide_with_region(&s, &mut region);
+        let frame = s.frame();
+        let flat: Vec<f64> = candidates
+            .iter()
+            .flat_map(|c| frame.world_from_support(c.input_xy))
+            .collect();
+        let landings = Array2::from_shape_vec((candidates.len(), 2), flat)
+            .map_err(|e| PyValueError::new_err(format!("candidates: {e}")))?;
+        Ok((
+            PyArray2::from_owned_array(py, landings),
+            PyArray1::from_vec(py, region),
+        ))
+    }
+
+    /// `decide` for n situations at once, in parallel without the GIL.
+    ///
+    /// `com` [m], `com_vel` [m/s], `support_pos`, `swing`, `reference` [m]:
+    /// world-frame `float64` arrays of shape `(n, 2)` (a single `(2,)` point
+    /// is used for every row); `support`: `"right"`, `"left"` or a sequence
+    /// of n of them. Returns a dict of arrays, row i equal to `decide` on
+    /// row i: `steps` (`int16`, -1 when not capturable), `capturable`
+    /// (`bool`), `landing` (`(n, 2)` `float64`, NaN when balanced or
+    /// invalid), `step_duration_s` (`(n,)`, NaN likewise), `icp`
+    /// (`(n, 2)`), `input_level` (`uint8`).
+    #[pyo3(signature = (com, com_vel, support_pos, swing, reference, support=None))]
+    #[allow(clippy::too_many_arguments)] // the Python signature fixes them
+    fn decide_batch<'py>(
+        &self,
+        py: Python<'py>,
+        com: &Bound<'py, PyAny>,
+        com_vel: &Bound<'py, PyAny>,
+        support_pos: &Bound<'py, PyAny>,
+        swing: &Bound<'py, PyAny>,
+        reference: &Bound<'py, PyAny>,
+        support: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let situations =
+            batch_situations(py, com, com_vel, support_pos, swing, reference, support)?;
+        let ctl = Arc::clone(&self.inner);
+        let rows: Vec<BatchRow> = py.detach(move || {
+            situations
+                .par_iter()
+                .with_min_len(256)
+                .map(|s| BatchRow::from(&ctl.decide(s)))
+                .collect()
+        });
+        batch_dict(py, &rows)
+    }
+
+    /// Benchmark support (not API): seconds one thread spends in the Rust
+    /// `Controller::decide` for the rows of a `decide_batch` input, called
+    /// `repeats` times in a row per row (GIL released).
+    #[pyo3(signature = (com, com_vel, support_pos, swing, reference, support=None, repeats=1))]
+    #[allow(clippy::too_many_arguments)]
+    fn _rust_decide_seconds(
+        &self,
+        py: Python<'_>,
+        com: &Bound<'_, PyAny>,
+        com_vel: &Bound<'_, PyAny>,
+        support_pos: &Bound<'_, PyAny>,
+        swing: &Bound<'_, PyAny>,
+        reference: &Bound<'_, PyAny>,
+        support: Option<&Bound<'_, PyAny>>,
+        repeats: usize,
+    ) -> PyResult<f64> {
+        let situations =
+            batch_situations(py, com, com_vel, support_pos, swing, reference, support)?;
+        let ctl = Arc::clone(&self.inner);
+        Ok(py.detach(move || {
+            let start = std::time::Instant::now();
+            for s in &situations {
+                for _ in 0..repeats.max(1) {
+                    std::hint::black_box(ctl.decide(std::hint::black_box(s)));
+                }
+            }
+            start.elapsed().as_secs_f64()
+        }))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Controller(lookup={:?}, refine={}, candidates={})",
+            self.lookup(),
+            self.refine(),
+            self.candidates()
+        )
+    }
+}
+
+impl Controller {
+    fn situation(
+        &self,
+        com: &Bound<'_, PyAny>,
+        com_vel: &Bound<'_, PyAny>,
+        support: Option<&Bound<'_, PyAny>>,
+        support_pos: Option<&Bound<'_, PyAny>>,
+        swing: Option<&Bound<'_, PyAny>>,
+        reference: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Situation> {
+        convert::situation(&SituationArgs {
+            com,
+            com_vel,
+            support,
+            support_pos,
+            swing,
+            reference,
+        })
+    }
+}
+
+/// The situations of a `decide_batch` call, one per row.
+#[allow(clippy::too_many_arguments)]
+fn batch_situations(
+    py: Python<'_>,
+    com: &Bound<'_, PyAny>,
+    com_vel: &Bound<'_, PyAny>,
+    support_pos: &Bound<'_, PyAny>,
+    swing: &Bound<'_, PyAny>,
+    reference: &Bound<'_, PyAny>,
+    support: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<Situation>> {
+    let columns = [
+        ("com", batch_points(py, "com", com)?),
+        ("com_vel", batch_points(py, "com_vel", com_vel)?),
+        ("support_pos", batch_points(py, "support_pos", support_pos)?),
+        ("swing", batch_points(py, "swing", swing)?),
+        ("reference", batch_points(py, "reference", reference)?),
+    ];
+    let sides = batch_sides(support)?;
+    let mut n: Option<(usize, &str)> = None;
+    let lens = columns
+        .iter()
+        .filter_map(|(name, c)| c.rows().map(|r| (r, *name)))
+        .chain(sides.rows().map(|r| (r, "support")));
+    for (rows, name) in lens {
+        match n {
+            Some((m, first)) if m != rows => {
+                return Err(PyValueError::new_err(format!(
+                    "`{name}` has {rows} rows but `{first}` has {m}"
+                )));
+            }
+            Some(_) => {}
+            None => n = Some((rows, name)),
+        }
+    }
+    let n = n.map_or(1, |(rows, _)| rows);
+    let [com, com_vel, support_pos, swing, reference] = columns.map(|(_, c)| c);
+    Ok((0..n)
+        .map(|i| Situation {
+            com_world: com.get(i),
+            com_vel_world: com_vel.get(i),
+            support_side: sides.get(i),
+            support_world: support_pos.get(i),
+            swing_world: swing.get(i),
+            reference_world: reference.get(i),
+        })
+        .collect())
+}
+
+/// One column of `decide_batch`: `(n, 2)` rows or one point for all.
+enum Points {
+    Rows(Vec<[f64; 2]>),
+    One([f64; 2]),
+}
+
+impl Points {
+    fn rows(&self) -> Option<usize> {
+        match self {
+            Points::Rows(v) => Some(v.len()),
+            Points::One(_) => None,
+        }
+    }
+    #[inline]
+    fn get(&self, i: usize) -> [f64; 2] {
+        match self {
+            Points::Rows(v) => v.get(i).copied().unwrap_or([f64::NAN; 2]),
+            Points::One(p) => *p,
+        }
+    }
+}
+
+/// A `decide_batch` column as `float64`, shape `(n, 2)` or `(2,)`.
+fn batch_points(py: Python<'_>, name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Points> {
+    let np = py.import("numpy")?;
+    let arr = np
+        .call_method1("ascontiguousarray", (obj, "float64"))
+        .map_err(|e| PyTypeError::new_err(format!("`{name}`: not a float64 array: {e}")))?;
+    if let Ok(a) = arr.extract::<numpy::PyReadonlyArray2<'_, f64>>() {
+        let shape = a.shape();
+        if shape[1] != 2 {
+            return Err(PyValueError::new_err(format!(
+                "`{name}` must have shape (n, 2), got {shape:?}"
+            )));
+        }
+        let flat = a
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        return Ok(Points::Rows(
+            flat.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+        ));
+    }
+    if let Ok(a) = arr.extract::<numpy::PyReadonlyArray1<'_, f64>>()
+        && let Ok([x, y]) = <[f64; 2]>::try_from(
+            a.as_slice()
+                .map_err(|e| PyValueError::new_err(e.to_string()))?,
+        )
+    {
+        return Ok(Points::One([x, y]));
+    }
+    let shape = arr
+        .getattr("shape")
+        .and_then(|s| s.repr())
+        .map(|s| s.to_string())
+        .unwrap_or_default();
+    Err(PyValueError::new_err(format!(
+        "`{name}` must have shape (n, 2) or (2,), got {shape}"
+    )))
+}
+
+/// The `support` column: one side for all rows, or one per row.
+enum Sides {
+    Rows(Vec<Side>),
+    One(Side),
+}
+
+impl Sides {
+    fn rows(&self) -> Option<usize> {
+        match self {
+            Sides::Rows(v) => Some(v.len()),
+            Sides::One(_) => None,
+        }
+    }
+    #[inline]
+    fn get(&self, i: usize) -> Side {
+        match self {
+            Sides::Rows(v) => v.get(i).copied().unwrap_or(Side::Right),
+            Sides::One(s) => *s,
+        }
+    }
+}
+
+fn batch_sides(support: Option<&Bound<'_, PyAny>>) -> PyResult<Sides> {
+    let Some(obj) = support else {
+        return Ok(Sides::One(Side::Right));
+    };
+    if obj.is_instance_of::<PyString>() {
+        return convert::side("support", obj).map(Sides::One);
+    }
+    let rows = obj
+        .try_iter()
+        .map_err(|_| PyTypeError::new_err("`support` must be a string or a sequence of strings"))?
+        .enumerate()
+        .map(|(i, item)| convert::side(&format!("support[{i}]"), &item?))
+        .collect::<PyResult<Vec<Side>>>()?;
+    Ok(Sides::Rows(rows))
+}
+
+/// The per-row results `decide_batch` returns.
+#[derive(Debug, Clone, Copy)]
+struct BatchRow {
+    steps: i16,
+    capturable: bool,
+    landing: [f64; 2],
+    step_duration_s: f64,
+    icp: [f64; 2],
+    input_level: u8,
+}
+
+impl From<&RustDecision> for BatchRow {
+    fn from(d: &RustDecision) -> Self {
+        BatchRow {
+            steps: d.steps.map_or(-1, i16::from),
+            capturable: convert::capturable(d),
+            landing: d.landing_world.unwrap_or([f64::NAN; 2]),
+            step_duration_s: d.step_duration_s.unwrap_or(f64::NAN),
+            icp: d.icp_world,
+            input_level: d.input_level,
+        }
+    }
+}
+
+fn batch_dict<'py>(py: Python<'py>, rows: &[BatchRow]) -> PyResult<Bound<'py, PyDict>> {
+    let n = rows.len();
+    let pairs = |f: fn(&BatchRow) -> [f64; 2]| -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let flat: Vec<f64> = rows.iter().flat_map(f).collect();
+        let a = Array2::from_shape_vec((n, 2), flat)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyArray2::from_owned_array(py, a))
+    };
+    let out = PyDict::new(py);
+    out.set_item(
+        "steps",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.steps).collect()),
+    )?;
+    out.set_item(
+        "capturable",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.capturable).collect()),
+    )?;
+    out.set_item("landing", pairs(|r| r.landing)?)?;
+    out.set_item(
+        "step_duration_s",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.step_duration_s).collect()),
+    )?;
+    out.set_item("icp", pairs(|r| r.icp)?)?;
+    out.set_item(
+        "input_level",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.input_level).collect()),
+    )?;
+    Ok(out)
+}
+
+/// One decision of the controller (model.md section 7), field for field
+/// what `omnicap query --json` prints; `to_dict()` gives that object.
+#[pyclass(module = "omnicap", frozen)]
+pub struct Decision {
+    ctl: Arc<omnicap_control::Controller>,
+    situation: Situation,
+    d: RustDecision,
+    /// L(x_lookup, u) of every candidate, computed on first access.
+    region: OnceLock<Vec<u8>>,
+}
+
+impl Decision {
+    fn region(&self) -> Option<&[u8]> {
+        if matches!(self.d.outcome, Outcome::Balanced) {
+            return None;
+        }
+        Some(self.region.get_or_init(|| {
+            let mut r = vec![0u8; self.ctl.candidates().len()];
+            self.ctl.decide_with_region(&self.situation, &mut r);
+            r
+        }))
+    }
+}
+
+#[pymethods]
+impl Decision {
+    /// `"balanced"` (ICP inside the support foot, N = 0), `"step"`,
+    /// `"not-capturable"` (the landing is a best effort) or
+    /// `"invalid-input"` (some input was not finite).
+    #[getter]
+    fn outcome(&self) -> String {
+        convert::outcome_name(self.d.outcome)
+    }
+    /// True for `"step"` and `"balanced"`.
+    #[getter]
+    fn capturable(&self) -> bool {
+        convert::capturable(&self.d)
+    }
+    /// Steps to capture N (0 when balanced); None when not capturable.
+    #[getter]
+    fn steps(&self) -> Option<u8> {
+        self.d.steps
+    }
+    /// Landing position of the swing foot, world xy [m]; None when
+    /// balanced or invalid.
+    #[getter]
+    fn landing(&self) -> Option<(f64, f64)> {
+        self.d.landing_world.map(|p| (p[0], p[1]))
+    }
+    /// The landing in the support frame, polar `(r [m], theta [rad])`.
+    #[getter]
+    fn landing_support_polar(&self) -> Option<(f64, f64)> {
+        self.d.landing_support.map(|u| (u.r, u.theta))
+    }
+    /// Step duration tau of eq. 7 [s]; None when balanced or invalid.
+    #[getter]
+    fn step_duration_s(&self) -> Option<f64> {
+        self.d.step_duration_s
+    }
+    /// The instantaneous capture point (eq. 2), world xy [m].
+    #[getter]
+    fn icp(&self) -> (f64, f64) {
+        (self.d.icp_world[0], self.d.icp_world[1])
+    }
+    /// The state x in the support frame (eq. 5): `r_cp_m`, `theta_cp_rad`,
+    /// `r_sw_m`, `theta_sw_rad`.
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = PyDict::new(py);
+        s.set_item("r_cp_m", self.d.state.icp.r)?;
+        s.set_item("theta_cp_rad", self.d.state.icp.theta)?;
+        s.set_item("r_sw_m", self.d.state.swing.r)?;
+        s.set_item("theta_sw_rad", self.d.state.swing.theta)?;
+        Ok(s)
+    }
+    /// Level L(x, u) of the chosen landing (255 = not capturable).
+    #[getter]
+    fn input_level(&self) -> u8 {
+        self.d.input_level
+    }
+    /// The controller's lookup mode.
+    #[getter]
+    fn lookup(&self) -> &'static str {
+        self.ctl.options().lookup.as_str()
+    }
+    /// The controller's candidate refinement.
+    #[getter]
+    fn refine(&self) -> u32 {
+        self.ctl.options().refine
+    }
+    /// Number of candidate landings.
+    #[getter]
+    fn candidates(&self) -> usize {
+        self.ctl.candidates().len()
+    }
+    /// Capture-region sizes: level N -> number of candidate landings of
+    /// level N; None when balanced.
+    #[getter]
+    fn regions<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(r) = self.region() else {
+            return Ok(None);
+        };
+        let out = PyDict::new(py);
+        for (n, count) in convert::region_counts(r) {
+            out.set_item(n, count)?;
+        }
+        Ok(Some(out))
+    }
+    /// The decision as `json.loads(omnicap query --json)` gives it (lists
+    /// for points, string keys in `regions`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        convert::decision_dict(py, &self.ctl, &self.d, self.region())
+    }
+    fn __repr__(&self) -> String {
+        let opt = |v: Option<String>| v.unwrap_or_else(|| "None".into());
+        format!(
+            "Decision(outcome={:?}, steps={}, landing={}, step_duration_s={})",
+            self.outcome(),
+            opt(self.d.steps.map(|n| n.to_string())),
+            opt(self
+                .d
+                .landing_world
+                .map(|p| format!("({}, {})", p[0], p[1]))),
+            opt(self.d.step_duration_s.map(|t| t.to_string()))
+        )
+    }
+}

@@ -1,0 +1,191 @@
+//! `omnicap.conventional_radii` and `omnicap.simulate`: the conventional
+//! analysis (eq. 29) and the push-recovery simulator (paper Fig. 6).
+
+use std::sync::{Arc, OnceLock};
+
+use omnicap_control::{Controller, ControllerOptions, Lookup};
+use omnicap_core::conventional::Conventional;
+use omnicap_core::{Problem, SolveOptions};
+use omnicap_sim::{ConventionalStepper, OmnicapStepper, OneStepStepper, Scenario, StepController};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use serde_json::json;
+
+use crate::config::Config;
+use crate::database::Database;
+use crate::errors::{control_error, core_error, io_error, sim_error};
+
+/// The paper's Fig. 6 timings (Sec. VI-C), reported with the built-in `fig6`
+/// scenario as `omnicap simulate --json` does.
+const PAPER_EXCHANGES_S: [f64; 2] = [0.16, 0.37];
+const PAPER_STEP_DURATIONS_S: [f64; 2] = [0.16, 0.21];
+
+/// A JSON value as the Python object `json.loads` makes of it.
+fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// The conventional capturability analysis of eq. 29 for a constant step
+/// duration `tau_s` [s]: a dict with `tau_s`, `omega0` [1/s],
+/// `foot_radius_m`, `l_max_m` (largest step length), `decay`
+/// (exp(-omega0 tau_s)), `r_0` [m], `radii` (r_1..r_steps [m]) and `r_inf`
+/// [m], as `omnicap conventional --json` prints them.
+#[pyfunction]
+#[pyo3(signature = (config, tau_s, steps=4))]
+pub(crate) fn conventional_radii<'py>(
+    py: Python<'py>,
+    config: &Config,
+    tau_s: f64,
+    steps: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    let problem = Problem::new(&config.inner).map_err(core_error)?;
+    let model = problem.model();
+    let conv = Conventional::new(model, tau_s).map_err(core_error)?;
+    let steps = steps.clamp(1, 1000);
+    let radii: Vec<f64> = (1..=steps).map(|n| conv.radius(n)).collect();
+    to_python(
+        py,
+        &json!({
+            "config": config.inner.name,
+            "tau_s": tau_s,
+            "omega0": model.omega0(),
+            "foot_radius_m": model.foot_radius_m(),
+            "l_max_m": conv.step_length_max_m(),
+            "decay": conv.decay(),
+            "r_0": conv.radius(0),
+            "radii": radii,
+            "r_inf": conv.r_inf(),
+        }),
+    )
+}
+
+/// The preset's database, solved once per process.
+fn preset_database() -> PyResult<Arc<omnicap_io::Database>> {
+    static PRESET: OnceLock<Arc<omnicap_io::Database>> = OnceLock::new();
+    if let Some(db) = PRESET.get() {
+        return Ok(Arc::clone(db));
+    }
+    let config = omnicap_core::Config::nao_paper();
+    let problem = Problem::new(&config).map_err(core_error)?;
+    let basin = omnicap_core::solve(&problem, &SolveOptions::default(), &|_| {}, None)
+        .map_err(core_error)?;
+    let db = Arc::new(omnicap_io::Database::new(config, basin).map_err(io_error)?);
+    Ok(Arc::clone(PRESET.get_or_init(|| db)))
+}
+
+/// A built-in scenario name or a scenario TOML document.
+fn scenario(spec: &str) -> PyResult<Scenario> {
+    if let Some(s) = Scenario::builtin(spec) {
+        return Ok(s);
+    }
+    if !spec.contains('=') {
+        return Err(PyValueError::new_err(format!(
+            "no built-in scenario {spec:?} (built in: {}); pass a name or the text of a scenario TOML file",
+            omnicap_sim::BUILTIN_SCENARIOS.join(", ")
+        )));
+    }
+    Scenario::from_toml(spec).map_err(sim_error)
+}
+
+/// Simulates a push-recovery scenario with a controller in the loop and
+/// returns what `omnicap simulate --json` prints, as a dict (`captured`,
+/// `steps`, `support_exchanges_s`, `step_durations_s`, `landings` [m],
+/// `predicted_steps`, ...).
+///
+/// `scenario`: a built-in name (`"fig6"`, `"fig6-mirrored"`) or the text of
+/// a scenario TOML file. `controller`: `"exact"` or `"nearest-grid"` (omnicap
+/// with that lookup), `"conventional"` (constant step time `tau_s` [s]) or
+/// `"one-step"`. `db`: the database (default: the `nao-paper` preset,
+/// solved once per process). `refine`: omnicap's candidate refinement.
+/// Runs without the GIL.
+#[pyfunction]
+#[pyo3(signature = (scenario="fig6", controller="exact", db=None, refine=1, tau_s=0.32))]
+pub(crate) fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    controller: &str,
+    db: Option<&Database>,
+    refine: i64,
+    tau_s: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut scenario = self::scenario(scenario)?;
+    scenario.sim.record = true;
+    let lookup = match controller {
+        "exact" | "omnicap" => Some(Lookup::Exact),
+        "nearest-grid" => Some(Lookup::NearestGrid),
+        "conventional" | "one-step" => None,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "`controller`: expected \"exact\", \"nearest-grid\", \"conventional\" or \"one-step\", got {other:?}"
+            )));
+        }
+    };
+    let options = crate::convert::controller_options(lookup.unwrap_or_default().as_str(), refine)?;
+    let db_arc = db.map(|d| Arc::clone(&d.inner));
+    let controller = controller.to_string();
+    let report = py.detach(move || -> PyResult<serde_json::Value> {
+        let db = match db_arc {
+            Some(db) => db,
+            None => preset_database()?,
+        };
+        let problem = db.problem().map_err(io_error)?;
+        let model = problem.model().clone();
+        let ctl: Box<dyn StepController> = match controller.as_str() {
+            "conventional" => {
+                Box::new(ConventionalStepper::new(model.clone(), tau_s).map_err(sim_error)?)
+            }
+            "one-step" => Box::new(OneStepStepper::new(model.clone())),
+            _ => Box::new(OmnicapStepper::new(
+                Controller::new(
+                    problem.clone(),
+                    db.basin.levels.clone(),
+                    ControllerOptions {
+                        lookup: lookup.unwrap_or_default(),
+                        ..options
+                    },
+                )
+                .map_err(control_error)?,
+            )),
+        };
+        let r = omnicap_sim::simulate(
+            ctl.as_ref(),
+            &scenario.initial,
+            &scenario.impulses,
+            &scenario.sim,
+        )
+        .map_err(sim_error)?;
+        let paper = (scenario.name == "fig6").then(|| {
+            json!({
+                "support_exchanges_s": PAPER_EXCHANGES_S,
+                "step_durations_s": PAPER_STEP_DURATIONS_S,
+                "predicted_steps": 2,
+            })
+        });
+        Ok(json!({
+            "scenario": scenario.name,
+            "description": scenario.description,
+            "controller": r.controller,
+            "grid": problem.grid().m(),
+            "captured": r.captured,
+            "failure": r.failure,
+            "steps": r.steps,
+            "predicted_steps": r.predicted_steps,
+            "support_exchanges_s": r.support_exchanges_s,
+            "step_durations_s": r.step_durations_s,
+            "landings": r.landings,
+            "landing_feet": r.landing_feet,
+            "plans": r.plans,
+            "replans": r.replans,
+            "capture_time_s": r.capture_time_s,
+            "end_time_s": r.end_time_s,
+            "final_icp": r.final_icp,
+            "final_support": r.final_support,
+            "impulses": scenario.impulses,
+            "initial": scenario.initial,
+            "sim": scenario.sim,
+            "paper": paper,
+        }))
+    })?;
+    to_python(py, &report)
+}

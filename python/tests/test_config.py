@@ -1,0 +1,122 @@
+"""omnicap.Config: preset, TOML, attributes and their validation."""
+
+import pytest
+
+import omnicap
+
+
+def test_preset_attributes_mirror_toml_keys():
+    c = omnicap.Config.preset("nao-paper")
+    assert c.name == "nao-paper"
+    assert c.robot.foot_radius_m == 0.04
+    assert c.robot.com_height_m == 0.3
+    assert c.robot.theta_f_max_deg == 160.0
+    assert c.analysis.grid == 20
+    assert isinstance(c.analysis.grid, int)
+    assert c.analysis.icp_max_m == 0.2
+    assert c.analysis.zero_step == "disk"
+    assert set(dir(c.robot)) >= {"foot_radius_m", "step_length_max_m", "gravity_mps2"}
+    assert set(dir(c.analysis)) == {"icp_max_m", "grid", "zero_step"}
+
+
+def test_unknown_preset():
+    with pytest.raises(ValueError, match="unknown preset.*nao-paper"):
+        omnicap.Config.preset("asimo")
+
+
+def test_attributes_are_settable_and_live():
+    c = omnicap.Config.preset("nao-paper")
+    robot = c.robot
+    robot.foot_radius_m = 0.05
+    assert c.robot.foot_radius_m == 0.05
+    c.analysis.grid = 12
+    c.analysis.zero_step = "capsule"
+    c.robot.theta_f_max_deg = 150  # ints are numbers
+    assert (c.analysis.grid, c.analysis.zero_step, c.robot.theta_f_max_deg) == (12, "capsule", 150.0)
+    c.name = None
+    assert c.name is None
+    text = c.to_toml()
+    assert "foot_radius_m = 0.05" in text and "grid = 12" in text and 'zero_step = "capsule"' in text
+
+
+@pytest.mark.parametrize(
+    "table, key, value, field",
+    [
+        ("robot", "foot_radius_m", -0.01, "robot.foot_radius_m"),
+        ("robot", "com_height_m", float("nan"), "robot.com_height_m"),
+        ("robot", "step_length_min_m", 0.5, "robot.step_length_min_m"),
+        ("robot", "theta_f_min_deg", 190.0, "robot.theta_f_min_deg"),
+        ("robot", "min_step_duration_s", -1.0, "robot.min_step_duration_s"),
+        ("analysis", "grid", 1, "analysis.grid"),
+        ("analysis", "grid", 1000, "analysis.grid"),
+        ("analysis", "grid", -3, "analysis.grid"),
+        ("analysis", "icp_max_m", 0.01, "analysis.icp_max_m"),
+        ("analysis", "zero_step", "square", "analysis.zero_step"),
+    ],
+)
+def test_invalid_value_names_the_field_and_changes_nothing(table, key, value, field):
+    c = omnicap.Config.preset("nao-paper")
+    before = c.to_toml()
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        setattr(getattr(c, table), key, value)
+    assert c.to_toml() == before
+
+
+@pytest.mark.parametrize(
+    "table, key, value",
+    [
+        ("robot", "foot_radius_m", "wide"),
+        ("robot", "foot_radius_m", True),
+        ("analysis", "grid", 10.5),
+        ("analysis", "zero_step", 3),
+    ],
+)
+def test_wrong_type_is_a_type_error(table, key, value):
+    c = omnicap.Config.preset("nao-paper")
+    with pytest.raises(TypeError, match=key):
+        setattr(getattr(c, table), key, value)
+
+
+def test_unknown_key_is_an_attribute_error():
+    c = omnicap.Config.preset("nao-paper")
+    with pytest.raises(AttributeError, match="foot_radius"):
+        c.robot.foot_radius = 0.05
+    with pytest.raises(AttributeError, match="gird"):
+        c.analysis.gird  # noqa: B018
+
+
+def test_toml_round_trip(tmp_path):
+    c = omnicap.Config.preset("nao-paper")
+    c.robot.swing_speed_mps = 1.25
+    assert omnicap.Config.from_toml(c.to_toml()) == c
+    path = tmp_path / "robot.toml"
+    path.write_text(c.to_toml())
+    assert omnicap.Config.load(path) == c
+    assert omnicap.Config.load(str(path)) == c
+    assert omnicap.Config.from_toml(c.to_toml()) != omnicap.Config.preset("nao-paper")
+
+
+def test_copy_is_independent():
+    c = omnicap.Config.preset("nao-paper")
+    d = c.copy()
+    d.analysis.grid = 8
+    assert c.analysis.grid == 20
+
+
+def test_invalid_toml_names_the_key(tmp_path):
+    text = omnicap.Config.preset("nao-paper").to_toml()
+    with pytest.raises(ValueError, match="robot.step_length_min_m"):
+        omnicap.Config.from_toml(text.replace("step_length_min_m = 0.09", "step_length_min_m = 0.5"))
+    with pytest.raises(ValueError, match="foo"):
+        omnicap.Config.from_toml(text.replace("grid = 20", "grid = 20\nfoo = 1"))
+    with pytest.raises(ValueError, match="com_height_m"):
+        omnicap.Config.from_toml(text.replace("com_height_m = 0.3\n", ""))
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace("grid = 20", "grid = 200"))
+    with pytest.raises(ValueError, match=r"bad\.toml.*analysis\.grid"):
+        omnicap.Config.load(path)
+
+
+def test_missing_file_is_file_not_found(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nope.toml"):
+        omnicap.Config.load(tmp_path / "nope.toml")
