@@ -67,6 +67,9 @@ impl Controller {
     /// position `reference` [m] (`swing` and `reference` are required).
     /// Non-finite input gives `outcome == "invalid-input"`.
     #[pyo3(signature = (com, com_vel, support=None, support_pos=None, swing=None, reference=None))]
+    #[pyo3(
+        text_signature = "(self, com, com_vel, support='right', support_pos=(0.0, 0.0), swing=..., reference=...)"
+    )]
     fn decide(
         &self,
         com: &Bound<'_, PyAny>,
@@ -93,6 +96,9 @@ impl Controller {
     /// Balanced and invalid situations evaluate no region: every level is
     /// 255.
     #[pyo3(signature = (com, com_vel, support=None, support_pos=None, swing=None, reference=None))]
+    #[pyo3(
+        text_signature = "(self, com, com_vel, support='right', support_pos=(0.0, 0.0), swing=..., reference=...)"
+    )]
     // The Python signature fixes the arguments.
     #[allow(clippy::type_complexity, clippy::too_many_arguments)]
     fn capture_region<'py>(
@@ -133,6 +139,7 @@ impl Controller {
     /// invalid), `step_duration_s` (`(n,)`, NaN likewise), `icp`
     /// (`(n, 2)`), `input_level` (`uint8`).
     #[pyo3(signature = (com, com_vel, support_pos, swing, reference, support=None))]
+    #[pyo3(text_signature = "(self, com, com_vel, support_pos, swing, reference, support='right')")]
     #[allow(clippy::too_many_arguments)] // the Python signature fixes them
     fn decide_batch<'py>(
         &self,

@@ -1,0 +1,259 @@
+"""Type stubs of the omnicap package (the extension module omnicap._omnicap).
+
+Units are SI and in the names: metres (``_m``), seconds (``_s``), m/s
+(``_mps``), m/s^2 (``_mps2``), degrees only where a name ends in ``_deg``,
+radians otherwise. _Points are ``(x, y)`` in the world frame unless a name
+says "support" (the support frame of model.md section 1: origin at the
+support foot, x forward, y mirrored for left support so that the swing
+foot is on +y).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any, Literal, Optional, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+__all__ = [
+    "AnalysisSection",
+    "Config",
+    "Controller",
+    "Database",
+    "DatabaseChecksumError",
+    "DatabaseCorruptError",
+    "DatabaseError",
+    "DatabaseMismatchError",
+    "DatabaseTooNewError",
+    "DatabaseTooOldError",
+    "DatabaseTruncatedError",
+    "Decision",
+    "NotOmnicapFileError",
+    "RobotSection",
+    "__version__",
+    "conventional_radii",
+    "simulate",
+    "solve",
+]
+
+_Point = Union[tuple[float, float], Sequence[float], npt.NDArray[np.floating[Any]]]
+"""A point or vector (x, y): a tuple, list or 1-D array of two numbers."""
+_Points = Union[npt.ArrayLike, _Point]
+"""An (n, 2) array of points (float64 after conversion), or one (2,) point for every row."""
+_Side = Literal["right", "left"]
+_Lookup = Literal["exact", "nearest-grid"]
+_Outcome = Literal["balanced", "step", "not-capturable", "invalid-input"]
+_PathLike = Union[str, os.PathLike[str]]
+
+@final
+class RobotSection:
+    """The ``[robot]`` table of a Config: a live, validated view."""
+
+    foot_radius_m: float
+    """w: radius of the disk that approximates each foot [m]."""
+    com_height_m: float
+    """z0: constant height of the centre of mass [m]."""
+    gravity_mps2: float
+    """g: gravitational acceleration [m/s^2]."""
+    swing_speed_mps: float
+    """v_max: swing foot speed; step duration tau = dist / v_max + dt_min (eq. 7) [m/s]."""
+    min_step_duration_s: float
+    """dt_min: minimum step duration [s]."""
+    step_length_min_m: float
+    """r_f,min: smallest landing distance from the support foot [m]."""
+    step_length_max_m: float
+    """r_f,max: largest landing distance from the support foot [m]."""
+    theta_f_min_deg: float
+    """theta_f,min: smallest landing direction, counter-clockwise from +x, support frame [deg]."""
+    theta_f_max_deg: float
+    """theta_f,max: largest landing direction [deg]."""
+
+@final
+class AnalysisSection:
+    """The ``[analysis]`` table of a Config: a live, validated view."""
+
+    icp_max_m: float
+    """r_cp,max: largest ICP distance from the support foot in the state domain (eq. 26) [m]."""
+    grid: int
+    """M: grid resolution, intervals per axis (eq. 27); (M+1)^4 states, (M+1)^2 inputs; 2..=127."""
+    zero_step: Literal["disk", "capsule"]
+    """The zero-step set P0: "disk" (eq. 21) or "capsule"."""
+
+@final
+class Config:
+    """Robot and analysis configuration (model.md section 2).
+
+    Attributes mirror the TOML keys and are settable; a value that would
+    make the configuration invalid raises ``ValueError`` naming the field
+    (``TypeError`` for a wrong type) and leaves the configuration unchanged.
+    """
+
+    name: Optional[str]
+    @property
+    def robot(self) -> RobotSection: ...
+    @property
+    def analysis(self) -> AnalysisSection: ...
+    @staticmethod
+    def preset(name: str) -> Config:
+        """A built-in preset (``"nao-paper"``: the paper's Table I, M = 20); ``ValueError`` if unknown."""
+    @staticmethod
+    def from_toml(text: str) -> Config:
+        """Parses and validates TOML text; ``ValueError`` naming the key when invalid."""
+    @staticmethod
+    def load(path: _PathLike) -> Config:
+        """Reads a TOML file; ``OSError`` when unreadable, ``ValueError`` naming file and key when invalid."""
+    def to_toml(self) -> str:
+        """A commented TOML document; ``Config.from_toml(c.to_toml()) == c``."""
+    def copy(self) -> Config: ...
+    def __copy__(self) -> Config: ...
+    def __deepcopy__(self, _memo: Any) -> Config: ...
+    def __eq__(self, value: object, /) -> bool: ...
+
+@final
+class Database:
+    """A solved analysis: configuration and (M+1)^4 level table N(x) (``.ocdb`` file)."""
+
+    @staticmethod
+    def load(path: _PathLike) -> Database:
+        """Reads and checks a file: ``FileNotFoundError``/``OSError``, or a ``DatabaseError`` subclass."""
+    def save(self, path: _PathLike) -> None:
+        """Writes the file (through a temporary file and a rename)."""
+    @property
+    def config(self) -> Config:
+        """The configuration the table was computed for (a copy)."""
+    @property
+    def grid(self) -> int:
+        """M, intervals per axis."""
+    @property
+    def levels(self) -> npt.NDArray[np.uint8]:
+        """N(x) as a new uint8 array of shape (M+1,)*4, axes (r_cp, theta_cp, r_sw, theta_sw); 255 = not capturable."""
+    @property
+    def axes(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """The grid axes (r_cp [m], theta_cp [rad], r_sw [m], theta_sw [rad]), M+1 values each."""
+    @property
+    def basin_sizes(self) -> list[int]:
+        """|P_N| for N = 1, 2, ... up to convergence (cumulative grid-state counts)."""
+    @property
+    def new_states_per_level(self) -> list[int]:
+        """|P_N \\ P_{N-1}| for N = 1, 2, ...."""
+
+def solve(config: Config, threads: Optional[int] = None, progress: bool = False) -> Database:
+    """Solves the basin recursion (Algorithm 1) without the GIL; ``progress`` draws bars on stderr (a terminal)."""
+
+@final
+class Decision:
+    """One controller decision: field for field what ``omnicap query --json`` prints."""
+
+    @property
+    def outcome(self) -> _Outcome: ...
+    @property
+    def capturable(self) -> bool:
+        """True for "step" and "balanced"."""
+    @property
+    def steps(self) -> Optional[int]:
+        """Steps to capture N (0 when balanced); None when not capturable or invalid."""
+    @property
+    def landing(self) -> Optional[tuple[float, float]]:
+        """Landing position of the swing foot, world xy [m]; None when balanced or invalid."""
+    @property
+    def landing_support_polar(self) -> Optional[tuple[float, float]]:
+        """The landing in the support frame, polar (r [m], theta [rad])."""
+    @property
+    def step_duration_s(self) -> Optional[float]:
+        """Step duration tau of eq. 7 [s]."""
+    @property
+    def icp(self) -> tuple[float, float]:
+        """The instantaneous capture point com + com_vel / omega0 (eq. 2), world xy [m]."""
+    @property
+    def state(self) -> dict[str, float]:
+        """The state x (eq. 5): r_cp_m, theta_cp_rad, r_sw_m, theta_sw_rad."""
+    @property
+    def input_level(self) -> int:
+        """L(x, u) of the chosen landing (255 = not capturable)."""
+    @property
+    def lookup(self) -> _Lookup: ...
+    @property
+    def refine(self) -> int: ...
+    @property
+    def candidates(self) -> int:
+        """Number of candidate landing positions."""
+    @property
+    def regions(self) -> Optional[dict[int, int]]:
+        """Capture-region sizes: level N -> number of candidates; None when balanced."""
+    def to_dict(self) -> dict[str, Any]:
+        """The object ``json.loads(omnicap query --json)`` gives (lists for points, str keys in regions)."""
+
+@final
+class Controller:
+    """The online fall-avoidance controller (paper Sec. V, model.md section 7)."""
+
+    def __new__(cls, db: Database, lookup: _Lookup = "exact", refine: int = 1) -> Controller:
+        """``lookup``: true state or nearest grid state (eq. 28); ``refine``: 1..=16 candidate refinement."""
+    @property
+    def lookup(self) -> _Lookup: ...
+    @property
+    def refine(self) -> int: ...
+    @property
+    def candidates(self) -> int: ...
+    def decide(
+        self,
+        com: _Point,
+        com_vel: _Point,
+        support: _Side = "right",
+        support_pos: _Point = (0.0, 0.0),
+        swing: _Point = ...,
+        reference: _Point = ...,
+    ) -> Decision:
+        """Decides the next step. World frame: com [m], com_vel [m/s], support_pos,
+        swing, reference [m]; ``swing`` and ``reference`` are required.
+        Non-finite input gives ``outcome == "invalid-input"``."""
+    def decide_batch(
+        self,
+        com: _Points,
+        com_vel: _Points,
+        support_pos: _Points,
+        swing: _Points,
+        reference: _Points,
+        support: Union[_Side, Sequence[str], npt.NDArray[Any]] = "right",
+    ) -> dict[str, npt.NDArray[Any]]:
+        """``decide`` for n rows in parallel without the GIL. Returns ``steps`` (int16, -1 when not
+        capturable), ``capturable`` (bool), ``landing`` ((n, 2) float64 [m], NaN when none),
+        ``step_duration_s`` ((n,) [s], NaN when none), ``icp`` ((n, 2) [m]), ``input_level`` (uint8)."""
+    def capture_region(
+        self,
+        com: _Point,
+        com_vel: _Point,
+        support: _Side = "right",
+        support_pos: _Point = (0.0, 0.0),
+        swing: _Point = ...,
+        reference: _Point = ...,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.uint8]]:
+        """Candidate landings (world xy [m], (k, 2)) and their levels L(x, u) ((k,), 255 = not
+        capturable; all 255 when balanced or invalid), for plotting."""
+
+def conventional_radii(config: Config, tau_s: float, steps: int = 4) -> dict[str, Any]:
+    """Eq. 29 for constant step duration tau_s [s]: r_0, radii r_1..r_steps, r_inf [m], decay, omega0 [1/s]."""
+
+def simulate(
+    scenario: str = "fig6",
+    controller: Literal["exact", "nearest-grid", "conventional", "one-step"] = "exact",
+    db: Optional[Database] = None,
+    refine: int = 1,
+    tau_s: float = 0.32,
+) -> dict[str, Any]:
+    """Push-recovery simulation (paper Fig. 6): what ``omnicap simulate --json`` prints.
+    ``scenario``: a built-in name or scenario TOML text; ``db`` defaults to the nao-paper preset."""
+
+class DatabaseError(Exception):
+    """A database file could not be read (base class)."""
+
+class NotOmnicapFileError(DatabaseError): ...
+class DatabaseTooOldError(DatabaseError): ...
+class DatabaseTooNewError(DatabaseError): ...
+class DatabaseTruncatedError(DatabaseError): ...
+class DatabaseChecksumError(DatabaseError): ...
+class DatabaseCorruptError(DatabaseError): ...
+class DatabaseMismatchError(DatabaseError): ...

@@ -1,0 +1,24 @@
+"""The package ships its type stubs and marker, and they cover the API."""
+
+import ast
+from pathlib import Path
+
+import omnicap
+
+
+def test_stubs_and_py_typed_are_installed():
+    pkg = Path(omnicap.__file__).parent
+    assert (pkg / "py.typed").is_file()
+    stub = ast.parse((pkg / "__init__.pyi").read_text())
+    defined = {n.name for n in stub.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    defined |= {t.id for n in stub.body if isinstance(n, ast.AnnAssign) for t in [n.target]}
+    missing = set(omnicap.__all__) - defined - {"__version__"}
+    assert not missing, f"not in __init__.pyi: {missing}"
+    for name in omnicap.__all__:
+        assert hasattr(omnicap, name)
+
+
+def test_docstrings_carry_units():
+    assert "[m/s]" in omnicap.Controller.decide.__doc__
+    assert "[s]" in omnicap.Decision.step_duration_s.__doc__
+    assert "metres and radians" in omnicap.Database.axes.__doc__ or "[rad]" in omnicap.Database.axes.__doc__
