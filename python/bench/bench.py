@@ -1,8 +1,10 @@
 """Speed targets of the Python package (issue 8), medians of 5 runs.
 
 1. ``Controller.decide`` from Python costs at most 3 us more than the Rust
-   ``Controller::decide`` call: both decide the same random situations,
-   one thread; the overhead is the difference of the per-call medians.
+   ``Controller::decide`` call: both decide the same random situations on
+   one thread, timed alternately in chunks of 500 so that both see the same
+   machine load; the overhead is the median over the runs of the per-call
+   difference.
 2. ``Controller.decide_batch`` of 100,000 random situations takes under
    0.5 s (on two cores).
 
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import statistics
 import sys
 import time
@@ -60,8 +63,12 @@ def random_situations(config: omnicap.Config, n: int, seed: int = 1) -> dict:
     }
 
 
-def per_call_python_us(ctl: omnicap.Controller, s: dict) -> float:
-    """Mean cost of one ``ctl.decide`` call with tuple arguments, us."""
+def per_call_us(ctl: omnicap.Controller, s: dict, chunk: int = 500) -> tuple[float, float]:
+    """Mean cost of one ``ctl.decide`` call from Python (tuple arguments)
+    and of one Rust ``Controller::decide`` on the same rows, us. The two
+    are timed alternately on chunks of ``chunk`` rows, so that both see the
+    same machine load."""
+    n = len(s["com"])
     rows = [
         (tuple(a), tuple(b), str(side), tuple(c), tuple(d), tuple(e))
         for a, b, side, c, d, e in zip(
@@ -69,18 +76,18 @@ def per_call_python_us(ctl: omnicap.Controller, s: dict) -> float:
         )
     ]
     decide = ctl.decide
-    start = time.perf_counter()
-    for com, vel, side, pos, sw, ref in rows:
-        decide(com, vel, side, pos, swing=sw, reference=ref)
-    return (time.perf_counter() - start) / len(rows) * 1e6
-
-
-def per_call_rust_us(ctl: omnicap.Controller, s: dict) -> float:
-    """Mean cost of one Rust ``Controller::decide`` on the same rows, us."""
-    secs = ctl._rust_decide_seconds(
-        s["com"], s["com_vel"], s["support_pos"], s["swing"], s["reference"], s["support"]
-    )
-    return secs / len(s["com"]) * 1e6
+    py_s = rust_s = 0.0
+    for lo in range(0, n, chunk):
+        hi = min(lo + chunk, n)
+        rust_s += ctl._rust_decide_seconds(
+            s["com"][lo:hi], s["com_vel"][lo:hi], s["support_pos"][lo:hi], s["swing"][lo:hi],
+            s["reference"][lo:hi], s["support"][lo:hi],
+        )
+        start = time.perf_counter()
+        for com, vel, side, pos, sw, ref in rows[lo:hi]:
+            decide(com, vel, side, pos, swing=sw, reference=ref)
+        py_s += time.perf_counter() - start
+    return py_s / n * 1e6, rust_s / n * 1e6
 
 
 def batch_s(ctl: omnicap.Controller, s: dict) -> float:
@@ -104,14 +111,17 @@ def main() -> int:
     ctl = omnicap.Controller(db)
     single = random_situations(db.config, args.samples, seed=1)
     batch = random_situations(db.config, args.batch, seed=2)
-    per_call_python_us(ctl, random_situations(db.config, 1000, seed=3))  # warm-up
+    per_call_us(ctl, random_situations(db.config, 1000, seed=3))  # warm-up
     py_us, rust_us, batch_times = [], [], []
     for _ in range(args.runs):
-        rust_us.append(per_call_rust_us(ctl, single))
-        py_us.append(per_call_python_us(ctl, single))
+        p, r = per_call_us(ctl, single)
+        py_us.append(p)
+        rust_us.append(r)
         batch_times.append(batch_s(ctl, batch))
     report = {
         "runs": args.runs,
+        "load_average_1min": os.getloadavg()[0],
+        "cpus": os.cpu_count(),
         "grid": db.grid,
         "decide": {
             "samples": args.samples,
