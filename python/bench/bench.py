@@ -27,6 +27,7 @@ import os
 import statistics
 import sys
 import time
+from typing import Any
 
 import numpy as np
 
@@ -69,7 +70,7 @@ def per_call_us(ctl: omnicap.Controller, s: dict, chunk: int = 500) -> tuple[flo
     are timed alternately on chunks of ``chunk`` rows, so that both see the
     same machine load."""
     n = len(s["com"])
-    rows = [
+    rows: list[tuple[Any, ...]] = [
         (tuple(a), tuple(b), str(side), tuple(c), tuple(d), tuple(e))
         for a, b, side, c, d, e in zip(
             s["com"], s["com_vel"], s["support"], s["support_pos"], s["swing"], s["reference"]

@@ -234,6 +234,18 @@ class Controller:
         """Candidate landings (world xy [m], (k, 2)) and their levels L(x, u) ((k,), 255 = not
         capturable; all 255 when balanced or invalid), for plotting."""
 
+    def _rust_decide_seconds(
+        self,
+        com: _Points,
+        com_vel: _Points,
+        support_pos: _Points,
+        swing: _Points,
+        reference: _Points,
+        support: Union[_Side, Sequence[str], npt.NDArray[Any]] = "right",
+        repeats: int = 1,
+    ) -> float:
+        """Benchmark support, not API: seconds one thread spends in the Rust decide for these rows."""
+
 def conventional_radii(config: Config, tau_s: float, steps: int = 4) -> dict[str, Any]:
     """Eq. 29 for constant step duration tau_s [s]: r_0, radii r_1..r_steps, r_inf [m], decay, omega0 [1/s]."""
 

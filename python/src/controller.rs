@@ -168,6 +168,9 @@ impl Controller {
     /// `Controller::decide` for the rows of a `decide_batch` input, called
     /// `repeats` times in a row per row (GIL released).
     #[pyo3(signature = (com, com_vel, support_pos, swing, reference, support=None, repeats=1))]
+    #[pyo3(
+        text_signature = "(self, com, com_vel, support_pos, swing, reference, support='right', repeats=1)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn _rust_decide_seconds(
         &self,
