@@ -3,7 +3,8 @@
 
 use pyo3::create_exception;
 use pyo3::exceptions::{
-    PyException, PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError,
+    PyException, PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError,
+    PyValueError,
 };
 use pyo3::prelude::*;
 
@@ -106,6 +107,12 @@ pub(crate) fn io_error(e: omnicap_io::IoError) -> PyErr {
         E::Checksum { .. } => DatabaseChecksumError::new_err(msg),
         E::Corrupt(_) => DatabaseCorruptError::new_err(msg),
         E::Mismatch(_) => DatabaseMismatchError::new_err(msg),
+        E::NotRegular { kind, .. } if *kind == "a directory" => {
+            PyIsADirectoryError::new_err(msg)
+        }
+        E::NotRegular { .. } => PyOSError::new_err(msg),
+        // The magic matched but the file is longer than any valid database.
+        E::TooLarge { .. } => DatabaseCorruptError::new_err(msg),
     }
 }
 

@@ -174,5 +174,5 @@ def test_errors_are_distinct_classes():
 def test_file_errors_are_os_errors(tmp_path):
     with pytest.raises(FileNotFoundError, match="missing.ocdb"):
         omnicap.Database.load(tmp_path / "missing.ocdb")
-    with pytest.raises(OSError):
+    with pytest.raises(IsADirectoryError, match="not a regular file"):
         omnicap.Database.load(tmp_path)  # a directory

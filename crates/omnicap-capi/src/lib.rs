@@ -371,6 +371,9 @@ fn status_of_io_error(e: &IoError) -> omnicap_status {
         IoError::Checksum { .. } => OMNICAP_DATABASE_CHECKSUM,
         IoError::Corrupt(_) => OMNICAP_DATABASE_CORRUPT,
         IoError::Mismatch(_) => OMNICAP_DATABASE_MISMATCH,
+        IoError::NotRegular { .. } => OMNICAP_FILE_ERROR,
+        // The magic matched but the file is longer than any valid database.
+        IoError::TooLarge { .. } => OMNICAP_DATABASE_CORRUPT,
     }
 }
 

@@ -318,6 +318,17 @@ fn each_database_error_kind_has_its_status() {
     let message = last_error();
     assert_eq!(message.matches("no-such-file").count(), 1, "{message}");
 
+    // A directory is not a regular file: a file error, not a database one.
+    let dir = std::env::temp_dir();
+    // SAFETY: valid path and out.
+    let status = unsafe { omnicap_database_load(c_path(&dir).as_ptr(), &mut db) };
+    assert_eq!(status, OMNICAP_FILE_ERROR);
+    assert!(
+        last_error().contains("not a regular file"),
+        "{}",
+        last_error()
+    );
+
     let (status, message) = load_status(b"PK\x03\x04 a zip file, not ours", "magic");
     assert_eq!(status, OMNICAP_NOT_A_DATABASE, "{message}");
     assert!(
