@@ -9,7 +9,9 @@
 //! * [`cases`]: the three Fig. 4 states, found in the solved basin by
 //!   documented criteria rather than picked by hand;
 //! * [`compare()`]: how often each method's claim "N steps suffice" holds
-//!   when the steps it implies are rolled forward with the exact step map.
+//!   when the steps it implies are rolled forward with the exact step map;
+//! * [`report`]: the typed report of `omnicap figures` (`report.json`) and
+//!   its Markdown ([`FiguresReport::to_markdown`]).
 //!
 //! Everything is deterministic (integer tallies, fixed orders), whatever the
 //! number of threads.
@@ -30,6 +32,7 @@
 pub mod cases;
 pub mod compare;
 pub mod plan;
+pub mod report;
 
 pub use cases::{Fig4Case, fig4_cases, fig4_search, region_sizes};
 pub use compare::{
@@ -38,3 +41,7 @@ pub use compare::{
     population_states,
 };
 pub use plan::{ConventionalPlan, conventional_plan, nearest_admissible};
+pub use report::{
+    BasinMap, Fig4Row, Fig5Row, FiguresReport, LevelCounts, OffGrid, OffGridLookup, PolarPoint,
+    PredictionSummary, PushFailure, PushOutcome, Skipped, StatePoint, TimedComparison,
+};
