@@ -247,8 +247,9 @@ pub struct Skipped {
 /// Everything `omnicap figures` reports.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FiguresReport {
-    /// Configuration name.
-    pub config: String,
+    /// Configuration name (`None` for an unnamed configuration, written
+    /// `robot` in the markdown).
+    pub config: Option<String>,
     /// Grid resolution M.
     pub grid: u32,
     /// The zero-step set P0.
@@ -302,7 +303,10 @@ impl FiguresReport {
         s.push_str(&format!(
             "Configuration `{}`, M = {}, zero-step set `{}`; {} capturable grid states. \
              Regenerate with `omnicap figures --out DIR`.\n\n",
-            self.config, self.grid, self.zero_step, self.capturable_states
+            self.config.as_deref().unwrap_or("robot"),
+            self.grid,
+            self.zero_step,
+            self.capturable_states
         ));
         s.push_str("## Fig. 4: capture regions of three states\n\n");
         s.push_str(
@@ -479,7 +483,7 @@ mod tests {
             failed_no_landing: 1,
         };
         FiguresReport {
-            config: "robot-x".into(),
+            config: Some("robot-x".into()),
             grid: 6,
             zero_step: "disk".into(),
             capturable_states: 123,
@@ -639,7 +643,9 @@ On this basin (M = 6) no grid state meets some of the case criteria, so these fi
         r.basin = None;
         r.comparison.comparison.methods.clear();
         r.skipped.clear();
+        r.config = None;
         let md = r.to_markdown();
+        assert!(md.contains("Configuration `robot`, M = 6,"));
         assert!(md.contains(
             "|---|---:|---:|---:|---:|---:|---:|---|---:|---|---:|\n(not drawn: see *Skipped* below)\n"
         ));

@@ -1,0 +1,300 @@
+//! The clap arguments of `omnicap conventional`, `plot`, `compare` and
+//! `figures`, with their value parsers.
+
+use std::f64::consts::TAU;
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use clap::{Args, Subcommand};
+use omnicap_control::{Side, SupportFrame};
+use omnicap_core::{Model, Polar, State};
+use omnicap_plot::Size;
+use omnicap_study::{CompareOptions, PAPER_TAU_S, Population, Reference};
+
+use crate::query::{DbArgs, parse_xy};
+use crate::robot::RobotArgs;
+
+/// Default ICP of `plot conventional` (Case 1 of `omnicap figures` at M = 20), m, deg.
+const DEFAULT_ICP: &str = "0.064,72";
+/// Default swing foot of `plot conventional`, m, deg.
+const DEFAULT_SWING: &str = "0.09,69";
+
+/// Parses `R,THETA_DEG` into a polar point (theta in radians).
+pub(super) fn parse_polar_deg(s: &str) -> Result<Polar, String> {
+    let [r, t] = parse_xy(s).map_err(|e| e.replace("X,Y", "R,THETA_DEG"))?;
+    if r < 0.0 {
+        return Err(format!("the radius must be >= 0, got {r}"));
+    }
+    Ok(Polar::new(r, t.to_radians()))
+}
+
+/// Parses `R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG` into a state.
+pub(super) fn parse_state(s: &str) -> Result<State, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [a, b, c, d] = parts.as_slice() else {
+        return Err(format!(
+            "expected R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG (four numbers), got {s:?}"
+        ));
+    };
+    let num = |t: &str| -> Result<f64, String> {
+        let v = t.parse::<f64>().map_err(|e| format!("{t:?}: {e}"))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{t:?} is not finite"))
+        }
+    };
+    let (r_cp, t_cp, r_sw, t_sw) = (num(a)?, num(b)?, num(c)?, num(d)?);
+    if r_cp < 0.0 || r_sw < 0.0 {
+        return Err("radii must be >= 0".into());
+    }
+    Ok(State::new(
+        r_cp,
+        t_cp.to_radians().rem_euclid(TAU),
+        r_sw,
+        t_sw.to_radians(),
+    ))
+}
+
+/// Parses `WxH` into a figure size.
+pub(super) fn parse_size(s: &str) -> Result<Size, String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT, e.g. 960x720, got {s:?}"))?;
+    let px = |t: &str| t.trim().parse::<u32>().map_err(|e| format!("{t:?}: {e}"));
+    let size = Size::new(px(w)?, px(h)?);
+    size.validate().map_err(|e| e.to_string())?;
+    Ok(size)
+}
+
+/// `omnicap conventional` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct ConventionalArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// The constant step duration tau_s [s] (the paper: 0.1, 0.32, 0.52).
+    #[arg(long, value_name = "T")]
+    pub tau_s: f64,
+    /// Number of radii r_1..r_K to report.
+    #[arg(long, default_value_t = 4, value_name = "K")]
+    pub steps: u32,
+    /// A current ICP R,THETA_DEG in the support frame [m, deg]: also report
+    /// its touchdown point, the nearest admissible landing and the regions.
+    #[arg(long, value_name = "R,THETA_DEG", value_parser = parse_polar_deg, allow_hyphen_values = true)]
+    pub icp: Option<Polar>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The figures: `omnicap plot <what>`.
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// The N-step capture regions of one state (paper Fig. 4).
+    Region(PlotRegionArgs),
+    /// The conventional regions for one constant step time (paper Fig. 5).
+    Conventional(PlotConventionalArgs),
+    /// The stored level over (r_cp, theta_cp) at one swing foot position.
+    Basin(PlotBasinArgs),
+}
+
+/// Output options every figure takes.
+#[derive(Debug, Clone, Args)]
+pub struct FigureOut {
+    /// Output file; the extension (.png or .svg) picks the format.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Image size WIDTHxHEIGHT [px].
+    #[arg(long, default_value = "960x720", value_parser = parse_size)]
+    pub size: Size,
+    /// Print one JSON object on stdout (what was drawn).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A world-frame situation as `omnicap query` takes it (all optional here:
+/// give either these or `--state`).
+#[derive(Debug, Clone, Args)]
+pub struct WorldStateArgs {
+    /// CoM position X,Y in world coordinates [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub com: Option<[f64; 2]>,
+    /// CoM velocity VX,VY [m/s].
+    #[arg(long, value_name = "VX,VY", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub com_vel: Option<[f64; 2]>,
+    /// Support foot.
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(["right", "left"]))]
+    pub support: Option<String>,
+    /// Support foot centre X,Y [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub support_pos: Option<[f64; 2]>,
+    /// Swing foot position X,Y [m].
+    #[arg(long, value_name = "X,Y", value_parser = parse_xy, allow_hyphen_values = true)]
+    pub swing: Option<[f64; 2]>,
+}
+
+impl WorldStateArgs {
+    pub(super) fn any(&self) -> bool {
+        self.com.is_some()
+            || self.com_vel.is_some()
+            || self.support.is_some()
+            || self.support_pos.is_some()
+            || self.swing.is_some()
+    }
+
+    /// The support-frame state of the situation (eq. 2 and model.md section 1).
+    pub(super) fn state(&self, model: &Model) -> Result<State> {
+        let (Some(com), Some(vel), Some(side), Some(support), Some(swing)) = (
+            self.com,
+            self.com_vel,
+            self.support.as_deref(),
+            self.support_pos,
+            self.swing,
+        ) else {
+            bail!(
+                "a world-frame situation needs all of --com, --com-vel, --support, --support-pos and --swing"
+            );
+        };
+        let side: Side = side.parse().map_err(anyhow::Error::msg)?;
+        let frame = SupportFrame {
+            origin_world: support,
+            side,
+        };
+        let omega0 = model.omega0();
+        let icp = frame.support_from_world([com[0] + vel[0] / omega0, com[1] + vel[1] / omega0]);
+        let sw = frame.support_from_world(swing);
+        Ok(State {
+            icp: Polar::from_xy(icp[0], icp[1]),
+            swing: Polar::from_xy(sw[0], sw[1]),
+        })
+    }
+}
+
+/// `omnicap plot region` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct PlotRegionArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The state in the support frame: R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG [m, deg, m, deg].
+    #[arg(long, value_name = "R_CP,THETA_CP,R_SW,THETA_SW", value_parser = parse_state, allow_hyphen_values = true)]
+    pub state: Option<State>,
+    #[command(flatten)]
+    pub world: WorldStateArgs,
+    /// Draw the candidates of the input grid refined this many times per axis.
+    #[arg(long, default_value_t = 1)]
+    pub refine: u32,
+    /// Title (default: the state).
+    #[arg(long)]
+    pub title: Option<String>,
+    #[command(flatten)]
+    pub out: FigureOut,
+}
+
+/// `omnicap plot conventional` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct PlotConventionalArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// The constant step duration tau_s [s].
+    #[arg(long, value_name = "T")]
+    pub tau_s: f64,
+    /// Number of nested regions N = 1..K.
+    #[arg(long, default_value_t = 4, value_name = "K")]
+    pub steps: u32,
+    /// The current ICP R,THETA_DEG [m, deg].
+    #[arg(long, value_name = "R,THETA_DEG", default_value = DEFAULT_ICP, value_parser = parse_polar_deg, allow_hyphen_values = true)]
+    pub icp: Polar,
+    /// The swing foot R,THETA_DEG [m, deg] (drawn only: the method ignores it).
+    #[arg(long, value_name = "R,THETA_DEG", default_value = DEFAULT_SWING, value_parser = parse_polar_deg, allow_hyphen_values = true)]
+    pub swing: Polar,
+    /// Title (default: the step time).
+    #[arg(long)]
+    pub title: Option<String>,
+    #[command(flatten)]
+    pub out: FigureOut,
+}
+
+/// `omnicap plot basin` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct PlotBasinArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// Swing foot R_SW,THETA_SW_DEG [m, deg]; the nearest swing grid point is
+    /// used (default: the middle of the fan).
+    #[arg(long, value_name = "R,THETA_DEG", value_parser = parse_polar_deg, allow_hyphen_values = true)]
+    pub swing: Option<Polar>,
+    /// Title (default: the swing foot).
+    #[arg(long)]
+    pub title: Option<String>,
+    #[command(flatten)]
+    pub out: FigureOut,
+}
+
+/// Comparison settings shared by `compare` and `figures`.
+#[derive(Debug, Clone, Args)]
+pub struct StudyArgs {
+    /// Constant step times of the conventional method [s], comma separated.
+    #[arg(long = "compare-tau-s", value_delimiter = ',', default_values_t = PAPER_TAU_S.to_vec(), value_name = "T,...")]
+    pub tau_s: Vec<f64>,
+    /// Start states: `basin` (grid states with a finite level) or `domain` (all).
+    #[arg(long, default_value = "basin", value_parser = parse_population)]
+    pub population: Population,
+    /// omnicap's reference landing at every step: `icp` or `swing`.
+    #[arg(long, default_value = "icp", value_parser = parse_reference)]
+    pub reference: Reference,
+    /// omnicap's candidate refinement.
+    #[arg(long = "compare-refine", default_value_t = 1)]
+    pub refine: u32,
+    /// Worker threads (default: all cores; results do not depend on it).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+fn parse_population(s: &str) -> Result<Population, String> {
+    s.parse()
+}
+fn parse_reference(s: &str) -> Result<Reference, String> {
+    s.parse()
+}
+
+impl StudyArgs {
+    pub(super) fn options(&self) -> CompareOptions {
+        CompareOptions {
+            tau_s: self.tau_s.clone(),
+            population: self.population,
+            reference: self.reference,
+            refine: self.refine,
+            threads: self.threads,
+        }
+    }
+}
+
+/// `omnicap compare` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `omnicap figures` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct FiguresArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Image size WIDTHxHEIGHT [px].
+    #[arg(long, default_value = "960x720", value_parser = parse_size)]
+    pub size: Size,
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Print one JSON object on stdout (the report).
+    #[arg(long)]
+    pub json: bool,
+}

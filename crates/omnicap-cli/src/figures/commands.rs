@@ -1,0 +1,619 @@
+//! The command bodies: `omnicap conventional`, `plot region|conventional|basin`,
+//! `compare` and `figures` (which draws the figures and hands the results
+//! to [`super::report`]).
+
+use std::collections::BTreeMap;
+use std::f64::consts::TAU;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use omnicap_core::conventional::Conventional;
+use omnicap_core::{Polar, Problem, State, UNCAPTURABLE};
+use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size, TAU_S};
+use omnicap_study::{
+    Comparison, FiguresReport, PAPER_TAU_S, PolarPoint, Skipped, StatePoint, TimedComparison,
+    conventional_plan,
+};
+use serde_json::{Value, json};
+
+use super::args::{
+    CompareArgs, ConventionalArgs, FiguresArgs, PlotBasinArgs, PlotCommand, PlotConventionalArgs,
+    PlotRegionArgs, StudyArgs,
+};
+use super::report;
+
+// ---------------------------------------------------------------------------
+// helpers
+
+fn polar_json(p: Polar) -> Value {
+    json!(PolarPoint::from(p))
+}
+
+fn state_json(x: &State) -> Value {
+    json!(StatePoint::from(x))
+}
+
+fn counts_json(m: &BTreeMap<u32, u32>) -> Value {
+    let map: serde_json::Map<String, Value> =
+        m.iter().map(|(n, c)| (n.to_string(), json!(c))).collect();
+    Value::Object(map)
+}
+
+/// Region sizes of the conventional method over U_grid (admissible by
+/// construction): level -> count, finite levels only.
+pub(super) fn conventional_region_sizes(
+    problem: &Problem,
+    conv: &Conventional,
+    icp: Polar,
+) -> BTreeMap<u32, u32> {
+    let grid = problem.grid();
+    let mut out = BTreeMap::new();
+    for j in 0..grid.input_count() {
+        if let Some(n) = conv.region_level(icp, grid.input(j)) {
+            *out.entry(n).or_insert(0) += 1;
+        }
+    }
+    out
+}
+
+pub(super) enum Drawing {
+    Region(RegionFigure),
+    Conventional(ConventionalFigure),
+    Basin(BasinFigure),
+}
+
+impl Drawing {
+    fn svg(&self, size: Size) -> Result<String> {
+        Ok(match self {
+            Drawing::Region(f) => f.to_svg(size)?,
+            Drawing::Conventional(f) => f.to_svg(size)?,
+            Drawing::Basin(f) => f.to_svg(size)?,
+        })
+    }
+    fn png(&self, size: Size) -> Result<Vec<u8>> {
+        Ok(match self {
+            Drawing::Region(f) => f.to_png(size)?,
+            Drawing::Conventional(f) => f.to_png(size)?,
+            Drawing::Basin(f) => f.to_png(size)?,
+        })
+    }
+
+    /// Writes the figure in the format the extension of `path` names.
+    pub(super) fn write(&self, path: &Path, size: Size) -> Result<()> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let bytes = match ext.as_deref() {
+            Some("svg") => self.svg(size)?.into_bytes(),
+            Some("png") => self.png(size)?,
+            _ => bail!(
+                "{}: the output file must end in .png or .svg",
+                path.display()
+            ),
+        };
+        std::fs::write(path, bytes).with_context(|| format!("writing {}", path.display()))
+    }
+
+    /// Writes `<stem>.png` and `<stem>.svg` into `dir`; returns the file names.
+    fn write_both(&self, dir: &Path, stem: &str, size: Size) -> Result<Vec<String>> {
+        let mut names = Vec::new();
+        for ext in ["png", "svg"] {
+            let name = format!("{stem}.{ext}");
+            self.write(&dir.join(&name), size)?;
+            names.push(name);
+        }
+        Ok(names)
+    }
+}
+
+fn region_figure(
+    problem: &Problem,
+    levels: &[u8],
+    x: &State,
+    refine: u32,
+    title: String,
+) -> Result<RegionFigure> {
+    let mut fig = RegionFigure::from_table(problem, levels, x, title)?;
+    if refine > 1 {
+        anyhow::ensure!(refine <= 16, "--refine must lie in 1..=16, got {refine}");
+        let cands = omnicap_core::candidates(problem, refine);
+        fig.inputs = problem.capture_regions(levels, x, &cands);
+    }
+    Ok(fig)
+}
+
+fn region_counts(fig: &RegionFigure) -> BTreeMap<u32, u32> {
+    let mut m = BTreeMap::new();
+    for &(_, l) in &fig.inputs {
+        if l != UNCAPTURABLE && l != 0 {
+            *m.entry(u32::from(l)).or_insert(0) += 1;
+        }
+    }
+    m
+}
+
+fn state_label(x: &State) -> String {
+    format!(
+        "ICP ({:.3} m, {:.0}\u{b0}), swing foot ({:.4} m, {:.0}\u{b0})",
+        x.icp.r,
+        x.icp.theta.to_degrees(),
+        x.swing.r,
+        x.swing.theta.to_degrees()
+    )
+}
+
+fn progress_bar(total: u64, quiet: bool, prefix: &str) -> ProgressBar {
+    let pb = ProgressBar::with_draw_target(
+        Some(total),
+        if quiet {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        },
+    );
+    pb.set_style(
+        ProgressStyle::with_template("{prefix:>9} [{bar:32}] {pos:>7}/{len} states ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb.set_prefix(prefix.to_string());
+    pb
+}
+
+fn run_compare(
+    problem: &Problem,
+    levels: &[u8],
+    study: &StudyArgs,
+    quiet: bool,
+) -> Result<(Comparison, f64)> {
+    let options = study.options();
+    let total = omnicap_study::population_states(problem, levels, options.population).len() as u64;
+    let pb = progress_bar(total, quiet, "compare");
+    let start = Instant::now();
+    let c = omnicap_study::compare(problem, levels, &options, &|done, _| pb.set_position(done))?;
+    pb.finish_and_clear();
+    Ok((c, start.elapsed().as_secs_f64()))
+}
+
+// ---------------------------------------------------------------------------
+// commands
+
+/// `omnicap conventional`.
+pub fn conventional(args: &ConventionalArgs) -> Result<()> {
+    let config = args.robot.config()?;
+    let problem = Problem::new(&config)?;
+    let model = problem.model();
+    let conv = Conventional::new(model, args.tau_s)?;
+    let steps = args.steps.clamp(1, 1000);
+    let radii: Vec<f64> = (1..=steps).map(|n| conv.radius(n)).collect();
+    let mut report = json!({
+        "config": config.name,
+        "tau_s": args.tau_s,
+        "omega0": model.omega0(),
+        "foot_radius_m": model.foot_radius_m(),
+        "l_max_m": conv.step_length_max_m(),
+        "decay": conv.decay(),
+        "r_0": conv.radius(0),
+        "radii": radii,
+        "r_inf": conv.r_inf(),
+    });
+    let icp_part = args.icp.map(|icp| {
+        let x = State {
+            icp,
+            swing: Polar::new(f64::NAN, f64::NAN),
+        };
+        let plan = conventional_plan(&conv, &x);
+        let sizes = conventional_region_sizes(&problem, &conv, icp);
+        (plan, sizes, icp)
+    });
+    if let Some((plan, sizes, icp)) = &icp_part {
+        report["icp"] = polar_json(*icp);
+        report["icp_at_touchdown"] = polar_json(plan.icp_at_touchdown);
+        report["nearest_admissible_landing"] = polar_json(plan.landing);
+        report["landing_distance_m"] = json!(plan.distance_m);
+        report["claimed_steps"] = json!(plan.claim);
+        report["region_sizes"] = counts_json(sizes);
+        report["region_inputs"] = json!(problem.grid().input_count());
+    }
+    if args.json {
+        return crate::print_json(&report);
+    }
+    println!(
+        "conventional analysis (eq. 29), tau_s = {} s, l_max = {} m, w = {} m",
+        args.tau_s,
+        conv.step_length_max_m(),
+        model.foot_radius_m()
+    );
+    for (k, r) in radii.iter().enumerate() {
+        println!("  r_{} = {r:.4} m", k + 1);
+    }
+    println!("  r_inf = {:.4} m", conv.r_inf());
+    if let Some((plan, sizes, icp)) = icp_part {
+        let [x, y] = plan.icp_at_touchdown.to_xy();
+        println!(
+            "ICP ({:.4} m, {:.1} deg) -> at touchdown ({:.4} m, {:.1} deg) = ({x:.4}, {y:.4}) m",
+            icp.r,
+            icp.theta.to_degrees(),
+            plan.icp_at_touchdown.r,
+            plan.icp_at_touchdown.theta.to_degrees()
+        );
+        let [lx, ly] = plan.landing.to_xy();
+        match plan.claim {
+            Some(n) => println!(
+                "claims {n} step(s) suffice: nearest admissible landing ({lx:.4}, {ly:.4}) m, {:.4} m from it",
+                plan.distance_m
+            ),
+            None => println!(
+                "no claim: the nearest admissible landing ({lx:.4}, {ly:.4}) m is {:.4} m >= r_inf away",
+                plan.distance_m
+            ),
+        }
+        let txt: Vec<String> = sizes
+            .iter()
+            .map(|(n, c)| format!("{n}-step: {c}"))
+            .collect();
+        println!(
+            "regions over the {} grid inputs: {}",
+            problem.grid().input_count(),
+            if txt.is_empty() {
+                "none".into()
+            } else {
+                txt.join(", ")
+            }
+        );
+    }
+    Ok(())
+}
+
+/// `omnicap plot ...`.
+pub fn plot(cmd: &PlotCommand) -> Result<()> {
+    match cmd {
+        PlotCommand::Region(a) => plot_region(a),
+        PlotCommand::Conventional(a) => plot_conventional(a),
+        PlotCommand::Basin(a) => plot_basin(a),
+    }
+}
+
+fn plot_region(a: &PlotRegionArgs) -> Result<()> {
+    let db = a.db.database(a.out.json)?;
+    let problem = db.problem()?;
+    let x = match (a.state, a.world.any()) {
+        (Some(_), true) => bail!("give either --state or a world-frame situation, not both"),
+        (Some(x), false) => x,
+        (None, true) => a.world.state(problem.model())?,
+        (None, false) => bail!(
+            "give the state: --state R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG, or --com, --com-vel, --support, --support-pos and --swing"
+        ),
+    };
+    let title = a
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("Capture regions: {}", state_label(&x)));
+    let fig = region_figure(&problem, &db.basin.levels, &x, a.refine, title)?;
+    Drawing::Region(fig.clone()).write(&a.out.out, a.out.size)?;
+    let counts = region_counts(&fig);
+    let level = counts.keys().next().copied();
+    if a.out.json {
+        return crate::print_json(&json!({
+            "out": a.out.out,
+            "figure": "region",
+            "state": state_json(&x),
+            "grid": problem.grid().m(),
+            "refine": a.refine,
+            "candidates": fig.inputs.len(),
+            "region_sizes": counts_json(&counts),
+            "state_level": level,
+        }));
+    }
+    let txt: Vec<String> = counts
+        .iter()
+        .map(|(n, c)| format!("{n}-step: {c}"))
+        .collect();
+    println!(
+        "wrote {}: {}; regions over {} candidates: {}",
+        a.out.out.display(),
+        state_label(&x),
+        fig.inputs.len(),
+        if txt.is_empty() {
+            "none (not capturable)".into()
+        } else {
+            txt.join(", ")
+        }
+    );
+    Ok(())
+}
+
+fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
+    let config = a.robot.config()?;
+    let problem = Problem::new(&config)?;
+    let conv = Conventional::new(problem.model(), a.tau_s)?;
+    let steps = a.steps.clamp(1, 10);
+    let title = a
+        .title
+        .clone()
+        .unwrap_or_else(|| format!("Conventional capture regions, {TAU_S} = {} s", a.tau_s));
+    let fig = ConventionalFigure::new(&conv, a.icp, a.swing, steps, title);
+    Drawing::Conventional(fig.clone()).write(&a.out.out, a.out.size)?;
+    let x = State {
+        icp: a.icp,
+        swing: a.swing,
+    };
+    let plan = conventional_plan(&conv, &x);
+    let sizes = conventional_region_sizes(&problem, &conv, a.icp);
+    if a.out.json {
+        return crate::print_json(&json!({
+            "out": a.out.out,
+            "figure": "conventional",
+            "tau_s": a.tau_s,
+            "radii_drawn": fig.radii,
+            "r_inf": conv.r_inf(),
+            "icp": polar_json(a.icp),
+            "swing": polar_json(a.swing),
+            "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
+            "claimed_steps": plan.claim,
+            "region_sizes": counts_json(&sizes),
+            "region_inputs": problem.grid().input_count(),
+        }));
+    }
+    println!(
+        "wrote {}: tau_s = {} s, ICP at touchdown ({:.4} m, {:.1} deg), {} nested regions",
+        a.out.out.display(),
+        a.tau_s,
+        plan.icp_at_touchdown.r,
+        plan.icp_at_touchdown.theta.to_degrees(),
+        steps
+    );
+    Ok(())
+}
+
+/// The swing grid point `[i_r_sw, i_theta_sw]` nearest to `swing`: the
+/// angle is first reduced to `[0, 2 pi)` (so 400 deg is 40 deg), then
+/// [`omnicap_core::Grid::nearest_state`] picks the branch nearest the middle
+/// of the landing fan and the nearest grid line on each swing axis.
+/// Without `swing`, the middle of the swing grid.
+pub(super) fn swing_index(problem: &Problem, swing: Option<Polar>) -> Result<[u32; 2]> {
+    let grid = problem.grid();
+    let m = grid.m();
+    let Some(s) = swing else {
+        return Ok([m / 2, m / 2]);
+    };
+    if !(s.r.is_finite() && s.theta.is_finite()) {
+        bail!("--swing must be finite, got ({}, {})", s.r, s.theta);
+    }
+    // Any finite ICP will do: only the swing indices are used.
+    let probe = State::new(
+        0.0,
+        0.0,
+        s.r,
+        omnicap_core::wrap_angle(s.theta.rem_euclid(TAU)),
+    );
+    match grid.nearest_state(&probe) {
+        Some([_, _, a, b]) => Ok([a, b]),
+        None => bail!(
+            "--swing ({}, {}) has no nearest swing grid point",
+            s.r,
+            s.theta
+        ),
+    }
+}
+
+pub(super) fn basin_counts(fig: &BasinFigure) -> (BTreeMap<u32, u32>, u32) {
+    let mut m = BTreeMap::new();
+    let mut dead = 0;
+    for &l in &fig.levels {
+        if l == UNCAPTURABLE {
+            dead += 1;
+        } else {
+            *m.entry(u32::from(l)).or_insert(0) += 1;
+        }
+    }
+    (m, dead)
+}
+
+fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
+    let db = a.db.database(a.out.json)?;
+    let problem = db.problem()?;
+    let idx = swing_index(&problem, a.swing)?;
+    let axes = problem.grid().axes();
+    let swing = Polar::new(axes[2].value(idx[0]), axes[3].value(idx[1]));
+    let title = a.title.clone().unwrap_or_else(|| {
+        format!(
+            "Level N over the ICP, swing foot at ({:.4} m, {:.0}\u{b0})",
+            swing.r,
+            swing.theta.to_degrees()
+        )
+    });
+    let fig = BasinFigure::from_table(&problem, &db.basin.levels, idx, title)?;
+    Drawing::Basin(fig.clone()).write(&a.out.out, a.out.size)?;
+    let (counts, dead) = basin_counts(&fig);
+    if a.out.json {
+        return crate::print_json(&json!({
+            "out": a.out.out,
+            "figure": "basin",
+            "grid": problem.grid().m(),
+            "swing_index": idx,
+            "swing": polar_json(swing),
+            "icp_points": fig.levels.len(),
+            "states_per_level": counts_json(&counts),
+            "not_capturable": dead,
+        }));
+    }
+    let txt: Vec<String> = counts
+        .iter()
+        .map(|(n, c)| format!("N = {n}: {c}"))
+        .collect();
+    println!(
+        "wrote {}: swing grid point {idx:?}; {} ICP points: {}, not capturable: {dead}",
+        a.out.out.display(),
+        fig.levels.len(),
+        txt.join(", ")
+    );
+    Ok(())
+}
+
+/// `omnicap compare`.
+pub fn compare(a: &CompareArgs) -> Result<()> {
+    let db = a.db.database(a.json)?;
+    let problem = db.problem()?;
+    let (c, seconds) = run_compare(&problem, &db.basin.levels, &a.study, a.json)?;
+    if a.json {
+        let mut v = serde_json::to_value(&c)?;
+        v["seconds"] = json!(seconds);
+        return crate::print_json(&v);
+    }
+    println!(
+        "M = {}, zero step {}, {} start states ({}), reference {}; {seconds:.2} s",
+        c.grid,
+        c.zero_step,
+        c.states,
+        c.population.as_str(),
+        c.reference.as_str()
+    );
+    print!("{}", c.markdown_table(6));
+    Ok(())
+}
+
+/// `omnicap figures`.
+pub fn figures(a: &FiguresArgs) -> Result<()> {
+    let start = Instant::now();
+    let db = a.db.database(a.json)?;
+    let problem = db.problem()?;
+    let levels = &db.basin.levels;
+    let dir = &a.out;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let size = a.size;
+    let mut files: Vec<String> = Vec::new();
+
+    // What cannot be drawn on this basin (a small grid), and why.
+    let mut skipped: Vec<Skipped> = Vec::new();
+
+    // Fig. 4
+    let cases = omnicap_study::fig4_search(&problem, levels)?;
+    let mut fig4 = Vec::new();
+    for ((found, letter), name) in cases
+        .iter()
+        .zip(['a', 'b', 'c'])
+        .zip(["Case 1", "Case 2", "Case 3"])
+    {
+        let stem = format!("fig4{letter}_{}", name.to_lowercase().replace(' ', ""));
+        let case = match found {
+            Ok(case) => case,
+            Err(e) => {
+                skipped.push(Skipped {
+                    figure: stem,
+                    case: Some(name.into()),
+                    reason: e.to_string(),
+                });
+                continue;
+            }
+        };
+        let title = format!(
+            "Fig. 4({letter}) {}: {}",
+            case.name,
+            state_label(&case.state)
+        );
+        let fig = RegionFigure::from_table(&problem, levels, &case.state, title)?;
+        files.extend(Drawing::Region(fig).write_both(dir, &stem, size)?);
+        fig4.push(report::fig4_row(&problem, case, stem));
+    }
+
+    // Fig. 5 and the basin map are drawn at Case 1's state.
+    let mut fig5 = Vec::new();
+    let mut basin = None;
+    match &cases[0] {
+        Err(e) => {
+            let reason = format!("drawn at Fig. 4 Case 1's state, which this basin lacks ({e})");
+            for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
+                skipped.push(Skipped {
+                    figure: format!("fig5{letter}_tau{tau:.2}"),
+                    case: None,
+                    reason: reason.clone(),
+                });
+            }
+            skipped.push(Skipped {
+                figure: "basin_case1_swing".into(),
+                case: None,
+                reason,
+            });
+        }
+        Ok(case1) => {
+            for (tau, letter) in PAPER_TAU_S.iter().zip(['a', 'b', 'c']) {
+                let conv = Conventional::new(problem.model(), *tau)?;
+                let title = format!(
+                    "Fig. 5({letter}) conventional regions, {TAU_S} = {tau} s (Case 1 ICP)"
+                );
+                let fig =
+                    ConventionalFigure::new(&conv, case1.state.icp, case1.state.swing, 4, title);
+                let stem = format!("fig5{letter}_tau{tau:.2}");
+                files.extend(Drawing::Conventional(fig).write_both(dir, &stem, size)?);
+                fig5.push(report::fig5_row(&problem, &conv, &case1.state, stem));
+            }
+
+            // Basin map at Case 1's swing foot
+            let stem = "basin_case1_swing";
+            let idx = [case1.index[2], case1.index[3]];
+            let title = format!(
+                "Level N over the ICP, swing foot at ({:.4} m, {:.0}\u{b0})",
+                case1.state.swing.r,
+                case1.state.swing.theta.to_degrees()
+            );
+            let bfig = BasinFigure::from_table(&problem, levels, idx, title)?;
+            basin = Some(report::basin_map(&bfig, stem, idx, case1.state.swing));
+            files.extend(Drawing::Basin(bfig).write_both(dir, stem, size)?);
+        }
+    }
+    for s in skipped.iter().filter(|_| a.json) {
+        tracing::warn!(
+            figure = s.figure.as_str(),
+            reason = s.reason.as_str(),
+            "figure skipped"
+        );
+    }
+
+    // The comparison
+    let (comparison, compare_s) = run_compare(&problem, levels, &a.study, a.json)?;
+    let off_grid = report::off_grid_evidence(&problem, levels, &a.study)?;
+
+    let report = FiguresReport {
+        config: db.config.name.clone(),
+        grid: problem.grid().m(),
+        zero_step: problem.model().zero_step().as_str().into(),
+        capturable_states: db.basin.capturable(),
+        basin_sizes: db.basin.basin_sizes(),
+        fig4,
+        fig5,
+        basin,
+        comparison: TimedComparison {
+            comparison,
+            elapsed_s: compare_s,
+        },
+        off_grid,
+        files,
+        skipped,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    };
+    let json = report::write(dir, &report)?;
+    if a.json {
+        return crate::print_json(&json);
+    }
+    println!(
+        "wrote {} figures, report.md and report.json to {} in {:.2} s",
+        report.files.len(),
+        dir.display(),
+        start.elapsed().as_secs_f64()
+    );
+    if !report.skipped.is_empty() {
+        println!(
+            "skipped {} of the 7 figures, which this basin cannot show (M = {}; the paper's cases need a finer grid):",
+            report.skipped.len(),
+            report.grid
+        );
+        for s in &report.skipped {
+            println!("  {}: {}", s.figure, s.reason);
+        }
+    }
+    Ok(())
+}
