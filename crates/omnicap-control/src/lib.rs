@@ -690,7 +690,7 @@ fn hopeless_radii(problem: &Problem, levels: &[u8], candidates: &[Candidate]) ->
             if thr > grid.m() {
                 f64::INFINITY
             } else {
-                (r_axis.value(thr) * (1.0 + 1e-9)).powi(2)
+                omnicap_core::problem::r2_certainly_above(r_axis.value(thr))
             }
         })
         .collect()
@@ -746,5 +746,125 @@ fn invalid(x: State, icp: [f64; 2]) -> Decision {
         lookup_state: x,
         candidate: None,
         input_level: UNCAPTURABLE,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use omnicap_core::{Config, SolveOptions, Successor, ZeroStep, solve};
+
+    fn solved(m: u32, zero_step: ZeroStep) -> (Problem, Vec<u8>) {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = m;
+        c.analysis.zero_step = zero_step;
+        let p = Problem::new(&c).unwrap();
+        let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
+            .unwrap()
+            .levels;
+        (p, levels)
+    }
+
+    /// The hopeless radius is sound: an ICP at or beyond it, on every r_cp
+    /// grid line, just off it (within the on-grid tolerance) and inside the
+    /// cells, at every theta_cp line and between, never has a finite level
+    /// unless it reaches P0. Probing just past each grid line catches an
+    /// off-by-one in the index (`a` for `a + 1`): the line below the
+    /// threshold holds capturable states.
+    #[test]
+    fn hopeless_radius_is_sound_at_and_beyond_each_grid_line() {
+        for (m, refine) in [(8, 1), (9, 2)] {
+            let (p, levels) = solved(m, ZeroStep::Disk);
+            let cands = omnicap_core::candidates(&p, refine);
+            let hopeless = hopeless_radii(&p, &levels, &cands);
+            let grid = p.grid();
+            let [ax_r, ax_t, _, _] = *grid.axes();
+            let h = ax_r.spacing();
+            let mut probed = 0usize;
+            let mut finite_below = 0usize;
+            for (c, &h2) in cands.iter().zip(&hopeless) {
+                for i in 0..=m {
+                    for off in [0.0, 0.5e-6, -0.5e-6, 0.3, -0.3] {
+                        let r = ax_r.value(i) + off * h;
+                        for t in 0..2 * m {
+                            let theta = ax_t.value(0) + ax_t.spacing() * t as f64 * 0.5 + 1e-3;
+                            let icp = [r * theta.cos(), r * theta.sin()];
+                            let r2 = icp[0] * icp[0] + icp[1] * icp[1];
+                            let s = p.classify_reset(icp, c.input_xy, c.swing_next);
+                            let level = p.successor_level(&s, &levels);
+                            if r2 >= h2 {
+                                probed += 1;
+                                assert!(
+                                    level == UNCAPTURABLE || s == Successor::Captured,
+                                    "M {m} {:?} r {r} theta {theta}: level {level}",
+                                    c.input
+                                );
+                            } else if level != UNCAPTURABLE && level > 1 {
+                                finite_below += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(
+                probed > 1000 && finite_below > 100,
+                "{probed} {finite_below}"
+            );
+        }
+    }
+
+    /// The threshold sits on the first r_cp line above the capturable
+    /// states (with the margin [`omnicap_core::PRUNE_MARGIN`]), no lower:
+    /// the line just below it holds a capturable state at some theta_cp.
+    #[test]
+    fn hopeless_radius_is_the_first_line_without_capturable_states() {
+        let (p, levels) = solved(8, ZeroStep::Disk);
+        let cands = omnicap_core::candidates(&p, 1);
+        let hopeless = hopeless_radii(&p, &levels, &cands);
+        let grid = p.grid();
+        let r_axis = grid.axes()[0];
+        let mut finite = 0;
+        for (c, &h2) in cands.iter().zip(&hopeless) {
+            let Some([sc, sd]) = c.swing_next else {
+                assert_eq!(h2, f64::INFINITY);
+                continue;
+            };
+            // by hand: one past the largest r_cp index capturable at (c, d)
+            let top = (0..grid.state_count())
+                .filter(|&idx| {
+                    let [_, _, ic, id] = grid.state_coords(idx);
+                    levels[idx] != UNCAPTURABLE && ic == sc.lo as u32 && id == sd.lo as u32
+                })
+                .map(|idx| grid.state_coords(idx)[0] + 1)
+                .max()
+                .unwrap_or(0);
+            if top > grid.m() {
+                assert_eq!(h2, f64::INFINITY);
+            } else {
+                finite += 1;
+                let r = r_axis.value(top);
+                assert_eq!(h2, (r * (1.0 + omnicap_core::PRUNE_MARGIN)).powi(2));
+                assert!(r.powi(2) < h2 && (r * (1.0 + 2e-9)).powi(2) > h2);
+            }
+        }
+        assert!(finite > 0);
+    }
+
+    #[test]
+    fn refine_out_of_range_names_the_option() {
+        let (p, levels) = solved(4, ZeroStep::Disk);
+        for refine in [0, 17] {
+            let e = Controller::new(
+                p.clone(),
+                levels.clone(),
+                ControllerOptions {
+                    lookup: Lookup::Exact,
+                    refine,
+                },
+            )
+            .unwrap_err();
+            assert!(e.to_string().contains("refine"), "{e}");
+        }
     }
 }

@@ -18,6 +18,29 @@ pub const UNCAPTURABLE: u8 = u8::MAX;
 /// Highest finite level the u8 table may hold.
 pub const MAX_LEVEL: u8 = 250;
 
+/// Relative margin of every pruning radius (solver, candidates, controller).
+///
+/// A quick decision on a squared radius `r'^2` (certainly in P0, certainly
+/// outside the domain, certainly hopeless) is taken only when `r'` lies on
+/// the safe side of the exact threshold `R` by more than this factor, i.e.
+/// `r'^2 < (R (1 - PRUNE_MARGIN))^2` for "certainly inside" and
+/// `r'^2 > (R (1 + PRUNE_MARGIN))^2` for "certainly beyond"; `r'` itself is
+/// within a few ulps (relative 1e-15) of the value the exact test uses, so
+/// everything in the band goes through the exact test.
+pub const PRUNE_MARGIN: f64 = 1e-9;
+
+/// `(r (1 - PRUNE_MARGIN))^2`: squared radii below it are certainly below `r`.
+#[inline]
+pub fn r2_certainly_below(r: f64) -> f64 {
+    (r * (1.0 - PRUNE_MARGIN)).powi(2)
+}
+
+/// `(r (1 + PRUNE_MARGIN))^2`: squared radii above it are certainly above `r`.
+#[inline]
+pub fn r2_certainly_above(r: f64) -> f64 {
+    (r * (1.0 + PRUNE_MARGIN)).powi(2)
+}
+
 /// Where one step from a state leads (model.md section 6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Successor {

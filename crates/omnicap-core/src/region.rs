@@ -20,10 +20,12 @@ pub struct Candidate {
     pub grid_input: Option<usize>,
     /// Squared r_cp' above which the step certainly leaves the domain and
     /// misses P0, so L = inf: r_cp,max, or for the capsule P0
-    /// `max(r_cp,max, r_u + w)`, squared with a relative margin of 1e-9.
+    /// `max(r_cp,max, r_u + w)`, squared with the relative margin
+    /// [`crate::PRUNE_MARGIN`] ([`crate::problem::r2_certainly_above`]).
     pub dead_r2: f64,
     /// Squared r_cp' from which the step certainly misses P0: w, or `r_u + w`
-    /// for the capsule, squared with a relative margin of 1e-9.
+    /// for the capsule, squared with the relative margin
+    /// [`crate::PRUNE_MARGIN`] ([`crate::problem::r2_certainly_above`]).
     pub capture_r2: f64,
 }
 
@@ -36,14 +38,13 @@ impl Candidate {
             crate::ZeroStep::Disk => w,
             crate::ZeroStep::Capsule => input.r + w,
         };
-        let squared_with_margin = |r: f64| (r * (1.0 + 1e-9)).powi(2);
         Candidate {
             input,
             input_xy: input.to_xy(),
             swing_next: problem.grid().swing_after(input),
             grid_input,
-            dead_r2: squared_with_margin(model.icp_max_m().max(capture_reach_m)),
-            capture_r2: squared_with_margin(capture_reach_m),
+            dead_r2: crate::problem::r2_certainly_above(model.icp_max_m().max(capture_reach_m)),
+            capture_r2: crate::problem::r2_certainly_above(capture_reach_m),
         }
     }
 }
@@ -284,6 +285,54 @@ mod tests {
             for (u, l) in regions {
                 assert_eq!(l, p.input_level(&basin.levels, &x, u));
             }
+        }
+    }
+
+    /// `dead_r2` and `capture_r2` bound the exact test from the right side,
+    /// at and just beyond each reach (w, r_u + w, r_cp,max), for both P0s:
+    /// beyond `dead_r2` the step is outside and misses P0; from
+    /// `capture_r2` on it misses P0; just inside each reach it does not.
+    #[test]
+    fn candidate_thresholds_bound_the_exact_test() {
+        for zero_step in [crate::ZeroStep::Disk, crate::ZeroStep::Capsule] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 6;
+            c.analysis.zero_step = zero_step;
+            let p = Problem::new(&c).unwrap();
+            let w = p.model().foot_radius_m();
+            let r_max = p.model().icp_max_m();
+            let mut inside_hits = 0;
+            for cand in candidates(&p, 2) {
+                let u = cand.input_xy;
+                // toward the previous support foot at (-u_x, u_y), and away
+                let back = u[1].atan2(-u[0]);
+                let reach = match zero_step {
+                    crate::ZeroStep::Disk => w,
+                    crate::ZeroStep::Capsule => cand.input.r + w,
+                };
+                for base in [w, reach, r_max, r_max.max(reach)] {
+                    for rel in [0.0, 1e-12, -1e-12, 2e-9, -2e-9, 1e-6] {
+                        let r = base * (1.0 + rel);
+                        for phi in [back, back + 1.0, back + 3.0] {
+                            let icp = [r * phi.cos(), r * phi.sin()];
+                            let r2 = icp[0] * icp[0] + icp[1] * icp[1];
+                            let s = p.classify_reset(icp, u, cand.swing_next);
+                            if r2 > cand.dead_r2 {
+                                assert_eq!(s, Successor::Outside, "{cand:?} r {r}");
+                            }
+                            if r2 >= cand.capture_r2 {
+                                assert_ne!(s, Successor::Captured, "{cand:?} r {r}");
+                            }
+                            if s == Successor::Captured {
+                                assert!(r2 < cand.capture_r2 && r2 <= cand.dead_r2);
+                                inside_hits += (rel < 0.0 && phi == back) as usize;
+                            }
+                        }
+                    }
+                }
+            }
+            // the probes just inside the farthest point of P0 do reach it
+            assert!(inside_hits > 100, "{zero_step:?} {inside_hits}");
         }
     }
 }

@@ -232,7 +232,7 @@ impl<'p> Sweeper<'p> {
             ux: cands.iter().map(|c| c.input_xy[0]).collect(),
             uy: cands.iter().map(|c| c.input_xy[1]).collect(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
-            captured_r2: (w * (1.0 - 1e-9)).powi(2),
+            captured_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
         }
     }
@@ -650,4 +650,119 @@ fn solve_in_pool(
 /// True when level `level` added states (so level + 1 must be computed).
 fn added_last(counts: &[u64], level: u8) -> bool {
     counts.len() == level as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::PRUNE_MARGIN;
+    use crate::{Config, ZeroStep};
+
+    fn sweeper_problem(zero_step: ZeroStep) -> Problem {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 8;
+        c.analysis.zero_step = zero_step;
+        Problem::new(&c).unwrap()
+    }
+
+    /// A row holding the reset ICP `(r cos phi, r sin phi)` for every input.
+    fn row_at(sweeper: &Sweeper<'_>, r: f64, phi: f64) -> Row {
+        let (a, b) = (r * phi.cos(), r * phi.sin());
+        Row {
+            alpha: vec![a; sweeper.inputs],
+            beta: vec![b; sweeper.inputs],
+            r2: vec![a * a + b * b; sweeper.inputs],
+        }
+    }
+
+    /// Radii at and just beyond `r`: the exact value, a few ulps either side,
+    /// inside the pruning band and just outside it.
+    fn around(r: f64) -> Vec<f64> {
+        let mut v = vec![r, r.next_up(), r.next_down()];
+        for rel in [1e-12, 0.5 * PRUNE_MARGIN, 2.0 * PRUNE_MARGIN, 1e-6] {
+            v.push(r * (1.0 + rel));
+            v.push(r * (1.0 - rel));
+        }
+        v
+    }
+
+    /// The quick decisions on the squared radius (`captured_r2`, `dead_r2`,
+    /// the `candidates` filter) agree with the exact test
+    /// [`Problem::classify_reset`] at and just beyond every threshold: the
+    /// foot radius w, r_cp,max and (capsule) r_u + w, for every grid input
+    /// and a spread of directions (the previous support foot's included).
+    #[test]
+    fn quick_decisions_agree_with_exact_test_at_every_threshold() {
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            let problem = sweeper_problem(zero_step);
+            let sweeper = Sweeper::new(&problem);
+            let w = problem.model().foot_radius_m();
+            let r_max = problem.model().icp_max_m();
+            let mut checked = [0usize; 3];
+            for j in 0..sweeper.inputs {
+                let u = [sweeper.ux[j], sweeper.uy[j]];
+                let r_u = u[0].hypot(u[1]);
+                // the previous support foot lies at (-u_x, u_y) in the new frame
+                let back = u[1].atan2(-u[0]);
+                let mut radii = around(w);
+                radii.extend(around(r_max));
+                radii.extend(around(r_u + w));
+                for &r in &radii {
+                    for phi in [0.0, 0.7, 2.0, 3.5, 5.1, back] {
+                        let row = row_at(&sweeper, r, phi);
+                        let exact = problem.classify_reset(
+                            [row.alpha[j], row.beta[j]],
+                            u,
+                            sweeper.swing_next[j],
+                        );
+                        assert_eq!(
+                            sweeper.successor(&row, j),
+                            exact,
+                            "{zero_step:?} input {j} r {r:e} phi {phi}"
+                        );
+                        let kept = sweeper.candidates(&row).any(|k| k == j);
+                        if !kept {
+                            assert_eq!(exact, Successor::Outside, "input {j} r {r:e}");
+                        }
+                        checked[match exact {
+                            Successor::Captured => 0,
+                            Successor::Outside => 1,
+                            Successor::Cell(_) => 2,
+                        }] += 1;
+                    }
+                }
+            }
+            assert!(checked.iter().all(|&n| n > 0), "{zero_step:?} {checked:?}");
+        }
+    }
+
+    #[test]
+    fn disk_quick_capture_threshold_is_below_the_open_boundary() {
+        let problem = sweeper_problem(ZeroStep::Disk);
+        let sweeper = Sweeper::new(&problem);
+        let w = problem.model().foot_radius_m();
+        // exactly on the boundary |icp| = w: not in P0 (eq. 21 is strict)
+        let row = row_at(&sweeper, w, 0.0);
+        assert!(row.r2[0] >= sweeper.captured_r2);
+        assert_ne!(sweeper.successor(&row, 0), Successor::Captured);
+        // well inside: captured by the quick test
+        let row = row_at(&sweeper, w * (1.0 - 2.0 * PRUNE_MARGIN), 1.0);
+        assert!(row.r2[0] < sweeper.captured_r2);
+        assert_eq!(sweeper.successor(&row, 0), Successor::Captured);
+    }
+
+    #[test]
+    fn dead_threshold_is_beyond_the_domain() {
+        let problem = sweeper_problem(ZeroStep::Disk);
+        let sweeper = Sweeper::new(&problem);
+        let r_max = problem.model().icp_max_m();
+        for j in 0..sweeper.inputs {
+            // on the outer face: inside the domain, kept
+            let row = row_at(&sweeper, r_max, 2.0);
+            assert!(row.r2[j] <= sweeper.dead_r2[j], "input {j}");
+            // beyond the band: dropped
+            let row = row_at(&sweeper, r_max * (1.0 + 2.0 * PRUNE_MARGIN), 2.0);
+            assert!(row.r2[j] > sweeper.dead_r2[j], "input {j}");
+        }
+    }
 }

@@ -111,7 +111,7 @@ fn mirror_symmetry() {
     let problem = Problem::new(&config(m, ZeroStep::Disk)).unwrap();
     let basin = solve_with(&problem, None, usize::MAX);
     let grid = problem.grid();
-    let mut compared = 0;
+    let mut off_diagonal = 0;
     for idx in 0..grid.state_count() {
         let [a, b, c, d] = grid.state_coords(idx);
         let b_m = (m / 2 + m - b % m) % m;
@@ -123,9 +123,10 @@ fn mirror_symmetry() {
             [a, b, c, d],
             grid.state_coords(mirrored)
         );
-        compared += 1;
+        off_diagonal += (mirrored != idx && basin.levels[idx] != UNCAPTURABLE) as usize;
     }
-    assert_eq!(compared, grid.state_count());
+    // the symmetry relates distinct capturable states, not only fixed points
+    assert!(off_diagonal > 1000, "{off_diagonal}");
 }
 
 #[test]

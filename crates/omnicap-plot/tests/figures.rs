@@ -172,16 +172,29 @@ fn same_input_same_bytes() {
 
 #[test]
 fn region_case3_only_multi_step() {
-    // ICP on the side opposite the swing foot (paper Fig. 4, Case 3)
-    let fig = region_figure(&State::new(
-        0.06,
-        280f64.to_radians(),
-        0.12,
-        90f64.to_radians(),
-    ));
+    // ICP outside the foot on the side opposite the swing foot (paper Fig. 4,
+    // Case 3): no step captures at once, but a 2-step region exists
+    let (problem, levels) = solved();
+    let w = problem.model().foot_radius_m();
+    let candidates = omnicap_core::candidates(problem, 1);
+    let grid = problem.grid();
+    let state = (0..grid.state_count())
+        .filter(|&i| levels[i] != omnicap_core::UNCAPTURABLE)
+        .map(|i| grid.state(i))
+        .filter(|x| x.icp.r > w && x.icp.theta > std::f64::consts::PI)
+        .find(|x| {
+            let region = problem.capture_regions(levels, x, &candidates);
+            region.iter().all(|&(_, l)| l != 1)
+        })
+        .expect("a Case 3 state at M = 10");
+    let fig = region_figure(&state);
     let svg = fig.to_svg(Size::default()).unwrap();
     assert!(svg.contains("<svg"));
-    assert!(!fig.levels_present().contains(&1));
+    // a region is drawn (an empty one would pass "no 1-step part" trivially),
+    // and none of it is a 1-step part
+    let levels = fig.levels_present();
+    assert!(!levels.is_empty(), "Case 3 region is empty");
+    assert!(levels.iter().all(|&l| l >= 2), "{levels:?}");
 }
 
 #[test]

@@ -18,34 +18,30 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 
 #[test]
 fn fig6_recovers_in_two_steps_as_predicted() {
-    for lookup in [Lookup::Exact] {
-        let ctl = omnicap(20, lookup);
-        let s = Scenario::fig6();
-        let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();
-        assert!(r.captured, "{lookup:?}: {r:?}");
-        assert_eq!(r.predicted_steps, Some(2), "{lookup:?}");
-        assert_eq!(r.steps, 2, "{lookup:?}");
-        assert_eq!(r.replans, 0);
-        // left foot first, then the right foot
-        assert_eq!(r.landing_feet, vec![Side::Left, Side::Right]);
-        // the first step starts at the push, the second at the first touchdown
-        assert_eq!(r.plans[0].time_s, 0.0);
-        assert_eq!(r.plans[1].reason, PlanReason::Touchdown);
-        assert_eq!(r.plans[1].time_s, r.support_exchanges_s[0]);
-        for (d, p) in r.step_durations_s.iter().zip(&r.plans) {
-            assert!(close(*d, p.step_duration_s.unwrap(), 1e-12));
-        }
-        // recorded values (M = 20, exact lookup): exchanges at 0.200 s and 0.377 s
-        // (the paper: 0.16 s and 0.37 s)
-        if lookup == Lookup::Exact {
-            assert!(close(r.support_exchanges_s[0], 0.1996, 5e-4), "{r:?}");
-            assert!(close(r.support_exchanges_s[1], 0.3774, 5e-4), "{r:?}");
-            assert!(close(r.landings[0][0], -0.0802, 5e-4), "{r:?}");
-            assert!(close(r.landings[0][1], 0.0409, 5e-4), "{r:?}");
-            assert!(close(r.landings[1][0], -0.0386, 5e-4), "{r:?}");
-            assert!(close(r.landings[1][1], -0.0674, 5e-4), "{r:?}");
-        }
+    let ctl = omnicap(20, Lookup::Exact);
+    let s = Scenario::fig6();
+    let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();
+    assert!(r.captured, "{r:?}");
+    assert_eq!(r.predicted_steps, Some(2));
+    assert_eq!(r.steps, 2);
+    assert_eq!(r.replans, 0);
+    // left foot first, then the right foot
+    assert_eq!(r.landing_feet, vec![Side::Left, Side::Right]);
+    // the first step starts at the push, the second at the first touchdown
+    assert_eq!(r.plans[0].time_s, 0.0);
+    assert_eq!(r.plans[1].reason, PlanReason::Touchdown);
+    assert_eq!(r.plans[1].time_s, r.support_exchanges_s[0]);
+    for (d, p) in r.step_durations_s.iter().zip(&r.plans) {
+        assert!(close(*d, p.step_duration_s.unwrap(), 1e-12));
     }
+    // recorded values (M = 20, exact lookup): exchanges at 0.200 s and 0.377 s
+    // (the paper: 0.16 s and 0.37 s)
+    assert!(close(r.support_exchanges_s[0], 0.1996, 5e-4), "{r:?}");
+    assert!(close(r.support_exchanges_s[1], 0.3774, 5e-4), "{r:?}");
+    assert!(close(r.landings[0][0], -0.0802, 5e-4), "{r:?}");
+    assert!(close(r.landings[0][1], 0.0409, 5e-4), "{r:?}");
+    assert!(close(r.landings[1][0], -0.0386, 5e-4), "{r:?}");
+    assert!(close(r.landings[1][1], -0.0674, 5e-4), "{r:?}");
 }
 
 #[test]
