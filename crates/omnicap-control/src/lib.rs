@@ -401,6 +401,8 @@ impl Controller {
         let parts = StateParts::new(&lookup_state);
         let (outcome, best) = self.choose(&parts, x, reference, region);
         let k = best.2;
+        // choose returns an index into the candidates (never empty: M >= 2)
+        debug_assert!(k < self.candidates.len(), "candidate {k} out of range");
         let Some(c) = self.candidates.get(k) else {
             return invalid(*x, icp_xy);
         };
@@ -427,6 +429,8 @@ impl Controller {
 const BLOCK: usize = 512;
 /// Distance buckets of the per-block visiting order.
 const BUCKETS: usize = 64;
+// Block offsets and bucket counts are u16, bucket numbers u8.
+const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize + 1);
 
 /// Per-block scratch on the stack.
 struct Scratch {
@@ -592,6 +596,8 @@ impl Controller {
             for &o in &sc.order[..n_live] {
                 let i = sc.live[o as usize] as usize;
                 let k = start + i;
+                // live indices are block offsets of existing candidates
+                debug_assert!(k < n, "live candidate {k} out of range");
                 let Some(c) = self.candidates.get(k) else {
                     continue;
                 };
@@ -680,11 +686,9 @@ fn hopeless_radii(problem: &Problem, levels: &[u8], candidates: &[Candidate]) ->
             let mut thr = u32::MAX;
             for ic in c.indices() {
                 for id in d.indices() {
-                    thr = thr.min(
-                        i0.get(ic as usize * side + id as usize)
-                            .copied()
-                            .unwrap_or(u32::MAX),
-                    );
+                    let slot = ic as usize * side + id as usize;
+                    debug_assert!(slot < i0.len(), "swing span ({ic}, {id}) off the grid");
+                    thr = thr.min(i0.get(slot).copied().unwrap_or(u32::MAX));
                 }
             }
             if thr > grid.m() {
@@ -727,6 +731,7 @@ fn visiting_order(dist2: &[f64], order: &mut [u16]) {
         first[b + 1] += first[b];
     }
     for (i, &b) in bucket[..len].iter().enumerate() {
+        debug_assert!((first[b as usize] as usize) < len, "bucket offsets overrun");
         if let Some(slot) = order.get_mut(first[b as usize] as usize) {
             *slot = i as u16;
         }

@@ -342,8 +342,11 @@ impl Grid {
         ])
     }
 
-    /// Calls `f` with the stored level of each grid state of a cell (255 for
-    /// an index past the table) until `f` returns false.
+    /// Calls `f` with the stored level of each grid state of a cell until `f`
+    /// returns false. Cells come from this grid and tables are checked
+    /// against it ([`crate::Problem::check_table`]), so every index is in
+    /// the table: debug builds assert it; release builds read an index past
+    /// the table as 255 (not capturable) rather than panic.
     #[inline]
     fn scan_levels(&self, cell: &Cell, table: &[u8], mut f: impl FnMut(u8) -> bool) {
         let [a, b, c, d] = cell.spans;
@@ -352,6 +355,11 @@ impl Grid {
                 for i2 in c.indices() {
                     for i3 in d.indices() {
                         let idx = self.state_index([i0, i1, i2, i3]);
+                        debug_assert!(
+                            idx < table.len(),
+                            "state {idx} past a table of {} (table does not fit the grid)",
+                            table.len()
+                        );
                         if !f(table.get(idx).copied().unwrap_or(u8::MAX)) {
                             return;
                         }
@@ -555,5 +563,14 @@ mod tests {
         assert_eq!(g.nearest_state(&p).unwrap()[3], 0);
         let p = State::new(0.1, 1.0, 0.1, (186.0f64).to_radians());
         assert_eq!(g.nearest_state(&p).unwrap()[3], 20);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "table does not fit the grid")]
+    fn short_table_is_caught_in_debug_builds() {
+        let g = grid();
+        let cell = g.surrounding(&State::new(0.2, 1.0, 0.22, 1.0)).unwrap();
+        g.max_level(&cell, &[1u8; 100]);
     }
 }

@@ -136,15 +136,31 @@ impl Basin {
     }
 }
 
-/// Packed surrounding set: input index (14 bits), r_cp span (7 + 1 bits),
-/// theta_cp span (7 + 1 bits). The swing spans follow from the input.
+/// Bits of the input index in a packed surrounding set.
+const INPUT_BITS: u32 = 14;
+/// Bits of a span's first index in a packed surrounding set.
+const SPAN_BITS: u32 = 7;
+const SHIFT_A: u32 = INPUT_BITS;
+const SHIFT_A_TWO: u32 = SHIFT_A + SPAN_BITS;
+const SHIFT_B: u32 = SHIFT_A_TWO + 1;
+const SHIFT_B_TWO: u32 = SHIFT_B + SPAN_BITS;
+// The widths hold every grid the configuration accepts: (M+1)^2 inputs
+// (indices up to (M+1)^2 - 1) and span indices up to M, in 32 bits.
+const _: () = assert!((crate::config::MAX_GRID as u64 + 1).pow(2) <= 1 << INPUT_BITS);
+const _: () = assert!((crate::config::MAX_GRID as u64) < 1 << SPAN_BITS);
+const _: () = assert!(SHIFT_B_TWO < 32);
+
+/// Packed surrounding set: input index ([`INPUT_BITS`] bits), r_cp span
+/// ([`SPAN_BITS`] + 1 bits), theta_cp span ([`SPAN_BITS`] + 1 bits). The
+/// swing spans follow from the input.
 #[inline]
 fn pack(j: usize, a: AxisSpan, b: AxisSpan) -> u32 {
+    debug_assert!(j < 1 << INPUT_BITS && u32::from(a.lo.max(b.lo)) < 1 << SPAN_BITS);
     j as u32
-        | (a.lo as u32) << 14
-        | (a.two as u32) << 21
-        | (b.lo as u32) << 22
-        | (b.two as u32) << 29
+        | (a.lo as u32) << SHIFT_A
+        | (a.two as u32) << SHIFT_A_TWO
+        | (b.lo as u32) << SHIFT_B
+        | (b.two as u32) << SHIFT_B_TWO
 }
 
 /// Lookup tables holding exactly the values [`Problem::successor`] computes
@@ -317,17 +333,24 @@ impl<'p> Sweeper<'p> {
 
     #[inline]
     fn decode(&self, code: u32) -> Cell {
-        let j = (code & 0x3fff) as usize;
+        const INPUT_MASK: u32 = (1 << INPUT_BITS) - 1;
+        const SPAN_MASK: u32 = (1 << SPAN_BITS) - 1;
+        let j = (code & INPUT_MASK) as usize;
         let a = AxisSpan {
-            lo: ((code >> 14) & 0x7f) as u16,
-            two: (code >> 21) & 1 == 1,
+            lo: ((code >> SHIFT_A) & SPAN_MASK) as u16,
+            two: (code >> SHIFT_A_TWO) & 1 == 1,
         };
         let b = AxisSpan {
-            lo: ((code >> 22) & 0x7f) as u16,
-            two: (code >> 29) & 1 == 1,
+            lo: ((code >> SHIFT_B) & SPAN_MASK) as u16,
+            two: (code >> SHIFT_B_TWO) & 1 == 1,
         };
         // Codes are only made for inputs whose swing spans exist.
-        let [c, d] = self.swing_next[j].unwrap_or([AxisSpan { lo: 0, two: false }; 2]);
+        let swing = self.swing_next[j];
+        debug_assert!(
+            swing.is_some(),
+            "code {code:#x} for input {j} without swing spans"
+        );
+        let [c, d] = swing.unwrap_or([AxisSpan { lo: 0, two: false }; 2]);
         Cell {
             spans: [a, b, c, d],
         }
@@ -764,5 +787,55 @@ mod tests {
             let row = row_at(&sweeper, r_max * (1.0 + 2.0 * PRUNE_MARGIN), 2.0);
             assert!(row.r2[j] > sweeper.dead_r2[j], "input {j}");
         }
+    }
+
+    #[test]
+    fn packed_codes_round_trip_at_the_largest_grid() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = crate::config::MAX_GRID;
+        // only the tables' shapes matter here, not a solve
+        let problem = Problem::new(&c).unwrap();
+        let m = crate::config::MAX_GRID as u16;
+        let sweeper = Sweeper {
+            problem: &problem,
+            side: m as usize + 1,
+            inputs: 1 << INPUT_BITS,
+            growth: Vec::new(),
+            r_cp: Vec::new(),
+            cos_theta: Vec::new(),
+            sin_theta: Vec::new(),
+            ux: Vec::new(),
+            uy: Vec::new(),
+            swing_next: vec![Some([AxisSpan { lo: m, two: false }; 2]); 1 << INPUT_BITS],
+            captured_r2: 0.0,
+            dead_r2: Vec::new(),
+        };
+        let last = (m as usize + 1).pow(2) - 1;
+        for (j, a, b) in [(0, 0, 0), (last, m, m - 1), (last, m - 1, m)] {
+            for (ta, tb) in [(false, true), (true, false)] {
+                let (sa, sb) = (AxisSpan { lo: a, two: ta }, AxisSpan { lo: b, two: tb });
+                let cell = sweeper.decode(pack(j, sa, sb));
+                assert_eq!(cell.spans[..2], [sa, sb]);
+            }
+        }
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "without swing spans")]
+    fn code_for_an_input_without_swing_spans_is_caught_in_debug_builds() {
+        // an asymmetric fan: a step to theta_f,min puts the swing foot at
+        // pi - theta_f,min, outside the fan, so that input has no spans
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 4;
+        c.robot.theta_f_min_deg = 25.0;
+        c.robot.theta_f_max_deg = 150.0;
+        let problem = Problem::new(&c).unwrap();
+        let sweeper = Sweeper::new(&problem);
+        let j = (0..sweeper.inputs)
+            .find(|&j| sweeper.swing_next[j].is_none())
+            .unwrap();
+        let span = AxisSpan { lo: 1, two: true };
+        sweeper.decode(pack(j, span, span));
     }
 }
