@@ -405,7 +405,11 @@ fn region_figure(
 ) -> Result<RegionFigure> {
     let mut fig = RegionFigure::from_table(problem, levels, x, title)?;
     if refine > 1 {
-        anyhow::ensure!(refine <= 16, "--refine must lie in 1..=16, got {refine}");
+        omnicap_control::ControllerOptions {
+            refine,
+            ..Default::default()
+        }
+        .validate()?;
         let cands = omnicap_core::candidates(problem, refine);
         fig.inputs = problem.capture_regions(levels, x, &cands);
     }

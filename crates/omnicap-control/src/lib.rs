@@ -14,7 +14,9 @@
 
 use std::str::FromStr;
 
-use omnicap_core::{Candidate, Polar, Problem, ResetSlices, State, StateParts, UNCAPTURABLE};
+use omnicap_core::{
+    Candidate, CandidateSet, Polar, Problem, ResetSlices, State, StateParts, UNCAPTURABLE,
+};
 
 /// Errors building a controller.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -113,6 +115,29 @@ pub struct ControllerOptions {
     /// Candidate landing positions: the input grid refined this many times
     /// per axis (1 = U_grid itself), `1..=16`.
     pub refine: u32,
+}
+
+/// Allowed candidate refinements, [`ControllerOptions::refine`].
+pub const REFINE_RANGE: std::ops::RangeInclusive<u32> = 1..=16;
+
+impl ControllerOptions {
+    /// Checks every option (the one place they are range-checked; the
+    /// controller and the command line both call it). Errors name the
+    /// option.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        if !REFINE_RANGE.contains(&self.refine) {
+            return Err(ControlError::Option {
+                field: "refine",
+                reason: format!(
+                    "must lie in {}..={}, got {}",
+                    REFINE_RANGE.start(),
+                    REFINE_RANGE.end(),
+                    self.refine
+                ),
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for ControllerOptions {
@@ -249,10 +274,8 @@ pub struct Decision {
 pub struct Controller {
     problem: Problem,
     levels: Vec<u8>,
-    candidates: Vec<Candidate>,
-    /// `candidates[k].input_xy`, as two arrays for block evaluation.
-    ux: Vec<f64>,
-    uy: Vec<f64>,
+    /// The candidates and their landing coordinate arrays.
+    candidates: CandidateSet,
     /// Candidate k may have a finite level only if r_cp'^2 < `live_r2[k]`
     /// (or, with the capsule P0, if the step reaches P0): the smaller of the
     /// domain's reach (just above `dead_r2`) and the squared r_cp' from which
@@ -270,16 +293,12 @@ impl Controller {
         options: ControllerOptions,
     ) -> Result<Self, ControlError> {
         problem.check_table(&levels)?;
-        if !(1..=16).contains(&options.refine) {
-            return Err(ControlError::Option {
-                field: "refine",
-                reason: format!("must lie in 1..=16, got {}", options.refine),
-            });
-        }
-        let candidates = omnicap_core::candidates(&problem, options.refine);
-        let hopeless_r2 = hopeless_radii(&problem, &levels, &candidates);
+        options.validate()?;
+        let candidates = CandidateSet::new(&problem, options.refine);
+        let hopeless_r2 = hopeless_radii(&problem, &levels, candidates.as_slice());
         // live iff r2 <= dead_r2 and r2 < hopeless_r2
         let live_r2 = candidates
+            .as_slice()
             .iter()
             .zip(&hopeless_r2)
             .map(|(c, h)| c.dead_r2.next_up().min(*h))
@@ -288,8 +307,6 @@ impl Controller {
             live_r2,
             problem,
             levels,
-            ux: candidates.iter().map(|c| c.input_xy[0]).collect(),
-            uy: candidates.iter().map(|c| c.input_xy[1]).collect(),
             candidates,
             options,
         })
@@ -305,7 +322,7 @@ impl Controller {
     }
     /// The candidate landing positions, in the order regions are reported.
     pub fn candidates(&self) -> &[Candidate] {
-        &self.candidates
+        self.candidates.as_slice()
     }
     /// The options.
     pub fn options(&self) -> ControllerOptions {
@@ -316,11 +333,7 @@ impl Controller {
     /// reference in the support frame.
     #[inline]
     pub fn state_of(&self, s: &Situation) -> (State, [f64; 2], [f64; 2]) {
-        let omega0 = self.problem.model().omega0();
-        let icp_world = [
-            s.com_world[0] + s.com_vel_world[0] / omega0,
-            s.com_world[1] + s.com_vel_world[1] / omega0,
-        ];
+        let icp_world = self.problem.model().icp_xy(s.com_world, s.com_vel_world);
         let frame = s.frame();
         let icp = frame.support_from_world(icp_world);
         let swing = frame.support_from_world(s.swing_world);
@@ -403,7 +416,7 @@ impl Controller {
         let k = best.2;
         // choose returns an index into the candidates (never empty: M >= 2)
         debug_assert!(k < self.candidates.len(), "candidate {k} out of range");
-        let Some(c) = self.candidates.get(k) else {
+        let Some(c) = self.candidates.as_slice().get(k) else {
             return invalid(*x, icp_xy);
         };
         Decision {
@@ -460,8 +473,8 @@ impl Scratch {
         let len = end - start;
         ctl.problem.reset_icps(
             parts,
-            &ctl.ux[start..end],
-            &ctl.uy[start..end],
+            &ctl.candidates.x_m()[start..end],
+            &ctl.candidates.y_m()[start..end],
             ResetSlices {
                 alpha: &mut self.alpha[..len],
                 beta: &mut self.beta[..len],
@@ -519,11 +532,16 @@ impl Controller {
                 in_scratch = Some(start);
                 for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
                     let k = start + i;
-                    if r2 < self.candidates[k].capture_r2
-                        && model
-                            .in_zero_step([sc.alpha[i], sc.beta[i]], self.candidates[k].input_xy)
+                    if r2 < self.candidates.as_slice()[k].capture_r2
+                        && model.in_zero_step(
+                            [sc.alpha[i], sc.beta[i]],
+                            self.candidates.as_slice()[k].input_xy,
+                        )
                     {
-                        let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
+                        let (dx, dy) = (
+                            self.candidates.x_m()[k] - reference[0],
+                            self.candidates.y_m()[k] - reference[1],
+                        );
                         let d2 = dx * dx + dy * dy;
                         if d2 < best1.0 {
                             best1 = (d2, k);
@@ -569,17 +587,22 @@ impl Controller {
             for (i, (&r2, &limit)) in sc.r2[..len].iter().zip(limits).enumerate() {
                 let k = start + i;
                 let icp = [sc.alpha[i], sc.beta[i]];
-                let u_xy = self.candidates[k].input_xy;
+                let u_xy = self.candidates.as_slice()[k].input_xy;
                 // disk: live iff r2 < limit; capsule: a step into P0 is
                 // live up to the domain's reach whatever the level table says
                 let live = r2 < limit
-                    || (!disk && r2 <= self.candidates[k].dead_r2 && model.in_zero_step(icp, u_xy));
+                    || (!disk
+                        && r2 <= self.candidates.as_slice()[k].dead_r2
+                        && model.in_zero_step(icp, u_xy));
                 if live {
-                    let (dx, dy) = (self.ux[k] - reference[0], self.uy[k] - reference[1]);
+                    let (dx, dy) = (
+                        self.candidates.x_m()[k] - reference[0],
+                        self.candidates.y_m()[k] - reference[1],
+                    );
                     let d2 = dx * dx + dy * dy;
                     // every step into P0 is live
                     if d2 < best1.0
-                        && r2 < self.candidates[k].capture_r2
+                        && r2 < self.candidates.as_slice()[k].capture_r2
                         && model.in_zero_step(icp, u_xy)
                     {
                         best1 = (d2, k);
@@ -598,7 +621,7 @@ impl Controller {
                 let k = start + i;
                 // live indices are block offsets of existing candidates
                 debug_assert!(k < n, "live candidate {k} out of range");
-                let Some(c) = self.candidates.get(k) else {
+                let Some(c) = self.candidates.as_slice().get(k) else {
                     continue;
                 };
                 let d2 = sc.dist2[o as usize];

@@ -71,7 +71,7 @@ impl Conventional {
                 format!("must be finite and > 0, got {tau_s}"),
             ));
         }
-        let decay = (-model.omega0() * tau_s).exp();
+        let decay = crate::model::exp(-model.omega0() * tau_s);
         if decay >= 1.0 {
             return Err(CoreError::invalid(
                 "tau_s",

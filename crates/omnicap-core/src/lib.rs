@@ -32,5 +32,5 @@ pub use error::{CoreError, Result};
 pub use grid::{Axis, AxisSpan, Cell, Grid};
 pub use model::{Model, Polar, State, Step, exp, polar_distance, wrap_angle};
 pub use problem::{MAX_LEVEL, PRUNE_MARGIN, Problem, Successor, UNCAPTURABLE};
-pub use region::{Candidate, ResetSlices, StateParts, candidates, level_counts};
+pub use region::{Candidate, CandidateSet, ResetSlices, StateParts, candidates, level_counts};
 pub use solver::{Basin, SolveEvent, SolveOptions, Sweeper, solve};

@@ -265,6 +265,44 @@ impl Model {
             && u.theta <= self.theta_f_max
     }
 
+    /// The instantaneous capture point (eq. 2), `com + vel / omega0`, m: the
+    /// one place it is formed. `com` may be given relative to any point
+    /// (the result is then relative to the same point); pass it relative to
+    /// the support foot to keep the ICP's offset from the foot exact to
+    /// rounding far from the origin.
+    #[inline]
+    pub fn icp_xy(&self, com: [f64; 2], vel: [f64; 2]) -> [f64; 2] {
+        [com[0] + vel[0] / self.omega0, com[1] + vel[1] / self.omega0]
+    }
+
+    /// The point of the admissible landing fan (eq. 19: `r_f,min <= r <=
+    /// r_f,max`, `theta_f,min <= theta <= theta_f,max`) nearest to the
+    /// support-frame point `p = (x, y)`; the one home of "nearest admissible
+    /// landing", angles in `[0, 2 pi)` as [`wrap_angle`] gives them.
+    ///
+    /// Inside the fan's angular range the nearest point lies on the same ray
+    /// (the radius clamped to the fan); outside it, on one of the two radial
+    /// edges (the projection onto the edge's ray, clamped). Ties go to the
+    /// `theta_f,min` edge. The result satisfies [`Model::is_admissible`].
+    pub fn nearest_admissible(&self, p: [f64; 2]) -> Polar {
+        let (r0, r1) = self.step_length_range_m();
+        let (t0, t1) = self.step_angle_range_rad();
+        let r = p[0].hypot(p[1]);
+        let theta = wrap_angle(p[1].atan2(p[0]));
+        if r > 0.0 && theta >= t0 && theta <= t1 {
+            return Polar::new(r.clamp(r0, r1), theta);
+        }
+        let on_edge = |t: f64| {
+            let s = (p[0] * t.cos() + p[1] * t.sin()).clamp(r0, r1);
+            let q = Polar::new(s, t);
+            let [qx, qy] = q.to_xy();
+            ((qx - p[0]).hypot(qy - p[1]), q)
+        };
+        let (d0, q0) = on_edge(t0);
+        let (d1, q1) = on_edge(t1);
+        if d1 < d0 { q1 } else { q0 }
+    }
+
     /// Step duration tau = dist(d_sw, u) / v_max + dt_min (eqs. 7, 8), s.
     ///
     /// The distance of eq. 8 is evaluated in Cartesian form, `|p_sw - p_u|`

@@ -81,6 +81,93 @@ pub fn candidates(problem: &Problem, refine: u32) -> Vec<Candidate> {
     out
 }
 
+/// A candidate set with its landing coordinates as two arrays, the layout
+/// the block kernels ([`Problem::reset_icps`], the solver's rows) read: the
+/// one owner of the landing coordinate arrays.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CandidateSet {
+    list: Vec<Candidate>,
+    /// `list[k].input_xy[0]`, m.
+    x_m: Vec<f64>,
+    /// `list[k].input_xy[1]`, m.
+    y_m: Vec<f64>,
+}
+
+impl CandidateSet {
+    /// [`candidates`] with `refine`, and their coordinate arrays.
+    pub fn new(problem: &Problem, refine: u32) -> Self {
+        let list = candidates(problem, refine);
+        CandidateSet {
+            x_m: list.iter().map(|c| c.input_xy[0]).collect(),
+            y_m: list.iter().map(|c| c.input_xy[1]).collect(),
+            list,
+        }
+    }
+    /// The candidates, in order.
+    #[inline]
+    pub fn as_slice(&self) -> &[Candidate] {
+        &self.list
+    }
+    /// Landing x in the support frame, per candidate, m.
+    #[inline]
+    pub fn x_m(&self) -> &[f64] {
+        &self.x_m
+    }
+    /// Landing y in the support frame, per candidate, m.
+    #[inline]
+    pub fn y_m(&self) -> &[f64] {
+        &self.y_m
+    }
+    /// Number of candidates.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+    /// True when there are none (never for a validated problem).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+}
+
+/// The reset-ICP row (eqs. 10-15), the one kernel behind both
+/// [`Problem::reset_icps`] and the solver's rows: for landing points
+/// `(ux[i], uy[i])` with ICP growth `growth[i] = exp(omega0 tau_i)`,
+/// `r_hat = gain * growth + base` (see [`touchdown_gain_base`]),
+/// `alpha = r_hat c - ux`, `beta = uy - r_hat s`, `r2 = alpha^2 + beta^2`.
+/// A branch-free loop the compiler vectorises; the shortest input sets the
+/// length.
+#[inline(always)]
+pub(crate) fn reset_row(
+    (gain, base): (f64, f64),
+    (c, s): (f64, f64),
+    growth: impl Iterator<Item = f64>,
+    ux: &[f64],
+    uy: &[f64],
+    out: ResetSlices<'_>,
+) {
+    let ResetSlices { alpha, beta, r2 } = out;
+    let it = growth
+        .zip(ux.iter().zip(uy))
+        .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut()));
+    for ((g, (&ux, &uy)), ((alpha, beta), r2)) in it {
+        let r_hat = gain * g + base;
+        let a = r_hat * c - ux;
+        let b = uy - r_hat * s;
+        *alpha = a;
+        *beta = b;
+        *r2 = a * a + b * b;
+    }
+}
+
+/// [`crate::Model::icp_radius_at_touchdown`] as `gain * growth + base`:
+/// `(r_cp - w, w)` outside the foot, and `(0, r_cp)` inside, where
+/// `0 * growth + r_cp = r_cp` exactly (growth is finite).
+#[inline]
+pub(crate) fn touchdown_gain_base(r_cp: f64, w: f64) -> (f64, f64) {
+    if r_cp > w { (r_cp - w, w) } else { (0.0, r_cp) }
+}
+
 /// Output buffers of [`Problem::reset_icps`].
 #[derive(Debug)]
 pub struct ResetSlices<'a> {
@@ -157,29 +244,19 @@ impl Problem {
             model.min_step_duration_s(),
             model.omega0(),
         );
-        // Model::icp_radius_at_touchdown as gain * growth + base: (r_cp - w) g + w
-        // outside the foot, and 0 g + r_cp = r_cp (exactly) inside.
-        let (gain, base) = if x.r_cp > w {
-            (x.r_cp - w, w)
-        } else {
-            (0.0, x.r_cp)
-        };
-        let (c, s) = (x.cos_theta, x.sin_theta);
         let [sx, sy] = x.swing_xy;
-        let ResetSlices { alpha, beta, r2 } = out;
-        let it = ux
-            .iter()
-            .zip(uy)
-            .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut()));
-        for ((&ux, &uy), ((alpha, beta), r2)) in it {
+        let growth = ux.iter().zip(uy).map(|(&ux, &uy)| {
             let t = crate::model::radius([sx - ux, sy - uy]) * inv_v + dt;
-            let r_hat = gain * crate::model::exp(omega0 * t) + base;
-            let a = r_hat * c - ux;
-            let b = uy - r_hat * s;
-            *alpha = a;
-            *beta = b;
-            *r2 = a * a + b * b;
-        }
+            crate::model::exp(omega0 * t)
+        });
+        reset_row(
+            touchdown_gain_base(x.r_cp, w),
+            (x.cos_theta, x.sin_theta),
+            growth,
+            ux,
+            uy,
+            out,
+        );
     }
 
     /// L(x, u) of one candidate.

@@ -224,7 +224,8 @@ impl<'p> Sweeper<'p> {
         let inputs = grid.input_count();
         let [ax_r, ax_th, ax_rs, ax_ts] = *grid.axes();
         // U_grid in input order, with the per-input parts precomputed
-        let cands = crate::region::candidates(problem, 1);
+        let set = crate::region::CandidateSet::new(problem, 1);
+        let cands = set.as_slice();
         let mut growth = Vec::with_capacity(side * side * inputs);
         for i2 in 0..side as u32 {
             for i3 in 0..side as u32 {
@@ -245,8 +246,8 @@ impl<'p> Sweeper<'p> {
             r_cp: (0..side as u32).map(|i| ax_r.value(i)).collect(),
             cos_theta: (0..side as u32).map(|i| ax_th.value(i).cos()).collect(),
             sin_theta: (0..side as u32).map(|i| ax_th.value(i).sin()).collect(),
-            ux: cands.iter().map(|c| c.input_xy[0]).collect(),
-            uy: cands.iter().map(|c| c.input_xy[1]).collect(),
+            ux: set.x_m().to_vec(),
+            uy: set.y_m().to_vec(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
             captured_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
@@ -271,28 +272,18 @@ impl<'p> Sweeper<'p> {
         row.alpha.resize(self.inputs, 0.0);
         row.beta.resize(self.inputs, 0.0);
         row.r2.resize(self.inputs, 0.0);
-        let it = row
-            .alpha
-            .iter_mut()
-            .zip(row.beta.iter_mut())
-            .zip(row.r2.iter_mut())
-            .zip(growth.iter().zip(self.ux.iter().zip(self.uy.iter())));
-        // Same operations as Model::icp_radius_at_touchdown and Model::reset_icp.
-        if r_cp > w {
-            let a = r_cp - w;
-            for (((al, be), r2), (&g, (&ux, &uy))) in it {
-                let r_hat = a * g + w;
-                *al = r_hat * c - ux;
-                *be = uy - r_hat * s;
-                *r2 = *al * *al + *be * *be;
-            }
-        } else {
-            for (((al, be), r2), (_, (&ux, &uy))) in it {
-                *al = r_cp * c - ux;
-                *be = uy - r_cp * s;
-                *r2 = *al * *al + *be * *be;
-            }
-        }
+        crate::region::reset_row(
+            crate::region::touchdown_gain_base(r_cp, w),
+            (c, s),
+            growth.iter().copied(),
+            &self.ux,
+            &self.uy,
+            crate::region::ResetSlices {
+                alpha: &mut row.alpha,
+                beta: &mut row.beta,
+                r2: &mut row.r2,
+            },
+        );
     }
 
     /// [`Problem::successor`] of the row's state and grid input `j`. Quick

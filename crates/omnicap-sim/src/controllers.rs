@@ -90,30 +90,10 @@ impl StepController for OmnicapStepper {
 /// The point of the admissible landing fan (eq. 19, support frame) nearest
 /// to `p` (support-frame xy).
 pub fn clip_to_fan(model: &Model, p: [f64; 2]) -> [f64; 2] {
-    let (r_min, r_max) = model.step_length_range_m();
-    let (t_min, t_max) = model.step_angle_range_rad();
-    let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-    let theta = p[1].atan2(p[0]);
-    let mut best: Option<([f64; 2], f64)> = None;
-    let mut consider = |q: [f64; 2]| {
-        let d = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-        if best.is_none_or(|(_, bd)| d < bd) {
-            best = Some((q, d));
-        }
-    };
-    if r > 0.0 && (t_min..=t_max).contains(&theta) {
-        if (r_min..=r_max).contains(&r) {
-            return p;
-        }
-        let rc = r.clamp(r_min, r_max);
-        consider([rc * theta.cos(), rc * theta.sin()]);
+    if model.is_admissible(Polar::from_xy(p[0], p[1])) {
+        return p;
     }
-    for t in [t_min, t_max] {
-        let (c, s) = (t.cos(), t.sin());
-        let along = (p[0] * c + p[1] * s).clamp(r_min, r_max);
-        consider([along * c, along * s]);
-    }
-    best.map_or(p, |(q, _)| q)
+    model.nearest_admissible(p).to_xy()
 }
 
 /// ICP (support frame) after `tau` with the CoP at the nearest point of the
@@ -126,11 +106,7 @@ fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
 
 fn support_frame_parts(model: &Model, s: &Situation) -> ([f64; 2], [f64; 2]) {
     let f = s.frame();
-    let omega0 = model.omega0();
-    let icp_w = [
-        s.com_world[0] + s.com_vel_world[0] / omega0,
-        s.com_world[1] + s.com_vel_world[1] / omega0,
-    ];
+    let icp_w = model.icp_xy(s.com_world, s.com_vel_world);
     (
         f.support_from_world(icp_w),
         f.support_from_world(s.swing_world),

@@ -3,33 +3,12 @@
 //! nearest to it, and the number of steps the method claims.
 
 use omnicap_core::conventional::Conventional;
-use omnicap_core::{Model, Polar, State, polar_distance, wrap_angle};
+use omnicap_core::{Model, Polar, State, polar_distance};
 
-/// The point of the admissible landing fan (eq. 19: `r_f,min <= r <= r_f,max`,
-/// `theta_f,min <= theta <= theta_f,max`) nearest to the support-frame point
-/// `p = (x, y)`.
-///
-/// Inside the fan's angular range the nearest point lies on the same ray
-/// (the radius clamped to the fan); outside it, on one of the two radial
-/// edges (the projection onto the edge's ray, clamped). Ties go to the
-/// `theta_f,min` edge. The result satisfies [`Model::is_admissible`].
+/// The admissible landing nearest to the support-frame point `p`:
+/// [`Model::nearest_admissible`] (kept here for callers of the study API).
 pub fn nearest_admissible(model: &Model, p: [f64; 2]) -> Polar {
-    let (r0, r1) = model.step_length_range_m();
-    let (t0, t1) = model.step_angle_range_rad();
-    let r = p[0].hypot(p[1]);
-    let theta = wrap_angle(p[1].atan2(p[0]));
-    if r > 0.0 && theta >= t0 && theta <= t1 {
-        return Polar::new(r.clamp(r0, r1), theta);
-    }
-    let on_edge = |t: f64| {
-        let s = (p[0] * t.cos() + p[1] * t.sin()).clamp(r0, r1);
-        let q = Polar::new(s, t);
-        let [qx, qy] = q.to_xy();
-        ((qx - p[0]).hypot(qy - p[1]), q)
-    };
-    let (d0, q0) = on_edge(t0);
-    let (d1, q1) = on_edge(t1);
-    if d1 < d0 { q1 } else { q0 }
+    model.nearest_admissible(p)
 }
 
 /// What the conventional analysis (model.md section 8) says at one state.
