@@ -447,6 +447,7 @@ const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize 
 
 /// Per-block scratch on the stack.
 struct Scratch {
+    r_hat: [f64; BLOCK],
     alpha: [f64; BLOCK],
     beta: [f64; BLOCK],
     r2: [f64; BLOCK],
@@ -459,6 +460,7 @@ struct Scratch {
 impl Scratch {
     fn new() -> Self {
         Scratch {
+            r_hat: [0.0; BLOCK],
             alpha: [0.0; BLOCK],
             beta: [0.0; BLOCK],
             r2: [0.0; BLOCK],
@@ -476,6 +478,7 @@ impl Scratch {
             &ctl.candidates.x_m()[start..end],
             &ctl.candidates.y_m()[start..end],
             ResetSlices {
+                r_hat: &mut self.r_hat[..len],
                 alpha: &mut self.alpha[..len],
                 beta: &mut self.beta[..len],
                 r2: &mut self.r2[..len],
@@ -535,6 +538,7 @@ impl Controller {
                     if r2 < self.candidates.as_slice()[k].capture_r2
                         && model.in_zero_step(
                             [sc.alpha[i], sc.beta[i]],
+                            parts.touchdown(sc.r_hat[i]),
                             self.candidates.as_slice()[k].input_xy,
                         )
                     {
@@ -587,13 +591,14 @@ impl Controller {
             for (i, (&r2, &limit)) in sc.r2[..len].iter().zip(limits).enumerate() {
                 let k = start + i;
                 let icp = [sc.alpha[i], sc.beta[i]];
+                let touchdown = parts.touchdown(sc.r_hat[i]);
                 let u_xy = self.candidates.as_slice()[k].input_xy;
                 // disk: live iff r2 < limit; capsule: a step into P0 is
                 // live up to the domain's reach whatever the level table says
                 let live = r2 < limit
                     || (!disk
                         && r2 <= self.candidates.as_slice()[k].dead_r2
-                        && model.in_zero_step(icp, u_xy));
+                        && model.in_zero_step(icp, touchdown, u_xy));
                 if live {
                     let (dx, dy) = (
                         self.candidates.x_m()[k] - reference[0],
@@ -603,7 +608,7 @@ impl Controller {
                     // every step into P0 is live
                     if d2 < best1.0
                         && r2 < self.candidates.as_slice()[k].capture_r2
-                        && model.in_zero_step(icp, u_xy)
+                        && model.in_zero_step(icp, touchdown, u_xy)
                     {
                         best1 = (d2, k);
                     }
@@ -631,7 +636,10 @@ impl Controller {
                     continue;
                 }
                 let icp = [sc.alpha[i], sc.beta[i]];
-                let successor = self.problem.classify_reset(icp, c.input_xy, c.swing_next);
+                let touchdown = parts.touchdown(sc.r_hat[i]);
+                let successor =
+                    self.problem
+                        .classify_reset(icp, touchdown, c.input_xy, c.swing_next);
                 let level = self.problem.successor_level(&successor, &self.levels);
                 if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
                     *r = level;
@@ -819,7 +827,12 @@ mod tests {
                             let theta = ax_t.value(0) + ax_t.spacing() * t as f64 * 0.5 + 1e-3;
                             let icp = [r * theta.cos(), r * theta.sin()];
                             let r2 = icp[0] * icp[0] + icp[1] * icp[1];
-                            let s = p.classify_reset(icp, c.input_xy, c.swing_next);
+                            let u = c.input_xy;
+                            let old = [icp[0] + u[0], u[1] - icp[1]];
+                            let td = omnicap_core::TouchdownIcp::from_polar(Polar::from_xy(
+                                old[0], old[1],
+                            ));
+                            let s = p.classify_reset(icp, td, u, c.swing_next);
                             let level = p.successor_level(&s, &levels);
                             if r2 >= h2 {
                                 probed += 1;

@@ -90,7 +90,10 @@ fn m20_decisions_are_pinned() {
 }
 
 const DISK_TABLE: u64 = 3_187_363_852_079_230_827;
-const CAPSULE_TABLE: u64 = 9_243_984_729_758_007_360;
+/// Changed on purpose by issue 11 item 9 (the capsule zero-step test is
+/// evaluated in the old support frame, where r_cp = w is exact); before it:
+/// 9_243_984_729_758_007_360.
+const CAPSULE_TABLE: u64 = 4_384_071_115_612_293_258;
 const DECISIONS: [u64; 3] = [
     5_632_785_166_793_396_891,
     10_552_318_540_261_103_697,

@@ -146,6 +146,32 @@ impl State {
     }
 }
 
+/// The ICP at touchdown in the *old* support frame, as the step map forms
+/// it (eqs. 10-11): distance `r_hat` from the old support foot along the
+/// direction `(cos theta_cp, sin theta_cp)`. The capsule zero-step test is
+/// evaluated here, where the old foot's boundary `r_hat = w` is exact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TouchdownIcp {
+    /// r_hat, m.
+    pub r_m: f64,
+    /// cos theta_cp.
+    pub cos_theta: f64,
+    /// sin theta_cp.
+    pub sin_theta: f64,
+}
+
+impl TouchdownIcp {
+    /// From the polar form `(r_hat, theta_hat)`.
+    #[inline]
+    pub fn from_polar(p: Polar) -> Self {
+        TouchdownIcp {
+            r_m: p.r,
+            cos_theta: p.theta.cos(),
+            sin_theta: p.theta.sin(),
+        }
+    }
+}
+
 /// The result of one step of the exact step map f (eqs. 7-17).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step {
@@ -158,6 +184,14 @@ pub struct Step {
     pub icp_next_xy: [f64; 2],
     /// The state after the reset (eqs. 14-17).
     pub next: State,
+}
+
+impl Step {
+    /// The ICP at touchdown in the form [`Model::in_zero_step`] takes.
+    #[inline]
+    pub fn touchdown(&self) -> TouchdownIcp {
+        TouchdownIcp::from_polar(self.icp_at_touchdown)
+    }
 }
 
 /// The checked robot model. Build it with [`Config::validate`].
@@ -352,23 +386,49 @@ impl Model {
         [alpha, beta]
     }
 
-    /// Zero-step test P0 (model.md section 4) on the exact image: `icp` is
-    /// `(alpha, beta)` in the new support frame, `u_xy` the landing point in the
-    /// old frame (the previous support foot lies at `(-u_x, u_y)` in the new one).
+    /// Zero-step test P0 (model.md section 4) on the exact image.
+    ///
+    /// `icp_next` is `(alpha, beta)` in the new support frame, `touchdown`
+    /// the same ICP in the old support frame (before the translate and
+    /// mirror), `u_xy` the landing point in the old frame.
+    ///
+    /// * Disk: `|icp_next| < w`.
+    /// * Capsule: the disk, or the ICP within `w` of the segment from the
+    ///   old support foot (the old frame's origin) to `u`, evaluated in the
+    ///   old frame: with `p = r_hat (cos, sin)`, `t = p.u / |u|^2`; for
+    ///   `t <= 0` the nearest point is the old foot's centre and the distance
+    ///   is `r_hat` itself (exact: an ICP on the old foot's boundary,
+    ///   `r_cp = w`, is outside the open set); for `0 < t < 1` it is the
+    ///   perpendicular distance `|p x u| / |u|`; for `t >= 1` the new foot's
+    ///   centre, which is the disk test. The disk is a subset, bit for bit.
     #[inline]
-    pub fn in_zero_step(&self, icp: [f64; 2], u_xy: [f64; 2]) -> bool {
+    pub fn in_zero_step(
+        &self,
+        icp_next: [f64; 2],
+        touchdown: TouchdownIcp,
+        u_xy: [f64; 2],
+    ) -> bool {
+        let in_new_foot = radius(icp_next) < self.w;
         match self.zero_step {
-            ZeroStep::Disk => radius(icp) < self.w,
-            ZeroStep::Capsule => {
-                let (sx, sy) = (-u_xy[0], u_xy[1]);
-                let ss = sx * sx + sy * sy;
-                let t = if ss > 0.0 {
-                    ((icp[0] * sx + icp[1] * sy) / ss).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                radius([icp[0] - t * sx, icp[1] - t * sy]) < self.w
-            }
+            ZeroStep::Disk => in_new_foot,
+            ZeroStep::Capsule => in_new_foot || self.in_capsule_old_frame(touchdown, u_xy),
+        }
+    }
+
+    /// The capsule part of [`Model::in_zero_step`] in the old support frame.
+    #[inline]
+    fn in_capsule_old_frame(&self, td: TouchdownIcp, u_xy: [f64; 2]) -> bool {
+        let [ux, uy] = u_xy;
+        let uu = ux * ux + uy * uy;
+        let along = td.r_m * (td.cos_theta * ux + td.sin_theta * uy);
+        if along <= 0.0 {
+            td.r_m < self.w
+        } else if along >= uu {
+            // nearest point: the new foot's centre, the disk test
+            false
+        } else {
+            let cross = td.r_m * (td.cos_theta * uy - td.sin_theta * ux);
+            cross * cross < self.w * self.w * uu
         }
     }
 
@@ -396,7 +456,7 @@ impl Model {
     /// True when the state after a step with landing `u` lies in P0.
     pub fn captures(&self, x: &State, u: Polar) -> bool {
         let s = self.step(x, u);
-        self.in_zero_step(s.icp_next_xy, u.to_xy())
+        self.in_zero_step(s.icp_next_xy, s.touchdown(), u.to_xy())
     }
 }
 
@@ -554,19 +614,23 @@ mod tests {
         c.analysis.zero_step = ZeroStep::Capsule;
         let capsule = c.validate().unwrap().0;
         let u_xy = [0.0, 0.1]; // previous support at (0, 0.1) in the new frame
+        // the same ICP in the old frame: (alpha + u_x, u_y - beta)
+        let td = |icp: [f64; 2]| {
+            TouchdownIcp::from_polar(Polar::from_xy(icp[0] + u_xy[0], u_xy[1] - icp[1]))
+        };
         // on the new foot centre: both
-        assert!(disk.in_zero_step([0.0, 0.0], u_xy));
-        assert!(capsule.in_zero_step([0.0, 0.0], u_xy));
+        assert!(disk.in_zero_step([0.0, 0.0], td([0.0, 0.0]), u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.0], td([0.0, 0.0]), u_xy));
         // midway between the feet: capsule only
-        assert!(!disk.in_zero_step([0.0, 0.05], u_xy));
-        assert!(capsule.in_zero_step([0.0, 0.05], u_xy));
+        assert!(!disk.in_zero_step([0.0, 0.05], td([0.0, 0.05]), u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.05], td([0.0, 0.05]), u_xy));
         // 0.039 to the side of the segment: capsule only; 0.041: neither
-        assert!(capsule.in_zero_step([0.039, 0.07], u_xy));
-        assert!(!capsule.in_zero_step([0.041, 0.07], u_xy));
+        assert!(capsule.in_zero_step([0.039, 0.07], td([0.039, 0.07]), u_xy));
+        assert!(!capsule.in_zero_step([0.041, 0.07], td([0.041, 0.07]), u_xy));
         // beyond the old foot: distance to its centre counts
-        assert!(capsule.in_zero_step([0.0, 0.139], u_xy));
-        assert!(!capsule.in_zero_step([0.0, 0.141], u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.139], td([0.0, 0.139]), u_xy));
+        assert!(!capsule.in_zero_step([0.0, 0.141], td([0.0, 0.141]), u_xy));
         // boundary is open: exactly w is outside
-        assert!(!disk.in_zero_step([0.04, 0.0], u_xy));
+        assert!(!disk.in_zero_step([0.04, 0.0], td([0.04, 0.0]), u_xy));
     }
 }

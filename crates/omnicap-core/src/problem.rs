@@ -1,6 +1,6 @@
 //! A validated analysis problem and the input level L(x, u) (model.md section 6).
 //!
-//! [`Problem::classify`] is the one place that decides where a step leads:
+//! [`Problem::classify_reset`] is the one place that decides where a step leads:
 //! into P0, out of the domain, or into a surrounding set B(f(x, u)). The
 //! offline solver, the capture-region query and the online controller all
 //! go through it, so L is computed by one piece of logic everywhere.
@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 use crate::config::Config;
 use crate::error::{CoreError, Result};
 use crate::grid::{AxisSpan, Cell, Grid};
-use crate::model::{Model, Polar, State};
+use crate::model::{Model, Polar, State, TouchdownIcp};
 
 /// Level value meaning "not capturable" (N = inf).
 pub const UNCAPTURABLE: u8 = u8::MAX;
@@ -104,37 +104,23 @@ impl Problem {
         )
     }
 
-    /// [`Problem::successor`] from precomputed parts: the ICP distance
-    /// `r_cp`, `cos/sin theta_cp`, the growth `exp(omega0 tau)`, the landing
-    /// point `u_xy` and the spans of the swing coordinates after the step.
-    /// The solver feeds it from lookup tables holding exactly these values.
-    #[inline]
-    pub fn classify(
-        &self,
-        r_cp: f64,
-        cos_theta: f64,
-        sin_theta: f64,
-        growth: f64,
-        u_xy: [f64; 2],
-        swing_next: Option<[AxisSpan; 2]>,
-    ) -> Successor {
-        let r_hat = self.model.icp_radius_at_touchdown(r_cp, growth);
-        let icp = Model::reset_icp(r_hat, cos_theta, sin_theta, u_xy);
-        self.classify_reset(icp, u_xy, swing_next)
-    }
-
-    /// The last part of [`Problem::classify`], from the reset ICP `(alpha, beta)`.
+    /// Where a step leads, from the reset ICP `icp = (alpha, beta)` (new
+    /// support frame), the same ICP at touchdown (old frame), the landing
+    /// point `u_xy` and the swing spans after the step: the one place a step
+    /// is classified. [`Problem::successor`], the solver's sweeps, the
+    /// capture regions and the controller all end here.
     #[inline]
     pub fn classify_reset(
         &self,
         icp: [f64; 2],
+        touchdown: TouchdownIcp,
         u_xy: [f64; 2],
         swing_next: Option<[AxisSpan; 2]>,
     ) -> Successor {
         let r = crate::model::radius(icp);
         let captured = match self.model.zero_step {
             crate::ZeroStep::Disk => r < self.model.w,
-            crate::ZeroStep::Capsule => self.model.in_zero_step(icp, u_xy),
+            crate::ZeroStep::Capsule => self.model.in_zero_step(icp, touchdown, u_xy),
         };
         if captured {
             return Successor::Captured;
@@ -181,5 +167,60 @@ impl Problem {
     /// Swing coordinates after a step to `u`, for callers that need them (eqs. 16-17).
     pub fn swing_after_step(u: Polar) -> Polar {
         Polar::new(u.r, PI - u.theta)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ZeroStep;
+
+    /// Issue 11 item 9: with r_cp = w the ICP does not move during the step,
+    /// so at touchdown it lies exactly on the old foot's boundary. Behind the
+    /// old foot (seen from the landing point) its distance to the capsule's
+    /// segment is exactly w, and P0 is open: not captured. The test is exact
+    /// in the old support frame; after a translate-and-mirror rounding put
+    /// some of these inside.
+    #[test]
+    fn capsule_boundary_behind_the_old_foot_is_open_at_r_cp_w() {
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = ZeroStep::Capsule;
+        let p = Problem::new(&c).unwrap();
+        let grid = p.grid();
+        let w = p.model().foot_radius_m();
+        let [_, ax_t, _, _] = *grid.axes();
+        let mut behind = 0;
+        for b in 0..=grid.m() {
+            let theta = ax_t.value(b);
+            let x = State::new(w, theta, 0.12, 1.5);
+            for j in 0..grid.input_count() {
+                let u = grid.input(j);
+                let [ux, uy] = u.to_xy();
+                if theta.cos() * ux + theta.sin() * uy < -1e-12 {
+                    behind += 1;
+                    assert_ne!(
+                        p.successor(&x, u),
+                        Successor::Captured,
+                        "theta {theta} input {j}"
+                    );
+                }
+            }
+        }
+        assert!(behind > 1000, "{behind}");
+    }
+
+    /// Just inside the old foot (r_cp slightly below w) the same states are
+    /// in P0: the boundary, not the whole neighbourhood, was wrong.
+    #[test]
+    fn capsule_holds_the_old_foot() {
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = ZeroStep::Capsule;
+        let p = Problem::new(&c).unwrap();
+        let w = p.model().foot_radius_m();
+        for j in 0..p.grid().input_count() {
+            let u = p.grid().input(j);
+            let x = State::new(w * (1.0 - 1e-12), u.theta + std::f64::consts::PI, 0.12, 1.5);
+            assert_eq!(p.successor(&x, u), Successor::Captured, "input {j}");
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! [`Problem::input_level`] the solver's fixed point satisfies.
 
 use crate::grid::AxisSpan;
-use crate::model::{Polar, State};
+use crate::model::{Polar, State, TouchdownIcp};
 use crate::problem::{Problem, Successor};
 
 /// One candidate landing position, with everything about it that does not
@@ -133,7 +133,7 @@ impl CandidateSet {
 /// The reset-ICP row (eqs. 10-15), the one kernel behind both
 /// [`Problem::reset_icps`] and the solver's rows: for landing points
 /// `(ux[i], uy[i])` with ICP growth `growth[i] = exp(omega0 tau_i)`,
-/// `r_hat = gain * growth + base` (see [`touchdown_gain_base`]),
+/// `r_hat = gain * growth + base` (see [`touchdown_gain_base`]), written too,
 /// `alpha = r_hat c - ux`, `beta = uy - r_hat s`, `r2 = alpha^2 + beta^2`.
 /// A branch-free loop the compiler vectorises; the shortest input sets the
 /// length.
@@ -146,14 +146,22 @@ pub(crate) fn reset_row(
     uy: &[f64],
     out: ResetSlices<'_>,
 ) {
-    let ResetSlices { alpha, beta, r2 } = out;
-    let it = growth
-        .zip(ux.iter().zip(uy))
-        .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut()));
-    for ((g, (&ux, &uy)), ((alpha, beta), r2)) in it {
-        let r_hat = gain * g + base;
-        let a = r_hat * c - ux;
-        let b = uy - r_hat * s;
+    let ResetSlices {
+        r_hat,
+        alpha,
+        beta,
+        r2,
+    } = out;
+    let it = growth.zip(ux.iter().zip(uy)).zip(
+        r_hat
+            .iter_mut()
+            .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut())),
+    );
+    for ((g, (&ux, &uy)), (r_hat, ((alpha, beta), r2))) in it {
+        let rh = gain * g + base;
+        let a = rh * c - ux;
+        let b = uy - rh * s;
+        *r_hat = rh;
         *alpha = a;
         *beta = b;
         *r2 = a * a + b * b;
@@ -171,12 +179,20 @@ pub(crate) fn touchdown_gain_base(r_cp: f64, w: f64) -> (f64, f64) {
 /// Output buffers of [`Problem::reset_icps`].
 #[derive(Debug)]
 pub struct ResetSlices<'a> {
+    /// r_hat: ICP distance at touchdown from the old support foot, m.
+    pub r_hat: &'a mut [f64],
     /// alpha: x of the ICP in the new support frame, m.
     pub alpha: &'a mut [f64],
     /// beta: y of the ICP in the new support frame, m.
     pub beta: &'a mut [f64],
     /// alpha^2 + beta^2, m^2.
     pub r2: &'a mut [f64],
+}
+
+/// [`crate::Model::reset_icp`] of a touchdown ICP.
+#[inline]
+fn reset_icp(td: TouchdownIcp, u_xy: [f64; 2]) -> [f64; 2] {
+    crate::Model::reset_icp(td.r_m, td.cos_theta, td.sin_theta, u_xy)
 }
 
 /// Per-state parts of the step map that all candidates share.
@@ -199,6 +215,16 @@ impl StateParts {
             swing_xy: x.swing.to_xy(),
         }
     }
+
+    /// The ICP at touchdown at distance `r_hat` in this state's ICP direction.
+    #[inline]
+    pub fn touchdown(&self, r_hat: f64) -> TouchdownIcp {
+        TouchdownIcp {
+            r_m: r_hat,
+            cos_theta: self.cos_theta,
+            sin_theta: self.sin_theta,
+        }
+    }
 }
 
 impl Problem {
@@ -207,11 +233,21 @@ impl Problem {
     #[inline]
     pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
         let tau = self.candidate_duration_s(x, c);
+        let touchdown = self.candidate_touchdown(x, tau);
         self.classify_reset(
-            self.candidate_reset_icp(x, c, tau),
+            reset_icp(touchdown, c.input_xy),
+            touchdown,
             c.input_xy,
             c.swing_next,
         )
+    }
+
+    /// The ICP at touchdown (old support frame, eqs. 10-11) after a step of
+    /// `tau` seconds from `x`.
+    #[inline]
+    pub fn candidate_touchdown(&self, x: &StateParts, tau: f64) -> TouchdownIcp {
+        let model = self.model();
+        x.touchdown(model.icp_radius_at_touchdown(x.r_cp, model.growth(tau)))
     }
 
     /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.
@@ -222,12 +258,10 @@ impl Problem {
 
     /// The ICP after the step to `c` taking `tau` seconds (from
     /// [`Problem::candidate_duration_s`]), `(alpha, beta)` in the new support
-    /// frame (eqs. 10-15): the first half of [`Problem::classify`].
+    /// frame (eqs. 10-15).
     #[inline]
     pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate, tau: f64) -> [f64; 2] {
-        let model = self.model();
-        let r_hat = model.icp_radius_at_touchdown(x.r_cp, model.growth(tau));
-        crate::Model::reset_icp(r_hat, x.cos_theta, x.sin_theta, c.input_xy)
+        reset_icp(self.candidate_touchdown(x, tau), c.input_xy)
     }
 
     /// For landing points `(ux[i], uy[i])`, the reset ICP `(alpha[i],
@@ -322,6 +356,7 @@ mod tests {
         let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
         let n = cands.len();
         let (mut a, mut b, mut r2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut rh = vec![0.0; n];
         for i in 0..200u32 {
             let f = i as f64;
             let x = State::new(
@@ -332,6 +367,7 @@ mod tests {
             );
             let parts = StateParts::new(&x);
             let out = ResetSlices {
+                r_hat: &mut rh,
                 alpha: &mut a,
                 beta: &mut b,
                 r2: &mut r2,
@@ -341,6 +377,7 @@ mod tests {
                 let tau = p.candidate_duration_s(&parts, c);
                 let icp = p.candidate_reset_icp(&parts, c, tau);
                 assert_eq!((a[k], b[k]), (icp[0], icp[1]));
+                assert_eq!(rh[k], p.candidate_touchdown(&parts, tau).r_m);
                 assert_eq!(r2[k], icp[0] * icp[0] + icp[1] * icp[1]);
             }
         }
@@ -393,7 +430,11 @@ mod tests {
                         for phi in [back, back + 1.0, back + 3.0] {
                             let icp = [r * phi.cos(), r * phi.sin()];
                             let r2 = icp[0] * icp[0] + icp[1] * icp[1];
-                            let s = p.classify_reset(icp, u, cand.swing_next);
+                            // the same ICP in the old frame: (alpha + u_x, u_y - beta)
+                            let old = [icp[0] + u[0], u[1] - icp[1]];
+                            let td =
+                                crate::TouchdownIcp::from_polar(Polar::from_xy(old[0], old[1]));
+                            let s = p.classify_reset(icp, td, u, cand.swing_next);
                             if r2 > cand.dead_r2 {
                                 assert_eq!(s, Successor::Outside, "{cand:?} r {r}");
                             }

@@ -7,7 +7,7 @@
 //!
 //! # Algorithm
 //! Level 1 evaluates every (state, input) pair once through
-//! [`Problem::classify`]. A state with a pair in P0 gets level 1; for the
+//! [`Problem::classify_reset`]. A state with a pair in P0 gets level 1; for the
 //! others the pairs that land inside the domain are kept as packed
 //! surrounding-set codes (4 bytes each) so that every further level is a
 //! table lookup, not a step-map evaluation. Pairs that leave the domain are
@@ -188,6 +188,10 @@ pub struct Sweeper<'p> {
 /// Per-thread scratch for one state's row of inputs.
 #[derive(Debug, Default)]
 struct Row {
+    /// cos and sin theta_cp of the row's state.
+    cos_theta: f64,
+    sin_theta: f64,
+    r_hat: Vec<f64>,
     alpha: Vec<f64>,
     beta: Vec<f64>,
     r2: Vec<f64>,
@@ -269,6 +273,8 @@ impl<'p> Sweeper<'p> {
         let c = self.cos_theta[coords[1] as usize];
         let s = self.sin_theta[coords[1] as usize];
         let growth = self.growth_row(coords);
+        (row.cos_theta, row.sin_theta) = (c, s);
+        row.r_hat.resize(self.inputs, 0.0);
         row.alpha.resize(self.inputs, 0.0);
         row.beta.resize(self.inputs, 0.0);
         row.r2.resize(self.inputs, 0.0);
@@ -279,6 +285,7 @@ impl<'p> Sweeper<'p> {
             &self.ux,
             &self.uy,
             crate::region::ResetSlices {
+                r_hat: &mut row.r_hat,
                 alpha: &mut row.alpha,
                 beta: &mut row.beta,
                 r2: &mut row.r2,
@@ -298,8 +305,14 @@ impl<'p> Sweeper<'p> {
         if r2 < self.captured_r2 {
             return Successor::Captured;
         }
+        let touchdown = crate::model::TouchdownIcp {
+            r_m: row.r_hat[j],
+            cos_theta: row.cos_theta,
+            sin_theta: row.sin_theta,
+        };
         self.problem.classify_reset(
             [row.alpha[j], row.beta[j]],
+            touchdown,
             [self.ux[j], self.uy[j]],
             self.swing_next[j],
         )
@@ -679,10 +692,16 @@ mod tests {
         Problem::new(&c).unwrap()
     }
 
-    /// A row holding the reset ICP `(r cos phi, r sin phi)` for every input.
-    fn row_at(sweeper: &Sweeper<'_>, r: f64, phi: f64) -> Row {
+    /// A row holding the reset ICP `(r cos phi, r sin phi)` for every input,
+    /// and for input `j` the same point in its old support frame.
+    fn row_at(sweeper: &Sweeper<'_>, r: f64, phi: f64, j: usize) -> Row {
         let (a, b) = (r * phi.cos(), r * phi.sin());
+        let old = [a + sweeper.ux[j], sweeper.uy[j] - b];
+        let r_old = old[0].hypot(old[1]);
         Row {
+            cos_theta: old[0] / r_old,
+            sin_theta: old[1] / r_old,
+            r_hat: vec![r_old; sweeper.inputs],
             alpha: vec![a; sweeper.inputs],
             beta: vec![b; sweeper.inputs],
             r2: vec![a * a + b * b; sweeper.inputs],
@@ -723,9 +742,15 @@ mod tests {
                 radii.extend(around(r_u + w));
                 for &r in &radii {
                     for phi in [0.0, 0.7, 2.0, 3.5, 5.1, back] {
-                        let row = row_at(&sweeper, r, phi);
+                        let row = row_at(&sweeper, r, phi, j);
+                        let touchdown = crate::model::TouchdownIcp {
+                            r_m: row.r_hat[j],
+                            cos_theta: row.cos_theta,
+                            sin_theta: row.sin_theta,
+                        };
                         let exact = problem.classify_reset(
                             [row.alpha[j], row.beta[j]],
+                            touchdown,
                             u,
                             sweeper.swing_next[j],
                         );
@@ -756,11 +781,11 @@ mod tests {
         let sweeper = Sweeper::new(&problem);
         let w = problem.model().foot_radius_m();
         // exactly on the boundary |icp| = w: not in P0 (eq. 21 is strict)
-        let row = row_at(&sweeper, w, 0.0);
+        let row = row_at(&sweeper, w, 0.0, 0);
         assert!(row.r2[0] >= sweeper.captured_r2);
         assert_ne!(sweeper.successor(&row, 0), Successor::Captured);
         // well inside: captured by the quick test
-        let row = row_at(&sweeper, w * (1.0 - 2.0 * PRUNE_MARGIN), 1.0);
+        let row = row_at(&sweeper, w * (1.0 - 2.0 * PRUNE_MARGIN), 1.0, 0);
         assert!(row.r2[0] < sweeper.captured_r2);
         assert_eq!(sweeper.successor(&row, 0), Successor::Captured);
     }
@@ -772,10 +797,10 @@ mod tests {
         let r_max = problem.model().icp_max_m();
         for j in 0..sweeper.inputs {
             // on the outer face: inside the domain, kept
-            let row = row_at(&sweeper, r_max, 2.0);
+            let row = row_at(&sweeper, r_max, 2.0, j);
             assert!(row.r2[j] <= sweeper.dead_r2[j], "input {j}");
             // beyond the band: dropped
-            let row = row_at(&sweeper, r_max * (1.0 + 2.0 * PRUNE_MARGIN), 2.0);
+            let row = row_at(&sweeper, r_max * (1.0 + 2.0 * PRUNE_MARGIN), 2.0, j);
             assert!(row.r2[j] > sweeper.dead_r2[j], "input {j}");
         }
     }

@@ -90,10 +90,20 @@ impl Naive {
             theta += TAU;
         }
         let in_p0 = if self.capsule {
-            // previous support at (-u_x, u_y) in the new frame
-            let (sx, sy) = (-u[0] * u[1].cos(), u[0] * u[1].sin());
-            let t = ((alpha * sx + beta * sy) / (sx * sx + sy * sy)).clamp(0.0, 1.0);
-            (alpha - t * sx).hypot(beta - t * sy) < self.w
+            // within w of the segment from the old support foot (origin of
+            // the old frame) to the landing point, measured in the old frame
+            // where the ICP at touchdown is r_hat along theta_cp
+            let (px, py) = (r_hat * x[1].cos(), r_hat * x[1].sin());
+            let (ux, uy) = (u[0] * u[1].cos(), u[0] * u[1].sin());
+            let t = (px * ux + py * uy) / (ux * ux + uy * uy);
+            let dist = if t <= 0.0 {
+                r_hat // the old foot's centre: the polar distance itself
+            } else if t >= 1.0 {
+                r // the new foot's centre
+            } else {
+                (px - t * ux).hypot(py - t * uy)
+            };
+            r < self.w || dist < self.w
         } else {
             r < self.w
         };

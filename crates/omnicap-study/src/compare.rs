@@ -300,7 +300,7 @@ fn exact_step(model: &Model, x: &mut State, u: Polar) -> Result<bool, Failure> {
         return Err(Failure::OutOfFan);
     }
     let s = model.step(x, u);
-    if model.in_zero_step(s.icp_next_xy, u.to_xy()) {
+    if model.in_zero_step(s.icp_next_xy, s.touchdown(), u.to_xy()) {
         return Ok(true);
     }
     *x = s.next;
