@@ -199,8 +199,14 @@ fn compute(
     let file_bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
     let b = &db.basin;
     let on_face = b.capturable_on_outer_face(problem.grid());
+    let warnings: Vec<_> = problem
+        .warnings()
+        .into_iter()
+        .chain(b.warnings(problem.grid()))
+        .collect();
     if json {
         print_json(&json!({
+            "warnings": warnings,
             "capturable_on_outer_face": on_face,
             "config": config.name,
             "grid": config.analysis.grid,
@@ -225,6 +231,9 @@ fn compute(
             config.analysis.zero_step.as_str()
         );
         print_levels(b);
+        for w in &warnings {
+            println!("warning: {w}");
+        }
         println!(
             "solved in {seconds:.3} s; wrote {} ({file_bytes} bytes)",
             out.display()

@@ -214,19 +214,29 @@ impl Situation {
         }
     }
 
-    fn is_finite(&self) -> bool {
-        [
-            self.com_world,
-            self.com_vel_world,
-            self.support_world,
-            self.swing_world,
-            self.reference_world,
-        ]
-        .iter()
-        .flatten()
-        .all(|v| v.is_finite())
+    /// The first input the controller refuses, by field name: a coordinate
+    /// that is not finite, or a position farther than
+    /// [`MAX_WORLD_COORD_M`] from the world origin (there one ulp exceeds
+    /// 1e-10 m, and the state relative to the foot could not be
+    /// represented). Velocities may be any finite value. `None`: all valid.
+    pub fn invalid_field(&self) -> Option<&'static str> {
+        let fields = [
+            ("com_world", self.com_world, MAX_WORLD_COORD_M),
+            ("com_vel_world", self.com_vel_world, f64::INFINITY),
+            ("support_world", self.support_world, MAX_WORLD_COORD_M),
+            ("swing_world", self.swing_world, MAX_WORLD_COORD_M),
+            ("reference_world", self.reference_world, MAX_WORLD_COORD_M),
+        ];
+        fields
+            .iter()
+            .find(|(_, v, limit)| !v.iter().all(|c| c.is_finite() && c.abs() <= *limit))
+            .map(|(name, _, _)| *name)
     }
 }
+
+/// Largest world coordinate of a position the controller accepts, m
+/// ([`Situation::invalid_field`]): 1000 km, where one ulp is 1.2e-10 m.
+pub const MAX_WORLD_COORD_M: f64 = 1e6;
 
 /// The kind of decision.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -331,11 +341,19 @@ impl Controller {
 
     /// The state x in the support frame, the ICP in world xy and the
     /// reference in the support frame.
+    ///
+    /// Everything is formed relative to the support foot first, then the
+    /// ICP (eq. 2) from the CoM's offset: `icp - p_support = (com -
+    /// p_support) + vel / omega0`, so that the state keeps its precision
+    /// wherever the robot stands (issue 11 item 8).
     #[inline]
     pub fn state_of(&self, s: &Situation) -> (State, [f64; 2], [f64; 2]) {
-        let icp_world = self.problem.model().icp_xy(s.com_world, s.com_vel_world);
         let frame = s.frame();
-        let icp = frame.support_from_world(icp_world);
+        let o = s.support_world;
+        let com_offset = [s.com_world[0] - o[0], s.com_world[1] - o[1]];
+        let icp_offset = self.problem.model().icp_xy(com_offset, s.com_vel_world);
+        let icp_world = [o[0] + icp_offset[0], o[1] + icp_offset[1]];
+        let icp = frame.support_from_world_vector(icp_offset);
         let swing = frame.support_from_world(s.swing_world);
         let reference = frame.support_from_world(s.reference_world);
         let x = State {
@@ -363,7 +381,7 @@ impl Controller {
         let (x, icp_world, reference) = self.state_of(s);
         let mut d = self.decide_state(&x, reference, region);
         d.icp_world = icp_world;
-        if !s.is_finite() {
+        if s.invalid_field().is_some() {
             d = invalid(x, icp_world);
         }
         if let Some(u) = d.landing_support {

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{controller, fig6, random_situation, solved};
-use omnicap_control::{Lookup, Outcome, Side, Situation};
+use omnicap_control::{Lookup, MAX_WORLD_COORD_M, Outcome, Side, Situation};
 use omnicap_core::UNCAPTURABLE;
 use rand::SeedableRng;
 
@@ -177,6 +177,8 @@ fn non_finite_and_absurd_inputs_never_panic() {
             f64::NEG_INFINITY,
             1e300,
             -1e300,
+            2e6,
+            -9e5,
             0.0,
         ] {
             for field in 0..10 {
@@ -190,14 +192,25 @@ fn non_finite_and_absurd_inputs_never_panic() {
                 };
                 slot[field % 2] = bad;
                 let d = ctl.decide(&s);
-                if bad.is_finite() {
+                let is_velocity = field / 2 == 1;
+                let representable =
+                    bad.is_finite() && (is_velocity || bad.abs() <= MAX_WORLD_COORD_M);
+                if representable {
                     // absurd but finite: a decision, never "invalid" (spec 7.5)
                     assert_ne!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    assert_eq!(s.invalid_field(), None);
                     if d.outcome == Outcome::NotCapturable {
                         assert!(d.landing_world.is_some() && d.candidate.is_some());
                     }
                 } else {
+                    // not finite, or a position too far out to represent the
+                    // state: refused, naming the input
                     assert_eq!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    let name = ["com_world", "com_vel_world", "support_world", "swing_world"]
+                        .get(field / 2)
+                        .copied()
+                        .unwrap_or("reference_world");
+                    assert_eq!(s.invalid_field(), Some(name));
                 }
             }
         }
@@ -326,5 +339,41 @@ fn short_region_slice_receives_a_prefix() {
         let mut short = vec![77u8; 600];
         ctl.decide_with_region(&s, &mut short);
         assert_eq!(&short[..], &full[..600]);
+    }
+}
+
+fn shifted(s: &Situation, by: [f64; 2]) -> Situation {
+    let t = |p: [f64; 2]| [p[0] + by[0], p[1] + by[1]];
+    Situation {
+        com_world: t(s.com_world),
+        support_world: t(s.support_world),
+        swing_world: t(s.swing_world),
+        reference_world: t(s.reference_world),
+        ..*s
+    }
+}
+
+/// Issue 11 item 8: far from the origin the state is formed relative to
+/// the support foot first, so the decision is the one at the origin; so
+/// far out that the state cannot be represented, the input is refused by
+/// name (it used to answer "balanced": the ICP offset was rounded away).
+#[test]
+fn far_from_the_origin_decides_alike_or_refuses() {
+    let ctl = controller(20, Lookup::Exact, 1);
+    let here = ctl.decide(&fig6());
+    assert_eq!(here.outcome, Outcome::Step);
+    for by in [[1e5, -3e5], [-7.5e5, 1e6 - 1.0]] {
+        let far = ctl.decide(&shifted(&fig6(), by));
+        assert_eq!(
+            (far.outcome, far.steps, far.candidate),
+            (here.outcome, here.steps, here.candidate),
+            "{by:?}"
+        );
+    }
+    for by in [[1e15, 1e15], [0.0, -2e6]] {
+        let s = shifted(&fig6(), by);
+        let d = ctl.decide(&s);
+        assert_eq!(d.outcome, Outcome::InvalidInput, "{by:?}");
+        assert_eq!(s.invalid_field(), Some("com_world"));
     }
 }

@@ -14,6 +14,18 @@ use crate::model::Model;
 /// the solver packs cell indices into 16 bits.
 pub const MAX_GRID: u32 = 127;
 
+/// Smallest spacing of the landing grid's lines accepted, in metres
+/// (distances) and radians (directions).
+pub const MIN_GRID_SPACING: f64 = 1e-9;
+
+/// Largest exponent `omega0 tau` of the ICP growth `exp(omega0 tau)` that
+/// a configuration may reach (`exp` is finite up to 709).
+pub const MAX_GROWTH_EXPONENT: f64 = 700.0;
+
+/// Exponent `omega0 tau` of the longest step above which
+/// [`crate::Problem::warnings`] warns that steps last "forever".
+pub const SLOW_STEP_GROWTH_EXPONENT: f64 = 30.0;
+
 /// Zero-step set P0 (model.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, Hash)]
 #[serde(rename_all = "lowercase")]
@@ -189,6 +201,48 @@ impl Config {
                 ),
             ));
         }
+        // (every field is finite here) The fan must be resolvable in radians, the unit the model uses:
+        // distinct degree values may round to the same (or nearly the same)
+        // radian value (issue 11 item 10).
+        let fan_width_rad = r.theta_f_max_deg.to_radians() - r.theta_f_min_deg.to_radians();
+        let cells = f64::from(a.grid.max(1));
+        if fan_width_rad / cells < MIN_GRID_SPACING {
+            return Err(CoreError::invalid(
+                "robot.theta_f_max_deg",
+                format!(
+                    "{} degrees is only {fan_width_rad:.3e} rad above robot.theta_f_min_deg ({}) in \
+                     radians: the grid's {} landing directions would be less than {MIN_GRID_SPACING:e} rad apart",
+                    r.theta_f_max_deg,
+                    r.theta_f_min_deg,
+                    a.grid.max(1) + 1
+                ),
+            ));
+        }
+        if (r.step_length_max_m - r.step_length_min_m) / cells < MIN_GRID_SPACING {
+            return Err(CoreError::invalid(
+                "robot.step_length_max_m",
+                format!(
+                    "{} m is too close to robot.step_length_min_m ({} m): the grid's landing \
+                     distances would be less than {MIN_GRID_SPACING:e} m apart",
+                    r.step_length_max_m, r.step_length_min_m
+                ),
+            ));
+        }
+        // The longest step (between opposite ends of the fan) must not grow
+        // the ICP beyond what f64 holds: past exp(MAX_GROWTH_EXPONENT) the
+        // step map is meaningless (every step lasts "forever").
+        let omega0 = (r.gravity_mps2 / r.com_height_m).sqrt();
+        let longest_step_s = 2.0 * r.step_length_max_m / r.swing_speed_mps + r.min_step_duration_s;
+        if omega0 * longest_step_s > MAX_GROWTH_EXPONENT {
+            return Err(CoreError::invalid(
+                "robot.swing_speed_mps",
+                format!(
+                    "{} m/s is too slow: the longest step takes {longest_step_s:.3e} s and would grow the ICP by e^{:.3e} (at most e^{MAX_GROWTH_EXPONENT} is representable)",
+                    r.swing_speed_mps,
+                    omega0 * longest_step_s
+                ),
+            ));
+        }
         finite("analysis.icp_max_m", a.icp_max_m)?;
         if a.icp_max_m <= r.foot_radius_m {
             return Err(CoreError::invalid(
@@ -275,12 +329,39 @@ mod tests {
             (|c| c.analysis.icp_max_m = 0.04, "analysis.icp_max_m"),
             (|c| c.analysis.grid = 1, "analysis.grid"),
             (|c| c.analysis.grid = 1000, "analysis.grid"),
+            // issue 11 item 10: distinct in degrees, equal in radians
+            (
+                |c| {
+                    c.robot.theta_f_min_deg = 90.0;
+                    c.robot.theta_f_max_deg = 90.0f64.next_up();
+                },
+                "robot.theta_f_max_deg",
+            ),
+            // issue 11 item 10: every step lasts "forever"
+            (|c| c.robot.swing_speed_mps = 1e-4, "robot.swing_speed_mps"),
+            (
+                |c| c.robot.step_length_max_m = c.robot.step_length_min_m.next_up(),
+                "robot.step_length_max_m",
+            ),
         ];
         for (edit, field) in cases {
             let mut c = Config::nao_paper();
             edit(&mut c);
             assert_eq!(field_of(c.validate().unwrap_err()), *field);
         }
+    }
+
+    /// Distinct degree values that are the same radian value.
+    #[test]
+    fn degrees_that_round_to_one_radian_value_are_refused() {
+        let mut a = 60.0f64;
+        while a.next_up().to_radians() != a.to_radians() {
+            a = a.next_up();
+        }
+        let mut c = Config::nao_paper();
+        c.robot.theta_f_min_deg = a;
+        c.robot.theta_f_max_deg = a.next_up();
+        assert_eq!(field_of(c.validate().unwrap_err()), "robot.theta_f_max_deg");
     }
 
     #[test]

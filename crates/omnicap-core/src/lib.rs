@@ -31,6 +31,6 @@ pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
 pub use error::{CoreError, Result};
 pub use grid::{Axis, AxisSpan, Cell, Grid};
 pub use model::{Model, Polar, State, Step, TouchdownIcp, exp, polar_distance, wrap_angle};
-pub use problem::{MAX_LEVEL, PRUNE_MARGIN, Problem, Successor, UNCAPTURABLE};
+pub use problem::{MAX_LEVEL, PRUNE_MARGIN, Problem, Successor, UNCAPTURABLE, Warning};
 pub use region::{Candidate, CandidateSet, ResetSlices, StateParts, candidates, level_counts};
 pub use solver::{Basin, SolveEvent, SolveOptions, Sweeper, solve};

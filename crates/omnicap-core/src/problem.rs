@@ -52,6 +52,22 @@ pub enum Successor {
     Cell(Cell),
 }
 
+/// A condition that leaves a problem or its basin valid but its answer
+/// suspect: callers show it (the command line prints it in text mode too).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Warning {
+    /// The configuration field it concerns, e.g. `robot.min_step_duration_s`.
+    pub field: &'static str,
+    /// What is suspect, in words.
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "`{}`: {}", self.field, self.message)
+    }
+}
+
 /// Model, grid and the configuration they came from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
@@ -82,6 +98,35 @@ impl Problem {
     /// The grid.
     pub fn grid(&self) -> &Grid {
         &self.grid
+    }
+
+    /// What about this configuration makes results suspect, before any
+    /// solve (issue 11 item 10): a zero minimum step duration, steps so
+    /// slow that the ICP grows beyond `e^30` during the longest one.
+    pub fn warnings(&self) -> Vec<Warning> {
+        let m = &self.model;
+        let mut out = Vec::new();
+        if m.dt_min == 0.0 {
+            out.push(Warning {
+                field: "robot.min_step_duration_s",
+                message: "is 0: a step can take no time, so capturable states may reach the \
+                          domain's edge r_cp = analysis.icp_max_m, where the basin is cut off"
+                    .into(),
+            });
+        }
+        let longest_step_s = 2.0 * m.r_f_max * m.inv_v_max + m.dt_min;
+        let exponent = m.omega0 * longest_step_s;
+        if exponent > crate::config::SLOW_STEP_GROWTH_EXPONENT {
+            out.push(Warning {
+                field: "robot.swing_speed_mps",
+                message: format!(
+                    "{} m/s makes the longest step last {longest_step_s:.3} s, growing the ICP by \
+                     e^{exponent:.1}: steps last practically forever",
+                    m.v_max
+                ),
+            });
+        }
+        out
     }
 
     /// Checks that a level table fits this grid.
@@ -222,5 +267,38 @@ mod tests {
             let x = State::new(w * (1.0 - 1e-12), u.theta + std::f64::consts::PI, 0.12, 1.5);
             assert_eq!(p.successor(&x, u), Successor::Captured, "input {j}");
         }
+    }
+
+    fn fields(w: Vec<Warning>) -> Vec<&'static str> {
+        w.into_iter().map(|w| w.field).collect()
+    }
+
+    #[test]
+    fn preset_has_no_warnings() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        assert!(p.warnings().is_empty());
+    }
+
+    #[test]
+    fn zero_min_step_duration_warns() {
+        let mut c = Config::nao_paper();
+        c.robot.min_step_duration_s = 0.0;
+        let p = Problem::new(&c).unwrap();
+        assert_eq!(fields(p.warnings()), ["robot.min_step_duration_s"]);
+    }
+
+    #[test]
+    fn slow_swing_warns_at_the_threshold() {
+        // omega0 (2 r_f,max / v + dt) = 30 exactly at v_30; just slower warns
+        let mut c = Config::nao_paper();
+        let omega0 = (9.81f64 / 0.3).sqrt();
+        let v_30 = 2.0 * 0.22 / (crate::config::SLOW_STEP_GROWTH_EXPONENT / omega0 - 0.1);
+        c.robot.swing_speed_mps = v_30 * 1.01;
+        assert!(Problem::new(&c).unwrap().warnings().is_empty());
+        c.robot.swing_speed_mps = v_30 * 0.99;
+        assert_eq!(
+            fields(Problem::new(&c).unwrap().warnings()),
+            ["robot.swing_speed_mps"]
+        );
     }
 }

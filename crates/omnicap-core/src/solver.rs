@@ -123,6 +123,34 @@ impl Basin {
     pub fn capturable(&self) -> u64 {
         self.new_states_per_level.iter().sum()
     }
+    /// What about this basin makes it suspect (issue 11 item 10): no
+    /// capturable state at all (the grid may be too coarse), or capturable
+    /// states on the outer face r_cp = r_cp,max (the domain may cut the
+    /// basin off).
+    pub fn warnings(&self, grid: &crate::Grid) -> Vec<crate::problem::Warning> {
+        let mut out = Vec::new();
+        if self.capturable() == 0 {
+            out.push(crate::problem::Warning {
+                field: "analysis.grid",
+                message: format!(
+                    "no grid state is capturable at M = {}: the grid may be too coarse",
+                    grid.m()
+                ),
+            });
+        }
+        let on_face = self.capturable_on_outer_face(grid);
+        if on_face > 0 {
+            out.push(crate::problem::Warning {
+                field: "analysis.icp_max_m",
+                message: format!(
+                    "{on_face} capturable states lie on the outer face r_cp = r_cp,max: the domain \
+                     may be too small to contain the basin"
+                ),
+            });
+        }
+        out
+    }
+
     /// Capturable grid states on the outer face r_cp = r_cp,max. More than
     /// zero means the domain of eq. 26 may be too small to contain P_inf
     /// (the paper asks the designer to choose r_cp,max so that it does).
@@ -853,5 +881,29 @@ mod tests {
             .unwrap();
         let span = AxisSpan { lo: 1, two: true };
         sweeper.decode(pack(j, span, span));
+    }
+
+    #[test]
+    fn basin_warnings_name_their_fields() {
+        let solve_default = |c: &Config| {
+            let p = Problem::new(c).unwrap();
+            let b = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+            let fields: Vec<_> = b.warnings(p.grid()).into_iter().map(|w| w.field).collect();
+            (b, fields)
+        };
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 6;
+        let (b, fields) = solve_default(&c);
+        assert!(b.capturable() > 0 && fields.is_empty(), "{fields:?}");
+        // M = 2: the basin is empty (issue 11 item 10)
+        c.analysis.grid = 2;
+        let (b, fields) = solve_default(&c);
+        assert_eq!((b.capturable(), fields), (0, vec!["analysis.grid"]));
+        // a domain too small for the basin
+        c.analysis.grid = 6;
+        c.analysis.icp_max_m = 0.08;
+        let (b, fields) = solve_default(&c);
+        assert!(b.capturable_on_outer_face(&Problem::new(&c).unwrap().grid().clone()) > 0);
+        assert_eq!(fields, vec!["analysis.icp_max_m"]);
     }
 }
