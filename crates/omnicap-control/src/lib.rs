@@ -14,19 +14,19 @@
 
 use std::str::FromStr;
 
-use omnicap_core::{
-    Candidate, CandidateSet, Polar, Problem, ResetSlices, State, StateParts, UNCAPTURABLE,
-};
+use omnicap_core::kernel::{ResetSlices, StateParts};
+use omnicap_core::{Candidate, CandidateSet, Polar, Problem, State, UNCAPTURABLE};
 
 /// Errors building a controller.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum ControlError {
-    /// The level table does not fit the problem's grid.
+    /// The level table does not fit the problem's grid (or another error
+    /// of the model crate).
     #[error(transparent)]
-    Table(#[from] omnicap_core::CoreError),
+    Core(#[from] omnicap_core::CoreError),
     /// A controller option is out of range.
     #[error("invalid controller option `{field}`: {reason}")]
-    Option {
+    InvalidOption {
         /// The option.
         field: &'static str,
         /// What is wrong.
@@ -126,7 +126,7 @@ impl ControllerOptions {
     /// option.
     pub fn validate(&self) -> Result<(), ControlError> {
         if !REFINE_RANGE.contains(&self.refine) {
-            return Err(ControlError::Option {
+            return Err(ControlError::InvalidOption {
                 field: "refine",
                 reason: format!(
                     "must lie in {}..={}, got {}",
@@ -553,7 +553,7 @@ impl Controller {
                 in_scratch = Some(start);
                 for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
                     let k = start + i;
-                    if r2 < self.candidates.as_slice()[k].capture_r2
+                    if r2 < self.candidates.as_slice()[k].p0_outer_r2
                         && model.in_zero_step(
                             [sc.alpha[i], sc.beta[i]],
                             parts.touchdown(sc.r_hat[i]),
@@ -625,7 +625,7 @@ impl Controller {
                     let d2 = dx * dx + dy * dy;
                     // every step into P0 is live
                     if d2 < best1.0
-                        && r2 < self.candidates.as_slice()[k].capture_r2
+                        && r2 < self.candidates.as_slice()[k].p0_outer_r2
                         && model.in_zero_step(icp, touchdown, u_xy)
                     {
                         best1 = (d2, k);

@@ -223,7 +223,7 @@ fn brute_force(
     ctl: &omnicap_control::Controller,
     s: &Situation,
 ) -> (Outcome, Option<usize>, Option<u8>) {
-    use omnicap_core::StateParts;
+    use omnicap_core::kernel::StateParts;
     let (x, _, reference) = ctl.state_of(s);
     let p = ctl.problem();
     if x.icp.r < p.model().foot_radius_m() {

@@ -1,14 +1,12 @@
 //! Settings as documented data (model.md section 2).
 //!
-//! [`Config`] is what users write in TOML; [`Config::validate`] checks it once
-//! and yields the [`Model`](crate::Model) and [`Grid`](crate::Grid) that the
-//! solver and controller use. Field names carry their units.
+//! [`Config`] is what users write in TOML; [`crate::Problem::new`] checks it
+//! once and yields the [`Model`](crate::Model) and [`Grid`](crate::Grid)
+//! that the solver and controller use. Field names carry their units.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
-use crate::grid::Grid;
-use crate::model::Model;
 
 /// Largest grid resolution accepted: the level table is `(M+1)^4` bytes and
 /// the solver packs cell indices into 16 bits.
@@ -152,9 +150,10 @@ impl Config {
         }
     }
 
-    /// Checks every field once (model.md section 2) and builds the checked
-    /// model and grid. Errors name the offending field.
-    pub fn validate(&self) -> Result<(Model, Grid)> {
+    /// Checks every field once (model.md section 2); errors name the
+    /// offending field. The one entry point is [`crate::Problem::new`],
+    /// which calls this and builds the model and grid.
+    pub(crate) fn check(&self) -> Result<()> {
         let r = &self.robot;
         let a = &self.analysis;
         positive("robot.foot_radius_m", r.foot_radius_m)?;
@@ -259,9 +258,7 @@ impl Config {
                 format!("must lie in 2..={MAX_GRID}, got {}", a.grid),
             ));
         }
-        let model = Model::new_unchecked(self);
-        let grid = Grid::new(&model, a.grid);
-        Ok((model, grid))
+        Ok(())
     }
 }
 
@@ -298,9 +295,9 @@ mod tests {
 
     #[test]
     fn preset_validates() {
-        let (model, grid) = Config::nao_paper().validate().unwrap();
-        assert!((model.omega0 - (9.81f64 / 0.3).sqrt()).abs() < 1e-15);
-        assert_eq!(grid.m(), 20);
+        let p = crate::Problem::new(&Config::nao_paper()).unwrap();
+        assert!((p.model().omega0() - (9.81f64 / 0.3).sqrt()).abs() < 1e-15);
+        assert_eq!(p.grid().m(), 20);
     }
 
     #[test]
@@ -347,7 +344,7 @@ mod tests {
         for (edit, field) in cases {
             let mut c = Config::nao_paper();
             edit(&mut c);
-            assert_eq!(field_of(c.validate().unwrap_err()), *field);
+            assert_eq!(field_of(c.check().unwrap_err()), *field);
         }
     }
 
@@ -361,14 +358,14 @@ mod tests {
         let mut c = Config::nao_paper();
         c.robot.theta_f_min_deg = a;
         c.robot.theta_f_max_deg = a.next_up();
-        assert_eq!(field_of(c.validate().unwrap_err()), "robot.theta_f_max_deg");
+        assert_eq!(field_of(c.check().unwrap_err()), "robot.theta_f_max_deg");
     }
 
     #[test]
     fn zero_dt_min_is_allowed() {
         let mut c = Config::nao_paper();
         c.robot.min_step_duration_s = 0.0;
-        assert!(c.validate().is_ok());
+        assert!(c.check().is_ok());
     }
 
     #[test]

@@ -71,7 +71,7 @@ impl Conventional {
                 format!("must be finite and > 0, got {tau_s}"),
             ));
         }
-        let decay = crate::model::exp(-model.omega0() * tau_s);
+        let decay = crate::numerics::exp(-model.omega0() * tau_s);
         if decay >= 1.0 {
             return Err(CoreError::invalid(
                 "tau_s",
@@ -234,7 +234,10 @@ mod tests {
     use std::f64::consts::PI;
 
     fn model() -> Model {
-        Config::nao_paper().validate().unwrap().0
+        crate::Problem::new(&Config::nao_paper())
+            .unwrap()
+            .model()
+            .clone()
     }
 
     fn close(a: f64, b: f64, tol: f64) {

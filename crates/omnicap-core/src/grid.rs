@@ -3,7 +3,8 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::model::{Model, Polar, State, reduce_angle, wrap_angle};
+use crate::model::{Model, Polar, State};
+use crate::numerics::{ATAN2_APPROX_MARGIN_RAD, atan2_approx, reduce_angle, wrap_angle};
 
 /// A value within this many cells of a grid line lies *on* it (model.md section 5).
 pub const ON_GRID_TOLERANCE: f64 = 1e-6;
@@ -134,31 +135,6 @@ pub struct Grid {
     theta_margin_cells: f64,
     /// `1 / h` of the r_cp and theta_cp axes.
     inv_spacing: [f64; 2],
-}
-
-/// Bound used for [`atan2_approx`]: its error is below 1e-5 rad (Hastings'
-/// minimax polynomial; checked by a test), the margin is ten times that.
-pub const ATAN2_APPROX_MARGIN_RAD: f64 = 1e-4;
-
-/// `atan2(y, x)` within 1e-5 rad, about ten times faster than libm's. Used
-/// only where a margin proves that the exact value falls in the same cell.
-#[inline]
-pub fn atan2_approx(y: f64, x: f64) -> f64 {
-    use std::f64::consts::FRAC_PI_2;
-    let (ax, ay) = (x.abs(), y.abs());
-    let (mn, mx) = if ax < ay { (ax, ay) } else { (ay, ax) };
-    let z = mn / mx;
-    let z2 = z * z;
-    let mut a = z
-        * (0.999_866_0
-            + z2 * (-0.330_299_5 + z2 * (0.180_141_0 + z2 * (-0.085_133_0 + z2 * 0.020_835_1))));
-    if ay > ax {
-        a = FRAC_PI_2 - a;
-    }
-    if x < 0.0 {
-        a = PI - a;
-    }
-    if y < 0.0 { -a } else { a }
 }
 
 impl Grid {
@@ -402,7 +378,10 @@ mod tests {
     use crate::config::Config;
 
     fn grid() -> Grid {
-        Config::nao_paper().validate().unwrap().1
+        crate::Problem::new(&Config::nao_paper())
+            .unwrap()
+            .grid()
+            .clone()
     }
 
     #[test]
@@ -481,30 +460,6 @@ mod tests {
     }
 
     #[test]
-    fn atan2_approx_error_below_bound() {
-        let mut worst = 0.0f64;
-        for i in 0..200_000u32 {
-            // deterministic spread over all directions and radii
-            let t = i as f64 * 0.000_031_415_9 - 3.2;
-            let r = 1e-3 + (i % 97) as f64 * 0.01;
-            let (y, x) = (r * t.sin(), r * t.cos());
-            worst = worst.max((atan2_approx(y, x) - y.atan2(x)).abs());
-        }
-        for (y, x) in [
-            (0.0, 1.0),
-            (1.0, 0.0),
-            (0.0, -1.0),
-            (-1.0, 0.0),
-            (1.0, 1.0),
-            (-1.0, -1.0),
-        ] {
-            worst = worst.max((atan2_approx(y, x) - f64::atan2(y, x)).abs());
-        }
-        assert!(worst < 1.2e-5, "worst error {worst}");
-        assert!(worst * 5.0 < ATAN2_APPROX_MARGIN_RAD);
-    }
-
-    #[test]
     fn icp_spans_xy_matches_exact_path() {
         let g = grid();
         let mut n = 0;
@@ -512,7 +467,7 @@ mod tests {
             let t = i as f64 * 0.000_062_83;
             let r = 0.04 + (i % 101) as f64 * 0.0016;
             let icp = [r * t.cos(), r * t.sin()];
-            let rr = crate::model::radius(icp);
+            let rr = crate::numerics::radius(icp);
             let exact = g.icp_spans(Polar::new(rr, wrap_angle(icp[1].atan2(icp[0]))));
             assert_eq!(g.icp_spans_xy(icp, rr), exact, "at {icp:?}");
             n += exact.is_some() as u32;
@@ -531,7 +486,7 @@ mod tests {
                     let t = (k as f64 + sign * d) * h;
                     for r in [0.04, 0.1, 0.123_456, 0.2] {
                         let icp = [r * t.cos(), r * t.sin()];
-                        let rr = crate::model::radius(icp);
+                        let rr = crate::numerics::radius(icp);
                         let exact = g.icp_spans(Polar::new(rr, wrap_angle(icp[1].atan2(icp[0]))));
                         assert_eq!(g.icp_spans_xy(icp, rr), exact, "k {k} d {d} r {r}");
                     }

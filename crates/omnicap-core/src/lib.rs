@@ -18,19 +18,28 @@
 //! assert!(basin.capturable() > 0);
 //! ```
 
+// The modules form a one-way chain (each uses only those above it):
+// numerics -> config -> model -> grid -> problem -> candidates -> kernel
+// -> {region, solver}; conventional uses numerics and model; error is
+// shared by all.
+pub mod candidates;
 pub mod config;
 pub mod conventional;
 pub mod error;
 pub mod grid;
+pub mod kernel;
 pub mod model;
+pub mod numerics;
 pub mod problem;
 pub mod region;
 pub mod solver;
 
+pub use candidates::{Candidate, CandidateSet, candidates};
 pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
 pub use error::{CoreError, Result};
 pub use grid::{Axis, AxisSpan, Cell, Grid};
-pub use model::{Model, Polar, State, Step, TouchdownIcp, exp, polar_distance, wrap_angle};
+pub use model::{Model, Polar, State, Step, TouchdownIcp, polar_distance};
+pub use numerics::{exp, reduce_angle, wrap_angle};
 pub use problem::{MAX_LEVEL, PRUNE_MARGIN, Problem, Successor, UNCAPTURABLE, Warning};
-pub use region::{Candidate, CandidateSet, ResetSlices, StateParts, candidates, level_counts};
+pub use region::level_counts;
 pub use solver::{Basin, SolveEvent, SolveOptions, Sweeper, solve};

@@ -1,9 +1,10 @@
 //! The checked robot model and the step map f (model.md sections 1-4,
 //! paper eqs. 7-17).
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 use crate::config::{Config, ZeroStep};
+use crate::numerics::{exp, radius, wrap_angle};
 
 /// A point in polar coordinates of a support frame: `r` in metres, `theta`
 /// in radians measured from +x, counter-clockwise (model.md section 1).
@@ -37,26 +38,6 @@ impl Polar {
     }
 }
 
-/// Maps an `atan2` result in `[-pi, pi]` to `[0, 2 pi)` (model.md section 3,
-/// step 3): negative angles gain 2 pi, a sum that rounds up to 2 pi itself is
-/// 0, and -0 is +0.
-#[inline]
-pub fn wrap_angle(theta: f64) -> f64 {
-    let t = if theta < 0.0 { theta + TAU } else { theta };
-    if t >= TAU { 0.0 } else { t + 0.0 }
-}
-
-/// Reduces any angle to `[0, 2 pi)` (model.md section 5: "reduce to
-/// [0, 2 pi) first"), the same way [`wrap_angle`] ends. NaN stays NaN.
-#[inline]
-pub fn reduce_angle(theta: f64) -> f64 {
-    if (0.0..TAU).contains(&theta) {
-        theta + 0.0
-    } else {
-        wrap_angle(theta.rem_euclid(TAU))
-    }
-}
-
 /// Distance of two points given in polar coordinates (eq. 8).
 ///
 /// `sqrt(r1^2 + r2^2 - 2 r1 r2 cos(theta1 - theta2))`, with the radicand
@@ -66,56 +47,6 @@ pub fn polar_distance(a: Polar, b: Polar) -> f64 {
     (a.r * a.r + b.r * b.r - 2.0 * a.r * b.r * (a.theta - b.theta).cos())
         .max(0.0)
         .sqrt()
-}
-
-/// `e^x` to within one unit in the last place, evaluated by this crate
-/// rather than the platform's libm, for two reasons: one platform
-/// dependence fewer in the results (sin, cos and atan2 still come from libm),
-/// and the branch-free form vectorises in the solver's and the controller's
-/// inner loops.
-///
-/// Cody-Waite reduction `x = k ln 2 + r`, `|r| <= ln 2 / 2`, then the
-/// degree-13 Taylor polynomial of `e^r` (truncation error below 5e-18
-/// relative) and an exact scaling by `2^k`. Arguments are clamped to
-/// `[-708, 709]`, where `e^x` is a normal number; NaN gives NaN.
-#[inline]
-pub fn exp(x: f64) -> f64 {
-    const LOG2_E: f64 = std::f64::consts::LOG2_E;
-    // ln 2 split so that k * LN2_HI is exact for |k| < 2^20
-    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
-    // 1.5 * 2^52: adding and subtracting it rounds to the nearest integer
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    let x = x.clamp(-708.0, 709.0);
-    let k = (x * LOG2_E + ROUND) - ROUND;
-    let r = (x - k * LN2_HI) - k * LN2_LO;
-    // Horner form of sum r^n / n!, n = 0..=13
-    let mut p = 1.0 / 6_227_020_800.0;
-    p = p * r + 1.0 / 479_001_600.0;
-    p = p * r + 1.0 / 39_916_800.0;
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
-    // 2^k from the bits of k + 1023 in the exponent field; k + 1023 + 2^52
-    // holds k + 1023 in its low mantissa bits (k in [-1022, 1023] here).
-    let biased = (k + (1023.0 + 4_503_599_627_370_496.0)).to_bits() << 52;
-    p * f64::from_bits(biased)
-}
-
-/// Length of a 2-D vector, `sqrt(x^2 + y^2)`: the `hypot` of model.md
-/// section 3, evaluated this one way everywhere so that the solver's lookup
-/// tables and the direct step map agree to the bit.
-#[inline]
-pub fn radius(v: [f64; 2]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
 /// State x = (d_cp, d_sw): ICP and swing foot relative to the support foot,
@@ -194,7 +125,7 @@ impl Step {
     }
 }
 
-/// The checked robot model. Build it with [`Config::validate`].
+/// The checked robot model. Build it with [`crate::Problem::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     /// w: foot disk radius, m.
@@ -464,53 +395,17 @@ impl Model {
 mod tests {
     use super::*;
     use crate::config::Config;
+    use std::f64::consts::TAU;
 
     fn model() -> Model {
-        Config::nao_paper().validate().unwrap().0
+        crate::Problem::new(&Config::nao_paper())
+            .unwrap()
+            .model()
+            .clone()
     }
 
     fn close(a: f64, b: f64, tol: f64) {
         assert!((a - b).abs() <= tol, "{a} vs {b}");
-    }
-
-    #[test]
-    fn angles_wrap_into_half_open_range() {
-        assert_eq!(wrap_angle(-1e-300), 0.0);
-        assert_eq!(wrap_angle(-0.0).to_bits(), 0.0f64.to_bits());
-        assert_eq!(wrap_angle(-PI / 2.0), 1.5 * PI);
-        assert_eq!(wrap_angle(1.0), 1.0);
-        assert_eq!(reduce_angle(TAU), 0.0);
-        assert_eq!(reduce_angle(-1e-20), 0.0);
-        assert!((reduce_angle(-0.5) - (TAU - 0.5)).abs() < 1e-15);
-        assert!((reduce_angle(3.0 * TAU + 1.0) - 1.0).abs() < 1e-14);
-        assert!(reduce_angle(f64::NAN).is_nan());
-        assert_eq!(Polar::from_xy(1.0, -1e-300).theta, 0.0);
-    }
-
-    #[test]
-    fn exp_within_one_ulp_of_libm() {
-        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
-        let mut worst = 0;
-        for i in 0..400_000 {
-            let x = -30.0 + i as f64 * 1.5e-4; // [-30, 30]
-            worst = worst.max(ulps(exp(x), x.exp()));
-        }
-        for x in [
-            0.0,
-            1.0,
-            -1.0,
-            0.5,
-            700.0,
-            -700.0,
-            1e-300,
-            std::f64::consts::LN_2,
-        ] {
-            worst = worst.max(ulps(exp(x), x.exp()));
-        }
-        assert!(worst <= 1, "{worst} ulps");
-        assert_eq!(exp(0.0), 1.0);
-        assert!(exp(f64::NAN).is_nan());
-        assert!(exp(1e9).is_finite() && exp(-1e9) >= 0.0);
     }
 
     #[test]
@@ -610,9 +505,9 @@ mod tests {
     #[test]
     fn zero_step_disk_and_capsule() {
         let mut c = Config::nao_paper();
-        let disk = c.validate().unwrap().0;
+        let disk = crate::Problem::new(&c).unwrap().model().clone();
         c.analysis.zero_step = ZeroStep::Capsule;
-        let capsule = c.validate().unwrap().0;
+        let capsule = crate::Problem::new(&c).unwrap().model().clone();
         let u_xy = [0.0, 0.1]; // previous support at (0, 0.1) in the new frame
         // the same ICP in the old frame: (alpha + u_x, u_y - beta)
         let td = |icp: [f64; 2]| {

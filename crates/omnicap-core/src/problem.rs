@@ -5,12 +5,10 @@
 //! offline solver, the capture-region query and the online controller all
 //! go through it, so L is computed by one piece of logic everywhere.
 
-use std::f64::consts::PI;
-
 use crate::config::Config;
 use crate::error::{CoreError, Result};
 use crate::grid::{AxisSpan, Cell, Grid};
-use crate::model::{Model, Polar, State, TouchdownIcp};
+use crate::model::{Model, TouchdownIcp};
 
 /// Level value meaning "not capturable" (N = inf).
 pub const UNCAPTURABLE: u8 = u8::MAX;
@@ -78,8 +76,13 @@ pub struct Problem {
 
 impl Problem {
     /// Validates a configuration.
+    ///
+    /// The one validation entry point: checks every field (errors name the
+    /// field), then builds the model and the grid.
     pub fn new(config: &Config) -> Result<Self> {
-        let (model, grid) = config.validate()?;
+        config.check()?;
+        let model = Model::new_unchecked(config);
+        let grid = Grid::new(&model, config.analysis.grid);
         Ok(Problem {
             config: config.clone(),
             model,
@@ -141,14 +144,6 @@ impl Problem {
         Ok(())
     }
 
-    /// Where the step from `x` to `u` leads (model.md sections 3-5).
-    pub fn successor(&self, x: &State, u: Polar) -> Successor {
-        self.candidate_successor(
-            &crate::region::StateParts::new(x),
-            &crate::region::Candidate::new(self, u, None),
-        )
-    }
-
     /// Where a step leads, from the reset ICP `icp = (alpha, beta)` (new
     /// support frame), the same ICP at touchdown (old frame), the landing
     /// point `u_xy` and the swing spans after the step: the one place a step
@@ -162,7 +157,7 @@ impl Problem {
         u_xy: [f64; 2],
         swing_next: Option<[AxisSpan; 2]>,
     ) -> Successor {
-        let r = crate::model::radius(icp);
+        let r = crate::numerics::radius(icp);
         let captured = match self.model.zero_step {
             crate::ZeroStep::Disk => r < self.model.w,
             crate::ZeroStep::Capsule => self.model.in_zero_step(icp, touchdown, u_xy),
@@ -201,24 +196,13 @@ impl Problem {
             }
         }
     }
-
-    /// L(x, u): the level of input `u` at any state `x`, grid point or not.
-    /// `table` is the solved level table.
-    #[inline]
-    pub fn input_level(&self, table: &[u8], x: &State, u: Polar) -> u8 {
-        self.successor_level(&self.successor(x, u), table)
-    }
-
-    /// Swing coordinates after a step to `u`, for callers that need them (eqs. 16-17).
-    pub fn swing_after_step(u: Polar) -> Polar {
-        Polar::new(u.r, PI - u.theta)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::ZeroStep;
+    use crate::model::State;
 
     /// Issue 11 item 9: with r_cp = w the ICP does not move during the step,
     /// so at touchdown it lies exactly on the old foot's boundary. Behind the

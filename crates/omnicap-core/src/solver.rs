@@ -206,8 +206,10 @@ pub struct Sweeper<'p> {
     ux: Vec<f64>,
     uy: Vec<f64>,
     swing_next: Vec<Option<[AxisSpan; 2]>>,
-    /// Squared radii below which the disk test is certain (with margin).
-    captured_r2: f64,
+    /// Inner bound of P0: squared r_cp' *below* which the step certainly
+    /// lands in P0 (inside the new foot, `(w (1 - PRUNE_MARGIN))^2`). The
+    /// opposite side from [`crate::Candidate::p0_outer_r2`].
+    p0_inner_r2: f64,
     /// Per input: squared radius above which the reset ICP is certainly
     /// outside r_cp,max and outside P0 (disk, or capsule of length r_u).
     dead_r2: Vec<f64>,
@@ -256,7 +258,7 @@ impl<'p> Sweeper<'p> {
         let inputs = grid.input_count();
         let [ax_r, ax_th, ax_rs, ax_ts] = *grid.axes();
         // U_grid in input order, with the per-input parts precomputed
-        let set = crate::region::CandidateSet::new(problem, 1);
+        let set = crate::candidates::CandidateSet::new(problem, 1);
         let cands = set.as_slice();
         let mut growth = Vec::with_capacity(side * side * inputs);
         for i2 in 0..side as u32 {
@@ -281,7 +283,7 @@ impl<'p> Sweeper<'p> {
             ux: set.x_m().to_vec(),
             uy: set.y_m().to_vec(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
-            captured_r2: crate::problem::r2_certainly_below(w),
+            p0_inner_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
         }
     }
@@ -306,13 +308,13 @@ impl<'p> Sweeper<'p> {
         row.alpha.resize(self.inputs, 0.0);
         row.beta.resize(self.inputs, 0.0);
         row.r2.resize(self.inputs, 0.0);
-        crate::region::reset_row(
-            crate::region::touchdown_gain_base(r_cp, w),
+        crate::kernel::reset_row(
+            crate::kernel::touchdown_gain_base(r_cp, w),
             (c, s),
             growth.iter().copied(),
             &self.ux,
             &self.uy,
-            crate::region::ResetSlices {
+            crate::kernel::ResetSlices {
                 r_hat: &mut row.r_hat,
                 alpha: &mut row.alpha,
                 beta: &mut row.beta,
@@ -330,7 +332,7 @@ impl<'p> Sweeper<'p> {
         if r2 > self.dead_r2[j] {
             return Successor::Outside;
         }
-        if r2 < self.captured_r2 {
+        if r2 < self.p0_inner_r2 {
             return Successor::Captured;
         }
         let touchdown = crate::model::TouchdownIcp {
@@ -747,7 +749,7 @@ mod tests {
         v
     }
 
-    /// The quick decisions on the squared radius (`captured_r2`, `dead_r2`,
+    /// The quick decisions on the squared radius (`p0_inner_r2`, `dead_r2`,
     /// the `candidates` filter) agree with the exact test
     /// [`Problem::classify_reset`] at and just beyond every threshold: the
     /// foot radius w, r_cp,max and (capsule) r_u + w, for every grid input
@@ -810,11 +812,11 @@ mod tests {
         let w = problem.model().foot_radius_m();
         // exactly on the boundary |icp| = w: not in P0 (eq. 21 is strict)
         let row = row_at(&sweeper, w, 0.0, 0);
-        assert!(row.r2[0] >= sweeper.captured_r2);
+        assert!(row.r2[0] >= sweeper.p0_inner_r2);
         assert_ne!(sweeper.successor(&row, 0), Successor::Captured);
         // well inside: captured by the quick test
         let row = row_at(&sweeper, w * (1.0 - 2.0 * PRUNE_MARGIN), 1.0, 0);
-        assert!(row.r2[0] < sweeper.captured_r2);
+        assert!(row.r2[0] < sweeper.p0_inner_r2);
         assert_eq!(sweeper.successor(&row, 0), Successor::Captured);
     }
 
@@ -851,7 +853,7 @@ mod tests {
             ux: Vec::new(),
             uy: Vec::new(),
             swing_next: vec![Some([AxisSpan { lo: m, two: false }; 2]); 1 << INPUT_BITS],
-            captured_r2: 0.0,
+            p0_inner_r2: 0.0,
             dead_r2: Vec::new(),
         };
         let last = (m as usize + 1).pow(2) - 1;

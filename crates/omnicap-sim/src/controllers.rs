@@ -238,7 +238,10 @@ mod tests {
     use super::*;
 
     fn model() -> Model {
-        omnicap_core::Config::nao_paper().validate().unwrap().0
+        omnicap_core::Problem::new(&omnicap_core::Config::nao_paper())
+            .unwrap()
+            .model()
+            .clone()
     }
 
     #[test]

@@ -24,7 +24,8 @@
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
-use omnicap_core::{Candidate, Problem, State, StateParts, UNCAPTURABLE};
+use omnicap_core::kernel::StateParts;
+use omnicap_core::{Candidate, Problem, State, UNCAPTURABLE};
 use rayon::prelude::*;
 
 use crate::compare::StudyError;

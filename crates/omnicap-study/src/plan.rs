@@ -45,7 +45,10 @@ mod tests {
     use std::f64::consts::PI;
 
     fn model() -> Model {
-        Config::nao_paper().validate().unwrap().0
+        omnicap_core::Problem::new(&Config::nao_paper())
+            .unwrap()
+            .model()
+            .clone()
     }
 
     #[test]

@@ -30,5 +30,8 @@ pub fn omnicap(m: u32, lookup: Lookup) -> OmnicapStepper {
 }
 
 pub fn model() -> omnicap_core::Model {
-    Config::nao_paper().validate().unwrap().0
+    omnicap_core::Problem::new(&Config::nao_paper())
+        .unwrap()
+        .model()
+        .clone()
 }

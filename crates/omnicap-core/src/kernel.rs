@@ -1,0 +1,227 @@
+//! Kernel plumbing: **internal**, public only so that the controller crate
+//! can share the solver's hot loops. Not part of the stable API: the types
+//! here may change with any release.
+//!
+//! Per-state parts of the step map ([`StateParts`]), the one reset-ICP row
+//! kernel behind the solver's rows and [`Problem::reset_icps`], and the
+//! per-candidate step map ([`Problem::candidate_successor`],
+//! [`Problem::candidate_level`]); the fast `atan2` the grid uses is
+//! [`atan2_approx`].
+
+use crate::candidates::Candidate;
+use crate::model::{State, TouchdownIcp};
+use crate::problem::{Problem, Successor};
+
+pub use crate::numerics::{ATAN2_APPROX_MARGIN_RAD, atan2_approx};
+
+/// The reset-ICP row (eqs. 10-15), the one kernel behind both
+/// [`Problem::reset_icps`] and the solver's rows: for landing points
+/// `(ux[i], uy[i])` with ICP growth `growth[i] = exp(omega0 tau_i)`,
+/// `r_hat = gain * growth + base` (see [`touchdown_gain_base`]), written too,
+/// `alpha = r_hat c - ux`, `beta = uy - r_hat s`, `r2 = alpha^2 + beta^2`.
+/// A branch-free loop the compiler vectorises; the shortest input sets the
+/// length.
+#[inline(always)]
+pub(crate) fn reset_row(
+    (gain, base): (f64, f64),
+    (c, s): (f64, f64),
+    growth: impl Iterator<Item = f64>,
+    ux: &[f64],
+    uy: &[f64],
+    out: ResetSlices<'_>,
+) {
+    let ResetSlices {
+        r_hat,
+        alpha,
+        beta,
+        r2,
+    } = out;
+    let it = growth.zip(ux.iter().zip(uy)).zip(
+        r_hat
+            .iter_mut()
+            .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut())),
+    );
+    for ((g, (&ux, &uy)), (r_hat, ((alpha, beta), r2))) in it {
+        let rh = gain * g + base;
+        let a = rh * c - ux;
+        let b = uy - rh * s;
+        *r_hat = rh;
+        *alpha = a;
+        *beta = b;
+        *r2 = a * a + b * b;
+    }
+}
+
+/// [`crate::Model::icp_radius_at_touchdown`] as `gain * growth + base`:
+/// `(r_cp - w, w)` outside the foot, and `(0, r_cp)` inside, where
+/// `0 * growth + r_cp = r_cp` exactly (growth is finite).
+#[inline]
+pub(crate) fn touchdown_gain_base(r_cp: f64, w: f64) -> (f64, f64) {
+    if r_cp > w { (r_cp - w, w) } else { (0.0, r_cp) }
+}
+
+/// Output buffers of [`Problem::reset_icps`].
+#[derive(Debug)]
+pub struct ResetSlices<'a> {
+    /// r_hat: ICP distance at touchdown from the old support foot, m.
+    pub r_hat: &'a mut [f64],
+    /// alpha: x of the ICP in the new support frame, m.
+    pub alpha: &'a mut [f64],
+    /// beta: y of the ICP in the new support frame, m.
+    pub beta: &'a mut [f64],
+    /// alpha^2 + beta^2, m^2.
+    pub r2: &'a mut [f64],
+}
+
+/// [`crate::Model::reset_icp`] of a touchdown ICP.
+#[inline]
+fn reset_icp(td: TouchdownIcp, u_xy: [f64; 2]) -> [f64; 2] {
+    crate::Model::reset_icp(td.r_m, td.cos_theta, td.sin_theta, u_xy)
+}
+
+/// Per-state parts of the step map that all candidates share.
+#[derive(Debug, Clone, Copy)]
+pub struct StateParts {
+    r_cp: f64,
+    cos_theta: f64,
+    sin_theta: f64,
+    swing_xy: [f64; 2],
+}
+
+impl StateParts {
+    /// Precomputes the parts of a state.
+    #[inline]
+    pub fn new(x: &State) -> Self {
+        StateParts {
+            r_cp: x.icp.r,
+            cos_theta: x.icp.theta.cos(),
+            sin_theta: x.icp.theta.sin(),
+            swing_xy: x.swing.to_xy(),
+        }
+    }
+
+    /// The ICP at touchdown at distance `r_hat` in this state's ICP direction.
+    #[inline]
+    pub fn touchdown(&self, r_hat: f64) -> TouchdownIcp {
+        TouchdownIcp {
+            r_m: r_hat,
+            cos_theta: self.cos_theta,
+            sin_theta: self.sin_theta,
+        }
+    }
+}
+
+impl Problem {
+    /// [`Problem::successor`] for a precomputed state and candidate: the same
+    /// numbers, without recomputing what does not change.
+    #[inline]
+    pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
+        let tau = self.candidate_duration_s(x, c);
+        let touchdown = self.candidate_touchdown(x, tau);
+        self.classify_reset(
+            reset_icp(touchdown, c.input_xy),
+            touchdown,
+            c.input_xy,
+            c.swing_next,
+        )
+    }
+
+    /// The ICP at touchdown (old support frame, eqs. 10-11) after a step of
+    /// `tau` seconds from `x`.
+    #[inline]
+    pub fn candidate_touchdown(&self, x: &StateParts, tau: f64) -> TouchdownIcp {
+        let model = self.model();
+        x.touchdown(model.icp_radius_at_touchdown(x.r_cp, model.growth(tau)))
+    }
+
+    /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.
+    #[inline]
+    pub fn candidate_duration_s(&self, x: &StateParts, c: &Candidate) -> f64 {
+        self.model().step_duration_xy(x.swing_xy, c.input_xy)
+    }
+
+    /// The ICP after the step to `c` taking `tau` seconds (from
+    /// [`Problem::candidate_duration_s`]), `(alpha, beta)` in the new support
+    /// frame (eqs. 10-15).
+    #[inline]
+    pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate, tau: f64) -> [f64; 2] {
+        reset_icp(self.candidate_touchdown(x, tau), c.input_xy)
+    }
+
+    /// For landing points `(ux[i], uy[i])`, the reset ICP `(alpha[i],
+    /// beta[i])` after the step from `x` and its squared radius `r2[i]`: bit
+    /// for bit [`Problem::candidate_reset_icp`] with the duration of
+    /// [`Problem::candidate_duration_s`], in a branch-free loop over slices
+    /// that the compiler vectorises. The shortest slice sets the length.
+    #[inline]
+    pub fn reset_icps(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: ResetSlices<'_>) {
+        let model = self.model();
+        let w = model.foot_radius_m();
+        let (inv_v, dt, omega0) = (
+            model.inv_swing_speed_spm(),
+            model.min_step_duration_s(),
+            model.omega0(),
+        );
+        let [sx, sy] = x.swing_xy;
+        let growth = ux.iter().zip(uy).map(|(&ux, &uy)| {
+            let t = crate::numerics::radius([sx - ux, sy - uy]) * inv_v + dt;
+            crate::numerics::exp(omega0 * t)
+        });
+        reset_row(
+            touchdown_gain_base(x.r_cp, w),
+            (x.cos_theta, x.sin_theta),
+            growth,
+            ux,
+            uy,
+            out,
+        );
+    }
+
+    /// L(x, u) of one candidate.
+    #[inline]
+    pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
+        self.successor_level(&self.candidate_successor(x, c), table)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+    use crate::candidates::candidates;
+
+    #[test]
+    fn block_resets_equal_single_resets() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        let cands = candidates(&p, 2);
+        let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
+        let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
+        let n = cands.len();
+        let (mut a, mut b, mut r2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut rh = vec![0.0; n];
+        for i in 0..200u32 {
+            let f = i as f64;
+            let x = State::new(
+                0.02 + (f * 0.37) % 0.2,
+                f * 0.71,
+                0.09 + (f * 0.13) % 0.13,
+                0.3 + (f * 0.29) % 2.5,
+            );
+            let parts = StateParts::new(&x);
+            let out = ResetSlices {
+                r_hat: &mut rh,
+                alpha: &mut a,
+                beta: &mut b,
+                r2: &mut r2,
+            };
+            p.reset_icps(&parts, &ux, &uy, out);
+            for (k, c) in cands.iter().enumerate() {
+                let tau = p.candidate_duration_s(&parts, c);
+                let icp = p.candidate_reset_icp(&parts, c, tau);
+                assert_eq!((a[k], b[k]), (icp[0], icp[1]));
+                assert_eq!(rh[k], p.candidate_touchdown(&parts, tau).r_m);
+                assert_eq!(r2[k], icp[0] * icp[0] + icp[1] * icp[1]);
+            }
+        }
+    }
+}
