@@ -162,10 +162,12 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     if args.json {
         return crate::print_json(&report);
     }
+    // decide always reports the world ICP
+    let icp_world = d.icp_world.unwrap_or([f64::NAN; 2]);
     println!(
         "ICP ({:.4}, {:.4}) m; support frame: r_cp {:.4} m, theta_cp {:.1} deg, swing ({:.4} m, {:.1} deg)",
-        d.icp_world[0],
-        d.icp_world[1],
+        icp_world[0],
+        icp_world[1],
         d.state.icp.r,
         d.state.icp.theta.to_degrees(),
         d.state.swing.r,

@@ -377,3 +377,24 @@ fn far_from_the_origin_decides_alike_or_refuses() {
         assert_eq!(s.invalid_field(), Some("com_world"));
     }
 }
+
+/// decide reports the ICP in world xy; decide_state, which knows no world
+/// frame, reports none (it used to put the support-frame ICP there).
+#[test]
+fn world_icp_only_where_there_is_a_world_frame() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let mut s = fig6();
+    s.support_world = [0.3, -0.2];
+    s.com_world = [0.31, -0.19];
+    s.swing_world = [0.3, -0.1];
+    let d = ctl.decide(&s);
+    let omega0 = ctl.problem().model().omega0();
+    let icp = d.icp_world.unwrap();
+    for k in 0..2 {
+        let expected = s.com_world[k] + s.com_vel_world[k] / omega0;
+        assert!((icp[k] - expected).abs() < 1e-15, "{icp:?}");
+    }
+    let from_state = ctl.decide_state(&d.state, [0.0, 0.1], None);
+    assert_eq!(from_state.icp_world, None);
+    assert_eq!(from_state.outcome, d.outcome);
+}

@@ -1,0 +1,187 @@
+//! The controller: built once over a solved level table, then
+//! [`Controller::decide`] every control cycle.
+
+use omnicap_core::kernel::StateParts;
+use omnicap_core::{Candidate, CandidateSet, Polar, Problem, State, UNCAPTURABLE};
+
+use crate::ControlError;
+use crate::decision::{Decision, Outcome, invalid};
+use crate::frames::Situation;
+use crate::options::{ControllerOptions, Lookup};
+use crate::pruning::hopeless_radii;
+
+/// The fall-avoidance controller over a solved level table.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    pub(crate) problem: Problem,
+    pub(crate) levels: Vec<u8>,
+    /// The candidates and their landing coordinate arrays.
+    pub(crate) candidates: CandidateSet,
+    /// Candidate k may have a finite level only if r_cp'^2 < `live_r2[k]`
+    /// (or, with the capsule P0, if the step reaches P0): the smaller of the
+    /// domain's reach (just above `dead_r2`) and the squared r_cp' from which
+    /// every grid state at the swing coordinates after the step is not
+    /// capturable in the level table.
+    pub(crate) live_r2: Vec<f64>,
+    pub(crate) options: ControllerOptions,
+}
+
+impl Controller {
+    /// A controller for a problem and its solved level table.
+    pub fn new(
+        problem: Problem,
+        levels: Vec<u8>,
+        options: ControllerOptions,
+    ) -> Result<Self, ControlError> {
+        problem.check_table(&levels)?;
+        options.validate()?;
+        let candidates = CandidateSet::new(&problem, options.refine);
+        let hopeless_r2 = hopeless_radii(&problem, &levels, candidates.as_slice());
+        // live iff r2 <= dead_r2 and r2 < hopeless_r2
+        let live_r2 = candidates
+            .as_slice()
+            .iter()
+            .zip(&hopeless_r2)
+            .map(|(c, h)| c.dead_r2.next_up().min(*h))
+            .collect();
+        Ok(Controller {
+            live_r2,
+            problem,
+            levels,
+            candidates,
+            options,
+        })
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+    /// The level table.
+    pub fn levels(&self) -> &[u8] {
+        &self.levels
+    }
+    /// The candidate landing positions, in the order regions are reported.
+    pub fn candidates(&self) -> &[Candidate] {
+        self.candidates.as_slice()
+    }
+    /// The options.
+    pub fn options(&self) -> ControllerOptions {
+        self.options
+    }
+
+    /// The state x in the support frame, the ICP in world xy and the
+    /// reference in the support frame.
+    ///
+    /// Everything is formed relative to the support foot first, then the
+    /// ICP (eq. 2) from the CoM's offset: `icp - p_support = (com -
+    /// p_support) + vel / omega0`, so that the state keeps its precision
+    /// wherever the robot stands (issue 11 item 8).
+    #[inline]
+    pub fn state_of(&self, s: &Situation) -> (State, [f64; 2], [f64; 2]) {
+        let frame = s.frame();
+        let o = s.support_world;
+        let com_offset = [s.com_world[0] - o[0], s.com_world[1] - o[1]];
+        let icp_offset = self.problem.model().icp_xy(com_offset, s.com_vel_world);
+        let icp_world = [o[0] + icp_offset[0], o[1] + icp_offset[1]];
+        let icp = frame.support_from_world_vector(icp_offset);
+        let swing = frame.support_from_world(s.swing_world);
+        let reference = frame.support_from_world(s.reference_world);
+        let x = State {
+            icp: Polar::from_xy(icp[0], icp[1]),
+            swing: Polar::from_xy(swing[0], swing[1]),
+        };
+        (x, icp_world, reference)
+    }
+
+    /// Decides the next step (model.md section 7). Never allocates or panics.
+    #[inline]
+    pub fn decide(&self, s: &Situation) -> Decision {
+        self.decide_inner(s, None)
+    }
+
+    /// [`Controller::decide`], also writing L(x_lookup, u) of every candidate
+    /// into `region` (in [`Controller::candidates`] order; a shorter slice
+    /// receives a prefix). Balanced or invalid situations leave it untouched.
+    #[inline]
+    pub fn decide_with_region(&self, s: &Situation, region: &mut [u8]) -> Decision {
+        self.decide_inner(s, Some(region))
+    }
+
+    fn decide_inner(&self, s: &Situation, region: Option<&mut [u8]>) -> Decision {
+        let (x, icp_world, reference) = self.state_of(s);
+        let mut d = self.decide_state(&x, reference, region);
+        if s.invalid_field().is_some() {
+            d = invalid(x);
+        }
+        d.icp_world = Some(icp_world);
+        if let Some(u) = d.landing_support {
+            d.landing_world = Some(s.frame().world_from_support(u.to_xy()));
+        }
+        d
+    }
+
+    /// The decision for a support-frame state and reference landing point
+    /// (support-frame xy). `landing_world` and `icp_world` are `None`: a
+    /// support-frame state has no world frame.
+    pub fn decide_state(
+        &self,
+        x: &State,
+        reference: [f64; 2],
+        region: Option<&mut [u8]>,
+    ) -> Decision {
+        if !x.is_finite() || !reference[0].is_finite() || !reference[1].is_finite() || x.icp.r < 0.0
+        {
+            return invalid(*x);
+        }
+        let model = self.problem.model();
+        if x.icp.r < model.foot_radius_m() {
+            return Decision {
+                outcome: Outcome::Balanced,
+                steps: Some(0),
+                landing_world: None,
+                landing_support: None,
+                step_duration_s: None,
+                icp_world: None,
+                state: *x,
+                lookup_state: *x,
+                candidate: None,
+                input_level: 0,
+            };
+        }
+        let lookup_state = match self.options.lookup {
+            Lookup::Exact => *x,
+            Lookup::NearestGrid => match self.problem.grid().nearest_state(x) {
+                Some(i) => self
+                    .problem
+                    .grid()
+                    .state(self.problem.grid().state_index(i)),
+                None => return invalid(*x),
+            },
+        };
+        let parts = StateParts::new(&lookup_state);
+        let (outcome, best) = self.choose(&parts, x, reference, region);
+        let k = best.2;
+        // choose returns an index into the candidates (never empty: M >= 2)
+        debug_assert!(k < self.candidates.len(), "candidate {k} out of range");
+        let Some(c) = self.candidates.as_slice().get(k) else {
+            return invalid(*x);
+        };
+        Decision {
+            outcome,
+            steps: (outcome == Outcome::Step).then_some(best.0),
+            landing_world: None,
+            landing_support: Some(c.input),
+            step_duration_s: Some(model.step_duration_xy(x.swing.to_xy(), c.input_xy)),
+            icp_world: None,
+            state: *x,
+            lookup_state,
+            candidate: Some(k),
+            input_level: if outcome == Outcome::Step {
+                best.0
+            } else {
+                UNCAPTURABLE
+            },
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Frames (model.md section 1): which foot supports, the support frame with
+//! its left-support mirror, and the situation the controller is told in
+//! world coordinates.
+
+use std::str::FromStr;
+
+/// Which foot supports the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// Right foot on the ground; the left foot swings (on the +y side).
+    Right,
+    /// Left foot on the ground; the right foot swings (on the -y side).
+    Left,
+}
+
+impl Side {
+    /// The other foot.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Right => Side::Left,
+            Side::Left => Side::Right,
+        }
+    }
+    /// Lower-case name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Right => "right",
+            Side::Left => "left",
+        }
+    }
+}
+
+impl FromStr for Side {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "right" => Ok(Side::Right),
+            "left" => Ok(Side::Left),
+            other => Err(format!("expected \"right\" or \"left\", got {other:?}")),
+        }
+    }
+}
+
+/// The support frame of model.md section 1: origin at the support foot, x
+/// forward, y mirrored for left support so that the swing foot is on +y.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportFrame {
+    /// Support foot centre in world xy, m.
+    pub origin_world: [f64; 2],
+    /// Which foot supports.
+    pub side: Side,
+}
+
+impl SupportFrame {
+    /// World xy to support-frame xy.
+    #[inline]
+    pub fn support_from_world(&self, p: [f64; 2]) -> [f64; 2] {
+        let d = [p[0] - self.origin_world[0], p[1] - self.origin_world[1]];
+        match self.side {
+            Side::Right => d,
+            Side::Left => [d[0], -d[1]],
+        }
+    }
+    /// Support-frame xy to world xy.
+    #[inline]
+    pub fn world_from_support(&self, p: [f64; 2]) -> [f64; 2] {
+        let d = match self.side {
+            Side::Right => p,
+            Side::Left => [p[0], -p[1]],
+        };
+        [d[0] + self.origin_world[0], d[1] + self.origin_world[1]]
+    }
+    /// A vector (not a point) from world to support frame.
+    #[inline]
+    pub fn support_from_world_vector(&self, v: [f64; 2]) -> [f64; 2] {
+        match self.side {
+            Side::Right => v,
+            Side::Left => [v[0], -v[1]],
+        }
+    }
+}
+
+/// What the controller is told each cycle, all in world xy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Situation {
+    /// CoM position, m.
+    pub com_world: [f64; 2],
+    /// CoM velocity, m/s.
+    pub com_vel_world: [f64; 2],
+    /// Support foot side.
+    pub support_side: Side,
+    /// Support foot centre, m.
+    pub support_world: [f64; 2],
+    /// Swing foot position, m.
+    pub swing_world: [f64; 2],
+    /// The footstep planner's reference landing position, m.
+    pub reference_world: [f64; 2],
+}
+
+impl Situation {
+    /// The support frame of this situation.
+    pub fn frame(&self) -> SupportFrame {
+        SupportFrame {
+            origin_world: self.support_world,
+            side: self.support_side,
+        }
+    }
+
+    /// The first input the controller refuses, by field name: a coordinate
+    /// that is not finite, or a position farther than
+    /// [`MAX_WORLD_COORD_M`] from the world origin (there one ulp exceeds
+    /// 1e-10 m, and the state relative to the foot could not be
+    /// represented). Velocities may be any finite value. `None`: all valid.
+    pub fn invalid_field(&self) -> Option<&'static str> {
+        let fields = [
+            ("com_world", self.com_world, MAX_WORLD_COORD_M),
+            ("com_vel_world", self.com_vel_world, f64::INFINITY),
+            ("support_world", self.support_world, MAX_WORLD_COORD_M),
+            ("swing_world", self.swing_world, MAX_WORLD_COORD_M),
+            ("reference_world", self.reference_world, MAX_WORLD_COORD_M),
+        ];
+        fields
+            .iter()
+            .find(|(_, v, limit)| !v.iter().all(|c| c.is_finite() && c.abs() <= *limit))
+            .map(|(name, _, _)| *name)
+    }
+}
+
+/// Largest world coordinate of a position the controller accepts, m
+/// ([`Situation::invalid_field`]): 1000 km, where one ulp is 1.2e-10 m.
+pub const MAX_WORLD_COORD_M: f64 = 1e6;
