@@ -273,10 +273,14 @@ fn pruned_decisions_equal_brute_force() {
         let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
             .unwrap()
             .levels;
+        // refine 3: 961 candidates in two blocks, so the multi-block P0
+        // pre-pass runs, for the capsule too (whose P0 reach r_u + w makes its
+        // `r2 < p0_outer_r2 && in_zero_step` test matter)
         for (lookup, refine) in [
             (Lookup::Exact, 1),
             (Lookup::NearestGrid, 1),
             (Lookup::Exact, 2),
+            (Lookup::Exact, 3),
         ] {
             let options = omnicap_control::ControllerOptions { lookup, refine };
             let ctl = omnicap_control::Controller::new(p.clone(), levels.clone(), options).unwrap();
