@@ -402,3 +402,30 @@ fn world_icp_only_where_there_is_a_world_frame() {
     assert_eq!(from_state.icp_world, None);
     assert_eq!(from_state.outcome, d.outcome);
 }
+
+/// The state is formed relative to the support foot first: at 5e5 m (ulp
+/// 5.8e-11 m) the ICP's offset from the foot is exact to rounding of the
+/// offset itself, not of the world coordinate (issue 11 item 8).
+#[test]
+fn state_keeps_its_precision_far_from_the_origin() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let far = 5e5; // offsets below are multiples of its ulp, 2^-34 m
+    let s = Situation {
+        com_world: [far + 0.0078125, -far],
+        com_vel_world: [-0.26, -0.14],
+        support_side: Side::Left,
+        support_world: [far, -far],
+        swing_world: [far, -far - 0.125],
+        reference_world: [far, -far - 0.125],
+    };
+    let (x, _, reference) = ctl.state_of(&s);
+    let omega0 = ctl.problem().model().omega0();
+    // left support: y mirrored
+    let icp = [0.0078125 - 0.26 / omega0, 0.14 / omega0];
+    let got = x.icp.to_xy();
+    assert!(
+        (got[0] - icp[0]).abs() < 1e-15 && (got[1] - icp[1]).abs() < 1e-15,
+        "{got:?}"
+    );
+    assert_eq!(reference, [0.0, 0.125]);
+}

@@ -106,9 +106,14 @@ fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
 
 fn support_frame_parts(model: &Model, s: &Situation) -> ([f64; 2], [f64; 2]) {
     let f = s.frame();
-    let icp_w = model.icp_xy(s.com_world, s.com_vel_world);
+    // relative to the support foot first, then the ICP (issue 11 item 8)
+    let o = s.support_world;
+    let icp_offset = model.icp_xy(
+        [s.com_world[0] - o[0], s.com_world[1] - o[1]],
+        s.com_vel_world,
+    );
     (
-        f.support_from_world(icp_w),
+        f.support_from_world_vector(icp_offset),
         f.support_from_world(s.swing_world),
     )
 }
@@ -287,5 +292,28 @@ mod tests {
             (icp_td[0] - u[0]).hypot(icp_td[1] - u[1]) < 1e-9,
             "{u:?} {icp_td:?}"
         );
+    }
+
+    /// Far from the origin the ICP offset from the support foot keeps its
+    /// precision: it is formed from the CoM's offset, not from world values
+    /// whose ulp (1.2e-4 m at 1e12 m) would swallow it (issue 11 item 8).
+    #[test]
+    fn icp_offset_is_formed_relative_to_the_support_foot() {
+        let m = model();
+        // offsets that are exact at 1e12 m (multiples of its ulp, 2^-13 m)
+        let far = 1e12;
+        let s = Situation {
+            com_world: [far + 0.0078125, -far],
+            com_vel_world: [0.26, -0.14],
+            support_side: omnicap_control::Side::Right,
+            support_world: [far, -far],
+            swing_world: [far, -far + 0.125],
+            reference_world: [far, -far + 0.125],
+        };
+        let (icp, swing) = support_frame_parts(&m, &s);
+        let expected = [0.0078125 + 0.26 / m.omega0(), -0.14 / m.omega0()];
+        assert!((icp[0] - expected[0]).abs() < 1e-15, "{icp:?}");
+        assert!((icp[1] - expected[1]).abs() < 1e-15, "{icp:?}");
+        assert_eq!(swing, [0.0, 0.125]);
     }
 }
