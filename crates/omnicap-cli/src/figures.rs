@@ -168,8 +168,9 @@ impl WorldStateArgs {
             origin_world: support,
             side,
         };
-        let omega0 = model.omega0();
-        let icp = frame.support_from_world([com[0] + vel[0] / omega0, com[1] + vel[1] / omega0]);
+        // relative to the support foot first, then the ICP (eq. 2)
+        let com_offset = [com[0] - support[0], com[1] - support[1]];
+        let icp = frame.support_from_world_vector(model.icp_xy(com_offset, vel));
         let sw = frame.support_from_world(swing);
         Ok(State {
             icp: Polar::from_xy(icp[0], icp[1]),
