@@ -6,7 +6,7 @@ use omnicap_core::{Candidate, CandidateSet, Polar, Problem, State, UNCAPTURABLE}
 
 use crate::ControlError;
 use crate::decision::{Decision, Outcome, invalid};
-use crate::frames::Situation;
+use crate::frames::{Situation, SupportPoint, SupportVector, WorldPoint, WorldVector};
 use crate::options::{ControllerOptions, Lookup};
 use crate::pruning::hopeless_radii;
 
@@ -80,13 +80,12 @@ impl Controller {
     #[inline]
     pub fn state_of(&self, s: &Situation) -> (State, [f64; 2], [f64; 2]) {
         let frame = s.frame();
-        let o = s.support_world;
-        let com_offset = [s.com_world[0] - o[0], s.com_world[1] - o[1]];
-        let icp_offset = self.problem.model().icp_xy(com_offset, s.com_vel_world);
-        let icp_world = [o[0] + icp_offset[0], o[1] + icp_offset[1]];
-        let icp = frame.support_from_world_vector(icp_offset);
-        let swing = frame.support_from_world(s.swing_world);
-        let reference = frame.support_from_world(s.reference_world);
+        let com_offset = WorldPoint(s.com_world).offset_from(frame.origin());
+        let icp_offset = WorldVector(self.problem.model().icp_xy(com_offset.0, s.com_vel_world));
+        let icp_world = frame.origin().moved_by(icp_offset).0;
+        let SupportVector(icp) = frame.vector_to_support(icp_offset);
+        let SupportPoint(swing) = frame.point_to_support(WorldPoint(s.swing_world));
+        let SupportPoint(reference) = frame.point_to_support(WorldPoint(s.reference_world));
         let x = State {
             icp: Polar::from_xy(icp[0], icp[1]),
             swing: Polar::from_xy(swing[0], swing[1]),
@@ -116,7 +115,7 @@ impl Controller {
         }
         d.icp_world = Some(icp_world);
         if let Some(u) = d.landing_support {
-            d.landing_world = Some(s.frame().world_from_support(u.to_xy()));
+            d.landing_world = Some(s.frame().point_to_world(SupportPoint(u.to_xy())).0);
         }
         d
     }

@@ -42,6 +42,33 @@ impl FromStr for Side {
     }
 }
 
+/// A point in world xy, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldPoint(pub [f64; 2]);
+/// A displacement (velocity, offset) in world xy: transforms without the
+/// frame's translation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldVector(pub [f64; 2]);
+/// A point in the support frame, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportPoint(pub [f64; 2]);
+/// A displacement in the support frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportVector(pub [f64; 2]);
+
+impl WorldPoint {
+    /// The displacement from `origin` to this point, `self - origin`.
+    #[inline]
+    pub fn offset_from(self, origin: WorldPoint) -> WorldVector {
+        WorldVector([self.0[0] - origin.0[0], self.0[1] - origin.0[1]])
+    }
+    /// This point moved by `v`.
+    #[inline]
+    pub fn moved_by(self, v: WorldVector) -> WorldPoint {
+        WorldPoint([self.0[0] + v.0[0], self.0[1] + v.0[1]])
+    }
+}
+
 /// The support frame of model.md section 1: origin at the support foot, x
 /// forward, y mirrored for left support so that the swing foot is on +y.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,6 +105,27 @@ impl SupportFrame {
             Side::Right => v,
             Side::Left => [v[0], -v[1]],
         }
+    }
+
+    /// The frame's origin as a typed world point.
+    #[inline]
+    pub fn origin(&self) -> WorldPoint {
+        WorldPoint(self.origin_world)
+    }
+    /// A world point in the support frame: translate, then mirror.
+    #[inline]
+    pub fn point_to_support(&self, p: WorldPoint) -> SupportPoint {
+        SupportPoint(self.support_from_world(p.0))
+    }
+    /// A world vector in the support frame: mirror only.
+    #[inline]
+    pub fn vector_to_support(&self, v: WorldVector) -> SupportVector {
+        SupportVector(self.support_from_world_vector(v.0))
+    }
+    /// A support-frame point in world xy: mirror, then translate.
+    #[inline]
+    pub fn point_to_world(&self, p: SupportPoint) -> WorldPoint {
+        WorldPoint(self.world_from_support(p.0))
     }
 }
 
@@ -130,3 +178,31 @@ impl Situation {
 /// Largest world coordinate of a position the controller accepts, m
 /// ([`Situation::invalid_field`]): 1000 km, where one ulp is 1.2e-10 m.
 pub const MAX_WORLD_COORD_M: f64 = 1e6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A point and a vector transform differently (the translation), and a
+    /// point goes back where it came from.
+    #[test]
+    fn points_translate_vectors_do_not() {
+        for side in [Side::Right, Side::Left] {
+            let f = SupportFrame {
+                origin_world: [1.5, -2.0],
+                side,
+            };
+            let p = WorldPoint([2.0, -1.0]);
+            let v = p.offset_from(f.origin());
+            let sgn = if side == Side::Right { 1.0 } else { -1.0 };
+            assert_eq!(f.point_to_support(p), SupportPoint([0.5, sgn * 1.0]));
+            assert_eq!(f.vector_to_support(v), SupportVector([0.5, sgn * 1.0]));
+            assert_eq!(
+                f.vector_to_support(WorldVector(p.0)),
+                SupportVector([2.0, -sgn])
+            );
+            assert_eq!(f.point_to_world(f.point_to_support(p)), p);
+            assert_eq!(f.origin().moved_by(v), p);
+        }
+    }
+}

@@ -21,7 +21,10 @@ mod selection;
 
 pub use controller::Controller;
 pub use decision::{Decision, Outcome};
-pub use frames::{MAX_WORLD_COORD_M, Side, Situation, SupportFrame};
+pub use frames::{
+    MAX_WORLD_COORD_M, Side, Situation, SupportFrame, SupportPoint, SupportVector, WorldPoint,
+    WorldVector,
+};
 pub use options::{ControllerOptions, Lookup, REFINE_RANGE};
 
 /// Errors building a controller.
