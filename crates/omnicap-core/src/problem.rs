@@ -285,4 +285,31 @@ mod tests {
             ["robot.swing_speed_mps"]
         );
     }
+
+    /// On the outer face r_cp' = r_cp,max exactly the step is inside the
+    /// domain (a cell on line M); one ulp beyond, outside. Reset ICPs rarely
+    /// land on the face exactly, so only a constructed one tests `>` against
+    /// `>=` here.
+    #[test]
+    fn outer_face_belongs_to_the_domain() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        let r_max = p.model().icp_max_m();
+        let u = p.grid().input(0);
+        let swing = p.grid().swing_after(u);
+        let td = TouchdownIcp::from_polar(crate::Polar::new(0.3, 0.0));
+        let on_face = [r_max, 0.0];
+        assert_eq!(crate::numerics::radius(on_face), r_max);
+        match p.classify_reset(on_face, td, u.to_xy(), swing) {
+            Successor::Cell(cell) => {
+                assert_eq!(cell.spans[0].lo, 20);
+                assert!(!cell.spans[0].two);
+            }
+            other => panic!("on the face: {other:?}"),
+        }
+        let beyond = [r_max.next_up(), 0.0];
+        assert_eq!(
+            p.classify_reset(beyond, td, u.to_xy(), swing),
+            Successor::Outside
+        );
+    }
 }
