@@ -393,7 +393,7 @@ impl From<&RustDecision> for BatchRow {
             capturable: convert::capturable(d),
             landing: d.landing_world.unwrap_or([f64::NAN; 2]),
             step_duration_s: d.step_duration_s.unwrap_or(f64::NAN),
-            icp: d.icp_world,
+            icp: d.icp_world.unwrap_or([f64::NAN; 2]),
             input_level: d.input_level,
         }
     }
@@ -491,7 +491,8 @@ impl Decision {
     /// The instantaneous capture point (eq. 2), world xy [m].
     #[getter]
     fn icp(&self) -> (f64, f64) {
-        (self.d.icp_world[0], self.d.icp_world[1])
+        let icp = self.d.icp_world.unwrap_or([f64::NAN; 2]);
+        (icp[0], icp[1])
     }
     /// The state x in the support frame (eq. 5): `r_cp_m`, `theta_cp_rad`,
     /// `r_sw_m`, `theta_sw_rad`.

@@ -125,7 +125,7 @@ pub(crate) fn decision_dict<'py>(
         d.landing_support.map(|u| vec![u.r, u.theta]),
     )?;
     out.set_item("step_duration_s", d.step_duration_s)?;
-    out.set_item("icp", d.icp_world.to_vec())?;
+    out.set_item("icp", d.icp_world.unwrap_or([f64::NAN; 2]).to_vec())?;
     let state = PyDict::new(py);
     state.set_item("r_cp_m", d.state.icp.r)?;
     state.set_item("theta_cp_rad", d.state.icp.theta)?;

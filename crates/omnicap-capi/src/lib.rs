@@ -346,7 +346,7 @@ fn decision_to_c(d: &Decision) -> omnicap_decision {
         },
         landing: d.landing_world.unwrap_or(NAN2),
         step_duration_s: d.step_duration_s.unwrap_or(f64::NAN),
-        icp: d.icp_world,
+        icp: d.icp_world.unwrap_or(NAN2),
         landing_support_polar: d.landing_support.map_or(NAN2, |u| [u.r, u.theta]),
         state: [
             d.state.icp.r,
@@ -380,8 +380,8 @@ fn status_of_io_error(e: &IoError) -> omnicap_status {
 /// The status of a controller construction error.
 fn status_of_control_error(e: &ControlError) -> omnicap_status {
     match e {
-        ControlError::Table(_) => OMNICAP_DATABASE_MISMATCH,
-        ControlError::Option { .. } => OMNICAP_INVALID_OPTION,
+        ControlError::Core(_) => OMNICAP_DATABASE_MISMATCH,
+        ControlError::InvalidOption { .. } => OMNICAP_INVALID_OPTION,
     }
 }
 
@@ -702,6 +702,7 @@ mod tests {
     fn every_io_error_kind_has_its_own_status() {
         let errors = [
             IoError::File {
+                action: "reading",
                 path: "x".into(),
                 source: std::io::Error::other("x"),
             },
@@ -745,6 +746,25 @@ mod tests {
         statuses.sort_unstable();
         statuses.dedup();
         assert_eq!(statuses.len(), errors.len());
+        // Not a regular file is a file error; too large for a database whose
+        // magic matched is a corrupt one.
+        let not_regular = IoError::NotRegular {
+            path: "x".into(),
+            kind: "a FIFO",
+        };
+        assert_eq!(
+            status_of_io_error(&not_regular) as u32,
+            OMNICAP_FILE_ERROR as u32
+        );
+        let too_large = IoError::TooLarge {
+            what: "x".into(),
+            len: 2,
+            max: 1,
+        };
+        assert_eq!(
+            status_of_io_error(&too_large) as u32,
+            OMNICAP_DATABASE_CORRUPT as u32
+        );
     }
 
     #[test]

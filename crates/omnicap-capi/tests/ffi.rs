@@ -54,7 +54,7 @@ fn assert_same(c: &omnicap_decision, r: &omnicap_control::Decision) {
     assert_eq!(c.steps, r.steps.map_or(-1, i32::from), "{c:?} vs {r:?}");
     for k in 0..2 {
         assert!(same_f64(c.landing[k], r.landing_world.map(|l| l[k])));
-        assert!(same_f64(c.icp[k], Some(r.icp_world[k])));
+        assert!(same_f64(c.icp[k], r.icp_world.map(|p| p[k])));
     }
     assert!(same_f64(c.step_duration_s, r.step_duration_s));
     assert!(same_f64(

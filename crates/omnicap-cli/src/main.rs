@@ -263,21 +263,12 @@ pub(crate) fn basin_warnings(
     problem: &omnicap_core::Problem,
     basin: &omnicap_core::Basin,
 ) -> Vec<String> {
-    let mut w = Vec::new();
-    if basin.capturable() == 0 {
-        w.push(format!(
-            "the basin is empty: no grid state is capturable at M = {} (the grid is too coarse to resolve the foot; use a larger --grid)",
-            problem.grid().m()
-        ));
-    }
-    let on_face = basin.capturable_on_outer_face(problem.grid());
-    if on_face > 0 {
-        w.push(format!(
-            "{on_face} capturable states lie on the outer face r_cp = r_cp,max = {} m: the domain may cut the basin; raise analysis.icp_max_m",
-            problem.grid().axes()[0].max()
-        ));
-    }
-    w
+    problem
+        .warnings()
+        .into_iter()
+        .chain(basin.warnings(problem.grid()))
+        .map(|w| w.to_string())
+        .collect()
 }
 
 fn run(command: Command) -> Result<()> {

@@ -92,6 +92,8 @@ fn text_into_a_full_stdout_is_an_error_not_a_panic() {
         vec!["config"],
         vec!["info", s(&db)],
         vec!["info", s(&db), "--json"],
+        vec!["conventional", "--tau-s", "0.1", "--icp", "0.064,72"],
+        vec!["compare", "--db", s(&db)],
     ] {
         let full = std::fs::OpenOptions::new()
             .write(true)
@@ -116,13 +118,9 @@ fn an_empty_basin_warns_in_text_and_json() {
     let db = d.join("g2.ocdb");
     let o = omnicap(&["compute", "--grid", "2", "--out", s(&db)]);
     assert!(o.status.success());
-    assert!(
-        stderr(&o).contains("warning: the basin is empty"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("the basin is empty"), "{}", stderr(&o));
     let o = omnicap(&["info", s(&db)]);
-    assert!(stderr(&o).contains("warning: the basin is empty"));
+    assert!(stderr(&o).contains("the basin is empty"));
     assert!(stdout(&o).contains("no capturable states"));
     let o = omnicap(&["info", s(&db), "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{controller, fig6, random_situation, solved};
-use omnicap_control::{Lookup, Outcome, Side, Situation};
+use omnicap_control::{Lookup, MAX_WORLD_COORD_M, Outcome, Side, Situation};
 use omnicap_core::UNCAPTURABLE;
 use rand::SeedableRng;
 
@@ -177,6 +177,8 @@ fn non_finite_and_absurd_inputs_never_panic() {
             f64::NEG_INFINITY,
             1e300,
             -1e300,
+            2e6,
+            -9e5,
             0.0,
         ] {
             for field in 0..10 {
@@ -190,14 +192,25 @@ fn non_finite_and_absurd_inputs_never_panic() {
                 };
                 slot[field % 2] = bad;
                 let d = ctl.decide(&s);
-                if bad.is_finite() {
+                let is_velocity = field / 2 == 1;
+                let representable =
+                    bad.is_finite() && (is_velocity || bad.abs() <= MAX_WORLD_COORD_M);
+                if representable {
                     // absurd but finite: a decision, never "invalid" (spec 7.5)
                     assert_ne!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    assert_eq!(s.invalid_field(), None);
                     if d.outcome == Outcome::NotCapturable {
                         assert!(d.landing_world.is_some() && d.candidate.is_some());
                     }
                 } else {
+                    // not finite, or a position too far out to represent the
+                    // state: refused, naming the input
                     assert_eq!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    let name = ["com_world", "com_vel_world", "support_world", "swing_world"]
+                        .get(field / 2)
+                        .copied()
+                        .unwrap_or("reference_world");
+                    assert_eq!(s.invalid_field(), Some(name));
                 }
             }
         }
@@ -210,7 +223,7 @@ fn brute_force(
     ctl: &omnicap_control::Controller,
     s: &Situation,
 ) -> (Outcome, Option<usize>, Option<u8>) {
-    use omnicap_core::StateParts;
+    use omnicap_core::kernel::StateParts;
     let (x, _, reference) = ctl.state_of(s);
     let p = ctl.problem();
     if x.icp.r < p.model().foot_radius_m() {
@@ -260,10 +273,14 @@ fn pruned_decisions_equal_brute_force() {
         let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
             .unwrap()
             .levels;
+        // refine 3: 961 candidates in two blocks, so the multi-block P0
+        // pre-pass runs, for the capsule too (whose P0 reach r_u + w makes its
+        // `r2 < p0_outer_r2 && in_zero_step` test matter)
         for (lookup, refine) in [
             (Lookup::Exact, 1),
             (Lookup::NearestGrid, 1),
             (Lookup::Exact, 2),
+            (Lookup::Exact, 3),
         ] {
             let options = omnicap_control::ControllerOptions { lookup, refine };
             let ctl = omnicap_control::Controller::new(p.clone(), levels.clone(), options).unwrap();
@@ -327,4 +344,88 @@ fn short_region_slice_receives_a_prefix() {
         ctl.decide_with_region(&s, &mut short);
         assert_eq!(&short[..], &full[..600]);
     }
+}
+
+fn shifted(s: &Situation, by: [f64; 2]) -> Situation {
+    let t = |p: [f64; 2]| [p[0] + by[0], p[1] + by[1]];
+    Situation {
+        com_world: t(s.com_world),
+        support_world: t(s.support_world),
+        swing_world: t(s.swing_world),
+        reference_world: t(s.reference_world),
+        ..*s
+    }
+}
+
+/// Issue 11 item 8: far from the origin the state is formed relative to
+/// the support foot first, so the decision is the one at the origin; so
+/// far out that the state cannot be represented, the input is refused by
+/// name (it used to answer "balanced": the ICP offset was rounded away).
+#[test]
+fn far_from_the_origin_decides_alike_or_refuses() {
+    let ctl = controller(20, Lookup::Exact, 1);
+    let here = ctl.decide(&fig6());
+    assert_eq!(here.outcome, Outcome::Step);
+    for by in [[1e5, -3e5], [-7.5e5, 1e6 - 1.0]] {
+        let far = ctl.decide(&shifted(&fig6(), by));
+        assert_eq!(
+            (far.outcome, far.steps, far.candidate),
+            (here.outcome, here.steps, here.candidate),
+            "{by:?}"
+        );
+    }
+    for by in [[1e15, 1e15], [0.0, -2e6]] {
+        let s = shifted(&fig6(), by);
+        let d = ctl.decide(&s);
+        assert_eq!(d.outcome, Outcome::InvalidInput, "{by:?}");
+        assert_eq!(s.invalid_field(), Some("com_world"));
+    }
+}
+
+/// decide reports the ICP in world xy; decide_state, which knows no world
+/// frame, reports none (it used to put the support-frame ICP there).
+#[test]
+fn world_icp_only_where_there_is_a_world_frame() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let mut s = fig6();
+    s.support_world = [0.3, -0.2];
+    s.com_world = [0.31, -0.19];
+    s.swing_world = [0.3, -0.1];
+    let d = ctl.decide(&s);
+    let omega0 = ctl.problem().model().omega0();
+    let icp = d.icp_world.unwrap();
+    for k in 0..2 {
+        let expected = s.com_world[k] + s.com_vel_world[k] / omega0;
+        assert!((icp[k] - expected).abs() < 1e-15, "{icp:?}");
+    }
+    let from_state = ctl.decide_state(&d.state, [0.0, 0.1], None);
+    assert_eq!(from_state.icp_world, None);
+    assert_eq!(from_state.outcome, d.outcome);
+}
+
+/// The state is formed relative to the support foot first: at 5e5 m (ulp
+/// 5.8e-11 m) the ICP's offset from the foot is exact to rounding of the
+/// offset itself, not of the world coordinate (issue 11 item 8).
+#[test]
+fn state_keeps_its_precision_far_from_the_origin() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let far = 5e5; // offsets below are multiples of its ulp, 2^-34 m
+    let s = Situation {
+        com_world: [far + 0.0078125, -far],
+        com_vel_world: [-0.26, -0.14],
+        support_side: Side::Left,
+        support_world: [far, -far],
+        swing_world: [far, -far - 0.125],
+        reference_world: [far, -far - 0.125],
+    };
+    let (x, _, reference) = ctl.state_of(&s);
+    let omega0 = ctl.problem().model().omega0();
+    // left support: y mirrored
+    let icp = [0.0078125 - 0.26 / omega0, 0.14 / omega0];
+    let got = x.icp.to_xy();
+    assert!(
+        (got[0] - icp[0]).abs() < 1e-15 && (got[1] - icp[1]).abs() < 1e-15,
+        "{got:?}"
+    );
+    assert_eq!(reference, [0.0, 0.125]);
 }

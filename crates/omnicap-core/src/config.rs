@@ -1,18 +1,28 @@
 //! Settings as documented data (model.md section 2).
 //!
-//! [`Config`] is what users write in TOML; [`Config::validate`] checks it once
-//! and yields the [`Model`](crate::Model) and [`Grid`](crate::Grid) that the
-//! solver and controller use. Field names carry their units.
+//! [`Config`] is what users write in TOML; [`crate::Problem::new`] checks it
+//! once and yields the [`Model`](crate::Model) and [`Grid`](crate::Grid)
+//! that the solver and controller use. Field names carry their units.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
-use crate::grid::Grid;
-use crate::model::Model;
 
 /// Largest grid resolution accepted: the level table is `(M+1)^4` bytes and
 /// the solver packs cell indices into 16 bits.
 pub const MAX_GRID: u32 = 127;
+
+/// Smallest spacing of the landing grid's lines accepted, in metres
+/// (distances) and radians (directions).
+pub const MIN_GRID_SPACING: f64 = 1e-9;
+
+/// Largest exponent `omega0 tau` of the ICP growth `exp(omega0 tau)` that
+/// a configuration may reach (`exp` is finite up to 709).
+pub const MAX_GROWTH_EXPONENT: f64 = 700.0;
+
+/// Exponent `omega0 tau` of the longest step above which
+/// [`crate::Problem::warnings`] warns that steps last "forever".
+pub const SLOW_STEP_GROWTH_EXPONENT: f64 = 30.0;
 
 /// Zero-step set P0 (model.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, Hash)]
@@ -140,9 +150,10 @@ impl Config {
         }
     }
 
-    /// Checks every field once (model.md section 2) and builds the checked
-    /// model and grid. Errors name the offending field.
-    pub fn validate(&self) -> Result<(Model, Grid)> {
+    /// Checks every field once (model.md section 2); errors name the
+    /// offending field. The one entry point is [`crate::Problem::new`],
+    /// which calls this and builds the model and grid.
+    pub(crate) fn check(&self) -> Result<()> {
         let r = &self.robot;
         let a = &self.analysis;
         positive("robot.foot_radius_m", r.foot_radius_m)?;
@@ -189,6 +200,48 @@ impl Config {
                 ),
             ));
         }
+        // (every field is finite here) The fan must be resolvable in radians, the unit the model uses:
+        // distinct degree values may round to the same (or nearly the same)
+        // radian value (issue 11 item 10).
+        let fan_width_rad = r.theta_f_max_deg.to_radians() - r.theta_f_min_deg.to_radians();
+        let cells = f64::from(a.grid.max(1));
+        if fan_width_rad / cells < MIN_GRID_SPACING {
+            return Err(CoreError::invalid(
+                "robot.theta_f_max_deg",
+                format!(
+                    "{} degrees is only {fan_width_rad:.3e} rad above robot.theta_f_min_deg ({}) in \
+                     radians: the grid's {} landing directions would be less than {MIN_GRID_SPACING:e} rad apart",
+                    r.theta_f_max_deg,
+                    r.theta_f_min_deg,
+                    a.grid.max(1) + 1
+                ),
+            ));
+        }
+        if (r.step_length_max_m - r.step_length_min_m) / cells < MIN_GRID_SPACING {
+            return Err(CoreError::invalid(
+                "robot.step_length_max_m",
+                format!(
+                    "{} m is too close to robot.step_length_min_m ({} m): the grid's landing \
+                     distances would be less than {MIN_GRID_SPACING:e} m apart",
+                    r.step_length_max_m, r.step_length_min_m
+                ),
+            ));
+        }
+        // The longest step (between opposite ends of the fan) must not grow
+        // the ICP beyond what f64 holds: past exp(MAX_GROWTH_EXPONENT) the
+        // step map is meaningless (every step lasts "forever").
+        let omega0 = (r.gravity_mps2 / r.com_height_m).sqrt();
+        let longest_step_s = 2.0 * r.step_length_max_m / r.swing_speed_mps + r.min_step_duration_s;
+        if omega0 * longest_step_s > MAX_GROWTH_EXPONENT {
+            return Err(CoreError::invalid(
+                "robot.swing_speed_mps",
+                format!(
+                    "{} m/s is too slow: the longest step takes {longest_step_s:.3e} s and would grow the ICP by e^{:.3e} (at most e^{MAX_GROWTH_EXPONENT} is representable)",
+                    r.swing_speed_mps,
+                    omega0 * longest_step_s
+                ),
+            ));
+        }
         finite("analysis.icp_max_m", a.icp_max_m)?;
         if a.icp_max_m <= r.foot_radius_m {
             return Err(CoreError::invalid(
@@ -205,9 +258,7 @@ impl Config {
                 format!("must lie in 2..={MAX_GRID}, got {}", a.grid),
             ));
         }
-        let model = Model::new_unchecked(self);
-        let grid = Grid::new(&model, a.grid);
-        Ok((model, grid))
+        Ok(())
     }
 }
 
@@ -244,9 +295,9 @@ mod tests {
 
     #[test]
     fn preset_validates() {
-        let (model, grid) = Config::nao_paper().validate().unwrap();
-        assert!((model.omega0 - (9.81f64 / 0.3).sqrt()).abs() < 1e-15);
-        assert_eq!(grid.m(), 20);
+        let p = crate::Problem::new(&Config::nao_paper()).unwrap();
+        assert!((p.model().omega0() - (9.81f64 / 0.3).sqrt()).abs() < 1e-15);
+        assert_eq!(p.grid().m(), 20);
     }
 
     #[test]
@@ -275,19 +326,46 @@ mod tests {
             (|c| c.analysis.icp_max_m = 0.04, "analysis.icp_max_m"),
             (|c| c.analysis.grid = 1, "analysis.grid"),
             (|c| c.analysis.grid = 1000, "analysis.grid"),
+            // issue 11 item 10: distinct in degrees, equal in radians
+            (
+                |c| {
+                    c.robot.theta_f_min_deg = 90.0;
+                    c.robot.theta_f_max_deg = 90.0f64.next_up();
+                },
+                "robot.theta_f_max_deg",
+            ),
+            // issue 11 item 10: every step lasts "forever"
+            (|c| c.robot.swing_speed_mps = 1e-4, "robot.swing_speed_mps"),
+            (
+                |c| c.robot.step_length_max_m = c.robot.step_length_min_m.next_up(),
+                "robot.step_length_max_m",
+            ),
         ];
         for (edit, field) in cases {
             let mut c = Config::nao_paper();
             edit(&mut c);
-            assert_eq!(field_of(c.validate().unwrap_err()), *field);
+            assert_eq!(field_of(c.check().unwrap_err()), *field);
         }
+    }
+
+    /// Distinct degree values that are the same radian value.
+    #[test]
+    fn degrees_that_round_to_one_radian_value_are_refused() {
+        let mut a = 60.0f64;
+        while a.next_up().to_radians() != a.to_radians() {
+            a = a.next_up();
+        }
+        let mut c = Config::nao_paper();
+        c.robot.theta_f_min_deg = a;
+        c.robot.theta_f_max_deg = a.next_up();
+        assert_eq!(field_of(c.check().unwrap_err()), "robot.theta_f_max_deg");
     }
 
     #[test]
     fn zero_dt_min_is_allowed() {
         let mut c = Config::nao_paper();
         c.robot.min_step_duration_s = 0.0;
-        assert!(c.validate().is_ok());
+        assert!(c.check().is_ok());
     }
 
     #[test]

@@ -1,9 +1,10 @@
 //! The checked robot model and the step map f (model.md sections 1-4,
 //! paper eqs. 7-17).
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 use crate::config::{Config, ZeroStep};
+use crate::numerics::{exp, radius, wrap_angle};
 
 /// A point in polar coordinates of a support frame: `r` in metres, `theta`
 /// in radians measured from +x, counter-clockwise (model.md section 1).
@@ -37,26 +38,6 @@ impl Polar {
     }
 }
 
-/// Maps an `atan2` result in `[-pi, pi]` to `[0, 2 pi)` (model.md section 3,
-/// step 3): negative angles gain 2 pi, a sum that rounds up to 2 pi itself is
-/// 0, and -0 is +0.
-#[inline]
-pub fn wrap_angle(theta: f64) -> f64 {
-    let t = if theta < 0.0 { theta + TAU } else { theta };
-    if t >= TAU { 0.0 } else { t + 0.0 }
-}
-
-/// Reduces any angle to `[0, 2 pi)` (model.md section 5: "reduce to
-/// [0, 2 pi) first"), the same way [`wrap_angle`] ends. NaN stays NaN.
-#[inline]
-pub fn reduce_angle(theta: f64) -> f64 {
-    if (0.0..TAU).contains(&theta) {
-        theta + 0.0
-    } else {
-        wrap_angle(theta.rem_euclid(TAU))
-    }
-}
-
 /// Distance of two points given in polar coordinates (eq. 8).
 ///
 /// `sqrt(r1^2 + r2^2 - 2 r1 r2 cos(theta1 - theta2))`, with the radicand
@@ -66,56 +47,6 @@ pub fn polar_distance(a: Polar, b: Polar) -> f64 {
     (a.r * a.r + b.r * b.r - 2.0 * a.r * b.r * (a.theta - b.theta).cos())
         .max(0.0)
         .sqrt()
-}
-
-/// `e^x` to within one unit in the last place, evaluated by this crate
-/// rather than the platform's libm, for two reasons: one platform
-/// dependence fewer in the results (sin, cos and atan2 still come from libm),
-/// and the branch-free form vectorises in the solver's and the controller's
-/// inner loops.
-///
-/// Cody-Waite reduction `x = k ln 2 + r`, `|r| <= ln 2 / 2`, then the
-/// degree-13 Taylor polynomial of `e^r` (truncation error below 5e-18
-/// relative) and an exact scaling by `2^k`. Arguments are clamped to
-/// `[-708, 709]`, where `e^x` is a normal number; NaN gives NaN.
-#[inline]
-pub fn exp(x: f64) -> f64 {
-    const LOG2_E: f64 = std::f64::consts::LOG2_E;
-    // ln 2 split so that k * LN2_HI is exact for |k| < 2^20
-    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
-    // 1.5 * 2^52: adding and subtracting it rounds to the nearest integer
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    let x = x.clamp(-708.0, 709.0);
-    let k = (x * LOG2_E + ROUND) - ROUND;
-    let r = (x - k * LN2_HI) - k * LN2_LO;
-    // Horner form of sum r^n / n!, n = 0..=13
-    let mut p = 1.0 / 6_227_020_800.0;
-    p = p * r + 1.0 / 479_001_600.0;
-    p = p * r + 1.0 / 39_916_800.0;
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
-    // 2^k from the bits of k + 1023 in the exponent field; k + 1023 + 2^52
-    // holds k + 1023 in its low mantissa bits (k in [-1022, 1023] here).
-    let biased = (k + (1023.0 + 4_503_599_627_370_496.0)).to_bits() << 52;
-    p * f64::from_bits(biased)
-}
-
-/// Length of a 2-D vector, `sqrt(x^2 + y^2)`: the `hypot` of model.md
-/// section 3, evaluated this one way everywhere so that the solver's lookup
-/// tables and the direct step map agree to the bit.
-#[inline]
-pub fn radius(v: [f64; 2]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
 /// State x = (d_cp, d_sw): ICP and swing foot relative to the support foot,
@@ -146,6 +77,32 @@ impl State {
     }
 }
 
+/// The ICP at touchdown in the *old* support frame, as the step map forms
+/// it (eqs. 10-11): distance `r_hat` from the old support foot along the
+/// direction `(cos theta_cp, sin theta_cp)`. The capsule zero-step test is
+/// evaluated here, where the old foot's boundary `r_hat = w` is exact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TouchdownIcp {
+    /// r_hat, m.
+    pub r_m: f64,
+    /// cos theta_cp.
+    pub cos_theta: f64,
+    /// sin theta_cp.
+    pub sin_theta: f64,
+}
+
+impl TouchdownIcp {
+    /// From the polar form `(r_hat, theta_hat)`.
+    #[inline]
+    pub fn from_polar(p: Polar) -> Self {
+        TouchdownIcp {
+            r_m: p.r,
+            cos_theta: p.theta.cos(),
+            sin_theta: p.theta.sin(),
+        }
+    }
+}
+
 /// The result of one step of the exact step map f (eqs. 7-17).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step {
@@ -160,7 +117,15 @@ pub struct Step {
     pub next: State,
 }
 
-/// The checked robot model. Build it with [`Config::validate`].
+impl Step {
+    /// The ICP at touchdown in the form [`Model::in_zero_step`] takes.
+    #[inline]
+    pub fn touchdown(&self) -> TouchdownIcp {
+        TouchdownIcp::from_polar(self.icp_at_touchdown)
+    }
+}
+
+/// The checked robot model. Build it with [`crate::Problem::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     /// w: foot disk radius, m.
@@ -265,6 +230,44 @@ impl Model {
             && u.theta <= self.theta_f_max
     }
 
+    /// The instantaneous capture point (eq. 2), `com + vel / omega0`, m: the
+    /// one place it is formed. `com` may be given relative to any point
+    /// (the result is then relative to the same point); pass it relative to
+    /// the support foot to keep the ICP's offset from the foot exact to
+    /// rounding far from the origin.
+    #[inline]
+    pub fn icp_xy(&self, com: [f64; 2], vel: [f64; 2]) -> [f64; 2] {
+        [com[0] + vel[0] / self.omega0, com[1] + vel[1] / self.omega0]
+    }
+
+    /// The point of the admissible landing fan (eq. 19: `r_f,min <= r <=
+    /// r_f,max`, `theta_f,min <= theta <= theta_f,max`) nearest to the
+    /// support-frame point `p = (x, y)`; the one home of "nearest admissible
+    /// landing", angles in `[0, 2 pi)` as [`wrap_angle`] gives them.
+    ///
+    /// Inside the fan's angular range the nearest point lies on the same ray
+    /// (the radius clamped to the fan); outside it, on one of the two radial
+    /// edges (the projection onto the edge's ray, clamped). Ties go to the
+    /// `theta_f,min` edge. The result satisfies [`Model::is_admissible`].
+    pub fn nearest_admissible(&self, p: [f64; 2]) -> Polar {
+        let (r0, r1) = self.step_length_range_m();
+        let (t0, t1) = self.step_angle_range_rad();
+        let r = p[0].hypot(p[1]);
+        let theta = wrap_angle(p[1].atan2(p[0]));
+        if r > 0.0 && theta >= t0 && theta <= t1 {
+            return Polar::new(r.clamp(r0, r1), theta);
+        }
+        let on_edge = |t: f64| {
+            let s = (p[0] * t.cos() + p[1] * t.sin()).clamp(r0, r1);
+            let q = Polar::new(s, t);
+            let [qx, qy] = q.to_xy();
+            ((qx - p[0]).hypot(qy - p[1]), q)
+        };
+        let (d0, q0) = on_edge(t0);
+        let (d1, q1) = on_edge(t1);
+        if d1 < d0 { q1 } else { q0 }
+    }
+
     /// Step duration tau = dist(d_sw, u) / v_max + dt_min (eqs. 7, 8), s.
     ///
     /// The distance of eq. 8 is evaluated in Cartesian form, `|p_sw - p_u|`
@@ -314,23 +317,49 @@ impl Model {
         [alpha, beta]
     }
 
-    /// Zero-step test P0 (model.md section 4) on the exact image: `icp` is
-    /// `(alpha, beta)` in the new support frame, `u_xy` the landing point in the
-    /// old frame (the previous support foot lies at `(-u_x, u_y)` in the new one).
+    /// Zero-step test P0 (model.md section 4) on the exact image.
+    ///
+    /// `icp_next` is `(alpha, beta)` in the new support frame, `touchdown`
+    /// the same ICP in the old support frame (before the translate and
+    /// mirror), `u_xy` the landing point in the old frame.
+    ///
+    /// * Disk: `|icp_next| < w`.
+    /// * Capsule: the disk, or the ICP within `w` of the segment from the
+    ///   old support foot (the old frame's origin) to `u`, evaluated in the
+    ///   old frame: with `p = r_hat (cos, sin)`, `t = p.u / |u|^2`; for
+    ///   `t <= 0` the nearest point is the old foot's centre and the distance
+    ///   is `r_hat` itself (exact: an ICP on the old foot's boundary,
+    ///   `r_cp = w`, is outside the open set); for `0 < t < 1` it is the
+    ///   perpendicular distance `|p x u| / |u|`; for `t >= 1` the new foot's
+    ///   centre, which is the disk test. The disk is a subset, bit for bit.
     #[inline]
-    pub fn in_zero_step(&self, icp: [f64; 2], u_xy: [f64; 2]) -> bool {
+    pub fn in_zero_step(
+        &self,
+        icp_next: [f64; 2],
+        touchdown: TouchdownIcp,
+        u_xy: [f64; 2],
+    ) -> bool {
+        let in_new_foot = radius(icp_next) < self.w;
         match self.zero_step {
-            ZeroStep::Disk => radius(icp) < self.w,
-            ZeroStep::Capsule => {
-                let (sx, sy) = (-u_xy[0], u_xy[1]);
-                let ss = sx * sx + sy * sy;
-                let t = if ss > 0.0 {
-                    ((icp[0] * sx + icp[1] * sy) / ss).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                radius([icp[0] - t * sx, icp[1] - t * sy]) < self.w
-            }
+            ZeroStep::Disk => in_new_foot,
+            ZeroStep::Capsule => in_new_foot || self.in_capsule_old_frame(touchdown, u_xy),
+        }
+    }
+
+    /// The capsule part of [`Model::in_zero_step`] in the old support frame.
+    #[inline]
+    fn in_capsule_old_frame(&self, td: TouchdownIcp, u_xy: [f64; 2]) -> bool {
+        let [ux, uy] = u_xy;
+        let uu = ux * ux + uy * uy;
+        let along = td.r_m * (td.cos_theta * ux + td.sin_theta * uy);
+        if along <= 0.0 {
+            td.r_m < self.w
+        } else if along >= uu {
+            // nearest point: the new foot's centre, the disk test
+            false
+        } else {
+            let cross = td.r_m * (td.cos_theta * uy - td.sin_theta * ux);
+            cross * cross < self.w * self.w * uu
         }
     }
 
@@ -358,7 +387,7 @@ impl Model {
     /// True when the state after a step with landing `u` lies in P0.
     pub fn captures(&self, x: &State, u: Polar) -> bool {
         let s = self.step(x, u);
-        self.in_zero_step(s.icp_next_xy, u.to_xy())
+        self.in_zero_step(s.icp_next_xy, s.touchdown(), u.to_xy())
     }
 }
 
@@ -366,53 +395,17 @@ impl Model {
 mod tests {
     use super::*;
     use crate::config::Config;
+    use std::f64::consts::TAU;
 
     fn model() -> Model {
-        Config::nao_paper().validate().unwrap().0
+        crate::Problem::new(&Config::nao_paper())
+            .unwrap()
+            .model()
+            .clone()
     }
 
     fn close(a: f64, b: f64, tol: f64) {
         assert!((a - b).abs() <= tol, "{a} vs {b}");
-    }
-
-    #[test]
-    fn angles_wrap_into_half_open_range() {
-        assert_eq!(wrap_angle(-1e-300), 0.0);
-        assert_eq!(wrap_angle(-0.0).to_bits(), 0.0f64.to_bits());
-        assert_eq!(wrap_angle(-PI / 2.0), 1.5 * PI);
-        assert_eq!(wrap_angle(1.0), 1.0);
-        assert_eq!(reduce_angle(TAU), 0.0);
-        assert_eq!(reduce_angle(-1e-20), 0.0);
-        assert!((reduce_angle(-0.5) - (TAU - 0.5)).abs() < 1e-15);
-        assert!((reduce_angle(3.0 * TAU + 1.0) - 1.0).abs() < 1e-14);
-        assert!(reduce_angle(f64::NAN).is_nan());
-        assert_eq!(Polar::from_xy(1.0, -1e-300).theta, 0.0);
-    }
-
-    #[test]
-    fn exp_within_one_ulp_of_libm() {
-        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
-        let mut worst = 0;
-        for i in 0..400_000 {
-            let x = -30.0 + i as f64 * 1.5e-4; // [-30, 30]
-            worst = worst.max(ulps(exp(x), x.exp()));
-        }
-        for x in [
-            0.0,
-            1.0,
-            -1.0,
-            0.5,
-            700.0,
-            -700.0,
-            1e-300,
-            std::f64::consts::LN_2,
-        ] {
-            worst = worst.max(ulps(exp(x), x.exp()));
-        }
-        assert!(worst <= 1, "{worst} ulps");
-        assert_eq!(exp(0.0), 1.0);
-        assert!(exp(f64::NAN).is_nan());
-        assert!(exp(1e9).is_finite() && exp(-1e9) >= 0.0);
     }
 
     #[test]
@@ -512,23 +505,27 @@ mod tests {
     #[test]
     fn zero_step_disk_and_capsule() {
         let mut c = Config::nao_paper();
-        let disk = c.validate().unwrap().0;
+        let disk = crate::Problem::new(&c).unwrap().model().clone();
         c.analysis.zero_step = ZeroStep::Capsule;
-        let capsule = c.validate().unwrap().0;
+        let capsule = crate::Problem::new(&c).unwrap().model().clone();
         let u_xy = [0.0, 0.1]; // previous support at (0, 0.1) in the new frame
+        // the same ICP in the old frame: (alpha + u_x, u_y - beta)
+        let td = |icp: [f64; 2]| {
+            TouchdownIcp::from_polar(Polar::from_xy(icp[0] + u_xy[0], u_xy[1] - icp[1]))
+        };
         // on the new foot centre: both
-        assert!(disk.in_zero_step([0.0, 0.0], u_xy));
-        assert!(capsule.in_zero_step([0.0, 0.0], u_xy));
+        assert!(disk.in_zero_step([0.0, 0.0], td([0.0, 0.0]), u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.0], td([0.0, 0.0]), u_xy));
         // midway between the feet: capsule only
-        assert!(!disk.in_zero_step([0.0, 0.05], u_xy));
-        assert!(capsule.in_zero_step([0.0, 0.05], u_xy));
+        assert!(!disk.in_zero_step([0.0, 0.05], td([0.0, 0.05]), u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.05], td([0.0, 0.05]), u_xy));
         // 0.039 to the side of the segment: capsule only; 0.041: neither
-        assert!(capsule.in_zero_step([0.039, 0.07], u_xy));
-        assert!(!capsule.in_zero_step([0.041, 0.07], u_xy));
+        assert!(capsule.in_zero_step([0.039, 0.07], td([0.039, 0.07]), u_xy));
+        assert!(!capsule.in_zero_step([0.041, 0.07], td([0.041, 0.07]), u_xy));
         // beyond the old foot: distance to its centre counts
-        assert!(capsule.in_zero_step([0.0, 0.139], u_xy));
-        assert!(!capsule.in_zero_step([0.0, 0.141], u_xy));
+        assert!(capsule.in_zero_step([0.0, 0.139], td([0.0, 0.139]), u_xy));
+        assert!(!capsule.in_zero_step([0.0, 0.141], td([0.0, 0.141]), u_xy));
         // boundary is open: exactly w is outside
-        assert!(!disk.in_zero_step([0.04, 0.0], u_xy));
+        assert!(!disk.in_zero_step([0.04, 0.0], td([0.04, 0.0]), u_xy));
     }
 }

@@ -1,22 +1,43 @@
 //! A validated analysis problem and the input level L(x, u) (model.md section 6).
 //!
-//! [`Problem::classify`] is the one place that decides where a step leads:
+//! [`Problem::classify_reset`] is the one place that decides where a step leads:
 //! into P0, out of the domain, or into a surrounding set B(f(x, u)). The
 //! offline solver, the capture-region query and the online controller all
 //! go through it, so L is computed by one piece of logic everywhere.
 
-use std::f64::consts::PI;
-
 use crate::config::Config;
 use crate::error::{CoreError, Result};
 use crate::grid::{AxisSpan, Cell, Grid};
-use crate::model::{Model, Polar, State};
+use crate::model::{Model, TouchdownIcp};
 
 /// Level value meaning "not capturable" (N = inf).
 pub const UNCAPTURABLE: u8 = u8::MAX;
 
 /// Highest finite level the u8 table may hold.
 pub const MAX_LEVEL: u8 = 250;
+
+/// Relative margin of every pruning radius (solver, candidates, controller).
+///
+/// A quick decision on a squared radius `r'^2` (certainly in P0, certainly
+/// outside the domain, certainly hopeless) is taken only when `r'` lies on
+/// the safe side of the exact threshold `R` by more than this factor, i.e.
+/// `r'^2 < (R (1 - PRUNE_MARGIN))^2` for "certainly inside" and
+/// `r'^2 > (R (1 + PRUNE_MARGIN))^2` for "certainly beyond"; `r'` itself is
+/// within a few ulps (relative 1e-15) of the value the exact test uses, so
+/// everything in the band goes through the exact test.
+pub const PRUNE_MARGIN: f64 = 1e-9;
+
+/// `(r (1 - PRUNE_MARGIN))^2`: squared radii below it are certainly below `r`.
+#[inline]
+pub fn r2_certainly_below(r: f64) -> f64 {
+    (r * (1.0 - PRUNE_MARGIN)).powi(2)
+}
+
+/// `(r (1 + PRUNE_MARGIN))^2`: squared radii above it are certainly above `r`.
+#[inline]
+pub fn r2_certainly_above(r: f64) -> f64 {
+    (r * (1.0 + PRUNE_MARGIN)).powi(2)
+}
 
 /// Where one step from a state leads (model.md section 6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,6 +50,22 @@ pub enum Successor {
     Cell(Cell),
 }
 
+/// A condition that leaves a problem or its basin valid but its answer
+/// suspect: callers show it (the command line prints it in text mode too).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Warning {
+    /// The configuration field it concerns, e.g. `robot.min_step_duration_s`.
+    pub field: &'static str,
+    /// What is suspect, in words.
+    pub message: String,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "`{}`: {}", self.field, self.message)
+    }
+}
+
 /// Model, grid and the configuration they came from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
@@ -39,8 +76,13 @@ pub struct Problem {
 
 impl Problem {
     /// Validates a configuration.
+    ///
+    /// The one validation entry point: checks every field (errors name the
+    /// field), then builds the model and the grid.
     pub fn new(config: &Config) -> Result<Self> {
-        let (model, grid) = config.validate()?;
+        config.check()?;
+        let model = Model::new_unchecked(config);
+        let grid = Grid::new(&model, config.analysis.grid);
         Ok(Problem {
             config: config.clone(),
             model,
@@ -61,6 +103,35 @@ impl Problem {
         &self.grid
     }
 
+    /// What about this configuration makes results suspect, before any
+    /// solve (issue 11 item 10): a zero minimum step duration, steps so
+    /// slow that the ICP grows beyond `e^30` during the longest one.
+    pub fn warnings(&self) -> Vec<Warning> {
+        let m = &self.model;
+        let mut out = Vec::new();
+        if m.dt_min == 0.0 {
+            out.push(Warning {
+                field: "robot.min_step_duration_s",
+                message: "is 0: a step can take no time, so capturable states may reach the \
+                          domain's edge r_cp = analysis.icp_max_m, where the basin is cut off"
+                    .into(),
+            });
+        }
+        let longest_step_s = 2.0 * m.r_f_max * m.inv_v_max + m.dt_min;
+        let exponent = m.omega0 * longest_step_s;
+        if exponent > crate::config::SLOW_STEP_GROWTH_EXPONENT {
+            out.push(Warning {
+                field: "robot.swing_speed_mps",
+                message: format!(
+                    "{} m/s makes the longest step last {longest_step_s:.3} s, growing the ICP by \
+                     e^{exponent:.1}: steps last practically forever",
+                    m.v_max
+                ),
+            });
+        }
+        out
+    }
+
     /// Checks that a level table fits this grid.
     pub fn check_table(&self, table: &[u8]) -> Result<()> {
         let expected = self.grid.state_count();
@@ -73,45 +144,23 @@ impl Problem {
         Ok(())
     }
 
-    /// Where the step from `x` to `u` leads (model.md sections 3-5).
-    pub fn successor(&self, x: &State, u: Polar) -> Successor {
-        self.candidate_successor(
-            &crate::region::StateParts::new(x),
-            &crate::region::Candidate::new(self, u, None),
-        )
-    }
-
-    /// [`Problem::successor`] from precomputed parts: the ICP distance
-    /// `r_cp`, `cos/sin theta_cp`, the growth `exp(omega0 tau)`, the landing
-    /// point `u_xy` and the spans of the swing coordinates after the step.
-    /// The solver feeds it from lookup tables holding exactly these values.
-    #[inline]
-    pub fn classify(
-        &self,
-        r_cp: f64,
-        cos_theta: f64,
-        sin_theta: f64,
-        growth: f64,
-        u_xy: [f64; 2],
-        swing_next: Option<[AxisSpan; 2]>,
-    ) -> Successor {
-        let r_hat = self.model.icp_radius_at_touchdown(r_cp, growth);
-        let icp = Model::reset_icp(r_hat, cos_theta, sin_theta, u_xy);
-        self.classify_reset(icp, u_xy, swing_next)
-    }
-
-    /// The last part of [`Problem::classify`], from the reset ICP `(alpha, beta)`.
+    /// Where a step leads, from the reset ICP `icp = (alpha, beta)` (new
+    /// support frame), the same ICP at touchdown (old frame), the landing
+    /// point `u_xy` and the swing spans after the step: the one place a step
+    /// is classified. [`Problem::successor`], the solver's sweeps, the
+    /// capture regions and the controller all end here.
     #[inline]
     pub fn classify_reset(
         &self,
         icp: [f64; 2],
+        touchdown: TouchdownIcp,
         u_xy: [f64; 2],
         swing_next: Option<[AxisSpan; 2]>,
     ) -> Successor {
-        let r = crate::model::radius(icp);
+        let r = crate::numerics::radius(icp);
         let captured = match self.model.zero_step {
             crate::ZeroStep::Disk => r < self.model.w,
-            crate::ZeroStep::Capsule => self.model.in_zero_step(icp, u_xy),
+            crate::ZeroStep::Capsule => self.model.in_zero_step(icp, touchdown, u_xy),
         };
         if captured {
             return Successor::Captured;
@@ -147,16 +196,120 @@ impl Problem {
             }
         }
     }
+}
 
-    /// L(x, u): the level of input `u` at any state `x`, grid point or not.
-    /// `table` is the solved level table.
-    #[inline]
-    pub fn input_level(&self, table: &[u8], x: &State, u: Polar) -> u8 {
-        self.successor_level(&self.successor(x, u), table)
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ZeroStep;
+    use crate::model::State;
+
+    /// Issue 11 item 9: with r_cp = w the ICP does not move during the step,
+    /// so at touchdown it lies exactly on the old foot's boundary. Behind the
+    /// old foot (seen from the landing point) its distance to the capsule's
+    /// segment is exactly w, and P0 is open: not captured. The test is exact
+    /// in the old support frame; after a translate-and-mirror rounding put
+    /// some of these inside.
+    #[test]
+    fn capsule_boundary_behind_the_old_foot_is_open_at_r_cp_w() {
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = ZeroStep::Capsule;
+        let p = Problem::new(&c).unwrap();
+        let grid = p.grid();
+        let w = p.model().foot_radius_m();
+        let [_, ax_t, _, _] = *grid.axes();
+        let mut behind = 0;
+        for b in 0..=grid.m() {
+            let theta = ax_t.value(b);
+            let x = State::new(w, theta, 0.12, 1.5);
+            for j in 0..grid.input_count() {
+                let u = grid.input(j);
+                let [ux, uy] = u.to_xy();
+                if theta.cos() * ux + theta.sin() * uy < -1e-12 {
+                    behind += 1;
+                    assert_ne!(
+                        p.successor(&x, u),
+                        Successor::Captured,
+                        "theta {theta} input {j}"
+                    );
+                }
+            }
+        }
+        assert!(behind > 1000, "{behind}");
     }
 
-    /// Swing coordinates after a step to `u`, for callers that need them (eqs. 16-17).
-    pub fn swing_after_step(u: Polar) -> Polar {
-        Polar::new(u.r, PI - u.theta)
+    /// Just inside the old foot (r_cp slightly below w) the same states are
+    /// in P0: the boundary, not the whole neighbourhood, was wrong.
+    #[test]
+    fn capsule_holds_the_old_foot() {
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = ZeroStep::Capsule;
+        let p = Problem::new(&c).unwrap();
+        let w = p.model().foot_radius_m();
+        for j in 0..p.grid().input_count() {
+            let u = p.grid().input(j);
+            let x = State::new(w * (1.0 - 1e-12), u.theta + std::f64::consts::PI, 0.12, 1.5);
+            assert_eq!(p.successor(&x, u), Successor::Captured, "input {j}");
+        }
+    }
+
+    fn fields(w: Vec<Warning>) -> Vec<&'static str> {
+        w.into_iter().map(|w| w.field).collect()
+    }
+
+    #[test]
+    fn preset_has_no_warnings() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        assert!(p.warnings().is_empty());
+    }
+
+    #[test]
+    fn zero_min_step_duration_warns() {
+        let mut c = Config::nao_paper();
+        c.robot.min_step_duration_s = 0.0;
+        let p = Problem::new(&c).unwrap();
+        assert_eq!(fields(p.warnings()), ["robot.min_step_duration_s"]);
+    }
+
+    #[test]
+    fn slow_swing_warns_at_the_threshold() {
+        // omega0 (2 r_f,max / v + dt) = 30 exactly at v_30; just slower warns
+        let mut c = Config::nao_paper();
+        let omega0 = (9.81f64 / 0.3).sqrt();
+        let v_30 = 2.0 * 0.22 / (crate::config::SLOW_STEP_GROWTH_EXPONENT / omega0 - 0.1);
+        c.robot.swing_speed_mps = v_30 * 1.01;
+        assert!(Problem::new(&c).unwrap().warnings().is_empty());
+        c.robot.swing_speed_mps = v_30 * 0.99;
+        assert_eq!(
+            fields(Problem::new(&c).unwrap().warnings()),
+            ["robot.swing_speed_mps"]
+        );
+    }
+
+    /// On the outer face r_cp' = r_cp,max exactly the step is inside the
+    /// domain (a cell on line M); one ulp beyond, outside. Reset ICPs rarely
+    /// land on the face exactly, so only a constructed one tests `>` against
+    /// `>=` here.
+    #[test]
+    fn outer_face_belongs_to_the_domain() {
+        let p = Problem::new(&Config::nao_paper()).unwrap();
+        let r_max = p.model().icp_max_m();
+        let u = p.grid().input(0);
+        let swing = p.grid().swing_after(u);
+        let td = TouchdownIcp::from_polar(crate::Polar::new(0.3, 0.0));
+        let on_face = [r_max, 0.0];
+        assert_eq!(crate::numerics::radius(on_face), r_max);
+        match p.classify_reset(on_face, td, u.to_xy(), swing) {
+            Successor::Cell(cell) => {
+                assert_eq!(cell.spans[0].lo, 20);
+                assert!(!cell.spans[0].two);
+            }
+            other => panic!("on the face: {other:?}"),
+        }
+        let beyond = [r_max.next_up(), 0.0];
+        assert_eq!(
+            p.classify_reset(beyond, td, u.to_xy(), swing),
+            Successor::Outside
+        );
     }
 }

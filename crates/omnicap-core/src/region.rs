@@ -2,189 +2,22 @@
 //! U_N(x) = {u : L(x, u) = N}, derived from the level table with the same
 //! [`Problem::input_level`] the solver's fixed point satisfies.
 
-use crate::grid::AxisSpan;
+use crate::candidates::Candidate;
+use crate::kernel::StateParts;
 use crate::model::{Polar, State};
 use crate::problem::{Problem, Successor};
 
-/// One candidate landing position, with everything about it that does not
-/// depend on the state, precomputed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Candidate {
-    /// Landing position in the support frame.
-    pub input: Polar,
-    /// The same in Cartesian coordinates, `input.to_xy()`.
-    pub input_xy: [f64; 2],
-    /// Spans of the swing coordinates after the step (eqs. 16-17).
-    pub swing_next: Option<[AxisSpan; 2]>,
-    /// Index in U_grid when the candidate is a grid input.
-    pub grid_input: Option<usize>,
-    /// Squared r_cp' above which the step certainly leaves the domain and
-    /// misses P0, so L = inf: r_cp,max, or for the capsule P0
-    /// `max(r_cp,max, r_u + w)`, squared with a relative margin of 1e-9.
-    pub dead_r2: f64,
-    /// Squared r_cp' from which the step certainly misses P0: w, or `r_u + w`
-    /// for the capsule, squared with a relative margin of 1e-9.
-    pub capture_r2: f64,
-}
-
-impl Candidate {
-    /// Precomputes a candidate.
-    pub fn new(problem: &Problem, input: Polar, grid_input: Option<usize>) -> Self {
-        let model = problem.model();
-        let w = model.foot_radius_m();
-        let capture_reach_m = match model.zero_step() {
-            crate::ZeroStep::Disk => w,
-            crate::ZeroStep::Capsule => input.r + w,
-        };
-        let squared_with_margin = |r: f64| (r * (1.0 + 1e-9)).powi(2);
-        Candidate {
-            input,
-            input_xy: input.to_xy(),
-            swing_next: problem.grid().swing_after(input),
-            grid_input,
-            dead_r2: squared_with_margin(model.icp_max_m().max(capture_reach_m)),
-            capture_r2: squared_with_margin(capture_reach_m),
-        }
-    }
-}
-
-/// The candidate landing set: U_grid refined `refine` times per axis, i.e.
-/// `(refine M + 1)^2` points over the same `r_f x theta_f` box. Points that
-/// coincide with grid inputs carry exactly the grid values. `refine = 1`
-/// gives U_grid in its own order.
-pub fn candidates(problem: &Problem, refine: u32) -> Vec<Candidate> {
-    let grid = problem.grid();
-    let k = refine.max(1);
-    let m = grid.m();
-    let [_, _, ax_r, ax_t] = *grid.axes();
-    let fine = |axis: &crate::Axis, i: u32| {
-        if i.is_multiple_of(k) {
-            axis.value(i / k)
-        } else {
-            axis.min() + (axis.max() - axis.min()) * i as f64 / (k * m) as f64
-        }
-    };
-    let n = k * m + 1;
-    let mut out = Vec::with_capacity((n * n) as usize);
-    for i in 0..n {
-        for t in 0..n {
-            let grid_input = (i.is_multiple_of(k) && t.is_multiple_of(k))
-                .then(|| grid.input_index(i / k, t / k));
-            out.push(Candidate::new(
-                problem,
-                Polar::new(fine(&ax_r, i), fine(&ax_t, t)),
-                grid_input,
-            ));
-        }
-    }
-    out
-}
-
-/// Output buffers of [`Problem::reset_icps`].
-#[derive(Debug)]
-pub struct ResetSlices<'a> {
-    /// alpha: x of the ICP in the new support frame, m.
-    pub alpha: &'a mut [f64],
-    /// beta: y of the ICP in the new support frame, m.
-    pub beta: &'a mut [f64],
-    /// alpha^2 + beta^2, m^2.
-    pub r2: &'a mut [f64],
-}
-
-/// Per-state parts of the step map that all candidates share.
-#[derive(Debug, Clone, Copy)]
-pub struct StateParts {
-    r_cp: f64,
-    cos_theta: f64,
-    sin_theta: f64,
-    swing_xy: [f64; 2],
-}
-
-impl StateParts {
-    /// Precomputes the parts of a state.
-    #[inline]
-    pub fn new(x: &State) -> Self {
-        StateParts {
-            r_cp: x.icp.r,
-            cos_theta: x.icp.theta.cos(),
-            sin_theta: x.icp.theta.sin(),
-            swing_xy: x.swing.to_xy(),
-        }
-    }
-}
-
 impl Problem {
-    /// [`Problem::successor`] for a precomputed state and candidate: the same
-    /// numbers, without recomputing what does not change.
-    #[inline]
-    pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
-        let tau = self.candidate_duration_s(x, c);
-        self.classify_reset(
-            self.candidate_reset_icp(x, c, tau),
-            c.input_xy,
-            c.swing_next,
-        )
+    /// Where the step from `x` to `u` leads (model.md sections 3-5).
+    pub fn successor(&self, x: &State, u: Polar) -> Successor {
+        self.candidate_successor(&StateParts::new(x), &Candidate::new(self, u, None))
     }
 
-    /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.
+    /// L(x, u): the level of input `u` at any state `x`, grid point or not.
+    /// `table` is the solved level table.
     #[inline]
-    pub fn candidate_duration_s(&self, x: &StateParts, c: &Candidate) -> f64 {
-        self.model().step_duration_xy(x.swing_xy, c.input_xy)
-    }
-
-    /// The ICP after the step to `c` taking `tau` seconds (from
-    /// [`Problem::candidate_duration_s`]), `(alpha, beta)` in the new support
-    /// frame (eqs. 10-15): the first half of [`Problem::classify`].
-    #[inline]
-    pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate, tau: f64) -> [f64; 2] {
-        let model = self.model();
-        let r_hat = model.icp_radius_at_touchdown(x.r_cp, model.growth(tau));
-        crate::Model::reset_icp(r_hat, x.cos_theta, x.sin_theta, c.input_xy)
-    }
-
-    /// For landing points `(ux[i], uy[i])`, the reset ICP `(alpha[i],
-    /// beta[i])` after the step from `x` and its squared radius `r2[i]`: bit
-    /// for bit [`Problem::candidate_reset_icp`] with the duration of
-    /// [`Problem::candidate_duration_s`], in a branch-free loop over slices
-    /// that the compiler vectorises. The shortest slice sets the length.
-    #[inline]
-    pub fn reset_icps(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: ResetSlices<'_>) {
-        let model = self.model();
-        let w = model.foot_radius_m();
-        let (inv_v, dt, omega0) = (
-            model.inv_swing_speed_spm(),
-            model.min_step_duration_s(),
-            model.omega0(),
-        );
-        // Model::icp_radius_at_touchdown as gain * growth + base: (r_cp - w) g + w
-        // outside the foot, and 0 g + r_cp = r_cp (exactly) inside.
-        let (gain, base) = if x.r_cp > w {
-            (x.r_cp - w, w)
-        } else {
-            (0.0, x.r_cp)
-        };
-        let (c, s) = (x.cos_theta, x.sin_theta);
-        let [sx, sy] = x.swing_xy;
-        let ResetSlices { alpha, beta, r2 } = out;
-        let it = ux
-            .iter()
-            .zip(uy)
-            .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut()));
-        for ((&ux, &uy), ((alpha, beta), r2)) in it {
-            let t = crate::model::radius([sx - ux, sy - uy]) * inv_v + dt;
-            let r_hat = gain * crate::model::exp(omega0 * t) + base;
-            let a = r_hat * c - ux;
-            let b = uy - r_hat * s;
-            *alpha = a;
-            *beta = b;
-            *r2 = a * a + b * b;
-        }
-    }
-
-    /// L(x, u) of one candidate.
-    #[inline]
-    pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
-        self.successor_level(&self.candidate_successor(x, c), table)
+    pub fn input_level(&self, table: &[u8], x: &State, u: Polar) -> u8 {
+        self.successor_level(&self.successor(x, u), table)
     }
 
     /// The capture regions of `x` over `candidates`: every candidate with its
@@ -216,57 +49,8 @@ pub fn level_counts(levels: impl IntoIterator<Item = u8>) -> [u32; 256] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::candidates::candidates;
     use crate::{Config, SolveOptions, solve};
-
-    #[test]
-    fn refined_candidates_keep_grid_inputs_exact() {
-        let p = Problem::new(&Config::nao_paper()).unwrap();
-        let plain = candidates(&p, 1);
-        assert_eq!(plain.len(), 441);
-        for (j, c) in plain.iter().enumerate() {
-            assert_eq!(c.input, p.grid().input(j));
-            assert_eq!(c.grid_input, Some(j));
-        }
-        let fine = candidates(&p, 3);
-        assert_eq!(fine.len(), 61 * 61);
-        let on_grid: Vec<_> = fine.iter().filter(|c| c.grid_input.is_some()).collect();
-        assert_eq!(on_grid.len(), 441);
-        for c in on_grid {
-            assert_eq!(c.input, p.grid().input(c.grid_input.unwrap()));
-        }
-    }
-
-    #[test]
-    fn block_resets_equal_single_resets() {
-        let p = Problem::new(&Config::nao_paper()).unwrap();
-        let cands = candidates(&p, 2);
-        let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
-        let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
-        let n = cands.len();
-        let (mut a, mut b, mut r2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for i in 0..200u32 {
-            let f = i as f64;
-            let x = State::new(
-                0.02 + (f * 0.37) % 0.2,
-                f * 0.71,
-                0.09 + (f * 0.13) % 0.13,
-                0.3 + (f * 0.29) % 2.5,
-            );
-            let parts = StateParts::new(&x);
-            let out = ResetSlices {
-                alpha: &mut a,
-                beta: &mut b,
-                r2: &mut r2,
-            };
-            p.reset_icps(&parts, &ux, &uy, out);
-            for (k, c) in cands.iter().enumerate() {
-                let tau = p.candidate_duration_s(&parts, c);
-                let icp = p.candidate_reset_icp(&parts, c, tau);
-                assert_eq!((a[k], b[k]), (icp[0], icp[1]));
-                assert_eq!(r2[k], icp[0] * icp[0] + icp[1] * icp[1]);
-            }
-        }
-    }
 
     #[test]
     fn candidate_level_is_input_level() {

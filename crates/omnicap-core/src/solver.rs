@@ -7,7 +7,7 @@
 //!
 //! # Algorithm
 //! Level 1 evaluates every (state, input) pair once through
-//! [`Problem::classify`]. A state with a pair in P0 gets level 1; for the
+//! [`Problem::classify_reset`]. A state with a pair in P0 gets level 1; for the
 //! others the pairs that land inside the domain are kept as packed
 //! surrounding-set codes (4 bytes each) so that every further level is a
 //! table lookup, not a step-map evaluation. Pairs that leave the domain are
@@ -123,6 +123,36 @@ impl Basin {
     pub fn capturable(&self) -> u64 {
         self.new_states_per_level.iter().sum()
     }
+    /// What about this basin makes it suspect (issue 11 item 10): no
+    /// capturable state at all (the grid may be too coarse), or capturable
+    /// states on the outer face r_cp = r_cp,max (the domain may cut the
+    /// basin off).
+    pub fn warnings(&self, grid: &crate::Grid) -> Vec<crate::problem::Warning> {
+        let mut out = Vec::new();
+        if self.capturable() == 0 {
+            out.push(crate::problem::Warning {
+                field: "analysis.grid",
+                message: format!(
+                    "the basin is empty: no grid state is capturable at M = {}; the grid may be \
+                     too coarse to resolve the foot (raise analysis.grid)",
+                    grid.m()
+                ),
+            });
+        }
+        let on_face = self.capturable_on_outer_face(grid);
+        if on_face > 0 {
+            out.push(crate::problem::Warning {
+                field: "analysis.icp_max_m",
+                message: format!(
+                    "{on_face} capturable states lie on the outer face r_cp = r_cp,max = {} m: the \
+                     domain may cut the basin (raise analysis.icp_max_m)",
+                    grid.axes()[0].max()
+                ),
+            });
+        }
+        out
+    }
+
     /// Capturable grid states on the outer face r_cp = r_cp,max. More than
     /// zero means the domain of eq. 26 may be too small to contain P_inf
     /// (the paper asks the designer to choose r_cp,max so that it does).
@@ -136,15 +166,31 @@ impl Basin {
     }
 }
 
-/// Packed surrounding set: input index (14 bits), r_cp span (7 + 1 bits),
-/// theta_cp span (7 + 1 bits). The swing spans follow from the input.
+/// Bits of the input index in a packed surrounding set.
+const INPUT_BITS: u32 = 14;
+/// Bits of a span's first index in a packed surrounding set.
+const SPAN_BITS: u32 = 7;
+const SHIFT_A: u32 = INPUT_BITS;
+const SHIFT_A_TWO: u32 = SHIFT_A + SPAN_BITS;
+const SHIFT_B: u32 = SHIFT_A_TWO + 1;
+const SHIFT_B_TWO: u32 = SHIFT_B + SPAN_BITS;
+// The widths hold every grid the configuration accepts: (M+1)^2 inputs
+// (indices up to (M+1)^2 - 1) and span indices up to M, in 32 bits.
+const _: () = assert!((crate::config::MAX_GRID as u64 + 1).pow(2) <= 1 << INPUT_BITS);
+const _: () = assert!((crate::config::MAX_GRID as u64) < 1 << SPAN_BITS);
+const _: () = assert!(SHIFT_B_TWO < 32);
+
+/// Packed surrounding set: input index ([`INPUT_BITS`] bits), r_cp span
+/// ([`SPAN_BITS`] + 1 bits), theta_cp span ([`SPAN_BITS`] + 1 bits). The
+/// swing spans follow from the input.
 #[inline]
 fn pack(j: usize, a: AxisSpan, b: AxisSpan) -> u32 {
+    debug_assert!(j < 1 << INPUT_BITS && u32::from(a.lo.max(b.lo)) < 1 << SPAN_BITS);
     j as u32
-        | (a.lo as u32) << 14
-        | (a.two as u32) << 21
-        | (b.lo as u32) << 22
-        | (b.two as u32) << 29
+        | (a.lo as u32) << SHIFT_A
+        | (a.two as u32) << SHIFT_A_TWO
+        | (b.lo as u32) << SHIFT_B
+        | (b.two as u32) << SHIFT_B_TWO
 }
 
 /// Lookup tables holding exactly the values [`Problem::successor`] computes
@@ -162,8 +208,10 @@ pub struct Sweeper<'p> {
     ux: Vec<f64>,
     uy: Vec<f64>,
     swing_next: Vec<Option<[AxisSpan; 2]>>,
-    /// Squared radii below which the disk test is certain (with margin).
-    captured_r2: f64,
+    /// Inner bound of P0: squared r_cp' *below* which the step certainly
+    /// lands in P0 (inside the new foot, `(w (1 - PRUNE_MARGIN))^2`). The
+    /// opposite side from [`crate::Candidate::p0_outer_r2`].
+    p0_inner_r2: f64,
     /// Per input: squared radius above which the reset ICP is certainly
     /// outside r_cp,max and outside P0 (disk, or capsule of length r_u).
     dead_r2: Vec<f64>,
@@ -172,6 +220,10 @@ pub struct Sweeper<'p> {
 /// Per-thread scratch for one state's row of inputs.
 #[derive(Debug, Default)]
 struct Row {
+    /// cos and sin theta_cp of the row's state.
+    cos_theta: f64,
+    sin_theta: f64,
+    r_hat: Vec<f64>,
     alpha: Vec<f64>,
     beta: Vec<f64>,
     r2: Vec<f64>,
@@ -208,7 +260,8 @@ impl<'p> Sweeper<'p> {
         let inputs = grid.input_count();
         let [ax_r, ax_th, ax_rs, ax_ts] = *grid.axes();
         // U_grid in input order, with the per-input parts precomputed
-        let cands = crate::region::candidates(problem, 1);
+        let set = crate::candidates::CandidateSet::new(problem, 1);
+        let cands = set.as_slice();
         let mut growth = Vec::with_capacity(side * side * inputs);
         for i2 in 0..side as u32 {
             for i3 in 0..side as u32 {
@@ -229,10 +282,10 @@ impl<'p> Sweeper<'p> {
             r_cp: (0..side as u32).map(|i| ax_r.value(i)).collect(),
             cos_theta: (0..side as u32).map(|i| ax_th.value(i).cos()).collect(),
             sin_theta: (0..side as u32).map(|i| ax_th.value(i).sin()).collect(),
-            ux: cands.iter().map(|c| c.input_xy[0]).collect(),
-            uy: cands.iter().map(|c| c.input_xy[1]).collect(),
+            ux: set.x_m().to_vec(),
+            uy: set.y_m().to_vec(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
-            captured_r2: (w * (1.0 - 1e-9)).powi(2),
+            p0_inner_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
         }
     }
@@ -252,31 +305,24 @@ impl<'p> Sweeper<'p> {
         let c = self.cos_theta[coords[1] as usize];
         let s = self.sin_theta[coords[1] as usize];
         let growth = self.growth_row(coords);
+        (row.cos_theta, row.sin_theta) = (c, s);
+        row.r_hat.resize(self.inputs, 0.0);
         row.alpha.resize(self.inputs, 0.0);
         row.beta.resize(self.inputs, 0.0);
         row.r2.resize(self.inputs, 0.0);
-        let it = row
-            .alpha
-            .iter_mut()
-            .zip(row.beta.iter_mut())
-            .zip(row.r2.iter_mut())
-            .zip(growth.iter().zip(self.ux.iter().zip(self.uy.iter())));
-        // Same operations as Model::icp_radius_at_touchdown and Model::reset_icp.
-        if r_cp > w {
-            let a = r_cp - w;
-            for (((al, be), r2), (&g, (&ux, &uy))) in it {
-                let r_hat = a * g + w;
-                *al = r_hat * c - ux;
-                *be = uy - r_hat * s;
-                *r2 = *al * *al + *be * *be;
-            }
-        } else {
-            for (((al, be), r2), (_, (&ux, &uy))) in it {
-                *al = r_cp * c - ux;
-                *be = uy - r_cp * s;
-                *r2 = *al * *al + *be * *be;
-            }
-        }
+        crate::kernel::reset_row(
+            crate::kernel::touchdown_gain_base(r_cp, w),
+            (c, s),
+            growth.iter().copied(),
+            &self.ux,
+            &self.uy,
+            crate::kernel::ResetSlices {
+                r_hat: &mut row.r_hat,
+                alpha: &mut row.alpha,
+                beta: &mut row.beta,
+                r2: &mut row.r2,
+            },
+        );
     }
 
     /// [`Problem::successor`] of the row's state and grid input `j`. Quick
@@ -288,11 +334,17 @@ impl<'p> Sweeper<'p> {
         if r2 > self.dead_r2[j] {
             return Successor::Outside;
         }
-        if r2 < self.captured_r2 {
+        if r2 < self.p0_inner_r2 {
             return Successor::Captured;
         }
+        let touchdown = crate::model::TouchdownIcp {
+            r_m: row.r_hat[j],
+            cos_theta: row.cos_theta,
+            sin_theta: row.sin_theta,
+        };
         self.problem.classify_reset(
             [row.alpha[j], row.beta[j]],
+            touchdown,
             [self.ux[j], self.uy[j]],
             self.swing_next[j],
         )
@@ -317,17 +369,24 @@ impl<'p> Sweeper<'p> {
 
     #[inline]
     fn decode(&self, code: u32) -> Cell {
-        let j = (code & 0x3fff) as usize;
+        const INPUT_MASK: u32 = (1 << INPUT_BITS) - 1;
+        const SPAN_MASK: u32 = (1 << SPAN_BITS) - 1;
+        let j = (code & INPUT_MASK) as usize;
         let a = AxisSpan {
-            lo: ((code >> 14) & 0x7f) as u16,
-            two: (code >> 21) & 1 == 1,
+            lo: ((code >> SHIFT_A) & SPAN_MASK) as u16,
+            two: (code >> SHIFT_A_TWO) & 1 == 1,
         };
         let b = AxisSpan {
-            lo: ((code >> 22) & 0x7f) as u16,
-            two: (code >> 29) & 1 == 1,
+            lo: ((code >> SHIFT_B) & SPAN_MASK) as u16,
+            two: (code >> SHIFT_B_TWO) & 1 == 1,
         };
         // Codes are only made for inputs whose swing spans exist.
-        let [c, d] = self.swing_next[j].unwrap_or([AxisSpan { lo: 0, two: false }; 2]);
+        let swing = self.swing_next[j];
+        debug_assert!(
+            swing.is_some(),
+            "code {code:#x} for input {j} without swing spans"
+        );
+        let [c, d] = swing.unwrap_or([AxisSpan { lo: 0, two: false }; 2]);
         Cell {
             spans: [a, b, c, d],
         }
@@ -650,4 +709,205 @@ fn solve_in_pool(
 /// True when level `level` added states (so level + 1 must be computed).
 fn added_last(counts: &[u64], level: u8) -> bool {
     counts.len() == level as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problem::PRUNE_MARGIN;
+    use crate::{Config, ZeroStep};
+
+    fn sweeper_problem(zero_step: ZeroStep) -> Problem {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 8;
+        c.analysis.zero_step = zero_step;
+        Problem::new(&c).unwrap()
+    }
+
+    /// A row holding the reset ICP `(r cos phi, r sin phi)` for every input,
+    /// and for input `j` the same point in its old support frame.
+    fn row_at(sweeper: &Sweeper<'_>, r: f64, phi: f64, j: usize) -> Row {
+        let (a, b) = (r * phi.cos(), r * phi.sin());
+        let old = [a + sweeper.ux[j], sweeper.uy[j] - b];
+        let r_old = old[0].hypot(old[1]);
+        Row {
+            cos_theta: old[0] / r_old,
+            sin_theta: old[1] / r_old,
+            r_hat: vec![r_old; sweeper.inputs],
+            alpha: vec![a; sweeper.inputs],
+            beta: vec![b; sweeper.inputs],
+            r2: vec![a * a + b * b; sweeper.inputs],
+        }
+    }
+
+    /// Radii at and just beyond `r`: the exact value, a few ulps either side,
+    /// inside the pruning band and just outside it.
+    fn around(r: f64) -> Vec<f64> {
+        let mut v = vec![r, r.next_up(), r.next_down()];
+        for rel in [1e-12, 0.5 * PRUNE_MARGIN, 2.0 * PRUNE_MARGIN, 1e-6] {
+            v.push(r * (1.0 + rel));
+            v.push(r * (1.0 - rel));
+        }
+        v
+    }
+
+    /// The quick decisions on the squared radius (`p0_inner_r2`, `dead_r2`,
+    /// the `candidates` filter) agree with the exact test
+    /// [`Problem::classify_reset`] at and just beyond every threshold: the
+    /// foot radius w, r_cp,max and (capsule) r_u + w, for every grid input
+    /// and a spread of directions (the previous support foot's included).
+    #[test]
+    fn quick_decisions_agree_with_exact_test_at_every_threshold() {
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            let problem = sweeper_problem(zero_step);
+            let sweeper = Sweeper::new(&problem);
+            let w = problem.model().foot_radius_m();
+            let r_max = problem.model().icp_max_m();
+            let mut checked = [0usize; 3];
+            for j in 0..sweeper.inputs {
+                let u = [sweeper.ux[j], sweeper.uy[j]];
+                let r_u = u[0].hypot(u[1]);
+                // the previous support foot lies at (-u_x, u_y) in the new frame
+                let back = u[1].atan2(-u[0]);
+                let mut radii = around(w);
+                radii.extend(around(r_max));
+                radii.extend(around(r_u + w));
+                for &r in &radii {
+                    for phi in [0.0, 0.7, 2.0, 3.5, 5.1, back] {
+                        let row = row_at(&sweeper, r, phi, j);
+                        let touchdown = crate::model::TouchdownIcp {
+                            r_m: row.r_hat[j],
+                            cos_theta: row.cos_theta,
+                            sin_theta: row.sin_theta,
+                        };
+                        let exact = problem.classify_reset(
+                            [row.alpha[j], row.beta[j]],
+                            touchdown,
+                            u,
+                            sweeper.swing_next[j],
+                        );
+                        assert_eq!(
+                            sweeper.successor(&row, j),
+                            exact,
+                            "{zero_step:?} input {j} r {r:e} phi {phi}"
+                        );
+                        let kept = sweeper.candidates(&row).any(|k| k == j);
+                        if !kept {
+                            assert_eq!(exact, Successor::Outside, "input {j} r {r:e}");
+                        }
+                        checked[match exact {
+                            Successor::Captured => 0,
+                            Successor::Outside => 1,
+                            Successor::Cell(_) => 2,
+                        }] += 1;
+                    }
+                }
+            }
+            assert!(checked.iter().all(|&n| n > 0), "{zero_step:?} {checked:?}");
+        }
+    }
+
+    #[test]
+    fn disk_quick_capture_threshold_is_below_the_open_boundary() {
+        let problem = sweeper_problem(ZeroStep::Disk);
+        let sweeper = Sweeper::new(&problem);
+        let w = problem.model().foot_radius_m();
+        // exactly on the boundary |icp| = w: not in P0 (eq. 21 is strict)
+        let row = row_at(&sweeper, w, 0.0, 0);
+        assert!(row.r2[0] >= sweeper.p0_inner_r2);
+        assert_ne!(sweeper.successor(&row, 0), Successor::Captured);
+        // well inside: captured by the quick test
+        let row = row_at(&sweeper, w * (1.0 - 2.0 * PRUNE_MARGIN), 1.0, 0);
+        assert!(row.r2[0] < sweeper.p0_inner_r2);
+        assert_eq!(sweeper.successor(&row, 0), Successor::Captured);
+    }
+
+    #[test]
+    fn dead_threshold_is_beyond_the_domain() {
+        let problem = sweeper_problem(ZeroStep::Disk);
+        let sweeper = Sweeper::new(&problem);
+        let r_max = problem.model().icp_max_m();
+        for j in 0..sweeper.inputs {
+            // on the outer face: inside the domain, kept
+            let row = row_at(&sweeper, r_max, 2.0, j);
+            assert!(row.r2[j] <= sweeper.dead_r2[j], "input {j}");
+            // beyond the band: dropped
+            let row = row_at(&sweeper, r_max * (1.0 + 2.0 * PRUNE_MARGIN), 2.0, j);
+            assert!(row.r2[j] > sweeper.dead_r2[j], "input {j}");
+        }
+    }
+
+    #[test]
+    fn packed_codes_round_trip_at_the_largest_grid() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = crate::config::MAX_GRID;
+        // only the tables' shapes matter here, not a solve
+        let problem = Problem::new(&c).unwrap();
+        let m = crate::config::MAX_GRID as u16;
+        let sweeper = Sweeper {
+            problem: &problem,
+            side: m as usize + 1,
+            inputs: 1 << INPUT_BITS,
+            growth: Vec::new(),
+            r_cp: Vec::new(),
+            cos_theta: Vec::new(),
+            sin_theta: Vec::new(),
+            ux: Vec::new(),
+            uy: Vec::new(),
+            swing_next: vec![Some([AxisSpan { lo: m, two: false }; 2]); 1 << INPUT_BITS],
+            p0_inner_r2: 0.0,
+            dead_r2: Vec::new(),
+        };
+        let last = (m as usize + 1).pow(2) - 1;
+        for (j, a, b) in [(0, 0, 0), (last, m, m - 1), (last, m - 1, m)] {
+            for (ta, tb) in [(false, true), (true, false)] {
+                let (sa, sb) = (AxisSpan { lo: a, two: ta }, AxisSpan { lo: b, two: tb });
+                let cell = sweeper.decode(pack(j, sa, sb));
+                assert_eq!(cell.spans[..2], [sa, sb]);
+            }
+        }
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "without swing spans")]
+    fn code_for_an_input_without_swing_spans_is_caught_in_debug_builds() {
+        // an asymmetric fan: a step to theta_f,min puts the swing foot at
+        // pi - theta_f,min, outside the fan, so that input has no spans
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 4;
+        c.robot.theta_f_min_deg = 25.0;
+        c.robot.theta_f_max_deg = 150.0;
+        let problem = Problem::new(&c).unwrap();
+        let sweeper = Sweeper::new(&problem);
+        let j = (0..sweeper.inputs)
+            .find(|&j| sweeper.swing_next[j].is_none())
+            .unwrap();
+        let span = AxisSpan { lo: 1, two: true };
+        sweeper.decode(pack(j, span, span));
+    }
+
+    #[test]
+    fn basin_warnings_name_their_fields() {
+        let solve_default = |c: &Config| {
+            let p = Problem::new(c).unwrap();
+            let b = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+            let fields: Vec<_> = b.warnings(p.grid()).into_iter().map(|w| w.field).collect();
+            (b, fields)
+        };
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 6;
+        let (b, fields) = solve_default(&c);
+        assert!(b.capturable() > 0 && fields.is_empty(), "{fields:?}");
+        // M = 2: the basin is empty (issue 11 item 10)
+        c.analysis.grid = 2;
+        let (b, fields) = solve_default(&c);
+        assert_eq!((b.capturable(), fields), (0, vec!["analysis.grid"]));
+        // a domain too small for the basin
+        c.analysis.grid = 6;
+        c.analysis.icp_max_m = 0.08;
+        let (b, fields) = solve_default(&c);
+        assert!(b.capturable_on_outer_face(&Problem::new(&c).unwrap().grid().clone()) > 0);
+        assert_eq!(fields, vec!["analysis.icp_max_m"]);
+    }
 }

@@ -90,30 +90,10 @@ impl StepController for OmnicapStepper {
 /// The point of the admissible landing fan (eq. 19, support frame) nearest
 /// to `p` (support-frame xy).
 pub fn clip_to_fan(model: &Model, p: [f64; 2]) -> [f64; 2] {
-    let (r_min, r_max) = model.step_length_range_m();
-    let (t_min, t_max) = model.step_angle_range_rad();
-    let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-    let theta = p[1].atan2(p[0]);
-    let mut best: Option<([f64; 2], f64)> = None;
-    let mut consider = |q: [f64; 2]| {
-        let d = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-        if best.is_none_or(|(_, bd)| d < bd) {
-            best = Some((q, d));
-        }
-    };
-    if r > 0.0 && (t_min..=t_max).contains(&theta) {
-        if (r_min..=r_max).contains(&r) {
-            return p;
-        }
-        let rc = r.clamp(r_min, r_max);
-        consider([rc * theta.cos(), rc * theta.sin()]);
+    if model.is_admissible(Polar::from_xy(p[0], p[1])) {
+        return p;
     }
-    for t in [t_min, t_max] {
-        let (c, s) = (t.cos(), t.sin());
-        let along = (p[0] * c + p[1] * s).clamp(r_min, r_max);
-        consider([along * c, along * s]);
-    }
-    best.map_or(p, |(q, _)| q)
+    model.nearest_admissible(p).to_xy()
 }
 
 /// ICP (support frame) after `tau` with the CoP at the nearest point of the
@@ -126,13 +106,14 @@ fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
 
 fn support_frame_parts(model: &Model, s: &Situation) -> ([f64; 2], [f64; 2]) {
     let f = s.frame();
-    let omega0 = model.omega0();
-    let icp_w = [
-        s.com_world[0] + s.com_vel_world[0] / omega0,
-        s.com_world[1] + s.com_vel_world[1] / omega0,
-    ];
+    // relative to the support foot first, then the ICP (issue 11 item 8)
+    let o = s.support_world;
+    let icp_offset = model.icp_xy(
+        [s.com_world[0] - o[0], s.com_world[1] - o[1]],
+        s.com_vel_world,
+    );
     (
-        f.support_from_world(icp_w),
+        f.support_from_world_vector(icp_offset),
         f.support_from_world(s.swing_world),
     )
 }
@@ -262,7 +243,10 @@ mod tests {
     use super::*;
 
     fn model() -> Model {
-        omnicap_core::Config::nao_paper().validate().unwrap().0
+        omnicap_core::Problem::new(&omnicap_core::Config::nao_paper())
+            .unwrap()
+            .model()
+            .clone()
     }
 
     #[test]
@@ -308,5 +292,28 @@ mod tests {
             (icp_td[0] - u[0]).hypot(icp_td[1] - u[1]) < 1e-9,
             "{u:?} {icp_td:?}"
         );
+    }
+
+    /// Far from the origin the ICP offset from the support foot keeps its
+    /// precision: it is formed from the CoM's offset, not from world values
+    /// whose ulp (1.2e-4 m at 1e12 m) would swallow it (issue 11 item 8).
+    #[test]
+    fn icp_offset_is_formed_relative_to_the_support_foot() {
+        let m = model();
+        // offsets that are exact at 1e12 m (multiples of its ulp, 2^-13 m)
+        let far = 1e12;
+        let s = Situation {
+            com_world: [far + 0.0078125, -far],
+            com_vel_world: [0.26, -0.14],
+            support_side: omnicap_control::Side::Right,
+            support_world: [far, -far],
+            swing_world: [far, -far + 0.125],
+            reference_world: [far, -far + 0.125],
+        };
+        let (icp, swing) = support_frame_parts(&m, &s);
+        let expected = [0.0078125 + 0.26 / m.omega0(), -0.14 / m.omega0()];
+        assert!((icp[0] - expected[0]).abs() < 1e-15, "{icp:?}");
+        assert!((icp[1] - expected[1]).abs() < 1e-15, "{icp:?}");
+        assert_eq!(swing, [0.0, 0.125]);
     }
 }

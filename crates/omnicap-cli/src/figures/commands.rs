@@ -118,7 +118,11 @@ fn region_figure(
 ) -> Result<RegionFigure> {
     let mut fig = RegionFigure::from_table(problem, levels, x, title)?;
     if refine > 1 {
-        anyhow::ensure!(refine <= 16, "--refine must lie in 1..=16, got {refine}");
+        omnicap_control::ControllerOptions {
+            refine,
+            ..Default::default()
+        }
+        .validate()?;
         let cands = omnicap_core::candidates(problem, refine);
         fig.inputs = problem.capture_regions(levels, x, &cands);
     }
@@ -221,19 +225,19 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
     if args.json {
         return crate::print_json(&report);
     }
-    println!(
+    outln!(
         "conventional analysis (eq. 29), tau_s = {} s, l_max = {} m, w = {} m",
         args.tau_s,
         conv.step_length_max_m(),
         model.foot_radius_m()
     );
     for (k, r) in radii.iter().enumerate() {
-        println!("  r_{} = {r:.4} m", k + 1);
+        outln!("  r_{} = {r:.4} m", k + 1);
     }
-    println!("  r_inf = {:.4} m", conv.r_inf());
+    outln!("  r_inf = {:.4} m", conv.r_inf());
     if let Some((plan, sizes, icp)) = icp_part {
         let [x, y] = plan.icp_at_touchdown.to_xy();
-        println!(
+        outln!(
             "ICP ({:.4} m, {:.1} deg) -> at touchdown ({:.4} m, {:.1} deg) = ({x:.4}, {y:.4}) m",
             icp.r,
             icp.theta.to_degrees(),
@@ -242,11 +246,11 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
         );
         let [lx, ly] = plan.landing.to_xy();
         match plan.claim {
-            Some(n) => println!(
+            Some(n) => outln!(
                 "claims {n} step(s) suffice: nearest admissible landing ({lx:.4}, {ly:.4}) m, {:.4} m from it",
                 plan.distance_m
             ),
-            None => println!(
+            None => outln!(
                 "no claim: the nearest admissible landing ({lx:.4}, {ly:.4}) m is {:.4} m >= r_inf away",
                 plan.distance_m
             ),
@@ -255,7 +259,7 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
             .iter()
             .map(|(n, c)| format!("{n}-step: {c}"))
             .collect();
-        println!(
+        outln!(
             "regions over the {} grid inputs: {}",
             problem.grid().input_count(),
             if txt.is_empty() {
@@ -312,7 +316,7 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
         .iter()
         .map(|(n, c)| format!("{n}-step: {c}"))
         .collect();
-    println!(
+    outln!(
         "wrote {}: {}; regions over {} candidates: {}",
         a.out.out.display(),
         state_label(&x),
@@ -358,7 +362,7 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
             "region_inputs": problem.grid().input_count(),
         }));
     }
-    println!(
+    outln!(
         "wrote {}: tau_s = {} s, ICP at touchdown ({:.4} m, {:.1} deg), {} nested regions",
         a.out.out.display(),
         a.tau_s,
@@ -445,7 +449,7 @@ fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
         .iter()
         .map(|(n, c)| format!("N = {n}: {c}"))
         .collect();
-    println!(
+    outln!(
         "wrote {}: swing grid point {idx:?}; {} ICP points: {}, not capturable: {dead}",
         a.out.out.display(),
         fig.levels.len(),
@@ -464,7 +468,7 @@ pub fn compare(a: &CompareArgs) -> Result<()> {
         v["seconds"] = json!(seconds);
         return crate::print_json(&v);
     }
-    println!(
+    outln!(
         "M = {}, zero step {}, {} start states ({}), reference {}; {seconds:.2} s",
         c.grid,
         c.zero_step,
@@ -472,7 +476,7 @@ pub fn compare(a: &CompareArgs) -> Result<()> {
         c.population.as_str(),
         c.reference.as_str()
     );
-    print!("{}", c.markdown_table(6));
+    out!("{}", c.markdown_table(6));
     Ok(())
 }
 
@@ -599,20 +603,20 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     if a.json {
         return crate::print_json(&json);
     }
-    println!(
+    outln!(
         "wrote {} figures, report.md and report.json to {} in {:.2} s",
         report.files.len(),
         dir.display(),
         start.elapsed().as_secs_f64()
     );
     if !report.skipped.is_empty() {
-        println!(
+        outln!(
             "skipped {} of the 7 figures, which this basin cannot show (M = {}; the paper's cases need a finer grid):",
             report.skipped.len(),
             report.grid
         );
         for s in &report.skipped {
-            println!("  {}: {}", s.figure, s.reason);
+            outln!("  {}: {}", s.figure, s.reason);
         }
     }
     Ok(())
