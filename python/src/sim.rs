@@ -148,6 +148,7 @@ pub(crate) fn simulate<'py>(
                 .map_err(control_error)?,
             )),
         };
+        let warnings = scenario.initial.check(&model).map_err(sim_error)?;
         let r = omnicap_sim::simulate(
             ctl.as_ref(),
             &scenario.initial,
@@ -185,6 +186,8 @@ pub(crate) fn simulate<'py>(
             "initial": scenario.initial,
             "sim": scenario.sim,
             "paper": paper,
+            "trace_every": r.trace_every,
+            "warnings": warnings,
         }))
     })?;
     to_python(py, &report)

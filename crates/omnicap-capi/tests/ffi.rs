@@ -317,6 +317,8 @@ fn each_database_error_kind_has_its_status() {
     assert_eq!(status, OMNICAP_FILE_ERROR);
     let message = last_error();
     assert_eq!(message.matches("no-such-file").count(), 1, "{message}");
+    // the OS's cause is in the message too
+    assert!(message.contains("No such file"), "{message}");
 
     // A directory is not a regular file: a file error, not a database one.
     let dir = std::env::temp_dir();
