@@ -81,26 +81,13 @@ pub(crate) fn register(py: Python<'_>, m: &Bound<'_, PyModule>) -> PyResult<()> 
     Ok(())
 }
 
-/// The message of an error and of every cause under it, joined by ": "
-/// (the libraries' messages do not repeat their sources).
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut msg = e.to_string();
-    let mut source = e.source();
-    while let Some(cause) = source {
-        msg.push_str(": ");
-        msg.push_str(&cause.to_string());
-        source = cause.source();
-    }
-    msg
-}
-
 /// An `omnicap-io` error as a Python exception: file-system errors as the
 /// matching `OSError` subclass, configuration errors as `ValueError`
 /// (the message names the field), database errors as the
 /// `DatabaseError` subclass of their kind.
 pub(crate) fn io_error(e: omnicap_io::IoError) -> PyErr {
     use omnicap_io::IoError as E;
-    let msg = chain(&e);
+    let msg = omnicap_core::error::display_chain(&e);
     match &e {
         E::File { source, .. } => match source.kind() {
             std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
@@ -130,15 +117,15 @@ pub(crate) fn io_error(e: omnicap_io::IoError) -> PyErr {
 /// An `omnicap-core` error (invalid configuration, unknown preset, ...) as
 /// a `ValueError`; its message names the field.
 pub(crate) fn core_error(e: omnicap_core::CoreError) -> PyErr {
-    PyValueError::new_err(chain(&e))
+    PyValueError::new_err(omnicap_core::error::display_chain(&e))
 }
 
 /// An `omnicap-control` error (an option out of range) as a `ValueError`.
 pub(crate) fn control_error(e: omnicap_control::ControlError) -> PyErr {
-    PyValueError::new_err(chain(&e))
+    PyValueError::new_err(omnicap_core::error::display_chain(&e))
 }
 
 /// An `omnicap-sim` error (scenario field, TOML syntax) as a `ValueError`.
 pub(crate) fn sim_error(e: omnicap_sim::SimError) -> PyErr {
-    PyValueError::new_err(chain(&e))
+    PyValueError::new_err(omnicap_core::error::display_chain(&e))
 }

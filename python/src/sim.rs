@@ -15,11 +15,6 @@ use crate::config::Config;
 use crate::database::Database;
 use crate::errors::{control_error, core_error, io_error, sim_error};
 
-/// The paper's Fig. 6 timings (Sec. VI-C), reported with the built-in `fig6`
-/// scenario as `omnicap simulate --json` does.
-const PAPER_EXCHANGES_S: [f64; 2] = [0.16, 0.37];
-const PAPER_STEP_DURATIONS_S: [f64; 2] = [0.16, 0.21];
-
 /// A JSON value as the Python object `json.loads` makes of it.
 fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
     let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -156,39 +151,8 @@ pub(crate) fn simulate<'py>(
             &scenario.sim,
         )
         .map_err(sim_error)?;
-        let paper = (scenario.name == "fig6").then(|| {
-            json!({
-                "support_exchanges_s": PAPER_EXCHANGES_S,
-                "step_durations_s": PAPER_STEP_DURATIONS_S,
-                "predicted_steps": 2,
-            })
-        });
-        Ok(json!({
-            "scenario": scenario.name,
-            "description": scenario.description,
-            "controller": r.controller,
-            "grid": problem.grid().m(),
-            "captured": r.captured,
-            "failure": r.failure,
-            "steps": r.steps,
-            "predicted_steps": r.predicted_steps,
-            "support_exchanges_s": r.support_exchanges_s,
-            "step_durations_s": r.step_durations_s,
-            "landings": r.landings,
-            "landing_feet": r.landing_feet,
-            "plans": r.plans,
-            "replans": r.replans,
-            "capture_time_s": r.capture_time_s,
-            "end_time_s": r.end_time_s,
-            "final_icp": r.final_icp,
-            "final_support": r.final_support,
-            "impulses": scenario.impulses,
-            "initial": scenario.initial,
-            "sim": scenario.sim,
-            "paper": paper,
-            "trace_every": r.trace_every,
-            "warnings": warnings,
-        }))
+        let report = omnicap_sim::RunReport::new(&scenario, problem.grid().m(), &r, &warnings);
+        serde_json::to_value(&report).map_err(|e| PyValueError::new_err(e.to_string()))
     })?;
     to_python(py, &report)
 }

@@ -401,19 +401,6 @@ fn set_static_error(message: &'static CStr) {
     LAST_ERROR.set(message.as_ptr());
 }
 
-/// The message of an error and of every cause under it, joined by ": "
-/// (the libraries' messages do not repeat their sources).
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut msg = e.to_string();
-    let mut source = e.source();
-    while let Some(cause) = source {
-        msg.push_str(": ");
-        msg.push_str(&cause.to_string());
-        source = cause.source();
-    }
-    msg
-}
-
 fn set_error(message: String) {
     let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
     let ptr = message.as_ptr(); // the heap buffer does not move with the CString
@@ -524,9 +511,16 @@ pub unsafe extern "C" fn omnicap_database_load(
                 // a file error names the path itself
                 set_error(match e {
                     IoError::File { .. } | IoError::NotRegular { .. } => {
-                        format!("omnicap_database_load: {}", chain(&e))
+                        format!(
+                            "omnicap_database_load: {}",
+                            omnicap_core::error::display_chain(&e)
+                        )
                     }
-                    _ => format!("omnicap_database_load: {}: {}", path.display(), chain(&e)),
+                    _ => format!(
+                        "omnicap_database_load: {}: {}",
+                        path.display(),
+                        omnicap_core::error::display_chain(&e)
+                    ),
                 });
                 status_of_io_error(&e)
             }
@@ -596,7 +590,10 @@ pub unsafe extern "C" fn omnicap_controller_new(
         let problem = match db.problem() {
             Ok(p) => p,
             Err(e) => {
-                set_error(format!("omnicap_controller_new: {}", chain(&e)));
+                set_error(format!(
+                    "omnicap_controller_new: {}",
+                    omnicap_core::error::display_chain(&e)
+                ));
                 return status_of_io_error(&e);
             }
         };
@@ -608,7 +605,10 @@ pub unsafe extern "C" fn omnicap_controller_new(
                 OMNICAP_OK
             }
             Err(e) => {
-                set_error(format!("omnicap_controller_new: {}", chain(&e)));
+                set_error(format!(
+                    "omnicap_controller_new: {}",
+                    omnicap_core::error::display_chain(&e)
+                ));
                 status_of_control_error(&e)
             }
         }

@@ -20,9 +20,7 @@ fn parse_lookup(s: &str) -> Result<Lookup, String> {
     s.parse()
 }
 
-/// The paper's Fig. 6 timings (Sec. VI-C), for comparison.
-const PAPER_EXCHANGES_S: [f64; 2] = [0.16, 0.37];
-const PAPER_STEP_DURATIONS_S: [f64; 2] = [0.16, 0.21];
+use omnicap_sim::report::{PAPER_EXCHANGES_S, PAPER_STEP_DURATIONS_S};
 
 /// `omnicap simulate` arguments.
 #[derive(Debug, Clone, Args)]
@@ -207,41 +205,10 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         )?;
         plots.extend(write_figure(dir, &format!("{}-top", scenario.name), &top)?);
     }
-    let paper = (scenario.name == "fig6").then(|| {
-        json!({
-            "support_exchanges_s": PAPER_EXCHANGES_S,
-            "step_durations_s": PAPER_STEP_DURATIONS_S,
-            "predicted_steps": 2,
-        })
-    });
     if args.json {
-        return crate::print_json(&json!({
-            "scenario": scenario.name,
-            "description": scenario.description,
-            "controller": r.controller,
-            "grid": problem.grid().m(),
-            "captured": r.captured,
-            "failure": r.failure,
-            "steps": r.steps,
-            "predicted_steps": r.predicted_steps,
-            "support_exchanges_s": r.support_exchanges_s,
-            "step_durations_s": r.step_durations_s,
-            "landings": r.landings,
-            "landing_feet": r.landing_feet,
-            "plans": r.plans,
-            "replans": r.replans,
-            "capture_time_s": r.capture_time_s,
-            "end_time_s": r.end_time_s,
-            "final_icp": r.final_icp,
-            "final_support": r.final_support,
-            "impulses": scenario.impulses,
-            "initial": scenario.initial,
-            "sim": scenario.sim,
-            "paper": paper,
-            "plots": plots,
-            "trace_every": r.trace_every,
-            "warnings": warnings,
-        }));
+        let mut report = omnicap_sim::RunReport::new(&scenario, problem.grid().m(), &r, &warnings);
+        report.plots = Some(plots.iter().map(|p| p.display().to_string()).collect());
+        return crate::print_json(&serde_json::to_value(&report)?);
     }
     crate::print_warnings(&warnings);
     outln!(
@@ -281,7 +248,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
     if r.replans > 0 {
         outln!("  re-plans after unforeseen disturbances: {}", r.replans);
     }
-    if paper.is_some() {
+    if scenario.name == "fig6" {
         outln!(
             "  paper (Choreonoid): exchanges at [{}] s, step durations [{}] s",
             fmt_times(&PAPER_EXCHANGES_S),

@@ -49,3 +49,34 @@ impl CoreError {
 
 /// Result with [`CoreError`].
 pub type Result<T, E = CoreError> = std::result::Result<T, E>;
+
+/// The message of an error and of every cause under it, joined by ": ".
+/// The omnicap crates' messages do not repeat their sources (a chain-aware
+/// reporter such as `anyhow` would print them twice), so callers that show
+/// a single string (the C API, the Python package) use this.
+pub fn display_chain(e: &dyn std::error::Error) -> String {
+    let mut msg = e.to_string();
+    let mut source = e.source();
+    while let Some(cause) = source {
+        msg.push_str(": ");
+        msg.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    msg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("outer")]
+    struct Outer(#[source] std::io::Error);
+
+    #[test]
+    fn display_chain_joins_every_cause_once() {
+        let e = Outer(std::io::Error::other("inner"));
+        assert_eq!(display_chain(&e), "outer: inner");
+        assert_eq!(display_chain(&std::io::Error::other("alone")), "alone");
+    }
+}

@@ -34,6 +34,7 @@ pub mod controllers;
 pub mod dynamics;
 mod error;
 pub mod plot;
+pub mod report;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
@@ -43,6 +44,7 @@ pub use controllers::{
     ConventionalStepper, OmnicapStepper, OneStepStepper, Plan, StepController, clip_to_fan,
 };
 pub use error::{Result, SimError};
+pub use report::RunReport;
 pub use scenario::{BUILTIN_SCENARIOS, Scenario};
 pub use sim::{Failure, Impulse, InitialState, PlanReason, SimOptions, SimResult, simulate};
 pub use sweep::{SweepOptions, SweepReport, push_sweep};

@@ -208,3 +208,29 @@ fn fig6_figures_render() {
     }
     assert!(feet.svg.contains("left foot") && top.svg.contains("ICP path"));
 }
+
+#[test]
+fn the_run_report_carries_the_run_and_the_papers_figures() {
+    let ctl = omnicap(20, Lookup::Exact);
+    let s = Scenario::fig6();
+    let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();
+    let warnings = vec!["w".to_string()];
+    let v = serde_json::to_value(omnicap_sim::RunReport::new(&s, 20, &r, &warnings)).unwrap();
+    assert_eq!(v["scenario"], "fig6");
+    assert_eq!(v["grid"], 20);
+    assert_eq!(v["steps"], 2);
+    assert_eq!(v["predicted_steps"], 2);
+    assert_eq!(v["captured"], true);
+    assert_eq!(v["support_exchanges_s"][1], r.support_exchanges_s[1]);
+    assert_eq!(v["paper"]["support_exchanges_s"][0], 0.16);
+    assert_eq!(v["paper"]["predicted_steps"], 2);
+    assert_eq!(v["warnings"][0], "w");
+    assert_eq!(v["trace_every"], 1);
+    // no figures drawn: no `plots` key
+    assert!(v.get("plots").is_none());
+    // another scenario has no paper run to compare with
+    let t = Scenario::builtin("fig6-mirrored").unwrap();
+    let rt = simulate(&ctl, &t.initial, &t.impulses, &t.sim).unwrap();
+    let vt = serde_json::to_value(omnicap_sim::RunReport::new(&t, 20, &rt, &[])).unwrap();
+    assert!(vt["paper"].is_null());
+}
