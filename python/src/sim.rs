@@ -9,7 +9,6 @@ use omnicap_core::{Problem, SolveOptions};
 use omnicap_sim::{ConventionalStepper, OmnicapStepper, OneStepStepper, Scenario, StepController};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use serde_json::json;
 
 use crate::config::Config;
 use crate::database::Database;
@@ -37,22 +36,9 @@ pub(crate) fn conventional_radii<'py>(
     let problem = Problem::new(&config.inner).map_err(core_error)?;
     let model = problem.model();
     let conv = Conventional::new(model, tau_s).map_err(core_error)?;
-    let steps = steps.clamp(1, 1000);
-    let radii: Vec<f64> = (1..=steps).map(|n| conv.radius(n)).collect();
-    to_python(
-        py,
-        &json!({
-            "config": config.inner.name,
-            "tau_s": tau_s,
-            "omega0": model.omega0(),
-            "foot_radius_m": model.foot_radius_m(),
-            "l_max_m": conv.step_length_max_m(),
-            "decay": conv.decay(),
-            "r_0": conv.radius(0),
-            "radii": radii,
-            "r_inf": conv.r_inf(),
-        }),
-    )
+    let summary = conv.summary(config.inner.name.as_deref(), steps);
+    let value = serde_json::to_value(&summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    to_python(py, &value)
 }
 
 /// The preset's database, solved once per process.

@@ -55,6 +55,29 @@ pub struct Conventional {
     r_inf: f64,
 }
 
+/// The conventional analysis' radii and constants (eq. 29).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RadiiSummary {
+    /// The configuration's name.
+    pub config: Option<String>,
+    /// The constant step duration tau_s [s].
+    pub tau_s: f64,
+    /// omega0 = sqrt(g / z0) [1/s].
+    pub omega0: f64,
+    /// Foot radius w [m].
+    pub foot_radius_m: f64,
+    /// Largest step length l_max = r_f,max [m].
+    pub l_max_m: f64,
+    /// exp(-omega0 tau_s).
+    pub decay: f64,
+    /// r_0 = w [m].
+    pub r_0: f64,
+    /// r_1..r_steps [m].
+    pub radii: Vec<f64>,
+    /// The fixed point r_inf [m].
+    pub r_inf: f64,
+}
+
 impl Conventional {
     /// The conventional analysis of `model` with constant step duration
     /// `tau_s` seconds.
@@ -128,6 +151,24 @@ impl Conventional {
     /// `[r_0, r_1, ..., r_{n_max}]` (`n_max + 1` values; `radii(n)[k] == radius(k)`).
     pub fn radii(&self, n_max: u32) -> Vec<f64> {
         (0..=n_max).map(|n| self.radius(n)).collect()
+    }
+
+    /// The radii r_1..r_steps with the analysis' constants, as a serialisable
+    /// summary (what `omnicap conventional --json` and the Python package's
+    /// `conventional_radii` report). `steps` is clamped to 1..=1000.
+    pub fn summary(&self, config_name: Option<&str>, steps: u32) -> RadiiSummary {
+        let steps = steps.clamp(1, 1000);
+        RadiiSummary {
+            config: config_name.map(str::to_owned),
+            tau_s: self.tau_s,
+            omega0: self.model.omega0(),
+            foot_radius_m: self.model.foot_radius_m(),
+            l_max_m: self.l_max,
+            decay: self.decay,
+            r_0: self.radius(0),
+            radii: (1..=steps).map(|n| self.radius(n)).collect(),
+            r_inf: self.r_inf,
+        }
     }
 
     /// `r_inf = lim r_N = ((l_max - w) e + w) / (1 - e)`, m: the fixed point
@@ -266,6 +307,23 @@ mod tests {
         for (got, want) in r[1..].iter().zip([0.1642, 0.2343, 0.2739, 0.2962]) {
             close(*got, want, 1e-4);
         }
+    }
+
+    #[test]
+    fn summary_reports_the_radii_and_constants() {
+        let c = Conventional::new(&model(), 0.1).unwrap();
+        let s = c.summary(Some("nao-paper"), 4);
+        assert_eq!(s.config.as_deref(), Some("nao-paper"));
+        assert_eq!(s.radii, c.radii(4)[1..].to_vec());
+        assert_eq!(s.r_0, 0.04);
+        assert_eq!(s.l_max_m, 0.22);
+        assert_eq!(s.r_inf, c.r_inf());
+        assert_eq!(s.decay, c.decay());
+        close(s.omega0, (9.81f64 / 0.3).sqrt(), 1e-15);
+        close(s.radii[0], 0.1642, 1e-4);
+        // steps are clamped to 1..=1000
+        assert_eq!(c.summary(None, 0).radii.len(), 1);
+        assert_eq!(c.summary(None, 5000).radii.len(), 1000);
     }
 
     #[test]

@@ -191,19 +191,8 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
     let problem = Problem::new(&config)?;
     let model = problem.model();
     let conv = Conventional::new(model, args.tau_s)?;
-    let steps = args.steps.clamp(1, 1000);
-    let radii: Vec<f64> = (1..=steps).map(|n| conv.radius(n)).collect();
-    let mut report = json!({
-        "config": config.name,
-        "tau_s": args.tau_s,
-        "omega0": model.omega0(),
-        "foot_radius_m": model.foot_radius_m(),
-        "l_max_m": conv.step_length_max_m(),
-        "decay": conv.decay(),
-        "r_0": conv.radius(0),
-        "radii": radii,
-        "r_inf": conv.r_inf(),
-    });
+    let summary = conv.summary(config.name.as_deref(), args.steps);
+    let mut report = serde_json::to_value(&summary)?;
     let icp_part = args.icp.map(|icp| {
         let x = State {
             icp,
@@ -231,7 +220,7 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
         conv.step_length_max_m(),
         model.foot_radius_m()
     );
-    for (k, r) in radii.iter().enumerate() {
+    for (k, r) in summary.radii.iter().enumerate() {
         outln!("  r_{} = {r:.4} m", k + 1);
     }
     outln!("  r_inf = {:.4} m", conv.r_inf());
