@@ -60,21 +60,21 @@ pub struct Conventional {
 pub struct RadiiSummary {
     /// The configuration's name.
     pub config: Option<String>,
-    /// The constant step duration tau_s [s].
+    /// The constant step duration tau_s (s).
     pub tau_s: f64,
-    /// omega0 = sqrt(g / z0) [1/s].
+    /// omega0 = sqrt(g / z0) (1/s).
     pub omega0: f64,
-    /// Foot radius w [m].
+    /// Foot radius w (m).
     pub foot_radius_m: f64,
-    /// Largest step length l_max = r_f,max [m].
+    /// Largest step length l_max = r_f,max (m).
     pub l_max_m: f64,
     /// exp(-omega0 tau_s).
     pub decay: f64,
-    /// r_0 = w [m].
+    /// r_0 = w (m).
     pub r_0: f64,
-    /// r_1..r_steps [m].
+    /// r_1..r_steps (m).
     pub radii: Vec<f64>,
-    /// The fixed point r_inf [m].
+    /// The fixed point r_inf (m).
     pub r_inf: f64,
 }
 

@@ -7,9 +7,9 @@ use crate::sim::{Failure, Impulse, InitialState, PlanRecord, SimOptions, SimResu
 use omnicap_control::Side;
 use serde::Serialize;
 
-/// Support exchange times of the paper's Fig. 6 run on its humanoid [s].
+/// Support exchange times of the paper's Fig. 6 run on its humanoid (s).
 pub const PAPER_EXCHANGES_S: [f64; 2] = [0.16, 0.37];
-/// Step durations of the paper's Fig. 6 run [s].
+/// Step durations of the paper's Fig. 6 run (s).
 pub const PAPER_STEP_DURATIONS_S: [f64; 2] = [0.16, 0.21];
 /// Steps the paper's analysis predicts for the Fig. 6 push.
 pub const PAPER_PREDICTED_STEPS: u8 = 2;
@@ -17,9 +17,9 @@ pub const PAPER_PREDICTED_STEPS: u8 = 2;
 /// The paper's reported Fig. 6 run, beside ours in the `fig6` scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PaperRun {
-    /// Support exchange times [s].
+    /// Support exchange times (s).
     pub support_exchanges_s: [f64; 2],
-    /// Step durations [s].
+    /// Step durations (s).
     pub step_durations_s: [f64; 2],
     /// Steps the paper's analysis predicts.
     pub predicted_steps: u8,
@@ -44,11 +44,11 @@ pub struct RunReport<'a> {
     pub steps: usize,
     /// Steps the controller predicted at the first step it planned (the push).
     pub predicted_steps: Option<u8>,
-    /// Times of the support exchanges [s].
+    /// Times of the support exchanges (s).
     pub support_exchanges_s: &'a [f64],
-    /// Durations of the completed steps (lift-off to touchdown) [s].
+    /// Durations of the completed steps (lift-off to touchdown) (s).
     pub step_durations_s: &'a [f64],
-    /// Touchdown positions, world xy [m].
+    /// Touchdown positions, world xy (m).
     pub landings: &'a [[f64; 2]],
     /// Which foot landed at each touchdown.
     pub landing_feet: &'a [Side],
@@ -56,13 +56,13 @@ pub struct RunReport<'a> {
     pub plans: &'a [PlanRecord],
     /// Re-plans during steps (disturbances).
     pub replans: usize,
-    /// When the ICP came to rest in the support foot for good [s].
+    /// When the ICP came to rest in the support foot for good (s).
     pub capture_time_s: Option<f64>,
-    /// When the run ended [s].
+    /// When the run ended (s).
     pub end_time_s: f64,
-    /// The final ICP, world xy [m].
+    /// The final ICP, world xy (m).
     pub final_icp: [f64; 2],
-    /// The final support foot and its position, world xy [m].
+    /// The final support foot and its position, world xy (m).
     pub final_support: (Side, [f64; 2]),
     /// The scenario's impulses.
     pub impulses: &'a [Impulse],
