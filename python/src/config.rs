@@ -55,7 +55,9 @@ fn edit_validated(
 ) -> PyResult<()> {
     let mut candidate = config.clone();
     edit(&mut candidate)?;
-    candidate.validate().map_err(core_error)?;
+    // Problem::new is core's one validation entry point (the grid axes it
+    // builds are cheap)
+    omnicap_core::Problem::new(&candidate).map_err(core_error)?;
     *config = candidate;
     Ok(())
 }

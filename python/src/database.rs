@@ -7,7 +7,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use numpy::ndarray::Array4;
 use numpy::{PyArray1, PyArray4};
 use omnicap_core::{Problem, SolveEvent, SolveOptions};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -139,13 +139,27 @@ pub(crate) fn solve(
     let config = config.inner.clone();
     let db = py.detach(move || -> Result<omnicap_io::Database, PyErr> {
         let problem = Problem::new(&config).map_err(core_error)?;
-        let options = SolveOptions {
-            threads,
-            ..SolveOptions::default()
-        };
         let bar = ProgressBars::new(progress, problem.grid().state_count() as u64);
-        let basin = omnicap_core::solve(&problem, &options, &|e| bar.on_event(e), None)
-            .map_err(core_error)?;
+        let run = || {
+            omnicap_core::solve(
+                &problem,
+                &SolveOptions::default(),
+                &|e| bar.on_event(e),
+                None,
+            )
+        };
+        // the library runs on the caller's pool: `threads=` is a pool built here
+        let basin = match threads {
+            None => run(),
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| {
+                    PyRuntimeError::new_err(format!("building a pool of {n} worker threads: {e}"))
+                })?
+                .install(run),
+        }
+        .map_err(core_error)?;
         omnicap_io::Database::new(config, basin).map_err(io_error)
     })?;
     Database::from_rust(db)

@@ -57,9 +57,9 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             robot,
             grids,
             runs,
-            threads,
+            threads: _,
             json,
-        } => bench_solve(&robot, &grids, runs.max(1), threads, json),
+        } => bench_solve(&robot, &grids, runs.max(1), json),
         BenchCommand::Query {
             db,
             samples,
@@ -93,16 +93,11 @@ fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-fn bench_solve(
-    robot: &RobotArgs,
-    grids: &[u32],
-    runs: usize,
-    threads: Option<usize>,
-    json: bool,
-) -> Result<()> {
+/// Times the solver on the current rayon pool (`--threads` is the pool
+/// [`crate::in_pool`] installed around the command).
+fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Result<()> {
     let base = robot.config()?;
-    let threads_used =
-        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads_used = rayon::current_num_threads();
     let mut rows = Vec::new();
     if !json {
         outln!("threads: {threads_used}, runs per M: {runs} (median)");
@@ -123,7 +118,7 @@ fn bench_solve(
         let mut times = Vec::with_capacity(runs);
         let mut last = None;
         for _ in 0..runs {
-            let (basin, s) = crate::solve::solve_with_progress(&config, threads, true)?;
+            let (basin, s) = crate::solve::solve_with_progress(&config, true)?;
             times.push(s);
             last = Some(basin);
         }

@@ -271,16 +271,55 @@ pub(crate) fn basin_warnings(
         .collect()
 }
 
+impl Command {
+    /// The command's `--threads`, if it has one and it was given.
+    fn threads(&self) -> Option<usize> {
+        match self {
+            Command::Compute { threads, .. }
+            | Command::Bench {
+                what: bench::BenchCommand::Solve { threads, .. },
+            } => *threads,
+            Command::Figures(a) => a.study.threads,
+            Command::Compare(a) => a.study.threads,
+            Command::Sweep(a) => a.threads,
+            Command::PredictCheck(a) => a.threads,
+            _ => None,
+        }
+    }
+}
+
+/// Runs `f` on a rayon pool of `threads` workers, or on the global pool
+/// (one worker per core) for `None`. The one place a pool is built: the
+/// libraries run on their caller's pool and have no thread counts.
+pub(crate) fn in_pool<T: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> Result<T> + Send,
+) -> Result<T> {
+    match threads {
+        None => f(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .with_context(|| format!("building a pool of {n} worker threads"))?
+            .install(f),
+    }
+}
+
+/// Runs a command, inside the pool of its `--threads`.
 fn run(command: Command) -> Result<()> {
+    in_pool(command.threads(), || dispatch(command))
+}
+
+fn dispatch(command: Command) -> Result<()> {
     match command {
         Command::Compute {
             robot,
             out,
-            threads,
+            threads: _,
             force,
             budget,
             json,
-        } => compute(&robot, out, threads, force, &budget, json),
+        } => compute(&robot, out, force, &budget, json),
         Command::Info { file, verify, json } => info(&file, verify, json),
         Command::Export {
             file,
@@ -312,7 +351,6 @@ fn run(command: Command) -> Result<()> {
 fn compute(
     robot: &RobotArgs,
     out: Option<PathBuf>,
-    threads: Option<usize>,
     force: bool,
     budget: &solve::BudgetArgs,
     json: bool,
@@ -323,7 +361,7 @@ fn compute(
     if !force {
         check_replace(&out, &config)?;
     }
-    let (basin, seconds) = solve::solve_with_budget(&config, threads, budget, json)?;
+    let (basin, seconds) = solve::solve_with_budget(&config, budget, json)?;
     let db = Database::new(config.clone(), basin)?;
     db.save(&out)?;
     let file_bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
@@ -591,20 +629,28 @@ mod tests {
             argv.extend(["--threads", "3"]);
             let m = harden(Cli::command()).try_get_matches_from(&argv).unwrap();
             let cli = Cli::from_arg_matches(&m).unwrap();
-            let threads = match cli.command {
-                Command::Compute { threads, .. } => threads,
-                Command::Sweep(a) => a.threads,
-                Command::PredictCheck(a) => a.threads,
-                Command::Bench {
-                    what: bench::BenchCommand::Solve { threads, .. },
-                } => threads,
-                _ => Some(3),
-            };
-            assert_eq!(threads, Some(3), "{args:?}");
+            // `Command::threads` finds it: `run` installs a pool of that size
+            assert_eq!(cli.command.threads(), Some(3), "{args:?}");
             let mut zero = argv.clone();
             zero.pop();
             zero.push("0");
             assert!(harden(Cli::command()).try_get_matches_from(&zero).is_err());
         }
+    }
+
+    /// `in_pool` runs the command on a pool of the asked size (the
+    /// libraries run on whatever pool they are called from).
+    #[test]
+    fn in_pool_installs_a_pool_of_that_size() {
+        for n in [1, 3] {
+            assert_eq!(
+                in_pool(Some(n), || Ok(rayon::current_num_threads())).unwrap(),
+                n
+            );
+        }
+        assert_eq!(
+            in_pool(None, || Ok(rayon::current_num_threads())).unwrap(),
+            rayon::current_num_threads()
+        );
     }
 }

@@ -316,7 +316,6 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         tolerance_mps: args.tolerance,
         max_dv_mps: args.max_dv,
         scan_step_mps: args.scan_step,
-        threads: args.threads,
         ..SweepOptions::default()
     };
     let total = controllers.len() as u64 * u64::from(args.directions);
@@ -427,7 +426,6 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
     let opts = CheckOptions {
         samples: args.samples,
         seed: args.seed,
-        threads: args.threads,
         ..CheckOptions::default()
     };
     let start = std::time::Instant::now();

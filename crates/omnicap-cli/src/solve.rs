@@ -68,19 +68,12 @@ fn gib(b: u64) -> String {
 /// Estimates the solve (omnicap_core::budget) and refuses it above the
 /// memory limit; the cache budget is lowered to fit the limit where that
 /// suffices (later levels then recompute: slower, same table).
-fn plan_solve(
-    problem: &Problem,
-    threads: Option<usize>,
-    budget: &BudgetArgs,
-) -> Result<SolveOptions> {
+fn plan_solve(problem: &Problem, budget: &BudgetArgs) -> Result<SolveOptions> {
     let (limit, origin) = match budget.max_memory {
         Some(b) => (b, "--max-memory"),
         None => default_max_memory(),
     };
-    let mut options = SolveOptions {
-        threads,
-        ..SolveOptions::default()
-    };
+    let mut options = SolveOptions::default();
     let mut est = omnicap_core::budget::estimate(problem, &options);
     if est.peak_bytes > limit {
         let fixed = est.peak_bytes - est.cache_bytes;
@@ -122,25 +115,21 @@ fn plan_solve(
 
 /// Solves `config`, showing one progress bar per level on stderr unless
 /// `quiet`, with the default memory limit. Returns the basin and the
-/// solver's wall time in seconds.
-pub fn solve_with_progress(
-    config: &Config,
-    threads: Option<usize>,
-    quiet: bool,
-) -> Result<(Basin, f64)> {
-    solve_with_budget(config, threads, &BudgetArgs::default(), quiet)
+/// solver's wall time in seconds. Runs on the current rayon pool (see
+/// [`crate::in_pool`]).
+pub fn solve_with_progress(config: &Config, quiet: bool) -> Result<(Basin, f64)> {
+    solve_with_budget(config, &BudgetArgs::default(), quiet)
 }
 
 /// [`solve_with_progress`] after checking the estimated memory against
 /// `budget`.
 pub fn solve_with_budget(
     config: &Config,
-    threads: Option<usize>,
     budget: &BudgetArgs,
     quiet: bool,
 ) -> Result<(Basin, f64)> {
     let problem = Problem::new(config)?;
-    let options = plan_solve(&problem, threads, budget)?;
+    let options = plan_solve(&problem, budget)?;
     let bar: Mutex<Option<ProgressBar>> = Mutex::new(None);
     let style = ProgressStyle::with_template(
         "{prefix:>9} [{bar:32}] {pos:>9}/{len} states {msg} ({elapsed})",
@@ -218,7 +207,7 @@ pub fn cached_database(config: &Config, quiet: bool) -> Result<Database> {
             }
         }
     }
-    let (basin, _) = solve_with_progress(config, None, quiet)?;
+    let (basin, _) = solve_with_progress(config, quiet)?;
     let db = Database::new(config.clone(), basin)?;
     if let Some(p) = &path {
         let saved = p

@@ -6,13 +6,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let mut config = Config::nao_paper();
     config.analysis.grid = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(20);
-    let threads = args.get(2).and_then(|s| s.parse().ok());
+    // the library runs on the caller's pool: size the global one
+    if let Some(threads) = args.get(2).and_then(|s| s.parse().ok()) {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global()?;
+    }
     let problem = Problem::new(&config)?;
     let start = std::time::Instant::now();
-    let options = SolveOptions {
-        threads,
-        ..Default::default()
-    };
+    let options = SolveOptions::default();
     let basin = solve(
         &problem,
         &options,

@@ -70,7 +70,7 @@ pub struct SolveEstimate {
     pub cache_fits: bool,
     /// Estimated peak of the solver's heap, bytes.
     pub peak_bytes: u64,
-    /// Worker threads assumed.
+    /// Worker threads assumed: those of the pool [`estimate`] ran on.
     pub threads: usize,
     /// Estimated wall time, s (order of magnitude).
     pub seconds: f64,
@@ -79,7 +79,8 @@ pub struct SolveEstimate {
 /// Estimates memory and time of [`crate::solve`] for `problem` with
 /// `options` (see the module docs for the formulas). Costs about
 /// `64 (M+1)^2` step-map evaluations and one solve at
-/// [`CALIBRATION_GRID`] (tens of milliseconds).
+/// [`CALIBRATION_GRID`] (tens of milliseconds). The calibration solve runs
+/// on the caller's rayon pool, and the estimate assumes that pool's threads.
 pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let grid = problem.grid();
     let s = grid.state_count();
@@ -113,10 +114,7 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let cache_fits = (codes as f64) * 4.0 <= budget;
     let cache_bytes = (code_bytes.min(budget * CODE_SLACK) + 4.0 * s as f64) as u64;
     let peak_bytes = growth_bytes + table_bytes + cache_bytes + 64 * inputs as u64;
-    let threads = options
-        .threads
-        .unwrap_or_else(rayon::current_num_threads)
-        .max(1);
+    let threads = rayon::current_num_threads().max(1);
     let pairs_here = s as f64 * inputs as f64;
     let seconds = calibration_seconds(problem, options)
         .map_or(f64::NAN, |(t, pairs_small)| t * pairs_here / pairs_small)
@@ -175,11 +173,27 @@ mod tests {
             &p,
             &SolveOptions {
                 cache_budget_bytes: 1 << 10,
-                ..SolveOptions::default()
             },
         );
         assert!(!tight.cache_fits);
         assert!(tight.cache_bytes < big.cache_bytes);
         assert!(tight.peak_bytes >= tight.growth_bytes + tight.table_bytes);
+    }
+
+    /// The estimate assumes the threads of the pool it runs on (the
+    /// caller's), not a count of its own.
+    #[test]
+    fn estimate_assumes_the_callers_pool() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 4;
+        let p = Problem::new(&c).unwrap();
+        for n in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap();
+            let e = pool.install(|| estimate(&p, &SolveOptions::default()));
+            assert_eq!(e.threads, n);
+        }
     }
 }

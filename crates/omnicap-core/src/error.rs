@@ -33,9 +33,6 @@ pub enum CoreError {
     /// The caller cancelled the computation.
     #[error("computation cancelled")]
     Cancelled,
-    /// A thread pool could not be built.
-    #[error("thread pool: {0}")]
-    ThreadPool(String),
 }
 
 impl CoreError {

@@ -33,10 +33,11 @@ use crate::problem::{MAX_LEVEL, Problem, Successor, UNCAPTURABLE};
 const CHUNK_STATES: usize = 512;
 
 /// How the solver runs. None of it changes the result.
+///
+/// There is no thread count here: the solver runs on the caller's rayon
+/// pool (the global one unless the caller `install`s its own).
 #[derive(Debug, Clone)]
 pub struct SolveOptions {
-    /// Worker threads; `None` uses rayon's global pool.
-    pub threads: Option<usize>,
     /// Memory the solver may use to cache surrounding-set codes, bytes.
     pub cache_budget_bytes: usize,
 }
@@ -44,7 +45,6 @@ pub struct SolveOptions {
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions {
-            threads: None,
             cache_budget_bytes: 4 << 30,
         }
     }
@@ -590,23 +590,10 @@ impl<'p> Sweeper<'p> {
 /// Solves the basin recursion to its fixed point (Algorithm 1 with the
 /// stopping rule P_N = P_{N-1}), reporting progress through `on_event` and
 /// stopping early with [`CoreError::Cancelled`] when `cancel` becomes true.
+///
+/// Runs on the caller's rayon pool: the global pool, or the one the caller
+/// entered with `ThreadPool::install`. The result does not depend on it.
 pub fn solve(
-    problem: &Problem,
-    options: &SolveOptions,
-    on_event: &(dyn Fn(SolveEvent) + Sync),
-    cancel: Option<&AtomicBool>,
-) -> Result<Basin> {
-    match options.threads {
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| CoreError::ThreadPool(e.to_string()))?
-            .install(|| solve_in_pool(problem, options, on_event, cancel)),
-        None => solve_in_pool(problem, options, on_event, cancel),
-    }
-}
-
-fn solve_in_pool(
     problem: &Problem,
     options: &SolveOptions,
     on_event: &(dyn Fn(SolveEvent) + Sync),

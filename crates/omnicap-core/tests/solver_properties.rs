@@ -12,12 +12,22 @@ fn config(m: u32, zero_step: ZeroStep) -> Config {
     c
 }
 
+/// Solves on the caller's pool (`threads: None`) or inside a pool of
+/// `threads` workers that the test builds and installs: the library never
+/// builds one itself.
 fn solve_with(problem: &Problem, threads: Option<usize>, budget: usize) -> Basin {
     let options = SolveOptions {
-        threads,
         cache_budget_bytes: budget,
     };
-    solve(problem, &options, &|_| {}, None).unwrap()
+    let run = || solve(problem, &options, &|_| {}, None).unwrap();
+    match threads {
+        None => run(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(run),
+    }
 }
 
 /// N(x) = min over grid inputs of L(x, u), computed by the canonical

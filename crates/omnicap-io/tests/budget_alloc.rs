@@ -46,15 +46,21 @@ fn peak_during(f: impl FnOnce()) -> usize {
 /// One test only in this binary, so that no other test allocates meanwhile.
 #[test]
 fn memory_estimate_is_within_a_factor_of_two_of_the_measured_peak() {
+    // the solver runs on the caller's pool: two workers, built before measuring
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    pool.install(measure_each_grid);
+}
+
+fn measure_each_grid() {
     for (grid, zero_step) in [(12, "disk"), (16, "disk"), (16, "capsule")] {
         let mut c = Config::nao_paper();
         c.analysis.grid = grid;
         c.analysis.zero_step = zero_step.parse().unwrap();
         let p = Problem::new(&c).unwrap();
-        let options = SolveOptions {
-            threads: Some(2),
-            ..SolveOptions::default()
-        };
+        let options = SolveOptions::default();
         let est = omnicap_core::budget::estimate(&p, &options);
         let measured = peak_during(|| {
             let b = solve(&p, &options, &|_| {}, None).unwrap();

@@ -91,7 +91,7 @@ proptest! {
     #[test]
     fn save_then_load_gives_the_same_database(c in config()) {
         let Ok(problem) = Problem::new(&c) else { return Ok(()) };
-        let basin = solve(&problem, &SolveOptions { threads: Some(1), ..SolveOptions::default() }, &|_| {}, None).unwrap();
+        let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
         let db = Database::new(c, basin).unwrap();
         let back = Database::from_bytes(&db.to_bytes())
             .map_err(|e| TestCaseError::fail(e.to_string()))?;

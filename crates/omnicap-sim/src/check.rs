@@ -26,10 +26,6 @@ pub struct CheckOptions {
     pub samples: usize,
     /// Seed of the random states.
     pub seed: u64,
-    /// Worker threads (default: rayon's global pool). Not reported: the
-    /// result does not depend on it.
-    #[serde(skip)]
-    pub threads: Option<usize>,
     /// Simulation settings.
     pub sim: SimOptions,
     /// Mismatches to list as examples (default 10).
@@ -41,7 +37,6 @@ impl Default for CheckOptions {
         CheckOptions {
             samples: 2000,
             seed: 1,
-            threads: None,
             sim: SimOptions {
                 settle_s: 0.0,
                 ..SimOptions::default()
@@ -120,7 +115,9 @@ pub struct CheckReport {
     pub examples: Vec<Mismatch>,
 }
 
-/// Runs the check.
+/// Runs the check. The simulations run on the caller's rayon pool (the
+/// global one unless the caller `install`s its own); the result does not
+/// depend on its size.
 pub fn prediction_check(ctl: &dyn StepController, opts: &CheckOptions) -> Result<CheckReport> {
     opts.sim.validate()?;
     if opts.samples == 0 || opts.samples > 10_000_000 {
@@ -128,9 +125,6 @@ pub fn prediction_check(ctl: &dyn StepController, opts: &CheckOptions) -> Result
             "samples",
             format!("must lie in 1..=10000000, got {}", opts.samples),
         ));
-    }
-    if opts.threads == Some(0) {
-        return Err(SimError::invalid("threads", "must be at least 1"));
     }
     let model = ctl.model();
     let w = model.foot_radius_m();
@@ -183,14 +177,7 @@ pub fn prediction_check(ctl: &dyn StepController, opts: &CheckOptions) -> Result
         let r = simulate(ctl, &init, &[], &opts.sim)?;
         Ok((r.steps, r.failure, x, n))
     };
-    let results: Vec<Result<_>> = match opts.threads {
-        None => states.par_iter().map(run).collect(),
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| SimError::Threads(e.to_string()))?
-            .install(|| states.par_iter().map(run).collect()),
-    };
+    let results: Vec<Result<_>> = states.par_iter().map(run).collect();
     let mut total = Tally::default();
     let mut by_predicted: BTreeMap<u8, Tally> = BTreeMap::new();
     let mut examples = Vec::new();

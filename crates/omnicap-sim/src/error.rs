@@ -17,9 +17,6 @@ pub enum SimError {
     /// Building a controller failed.
     #[error(transparent)]
     Control(#[from] omnicap_control::ControlError),
-    /// The thread pool could not be built.
-    #[error("thread pool: {0}")]
-    Threads(String),
     /// Rendering a figure failed.
     #[error("plot: {0}")]
     Plot(String),

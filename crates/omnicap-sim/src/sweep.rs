@@ -33,10 +33,6 @@ pub struct SweepOptions {
     pub max_dv_mps: f64,
     /// Step of the coarse monotonicity scan, m/s (default 0.02; 0 = no scan).
     pub scan_step_mps: f64,
-    /// Worker threads (default: rayon's global pool). Not reported: the
-    /// result does not depend on it.
-    #[serde(skip)]
-    pub threads: Option<usize>,
     /// Simulation settings of every run.
     pub sim: SimOptions,
 }
@@ -48,7 +44,6 @@ impl Default for SweepOptions {
             tolerance_mps: 0.005,
             max_dv_mps: 1.5,
             scan_step_mps: 0.02,
-            threads: None,
             sim: SimOptions {
                 settle_s: 0.0,
                 ..SimOptions::default()
@@ -88,9 +83,6 @@ impl SweepOptions {
                 "scan_step_mps",
                 "more than 1e5 scan points",
             ));
-        }
-        if self.threads == Some(0) {
-            return Err(SimError::invalid("threads", "must be at least 1"));
         }
         self.sim.validate()
     }
@@ -154,6 +146,9 @@ pub struct SweepReport {
 
 /// Runs the sweep. `progress(done, total)` is called after each job
 /// (a direction of a controller), from worker threads.
+///
+/// Runs on the caller's rayon pool (the global one unless the caller
+/// `install`s its own); the result does not depend on its size.
 pub fn push_sweep(
     init: &InitialState,
     controllers: &[&dyn StepController],
@@ -233,14 +228,7 @@ pub fn push_sweep(
             scan,
         })
     };
-    let rows: Vec<Result<SweepRow>> = match opts.threads {
-        None => jobs.par_iter().map(run_job).collect(),
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| SimError::Threads(e.to_string()))?
-            .install(|| jobs.par_iter().map(run_job).collect()),
-    };
+    let rows: Vec<Result<SweepRow>> = jobs.par_iter().map(run_job).collect();
     let rows = rows.into_iter().collect::<Result<Vec<_>>>()?;
     let per = opts.directions as usize;
     let out: Vec<ControllerSweep> = controllers

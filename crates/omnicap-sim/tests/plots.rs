@@ -79,7 +79,6 @@ fn sweep_polar_marks_non_monotone_directions() {
         directions: 6,
         tolerance_mps: 0.02,
         scan_step_mps: 0.1,
-        threads: Some(2),
         ..SweepOptions::default()
     };
     let mut rep = push_sweep(&InitialState::fig6(), &ctls, &opts, &|_, _| {}).unwrap();

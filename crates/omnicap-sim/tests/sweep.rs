@@ -18,20 +18,24 @@ fn sweep_is_deterministic_and_bounded_below_by_the_foot() {
     let conv = ConventionalStepper::new(m.clone(), 0.32).unwrap();
     let one = OneStepStepper::new(m.clone());
     let ctls: [&dyn StepController; 3] = [&exact, &conv, &one];
-    let opts = |threads| SweepOptions {
+    let opts = SweepOptions {
         directions: 6,
         tolerance_mps: 0.02,
         scan_step_mps: 0.1,
-        threads: Some(threads),
         ..SweepOptions::default()
     };
     let calls = std::sync::atomic::AtomicUsize::new(0);
-    let a = push_sweep(&InitialState::fig6(), &ctls, &opts(1), &|_, total| {
-        assert_eq!(total, 18);
-        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let a = common::in_pool(1, || {
+        push_sweep(&InitialState::fig6(), &ctls, &opts, &|_, total| {
+            assert_eq!(total, 18);
+            calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        })
     })
     .unwrap();
-    let b = push_sweep(&InitialState::fig6(), &ctls, &opts(2), &|_, _| {}).unwrap();
+    let b = common::in_pool(2, || {
+        push_sweep(&InitialState::fig6(), &ctls, &opts, &|_, _| {})
+    })
+    .unwrap();
     assert_eq!(calls.into_inner(), 18);
     assert_eq!(
         a.controllers, b.controllers,
@@ -69,14 +73,7 @@ fn prediction_check_counts_add_up() {
     );
     assert_eq!(r.by_predicted.values().map(|v| v.states).sum::<usize>(), 60);
     assert!(r.agreement > 0.8, "{r:?}");
-    let again = prediction_check(
-        &exact,
-        &CheckOptions {
-            threads: Some(1),
-            ..opts
-        },
-    )
-    .unwrap();
+    let again = common::in_pool(1, || prediction_check(&exact, &opts)).unwrap();
     assert_eq!(r.total, again.total);
     assert_eq!(r.examples, again.examples);
 }

@@ -92,7 +92,8 @@ pub fn fig4_cases(problem: &Problem, levels: &[u8]) -> Result<[Fig4Case; 3], Stu
 /// its own: `[Case 1, Case 2, Case 3]`, each the case or the
 /// [`StudyError::NotFound`] that says which criterion no grid state meets
 /// (on a small grid some cases do not exist while others do). Cases 1 and
-/// 2 are found together, so they are found or missing together.
+/// 2 are found together, so they are found or missing together. The search
+/// runs on the caller's rayon pool; the cases do not depend on its size.
 ///
 /// # Errors
 ///

@@ -38,9 +38,6 @@ pub enum StudyError {
     /// The controller could not be built.
     #[error(transparent)]
     Control(#[from] ControlError),
-    /// The worker thread pool could not be built.
-    #[error("thread pool: {0}")]
-    Threads(String),
     /// No grid state meets a case's criteria.
     #[error("not found: {0}")]
     NotFound(String),
@@ -137,8 +134,6 @@ pub struct CompareOptions {
     pub reference: Reference,
     /// The omnicap controller's candidate refinement (1 = U_grid).
     pub refine: u32,
-    /// Worker threads (default: rayon's global pool). Results do not depend on it.
-    pub threads: Option<usize>,
 }
 
 impl Default for CompareOptions {
@@ -148,7 +143,6 @@ impl Default for CompareOptions {
             population: Population::Basin,
             reference: Reference::Icp,
             refine: 1,
-            threads: None,
         }
     }
 }
@@ -449,12 +443,13 @@ pub fn population_states(problem: &Problem, levels: &[u8], population: Populatio
 /// Runs the comparison over the grid states of `options.population`.
 ///
 /// `progress(done, total)` is called from worker threads as start states
-/// are finished. The result is the same for any thread count.
+/// are finished. Runs on the caller's rayon pool (the global one unless the
+/// caller `install`s its own); the result is the same for any thread count.
 ///
 /// # Errors
 ///
 /// [`StudyError`] when the table does not fit the grid, a `tau_s` is
-/// invalid, `refine` is out of range, or the thread pool cannot be built.
+/// invalid or `refine` is out of range.
 pub fn compare(
     problem: &Problem,
     levels: &[u8],
@@ -488,37 +483,27 @@ pub fn compare(
     let n_methods = controllers.len() + conventionals.len();
     let done = AtomicU64::new(0);
     let grid = problem.grid();
-    let run = || {
-        states
-            .par_chunks(256)
-            .map(|chunk| {
-                let mut tallies = vec![Tally::default(); n_methods];
-                for &i in chunk {
-                    let x = grid.state(i);
-                    for (t, ctl) in tallies.iter_mut().zip(&controllers) {
-                        t.record(omnicap_rollout(ctl, options.reference, &x));
-                    }
-                    for (t, conv) in tallies[controllers.len()..].iter_mut().zip(&conventionals) {
-                        t.record(conventional_rollout(conv, &x));
-                    }
+    let tallies = states
+        .par_chunks(256)
+        .map(|chunk| {
+            let mut tallies = vec![Tally::default(); n_methods];
+            for &i in chunk {
+                let x = grid.state(i);
+                for (t, ctl) in tallies.iter_mut().zip(&controllers) {
+                    t.record(omnicap_rollout(ctl, options.reference, &x));
                 }
-                let d = done.fetch_add(chunk.len() as u64, Ordering::Relaxed) + chunk.len() as u64;
-                progress(d, total);
-                tallies
-            })
-            .reduce(
-                || vec![Tally::default(); n_methods],
-                |a, b| a.into_iter().zip(b).map(|(x, y)| x.merge(y)).collect(),
-            )
-    };
-    let tallies = match options.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| StudyError::Threads(e.to_string()))?
-            .install(run),
-        None => run(),
-    };
+                for (t, conv) in tallies[controllers.len()..].iter_mut().zip(&conventionals) {
+                    t.record(conventional_rollout(conv, &x));
+                }
+            }
+            let d = done.fetch_add(chunk.len() as u64, Ordering::Relaxed) + chunk.len() as u64;
+            progress(d, total);
+            tallies
+        })
+        .reduce(
+            || vec![Tally::default(); n_methods],
+            |a, b| a.into_iter().zip(b).map(|(x, y)| x.merge(y)).collect(),
+        );
     let mut methods = Vec::with_capacity(n_methods);
     for (k, tally) in tallies.into_iter().enumerate() {
         let (method, kind, lookup, tau_s) = if let Some(ctl) = controllers.get(k) {

@@ -127,16 +127,16 @@ fn exact_level_one_rollouts_capture_in_one_step() {
 
 #[test]
 fn results_do_not_depend_on_threads() {
-    let one = CompareOptions {
-        threads: Some(1),
-        ..CompareOptions::default()
+    // the library runs on the caller's pool: the test installs one of 1 and 2 threads
+    let in_pool = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| run(10, ZeroStep::Disk, &CompareOptions::default()))
     };
-    let two = CompareOptions {
-        threads: Some(2),
-        ..CompareOptions::default()
-    };
-    let (_, _, a) = run(10, ZeroStep::Disk, &one);
-    let (_, _, b) = run(10, ZeroStep::Disk, &two);
+    let (_, _, a) = in_pool(1);
+    let (_, _, b) = in_pool(2);
     let (_, _, c) = run(10, ZeroStep::Disk, &CompareOptions::default());
     assert_eq!(a, b);
     assert_eq!(a, c);

@@ -265,7 +265,6 @@ impl StudyArgs {
             population: self.population,
             reference: self.reference,
             refine: self.refine,
-            threads: self.threads,
         }
     }
 }

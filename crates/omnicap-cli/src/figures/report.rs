@@ -100,10 +100,7 @@ pub(super) fn off_grid_evidence(
     levels: &[u8],
     study: &StudyArgs,
 ) -> Result<OffGrid> {
-    let options = CheckOptions {
-        threads: study.threads,
-        ..CheckOptions::default()
-    };
+    let options = CheckOptions::default();
     let scenario = Scenario::fig6();
     let one = |lookup: Lookup| -> Result<OffGridLookup> {
         let stepper = OmnicapStepper::new(Controller::new(

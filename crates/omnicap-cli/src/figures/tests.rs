@@ -148,7 +148,7 @@ fn figures_writes_figures_and_reports() {
     let dir = std::env::temp_dir().join(format!("omnicap-figures-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let config = omnicap_core::Config::nao_paper();
-    let (basin, _) = crate::solve::solve_with_progress(&config, None, true).unwrap();
+    let (basin, _) = crate::solve::solve_with_progress(&config, true).unwrap();
     let db_path = dir.join("db.ocdb");
     omnicap_io::Database::new(config, basin)
         .unwrap()
@@ -350,7 +350,7 @@ fn figures_on_small_grids_skip_what_they_cannot_draw() {
     ] {
         let mut config = omnicap_core::Config::nao_paper();
         config.analysis.grid = m;
-        let (basin, _) = crate::solve::solve_with_progress(&config, None, true).unwrap();
+        let (basin, _) = crate::solve::solve_with_progress(&config, true).unwrap();
         let db_path = dir.join(format!("m{m}.ocdb"));
         omnicap_io::Database::new(config, basin)
             .unwrap()

@@ -35,3 +35,13 @@ pub fn model() -> omnicap_core::Model {
         .model()
         .clone()
 }
+
+/// Runs `f` inside a pool of `threads` workers: the library runs on the
+/// caller's pool and never builds one.
+pub fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
