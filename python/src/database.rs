@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use numpy::ndarray::Array4;
 use numpy::{PyArray1, PyArray4};
-use omnicap_core::{Problem, SolveEvent, SolveOptions};
+use omnicap_core::{Problem, Solve, SolveEvent};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -140,14 +140,8 @@ pub(crate) fn solve(
     let db = py.detach(move || -> Result<omnicap_io::Database, PyErr> {
         let problem = Problem::new(&config).map_err(core_error)?;
         let bar = ProgressBars::new(progress, problem.grid().state_count() as u64);
-        let run = || {
-            omnicap_core::solve(
-                &problem,
-                &SolveOptions::default(),
-                &|e| bar.on_event(e),
-                None,
-            )
-        };
+        let observe = |e| bar.on_event(e);
+        let run = || Solve::new(&problem).observe(&observe).run();
         // the library runs on the caller's pool: `threads=` is a pool built here
         let basin = match threads {
             None => run(),

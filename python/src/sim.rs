@@ -5,7 +5,7 @@ use std::sync::{Arc, OnceLock};
 
 use omnicap_control::{Controller, ControllerOptions, Lookup};
 use omnicap_core::conventional::Conventional;
-use omnicap_core::{Problem, SolveOptions};
+use omnicap_core::{Problem, Solve};
 use omnicap_sim::{ConventionalStepper, OmnicapStepper, OneStepStepper, Scenario, StepController};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -68,8 +68,7 @@ fn preset_database() -> PyResult<Arc<omnicap_io::Database>> {
     }
     let config = omnicap_core::Config::nao_paper();
     let problem = Problem::new(&config).map_err(core_error)?;
-    let basin = omnicap_core::solve(&problem, &SolveOptions::default(), &|_| {}, None)
-        .map_err(core_error)?;
+    let basin = Solve::new(&problem).run().map_err(core_error)?;
     let db = Arc::new(omnicap_io::Database::new(config, basin).map_err(io_error)?);
     Ok(Arc::clone(PRESET.get_or_init(|| db)))
 }

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use omnicap_core::{Basin, Config, Problem, SolveEvent, SolveOptions, solve};
+use omnicap_core::{Basin, Config, Problem, Solve, SolveEvent, SolveOptions};
 use omnicap_io::Database;
 
 /// The memory limit of a solve.
@@ -165,7 +165,10 @@ pub fn solve_with_budget(
         }
     };
     let start = Instant::now();
-    let basin = solve(&problem, &options, &on_event, None)?;
+    let basin = Solve::new(&problem)
+        .options(&options)
+        .observe(&on_event)
+        .run()?;
     Ok((basin, start.elapsed().as_secs_f64()))
 }
 

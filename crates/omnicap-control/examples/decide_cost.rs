@@ -3,7 +3,7 @@
 //! Under `valgrind --tool=callgrind --toggle-collect='*decide_batch*'` it
 //! gives instruction counts that do not depend on machine load.
 use omnicap_control::{Controller, ControllerOptions, Lookup, Side, Situation};
-use omnicap_core::{Config, Problem, SolveOptions, solve};
+use omnicap_core::{Config, Problem, Solve};
 
 fn lcg(state: &mut u64) -> f64 {
     *state = state
@@ -26,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let lookup: Lookup = args.get(2).map_or(Ok(Lookup::Exact), |s| s.parse())?;
     let r_top: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.2);
     let problem = Problem::new(&Config::nao_paper())?;
-    let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None)?;
+    let basin = Solve::new(&problem).run()?;
     let ctl = Controller::new(
         problem,
         basin.levels,

@@ -86,15 +86,13 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::Controller;
-    use omnicap_core::{Config, Problem, SolveOptions, solve};
+    use omnicap_core::{Config, Problem, Solve};
 
     fn solved(m: u32) -> (Problem, Vec<u8>) {
         let mut c = Config::nao_paper();
         c.analysis.grid = m;
         let p = Problem::new(&c).unwrap();
-        let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
-            .unwrap()
-            .levels;
+        let levels = Solve::new(&p).run().unwrap().levels;
         (p, levels)
     }
 

@@ -53,16 +53,14 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use omnicap_core::Polar;
-    use omnicap_core::{Config, SolveOptions, Successor, ZeroStep, solve};
+    use omnicap_core::{Config, Solve, Successor, ZeroStep};
 
     fn solved(m: u32, zero_step: ZeroStep) -> (Problem, Vec<u8>) {
         let mut c = Config::nao_paper();
         c.analysis.grid = m;
         c.analysis.zero_step = zero_step;
         let p = Problem::new(&c).unwrap();
-        let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
-            .unwrap()
-            .levels;
+        let levels = Solve::new(&p).run().unwrap().levels;
         (p, levels)
     }
 

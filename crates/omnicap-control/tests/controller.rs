@@ -264,15 +264,13 @@ fn brute_force(
 
 #[test]
 fn pruned_decisions_equal_brute_force() {
-    use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
+    use omnicap_core::{Config, Problem, Solve, ZeroStep};
     for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
         let mut c = Config::nao_paper();
         c.analysis.grid = 10;
         c.analysis.zero_step = zero_step;
         let p = Problem::new(&c).unwrap();
-        let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
-            .unwrap()
-            .levels;
+        let levels = Solve::new(&p).run().unwrap().levels;
         // refine 3: 961 candidates in two blocks, so the multi-block P0
         // pre-pass runs, for the capsule too (whose P0 reach r_u + w makes its
         // `r2 < p0_outer_r2 && in_zero_step` test matter)

@@ -10,7 +10,7 @@ mod common;
 
 use common::{controller, random_situation, solved};
 use omnicap_control::{Decision, Lookup, Outcome, Side};
-use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
+use omnicap_core::{Config, Problem, Solve, ZeroStep};
 use rand::SeedableRng;
 
 /// FNV-1a, 64 bits.
@@ -54,9 +54,7 @@ fn m20_capsule_level_table_is_pinned() {
     let mut c = Config::nao_paper();
     c.analysis.zero_step = ZeroStep::Capsule;
     let p = Problem::new(&c).unwrap();
-    let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
-        .unwrap()
-        .levels;
+    let levels = Solve::new(&p).run().unwrap().levels;
     assert_eq!(fnv(levels.iter().copied()), CAPSULE_TABLE);
 }
 

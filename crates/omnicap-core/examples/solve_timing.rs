@@ -1,6 +1,6 @@
 //! Quick timing of the solver without the CLI:
 //! `cargo run --release -p omnicap-core --example solve_timing -- M [threads]`.
-use omnicap_core::{Config, Problem, SolveEvent, SolveOptions, solve};
+use omnicap_core::{Config, Problem, Solve, SolveEvent};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -14,22 +14,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let problem = Problem::new(&config)?;
     let start = std::time::Instant::now();
-    let options = SolveOptions::default();
-    let basin = solve(
-        &problem,
-        &options,
-        &|e| {
-            if let SolveEvent::LevelFinished {
-                level,
-                new_states,
-                seconds,
-            } = e
-            {
-                eprintln!("level {level}: +{new_states} in {seconds:.3}s");
-            }
-        },
-        None,
-    )?;
+    let show = |e| {
+        if let SolveEvent::LevelFinished {
+            level,
+            new_states,
+            seconds,
+        } = e
+        {
+            eprintln!("level {level}: +{new_states} in {seconds:.3}s");
+        }
+    };
+    let basin = Solve::new(&problem).observe(&show).run()?;
     println!(
         "M={} states={} capturable={} levels={:?} {:.3}s",
         config.analysis.grid,

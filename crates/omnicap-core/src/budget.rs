@@ -1,5 +1,5 @@
 //! What a solve will cost, estimated before solving: peak memory from the
-//! sizes of the allocations [`crate::solve`] makes, and the time from a
+//! sizes of the allocations [`crate::Solve::run`] makes, and the time from a
 //! timed solve of the same configuration on a small grid.
 //!
 //! # Memory
@@ -76,7 +76,7 @@ pub struct SolveEstimate {
     pub seconds: f64,
 }
 
-/// Estimates memory and time of [`crate::solve`] for `problem` with
+/// Estimates memory and time of [`crate::Solve::run`] for `problem` with
 /// `options` (see the module docs for the formulas). Costs about
 /// `64 (M+1)^2` step-map evaluations and one solve at
 /// [`CALIBRATION_GRID`] (tens of milliseconds). The calibration solve runs
@@ -141,7 +141,7 @@ fn calibration_seconds(problem: &Problem, options: &SolveOptions) -> Option<(f64
     config.analysis.grid = config.analysis.grid.min(CALIBRATION_GRID);
     let small = Problem::new(&config).ok()?;
     let started = Instant::now();
-    crate::solve(&small, options, &|_| {}, None).ok()?;
+    crate::Solve::new(&small).options(options).run().ok()?;
     let t = started.elapsed().as_secs_f64();
     let g = small.grid();
     Some((t, g.state_count() as f64 * g.input_count() as f64))

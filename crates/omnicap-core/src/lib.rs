@@ -7,14 +7,16 @@
 //! exactly as `docs/model.md` in the repository describes them.
 //!
 //! This crate knows nothing of files or terminals: it takes a [`Config`],
-//! validates it into a [`Problem`], and [`solve`]s it into a [`Basin`].
+//! validates it into a [`Problem`], and solves it into a [`Basin`] with
+//! [`Solve`] (`Solve::new(&problem).observe(&f).cancel(&flag).run()`, on the
+//! caller's rayon pool).
 //!
 //! ```
-//! use omnicap_core::{Config, Problem, SolveOptions, solve};
+//! use omnicap_core::{Config, Problem, Solve};
 //! let mut config = Config::nao_paper();
 //! config.analysis.grid = 6;
 //! let problem = Problem::new(&config).unwrap();
-//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let basin = Solve::new(&problem).run().unwrap();
 //! assert!(basin.capturable() > 0);
 //! ```
 
@@ -43,4 +45,4 @@ pub use model::{Model, Polar, State, Step, TouchdownIcp, polar_distance};
 pub use numerics::{exp, reduce_angle, wrap_angle};
 pub use problem::{MAX_LEVEL, PRUNE_MARGIN, Problem, Successor, UNCAPTURABLE, Warning};
 pub use region::level_counts;
-pub use solver::{Basin, SolveEvent, SolveOptions, Sweeper, solve};
+pub use solver::{Basin, Solve, SolveEvent, SolveOptions, Sweeper};

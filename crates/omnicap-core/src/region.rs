@@ -50,14 +50,14 @@ pub fn level_counts(levels: impl IntoIterator<Item = u8>) -> [u32; 256] {
 mod tests {
     use super::*;
     use crate::candidates::candidates;
-    use crate::{Config, SolveOptions, solve};
+    use crate::{Config, Solve};
 
     #[test]
     fn candidate_level_is_input_level() {
         let mut c = Config::nao_paper();
         c.analysis.grid = 8;
         let p = Problem::new(&c).unwrap();
-        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
         let cands = candidates(&p, 2);
         for x in [
             State::new(0.07, 4.0, 0.12, 1.2),

@@ -2,7 +2,7 @@
 //!
 //! [`Sweeper`] holds the lookup tables and performs one level of the basin
 //! recursion as a pure function of the previous level table
-//! ([`Sweeper::sweep`]); [`solve`] is the driver that owns the loop, the
+//! ([`Sweeper::sweep`]); [`Solve`] is the driver that owns the loop, the
 //! progress callback and cancellation.
 //!
 //! # Algorithm
@@ -50,7 +50,7 @@ impl Default for SolveOptions {
     }
 }
 
-/// Progress reports from [`solve`].
+/// Progress reports of a [`Solve`] to its observer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolveEvent {
     /// A level sweep begins over `pending` unassigned states.
@@ -587,13 +587,117 @@ impl<'p> Sweeper<'p> {
     }
 }
 
-/// Solves the basin recursion to its fixed point (Algorithm 1 with the
-/// stopping rule P_N = P_{N-1}), reporting progress through `on_event` and
-/// stopping early with [`CoreError::Cancelled`] when `cancel` becomes true.
+/// One solve of the basin recursion, configured by builder methods and
+/// started by [`Solve::run`] (the shape of argmin's executor):
 ///
-/// Runs on the caller's rayon pool: the global pool, or the one the caller
-/// entered with `ThreadPool::install`. The result does not depend on it.
-pub fn solve(
+/// ```
+/// # use std::sync::atomic::AtomicBool;
+/// # use omnicap_core::{Config, Problem, Solve, SolveEvent};
+/// # let mut config = Config::nao_paper();
+/// # config.analysis.grid = 4;
+/// # let problem = Problem::new(&config).unwrap();
+/// let stop = AtomicBool::new(false);
+/// let show = |e: SolveEvent| {
+///     if let SolveEvent::LevelFinished { level, new_states, .. } = e {
+///         println!("level {level}: +{new_states}");
+///     }
+/// };
+/// let basin = Solve::new(&problem).observe(&show).cancel(&stop).run().unwrap();
+/// # assert_eq!(basin.levels.len(), problem.grid().state_count());
+/// ```
+///
+/// Defaults: no observer, no cancellation, and [`SolveOptions::default`]
+/// (a 4 GiB surrounding-set cache budget). None of the settings changes
+/// the result.
+#[derive(Clone, Copy)]
+pub struct Solve<'a> {
+    problem: &'a Problem,
+    cache_budget_bytes: usize,
+    observer: &'a (dyn Fn(SolveEvent) + Sync),
+    cancel: Option<&'a AtomicBool>,
+}
+
+/// The observer of a [`Solve`] without [`Solve::observe`].
+fn ignore_event(_: SolveEvent) {}
+
+impl std::fmt::Debug for Solve<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Solve")
+            .field("grid", &self.problem.grid().m())
+            .field("cache_budget_bytes", &self.cache_budget_bytes)
+            .field("cancel", &self.cancel)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a> Solve<'a> {
+    /// A solve of `problem` with the defaults above.
+    pub fn new(problem: &'a Problem) -> Self {
+        Solve {
+            problem,
+            cache_budget_bytes: SolveOptions::default().cache_budget_bytes,
+            observer: &ignore_event,
+            cancel: None,
+        }
+    }
+
+    /// Reports progress to `observer` (called from worker threads; default:
+    /// nothing is reported).
+    pub fn observe(self, observer: &'a (dyn Fn(SolveEvent) + Sync)) -> Self {
+        Solve { observer, ..self }
+    }
+
+    /// Stops the solve with [`CoreError::Cancelled`] at the next level once
+    /// `flag` is true (default: never cancelled).
+    pub fn cancel(self, flag: &'a AtomicBool) -> Self {
+        Solve {
+            cancel: Some(flag),
+            ..self
+        }
+    }
+
+    /// Memory for the surrounding-set code cache, bytes (default 4 GiB,
+    /// [`SolveOptions::cache_budget_bytes`]); past it later levels
+    /// recompute the step map (slower, same table).
+    pub fn cache_budget_bytes(self, bytes: usize) -> Self {
+        Solve {
+            cache_budget_bytes: bytes,
+            ..self
+        }
+    }
+
+    /// Takes every setting of `options` (as from
+    /// [`crate::budget::estimate`]'s caller).
+    pub fn options(self, options: &SolveOptions) -> Self {
+        self.cache_budget_bytes(options.cache_budget_bytes)
+    }
+
+    /// Solves the basin recursion to its fixed point (Algorithm 1 with the
+    /// stopping rule P_N = P_{N-1}).
+    ///
+    /// Runs on the caller's rayon pool: the global pool, or the one the
+    /// caller entered with `ThreadPool::install`. The result does not
+    /// depend on it.
+    ///
+    /// # Errors
+    ///
+    /// [`CoreError::Cancelled`] when the cancel flag was set,
+    /// [`CoreError::LevelOverflow`] when the recursion passes [`MAX_LEVEL`].
+    pub fn run(self) -> Result<Basin> {
+        solve(
+            self.problem,
+            &SolveOptions {
+                cache_budget_bytes: self.cache_budget_bytes,
+            },
+            self.observer,
+            self.cancel,
+        )
+    }
+}
+
+/// The driver behind [`Solve::run`]: reports progress through `on_event`
+/// and stops early when `cancel` becomes true.
+fn solve(
     problem: &Problem,
     options: &SolveOptions,
     on_event: &(dyn Fn(SolveEvent) + Sync),
@@ -874,11 +978,49 @@ mod tests {
         sweeper.decode(pack(j, span, span));
     }
 
+    /// The builder's settings reach the driver: the observer sees every
+    /// level, a set cancel flag stops the solve, and the defaults are
+    /// those of [`SolveOptions::default`].
+    #[test]
+    fn solve_builder_observes_cancels_and_keeps_the_defaults() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 6;
+        let p = Problem::new(&c).unwrap();
+        let plain = Solve::new(&p);
+        assert_eq!(
+            plain.cache_budget_bytes,
+            SolveOptions::default().cache_budget_bytes
+        );
+        assert!(plain.cancel.is_none());
+        let finished = AtomicUsize::new(0);
+        let count = |e: SolveEvent| {
+            if let SolveEvent::LevelFinished { .. } = e {
+                finished.fetch_add(1, Ordering::Relaxed);
+            }
+        };
+        let basin = plain.observe(&count).run().unwrap();
+        // every level that added states, and the last one that did not
+        assert!(basin.converged_at() >= 2);
+        assert_eq!(finished.into_inner(), basin.converged_at() + 1);
+        let stop = AtomicBool::new(true);
+        assert_eq!(
+            Solve::new(&p).cancel(&stop).run(),
+            Err(CoreError::Cancelled)
+        );
+        let streaming = Solve::new(&p)
+            .options(&SolveOptions {
+                cache_budget_bytes: 0,
+            })
+            .run()
+            .unwrap();
+        assert_eq!(streaming, basin);
+    }
+
     #[test]
     fn basin_warnings_name_their_fields() {
         let solve_default = |c: &Config| {
             let p = Problem::new(c).unwrap();
-            let b = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+            let b = Solve::new(&p).run().unwrap();
             let fields: Vec<_> = b.warnings(p.grid()).into_iter().map(|w| w.field).collect();
             (b, fields)
         };

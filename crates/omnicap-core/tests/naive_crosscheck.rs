@@ -4,7 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
+use omnicap_core::{Config, Problem, Solve, ZeroStep};
 use std::f64::consts::{PI, TAU};
 
 const INF: u8 = 255;
@@ -192,7 +192,7 @@ impl Naive {
 fn check(config: &Config) {
     let naive = Naive::new(config).solve();
     let problem = Problem::new(config).unwrap();
-    let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+    let basin = Solve::new(&problem).run().unwrap();
     let differing: Vec<_> = (0..naive.len())
         .filter(|&i| naive[i] != basin.levels[i])
         .collect();

@@ -2,7 +2,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use omnicap_core::{Basin, Config, Problem, SolveOptions, Sweeper, UNCAPTURABLE, ZeroStep, solve};
+use omnicap_core::{Basin, Config, Problem, Solve, Sweeper, UNCAPTURABLE, ZeroStep};
 use proptest::prelude::*;
 
 fn config(m: u32, zero_step: ZeroStep) -> Config {
@@ -16,10 +16,12 @@ fn config(m: u32, zero_step: ZeroStep) -> Config {
 /// `threads` workers that the test builds and installs: the library never
 /// builds one itself.
 fn solve_with(problem: &Problem, threads: Option<usize>, budget: usize) -> Basin {
-    let options = SolveOptions {
-        cache_budget_bytes: budget,
+    let run = || {
+        Solve::new(problem)
+            .cache_budget_bytes(budget)
+            .run()
+            .unwrap()
     };
-    let run = || solve(problem, &options, &|_| {}, None).unwrap();
     match threads {
         None => run(),
         Some(n) => rayon::ThreadPoolBuilder::new()

@@ -101,13 +101,9 @@ impl Database {
     /// right). Returns the number of grid states compared.
     pub fn verify(&self) -> Result<usize> {
         let problem = self.problem()?;
-        let fresh = omnicap_core::solve(
-            &problem,
-            &omnicap_core::SolveOptions::default(),
-            &|_| {},
-            None,
-        )
-        .map_err(|e| IoError::Mismatch(format!("re-solving failed: {e}")))?;
+        let fresh = omnicap_core::Solve::new(&problem)
+            .run()
+            .map_err(|e| IoError::Mismatch(format!("re-solving failed: {e}")))?;
         let differing = fresh
             .levels
             .iter()
@@ -461,13 +457,13 @@ fn u64_at(b: &[u8], at: usize) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use omnicap_core::{SolveOptions, solve};
+    use omnicap_core::Solve;
 
     fn small() -> Database {
         let mut c = Config::nao_paper();
         c.analysis.grid = 6;
         let p = Problem::new(&c).unwrap();
-        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
         Database::new(c, basin).unwrap()
     }
 
@@ -685,7 +681,7 @@ mod tests {
     fn preset_file_is_small() {
         let c = Config::nao_paper();
         let p = Problem::new(&c).unwrap();
-        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
         let bytes = Database::new(c, basin).unwrap().to_bytes();
         assert!(bytes.len() < 1_000_000, "{} bytes", bytes.len());
     }

@@ -6,7 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use omnicap_core::{Config, Problem, SolveOptions, solve};
+use omnicap_core::{Config, Problem, Solve, SolveOptions};
 
 struct Counting;
 
@@ -63,7 +63,7 @@ fn measure_each_grid() {
         let options = SolveOptions::default();
         let est = omnicap_core::budget::estimate(&p, &options);
         let measured = peak_during(|| {
-            let b = solve(&p, &options, &|_| {}, None).unwrap();
+            let b = Solve::new(&p).options(&options).run().unwrap();
             std::hint::black_box(b);
         });
         let ratio = est.peak_bytes as f64 / measured as f64;

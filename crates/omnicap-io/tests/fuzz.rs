@@ -18,7 +18,7 @@
 
 use std::sync::OnceLock;
 
-use omnicap_core::{Config, Problem, SolveOptions, solve};
+use omnicap_core::{Config, Problem, Solve};
 use omnicap_io::{Database, parse_config, render_config};
 use proptest::prelude::*;
 
@@ -37,7 +37,7 @@ fn valid() -> &'static (Database, Vec<u8>) {
         let mut c = Config::nao_paper();
         c.analysis.grid = 4;
         let p = Problem::new(&c).unwrap();
-        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
         let db = Database::new(c, basin).unwrap();
         let bytes = db.to_bytes();
         (db, bytes)

@@ -3,7 +3,7 @@
 //! whatever characters its name holds (issue 11 item 1).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
-use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
+use omnicap_core::{Config, Problem, Solve, ZeroStep};
 use omnicap_io::{Database, parse_config, render_config};
 use proptest::prelude::*;
 
@@ -91,7 +91,7 @@ proptest! {
     #[test]
     fn save_then_load_gives_the_same_database(c in config()) {
         let Ok(problem) = Problem::new(&c) else { return Ok(()) };
-        let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&problem).run().unwrap();
         let db = Database::new(c, basin).unwrap();
         let back = Database::from_bytes(&db.to_bytes())
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -110,7 +110,7 @@ fn nasty_names_round_trip_through_a_file() {
         let text = render_config(&c);
         assert_eq!(parse_config(&text, "<rendered>").unwrap(), c, "{text}");
         let p = Problem::new(&c).unwrap();
-        let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
         let db = Database::new(c, basin).unwrap();
         let path = dir.join("n.ocdb");
         db.save(&path).unwrap();

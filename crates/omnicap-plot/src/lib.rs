@@ -15,12 +15,12 @@
 //! equal aspect.
 //!
 //! ```
-//! use omnicap_core::{Config, Problem, SolveOptions, State, solve};
+//! use omnicap_core::{Config, Problem, Solve, State};
 //! use omnicap_plot::{RegionFigure, Size};
 //! let mut config = Config::nao_paper();
 //! config.analysis.grid = 6;
 //! let problem = Problem::new(&config).unwrap();
-//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let basin = Solve::new(&problem).run().unwrap();
 //! let state = State::new(0.06, 1.2, 0.15, 1.8);
 //! let figure = RegionFigure::from_table(&problem, &basin.levels, &state, "Case 1").unwrap();
 //! let svg = figure.to_svg(Size::default()).unwrap();

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 use omnicap_core::conventional::Conventional;
-use omnicap_core::{Config, Polar, Problem, SolveOptions, State, UNCAPTURABLE, solve};
+use omnicap_core::{Config, Polar, Problem, Solve, State, UNCAPTURABLE};
 use omnicap_plot::{
     BACKGROUND_RGB, BasinFigure, ConventionalFigure, Geometry, NOT_CAPTURABLE_RGB, PlotError,
     RegionFigure, SUPPORT_FOOT_RGB, Size, TOUCHDOWN_RGB, level_rgb,
@@ -18,7 +18,7 @@ fn solved() -> &'static (Problem, Vec<u8>) {
         let mut config = Config::nao_paper();
         config.analysis.grid = 10;
         let problem = Problem::new(&config).unwrap();
-        let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+        let basin = Solve::new(&problem).run().unwrap();
         (problem, basin.levels)
     })
 }

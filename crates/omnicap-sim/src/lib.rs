@@ -16,13 +16,13 @@
 //! * [`plot`]: the figures (Fig. 6 style feet and top views, sweep polar plot).
 //!
 //! ```
-//! use omnicap_core::{Config, Problem, SolveOptions, solve};
+//! use omnicap_core::{Config, Problem, Solve};
 //! use omnicap_control::{Controller, ControllerOptions};
 //! use omnicap_sim::{OmnicapStepper, Scenario, simulate};
 //! let mut config = Config::nao_paper();
 //! config.analysis.grid = 8;
 //! let problem = Problem::new(&config).unwrap();
-//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let basin = Solve::new(&problem).run().unwrap();
 //! let ctl = OmnicapStepper::new(Controller::new(problem, basin.levels, ControllerOptions::default()).unwrap());
 //! let s = Scenario::fig6();
 //! let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();

@@ -17,12 +17,12 @@
 //! number of threads.
 //!
 //! ```
-//! use omnicap_core::{Config, Problem, SolveOptions, solve};
+//! use omnicap_core::{Config, Problem, Solve};
 //! use omnicap_study::{CompareOptions, compare};
 //! let mut config = Config::nao_paper();
 //! config.analysis.grid = 6;
 //! let problem = Problem::new(&config).unwrap();
-//! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+//! let basin = Solve::new(&problem).run().unwrap();
 //! let c = compare(&problem, &basin.levels, &CompareOptions::default(), &|_, _| {}).unwrap();
 //! for m in &c.methods {
 //!     assert_eq!(m.total.made, m.total.held + m.total.failed);

@@ -7,7 +7,7 @@ use std::sync::{Mutex, OnceLock};
 
 use omnicap_control::{Controller, ControllerOptions, Lookup};
 use omnicap_core::conventional::Conventional;
-use omnicap_core::{Config, Problem, SolveOptions, UNCAPTURABLE, ZeroStep, solve};
+use omnicap_core::{Config, Problem, Solve, UNCAPTURABLE, ZeroStep};
 use omnicap_study::{
     CompareOptions, Comparison, MethodKind, Population, Reference, Rollout, compare,
     conventional_rollout, fig4_cases, fig4_search, omnicap_rollout, population_states,
@@ -25,7 +25,7 @@ fn solved(m: u32, zero_step: ZeroStep) -> (Problem, Vec<u8>) {
     c.analysis.grid = m;
     c.analysis.zero_step = zero_step;
     let p = Problem::new(&c).unwrap();
-    let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+    let basin = Solve::new(&p).run().unwrap();
     guard.push(((m, zero_step), p.clone(), basin.levels.clone()));
     (p, basin.levels)
 }

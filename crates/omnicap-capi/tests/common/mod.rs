@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::ptr;
 
 use omnicap::*;
-use omnicap_core::{Config, Problem, SolveOptions, solve};
+use omnicap_core::{Config, Problem, Solve};
 
 /// A database of the nao-paper preset at grid `m`, saved to a file unique
 /// to this process and test.
@@ -16,7 +16,7 @@ pub fn database_file(m: u32, tag: &str) -> PathBuf {
     let mut config = Config::nao_paper();
     config.analysis.grid = m;
     let problem = Problem::new(&config).unwrap();
-    let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
+    let basin = Solve::new(&problem).run().unwrap();
     let db = omnicap_io::Database::new(config, basin).unwrap();
     let path = std::env::temp_dir().join(format!(
         "omnicap-capi-test-{}-{tag}-m{m}.ocdb",

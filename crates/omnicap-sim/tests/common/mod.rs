@@ -5,7 +5,7 @@
 use std::sync::{Mutex, OnceLock};
 
 use omnicap_control::{Controller, ControllerOptions, Lookup};
-use omnicap_core::{Config, Problem, SolveOptions, solve};
+use omnicap_core::{Config, Problem, Solve};
 use omnicap_sim::OmnicapStepper;
 
 type Solved = Vec<(u32, Problem, Vec<u8>)>;
@@ -19,7 +19,7 @@ pub fn solved(m: u32) -> (Problem, Vec<u8>) {
     let mut c = Config::nao_paper();
     c.analysis.grid = m;
     let p = Problem::new(&c).unwrap();
-    let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
+    let basin = Solve::new(&p).run().unwrap();
     guard.push((m, p.clone(), basin.levels.clone()));
     (p, basin.levels)
 }
