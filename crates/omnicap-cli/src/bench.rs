@@ -36,7 +36,7 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = 100_000)]
         samples: usize,
         /// Candidate refinement factor.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = omnicap_control::ControllerOptions::default().refine)]
         refine: u32,
         /// Seed of the random situations.
         #[arg(long, default_value_t = 1)]

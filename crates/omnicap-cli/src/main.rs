@@ -638,6 +638,88 @@ mod tests {
         }
     }
 
+    fn parse(args: &[&str]) -> Command {
+        let mut argv = vec!["omnicap"];
+        argv.extend(args);
+        let m = harden(Cli::command()).try_get_matches_from(&argv).unwrap();
+        Cli::from_arg_matches(&m).unwrap().command
+    }
+
+    /// The CLI's defaults are the libraries' (issue 12): no command re-types
+    /// a library default as a literal, so changing one changes both.
+    #[test]
+    fn defaults_are_the_libraries_defaults() {
+        use omnicap_control::ControllerOptions;
+        use omnicap_sim::{CheckOptions, SweepOptions};
+        use omnicap_study::CompareOptions;
+        let situation = [
+            "--com",
+            "0,0",
+            "--com-vel",
+            "0,0",
+            "--support",
+            "right",
+            "--support-pos",
+            "0,0",
+            "--swing",
+            "0,0.1",
+            "--reference",
+            "0,0.1",
+        ];
+        let Command::Query(q) = parse(&[&["query"][..], &situation].concat()) else {
+            panic!("query")
+        };
+        assert_eq!(q.omnicap.options(), ControllerOptions::default());
+        let Command::Simulate(a) = parse(&["simulate"]) else {
+            panic!("simulate")
+        };
+        assert_eq!(a.omnicap.options(), ControllerOptions::default());
+        let Command::PredictCheck(a) = parse(&["predict-check"]) else {
+            panic!("predict-check")
+        };
+        let check = CheckOptions::default();
+        assert_eq!(a.omnicap.options(), ControllerOptions::default());
+        assert_eq!((a.samples, a.seed), (check.samples, check.seed));
+        let Command::Sweep(a) = parse(&["sweep"]) else {
+            panic!("sweep")
+        };
+        let sweep = SweepOptions::default();
+        assert_eq!(
+            (a.directions, a.tolerance, a.max_dv, a.scan_step, a.refine),
+            (
+                sweep.directions,
+                sweep.tolerance_mps,
+                sweep.max_dv_mps,
+                sweep.scan_step_mps,
+                ControllerOptions::default().refine
+            )
+        );
+        let Command::Figures(a) = parse(&["figures", "--out", "f"]) else {
+            panic!("figures")
+        };
+        assert_eq!(a.study.options(), CompareOptions::default());
+        assert_eq!(a.size, omnicap_plot::Size::default());
+    }
+
+    /// `--lookup` is read by `Lookup`'s `FromStr`, the same in every command.
+    #[test]
+    fn lookup_parses_through_the_library() {
+        use omnicap_control::Lookup;
+        for cmd in ["simulate", "predict-check"] {
+            let lookup = match parse(&[cmd, "--lookup", "nearest-grid"]) {
+                Command::Simulate(a) => a.omnicap.lookup,
+                Command::PredictCheck(a) => a.omnicap.lookup,
+                _ => panic!("{cmd}"),
+            };
+            assert_eq!(lookup, Lookup::NearestGrid);
+            let e = harden(Cli::command())
+                .try_get_matches_from(["omnicap", cmd, "--lookup", "nearest"])
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("expected \"exact\" or \"nearest-grid\""), "{e}");
+        }
+    }
+
     /// `in_pool` runs the command on a pool of the asked size (the
     /// libraries run on whatever pool they are called from).
     #[test]

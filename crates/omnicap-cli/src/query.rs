@@ -110,19 +110,37 @@ pub struct QueryArgs {
     pub db: DbArgs,
     #[command(flatten)]
     pub situation: SituationArgs,
-    /// State lookup: the true state, or the paper's nearest grid state (eq. 28).
-    #[arg(long, default_value = "exact", value_parser = parse_lookup)]
-    pub lookup: Lookup,
-    /// Refine the candidate landing grid this many times per axis.
-    #[arg(long, default_value_t = 1)]
-    pub refine: u32,
+    #[command(flatten)]
+    pub omnicap: ControllerArgs,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
 }
 
-fn parse_lookup(s: &str) -> Result<Lookup, String> {
-    s.parse()
+/// The omnicap controller's options, as every command that builds one
+/// takes them: the defaults are [`ControllerOptions::default`]'s, `--lookup`
+/// is read by [`Lookup`]'s `FromStr`, and [`ControllerOptions::validate`]
+/// (called by `Controller::new`) is the one range check.
+#[derive(Debug, Clone, Args)]
+pub struct ControllerArgs {
+    /// omnicap state lookup: `exact` (the true state) or `nearest-grid` (the
+    /// paper's nearest grid state, eq. 28).
+    #[arg(long, default_value_t = ControllerOptions::default().lookup)]
+    pub lookup: Lookup,
+    /// omnicap candidate landings: the input grid refined this many times
+    /// per axis (1 = the grid itself).
+    #[arg(long, default_value_t = ControllerOptions::default().refine)]
+    pub refine: u32,
+}
+
+impl ControllerArgs {
+    /// The options (unchecked: the controller validates them).
+    pub fn options(&self) -> ControllerOptions {
+        ControllerOptions {
+            lookup: self.lookup,
+            refine: self.refine,
+        }
+    }
 }
 
 /// The JSON report of a decision (shared with other commands).
@@ -160,10 +178,7 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     let ctl = Controller::new(
         db.problem()?,
         db.basin.levels.clone(),
-        ControllerOptions {
-            lookup: args.lookup,
-            refine: args.refine,
-        },
+        args.omnicap.options(),
     )?;
     let situation = args.situation.situation()?;
     let mut region = vec![0u8; ctl.candidates().len()];

@@ -14,11 +14,7 @@ use omnicap_sim::{
 };
 use serde_json::json;
 
-use crate::query::DbArgs;
-
-fn parse_lookup(s: &str) -> Result<Lookup, String> {
-    s.parse()
-}
+use crate::query::{ControllerArgs, DbArgs};
 
 /// The paper's Fig. 6 timings (Sec. VI-C), for comparison.
 const PAPER_EXCHANGES_S: [f64; 2] = [0.16, 0.37];
@@ -36,12 +32,8 @@ pub struct SimulateArgs {
     /// The controller in the loop.
     #[arg(long, default_value = "omnicap", value_parser = clap::builder::PossibleValuesParser::new(["omnicap", "conventional", "one-step"]))]
     pub controller: String,
-    /// omnicap state lookup: the true state, or the paper's nearest grid state (eq. 28).
-    #[arg(long, default_value = "exact", value_parser = parse_lookup)]
-    pub lookup: Lookup,
-    /// omnicap candidate refinement per axis.
-    #[arg(long, default_value_t = 1)]
-    pub refine: u32,
+    #[command(flatten)]
+    pub omnicap: ControllerArgs,
     /// Assumed step time of the conventional stepper [s].
     #[arg(long, default_value_t = 0.32)]
     pub tau_s: f64,
@@ -59,22 +51,22 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub db: DbArgs,
     /// Number of push directions (every 360/N degrees from +x).
-    #[arg(long, default_value_t = 24)]
+    #[arg(long, default_value_t = SweepOptions::default().directions)]
     pub directions: u32,
     /// Bisection resolution [m/s].
-    #[arg(long, default_value_t = 0.005)]
+    #[arg(long, default_value_t = SweepOptions::default().tolerance_mps)]
     pub tolerance: f64,
     /// Upper end of the bisection bracket [m/s].
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = SweepOptions::default().max_dv_mps)]
     pub max_dv: f64,
     /// Step of the coarse monotonicity scan [m/s] (0: no scan).
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = SweepOptions::default().scan_step_mps)]
     pub scan_step: f64,
     /// Assumed step time of the conventional stepper [s].
     #[arg(long, default_value_t = 0.32)]
     pub tau_s: f64,
-    /// omnicap candidate refinement per axis.
-    #[arg(long, default_value_t = 1)]
+    /// omnicap candidate refinement per axis (both lookups run).
+    #[arg(long, default_value_t = ControllerOptions::default().refine)]
     pub refine: u32,
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long)]
@@ -92,17 +84,13 @@ pub struct SweepArgs {
 pub struct CheckArgs {
     #[command(flatten)]
     pub db: DbArgs,
-    /// omnicap state lookup.
-    #[arg(long, default_value = "exact", value_parser = parse_lookup)]
-    pub lookup: Lookup,
-    /// omnicap candidate refinement per axis.
-    #[arg(long, default_value_t = 1)]
-    pub refine: u32,
+    #[command(flatten)]
+    pub omnicap: ControllerArgs,
     /// Number of capturable random states.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = CheckOptions::default().samples)]
     pub samples: usize,
     /// Seed of the random states.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = CheckOptions::default().seed)]
     pub seed: u64,
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long)]
@@ -112,7 +100,7 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
-fn omnicap(db: &Database, lookup: Lookup, refine: u32) -> Result<OmnicapStepper> {
+fn omnicap(db: &Database, options: ControllerOptions) -> Result<OmnicapStepper> {
     if db.config.analysis.zero_step == omnicap_core::ZeroStep::Capsule {
         // The simulator has no double-support phase: it counts a capture
         // only with the ICP inside one foot (the disk P0).
@@ -123,7 +111,7 @@ fn omnicap(db: &Database, lookup: Lookup, refine: u32) -> Result<OmnicapStepper>
     Ok(OmnicapStepper::new(Controller::new(
         db.problem()?,
         db.basin.levels.clone(),
-        ControllerOptions { lookup, refine },
+        options,
     )?))
 }
 
@@ -181,7 +169,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
     let ctl: Box<dyn StepController> = match args.controller.as_str() {
         "conventional" => Box::new(ConventionalStepper::new(model.clone(), args.tau_s)?),
         "one-step" => Box::new(OneStepStepper::new(model.clone())),
-        _ => Box::new(omnicap(&db, args.lookup, args.refine)?),
+        _ => Box::new(omnicap(&db, args.omnicap.options())?),
     };
     let warnings = scenario.initial.check(&model)?;
     let r = simulate(
@@ -306,8 +294,12 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
     let db = args.db.database(args.json)?;
     let problem = db.problem()?;
     let model = problem.model().clone();
-    let exact = omnicap(&db, Lookup::Exact, args.refine)?;
-    let grid = omnicap(&db, Lookup::NearestGrid, args.refine)?;
+    let with = |lookup| ControllerOptions {
+        lookup,
+        refine: args.refine,
+    };
+    let exact = omnicap(&db, with(Lookup::Exact))?;
+    let grid = omnicap(&db, with(Lookup::NearestGrid))?;
     let conv = ConventionalStepper::new(model.clone(), args.tau_s)?;
     let one = OneStepStepper::new(model);
     let controllers: [&dyn StepController; 4] = [&exact, &grid, &conv, &one];
@@ -422,7 +414,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
 /// `omnicap predict-check`.
 pub fn run_check(args: &CheckArgs) -> Result<()> {
     let db = args.db.database(args.json)?;
-    let ctl = omnicap(&db, args.lookup, args.refine)?;
+    let ctl = omnicap(&db, args.omnicap.options())?;
     let opts = CheckOptions {
         samples: args.samples,
         seed: args.seed,

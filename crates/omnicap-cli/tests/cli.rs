@@ -333,3 +333,52 @@ fn npz_loads_in_numpy_when_available() {
     assert!(stdout(&o).contains("theta_sw_rad"));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `--refine` is range-checked by `ControllerOptions::validate` alone, the
+/// same for every command and every value (issue 12): `plot region` used
+/// to skip the check for `--refine 0` and draw the unrefined grid.
+#[test]
+fn refine_is_refused_by_the_controllers_validation_everywhere() {
+    let d = dir("refine");
+    let db = compute_small(&d, "4");
+    let png = d.join("r.png");
+    for refine in ["0", "17"] {
+        for args in [
+            vec![
+                "query",
+                "--com",
+                "0,0",
+                "--com-vel",
+                "0.1,0",
+                "--support",
+                "right",
+                "--support-pos",
+                "0,0",
+                "--swing",
+                "0,0.1",
+                "--reference",
+                "0,0.1",
+            ],
+            vec![
+                "plot",
+                "region",
+                "--state",
+                "0.05,10,0.09,70",
+                "--out",
+                s(&png),
+            ],
+            vec!["predict-check", "--samples", "1"],
+        ] {
+            let mut argv = args.clone();
+            argv.extend(["--db", s(&db), "--refine", refine]);
+            let o = omnicap(&argv);
+            assert!(!o.status.success(), "{argv:?}");
+            let e = stderr(&o);
+            assert!(
+                e.contains("`refine`") && e.contains("1..=16"),
+                "{argv:?}: {e}"
+            );
+        }
+    }
+    assert!(!png.exists());
+}

@@ -25,6 +25,14 @@ impl Lookup {
     }
 }
 
+/// The name as on the command line, [`Lookup::as_str`] (what
+/// [`Lookup::from_str`] reads back).
+impl std::fmt::Display for Lookup {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl FromStr for Lookup {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {

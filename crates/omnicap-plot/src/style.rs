@@ -117,6 +117,13 @@ impl Size {
     }
 }
 
+/// `WIDTHxHEIGHT`, e.g. `960x720` (the command line's form).
+impl std::fmt::Display for Size {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}x{}", self.width, self.height)
+    }
+}
+
 impl Default for Size {
     /// 960 x 720 px.
     fn default() -> Self {

@@ -72,6 +72,13 @@ impl Population {
     }
 }
 
+/// The name as on the command line, [`Population::as_str`].
+impl std::fmt::Display for Population {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl std::str::FromStr for Population {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -109,6 +116,13 @@ impl Reference {
             Reference::Icp => x.icp.to_xy(),
             Reference::Swing => x.swing.to_xy(),
         }
+    }
+}
+
+/// The name as on the command line, [`Reference::as_str`].
+impl std::fmt::Display for Reference {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
     }
 }
 

@@ -9,7 +9,7 @@ use clap::{Args, Subcommand};
 use omnicap_control::{Side, SupportFrame};
 use omnicap_core::{Model, Polar, State};
 use omnicap_plot::Size;
-use omnicap_study::{CompareOptions, PAPER_TAU_S, Population, Reference};
+use omnicap_study::{CompareOptions, Population, Reference};
 
 use crate::query::{DbArgs, parse_xy};
 use crate::robot::RobotArgs;
@@ -105,7 +105,7 @@ pub struct FigureOut {
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
     /// Image size WIDTHxHEIGHT [px].
-    #[arg(long, default_value = "960x720", value_parser = parse_size)]
+    #[arg(long, default_value_t = Size::default(), value_parser = parse_size)]
     pub size: Size,
     /// Print one JSON object on stdout (what was drawn).
     #[arg(long)]
@@ -182,7 +182,7 @@ pub struct PlotRegionArgs {
     #[command(flatten)]
     pub world: WorldStateArgs,
     /// Draw the candidates of the input grid refined this many times per axis.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = omnicap_control::ControllerOptions::default().refine)]
     pub refine: u32,
     /// Title (default: the state).
     #[arg(long)]
@@ -235,31 +235,24 @@ pub struct PlotBasinArgs {
 #[derive(Debug, Clone, Args)]
 pub struct StudyArgs {
     /// Constant step times of the conventional method [s], comma separated.
-    #[arg(long = "compare-tau-s", value_delimiter = ',', default_values_t = PAPER_TAU_S.to_vec(), value_name = "T,...")]
+    #[arg(long = "compare-tau-s", value_delimiter = ',', default_values_t = CompareOptions::default().tau_s, value_name = "T,...")]
     pub tau_s: Vec<f64>,
     /// Start states: `basin` (grid states with a finite level) or `domain` (all).
-    #[arg(long, default_value = "basin", value_parser = parse_population)]
+    #[arg(long, default_value_t = CompareOptions::default().population)]
     pub population: Population,
     /// omnicap's reference landing at every step: `icp` or `swing`.
-    #[arg(long, default_value = "icp", value_parser = parse_reference)]
+    #[arg(long, default_value_t = CompareOptions::default().reference)]
     pub reference: Reference,
     /// omnicap's candidate refinement.
-    #[arg(long = "compare-refine", default_value_t = 1)]
+    #[arg(long = "compare-refine", default_value_t = CompareOptions::default().refine)]
     pub refine: u32,
     /// Worker threads (default: all cores; results do not depend on it).
     #[arg(long)]
     pub threads: Option<usize>,
 }
 
-fn parse_population(s: &str) -> Result<Population, String> {
-    s.parse()
-}
-fn parse_reference(s: &str) -> Result<Reference, String> {
-    s.parse()
-}
-
 impl StudyArgs {
-    pub(super) fn options(&self) -> CompareOptions {
+    pub(crate) fn options(&self) -> CompareOptions {
         CompareOptions {
             tau_s: self.tau_s.clone(),
             population: self.population,
@@ -290,7 +283,7 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Image size WIDTHxHEIGHT [px].
-    #[arg(long, default_value = "960x720", value_parser = parse_size)]
+    #[arg(long, default_value_t = Size::default(), value_parser = parse_size)]
     pub size: Size,
     #[command(flatten)]
     pub study: StudyArgs,

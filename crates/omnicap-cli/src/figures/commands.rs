@@ -116,13 +116,14 @@ fn region_figure(
     refine: u32,
     title: String,
 ) -> Result<RegionFigure> {
+    // the controller's one range check, for every --refine (1 included)
+    omnicap_control::ControllerOptions {
+        refine,
+        ..Default::default()
+    }
+    .validate()?;
     let mut fig = RegionFigure::from_table(problem, levels, x, title)?;
     if refine > 1 {
-        omnicap_control::ControllerOptions {
-            refine,
-            ..Default::default()
-        }
-        .validate()?;
         let cands = omnicap_core::candidates(problem, refine);
         fig.inputs = problem.capture_regions(levels, x, &cands);
     }
