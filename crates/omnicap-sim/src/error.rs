@@ -3,9 +3,10 @@
 /// Everything that can go wrong in a simulation, a scenario file or a figure.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum SimError {
-    /// A scenario or option field is out of range.
+    /// A simulation option (`SimOptions`, `SweepOptions`, `CheckOptions`,
+    /// a stepper's parameter) or scenario field is out of range.
     #[error("invalid `{field}`: {reason}")]
-    Invalid {
+    InvalidOption {
         /// The field, e.g. `impulse[0].mass_kg`.
         field: String,
         /// What is wrong with it.
@@ -24,7 +25,7 @@ pub enum SimError {
 
 impl SimError {
     pub(crate) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
-        SimError::Invalid {
+        SimError::InvalidOption {
             field: field.into(),
             reason: reason.into(),
         }

@@ -35,7 +35,7 @@ fn tiny_control_periods_and_long_runs_are_refused_clearly() {
         ),
     ] {
         match opts.validate() {
-            Err(SimError::Invalid { field: f, reason }) => {
+            Err(SimError::InvalidOption { field: f, reason }) => {
                 assert_eq!(f, field, "{reason}");
             }
             other => panic!("{opts:?}: {other:?}"),

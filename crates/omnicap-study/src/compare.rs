@@ -41,14 +41,6 @@ pub enum StudyError {
     /// No grid state meets a case's criteria.
     #[error("not found: {0}")]
     NotFound(String),
-    /// An option is out of range.
-    #[error("invalid study option `{field}`: {reason}")]
-    Option {
-        /// The option.
-        field: &'static str,
-        /// What is wrong.
-        reason: String,
-    },
 }
 
 /// Which grid states are tried.
