@@ -7,6 +7,8 @@
 //! `B = (x0 - p - v0 / omega0) / 2`, so the ICP `x + x' / omega0 = p + 2 A e^{omega0 t}`
 //! follows eq. 4 exactly. [`Lipm::advance`] evaluates this per axis.
 
+use omnicap_core::Model;
+
 /// CoM position and velocity in world xy.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct Lipm {
@@ -17,13 +19,11 @@ pub struct Lipm {
 }
 
 impl Lipm {
-    /// The ICP `com + vel / omega0` (eq. 2), m.
+    /// The ICP `com + vel / omega0` (eq. 2) in world xy, m, formed by the
+    /// model's one ICP function [`Model::icp_xy`].
     #[inline]
-    pub fn icp(&self, omega0: f64) -> [f64; 2] {
-        [
-            self.com[0] + self.vel[0] / omega0,
-            self.com[1] + self.vel[1] / omega0,
-        ]
+    pub fn icp(&self, model: &Model) -> [f64; 2] {
+        model.icp_xy(self.com, self.vel)
     }
 
     /// The state after `dt` seconds with the CoP fixed at `cop`, in closed form.

@@ -534,7 +534,7 @@ impl<'a> Run<'a> {
                 capture_time_s: None,
                 end_time_s: 0.0,
                 final_state: lipm,
-                final_icp: lipm.icp(model.omega0()),
+                final_icp: lipm.icp(model),
                 final_support: (init.support_side, init.support_world),
                 trace: Vec::new(),
                 trace_every: trace_every(opts),
@@ -579,7 +579,7 @@ impl<'a> Run<'a> {
         if !keep || self.res.trace.len() >= MAX_TRACE_SAMPLES {
             return;
         }
-        let icp = self.lipm.icp(self.omega0);
+        let icp = self.lipm.icp(self.model);
         let (left, right) = match self.support_side {
             Side::Right => (self.swing, self.support),
             Side::Left => (self.support, self.swing),
@@ -747,7 +747,7 @@ impl<'a> Run<'a> {
                 self.lipm.vel[1] += imp.delta_velocity_mps[1];
                 next_imp += 1;
             }
-            let icp = self.lipm.icp(self.omega0);
+            let icp = self.lipm.icp(self.model);
             if dist(icp, self.support) > self.opts.fall_icp_m {
                 self.res.failure = Some(Failure::Fell);
                 break;
@@ -811,7 +811,7 @@ impl<'a> Run<'a> {
             }
             self.record(t);
         }
-        let icp = self.lipm.icp(self.omega0);
+        let icp = self.lipm.icp(self.model);
         self.res.end_time_s = t;
         self.res.final_state = self.lipm;
         self.res.final_icp = icp;

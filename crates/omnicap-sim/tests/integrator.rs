@@ -6,6 +6,16 @@ use omnicap_sim::dynamics::{Lipm, cop_in_disk, icp_after};
 
 const OMEGA0: f64 = 5.718_391_382_198_319; // sqrt(9.81 / 0.3)
 
+/// The paper's robot: omega0 = sqrt(9.81 / 0.3) = [`OMEGA0`].
+fn model() -> omnicap_core::Model {
+    let m = omnicap_core::Problem::new(&omnicap_core::Config::nao_paper())
+        .unwrap()
+        .model()
+        .clone();
+    assert!((m.omega0() - OMEGA0).abs() <= 1e-15 * OMEGA0);
+    m
+}
+
 fn close2(a: [f64; 2], b: [f64; 2], tol: f64) {
     assert!(
         (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol,
@@ -21,14 +31,14 @@ fn icp_follows_eq4_with_a_fixed_cop() {
     };
     let cop = [0.005, -0.01];
     for t in [0.0, 0.001, 0.1, 0.37, 1.0] {
-        let icp = s.advance(cop, OMEGA0, t).icp(OMEGA0);
+        let icp = s.advance(cop, OMEGA0, t).icp(&model());
         let expect = [
-            cop[0] + (s.icp(OMEGA0)[0] - cop[0]) * (OMEGA0 * t).exp(),
-            cop[1] + (s.icp(OMEGA0)[1] - cop[1]) * (OMEGA0 * t).exp(),
+            cop[0] + (s.icp(&model())[0] - cop[0]) * (OMEGA0 * t).exp(),
+            cop[1] + (s.icp(&model())[1] - cop[1]) * (OMEGA0 * t).exp(),
         ];
         close2(icp, expect, 1e-14 * (OMEGA0 * t).exp().max(1.0));
         close2(
-            icp_after(s.icp(OMEGA0), cop, OMEGA0, t),
+            icp_after(s.icp(&model()), cop, OMEGA0, t),
             expect,
             1e-15 * (OMEGA0 * t).exp().max(1.0),
         );
@@ -85,10 +95,10 @@ fn many_small_periods_equal_one_big_one() {
     let w = 0.04;
     let mut c = s;
     for _ in 0..300 {
-        let cop = cop_in_disk(c.icp(OMEGA0), [0.0, 0.0], w);
+        let cop = cop_in_disk(c.icp(&model()), [0.0, 0.0], w);
         c = c.advance(cop, OMEGA0, 1e-3);
     }
-    let cop0 = cop_in_disk(s.icp(OMEGA0), [0.0, 0.0], w);
+    let cop0 = cop_in_disk(s.icp(&model()), [0.0, 0.0], w);
     let d = s.advance(cop0, OMEGA0, 0.3);
     close2(c.com, d.com, 1e-12);
     close2(c.vel, d.vel, 1e-12);
@@ -102,9 +112,9 @@ fn com_and_icp_are_consistent() {
         com: [0.01, 0.0],
         vel: [0.05, 0.02],
     };
-    let icp = s.icp(OMEGA0);
+    let icp = s.icp(&model());
     let r = s.advance(icp, OMEGA0, 2.0);
-    close2(r.icp(OMEGA0), icp, 1e-12);
+    close2(r.icp(&model()), icp, 1e-12);
     close2(r.com, icp, 1e-6);
     // energy-free check: the orbital energy E = v^2 - omega0^2 (x - p)^2
     // is conserved with a fixed CoP
