@@ -55,6 +55,8 @@ fn edit_validated(
 ) -> PyResult<()> {
     let mut candidate = config.clone();
     edit(&mut candidate)?;
+    // Problem::new is core's one validation entry point (the grid axes it
+    // builds are cheap)
     omnicap_core::Problem::new(&candidate).map_err(core_error)?;
     *config = candidate;
     Ok(())

@@ -31,7 +31,7 @@
 //!   threads on one controller at once.
 //!
 //! The conversions between the Rust library's types and the C structs are
-//! the few small functions `situation_from_c`, `options_from_c`,
+//! the few small (private) functions `situation_from_c`, `options_from_c`,
 //! `decision_to_c` and `status_of_io_error` / `status_of_control_error`,
 //! so a change of the Rust types is adapted in one place.
 

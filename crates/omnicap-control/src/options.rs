@@ -25,6 +25,14 @@ impl Lookup {
     }
 }
 
+/// The name as on the command line, [`Lookup::as_str`] (what
+/// [`Lookup::from_str`] reads back).
+impl std::fmt::Display for Lookup {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl FromStr for Lookup {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -86,15 +94,13 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::Controller;
-    use omnicap_core::{Config, Problem, SolveOptions, solve};
+    use omnicap_core::{Config, Problem, Solve};
 
     fn solved(m: u32) -> (Problem, Vec<u8>) {
         let mut c = Config::nao_paper();
         c.analysis.grid = m;
         let p = Problem::new(&c).unwrap();
-        let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
-            .unwrap()
-            .levels;
+        let levels = Solve::new(&p).run().unwrap().levels;
         (p, levels)
     }
 

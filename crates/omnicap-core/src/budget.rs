@@ -1,5 +1,5 @@
 //! What a solve will cost, estimated before solving: peak memory from the
-//! sizes of the allocations [`crate::solve`] makes, and the time from a
+//! sizes of the allocations [`crate::Solve::run`] makes, and the time from a
 //! timed solve of the same configuration on a small grid.
 //!
 //! # Memory
@@ -70,16 +70,17 @@ pub struct SolveEstimate {
     pub cache_fits: bool,
     /// Estimated peak of the solver's heap, bytes.
     pub peak_bytes: u64,
-    /// Worker threads assumed.
+    /// Worker threads assumed: those of the pool [`estimate`] ran on.
     pub threads: usize,
     /// Estimated wall time, s (order of magnitude).
     pub seconds: f64,
 }
 
-/// Estimates memory and time of [`crate::solve`] for `problem` with
+/// Estimates memory and time of [`crate::Solve::run`] for `problem` with
 /// `options` (see the module docs for the formulas). Costs about
 /// `64 (M+1)^2` step-map evaluations and one solve at
-/// [`CALIBRATION_GRID`] (tens of milliseconds).
+/// [`CALIBRATION_GRID`] (tens of milliseconds). The calibration solve runs
+/// on the caller's rayon pool, and the estimate assumes that pool's threads.
 pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let grid = problem.grid();
     let s = grid.state_count();
@@ -113,10 +114,7 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let cache_fits = (codes as f64) * 4.0 <= budget;
     let cache_bytes = (code_bytes.min(budget * CODE_SLACK) + 4.0 * s as f64) as u64;
     let peak_bytes = growth_bytes + table_bytes + cache_bytes + 64 * inputs as u64;
-    let threads = options
-        .threads
-        .unwrap_or_else(rayon::current_num_threads)
-        .max(1);
+    let threads = rayon::current_num_threads().max(1);
     let pairs_here = s as f64 * inputs as f64;
     let seconds = calibration_seconds(problem, options)
         .map_or(f64::NAN, |(t, pairs_small)| t * pairs_here / pairs_small)
@@ -143,7 +141,7 @@ fn calibration_seconds(problem: &Problem, options: &SolveOptions) -> Option<(f64
     config.analysis.grid = config.analysis.grid.min(CALIBRATION_GRID);
     let small = Problem::new(&config).ok()?;
     let started = Instant::now();
-    crate::solve(&small, options, &|_| {}, None).ok()?;
+    crate::Solve::new(&small).options(options).run().ok()?;
     let t = started.elapsed().as_secs_f64();
     let g = small.grid();
     Some((t, g.state_count() as f64 * g.input_count() as f64))
@@ -175,11 +173,27 @@ mod tests {
             &p,
             &SolveOptions {
                 cache_budget_bytes: 1 << 10,
-                ..SolveOptions::default()
             },
         );
         assert!(!tight.cache_fits);
         assert!(tight.cache_bytes < big.cache_bytes);
         assert!(tight.peak_bytes >= tight.growth_bytes + tight.table_bytes);
+    }
+
+    /// The estimate assumes the threads of the pool it runs on (the
+    /// caller's), not a count of its own.
+    #[test]
+    fn estimate_assumes_the_callers_pool() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 4;
+        let p = Problem::new(&c).unwrap();
+        for n in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap();
+            let e = pool.install(|| estimate(&p, &SolveOptions::default()));
+            assert_eq!(e.threads, n);
+        }
     }
 }
