@@ -55,7 +55,7 @@ fn edit_validated(
 ) -> PyResult<()> {
     let mut candidate = config.clone();
     edit(&mut candidate)?;
-    candidate.validate().map_err(core_error)?;
+    omnicap_core::Problem::new(&candidate).map_err(core_error)?;
     *config = candidate;
     Ok(())
 }

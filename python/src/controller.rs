@@ -33,7 +33,7 @@ impl Controller {
     fn new(py: Python<'_>, db: &Database, lookup: &str, refine: i64) -> PyResult<Self> {
         let options = convert::controller_options(lookup, refine)?;
         let problem = db.problem.clone();
-        let levels = db.inner.basin.levels.clone();
+        let levels = db.inner.levels().to_vec();
         let ctl = py
             .detach(move || omnicap_control::Controller::new(problem, levels, options))
             .map_err(control_error)?;

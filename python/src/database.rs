@@ -59,7 +59,7 @@ impl Database {
     /// The configuration the table was computed for (a copy).
     #[getter]
     fn config(&self) -> Config {
-        Config::new(self.inner.config.clone())
+        Config::new(self.inner.config().clone())
     }
 
     /// Grid resolution M (intervals per axis).
@@ -75,7 +75,7 @@ impl Database {
     fn levels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray4<u8>>> {
         let side = self.problem.grid().side();
         let table =
-            Array4::from_shape_vec((side, side, side, side), self.inner.basin.levels.clone())
+            Array4::from_shape_vec((side, side, side, side), self.inner.levels().to_vec())
                 .map_err(|e| PyValueError::new_err(format!("level table: {e}")))?;
         Ok(PyArray4::from_owned_array(py, table))
     }
@@ -96,21 +96,21 @@ impl Database {
     /// at most N steps, up to the level where the recursion converged.
     #[getter]
     fn basin_sizes(&self) -> Vec<u64> {
-        self.inner.basin.basin_sizes()
+        self.inner.basin().basin_sizes()
     }
 
     /// |P_N \ P_{N-1}| for N = 1, 2, ...: the grid states of level exactly N.
     #[getter]
     fn new_states_per_level(&self) -> Vec<u64> {
-        self.inner.basin.new_states_per_level.clone()
+        self.inner.basin().new_states_per_level().to_vec()
     }
 
     fn __repr__(&self) -> String {
         format!(
             "Database(name={:?}, grid={}, capturable={} of {} states)",
-            self.inner.config.name.as_deref().unwrap_or(""),
+            self.inner.config().name.as_deref().unwrap_or(""),
             self.problem.grid().m(),
-            self.inner.basin.capturable(),
+            self.inner.basin().capturable(),
             self.problem.grid().state_count()
         )
     }

@@ -139,7 +139,7 @@ pub(crate) fn simulate<'py>(
             _ => Box::new(OmnicapStepper::new(
                 Controller::new(
                     problem.clone(),
-                    db.basin.levels.clone(),
+                    db.levels().to_vec(),
                     ControllerOptions {
                         lookup: lookup.unwrap_or_default(),
                         ..options

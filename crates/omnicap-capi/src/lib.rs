@@ -585,7 +585,7 @@ pub unsafe extern "C" fn omnicap_controller_new(
                 return status_of_io_error(&e);
             }
         };
-        match Controller::new(problem, db.basin.levels.clone(), options) {
+        match Controller::new(problem, db.levels().to_vec(), options) {
             Ok(ctl) => {
                 let ctl = Box::into_raw(Box::new(omnicap_controller { ctl }));
                 // SAFETY: as above.

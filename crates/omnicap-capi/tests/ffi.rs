@@ -87,7 +87,7 @@ fn fig6_needs_two_steps_as_in_rust() {
     let _ = std::fs::remove_file(&path);
     let rust = Controller::new(
         db.problem().unwrap(),
-        db.basin.levels.clone(),
+        db.levels().to_vec(),
         ControllerOptions::default(),
     )
     .unwrap();
@@ -114,7 +114,7 @@ fn random_situations_equal_the_rust_controller() {
     ] {
         let rust = Controller::new(
             db.problem().unwrap(),
-            db.basin.levels.clone(),
+            db.levels().to_vec(),
             ControllerOptions { lookup, refine },
         )
         .unwrap();

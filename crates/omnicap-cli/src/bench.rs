@@ -248,7 +248,7 @@ fn bench_query(
     for lookup in [Lookup::Exact, Lookup::NearestGrid] {
         let ctl = Controller::new(
             problem.clone(),
-            db.basin.levels.clone(),
+            db.levels().to_vec(),
             ControllerOptions { lookup, refine },
         )?;
         // warm-up

@@ -327,7 +327,7 @@ fn compute(
     let db = Database::new(config.clone(), basin)?;
     db.save(&out)?;
     let file_bytes = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
-    let b = &db.basin;
+    let b = db.basin();
     let on_face = b.capturable_on_outer_face(problem.grid());
     let warnings = basin_warnings(&problem, b);
     if json {
@@ -338,7 +338,7 @@ fn compute(
             "zero_step": config.analysis.zero_step.as_str(),
             "states": problem.grid().state_count(),
             "inputs": problem.grid().input_count(),
-            "new_states_per_level": b.new_states_per_level,
+            "new_states_per_level": b.new_states_per_level(),
             "basin_sizes": b.basin_sizes(),
             "capturable": b.capturable(),
             "converged_at": b.converged_at(),
@@ -373,11 +373,11 @@ fn check_replace(out: &std::path::Path, config: &omnicap_core::Config) -> Result
         return Ok(());
     }
     match Database::load(out) {
-        Ok(db) if &db.config == config => Ok(()),
+        Ok(db) if db.config() == config => Ok(()),
         Ok(db) => anyhow::bail!(
             "{} holds a database for a different configuration ({}); pass --force to replace it, or --out to write elsewhere",
             out.display(),
-            config_diff(&db.config, config)
+            config_diff(db.config(), config)
         ),
         Err(e) => anyhow::bail!(
             "{} exists and is not a readable omnicap database ({e}); pass --force to replace it",
@@ -427,13 +427,13 @@ fn config_diff(old: &omnicap_core::Config, new: &omnicap_core::Config) -> String
 }
 
 fn print_levels(b: &omnicap_core::Basin) -> Result<()> {
-    if b.new_states_per_level.is_empty() {
+    if b.new_states_per_level().is_empty() {
         outln!("  no capturable states (every level is empty)");
         return Ok(());
     }
     outln!("  N   new states   |P_N|");
     for (i, (n, size)) in b
-        .new_states_per_level
+        .new_states_per_level()
         .iter()
         .zip(b.basin_sizes())
         .enumerate()
@@ -468,20 +468,20 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
         .map(|(a, name)| json!({"axis": name, "min": a.min(), "max": a.max(), "points": grid.side()}))
         .collect();
     let file_bytes = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
-    let warnings = basin_warnings(&problem, &db.basin);
+    let warnings = basin_warnings(&problem, db.basin());
     if json {
         print_json(&json!({
             "file": file,
             "file_bytes": file_bytes,
             "format_version": omnicap_io::FORMAT_VERSION,
-            "config": db.config,
+            "config": db.config(),
             "grid": {"m": grid.m(), "axes": axes},
             "states": grid.state_count(),
             "inputs": grid.input_count(),
-            "new_states_per_level": db.basin.new_states_per_level,
-            "basin_sizes": db.basin.basin_sizes(),
-            "capturable": db.basin.capturable(),
-            "converged_at": db.basin.converged_at(),
+            "new_states_per_level": db.basin().new_states_per_level(),
+            "basin_sizes": db.basin().basin_sizes(),
+            "capturable": db.basin().capturable(),
+            "converged_at": db.basin().converged_at(),
             "verified_states": verified,
             "warnings": warnings,
         }))
@@ -513,10 +513,10 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
                 None => outln!("  {name:<13} [{}, {}] m", a.min(), a.max()),
             }
         }
-        print_levels(&db.basin)?;
+        print_levels(db.basin())?;
         outln!(
             "\nconfiguration:\n{}",
-            omnicap_io::render_config(&db.config)
+            omnicap_io::render_config(db.config())
         );
         Ok(())
     }
@@ -533,14 +533,14 @@ fn export(
         "nothing to export: give --npy OUT.npy and/or --npz OUT.npz"
     );
     let db = load_database(file)?;
-    let side = db.config.analysis.grid as usize + 1;
+    let side = db.config().analysis.grid as usize + 1;
     let shape = [side; 4];
     if let Some(npy) = npy {
-        omnicap_io::npy::write_u8(npy, &shape, &db.basin.levels)?;
+        omnicap_io::npy::write_u8(npy, &shape, db.levels())?;
     }
     if let Some(npz) = npz {
         let problem = db.problem()?;
-        omnicap_io::npy::write_npz(npz, problem.grid(), &db.basin.levels)?;
+        omnicap_io::npy::write_npz(npz, problem.grid(), db.levels())?;
     }
     if json {
         print_json(&json!({

@@ -159,7 +159,7 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     let db = args.db.database(args.json)?;
     let ctl = Controller::new(
         db.problem()?,
-        db.basin.levels.clone(),
+        db.levels().to_vec(),
         ControllerOptions {
             lookup: args.lookup,
             refine: args.refine,

@@ -113,7 +113,7 @@ pub struct CheckArgs {
 }
 
 fn omnicap(db: &Database, lookup: Lookup, refine: u32) -> Result<OmnicapStepper> {
-    if db.config.analysis.zero_step == omnicap_core::ZeroStep::Capsule {
+    if db.config().analysis.zero_step == omnicap_core::ZeroStep::Capsule {
         // The simulator has no double-support phase: it counts a capture
         // only with the ICP inside one foot (the disk P0).
         tracing::warn!(
@@ -122,7 +122,7 @@ fn omnicap(db: &Database, lookup: Lookup, refine: u32) -> Result<OmnicapStepper>
     }
     Ok(OmnicapStepper::new(Controller::new(
         db.problem()?,
-        db.basin.levels.clone(),
+        db.levels().to_vec(),
         ControllerOptions { lookup, refine },
     )?))
 }
@@ -437,7 +437,7 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
     if args.json {
         let mut v = serde_json::to_value(&rep)?;
         if let Some(o) = v.as_object_mut() {
-            o.insert("grid".into(), json!(db.config.analysis.grid));
+            o.insert("grid".into(), json!(db.config().analysis.grid));
         }
         return crate::print_json(&v);
     }

@@ -208,7 +208,7 @@ pub fn cached_database(config: &Config, quiet: bool) -> Result<Database> {
     if let Some(p) = path.as_ref().filter(|p| p.exists()) {
         {
             match Database::load(p) {
-                Ok(db) if &db.config == config => return Ok(db),
+                Ok(db) if db.config() == config => return Ok(db),
                 Ok(_) => {
                     tracing::warn!(path = %p.display(), "cached database is for another configuration; recomputing")
                 }

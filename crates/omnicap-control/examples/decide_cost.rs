@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None)?;
     let ctl = Controller::new(
         problem,
-        basin.levels,
+        basin.into_levels(),
         ControllerOptions { lookup, refine: 1 },
     )?;
     let mut rng = 42u64;

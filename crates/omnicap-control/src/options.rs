@@ -94,7 +94,7 @@ mod tests {
         let p = Problem::new(&c).unwrap();
         let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
             .unwrap()
-            .levels;
+            .into_levels();
         (p, levels)
     }
 

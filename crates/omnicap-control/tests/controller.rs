@@ -272,7 +272,7 @@ fn pruned_decisions_equal_brute_force() {
         let p = Problem::new(&c).unwrap();
         let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
             .unwrap()
-            .levels;
+            .into_levels();
         // refine 3: 961 candidates in two blocks, so the multi-block P0
         // pre-pass runs, for the capsule too (whose P0 reach r_u + w makes its
         // `r2 < p0_outer_r2 && in_zero_step` test matter)

@@ -56,7 +56,7 @@ fn m20_capsule_level_table_is_pinned() {
     let p = Problem::new(&c).unwrap();
     let levels = solve(&p, &SolveOptions::default(), &|_| {}, None)
         .unwrap()
-        .levels;
+        .into_levels();
     assert_eq!(fnv(levels.iter().copied()), CAPSULE_TABLE);
 }
 

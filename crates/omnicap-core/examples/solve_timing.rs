@@ -33,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         config.analysis.grid,
         problem.grid().state_count(),
         basin.capturable(),
-        basin.new_states_per_level,
+        basin.new_states_per_level(),
         start.elapsed().as_secs_f64()
     );
     Ok(())

@@ -27,6 +27,34 @@ pub enum CoreError {
         /// Entries supplied.
         got: usize,
     },
+    /// A level table entry is neither a level in `1..=MAX_LEVEL` nor
+    /// `UNCAPTURABLE`.
+    #[error(
+        "level table entry {index} holds the invalid level {level} (levels are 1..={}, {} = not capturable)",
+        crate::problem::MAX_LEVEL,
+        crate::problem::UNCAPTURABLE
+    )]
+    InvalidLevel {
+        /// Index of the entry in state order.
+        index: usize,
+        /// The value found.
+        level: u8,
+    },
+    /// Stored per-level counts disagree with the level table.
+    #[error(
+        "per-level counts disagree with the level table at level {level}: stored {}, the table gives {}",
+        count_text(*.stored),
+        count_text(*.counted)
+    )]
+    LevelCounts {
+        /// First level N (1-based) where they differ.
+        level: usize,
+        /// |P_N \ P_{N-1}| as stored (`None`: the stored list ends before N).
+        stored: Option<u64>,
+        /// Entries of the table equal to N (`None`: N is beyond the highest
+        /// level in the table).
+        counted: Option<u64>,
+    },
     /// The basin recursion needs more levels than the u8 table can hold.
     #[error("the basin recursion did not converge within {0} levels")]
     LevelOverflow(u8),
@@ -36,6 +64,14 @@ pub enum CoreError {
     /// A thread pool could not be built.
     #[error("thread pool: {0}")]
     ThreadPool(String),
+}
+
+/// A per-level count for a message; `None` where the list has ended.
+fn count_text(count: Option<u64>) -> String {
+    match count {
+        Some(n) => n.to_string(),
+        None => "no count (the list ends before this level)".to_string(),
+    }
 }
 
 impl CoreError {

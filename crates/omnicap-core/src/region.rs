@@ -64,9 +64,9 @@ mod tests {
             State::new(0.05, 0.3, 0.1, 1.9),
             p.grid().state(1234),
         ] {
-            let regions = p.capture_regions(&basin.levels, &x, &cands);
+            let regions = p.capture_regions(basin.levels(), &x, &cands);
             for (u, l) in regions {
-                assert_eq!(l, p.input_level(&basin.levels, &x, u));
+                assert_eq!(l, p.input_level(basin.levels(), &x, u));
             }
         }
     }

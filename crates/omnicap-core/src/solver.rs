@@ -80,31 +80,100 @@ pub enum SolveEvent {
     },
 }
 
-/// The result of the basin recursion.
+/// The result of the basin recursion: the level table N(x) and the number
+/// of states each level added.
+///
+/// # Invariants
+/// The fields are private so that every `Basin` satisfies, by construction:
+/// - the table has one entry per grid state, (M+1)^4 in
+///   [`crate::Grid::state_index`] order;
+/// - every entry is a level N in `1..=`[`MAX_LEVEL`] or [`UNCAPTURABLE`];
+/// - `new_states_per_level()[N - 1]` = |P_N \ P_{N-1}| = the number of entries
+///   equal to N, for N = 1 up to the highest level in the table (so the
+///   list ends with a nonzero count, and is empty when nothing is capturable).
+///
+/// [`solve`] returns one; [`Basin::from_levels`] and [`Basin::with_counts`]
+/// build one from a stored table and check the invariants.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Basin {
-    /// N(x) for every grid state in [`crate::Grid::state_index`] order;
-    /// [`UNCAPTURABLE`] outside P_inf.
-    pub levels: Vec<u8>,
-    /// |P_N \ P_{N-1}| for N = 1, 2, ..., up to the last level that added states.
-    pub new_states_per_level: Vec<u64>,
+    levels: Vec<u8>,
+    new_states_per_level: Vec<u64>,
 }
 
 impl Basin {
-    /// Rebuilds the per-level counts from a level table.
-    pub fn from_levels(levels: Vec<u8>) -> Self {
-        let mut counts = vec![0u64; 256];
-        for &l in &levels {
-            if l != UNCAPTURABLE {
-                counts[l as usize] += 1;
-            }
+    /// A basin from a level table for `grid`, with the per-level counts
+    /// rebuilt from the table. Fails with [`CoreError::TableSize`] when the
+    /// table does not have (M+1)^4 entries and [`CoreError::InvalidLevel`]
+    /// at the first entry that is neither in `1..=MAX_LEVEL` nor
+    /// [`UNCAPTURABLE`].
+    pub fn from_levels(grid: &crate::Grid, levels: Vec<u8>) -> Result<Self> {
+        let expected = grid.state_count();
+        if levels.len() != expected {
+            return Err(CoreError::TableSize {
+                expected,
+                got: levels.len(),
+            });
         }
-        let last = counts.iter().rposition(|&c| c > 0).unwrap_or(0);
-        Basin {
+        if let Some((index, &level)) = levels
+            .iter()
+            .enumerate()
+            .find(|&(_, &l)| !is_valid_level(l))
+        {
+            return Err(CoreError::InvalidLevel { index, level });
+        }
+        let new_states_per_level = count_levels(&levels);
+        Ok(Basin {
             levels,
-            new_states_per_level: counts[1..=last].to_vec(),
-        }
+            new_states_per_level,
+        })
     }
+
+    /// A basin from a level table and its stored per-level counts (what a
+    /// database holds): the checks of [`Basin::from_levels`], then
+    /// [`CoreError::LevelCounts`] at the first level N whose stored count
+    /// differs from the number of table entries equal to N.
+    pub fn with_counts(
+        grid: &crate::Grid,
+        levels: Vec<u8>,
+        new_states_per_level: Vec<u64>,
+    ) -> Result<Self> {
+        let basin = Basin::from_levels(grid, levels)?;
+        let counted = &basin.new_states_per_level;
+        if new_states_per_level != *counted {
+            // the first N where the lists differ (one may be longer: a
+            // stored trailing zero disagrees too, the list ends at the last
+            // level that added states)
+            let longer = counted.len().max(new_states_per_level.len());
+            let n = (0..longer)
+                .find(|&n| new_states_per_level.get(n) != counted.get(n))
+                .unwrap_or(0);
+            return Err(CoreError::LevelCounts {
+                level: n + 1,
+                stored: new_states_per_level.get(n).copied(),
+                counted: counted.get(n).copied(),
+            });
+        }
+        Ok(basin)
+    }
+
+    /// N(x) for every grid state in [`crate::Grid::state_index`] order;
+    /// [`UNCAPTURABLE`] outside P_inf.
+    pub fn levels(&self) -> &[u8] {
+        &self.levels
+    }
+
+    /// |P_N \ P_{N-1}| for N = 1, 2, ..., up to the last level that added
+    /// states.
+    pub fn new_states_per_level(&self) -> &[u64] {
+        &self.new_states_per_level
+    }
+
+    /// The level table, giving up the basin (for
+    /// [`omnicap-control`'s `Controller::new`], which owns its table).
+    pub fn into_levels(self) -> Vec<u8> {
+        self.levels
+    }
+
     /// The last level that added states (0 when P_1 is empty).
     pub fn converged_at(&self) -> usize {
         self.new_states_per_level.len()
@@ -692,6 +761,8 @@ fn solve_in_pool(
             *l = UNCAPTURABLE;
         }
     }
+    debug_assert!(table.iter().all(|&l| is_valid_level(l)));
+    debug_assert_eq!(count_levels(&table), counts);
     let basin = Basin {
         levels: table,
         new_states_per_level: counts,
@@ -704,6 +775,24 @@ fn solve_in_pool(
         );
     }
     Ok(basin)
+}
+
+/// A level table entry a [`Basin`] may hold: N in `1..=MAX_LEVEL` or
+/// [`UNCAPTURABLE`].
+fn is_valid_level(level: u8) -> bool {
+    (1..=MAX_LEVEL).contains(&level) || level == UNCAPTURABLE
+}
+
+/// |P_N \ P_{N-1}| for N = 1 up to the highest level in a valid table.
+fn count_levels(levels: &[u8]) -> Vec<u64> {
+    let mut counts = vec![0u64; MAX_LEVEL as usize + 1];
+    for &l in levels {
+        if l != UNCAPTURABLE {
+            counts[l as usize] += 1;
+        }
+    }
+    let last = counts.iter().rposition(|&c| c > 0).unwrap_or(0);
+    counts[1..=last].to_vec()
 }
 
 /// True when level `level` added states (so level + 1 must be computed).
@@ -722,6 +811,95 @@ mod tests {
         c.analysis.grid = 8;
         c.analysis.zero_step = zero_step;
         Problem::new(&c).unwrap()
+    }
+
+    #[test]
+    fn basin_constructors_check_length_levels_and_counts() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 2;
+        let p = Problem::new(&c).unwrap();
+        let grid = p.grid();
+        let n = grid.state_count();
+        assert_eq!(n, 81);
+        let mut levels = vec![UNCAPTURABLE; n];
+        levels[0] = 1;
+        levels[1] = 1;
+        levels[5] = 3;
+        levels[7] = MAX_LEVEL;
+        let b = Basin::from_levels(grid, levels.clone()).unwrap();
+        let mut expected = vec![0u64; MAX_LEVEL as usize];
+        expected[0] = 2;
+        expected[2] = 1;
+        expected[MAX_LEVEL as usize - 1] = 1;
+        assert_eq!(b.new_states_per_level(), expected.as_slice());
+        assert_eq!(b.levels(), levels.as_slice());
+        assert_eq!(b.capturable(), 4);
+        assert_eq!(
+            Basin::with_counts(grid, levels.clone(), expected.clone()).unwrap(),
+            b
+        );
+        // an empty basin has no counts
+        let empty = Basin::from_levels(grid, vec![UNCAPTURABLE; n]).unwrap();
+        assert!(empty.new_states_per_level().is_empty());
+        assert_eq!(empty.converged_at(), 0);
+
+        // wrong length, one short and one long
+        for len in [n - 1, n + 1] {
+            assert_eq!(
+                Basin::from_levels(grid, vec![UNCAPTURABLE; len]),
+                Err(CoreError::TableSize {
+                    expected: n,
+                    got: len
+                })
+            );
+        }
+        // level 0 and the values between MAX_LEVEL and UNCAPTURABLE
+        for bad in [0, MAX_LEVEL + 1, UNCAPTURABLE - 1] {
+            let mut l = levels.clone();
+            l[9] = bad;
+            assert_eq!(
+                Basin::from_levels(grid, l),
+                Err(CoreError::InvalidLevel {
+                    index: 9,
+                    level: bad
+                })
+            );
+        }
+        // counts: one off, one missing, a trailing zero
+        let mut off = expected.clone();
+        off[2] = 2;
+        assert_eq!(
+            Basin::with_counts(grid, levels.clone(), off),
+            Err(CoreError::LevelCounts {
+                level: 3,
+                stored: Some(2),
+                counted: Some(1)
+            })
+        );
+        let short = expected[..MAX_LEVEL as usize - 1].to_vec();
+        assert_eq!(
+            Basin::with_counts(grid, levels.clone(), short),
+            Err(CoreError::LevelCounts {
+                level: MAX_LEVEL as usize,
+                stored: None,
+                counted: Some(1)
+            })
+        );
+        let mut trailing = vec![2u64];
+        trailing.push(0);
+        let mut two = vec![UNCAPTURABLE; n];
+        two[0] = 1;
+        two[1] = 1;
+        assert_eq!(
+            Basin::with_counts(grid, two, trailing),
+            Err(CoreError::LevelCounts {
+                level: 2,
+                stored: Some(0),
+                counted: None
+            })
+        );
+        let e = Basin::with_counts(grid, vec![UNCAPTURABLE; n], vec![0]).unwrap_err();
+        assert!(e.to_string().contains("the table gives no count"), "{e}");
     }
 
     /// A row holding the reset ICP `(r cos phi, r sin phi)` for every input,

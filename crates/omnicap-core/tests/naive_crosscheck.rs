@@ -194,7 +194,7 @@ fn check(config: &Config) {
     let problem = Problem::new(config).unwrap();
     let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
     let differing: Vec<_> = (0..naive.len())
-        .filter(|&i| naive[i] != basin.levels[i])
+        .filter(|&i| naive[i] != basin.levels()[i])
         .collect();
     assert!(
         differing.is_empty(),
@@ -202,7 +202,7 @@ fn check(config: &Config) {
         differing.len(),
         problem.grid().state_coords(differing[0]),
         naive[differing[0]],
-        basin.levels[differing[0]]
+        basin.levels()[differing[0]]
     );
     assert!(
         naive.contains(&2),

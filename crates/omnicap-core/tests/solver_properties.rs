@@ -39,7 +39,7 @@ fn table_is_the_fixed_point_of_l() {
     for zs in [ZeroStep::Disk, ZeroStep::Capsule] {
         let problem = Problem::new(&config(10, zs)).unwrap();
         let basin = solve_with(&problem, None, usize::MAX);
-        assert_fixed_point(&problem, &basin.levels);
+        assert_fixed_point(&problem, basin.levels());
     }
 }
 
@@ -79,7 +79,7 @@ fn pure_sweeps_nest_and_reproduce_the_driver() {
         }
         level += 1;
     }
-    assert_eq!(table, basin.levels);
+    assert_eq!(table, basin.levels());
     assert_eq!(level as usize, basin.converged_at() + 1);
 }
 
@@ -96,7 +96,7 @@ fn capsule_never_smaller_than_disk() {
             None,
             usize::MAX,
         );
-        for (d, c) in disk.levels.iter().zip(&capsule.levels) {
+        for (d, c) in disk.levels().iter().zip(capsule.levels()) {
             assert!(c <= d, "capsule level {c} > disk level {d}");
         }
         assert!(capsule.capturable() > disk.capturable());
@@ -117,13 +117,13 @@ fn mirror_symmetry() {
         let b_m = (m / 2 + m - b % m) % m;
         let mirrored = grid.state_index([a, b_m, c, m - d]);
         assert_eq!(
-            basin.levels[idx],
-            basin.levels[mirrored],
+            basin.levels()[idx],
+            basin.levels()[mirrored],
             "{:?} vs {:?}",
             [a, b, c, d],
             grid.state_coords(mirrored)
         );
-        off_diagonal += (mirrored != idx && basin.levels[idx] != UNCAPTURABLE) as usize;
+        off_diagonal += (mirrored != idx && basin.levels()[idx] != UNCAPTURABLE) as usize;
     }
     // the symmetry relates distinct capturable states, not only fixed points
     assert!(off_diagonal > 1000, "{off_diagonal}");
@@ -137,7 +137,7 @@ fn paper_preset_converges_past_level_four() {
     assert!(
         basin.converged_at() >= 6,
         "{:?}",
-        basin.new_states_per_level
+        basin.new_states_per_level()
     );
     assert_eq!(
         basin.basin_sizes().last().copied(),
@@ -146,7 +146,7 @@ fn paper_preset_converges_past_level_four() {
     // notes.md: no capturable state on the r_cp,max face at M = 20
     let grid = problem.grid();
     let on_face = (0..grid.state_count())
-        .filter(|&i| grid.state_coords(i)[0] == 20 && basin.levels[i] != UNCAPTURABLE)
+        .filter(|&i| grid.state_coords(i)[0] == 20 && basin.levels()[i] != UNCAPTURABLE)
         .count();
     assert_eq!(on_face, 0);
     assert_eq!(basin.capturable_on_outer_face(grid), 0);
@@ -188,8 +188,10 @@ proptest! {
         let cached = solve_with(&problem, Some(2), usize::MAX);
         let streaming = solve_with(&problem, Some(1), 0);
         prop_assert_eq!(&cached, &streaming);
-        assert_fixed_point(&problem, &cached.levels);
-        let counts = Basin::from_levels(cached.levels.clone());
-        prop_assert_eq!(counts.new_states_per_level, cached.new_states_per_level);
+        assert_fixed_point(&problem, cached.levels());
+        let counts = Basin::from_levels(problem.grid(), cached.levels().to_vec()).unwrap();
+        prop_assert_eq!(counts.new_states_per_level(), cached.new_states_per_level());
+        let rebuilt = Basin::with_counts(problem.grid(), cached.levels().to_vec(), cached.new_states_per_level().to_vec()).unwrap();
+        prop_assert_eq!(&rebuilt, &cached);
     }
 }

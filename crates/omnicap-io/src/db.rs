@@ -32,7 +32,7 @@ use std::io::Read;
 use std::path::Path;
 
 use omnicap_core::config::MAX_GRID;
-use omnicap_core::{Basin, Config, MAX_LEVEL, Problem, UNCAPTURABLE};
+use omnicap_core::{Basin, Config, CoreError, MAX_LEVEL, Problem};
 
 use crate::config::{parse_config, render_config};
 use crate::{IoError, Result};
@@ -66,26 +66,51 @@ pub const MAX_FILE_BYTES: u64 = (FILE_HEADER
     + 8 * MAX_LEVEL as usize) as u64;
 
 /// A solved analysis: the configuration and its level table.
+///
+/// The fields are private so that every `Database` holds a configuration
+/// that [`Problem::new`] accepts and a [`Basin`] (itself checked: level
+/// values, per-level counts) whose table has one entry per state of that
+/// configuration's grid. [`Database::new`] and the loaders check this.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Database {
-    /// The configuration the table was computed for.
-    pub config: Config,
-    /// The level table and per-level counts.
-    pub basin: Basin,
+    config: Config,
+    basin: Basin,
 }
 
 impl Database {
-    /// A database from a solved basin. Fails when the table does not fit
-    /// the configuration's grid.
+    /// A database from a solved basin. Fails with
+    /// [`IoError::ConfigInvalid`] when the configuration does not validate
+    /// and [`IoError::Mismatch`] when the table does not fit its grid.
     pub fn new(config: Config, basin: Basin) -> Result<Self> {
         let problem = Problem::new(&config).map_err(|source| IoError::ConfigInvalid {
             origin: "<database>".into(),
             source,
         })?;
         problem
-            .check_table(&basin.levels)
+            .check_table(basin.levels())
             .map_err(|e| IoError::Mismatch(e.to_string()))?;
         Ok(Database { config, basin })
+    }
+
+    /// The configuration the table was computed for.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// The level table and per-level counts.
+    pub fn basin(&self) -> &Basin {
+        &self.basin
+    }
+
+    /// The level table N(x) in state order (shorthand for
+    /// `self.basin().levels()`).
+    pub fn levels(&self) -> &[u8] {
+        self.basin.levels()
+    }
+
+    /// The configuration and the basin, giving up the database.
+    pub fn into_parts(self) -> (Config, Basin) {
+        (self.config, self.basin)
     }
 
     /// The validated problem of this database.
@@ -109,25 +134,25 @@ impl Database {
         )
         .map_err(|e| IoError::Mismatch(format!("re-solving failed: {e}")))?;
         let differing = fresh
-            .levels
+            .levels()
             .iter()
-            .zip(&self.basin.levels)
+            .zip(self.basin.levels())
             .filter(|(a, b)| a != b)
             .count();
         if differing > 0 {
             return Err(IoError::Mismatch(format!(
                 "{differing} of {} stored levels differ from a fresh solve of the stored configuration",
-                fresh.levels.len()
+                fresh.levels().len()
             )));
         }
-        Ok(fresh.levels.len())
+        Ok(fresh.levels().len())
     }
 
     /// Serialises to the format described in the module docs.
     pub fn to_bytes(&self) -> Vec<u8> {
         let conf = render_config(&self.config).into_bytes();
         let grid = grid_payload(&self.config);
-        let counts = &self.basin.new_states_per_level;
+        let counts = self.basin.new_states_per_level();
         let mut stat = Vec::with_capacity(4 + 8 * counts.len());
         stat.extend_from_slice(&(counts.len() as u32).to_le_bytes());
         for c in counts {
@@ -136,7 +161,7 @@ impl Database {
         let sections: [(&[u8; 4], &[u8]); 4] = [
             (b"CONF", &conf),
             (b"GRID", &grid),
-            (b"LEVL", &self.basin.levels),
+            (b"LEVL", self.basin.levels()),
             (b"STAT", &stat),
         ];
         let total: usize = FILE_HEADER
@@ -284,17 +309,6 @@ impl Database {
             origin: "<database>".into(),
             source,
         })?;
-        problem
-            .check_table(levl)
-            .map_err(|e| IoError::Mismatch(e.to_string()))?;
-        if let Some(bad) = levl
-            .iter()
-            .find(|&&l| l == 0 || (l > MAX_LEVEL && l != UNCAPTURABLE))
-        {
-            return Err(IoError::Corrupt(format!(
-                "level table holds the invalid level {bad}"
-            )));
-        }
         if stat.len() < 4 {
             return Err(IoError::Corrupt("section \"STAT\" is too short".into()));
         }
@@ -306,12 +320,13 @@ impl Database {
             )));
         }
         let counts: Vec<u64> = (0..n).map(|i| u64_at(stat, 4 + 8 * i)).collect();
-        let basin = Basin::from_levels(levl.to_vec());
-        if basin.new_states_per_level != counts {
-            return Err(IoError::Mismatch(
-                "per-level counts disagree with the level table".into(),
-            ));
-        }
+        // the basin's constructor checks the table's size, its level values
+        // and the counts against it
+        let basin =
+            Basin::with_counts(problem.grid(), levl.to_vec(), counts).map_err(|e| match e {
+                CoreError::InvalidLevel { .. } => IoError::Corrupt(e.to_string()),
+                _ => IoError::Mismatch(e.to_string()),
+            })?;
         Ok(Database { config, basin })
     }
 
@@ -550,7 +565,7 @@ mod tests {
             assert!(r.is_err(), "flip at {at} went unnoticed");
         }
         // a flip in the level table is a checksum error naming LEVL
-        let levl_at = b.len() - (4 + 8 * small().basin.new_states_per_level.len()) - 24 - 100;
+        let levl_at = b.len() - (4 + 8 * small().basin().new_states_per_level().len()) - 24 - 100;
         let mut c = b.clone();
         c[levl_at] ^= 1;
         match Database::from_bytes(&c) {
@@ -572,10 +587,73 @@ mod tests {
 
     #[test]
     fn mismatched_table_is_rejected() {
-        let mut db = small();
-        db.basin.levels.pop();
+        let db = small();
+        // a valid basin of another grid (M = 5) with the M = 6 configuration
+        let mut c5 = db.config().clone();
+        c5.analysis.grid = 5;
+        let p5 = Problem::new(&c5).unwrap();
+        let basin5 = solve(&p5, &SolveOptions::default(), &|_| {}, None).unwrap();
+        match Database::new(db.config().clone(), basin5) {
+            Err(IoError::Mismatch(m)) => assert!(m.contains("1296 entries"), "{m}"),
+            other => panic!("{other:?}"),
+        }
+        // a configuration that does not validate
+        let mut bad = db.config().clone();
+        bad.robot.foot_radius_m = -1.0;
         assert!(matches!(
-            Database::new(db.config.clone(), db.basin.clone()),
+            Database::new(bad, db.basin().clone()),
+            Err(IoError::ConfigInvalid { .. })
+        ));
+        let (config, basin) = db.clone().into_parts();
+        assert_eq!(Database::new(config, basin).unwrap(), db);
+    }
+
+    /// The file `bytes` with byte `at` of section `tag`'s payload replaced
+    /// by `value` (and that section's checksum updated), so that only the
+    /// structure checks can catch it.
+    fn patch_section(mut bytes: Vec<u8>, tag: &[u8; 4], at: usize, value: &[u8]) -> Vec<u8> {
+        let mut pos = FILE_HEADER;
+        loop {
+            let plen = u64_at(&bytes, pos + 4) as usize;
+            let start = pos + SECTION_HEADER;
+            if &bytes[pos..pos + 4] == tag {
+                bytes[start + at..start + at + value.len()].copy_from_slice(value);
+                let crc = crc32fast::hash(&bytes[start..start + plen]);
+                bytes[pos + 12..pos + 16].copy_from_slice(&crc.to_le_bytes());
+                return bytes;
+            }
+            pos = start + plen;
+        }
+    }
+
+    #[test]
+    fn loader_checks_levels_and_counts_through_the_basin() {
+        let db = small();
+        // level 0 and the gap between MAX_LEVEL and UNCAPTURABLE are corrupt
+        for bad in [0u8, MAX_LEVEL + 1] {
+            let b = patch_section(db.to_bytes(), b"LEVL", 17, &[bad]);
+            match Database::from_bytes(&b) {
+                Err(IoError::Corrupt(m)) => {
+                    assert!(
+                        m.contains(&format!("entry 17 holds the invalid level {bad}")),
+                        "{m}"
+                    )
+                }
+                other => panic!("level {bad}: {other:?}"),
+            }
+        }
+        // a well-formed table whose stored counts disagree
+        let count1 = db.basin().new_states_per_level()[0];
+        let b = patch_section(db.to_bytes(), b"STAT", 4, &(count1 + 1).to_le_bytes());
+        match Database::from_bytes(&b) {
+            Err(IoError::Mismatch(m)) => assert!(m.contains("at level 1"), "{m}"),
+            other => panic!("{other:?}"),
+        }
+        // moving a state from level 2 to 1 in the table alone disagrees too
+        let i = db.levels().iter().position(|&l| l == 2).unwrap();
+        let b = patch_section(db.to_bytes(), b"LEVL", i, &[1]);
+        assert!(matches!(
+            Database::from_bytes(&b),
             Err(IoError::Mismatch(_))
         ));
     }
@@ -584,11 +662,12 @@ mod tests {
     fn verify_detects_a_wrong_but_well_formed_table() {
         let db = small();
         assert_eq!(db.verify().unwrap(), 7usize.pow(4));
-        let mut wrong = db.clone();
-        let i = wrong.basin.levels.iter().position(|&l| l == 2).unwrap();
-        wrong.basin.levels[i] = 1;
-        let wrong =
-            Database::new(wrong.config.clone(), Basin::from_levels(wrong.basin.levels)).unwrap();
+        let mut levels = db.levels().to_vec();
+        let i = levels.iter().position(|&l| l == 2).unwrap();
+        levels[i] = 1;
+        let grid = db.problem().unwrap();
+        let basin = Basin::from_levels(grid.grid(), levels).unwrap();
+        let wrong = Database::new(db.config().clone(), basin).unwrap();
         // well formed: it round-trips through the file format
         let reread = Database::from_bytes(&wrong.to_bytes()).unwrap();
         assert!(matches!(reread.verify(), Err(IoError::Mismatch(_))));

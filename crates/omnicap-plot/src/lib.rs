@@ -22,7 +22,7 @@
 //! let problem = Problem::new(&config).unwrap();
 //! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
 //! let state = State::new(0.06, 1.2, 0.15, 1.8);
-//! let figure = RegionFigure::from_table(&problem, &basin.levels, &state, "Case 1").unwrap();
+//! let figure = RegionFigure::from_table(&problem, basin.levels(), &state, "Case 1").unwrap();
 //! let svg = figure.to_svg(Size::default()).unwrap();
 //! assert!(svg.contains("<svg"));
 //! ```

@@ -19,7 +19,7 @@ fn solved() -> &'static (Problem, Vec<u8>) {
         config.analysis.grid = 10;
         let problem = Problem::new(&config).unwrap();
         let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
-        (problem, basin.levels)
+        (problem, basin.into_levels())
     })
 }
 

@@ -23,7 +23,7 @@
 //! config.analysis.grid = 8;
 //! let problem = Problem::new(&config).unwrap();
 //! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
-//! let ctl = OmnicapStepper::new(Controller::new(problem, basin.levels, ControllerOptions::default()).unwrap());
+//! let ctl = OmnicapStepper::new(Controller::new(problem, basin.into_levels(), ControllerOptions::default()).unwrap());
 //! let s = Scenario::fig6();
 //! let r = simulate(&ctl, &s.initial, &s.impulses, &s.sim).unwrap();
 //! assert!(r.steps >= 1);

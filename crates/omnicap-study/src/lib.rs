@@ -23,7 +23,7 @@
 //! config.analysis.grid = 6;
 //! let problem = Problem::new(&config).unwrap();
 //! let basin = solve(&problem, &SolveOptions::default(), &|_| {}, None).unwrap();
-//! let c = compare(&problem, &basin.levels, &CompareOptions::default(), &|_, _| {}).unwrap();
+//! let c = compare(&problem, basin.levels(), &CompareOptions::default(), &|_, _| {}).unwrap();
 //! for m in &c.methods {
 //!     assert_eq!(m.total.made, m.total.held + m.total.failed);
 //! }

@@ -26,8 +26,8 @@ fn solved(m: u32, zero_step: ZeroStep) -> (Problem, Vec<u8>) {
     c.analysis.zero_step = zero_step;
     let p = Problem::new(&c).unwrap();
     let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
-    guard.push(((m, zero_step), p.clone(), basin.levels.clone()));
-    (p, basin.levels)
+    guard.push(((m, zero_step), p.clone(), basin.levels().to_vec()));
+    (p, basin.into_levels())
 }
 
 fn run(m: u32, zero_step: ZeroStep, options: &CompareOptions) -> (Problem, Vec<u8>, Comparison) {

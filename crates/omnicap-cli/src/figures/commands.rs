@@ -296,7 +296,7 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
         .title
         .clone()
         .unwrap_or_else(|| format!("Capture regions: {}", state_label(&x)));
-    let fig = region_figure(&problem, &db.basin.levels, &x, a.refine, title)?;
+    let fig = region_figure(&problem, db.levels(), &x, a.refine, title)?;
     Drawing::Region(fig.clone()).write(&a.out.out, a.out.size)?;
     let counts = region_counts(&fig);
     let level = counts.keys().next().copied();
@@ -430,7 +430,7 @@ fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
             swing.theta.to_degrees()
         )
     });
-    let fig = BasinFigure::from_table(&problem, &db.basin.levels, idx, title)?;
+    let fig = BasinFigure::from_table(&problem, db.levels(), idx, title)?;
     Drawing::Basin(fig.clone()).write(&a.out.out, a.out.size)?;
     let (counts, dead) = basin_counts(&fig);
     if a.out.json {
@@ -462,7 +462,7 @@ fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
 pub fn compare(a: &CompareArgs) -> Result<()> {
     let db = a.db.database(a.json)?;
     let problem = db.problem()?;
-    let (c, seconds) = run_compare(&problem, &db.basin.levels, &a.study, a.json)?;
+    let (c, seconds) = run_compare(&problem, db.levels(), &a.study, a.json)?;
     if a.json {
         let mut v = serde_json::to_value(&c)?;
         v["seconds"] = json!(seconds);
@@ -485,7 +485,7 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     let start = Instant::now();
     let db = a.db.database(a.json)?;
     let problem = db.problem()?;
-    let levels = &db.basin.levels;
+    let levels = db.levels();
     let dir = &a.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let size = a.size;
@@ -582,11 +582,11 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     let off_grid = report::off_grid_evidence(&problem, levels, &a.study)?;
 
     let report = FiguresReport {
-        config: db.config.name.clone(),
+        config: db.config().name.clone(),
         grid: problem.grid().m(),
         zero_step: problem.model().zero_step().as_str().into(),
-        capturable_states: db.basin.capturable(),
-        basin_sizes: db.basin.basin_sizes(),
+        capturable_states: db.basin().capturable(),
+        basin_sizes: db.basin().basin_sizes(),
         fig4,
         fig5,
         basin,

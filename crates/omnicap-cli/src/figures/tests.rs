@@ -245,7 +245,7 @@ fn figures_writes_figures_and_reports() {
     // computed: the prediction check and the Fig. 6 push, rerun here
     let (problem, levels) = {
         let db = omnicap_io::Database::load(&db_path).unwrap();
-        (db.problem().unwrap(), db.basin.levels)
+        (db.problem().unwrap(), db.into_parts().1.into_levels())
     };
     for (key, lookup) in [
         ("exact", Lookup::Exact),

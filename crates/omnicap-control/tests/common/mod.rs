@@ -20,8 +20,8 @@ pub fn solved(m: u32) -> (Problem, Vec<u8>) {
     c.analysis.grid = m;
     let p = Problem::new(&c).unwrap();
     let basin = solve(&p, &SolveOptions::default(), &|_| {}, None).unwrap();
-    guard.push((m, p.clone(), basin.levels.clone()));
-    (p, basin.levels)
+    guard.push((m, p.clone(), basin.levels().to_vec()));
+    (p, basin.into_levels())
 }
 
 pub fn controller(m: u32, lookup: Lookup, refine: u32) -> Controller {
