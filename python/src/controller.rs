@@ -389,12 +389,12 @@ struct BatchRow {
 impl From<&RustDecision> for BatchRow {
     fn from(d: &RustDecision) -> Self {
         BatchRow {
-            steps: d.steps.map_or(-1, i16::from),
+            steps: d.steps().map_or(-1, i16::from),
             capturable: convert::capturable(d),
-            landing: d.landing_world.unwrap_or([f64::NAN; 2]),
-            step_duration_s: d.step_duration_s.unwrap_or(f64::NAN),
+            landing: d.landing_world().unwrap_or([f64::NAN; 2]),
+            step_duration_s: d.step_duration_s().unwrap_or(f64::NAN),
             icp: d.icp_world.unwrap_or([f64::NAN; 2]),
-            input_level: d.input_level,
+            input_level: d.input_level(),
         }
     }
 }
@@ -442,7 +442,7 @@ pub struct Decision {
 
 impl Decision {
     fn region(&self) -> Option<&[u8]> {
-        if matches!(self.d.outcome, Outcome::Balanced) {
+        if self.d.outcome == Outcome::Balanced {
             return None;
         }
         Some(self.region.get_or_init(|| {
@@ -460,7 +460,7 @@ impl Decision {
     /// `"invalid-input"` (some input was not finite).
     #[getter]
     fn outcome(&self) -> String {
-        convert::outcome_name(self.d.outcome)
+        convert::outcome_name(self.d.outcome.kind())
     }
     /// True for `"step"` and `"balanced"`.
     #[getter]
@@ -470,23 +470,23 @@ impl Decision {
     /// Steps to capture N (0 when balanced); None when not capturable.
     #[getter]
     fn steps(&self) -> Option<u8> {
-        self.d.steps
+        self.d.steps()
     }
     /// Landing position of the swing foot, world xy [m]; None when
     /// balanced or invalid.
     #[getter]
     fn landing(&self) -> Option<(f64, f64)> {
-        self.d.landing_world.map(|p| (p[0], p[1]))
+        self.d.landing_world().map(|p| (p[0], p[1]))
     }
     /// The landing in the support frame, polar `(r [m], theta [rad])`.
     #[getter]
     fn landing_support_polar(&self) -> Option<(f64, f64)> {
-        self.d.landing_support.map(|u| (u.r, u.theta))
+        self.d.landing_support().map(|u| (u.r, u.theta))
     }
     /// Step duration tau of eq. 7 [s]; None when balanced or invalid.
     #[getter]
     fn step_duration_s(&self) -> Option<f64> {
-        self.d.step_duration_s
+        self.d.step_duration_s()
     }
     /// The instantaneous capture point (eq. 2), world xy [m].
     #[getter]
@@ -508,7 +508,7 @@ impl Decision {
     /// Level L(x, u) of the chosen landing (255 = not capturable).
     #[getter]
     fn input_level(&self) -> u8 {
-        self.d.input_level
+        self.d.input_level()
     }
     /// The controller's lookup mode.
     #[getter]
@@ -548,12 +548,12 @@ impl Decision {
         format!(
             "Decision(outcome={:?}, steps={}, landing={}, step_duration_s={})",
             self.outcome(),
-            opt(self.d.steps.map(|n| n.to_string())),
+            opt(self.d.steps().map(|n| n.to_string())),
             opt(self
                 .d
-                .landing_world
+                .landing_world()
                 .map(|p| format!("({}, {})", p[0], p[1]))),
-            opt(self.d.step_duration_s.map(|t| t.to_string()))
+            opt(self.d.step_duration_s().map(|t| t.to_string()))
         )
     }
 }

@@ -3,7 +3,7 @@
 //! `Situation`) and decisions (`Decision` -> Python). When the Rust types
 //! change shape, this is the file to adapt.
 
-use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, Outcome, Side, Situation};
+use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, OutcomeKind, Side, Situation};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
@@ -84,17 +84,14 @@ pub(crate) fn situation(a: &SituationArgs<'_, '_>) -> PyResult<Situation> {
 
 /// The outcome's name as `omnicap query --json` prints it
 /// (`"balanced"`, `"step"`, `"not-capturable"`, `"invalid-input"`).
-pub(crate) fn outcome_name(o: Outcome) -> String {
-    match serde_json::to_value(o) {
-        Ok(serde_json::Value::String(s)) => s,
-        _ => format!("{o:?}"),
-    }
+pub(crate) fn outcome_name(o: OutcomeKind) -> String {
+    o.name().to_string()
 }
 
 /// Whether a decision captures the robot (a step with finite N, or
 /// balanced), as `omnicap query --json` reports `capturable`.
 pub(crate) fn capturable(d: &Decision) -> bool {
-    matches!(d.outcome, Outcome::Step | Outcome::Balanced)
+    d.is_capturable()
 }
 
 /// Capture-region sizes: level N -> number of candidates of level N
@@ -116,15 +113,15 @@ pub(crate) fn decision_dict<'py>(
     region: Option<&[u8]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    out.set_item("outcome", outcome_name(d.outcome))?;
+    out.set_item("outcome", outcome_name(d.outcome.kind()))?;
     out.set_item("capturable", capturable(d))?;
-    out.set_item("steps", d.steps)?;
-    out.set_item("landing", d.landing_world.map(|p| p.to_vec()))?;
+    out.set_item("steps", d.steps())?;
+    out.set_item("landing", d.landing_world().map(|p| p.to_vec()))?;
     out.set_item(
         "landing_support_polar",
-        d.landing_support.map(|u| vec![u.r, u.theta]),
+        d.landing_support().map(|u| vec![u.r, u.theta]),
     )?;
-    out.set_item("step_duration_s", d.step_duration_s)?;
+    out.set_item("step_duration_s", d.step_duration_s())?;
     out.set_item("icp", d.icp_world.unwrap_or([f64::NAN; 2]).to_vec())?;
     let state = PyDict::new(py);
     state.set_item("r_cp_m", d.state.icp.r)?;
@@ -132,7 +129,7 @@ pub(crate) fn decision_dict<'py>(
     state.set_item("r_sw_m", d.state.swing.r)?;
     state.set_item("theta_sw_rad", d.state.swing.theta)?;
     out.set_item("state", state)?;
-    out.set_item("input_level", d.input_level)?;
+    out.set_item("input_level", d.input_level())?;
     out.set_item("lookup", ctl.options().lookup.as_str())?;
     out.set_item("refine", ctl.options().refine)?;
     out.set_item("candidates", ctl.candidates().len())?;

@@ -44,7 +44,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 use omnicap_control::{
-    ControlError, Controller, ControllerOptions, Decision, Lookup, Outcome, Side, Situation,
+    ControlError, Controller, ControllerOptions, Decision, Lookup, OutcomeKind, Side, Situation,
 };
 use omnicap_io::{Database, IoError};
 
@@ -330,31 +330,31 @@ const INVALID_DECISION: omnicap_decision = omnicap_decision {
 
 /// The controller's [`Decision`] as the C struct.
 fn decision_to_c(d: &Decision) -> omnicap_decision {
-    let outcome = match d.outcome {
-        Outcome::Balanced => omnicap_outcome::OMNICAP_OUTCOME_BALANCED,
-        Outcome::Step => omnicap_outcome::OMNICAP_OUTCOME_STEP,
-        Outcome::NotCapturable => omnicap_outcome::OMNICAP_OUTCOME_NOT_CAPTURABLE,
-        Outcome::InvalidInput => return INVALID_DECISION,
+    let outcome = match d.outcome.kind() {
+        OutcomeKind::Balanced => omnicap_outcome::OMNICAP_OUTCOME_BALANCED,
+        OutcomeKind::Step => omnicap_outcome::OMNICAP_OUTCOME_STEP,
+        OutcomeKind::NotCapturable => omnicap_outcome::OMNICAP_OUTCOME_NOT_CAPTURABLE,
+        OutcomeKind::InvalidInput => return INVALID_DECISION,
     };
-    let capturable = matches!(d.outcome, Outcome::Balanced | Outcome::Step);
+    let capturable = d.is_capturable();
     omnicap_decision {
         outcome,
         capturable,
-        steps: match d.steps {
+        steps: match d.steps() {
             Some(n) if capturable => i32::from(n),
             _ => -1,
         },
-        landing: d.landing_world.unwrap_or(NAN2),
-        step_duration_s: d.step_duration_s.unwrap_or(f64::NAN),
+        landing: d.landing_world().unwrap_or(NAN2),
+        step_duration_s: d.step_duration_s().unwrap_or(f64::NAN),
         icp: d.icp_world.unwrap_or(NAN2),
-        landing_support_polar: d.landing_support.map_or(NAN2, |u| [u.r, u.theta]),
+        landing_support_polar: d.landing_support().map_or(NAN2, |u| [u.r, u.theta]),
         state: [
             d.state.icp.r,
             d.state.icp.theta,
             d.state.swing.r,
             d.state.swing.theta,
         ],
-        input_level: u32::from(d.input_level),
+        input_level: u32::from(d.input_level()),
     }
 }
 
@@ -668,7 +668,7 @@ pub unsafe extern "C" fn omnicap_controller_decide(
         // is Sync and decide takes &self, so shared use across threads is sound.
         let ctl = unsafe { &(*ctl).ctl };
         let d = ctl.decide(&s);
-        let status = if d.outcome == Outcome::InvalidInput {
+        let status = if d.outcome.kind() == OutcomeKind::InvalidInput {
             set_static_error(
                 c"omnicap_controller_decide: the controller rejected the situation as invalid",
             );

@@ -40,30 +40,30 @@ fn same_f64(a: f64, b: Option<f64>) -> bool {
 
 /// Field for field: the C decision is the Rust decision.
 fn assert_same(c: &omnicap_decision, r: &omnicap_control::Decision) {
-    let outcome = match r.outcome {
-        omnicap_control::Outcome::Balanced => OMNICAP_OUTCOME_BALANCED,
-        omnicap_control::Outcome::Step => OMNICAP_OUTCOME_STEP,
-        omnicap_control::Outcome::NotCapturable => OMNICAP_OUTCOME_NOT_CAPTURABLE,
-        omnicap_control::Outcome::InvalidInput => OMNICAP_OUTCOME_INVALID,
+    let outcome = match r.outcome.kind() {
+        omnicap_control::OutcomeKind::Balanced => OMNICAP_OUTCOME_BALANCED,
+        omnicap_control::OutcomeKind::Step => OMNICAP_OUTCOME_STEP,
+        omnicap_control::OutcomeKind::NotCapturable => OMNICAP_OUTCOME_NOT_CAPTURABLE,
+        omnicap_control::OutcomeKind::InvalidInput => OMNICAP_OUTCOME_INVALID,
     };
     assert_eq!(c.outcome, outcome, "{c:?} vs {r:?}");
     assert_eq!(
         c.capturable,
         matches!(c.outcome, OMNICAP_OUTCOME_BALANCED | OMNICAP_OUTCOME_STEP)
     );
-    assert_eq!(c.steps, r.steps.map_or(-1, i32::from), "{c:?} vs {r:?}");
+    assert_eq!(c.steps, r.steps().map_or(-1, i32::from), "{c:?} vs {r:?}");
     for k in 0..2 {
-        assert!(same_f64(c.landing[k], r.landing_world.map(|l| l[k])));
+        assert!(same_f64(c.landing[k], r.landing_world().map(|l| l[k])));
         assert!(same_f64(c.icp[k], r.icp_world.map(|p| p[k])));
     }
-    assert!(same_f64(c.step_duration_s, r.step_duration_s));
+    assert!(same_f64(c.step_duration_s, r.step_duration_s()));
     assert!(same_f64(
         c.landing_support_polar[0],
-        r.landing_support.map(|u| u.r)
+        r.landing_support().map(|u| u.r)
     ));
     assert!(same_f64(c.state[0], Some(r.state.icp.r)));
     assert!(same_f64(c.state[3], Some(r.state.swing.theta)));
-    assert_eq!(c.input_level, u32::from(r.input_level));
+    assert_eq!(c.input_level, u32::from(r.input_level()));
 }
 
 fn assert_invalid(d: &omnicap_decision) {

@@ -223,7 +223,7 @@ fn bench_query(
     repeats: usize,
     json: bool,
 ) -> Result<()> {
-    use omnicap_control::{Controller, ControllerOptions, Lookup, Outcome};
+    use omnicap_control::{Controller, ControllerOptions, Lookup};
     use std::time::Instant;
     let db = db.database(json)?;
     let problem = db.problem()?;
@@ -254,7 +254,7 @@ fn bench_query(
         // warm-up
         let mut sink = 0u64;
         for s in situations.iter().take(1000) {
-            sink += ctl.decide(s).input_level as u64;
+            sink += ctl.decide(s).input_level() as u64;
         }
         // Each situation is decided `repeats` times in a row: the first call
         // is the raw latency; the fastest of the repeats is the call's own
@@ -270,7 +270,7 @@ fn bench_query(
                 let us = t.elapsed().as_secs_f64() * 1e6;
                 if r == 0 {
                     times.push(us);
-                    capturable += matches!(d.outcome, Outcome::Step | Outcome::Balanced) as usize;
+                    capturable += d.is_capturable() as usize;
                 }
                 best = best.min(us);
             }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, Side, Situation};
+use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, Outcome, Side, Situation};
 use omnicap_io::Database;
 use serde_json::json;
 
@@ -136,18 +136,18 @@ pub fn decision_json(ctl: &Controller, d: &Decision, region: Option<&[u8]>) -> s
         json!(per_level)
     });
     json!({
-        "outcome": d.outcome,
-        "capturable": matches!(d.outcome, omnicap_control::Outcome::Step | omnicap_control::Outcome::Balanced),
-        "steps": d.steps,
-        "landing": d.landing_world,
-        "landing_support_polar": d.landing_support.map(|u| [u.r, u.theta]),
-        "step_duration_s": d.step_duration_s,
+        "outcome": d.outcome.kind(),
+        "capturable": d.is_capturable(),
+        "steps": d.steps(),
+        "landing": d.landing_world(),
+        "landing_support_polar": d.landing_support().map(|u| [u.r, u.theta]),
+        "step_duration_s": d.step_duration_s(),
         "icp": d.icp_world,
         "state": {
             "r_cp_m": d.state.icp.r, "theta_cp_rad": d.state.icp.theta,
             "r_sw_m": d.state.swing.r, "theta_sw_rad": d.state.swing.theta,
         },
-        "input_level": d.input_level,
+        "input_level": d.input_level(),
         "lookup": ctl.options().lookup.as_str(),
         "refine": ctl.options().refine,
         "candidates": ctl.candidates().len(),
@@ -168,7 +168,7 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     let situation = args.situation.situation()?;
     let mut region = vec![0u8; ctl.candidates().len()];
     let d = ctl.decide_with_region(&situation, &mut region);
-    let balanced = d.outcome == omnicap_control::Outcome::Balanced;
+    let balanced = d.outcome == Outcome::Balanced;
     let report = decision_json(&ctl, &d, (!balanced).then_some(region.as_slice()));
     if args.json {
         return crate::print_json(&report);
@@ -184,18 +184,21 @@ pub fn run(args: &QueryArgs) -> Result<()> {
         d.state.swing.r,
         d.state.swing.theta.to_degrees()
     );
+    let nan2 = [f64::NAN; 2];
     match d.outcome {
-        omnicap_control::Outcome::Balanced => {
+        Outcome::Balanced => {
             outln!("balanced: the ICP is inside the support foot, no step needed (N = 0)")
         }
-        omnicap_control::Outcome::InvalidInput => outln!("invalid input"),
-        outcome => {
-            let land = d.landing_world.unwrap_or([f64::NAN; 2]);
-            let tau = d.step_duration_s.unwrap_or(f64::NAN);
-            if outcome == omnicap_control::Outcome::Step {
+        Outcome::InvalidInput { .. } => outln!("invalid input"),
+        Outcome::Step { landing, .. }
+        | Outcome::NotCapturable {
+            best_effort: landing,
+        } => {
+            let land = landing.world.unwrap_or(nan2);
+            let tau = landing.step_duration_s;
+            if let Outcome::Step { steps, .. } = d.outcome {
                 outln!(
-                    "capturable in N = {} steps: land the swing foot at ({:.4}, {:.4}) m, step duration {tau:.3} s",
-                    d.steps.unwrap_or(0),
+                    "capturable in N = {steps} steps: land the swing foot at ({:.4}, {:.4}) m, step duration {tau:.3} s",
                     land[0],
                     land[1]
                 );

@@ -16,7 +16,7 @@ fn lcg(state: &mut u64) -> f64 {
 fn decide_batch(ctl: &Controller, situations: &[Situation]) -> u64 {
     situations
         .iter()
-        .map(|s| ctl.decide(s).input_level as u64)
+        .map(|s| ctl.decide(s).input_level() as u64)
         .sum()
 }
 
@@ -74,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t = std::time::Instant::now();
         let d = std::hint::black_box(ctl.decide(std::hint::black_box(s)));
         by_steps
-            .entry(d.steps)
+            .entry(d.steps())
             .or_default()
             .push(t.elapsed().as_secs_f64() * 1e6);
     }
@@ -89,7 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let capturable = situations
         .iter()
-        .filter(|s| ctl.decide(s).steps.is_some())
+        .filter(|s| ctl.decide(s).steps().is_some())
         .count();
     println!(
         "{n} decisions ({}, r_cp < {r_top}), mean {us:.2} us, {:.0}% capturable, checksum {sum}",

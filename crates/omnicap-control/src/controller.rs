@@ -5,7 +5,7 @@ use omnicap_core::kernel::StateParts;
 use omnicap_core::{Candidate, CandidateSet, Polar, Problem, State, UNCAPTURABLE};
 
 use crate::ControlError;
-use crate::decision::{Decision, Outcome, invalid};
+use crate::decision::{Decision, Landing, Outcome, invalid};
 use crate::frames::{Situation, SupportPoint, SupportVector, WorldPoint, WorldVector};
 use crate::options::{ControllerOptions, Lookup};
 use crate::pruning::hopeless_radii;
@@ -110,42 +110,42 @@ impl Controller {
     fn decide_inner(&self, s: &Situation, region: Option<&mut [u8]>) -> Decision {
         let (x, icp_world, reference) = self.state_of(s);
         let mut d = self.decide_state(&x, reference, region);
-        if s.invalid_field().is_some() {
-            d = invalid(x);
+        if let Some(field) = s.invalid_field() {
+            d = invalid(x, field);
         }
         d.icp_world = Some(icp_world);
-        if let Some(u) = d.landing_support {
-            d.landing_world = Some(s.frame().point_to_world(SupportPoint(u.to_xy())).0);
-        }
+        let frame = s.frame();
+        d.set_landing_world(|u| frame.point_to_world(SupportPoint(u.to_xy())).0);
         d
     }
 
     /// The decision for a support-frame state and reference landing point
-    /// (support-frame xy). `landing_world` and `icp_world` are `None`: a
-    /// support-frame state has no world frame.
+    /// (support-frame xy). The landing's `world` and `icp_world` are `None`:
+    /// a support-frame state has no world frame. Refused input names
+    /// `"state.icp"` (not finite, or r_cp < 0), `"state.swing"` or
+    /// `"reference"`.
     pub fn decide_state(
         &self,
         x: &State,
         reference: [f64; 2],
         region: Option<&mut [u8]>,
     ) -> Decision {
-        if !x.is_finite() || !reference[0].is_finite() || !reference[1].is_finite() || x.icp.r < 0.0
-        {
-            return invalid(*x);
+        if !(x.icp.r.is_finite() && x.icp.theta.is_finite() && x.icp.r >= 0.0) {
+            return invalid(*x, "state.icp");
+        }
+        if !(x.swing.r.is_finite() && x.swing.theta.is_finite()) {
+            return invalid(*x, "state.swing");
+        }
+        if !(reference[0].is_finite() && reference[1].is_finite()) {
+            return invalid(*x, "reference");
         }
         let model = self.problem.model();
         if x.icp.r < model.foot_radius_m() {
             return Decision {
                 outcome: Outcome::Balanced,
-                steps: Some(0),
-                landing_world: None,
-                landing_support: None,
-                step_duration_s: None,
                 icp_world: None,
                 state: *x,
                 lookup_state: *x,
-                candidate: None,
-                input_level: 0,
             };
         }
         let lookup_state = match self.options.lookup {
@@ -155,32 +155,37 @@ impl Controller {
                     .problem
                     .grid()
                     .state(self.problem.grid().state_index(i)),
-                None => return invalid(*x),
+                // finite states always have a nearest grid state
+                None => return invalid(*x, "state"),
             },
         };
         let parts = StateParts::new(&lookup_state);
-        let (outcome, best) = self.choose(&parts, x, reference, region);
-        let k = best.2;
+        let (level, _, k) = self.choose(&parts, x, reference, region);
         // choose returns an index into the candidates (never empty: M >= 2)
         debug_assert!(k < self.candidates.len(), "candidate {k} out of range");
         let Some(c) = self.candidates.as_slice().get(k) else {
-            return invalid(*x);
+            return invalid(*x, "state");
+        };
+        let landing = Landing {
+            candidate: k,
+            support: c.input,
+            world: None,
+            step_duration_s: model.step_duration_xy(x.swing.to_xy(), c.input_xy),
         };
         Decision {
-            outcome,
-            steps: (outcome == Outcome::Step).then_some(best.0),
-            landing_world: None,
-            landing_support: Some(c.input),
-            step_duration_s: Some(model.step_duration_xy(x.swing.to_xy(), c.input_xy)),
+            outcome: if level == UNCAPTURABLE {
+                Outcome::NotCapturable {
+                    best_effort: landing,
+                }
+            } else {
+                Outcome::Step {
+                    steps: level,
+                    landing,
+                }
+            },
             icp_world: None,
             state: *x,
             lookup_state,
-            candidate: Some(k),
-            input_level: if outcome == Outcome::Step {
-                best.0
-            } else {
-                UNCAPTURABLE
-            },
         }
     }
 }

@@ -20,7 +20,7 @@ mod pruning;
 mod selection;
 
 pub use controller::Controller;
-pub use decision::{Decision, Outcome};
+pub use decision::{Decision, Landing, Outcome, OutcomeKind};
 pub use frames::{
     MAX_WORLD_COORD_M, Side, Situation, SupportFrame, SupportPoint, SupportVector, WorldPoint,
     WorldVector,

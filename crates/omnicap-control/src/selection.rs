@@ -6,7 +6,6 @@ use omnicap_core::kernel::{ResetSlices, StateParts};
 use omnicap_core::{State, UNCAPTURABLE};
 
 use crate::controller::Controller;
-use crate::decision::Outcome;
 use crate::options::Lookup;
 
 /// Candidates evaluated per block (stack buffers of about 18 KB).
@@ -61,8 +60,9 @@ impl Scratch {
 impl Controller {
     /// Picks the candidate: smallest level, then nearest to `reference`,
     /// then lowest index (model.md section 7.4); without a finite level, the
-    /// one that minimises r_cp' from the true state `x` (7.5). Returns the
-    /// outcome and `(level, squared distance, index)`.
+    /// one that minimises r_cp' from the true state `x` (7.5). Returns
+    /// `(level, squared distance, index)`: a finite level (a step that
+    /// captures), or [`UNCAPTURABLE`] with the best effort's index.
     ///
     /// Per block of candidates, one vectorised pass computes every reset
     /// ICP exactly ([`Problem::reset_icps`]).
@@ -85,7 +85,7 @@ impl Controller {
         x: &State,
         reference: [f64; 2],
         mut region: Option<&mut [u8]>,
-    ) -> (Outcome, (u8, f64, usize)) {
+    ) -> (u8, f64, usize) {
         let want_region = region.is_some();
         let mut sc = Scratch::new();
         let model = self.problem.model();
@@ -126,7 +126,7 @@ impl Controller {
                 start = end;
             }
             if best1.1 < n {
-                return (Outcome::Step, (1, best1.0, best1.1));
+                return (1, best1.0, best1.1);
             }
         }
         // No step reaches P0 (or every level is wanted): levels from the table.
@@ -189,7 +189,7 @@ impl Controller {
                 }
             }
             if !want_region && best1.1 < n {
-                return (Outcome::Step, (1, best1.0, best1.1));
+                return (1, best1.0, best1.1);
             }
             visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
             for &o in &sc.order[..n_live] {
@@ -222,13 +222,13 @@ impl Controller {
             start = end;
         }
         if best.0 != UNCAPTURABLE {
-            return (Outcome::Step, best);
+            return best;
         }
         let k = match self.options.lookup {
             Lookup::Exact if nearest.1 < n => nearest.1,
             _ => self.best_effort(x, &mut sc),
         };
-        (Outcome::NotCapturable, (UNCAPTURABLE, f64::INFINITY, k))
+        (UNCAPTURABLE, f64::INFINITY, k)
     }
 
     /// The candidate that minimises r_cp' of the exact step map from the

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{controller, fig6, random_situation, solved};
-use omnicap_control::{Lookup, MAX_WORLD_COORD_M, Outcome, Side, Situation};
+use omnicap_control::{Lookup, MAX_WORLD_COORD_M, Outcome, OutcomeKind, Side, Situation};
 use omnicap_core::UNCAPTURABLE;
 use rand::SeedableRng;
 
@@ -25,12 +25,12 @@ fn chosen_step_is_smallest_level_then_nearest() {
             let d = ctl.decide_with_region(&s, &mut region);
             let d_plain = ctl.decide(&s);
             assert_eq!(d, d_plain, "the region must not change the decision");
-            match d.outcome {
-                Outcome::Step => {
-                    let n = d.steps.unwrap();
+            match d.outcome.kind() {
+                OutcomeKind::Step => {
+                    let n = d.steps().unwrap();
                     steps_seen[n.min(7) as usize] += 1;
                     assert_eq!(region.iter().copied().min(), Some(n));
-                    let k = d.candidate.unwrap();
+                    let k = d.candidate().unwrap();
                     assert_eq!(region[k], n);
                     let (_, _, reference) = ctl.state_of(&s);
                     let dist = |k: usize| {
@@ -42,18 +42,18 @@ fn chosen_step_is_smallest_level_then_nearest() {
                             assert!(dist(j) >= dist(k), "candidate {j} is nearer");
                         }
                     }
-                    assert!(d.step_duration_s.unwrap() >= 0.1);
-                    let w = d.landing_world.unwrap();
+                    assert!(d.step_duration_s().unwrap() >= 0.1);
+                    let w = d.landing_world().unwrap();
                     let u = ctl.candidates()[k].input_xy;
                     assert!((w[0] - s.support_world[0] - u[0]).abs() < 1e-12);
                     assert!((w[1] - s.support_world[1] - u[1]).abs() < 1e-12);
                 }
-                Outcome::NotCapturable => {
+                OutcomeKind::NotCapturable => {
                     assert!(region.iter().all(|&l| l == UNCAPTURABLE));
-                    assert!(d.landing_world.is_some() && d.steps.is_none());
+                    assert!(d.landing_world().is_some() && d.steps().is_none());
                 }
-                Outcome::Balanced => assert_eq!(d.steps, Some(0)),
-                Outcome::InvalidInput => panic!("finite input rejected"),
+                OutcomeKind::Balanced => assert_eq!(d.steps(), Some(0)),
+                OutcomeKind::InvalidInput => panic!("finite input rejected"),
             }
         }
         assert!(steps_seen[1] > 0 && steps_seen[2] > 0, "{steps_seen:?}");
@@ -74,7 +74,7 @@ fn every_capturable_grid_state_gets_its_stored_level() {
             let x = grid.state(idx);
             let d = ctl.decide_state(&x, [0.0, 0.1], None);
             assert_eq!(
-                d.steps,
+                d.steps(),
                 Some(levels[idx]),
                 "{lookup:?} at {:?}",
                 grid.state_coords(idx)
@@ -106,12 +106,12 @@ fn left_support_mirrors_right_support() {
             let right = random_situation(&mut rng, Side::Right);
             let left = mirror(&right);
             let (a, b) = (ctl.decide(&right), ctl.decide(&left));
-            assert_eq!(a.outcome, b.outcome);
-            assert_eq!(a.steps, b.steps);
-            assert_eq!(a.candidate, b.candidate);
-            assert_eq!(a.step_duration_s, b.step_duration_s);
+            assert_eq!(a.outcome.kind(), b.outcome.kind());
+            assert_eq!(a.steps(), b.steps());
+            assert_eq!(a.candidate(), b.candidate());
+            assert_eq!(a.step_duration_s(), b.step_duration_s());
             assert_eq!(a.state, b.state);
-            if let (Some(p), Some(q)) = (a.landing_world, b.landing_world) {
+            if let (Some(p), Some(q)) = (a.landing_world(), b.landing_world()) {
                 assert_eq!(p[0], q[0]);
                 assert_eq!(p[1], -q[1]);
             }
@@ -124,18 +124,18 @@ fn fig6_situation() {
     // Paper Fig. 6: the analysis says two steps are needed.
     let ctl = controller(20, Lookup::Exact, 1);
     let d = ctl.decide(&fig6());
-    assert_eq!(d.outcome, Outcome::Step);
-    assert_eq!(d.steps, Some(2), "{d:?}");
-    let land = d.landing_world.unwrap();
+    assert_eq!(d.outcome.kind(), OutcomeKind::Step);
+    assert_eq!(d.steps(), Some(2), "{d:?}");
+    let land = d.landing_world().unwrap();
     // the push is to -x, -y: the left foot lands behind the robot
     assert!(land[0] < 0.0, "{land:?}");
-    let tau = d.step_duration_s.unwrap();
+    let tau = d.step_duration_s().unwrap();
     assert!(tau > 0.1 && tau < 0.35, "{tau}");
     let paper = controller(20, Lookup::NearestGrid, 1).decide(&fig6());
-    assert_eq!(paper.outcome, Outcome::Step);
-    assert_eq!(paper.steps, Some(2), "{paper:?}");
+    assert_eq!(paper.outcome.kind(), OutcomeKind::Step);
+    assert_eq!(paper.steps(), Some(2), "{paper:?}");
     // the paper's lookup picks the same first step here
-    assert_eq!(paper.candidate, d.candidate);
+    assert_eq!(paper.candidate(), d.candidate());
 }
 
 #[test]
@@ -144,8 +144,8 @@ fn balanced_when_icp_inside_the_foot() {
     let mut s = fig6();
     s.com_vel_world = [0.05, 0.02]; // ICP 0.0094 m away: inside w = 0.04
     let d = ctl.decide(&s);
-    assert_eq!(d.outcome, Outcome::Balanced);
-    assert_eq!((d.steps, d.landing_world), (Some(0), None));
+    assert_eq!(d.outcome.kind(), OutcomeKind::Balanced);
+    assert_eq!((d.steps(), d.landing_world()), (Some(0), None));
 }
 
 #[test]
@@ -154,17 +154,17 @@ fn far_outside_is_not_capturable_with_best_effort() {
     let mut s = fig6();
     s.com_vel_world = [3.0, 0.0];
     let d = ctl.decide(&s);
-    assert_eq!(d.outcome, Outcome::NotCapturable);
-    assert_eq!((d.steps, d.input_level), (None, UNCAPTURABLE));
+    assert_eq!(d.outcome.kind(), OutcomeKind::NotCapturable);
+    assert_eq!((d.steps(), d.input_level()), (None, UNCAPTURABLE));
     // best effort (spec 7.5): the candidate minimising r_cp' of the exact step map
     let model = ctl.problem().model();
     let r_next = |u| model.step(&d.state, u).next.icp.r;
-    let chosen = r_next(d.landing_support.unwrap());
+    let chosen = r_next(d.landing_support().unwrap());
     for c in ctl.candidates() {
         assert!(r_next(c.input) >= chosen);
     }
     // with the ICP 0.52 m ahead, speed beats reach: the quickest step wins
-    assert!(d.step_duration_s.unwrap() < 0.11, "{d:?}");
+    assert!(d.step_duration_s().unwrap() < 0.11, "{d:?}");
 }
 
 #[test]
@@ -197,20 +197,23 @@ fn non_finite_and_absurd_inputs_never_panic() {
                     bad.is_finite() && (is_velocity || bad.abs() <= MAX_WORLD_COORD_M);
                 if representable {
                     // absurd but finite: a decision, never "invalid" (spec 7.5)
-                    assert_ne!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    assert_ne!(d.outcome.kind(), OutcomeKind::InvalidInput, "{s:?}");
                     assert_eq!(s.invalid_field(), None);
-                    if d.outcome == Outcome::NotCapturable {
-                        assert!(d.landing_world.is_some() && d.candidate.is_some());
+                    if d.outcome.kind() == OutcomeKind::NotCapturable {
+                        assert!(d.landing_world().is_some() && d.candidate().is_some());
                     }
                 } else {
                     // not finite, or a position too far out to represent the
                     // state: refused, naming the input
-                    assert_eq!(d.outcome, Outcome::InvalidInput, "{s:?}");
+                    assert_eq!(d.outcome.kind(), OutcomeKind::InvalidInput, "{s:?}");
                     let name = ["com_world", "com_vel_world", "support_world", "swing_world"]
                         .get(field / 2)
                         .copied()
                         .unwrap_or("reference_world");
                     assert_eq!(s.invalid_field(), Some(name));
+                    // the decision carries the same name and no landing
+                    assert_eq!(d.outcome, Outcome::InvalidInput { field: name });
+                    assert_eq!((d.steps(), d.landing()), (None, None));
                 }
             }
         }
@@ -222,12 +225,12 @@ fn non_finite_and_absurd_inputs_never_panic() {
 fn brute_force(
     ctl: &omnicap_control::Controller,
     s: &Situation,
-) -> (Outcome, Option<usize>, Option<u8>) {
+) -> (OutcomeKind, Option<usize>, Option<u8>) {
     use omnicap_core::kernel::StateParts;
     let (x, _, reference) = ctl.state_of(s);
     let p = ctl.problem();
     if x.icp.r < p.model().foot_radius_m() {
-        return (Outcome::Balanced, None, Some(0));
+        return (OutcomeKind::Balanced, None, Some(0));
     }
     let lookup = match ctl.options().lookup {
         Lookup::Exact => x,
@@ -245,7 +248,7 @@ fn brute_force(
         }
     }
     match best {
-        Some((l, _, k)) => (Outcome::Step, Some(k), Some(l)),
+        Some((l, _, k)) => (OutcomeKind::Step, Some(k), Some(l)),
         None => {
             let true_parts = StateParts::new(&x);
             let mut arg = (f64::INFINITY, 0);
@@ -257,7 +260,7 @@ fn brute_force(
                     arg = (r2, k);
                 }
             }
-            (Outcome::NotCapturable, Some(arg.1), None)
+            (OutcomeKind::NotCapturable, Some(arg.1), None)
         }
     }
 }
@@ -297,13 +300,13 @@ fn pruned_decisions_equal_brute_force() {
                 let d = ctl.decide(&s);
                 let (outcome, k, n) = brute_force(&ctl, &s);
                 assert_eq!(
-                    (d.outcome, d.candidate, d.steps),
+                    (d.outcome.kind(), d.candidate(), d.steps()),
                     (outcome, k, n),
                     "{zero_step:?} {lookup:?} {s:?}"
                 );
                 kinds[match outcome {
-                    Outcome::Step => 0,
-                    Outcome::NotCapturable => 1,
+                    OutcomeKind::Step => 0,
+                    OutcomeKind::NotCapturable => 1,
                     _ => 2,
                 }] += 1;
             }
@@ -323,8 +326,12 @@ fn preset_with_refinement_spans_blocks_and_equals_brute_force() {
         let s = random_situation(&mut rng, side);
         let d = ctl.decide(&s);
         let (outcome, k, n) = brute_force(&ctl, &s);
-        assert_eq!((d.outcome, d.candidate, d.steps), (outcome, k, n), "{s:?}");
-        steps += (outcome == Outcome::Step) as usize;
+        assert_eq!(
+            (d.outcome.kind(), d.candidate(), d.steps()),
+            (outcome, k, n),
+            "{s:?}"
+        );
+        steps += (outcome == OutcomeKind::Step) as usize;
     }
     assert!(steps > 10);
 }
@@ -337,7 +344,10 @@ fn short_region_slice_receives_a_prefix() {
     for _ in 0..50 {
         let s = random_situation(&mut rng, Side::Right);
         let d = ctl.decide_with_region(&s, &mut full);
-        if matches!(d.outcome, Outcome::Balanced | Outcome::InvalidInput) {
+        if matches!(
+            d.outcome.kind(),
+            OutcomeKind::Balanced | OutcomeKind::InvalidInput
+        ) {
             continue;
         }
         let mut short = vec![77u8; 600];
@@ -365,19 +375,19 @@ fn shifted(s: &Situation, by: [f64; 2]) -> Situation {
 fn far_from_the_origin_decides_alike_or_refuses() {
     let ctl = controller(20, Lookup::Exact, 1);
     let here = ctl.decide(&fig6());
-    assert_eq!(here.outcome, Outcome::Step);
+    assert_eq!(here.outcome.kind(), OutcomeKind::Step);
     for by in [[1e5, -3e5], [-7.5e5, 1e6 - 1.0]] {
         let far = ctl.decide(&shifted(&fig6(), by));
         assert_eq!(
-            (far.outcome, far.steps, far.candidate),
-            (here.outcome, here.steps, here.candidate),
+            (far.outcome.kind(), far.steps(), far.candidate()),
+            (here.outcome.kind(), here.steps(), here.candidate()),
             "{by:?}"
         );
     }
     for by in [[1e15, 1e15], [0.0, -2e6]] {
         let s = shifted(&fig6(), by);
         let d = ctl.decide(&s);
-        assert_eq!(d.outcome, Outcome::InvalidInput, "{by:?}");
+        assert_eq!(d.outcome.kind(), OutcomeKind::InvalidInput, "{by:?}");
         assert_eq!(s.invalid_field(), Some("com_world"));
     }
 }
@@ -400,7 +410,52 @@ fn world_icp_only_where_there_is_a_world_frame() {
     }
     let from_state = ctl.decide_state(&d.state, [0.0, 0.1], None);
     assert_eq!(from_state.icp_world, None);
-    assert_eq!(from_state.outcome, d.outcome);
+    assert_eq!(from_state.outcome.kind(), d.outcome.kind());
+}
+
+/// decide_state names the input it refuses, and its landing (support frame
+/// only) is the candidate's; decide adds the world position of that same
+/// landing.
+#[test]
+fn decide_state_names_refused_inputs_and_lands_on_the_candidate() {
+    let ctl = controller(10, Lookup::Exact, 1);
+    let d = ctl.decide(&fig6());
+    let x = d.state;
+    let reference = [0.0, 0.1];
+    let mut bad = x;
+    bad.icp.r = -0.1;
+    assert_eq!(
+        ctl.decide_state(&bad, reference, None).outcome,
+        Outcome::InvalidInput { field: "state.icp" }
+    );
+    let mut bad = x;
+    bad.swing.theta = f64::NAN;
+    assert_eq!(
+        ctl.decide_state(&bad, reference, None).outcome,
+        Outcome::InvalidInput {
+            field: "state.swing"
+        }
+    );
+    assert_eq!(
+        ctl.decide_state(&x, [f64::INFINITY, 0.0], None).outcome,
+        Outcome::InvalidInput { field: "reference" }
+    );
+    let Outcome::Step { steps, landing } = d.outcome else {
+        panic!("fig6 is capturable: {d:?}");
+    };
+    assert_eq!((d.steps(), d.input_level()), (Some(steps), steps));
+    let c = &ctl.candidates()[landing.candidate];
+    assert_eq!(landing.support, c.input);
+    let s = fig6();
+    let world = s.frame().world_from_support(c.input_xy);
+    let got = landing.world.unwrap();
+    assert!((got[0] - world[0]).abs() < 1e-12 && (got[1] - world[1]).abs() < 1e-12);
+    // the same decision from the support frame, without a world landing
+    let (x2, _, reference) = ctl.state_of(&s);
+    let from_state = ctl.decide_state(&x2, reference, None);
+    assert_eq!(from_state.candidate(), Some(landing.candidate));
+    assert_eq!(from_state.steps(), Some(steps));
+    assert_eq!(from_state.landing_world(), None);
 }
 
 /// The state is formed relative to the support foot first: at 5e5 m (ulp

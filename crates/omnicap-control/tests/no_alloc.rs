@@ -53,7 +53,7 @@ fn decide_allocates_nothing() {
         for s in &situations {
             let d = ctl.decide(s);
             let e = ctl.decide_with_region(s, &mut region);
-            checksum += d.steps.unwrap_or(9) as u64 + e.input_level as u64;
+            checksum += d.steps().unwrap_or(9) as u64 + e.input_level() as u64;
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(

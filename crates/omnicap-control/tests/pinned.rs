@@ -9,7 +9,7 @@
 mod common;
 
 use common::{controller, random_situation, solved};
-use omnicap_control::{Decision, Lookup, Outcome, Side};
+use omnicap_control::{Decision, Lookup, OutcomeKind, Side};
 use omnicap_core::{Config, Problem, SolveOptions, ZeroStep, solve};
 use rand::SeedableRng;
 
@@ -21,24 +21,24 @@ fn fnv(bytes: impl IntoIterator<Item = u8>) -> u64 {
 }
 
 fn decision_bytes(d: &Decision) -> Vec<u8> {
-    let mut v = vec![match d.outcome {
-        Outcome::Balanced => 0u8,
-        Outcome::Step => 1,
-        Outcome::NotCapturable => 2,
-        Outcome::InvalidInput => 3,
+    let mut v = vec![match d.outcome.kind() {
+        OutcomeKind::Balanced => 0u8,
+        OutcomeKind::Step => 1,
+        OutcomeKind::NotCapturable => 2,
+        OutcomeKind::InvalidInput => 3,
     }];
-    v.push(d.steps.unwrap_or(254));
-    v.extend((d.candidate.map_or(u64::MAX, |k| k as u64)).to_le_bytes());
-    for x in d.landing_world.unwrap_or([f64::NAN; 2]) {
+    v.push(d.steps().unwrap_or(254));
+    v.extend((d.candidate().map_or(u64::MAX, |k| k as u64)).to_le_bytes());
+    for x in d.landing_world().unwrap_or([f64::NAN; 2]) {
         v.extend(x.to_bits().to_le_bytes());
     }
     v.extend(
-        d.step_duration_s
+        d.step_duration_s()
             .unwrap_or(f64::NAN)
             .to_bits()
             .to_le_bytes(),
     );
-    v.push(d.input_level);
+    v.push(d.input_level());
     v
 }
 

@@ -75,13 +75,13 @@ impl StepController for OmnicapStepper {
         let d = self.controller.decide(s);
         match d.outcome {
             Outcome::Balanced => Plan::STAND,
-            Outcome::InvalidInput => {
-                tracing::warn!(?s, "controller rejected a non-finite situation; standing");
+            Outcome::InvalidInput { field } => {
+                tracing::warn!(?s, field, "controller rejected the situation; standing");
                 Plan::STAND
             }
-            Outcome::Step | Outcome::NotCapturable => Plan {
-                landing_world: d.landing_world,
-                predicted_steps: d.steps,
+            Outcome::Step { .. } | Outcome::NotCapturable { .. } => Plan {
+                landing_world: d.landing_world(),
+                predicted_steps: d.steps(),
             },
         }
     }

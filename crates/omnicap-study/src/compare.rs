@@ -21,7 +21,7 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use omnicap_control::{ControlError, Controller, ControllerOptions, Lookup, Outcome};
+use omnicap_control::{ControlError, Controller, ControllerOptions, Lookup, OutcomeKind};
 use omnicap_core::conventional::Conventional;
 use omnicap_core::{Model, Polar, Problem, State, UNCAPTURABLE};
 use rayon::prelude::*;
@@ -345,8 +345,8 @@ fn roll(
 /// decides at the current exact state.
 pub fn omnicap_rollout(controller: &Controller, reference: Reference, x0: &State) -> Rollout {
     let first = controller.decide_state(x0, reference.point(x0), None);
-    let claim = match (first.outcome, first.steps) {
-        (Outcome::Step, Some(n)) if n != UNCAPTURABLE && n > 0 => u32::from(n),
+    let claim = match (first.outcome.kind(), first.steps()) {
+        (OutcomeKind::Step, Some(n)) if n != UNCAPTURABLE && n > 0 => u32::from(n),
         _ => return Rollout::NoClaim,
     };
     let model = controller.problem().model();
@@ -354,11 +354,11 @@ pub fn omnicap_rollout(controller: &Controller, reference: Reference, x0: &State
         claim,
         |x, k| {
             if k == 0 {
-                first.landing_support
+                first.landing_support()
             } else {
                 controller
                     .decide_state(x, reference.point(x), None)
-                    .landing_support
+                    .landing_support()
             }
         },
         model,

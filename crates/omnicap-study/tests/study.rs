@@ -117,7 +117,7 @@ fn exact_level_one_rollouts_capture_in_one_step() {
         );
         // and independently of the rollout code: the chosen landing captures
         let d = ctl.decide_state(&x, x.icp.to_xy(), None);
-        let u = d.landing_support.unwrap();
+        let u = d.landing_support().unwrap();
         assert!(model.is_admissible(u));
         assert!(model.captures(&x, u));
         checked += 1;
