@@ -267,12 +267,12 @@ fn batch_situations(
     let [com, com_vel, support_pos, swing, reference] = columns.map(|(_, c)| c);
     Ok((0..n)
         .map(|i| Situation {
-            com_world: com.get(i),
-            com_vel_world: com_vel.get(i),
+            com_world: com.get(i).into(),
+            com_vel_world: com_vel.get(i).into(),
             support_side: sides.get(i),
-            support_world: support_pos.get(i),
-            swing_world: swing.get(i),
-            reference_world: reference.get(i),
+            support_world: support_pos.get(i).into(),
+            swing_world: swing.get(i).into(),
+            reference_world: reference.get(i).into(),
         })
         .collect())
 }

@@ -71,14 +71,14 @@ pub(crate) fn situation(a: &SituationArgs<'_, '_>) -> PyResult<Situation> {
             .and_then(|v| point(name, v))
     };
     Ok(Situation {
-        com_world: point("com", a.com)?,
-        com_vel_world: point("com_vel", a.com_vel)?,
+        com_world: point("com", a.com)?.into(),
+        com_vel_world: point("com_vel", a.com_vel)?.into(),
         support_side: a.support.map_or(Ok(Side::Right), |v| side("support", v))?,
-        support_world: a
+        support_world: (a
             .support_pos
-            .map_or(Ok([0.0, 0.0]), |v| point("support_pos", v))?,
-        swing_world: required("swing", a.swing)?,
-        reference_world: required("reference", a.reference)?,
+            .map_or(Ok([0.0, 0.0]), |v| point("support_pos", v))?).into(),
+        swing_world: required("swing", a.swing)?.into(),
+        reference_world: required("reference", a.reference)?.into(),
     })
 }
 

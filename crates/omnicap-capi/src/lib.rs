@@ -285,12 +285,12 @@ fn situation_from_c(s: &RawSituation) -> Result<Situation, (omnicap_status, &'st
         }
     }
     Ok(Situation {
-        com_world: s.com,
-        com_vel_world: s.com_vel,
+        com_world: s.com.into(),
+        com_vel_world: s.com_vel.into(),
         support_side,
-        support_world: s.support_pos,
-        swing_world: s.swing,
-        reference_world: s.reference,
+        support_world: s.support_pos.into(),
+        swing_world: s.swing.into(),
+        reference_world: s.reference.into(),
     })
 }
 

@@ -19,15 +19,15 @@ use rand::SeedableRng;
 
 fn rust_situation(s: &omnicap_situation) -> Situation {
     Situation {
-        com_world: s.com,
-        com_vel_world: s.com_vel,
+        com_world: s.com.into(),
+        com_vel_world: s.com_vel.into(),
         support_side: match s.support_side {
             omnicap_side::OMNICAP_SIDE_RIGHT => Side::Right,
             omnicap_side::OMNICAP_SIDE_LEFT => Side::Left,
         },
-        support_world: s.support_pos,
-        swing_world: s.swing,
-        reference_world: s.reference,
+        support_world: s.support_pos.into(),
+        swing_world: s.swing.into(),
+        reference_world: s.reference.into(),
     }
 }
 

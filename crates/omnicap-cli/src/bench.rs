@@ -189,18 +189,21 @@ fn random_situations(
             let r_ref = rng.gen_range(r_min..r_max);
             let t_ref: f64 = rng.gen_range(t_min..t_max);
             Situation {
-                com_world: support,
-                com_vel_world: [r_cp * t_cp.cos() * omega0, sgn * r_cp * t_cp.sin() * omega0],
+                com_world: support.into(),
+                com_vel_world: [r_cp * t_cp.cos() * omega0, sgn * r_cp * t_cp.sin() * omega0]
+                    .into(),
                 support_side: side,
-                support_world: support,
+                support_world: support.into(),
                 swing_world: [
                     support[0] + r_sw * t_sw.cos(),
                     support[1] + sgn * r_sw * t_sw.sin(),
-                ],
+                ]
+                .into(),
                 reference_world: [
                     support[0] + r_ref * t_ref.cos(),
                     support[1] + sgn * r_ref * t_ref.sin(),
-                ],
+                ]
+                .into(),
             }
         })
         .collect()

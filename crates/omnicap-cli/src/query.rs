@@ -93,12 +93,12 @@ impl SituationArgs {
     pub fn situation(&self) -> Result<Situation> {
         let support_side: Side = self.support.parse().map_err(anyhow::Error::msg)?;
         Ok(Situation {
-            com_world: self.com,
-            com_vel_world: self.com_vel,
+            com_world: self.com.into(),
+            com_vel_world: self.com_vel.into(),
             support_side,
-            support_world: self.support_pos,
-            swing_world: self.swing,
-            reference_world: self.reference,
+            support_world: self.support_pos.into(),
+            swing_world: self.swing.into(),
+            reference_world: self.reference.into(),
         })
     }
 }

@@ -41,12 +41,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let rs = 0.09 + 0.13 * lcg(&mut rng);
             let ts = 0.35 + 2.44 * lcg(&mut rng);
             Situation {
-                com_world: [0.0, 0.0],
-                com_vel_world: [r * t.cos() * omega0, r * t.sin() * omega0],
+                com_world: [0.0, 0.0].into(),
+                com_vel_world: [r * t.cos() * omega0, r * t.sin() * omega0].into(),
                 support_side: Side::Right,
-                support_world: [0.0, 0.0],
-                swing_world: [rs * ts.cos(), rs * ts.sin()],
-                reference_world: [0.0, 0.1 + 0.1 * lcg(&mut rng)],
+                support_world: [0.0, 0.0].into(),
+                swing_world: [rs * ts.cos(), rs * ts.sin()].into(),
+                reference_world: [0.0, 0.1 + 0.1 * lcg(&mut rng)].into(),
             }
         })
         .collect();

@@ -6,7 +6,7 @@ use omnicap_core::{Candidate, CandidateSet, Polar, Problem, State, UNCAPTURABLE}
 
 use crate::ControlError;
 use crate::decision::{Decision, Landing, Outcome, invalid};
-use crate::frames::{Situation, SupportPoint, SupportVector, WorldPoint, WorldVector};
+use crate::frames::{Situation, SupportPoint, SupportVector, WorldVector};
 use crate::options::{ControllerOptions, Lookup};
 use crate::pruning::hopeless_radii;
 
@@ -80,12 +80,12 @@ impl Controller {
     #[inline]
     pub fn state_of(&self, s: &Situation) -> (State, [f64; 2], [f64; 2]) {
         let frame = s.frame();
-        let com_offset = WorldPoint(s.com_world).offset_from(frame.origin());
-        let icp_offset = WorldVector(self.problem.model().icp_xy(com_offset.0, s.com_vel_world));
+        let com_offset = s.com_world.offset_from(frame.origin());
+        let icp_offset = WorldVector(self.problem.model().icp_xy(com_offset.0, s.com_vel_world.0));
         let icp_world = frame.origin().moved_by(icp_offset).0;
         let SupportVector(icp) = frame.vector_to_support(icp_offset);
-        let SupportPoint(swing) = frame.point_to_support(WorldPoint(s.swing_world));
-        let SupportPoint(reference) = frame.point_to_support(WorldPoint(s.reference_world));
+        let SupportPoint(swing) = frame.point_to_support(s.swing_world);
+        let SupportPoint(reference) = frame.point_to_support(s.reference_world);
         let x = State {
             icp: Polar::from_xy(icp[0], icp[1]),
             swing: Polar::from_xy(swing[0], swing[1]),

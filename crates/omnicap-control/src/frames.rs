@@ -56,6 +56,38 @@ pub struct SupportPoint(pub [f64; 2]);
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SupportVector(pub [f64; 2]);
 
+macro_rules! xy_conversions {
+    ($($t:ident),*) => {$(
+        impl From<[f64; 2]> for $t {
+            #[inline]
+            fn from(xy: [f64; 2]) -> Self {
+                $t(xy)
+            }
+        }
+        impl From<$t> for [f64; 2] {
+            #[inline]
+            fn from(p: $t) -> Self {
+                p.0
+            }
+        }
+        /// Coordinate `i`: 0 = x, 1 = y.
+        impl std::ops::Index<usize> for $t {
+            type Output = f64;
+            #[inline]
+            fn index(&self, i: usize) -> &f64 {
+                &self.0[i]
+            }
+        }
+        impl std::ops::IndexMut<usize> for $t {
+            #[inline]
+            fn index_mut(&mut self, i: usize) -> &mut f64 {
+                &mut self.0[i]
+            }
+        }
+    )*};
+}
+xy_conversions!(WorldPoint, WorldVector, SupportPoint, SupportVector);
+
 impl WorldPoint {
     /// The displacement from `origin` to this point, `self - origin`.
     #[inline]
@@ -129,28 +161,43 @@ impl SupportFrame {
     }
 }
 
-/// What the controller is told each cycle, all in world xy.
+/// What the controller is told each cycle, all in world xy: positions are
+/// [`WorldPoint`]s, the velocity a [`WorldVector`] (it transforms to the
+/// support frame without the translation). Each converts from `[f64; 2]`:
+///
+/// ```
+/// use omnicap_control::{Side, Situation};
+/// let s = Situation {
+///     com_world: [0.0, 0.0].into(),
+///     com_vel_world: [-0.26, -0.14].into(),
+///     support_side: Side::Right,
+///     support_world: [0.0, 0.0].into(),
+///     swing_world: [0.0, 0.1].into(),
+///     reference_world: [0.0, 0.1].into(),
+/// };
+/// assert_eq!(s.swing_world[1], 0.1);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Situation {
     /// CoM position, m.
-    pub com_world: [f64; 2],
+    pub com_world: WorldPoint,
     /// CoM velocity, m/s.
-    pub com_vel_world: [f64; 2],
+    pub com_vel_world: WorldVector,
     /// Support foot side.
     pub support_side: Side,
     /// Support foot centre, m.
-    pub support_world: [f64; 2],
+    pub support_world: WorldPoint,
     /// Swing foot position, m.
-    pub swing_world: [f64; 2],
+    pub swing_world: WorldPoint,
     /// The footstep planner's reference landing position, m.
-    pub reference_world: [f64; 2],
+    pub reference_world: WorldPoint,
 }
 
 impl Situation {
     /// The support frame of this situation.
     pub fn frame(&self) -> SupportFrame {
         SupportFrame {
-            origin_world: self.support_world,
+            origin_world: self.support_world.0,
             side: self.support_side,
         }
     }
@@ -162,11 +209,11 @@ impl Situation {
     /// represented). Velocities may be any finite value. `None`: all valid.
     pub fn invalid_field(&self) -> Option<&'static str> {
         let fields = [
-            ("com_world", self.com_world, MAX_WORLD_COORD_M),
-            ("com_vel_world", self.com_vel_world, f64::INFINITY),
-            ("support_world", self.support_world, MAX_WORLD_COORD_M),
-            ("swing_world", self.swing_world, MAX_WORLD_COORD_M),
-            ("reference_world", self.reference_world, MAX_WORLD_COORD_M),
+            ("com_world", self.com_world.0, MAX_WORLD_COORD_M),
+            ("com_vel_world", self.com_vel_world.0, f64::INFINITY),
+            ("support_world", self.support_world.0, MAX_WORLD_COORD_M),
+            ("swing_world", self.swing_world.0, MAX_WORLD_COORD_M),
+            ("reference_world", self.reference_world.0, MAX_WORLD_COORD_M),
         ];
         fields
             .iter()
@@ -204,5 +251,27 @@ mod tests {
             assert_eq!(f.point_to_world(f.point_to_support(p)), p);
             assert_eq!(f.origin().moved_by(v), p);
         }
+    }
+
+    /// `[f64; 2]` converts both ways, and indexing reads and writes x, y.
+    #[test]
+    fn typed_points_convert_from_and_to_arrays() {
+        let mut p: WorldPoint = [1.0, -2.0].into();
+        assert_eq!(p, WorldPoint([1.0, -2.0]));
+        assert_eq!((p[0], p[1]), (1.0, -2.0));
+        p[1] = 3.0;
+        assert_eq!(<[f64; 2]>::from(p), [1.0, 3.0]);
+        let v: WorldVector = [0.5, 0.25].into();
+        assert_eq!(v.0, [0.5, 0.25]);
+        let s = Situation {
+            com_world: [0.0, 0.0].into(),
+            com_vel_world: v,
+            support_side: Side::Left,
+            support_world: [2.0, 1.0].into(),
+            swing_world: p,
+            reference_world: [f64::NAN, 0.0].into(),
+        };
+        assert_eq!(s.frame().origin_world, [2.0, 1.0]);
+        assert_eq!(s.invalid_field(), Some("reference_world"));
     }
 }

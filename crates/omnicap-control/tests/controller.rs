@@ -88,12 +88,12 @@ fn every_capturable_grid_state_gets_its_stored_level() {
 fn mirror(s: &Situation) -> Situation {
     let m = |p: [f64; 2]| [p[0], -p[1]];
     Situation {
-        com_world: m(s.com_world),
-        com_vel_world: m(s.com_vel_world),
+        com_world: m(s.com_world.0).into(),
+        com_vel_world: m(s.com_vel_world.0).into(),
         support_side: s.support_side.other(),
-        support_world: m(s.support_world),
-        swing_world: m(s.swing_world),
-        reference_world: m(s.reference_world),
+        support_world: m(s.support_world.0).into(),
+        swing_world: m(s.swing_world.0).into(),
+        reference_world: m(s.reference_world.0).into(),
     }
 }
 
@@ -142,7 +142,7 @@ fn fig6_situation() {
 fn balanced_when_icp_inside_the_foot() {
     let ctl = controller(10, Lookup::Exact, 1);
     let mut s = fig6();
-    s.com_vel_world = [0.05, 0.02]; // ICP 0.0094 m away: inside w = 0.04
+    s.com_vel_world = [0.05, 0.02].into(); // ICP 0.0094 m away: inside w = 0.04
     let d = ctl.decide(&s);
     assert_eq!(d.outcome.kind(), OutcomeKind::Balanced);
     assert_eq!((d.steps(), d.landing_world()), (Some(0), None));
@@ -152,7 +152,7 @@ fn balanced_when_icp_inside_the_foot() {
 fn far_outside_is_not_capturable_with_best_effort() {
     let ctl = controller(10, Lookup::Exact, 1);
     let mut s = fig6();
-    s.com_vel_world = [3.0, 0.0];
+    s.com_vel_world = [3.0, 0.0].into();
     let d = ctl.decide(&s);
     assert_eq!(d.outcome.kind(), OutcomeKind::NotCapturable);
     assert_eq!((d.steps(), d.input_level()), (None, UNCAPTURABLE));
@@ -184,11 +184,11 @@ fn non_finite_and_absurd_inputs_never_panic() {
             for field in 0..10 {
                 let mut s = fig6();
                 let slot = match field / 2 {
-                    0 => &mut s.com_world,
-                    1 => &mut s.com_vel_world,
-                    2 => &mut s.support_world,
-                    3 => &mut s.swing_world,
-                    _ => &mut s.reference_world,
+                    0 => &mut s.com_world.0,
+                    1 => &mut s.com_vel_world.0,
+                    2 => &mut s.support_world.0,
+                    3 => &mut s.swing_world.0,
+                    _ => &mut s.reference_world.0,
                 };
                 slot[field % 2] = bad;
                 let d = ctl.decide(&s);
@@ -359,10 +359,10 @@ fn short_region_slice_receives_a_prefix() {
 fn shifted(s: &Situation, by: [f64; 2]) -> Situation {
     let t = |p: [f64; 2]| [p[0] + by[0], p[1] + by[1]];
     Situation {
-        com_world: t(s.com_world),
-        support_world: t(s.support_world),
-        swing_world: t(s.swing_world),
-        reference_world: t(s.reference_world),
+        com_world: t(s.com_world.0).into(),
+        support_world: t(s.support_world.0).into(),
+        swing_world: t(s.swing_world.0).into(),
+        reference_world: t(s.reference_world.0).into(),
         ..*s
     }
 }
@@ -398,9 +398,9 @@ fn far_from_the_origin_decides_alike_or_refuses() {
 fn world_icp_only_where_there_is_a_world_frame() {
     let ctl = controller(10, Lookup::Exact, 1);
     let mut s = fig6();
-    s.support_world = [0.3, -0.2];
-    s.com_world = [0.31, -0.19];
-    s.swing_world = [0.3, -0.1];
+    s.support_world = [0.3, -0.2].into();
+    s.com_world = [0.31, -0.19].into();
+    s.swing_world = [0.3, -0.1].into();
     let d = ctl.decide(&s);
     let omega0 = ctl.problem().model().omega0();
     let icp = d.icp_world.unwrap();
@@ -466,12 +466,12 @@ fn state_keeps_its_precision_far_from_the_origin() {
     let ctl = controller(10, Lookup::Exact, 1);
     let far = 5e5; // offsets below are multiples of its ulp, 2^-34 m
     let s = Situation {
-        com_world: [far + 0.0078125, -far],
-        com_vel_world: [-0.26, -0.14],
+        com_world: [far + 0.0078125, -far].into(),
+        com_vel_world: [-0.26, -0.14].into(),
         support_side: Side::Left,
-        support_world: [far, -far],
-        swing_world: [far, -far - 0.125],
-        reference_world: [far, -far - 0.125],
+        support_world: [far, -far].into(),
+        swing_world: [far, -far - 0.125].into(),
+        reference_world: [far, -far - 0.125].into(),
     };
     let (x, _, reference) = ctl.state_of(&s);
     let omega0 = ctl.problem().model().omega0();

@@ -166,12 +166,12 @@ pub fn prediction_check(ctl: &dyn StepController, opts: &CheckOptions) -> Result
             nominal_right: [0.0, 0.0],
         };
         let situation = omnicap_control::Situation {
-            com_world: init.com_world,
-            com_vel_world: init.com_vel_world,
+            com_world: init.com_world.into(),
+            com_vel_world: init.com_vel_world.into(),
             support_side: init.support_side,
-            support_world: init.support_world,
-            swing_world: swing,
-            reference_world: swing,
+            support_world: init.support_world.into(),
+            swing_world: swing.into(),
+            reference_world: swing.into(),
         };
         let plan = ctl.plan(&situation);
         match (plan.landing_world, plan.predicted_steps) {

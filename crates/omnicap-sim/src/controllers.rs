@@ -8,7 +8,7 @@
 
 use std::f64::consts::PI;
 
-use omnicap_control::{Controller, Lookup, Outcome, Situation};
+use omnicap_control::{Controller, Lookup, Outcome, Situation, WorldVector};
 use omnicap_core::{Model, Polar};
 
 use crate::dynamics::cop_in_disk;
@@ -107,14 +107,11 @@ fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
 fn support_frame_parts(model: &Model, s: &Situation) -> ([f64; 2], [f64; 2]) {
     let f = s.frame();
     // relative to the support foot first, then the ICP (issue 11 item 8)
-    let o = s.support_world;
-    let icp_offset = model.icp_xy(
-        [s.com_world[0] - o[0], s.com_world[1] - o[1]],
-        s.com_vel_world,
-    );
+    let com_offset = s.com_world.offset_from(s.support_world);
+    let icp_offset = WorldVector(model.icp_xy(com_offset.0, s.com_vel_world.0));
     (
-        f.support_from_world_vector(icp_offset),
-        f.support_from_world(s.swing_world),
+        f.vector_to_support(icp_offset).0,
+        f.point_to_support(s.swing_world).0,
     )
 }
 
@@ -303,12 +300,12 @@ mod tests {
         // offsets that are exact at 1e12 m (multiples of its ulp, 2^-13 m)
         let far = 1e12;
         let s = Situation {
-            com_world: [far + 0.0078125, -far],
-            com_vel_world: [0.26, -0.14],
+            com_world: [far + 0.0078125, -far].into(),
+            com_vel_world: [0.26, -0.14].into(),
             support_side: omnicap_control::Side::Right,
-            support_world: [far, -far],
-            swing_world: [far, -far + 0.125],
-            reference_world: [far, -far + 0.125],
+            support_world: [far, -far].into(),
+            swing_world: [far, -far + 0.125].into(),
+            reference_world: [far, -far + 0.125].into(),
         };
         let (icp, swing) = support_frame_parts(&m, &s);
         let expected = [0.0078125 + 0.26 / m.omega0(), -0.14 / m.omega0()];

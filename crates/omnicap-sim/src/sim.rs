@@ -550,15 +550,16 @@ impl<'a> Run<'a> {
     fn situation(&self, icp: [f64; 2], swing: [f64; 2]) -> Situation {
         let com = self.lipm.com;
         Situation {
-            com_world: com,
+            com_world: com.into(),
             com_vel_world: [
                 (icp[0] - com[0]) * self.omega0,
                 (icp[1] - com[1]) * self.omega0,
-            ],
+            ]
+            .into(),
             support_side: self.support_side,
-            support_world: self.support,
-            swing_world: swing,
-            reference_world: self.init.nominal(self.swing_side()),
+            support_world: self.support.into(),
+            swing_world: swing.into(),
+            reference_world: self.init.nominal(self.swing_side()).into(),
         }
     }
 

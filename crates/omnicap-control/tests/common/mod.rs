@@ -32,12 +32,12 @@ pub fn controller(m: u32, lookup: Lookup, refine: u32) -> Controller {
 /// The paper's Fig. 6 situation (model.md section 9).
 pub fn fig6() -> Situation {
     Situation {
-        com_world: [0.0, 0.0],
-        com_vel_world: [-0.260, -0.140],
+        com_world: [0.0, 0.0].into(),
+        com_vel_world: [-0.260, -0.140].into(),
         support_side: Side::Right,
-        support_world: [0.0, 0.0],
-        swing_world: [0.0, 0.10],
-        reference_world: [0.0, 0.10],
+        support_world: [0.0, 0.0].into(),
+        swing_world: [0.0, 0.10].into(),
+        reference_world: [0.0, 0.10].into(),
     }
 }
 
@@ -53,20 +53,23 @@ pub fn random_situation(rng: &mut impl rand::Rng, side: Side) -> Situation {
     let omega0 = (9.81f64 / 0.3).sqrt();
     let icp = [r_cp * t_cp.cos(), r_cp * t_cp.sin()];
     Situation {
-        com_world: [support[0] + com_off[0], support[1] + sgn * com_off[1]],
+        com_world: [support[0] + com_off[0], support[1] + sgn * com_off[1]].into(),
         com_vel_world: [
             (icp[0] - com_off[0]) * omega0,
             sgn * (icp[1] - com_off[1]) * omega0,
-        ],
+        ]
+        .into(),
         support_side: side,
-        support_world: support,
+        support_world: support.into(),
         swing_world: [
             support[0] + r_sw * t_sw.cos(),
             support[1] + sgn * r_sw * t_sw.sin(),
-        ],
+        ]
+        .into(),
         reference_world: [
             support[0] + rng.gen_range(-0.1..0.1),
             support[1] + sgn * rng.gen_range(0.05..0.25),
-        ],
+        ]
+        .into(),
     }
 }
