@@ -3,7 +3,9 @@
 //! `Situation`) and decisions (`Decision` -> Python). When the Rust types
 //! change shape, this is the file to adapt.
 
-use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, OutcomeKind, Side, Situation};
+use omnicap_control::{
+    Controller, ControllerOptions, Decision, Lookup, OutcomeKind, Side, Situation,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
@@ -76,7 +78,8 @@ pub(crate) fn situation(a: &SituationArgs<'_, '_>) -> PyResult<Situation> {
         support_side: a.support.map_or(Ok(Side::Right), |v| side("support", v))?,
         support_world: (a
             .support_pos
-            .map_or(Ok([0.0, 0.0]), |v| point("support_pos", v))?).into(),
+            .map_or(Ok([0.0, 0.0]), |v| point("support_pos", v))?)
+        .into(),
         swing_world: required("swing", a.swing)?.into(),
         reference_world: required("reference", a.reference)?.into(),
     })

@@ -74,9 +74,8 @@ impl Database {
     #[getter]
     fn levels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray4<u8>>> {
         let side = self.problem.grid().side();
-        let table =
-            Array4::from_shape_vec((side, side, side, side), self.inner.levels().to_vec())
-                .map_err(|e| PyValueError::new_err(format!("level table: {e}")))?;
+        let table = Array4::from_shape_vec((side, side, side, side), self.inner.levels().to_vec())
+            .map_err(|e| PyValueError::new_err(format!("level table: {e}")))?;
         Ok(PyArray4::from_owned_array(py, table))
     }
 

@@ -107,9 +107,7 @@ pub(crate) fn io_error(e: omnicap_io::IoError) -> PyErr {
         E::Checksum { .. } => DatabaseChecksumError::new_err(msg),
         E::Corrupt(_) => DatabaseCorruptError::new_err(msg),
         E::Mismatch(_) => DatabaseMismatchError::new_err(msg),
-        E::NotRegular { kind, .. } if *kind == "a directory" => {
-            PyIsADirectoryError::new_err(msg)
-        }
+        E::NotRegular { kind, .. } if *kind == "a directory" => PyIsADirectoryError::new_err(msg),
         E::NotRegular { .. } => PyOSError::new_err(msg),
         // The magic matched but the file is longer than any valid database.
         E::TooLarge { .. } => DatabaseCorruptError::new_err(msg),

@@ -31,8 +31,8 @@
 //!   threads on one controller at once.
 //!
 //! The conversions between the Rust library's types and the C structs are
-//! the few small functions [`situation_from_c`], [`options_from_c`],
-//! [`decision_to_c`] and [`status_of_io_error`] / [`status_of_control_error`],
+//! the few small functions `situation_from_c`, `options_from_c`,
+//! `decision_to_c` and `status_of_io_error` / `status_of_control_error`,
 //! so a change of the Rust types is adapted in one place.
 
 #![allow(unsafe_code)] // the C boundary; every block carries a SAFETY comment

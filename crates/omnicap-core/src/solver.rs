@@ -168,8 +168,8 @@ impl Basin {
         &self.new_states_per_level
     }
 
-    /// The level table, giving up the basin (for
-    /// [`omnicap-control`'s `Controller::new`], which owns its table).
+    /// The level table, giving up the basin (for the controller of
+    /// `omnicap-control`, which owns its table).
     pub fn into_levels(self) -> Vec<u8> {
         self.levels
     }
