@@ -3,7 +3,9 @@
 //! `Situation`) and decisions (`Decision` -> Python). When the Rust types
 //! change shape, this is the file to adapt.
 
-use omnicap_control::{Controller, ControllerOptions, Decision, Lookup, Outcome, Side, Situation};
+use omnicap_control::{
+    Controller, ControllerOptions, Decision, Lookup, OutcomeKind, Side, Situation,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
@@ -71,30 +73,28 @@ pub(crate) fn situation(a: &SituationArgs<'_, '_>) -> PyResult<Situation> {
             .and_then(|v| point(name, v))
     };
     Ok(Situation {
-        com_world: point("com", a.com)?,
-        com_vel_world: point("com_vel", a.com_vel)?,
+        com_world: point("com", a.com)?.into(),
+        com_vel_world: point("com_vel", a.com_vel)?.into(),
         support_side: a.support.map_or(Ok(Side::Right), |v| side("support", v))?,
-        support_world: a
+        support_world: (a
             .support_pos
-            .map_or(Ok([0.0, 0.0]), |v| point("support_pos", v))?,
-        swing_world: required("swing", a.swing)?,
-        reference_world: required("reference", a.reference)?,
+            .map_or(Ok([0.0, 0.0]), |v| point("support_pos", v))?)
+        .into(),
+        swing_world: required("swing", a.swing)?.into(),
+        reference_world: required("reference", a.reference)?.into(),
     })
 }
 
 /// The outcome's name as `omnicap query --json` prints it
 /// (`"balanced"`, `"step"`, `"not-capturable"`, `"invalid-input"`).
-pub(crate) fn outcome_name(o: Outcome) -> String {
-    match serde_json::to_value(o) {
-        Ok(serde_json::Value::String(s)) => s,
-        _ => format!("{o:?}"),
-    }
+pub(crate) fn outcome_name(o: OutcomeKind) -> String {
+    o.name().to_string()
 }
 
 /// Whether a decision captures the robot (a step with finite N, or
 /// balanced), as `omnicap query --json` reports `capturable`.
 pub(crate) fn capturable(d: &Decision) -> bool {
-    matches!(d.outcome, Outcome::Step | Outcome::Balanced)
+    d.is_capturable()
 }
 
 /// Capture-region sizes: level N -> number of candidates of level N
@@ -116,15 +116,15 @@ pub(crate) fn decision_dict<'py>(
     region: Option<&[u8]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    out.set_item("outcome", outcome_name(d.outcome))?;
+    out.set_item("outcome", outcome_name(d.outcome.kind()))?;
     out.set_item("capturable", capturable(d))?;
-    out.set_item("steps", d.steps)?;
-    out.set_item("landing", d.landing_world.map(|p| p.to_vec()))?;
+    out.set_item("steps", d.steps())?;
+    out.set_item("landing", d.landing_world().map(|p| p.to_vec()))?;
     out.set_item(
         "landing_support_polar",
-        d.landing_support.map(|u| vec![u.r, u.theta]),
+        d.landing_support().map(|u| vec![u.r, u.theta]),
     )?;
-    out.set_item("step_duration_s", d.step_duration_s)?;
+    out.set_item("step_duration_s", d.step_duration_s())?;
     out.set_item("icp", d.icp_world.unwrap_or([f64::NAN; 2]).to_vec())?;
     let state = PyDict::new(py);
     state.set_item("r_cp_m", d.state.icp.r)?;
@@ -132,7 +132,7 @@ pub(crate) fn decision_dict<'py>(
     state.set_item("r_sw_m", d.state.swing.r)?;
     state.set_item("theta_sw_rad", d.state.swing.theta)?;
     out.set_item("state", state)?;
-    out.set_item("input_level", d.input_level)?;
+    out.set_item("input_level", d.input_level())?;
     out.set_item("lookup", ctl.options().lookup.as_str())?;
     out.set_item("refine", ctl.options().refine)?;
     out.set_item("candidates", ctl.candidates().len())?;

@@ -184,18 +184,21 @@ fn random_situations(
             let r_ref = rng.gen_range(r_min..r_max);
             let t_ref: f64 = rng.gen_range(t_min..t_max);
             Situation {
-                com_world: support,
-                com_vel_world: [r_cp * t_cp.cos() * omega0, sgn * r_cp * t_cp.sin() * omega0],
+                com_world: support.into(),
+                com_vel_world: [r_cp * t_cp.cos() * omega0, sgn * r_cp * t_cp.sin() * omega0]
+                    .into(),
                 support_side: side,
-                support_world: support,
+                support_world: support.into(),
                 swing_world: [
                     support[0] + r_sw * t_sw.cos(),
                     support[1] + sgn * r_sw * t_sw.sin(),
-                ],
+                ]
+                .into(),
                 reference_world: [
                     support[0] + r_ref * t_ref.cos(),
                     support[1] + sgn * r_ref * t_ref.sin(),
-                ],
+                ]
+                .into(),
             }
         })
         .collect()
@@ -218,7 +221,7 @@ fn bench_query(
     repeats: usize,
     json: bool,
 ) -> Result<()> {
-    use omnicap_control::{Controller, ControllerOptions, Lookup, Outcome};
+    use omnicap_control::{Controller, ControllerOptions, Lookup};
     use std::time::Instant;
     let db = db.database(json)?;
     let problem = db.problem()?;
@@ -243,13 +246,13 @@ fn bench_query(
     for lookup in [Lookup::Exact, Lookup::NearestGrid] {
         let ctl = Controller::new(
             problem.clone(),
-            db.basin.levels.clone(),
+            db.levels().to_vec(),
             ControllerOptions { lookup, refine },
         )?;
         // warm-up
         let mut sink = 0u64;
         for s in situations.iter().take(1000) {
-            sink += ctl.decide(s).input_level as u64;
+            sink += ctl.decide(s).input_level() as u64;
         }
         // Each situation is decided `repeats` times in a row: the first call
         // is the raw latency; the fastest of the repeats is the call's own
@@ -265,7 +268,7 @@ fn bench_query(
                 let us = t.elapsed().as_secs_f64() * 1e6;
                 if r == 0 {
                     times.push(us);
-                    capturable += matches!(d.outcome, Outcome::Step | Outcome::Balanced) as usize;
+                    capturable += d.is_capturable() as usize;
                 }
                 best = best.min(us);
             }

@@ -16,7 +16,7 @@ fn lcg(state: &mut u64) -> f64 {
 fn decide_batch(ctl: &Controller, situations: &[Situation]) -> u64 {
     situations
         .iter()
-        .map(|s| ctl.decide(s).input_level as u64)
+        .map(|s| ctl.decide(s).input_level() as u64)
         .sum()
 }
 
@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let basin = Solve::new(&problem).run()?;
     let ctl = Controller::new(
         problem,
-        basin.levels,
+        basin.into_levels(),
         ControllerOptions { lookup, refine: 1 },
     )?;
     let mut rng = 42u64;
@@ -41,12 +41,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let rs = 0.09 + 0.13 * lcg(&mut rng);
             let ts = 0.35 + 2.44 * lcg(&mut rng);
             Situation {
-                com_world: [0.0, 0.0],
-                com_vel_world: [r * t.cos() * omega0, r * t.sin() * omega0],
+                com_world: [0.0, 0.0].into(),
+                com_vel_world: [r * t.cos() * omega0, r * t.sin() * omega0].into(),
                 support_side: Side::Right,
-                support_world: [0.0, 0.0],
-                swing_world: [rs * ts.cos(), rs * ts.sin()],
-                reference_world: [0.0, 0.1 + 0.1 * lcg(&mut rng)],
+                support_world: [0.0, 0.0].into(),
+                swing_world: [rs * ts.cos(), rs * ts.sin()].into(),
+                reference_world: [0.0, 0.1 + 0.1 * lcg(&mut rng)].into(),
             }
         })
         .collect();
@@ -74,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t = std::time::Instant::now();
         let d = std::hint::black_box(ctl.decide(std::hint::black_box(s)));
         by_steps
-            .entry(d.steps)
+            .entry(d.steps())
             .or_default()
             .push(t.elapsed().as_secs_f64() * 1e6);
     }
@@ -89,7 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let capturable = situations
         .iter()
-        .filter(|s| ctl.decide(s).steps.is_some())
+        .filter(|s| ctl.decide(s).steps().is_some())
         .count();
     println!(
         "{n} decisions ({}, r_cp < {r_top}), mean {us:.2} us, {:.0}% capturable, checksum {sum}",

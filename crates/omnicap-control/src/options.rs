@@ -100,7 +100,7 @@ mod tests {
         let mut c = Config::nao_paper();
         c.analysis.grid = m;
         let p = Problem::new(&c).unwrap();
-        let levels = Solve::new(&p).run().unwrap().levels;
+        let levels = Solve::new(&p).run().unwrap().into_levels();
         (p, levels)
     }
 

@@ -60,7 +60,7 @@ mod tests {
         c.analysis.grid = m;
         c.analysis.zero_step = zero_step;
         let p = Problem::new(&c).unwrap();
-        let levels = Solve::new(&p).run().unwrap().levels;
+        let levels = Solve::new(&p).run().unwrap().into_levels();
         (p, levels)
     }
 

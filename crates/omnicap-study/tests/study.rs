@@ -26,8 +26,8 @@ fn solved(m: u32, zero_step: ZeroStep) -> (Problem, Vec<u8>) {
     c.analysis.zero_step = zero_step;
     let p = Problem::new(&c).unwrap();
     let basin = Solve::new(&p).run().unwrap();
-    guard.push(((m, zero_step), p.clone(), basin.levels.clone()));
-    (p, basin.levels)
+    guard.push(((m, zero_step), p.clone(), basin.levels().to_vec()));
+    (p, basin.into_levels())
 }
 
 fn run(m: u32, zero_step: ZeroStep, options: &CompareOptions) -> (Problem, Vec<u8>, Comparison) {
@@ -117,7 +117,7 @@ fn exact_level_one_rollouts_capture_in_one_step() {
         );
         // and independently of the rollout code: the chosen landing captures
         let d = ctl.decide_state(&x, x.icp.to_xy(), None);
-        let u = d.landing_support.unwrap();
+        let u = d.landing_support().unwrap();
         assert!(model.is_admissible(u));
         assert!(model.captures(&x, u));
         checked += 1;
