@@ -175,11 +175,7 @@ pub fn decision_json(ctl: &Controller, d: &Decision, region: Option<&[u8]>) -> s
 
 pub fn run(args: &QueryArgs) -> Result<()> {
     let db = args.db.database(args.json)?;
-    let ctl = Controller::new(
-        db.problem()?,
-        db.levels().to_vec(),
-        args.omnicap.options(),
-    )?;
+    let ctl = Controller::new(db.problem()?, db.levels().to_vec(), args.omnicap.options())?;
     let situation = args.situation.situation()?;
     let mut region = vec![0u8; ctl.candidates().len()];
     let d = ctl.decide_with_region(&situation, &mut region);
