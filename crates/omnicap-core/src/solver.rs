@@ -672,7 +672,7 @@ impl<'p> Sweeper<'p> {
 ///     }
 /// };
 /// let basin = Solve::new(&problem).observe(&show).cancel(&stop).run().unwrap();
-/// # assert_eq!(basin.levels.len(), problem.grid().state_count());
+/// # assert_eq!(basin.levels().len(), problem.grid().state_count());
 /// ```
 ///
 /// Defaults: no observer, no cancellation, and [`SolveOptions::default`]
