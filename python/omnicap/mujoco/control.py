@@ -1,0 +1,278 @@
+"""The 1 kHz whole-body stepping controller of the multibody humanoid.
+
+Each control tick (``Walker.tick``):
+
+1. measure the CoM c and its velocity (``subtree_com``/``subtree_linvel`` of
+   the root), the ICP xi = c + c_dot / omega0 (eq. 2, omega0 = sqrt(g / z0)),
+   and the sole poses;
+2. plan (``Planner``: omnicap's ``Controller.decide`` or a baseline) when the
+   ICP leaves the support disk |xi - s| >= w, and re-plan during a step only
+   when the measured ICP leaves the prediction
+   xi(t) = p + (xi_0 - p) exp(omega0 (t - t_0)) by more than ``replan_tol_m``
+   (p: the CoP, the support-disk point nearest the ICP, eqs. 10-11);
+3. swing foot on a cubic in xy, x(s) = x_0 + (u - x_0)(3 s^2 - 2 s^3),
+   s = (t - t_0) / tau, with a lift z(s) = h 16 s^2 (1 - s)^2 - d s^4 that
+   ends a few mm below the floor, so that the sole lands at the decided time;
+   support exchange at the first sole-floor contact with s > 0.5;
+4. joint targets by damped-least-squares IK (``Robot.leg_ik``): stance leg
+   for an upright torso at the measured torso xy and the standing hip height
+   (CoM height and attitude held, the horizontal CoM left to the pendulum
+   dynamics), swing leg for the measured torso pose;
+5. balance layer: the stance ankle (pitch, roll) servos get the target
+   q + (tau + kv q_dot) / kp that makes them exert the torque tau putting the
+   CoP at p: tau_j = -((p - a) x F) . axis_j with F = (m omega0^2 (c - p), m g)
+   and a the ankle. p is the support-disk point nearest the ICP while the
+   ICP is outside the disk (the model's CoP), else the ICP feedback
+   p = xi + k_xi / omega0 (xi - s), clipped to the disk.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional, Protocol
+
+import mujoco
+import numpy as np
+
+from .robot import UPRIGHT, Robot, yaw_of
+
+OTHER = {"left": "right", "right": "left"}
+
+
+@dataclass
+class Plan:
+    landing: Optional[np.ndarray]  # world xy [m]; None: stand
+    tau_s: float
+    predicted_steps: Optional[int]
+
+
+class Planner(Protocol):
+    name: str
+
+    def plan(self, com, com_vel, support: str, support_pos, swing, reference) -> Plan: ...
+
+
+@dataclass
+class Swing:
+    t0_s: float
+    start: np.ndarray  # sole xyz at the (re)plan [m]
+    landing: np.ndarray  # xy [m]
+    tau_s: float
+    icp0: np.ndarray  # ICP at the plan, xy
+    cop: np.ndarray  # CoP assumed by the prediction, xy
+
+
+@dataclass
+class Record:
+    support_exchanges_s: list = field(default_factory=list)
+    landings: list = field(default_factory=list)
+    plans: int = 0
+    replans: int = 0
+    predicted_steps: Optional[int] = None
+    first_plan_steps: Optional[int] = None
+
+
+class Walker:
+    """Stepping controller for a ``Robot`` and an omnicap configuration."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        config,
+        planner: Optional[Planner],
+        hip_height_m: float,
+        lift_m: float = 0.025,
+        replan_tol_m: float = 0.03,
+        k_icp: float = 4.0,
+        nominal: Optional[dict] = None,
+        max_steps: int = 10,
+    ) -> None:
+        self.r = robot
+        rb = config.robot
+        self.w = rb.foot_radius_m
+        self.omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
+        self.g = rb.gravity_mps2
+        self.planner = planner
+        self.hip_height_m = hip_height_m
+        self.lift_m = lift_m
+        self.replan_tol_m = replan_tol_m
+        self.k_icp = k_icp
+        self.nominal = nominal or {"left": np.array([0.0, 0.10]), "right": np.array([0.0, 0.0])}
+        self.max_steps = max_steps
+        self.q = {s: np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0]) for s in robot.legs}
+        self.support = "right"
+        self.support_pos = np.zeros(2)
+        self.double = False  # both feet on the floor, held by position
+        self.hold: Optional[np.ndarray] = None  # swing sole held at this xyz
+        self.swing: Optional[Swing] = None
+        self.torso_hold: Optional[np.ndarray] = None  # double support: torso xy target
+        self.rec = Record()
+        # integral corrections against servo sag: torso attitude (roll, pitch) [rad]
+        # and, in double support, the CoM position held [m]
+        self.lean = np.zeros(2)
+        self.com_ref: Optional[np.ndarray] = None
+        self.k_lean = 5.0
+        self.k_com = 1.0
+        self.steps = 0
+
+    # -- set-up ------------------------------------------------------------
+    def pose(self, torso_xy, feet: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Joint angles for an upright torso at (torso_xy, hip height) and soles at ``feet``."""
+        tp = np.array([torso_xy[0], torso_xy[1], self.hip_height_m])
+        out = {}
+        for s, f in feet.items():
+            q, _ = self.r.leg_ik(s, tp, UPRIGHT, f, 0.0, self.q[s], iters=30)
+            self.q[s] = q
+            out[s] = q
+        return tp, out
+
+    def balanced_pose(self, com_xy, feet) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Torso position and legs putting the whole-body CoM above ``com_xy``."""
+        txy = np.array(com_xy, dtype=float)
+        for _ in range(8):
+            tp, qs = self.pose(txy, feet)
+            self.q.update(qs)
+            c = self.r.com_of_pose(tp, UPRIGHT, qs)
+            txy = txy + (np.asarray(com_xy) - c[:2])
+        return self.pose(txy, feet)
+
+    def place(self, com_xy, feet, support: str, double: bool) -> None:
+        """Puts the robot at rest in a balanced pose; the support sole on the floor."""
+        tp, qs = self.balanced_pose(com_xy, feet)
+        self.q.update(qs)
+        d = self.r.data
+        d.qpos[:] = 0.0
+        d.qvel[:] = 0.0
+        d.qpos[self.r.root_qpos : self.r.root_qpos + 3] = tp
+        d.qpos[self.r.root_qpos + 3 : self.r.root_qpos + 7] = UPRIGHT
+        for s, q in qs.items():
+            d.qpos[self.r.legs[s].qpos] = q
+        mujoco.mj_forward(self.r.model, d)
+        d.ctrl[:] = d.qpos[self.r.act_qpos]
+        self.support = support
+        self.support_pos = np.array(feet[support][:2])
+        self.double = double
+        self.torso_hold = tp[:2].copy() if double else None
+        self.com_ref = np.array(com_xy, dtype=float) if double else None
+        self.hold = None if double else np.array(feet[OTHER[support]], dtype=float)
+
+    # -- helpers -----------------------------------------------------------
+    def _cop(self, icp: np.ndarray) -> np.ndarray:
+        rel = icp - self.support_pos
+        r = float(np.hypot(*rel))
+        if r >= self.w:
+            return self.support_pos + self.w * rel / r
+        p = rel + self.k_icp / self.omega * rel
+        rp = float(np.hypot(*p))
+        if rp > self.w:
+            p *= self.w / rp
+        return self.support_pos + p
+
+    def _swing_target(self, t: float) -> np.ndarray:
+        sw = self.swing
+        assert sw is not None
+        s = min(max((t - sw.t0_s) / sw.tau_s, 0.0), 1.0)
+        b = 3 * s * s - 2 * s**3
+        xy = sw.start[:2] + (sw.landing - sw.start[:2]) * b
+        z0 = sw.start[2] * (1 - b)
+        z = z0 + self.lift_m * 16 * s * s * (1 - s) ** 2 - 0.006 * s**4
+        if t - sw.t0_s > sw.tau_s:  # late: keep pressing down
+            z -= 0.02 * (t - sw.t0_s - sw.tau_s) / 0.05
+        return np.array([xy[0], xy[1], z])
+
+    def _plan(self, t: float, com, vel, icp) -> None:
+        if self.planner is None or self.steps >= self.max_steps:
+            return
+        sw_side = OTHER[self.support]
+        swing_xyz = self.r.sole_pos(sw_side)
+        p = self.planner.plan(com[:2], vel[:2], self.support, self.support_pos, swing_xyz[:2], self.nominal[sw_side])
+        self.rec.plans += 1
+        if self.rec.first_plan_steps is None:
+            self.rec.first_plan_steps = p.predicted_steps
+        self.rec.predicted_steps = p.predicted_steps
+        if p.landing is None:
+            return
+        self.swing = Swing(t, swing_xyz, np.asarray(p.landing, dtype=float), p.tau_s, icp.copy(), self._cop(icp))
+        self.double = False
+        self.hold = None
+
+    # -- the control tick ----------------------------------------------------
+    def tick(self, t: float) -> None:
+        r, d = self.r, self.r.data
+        com = r.com()
+        vel = r.com_vel()
+        icp = com[:2] + vel[:2] / self.omega
+        r_cp = float(np.hypot(*(icp - self.support_pos)))
+
+        if self.swing is not None:
+            sw = self.swing
+            s = (t - sw.t0_s) / sw.tau_s
+            sw_side = OTHER[self.support]
+            if s > 0.5 and r.foot_on_floor(sw_side):
+                # support exchange at touchdown
+                self.rec.support_exchanges_s.append(t)
+                landed = r.sole_pos(sw_side)[:2]
+                self.rec.landings.append([float(landed[0]), float(landed[1])])
+                self.steps += 1
+                self.support = sw_side
+                self.support_pos = landed
+                self.swing = None
+                self.double = True
+                self.torso_hold = None
+                self.com_ref = None
+                r_cp = float(np.hypot(*(icp - self.support_pos)))
+            elif s < 0.6:
+                pred = sw.cop + (sw.icp0 - sw.cop) * math.exp(self.omega * (t - sw.t0_s))
+                if float(np.hypot(*(icp - pred))) > self.replan_tol_m:
+                    self.rec.replans += 1
+                    self._plan(t, com, vel, icp)
+        if self.swing is None and r_cp >= self.w:
+            self._plan(t, com, vel, icp)
+
+        cop = self._cop(icp)
+        rm = r.torso_mat()
+        if self.torso_hold is None:
+            self.lean += 0.001 * self.k_lean * np.array([math.atan2(rm[2, 1], rm[2, 2]), -math.atan2(rm[2, 0], rm[2, 2])])
+        self.lean = np.clip(self.lean, -0.2, 0.2)
+        tquat = np.zeros(4)
+        mujoco.mju_euler2Quat(tquat, np.array([-self.lean[0], -self.lean[1], 0.0]), "xyz")
+        if self.torso_hold is not None and self.com_ref is not None:
+            self.torso_hold = self.torso_hold + 0.001 * self.k_com * (self.com_ref - com[:2])
+        ctrl = d.ctrl
+        ctrl[:] = 0.0
+        tpos_meas = r.torso_pos()
+        if self.torso_hold is not None:
+            txy = self.torso_hold
+        else:
+            txy = tpos_meas[:2]
+        t_des = np.array([txy[0], txy[1], self.hip_height_m])
+        sup = self.support
+        sup_target = np.array([self.support_pos[0], self.support_pos[1], 0.0])
+        self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
+        other = OTHER[sup]
+        if self.swing is not None or self.hold is not None:
+            target = self._swing_target(t) if self.swing is not None else self.hold
+            tq = np.zeros(4)
+            mujoco.mju_mat2Quat(tq, d.xmat[r.root])
+            self.q[other], _ = r.leg_ik(other, tpos_meas, tq, target, 0.0, self.q[other])
+        else:
+            fo = r.sole_pos(other)
+            self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.0]), 0.0, self.q[other])
+        for s in (sup, other):
+            ctrl[r.legs[s].act] = self.q[s]
+        if self.torso_hold is None:
+            # balance layer: stance ankle torques for the CoP
+            leg = r.legs[sup]
+            m = r.model
+            ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
+            a = d.xanchor[ja[0]]
+            f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
+            moment = np.cross(np.array([cop[0], cop[1], 0.0]) - a, f)
+            for k, j in zip((4, 5), ja):
+                tau = -float(moment @ d.xaxis[j])
+                ai = leg.act[k]
+                q = d.qpos[leg.qpos[k]]
+                qd = d.qvel[leg.dof[k]]
+                tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
+                ctrl[ai] = q + (tau + r.kv[ai] * qd) / r.kp[ai]

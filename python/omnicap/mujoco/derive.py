@@ -1,0 +1,163 @@
+"""The omnicap configuration of a biped, derived from its MJCF.
+
+- w (foot radius): the inscribed disk of the sole box, min(half x, half y).
+- z0 (CoM height): the whole-body CoM height of the standing pose (upright
+  torso at the standing hip height, CoM above the support sole).
+- r_f,min: the smallest centre distance at which the two sole boxes cannot
+  collide for any landing direction in the fan,
+  max over theta of min(2 a / |cos theta|, 2 b / |sin theta|) plus a 5 mm
+  clearance (a, b: the sole half sizes).
+- theta_f,min: the smallest direction (5 degree grid) at which the swing
+  sole centre at r_f,min stays outside the support sole's half width
+  (r_f,min sin theta >= b, the legs never cross); theta_f,max = 180 - theta_f,min.
+- r_f,max: the largest landing distance that the leg IK reaches in every fan
+  direction with the torso upright at the standing hip height, midway
+  between the feet (position residual < 1 mm, joints inside their limits).
+- v_max, dt_min: from what the swing controller achieves (``measure_swing``):
+  the shortest step duration at which the swing sole lands within 1 cm of
+  the target, for two distances, fitted as tau = dist / v_max + dt_min (eq. 7).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .robot import UPRIGHT, Robot
+
+HIP_HEIGHT_M = 0.235  # standing hip height of the humanoid (knees bent ~50 deg)
+LIFT_M = 0.025
+
+
+def sole_collision_r_min(a: float, b: float, th_min: float, th_max: float, clearance: float = 0.005) -> float:
+    ths = np.linspace(th_min, th_max, 721)
+    d = np.minimum(2 * a / np.maximum(np.abs(np.cos(ths)), 1e-12), 2 * b / np.maximum(np.abs(np.sin(ths)), 1e-12))
+    return float(d.max()) + clearance
+
+
+def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) -> float:
+    """Largest r such that support (right) at 0 and swing (left) at r(cos, sin) theta are both reachable."""
+    q0 = np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0])
+
+    def ok(r: float) -> bool:
+        feet = {"right": np.zeros(3), "left": np.array([r * math.cos(theta), r * math.sin(theta), 0.0])}
+        mid = 0.5 * (feet["right"] + feet["left"])
+        tp = np.array([mid[0], mid[1], hip_height_m])
+        for s, f in feet.items():
+            leg = robot.legs[s]
+            q, err = robot.leg_ik(s, tp, UPRIGHT, f, 0.0, q0, iters=40, residual=True)
+            if err > 1e-3 or np.any(q <= leg.lower + 1e-3) or np.any(q >= leg.upper - 1e-3):
+                return False
+        return True
+
+    lo, hi = 0.0, r_hi
+    for _ in range(14):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
+def measure_swing(robot: Robot, provisional, distances=(0.02, 0.06)) -> tuple[float, float, list]:
+    """Shortest swing duration landing within 1 cm, per distance; fit tau = d / v + dt_min."""
+    from .control import Swing, Walker
+
+    rows = []
+    for dist in distances:
+        lo, hi = 0.03, 0.6
+        for _ in range(7):
+            tau = 0.5 * (lo + hi)
+            w = Walker(robot, provisional, None, HIP_HEIGHT_M, lift_m=LIFT_M)
+            start = np.array([0.0, 0.10, 0.0])
+            w.place([0.0, 0.0], {"right": np.zeros(3), "left": start}, "right", False)
+            landing = np.array([dist, 0.10])
+            m, d = robot.model, robot.data
+            w.swing = Swing(0.0, robot.sole_pos("left"), landing, tau, np.zeros(2), np.zeros(2))
+            w.hold = None
+            good = False
+            for i in range(int((tau + 0.1) / 0.001)):
+                t = i * 0.001
+                w.tick(t)
+                mujoco.mj_step(m, d, 2)
+                if w.rec.support_exchanges_s:
+                    err = float(np.hypot(*(np.array(w.rec.landings[0]) - landing)))
+                    good = err < 0.01 and w.rec.support_exchanges_s[0] <= tau + 0.03
+                    break
+            lo, hi = (lo, tau) if good else (tau, hi)
+        rows.append((dist, hi))
+    (d1, t1), (d2, t2) = rows
+    v = (d2 - d1) / max(t2 - t1, 1e-2)  # a flat fit (duration independent of distance) caps v at 100x
+    dt_min = t1 - d1 / v
+    return v, dt_min, rows
+
+
+def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
+    """The omnicap Config of ``robot`` and a dict of how each value came about."""
+    from .control import Walker
+
+    a, b = robot.sole_half_size_m("right")
+    w = min(a, b)
+    provisional = omnicap_mod.Config.preset("nao-paper")
+    walker = Walker(robot, provisional, None, HIP_HEIGHT_M)
+    tp, qs = walker.balanced_pose([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])})
+    z0 = float(robot.com_of_pose(tp, UPRIGHT, qs)[2])
+    th_min = math.radians(20.0)
+    r_min = sole_collision_r_min(a, b, th_min, math.pi - th_min)
+    for deg in range(5, 90, 5):
+        if r_min * math.sin(math.radians(deg)) >= b:
+            th_min = math.radians(deg)
+            break
+    r_min = sole_collision_r_min(a, b, th_min, math.pi - th_min)
+    thetas = np.linspace(th_min, math.pi - th_min, 15)
+    reach = [reach_m(robot, float(t), HIP_HEIGHT_M) for t in thetas]
+    r_max = float(math.floor(min(reach) * 1000) / 1000)
+    cfg = provisional.copy()
+    cfg.name = robot.model.names[: robot.model.names.index(b"\0")].decode() if robot.model.names else "biped"
+    rb = cfg.robot
+    rb.foot_radius_m = round(w, 6)
+    rb.com_height_m = round(z0, 4)
+    rb.step_length_min_m = round(r_min, 4)
+    rb.step_length_max_m = r_max
+    rb.theta_f_min_deg = round(math.degrees(th_min), 3)
+    rb.theta_f_max_deg = round(180.0 - math.degrees(th_min), 3)
+    v, dt_min, rows = measure_swing(robot, cfg)
+    rb.swing_speed_mps = round(v, 3)
+    rb.min_step_duration_s = round(max(dt_min, 0.0), 3)
+    cfg.analysis.icp_max_m = round(max(0.2, r_max + 0.02), 3)
+    cfg.analysis.grid = grid
+    how = {
+        "sole_half_size_m": [a, b],
+        "standing_com_height_m": z0,
+        "reach_m_by_theta_deg": {f"{math.degrees(t):.1f}": r for t, r in zip(thetas, reach)},
+        "swing_fastest_s_by_distance_m": {f"{d:.3f}": t for d, t in rows},
+    }
+    return cfg, how
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("OMNICAP_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "omnicap")
+    return Path(base)
+
+
+def database(config, omnicap_mod):
+    """The database of ``config``: loaded from the cache, else solved and cached (keyed by the TOML's SHA-256)."""
+    key = hashlib.sha256(config.to_toml().encode()).hexdigest()[:16]
+    path = cache_dir() / f"mujoco-{key}.ocdb"
+    if path.exists():
+        try:
+            db = omnicap_mod.Database.load(path)
+            if db.config == config:
+                return db
+        except (OSError, omnicap_mod.DatabaseError):
+            pass
+    db = omnicap_mod.solve(config)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        db.save(path)
+    except OSError:
+        pass  # a read-only cache only costs a re-solve next time
+    return db

@@ -1,0 +1,175 @@
+<!--
+  omnicap-mini: a 20-DoF, 2.5 kg, 0.57 m humanoid modelled on the paper's
+  Choreonoid robot (2.498 kg, 573 mm). Frames: x forward, y left, z up.
+
+  Conventions the omnicap.mujoco controller relies on (a user's own biped
+  follows the same ones):
+  - one free joint on the root body (the torso/pelvis);
+  - sites "left_sole" and "right_sole" at the centre of each sole's bottom
+    face, axes aligned with the foot (x forward, z up);
+  - box geoms named "left_sole_geom" / "right_sole_geom" are the feet's
+    collision geoms (the inscribed disk of the box gives the foot radius w);
+  - leg joints named {side}_hip_yaw, {side}_hip_roll, {side}_hip_pitch,
+    {side}_knee, {side}_ankle_pitch, {side}_ankle_roll, each with a position
+    actuator of the same name.
+
+  Actuators: position servos in the class of a Kondo KRS-2572HV / Dynamixel
+  XL430 hobby servo used on robots of this size: stall torque ~2.5 N m
+  (forcerange), stiffness kp = 20 N m/rad (a digital servo's P gain at full
+  torque over ~7 degrees), kv = 0.15 N m s/rad, reflected rotor inertia
+  (armature) 0.003 kg m^2 (rotor ~1e-7 kg m^2 through a ~1:170 gear train),
+  joint friction loss 0.01 N m and damping 0.05 N m s/rad.
+-->
+<mujoco model="omnicap-mini">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.0005" integrator="implicitfast" gravity="0 0 -9.81"/>
+  <size memory="4M"/>
+
+  <default>
+    <joint armature="0.003" damping="0.05" frictionloss="0.01" limited="true"/>
+    <position kp="20" kv="0.15" forcerange="-2.5 2.5" forcelimited="true" ctrllimited="false"/>
+    <geom contype="1" conaffinity="0" rgba="0.75 0.75 0.8 1" friction="1.0 0.02 0.002"/>
+    <default class="sole">
+      <geom type="box" size="0.05 0.04 0.006" contype="3" conaffinity="3" rgba="0.2 0.2 0.25 1" condim="4"/>
+    </default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0"/>
+    </default>
+  </default>
+
+  <visual>
+    <global offwidth="640" offheight="480"/>
+  </visual>
+
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.85 0.85 0.85" rgb2="0.7 0.7 0.7" width="512" height="512"/>
+    <material name="grid" texture="grid" texrepeat="8 8"/>
+  </asset>
+
+  <worldbody>
+    <light pos="0 0 2" dir="0 0 -1" directional="true"/>
+    <geom name="floor" type="plane" size="3 3 0.1" material="grid" contype="1" conaffinity="1" condim="4"/>
+
+    <!-- root: pelvis frame at the hip-joint height -->
+    <body name="torso" pos="0 0 0.245">
+      <freejoint name="root"/>
+      <inertial pos="0 0 0.11" mass="1.2" diaginertia="0.0062 0.0052 0.0030"/>
+      <geom name="pelvis" type="box" pos="0 0 0.02" size="0.04 0.075 0.025"/>
+      <geom name="chest" type="box" pos="0 0 0.13" size="0.045 0.07 0.085"/>
+
+      <body name="neck" pos="0 0 0.225">
+        <joint name="head_yaw" axis="0 0 1" range="-1.5 1.5"/>
+        <inertial pos="0 0 0.01" mass="0.02" diaginertia="1e-5 1e-5 1e-5"/>
+        <body name="head" pos="0 0 0.02">
+          <joint name="head_pitch" axis="0 1 0" range="-0.6 0.8"/>
+          <inertial pos="0 0 0.05" mass="0.14" diaginertia="1.6e-4 1.6e-4 1.4e-4"/>
+          <geom name="head" type="sphere" pos="0 0 0.045" size="0.045"/>
+        </body>
+      </body>
+
+      <body name="left_upper_arm" pos="0 0.085 0.19">
+        <joint name="left_shoulder_pitch" axis="0 1 0" range="-2.5 2.5"/>
+        <joint name="left_shoulder_roll" axis="1 0 0" range="-0.2 1.6"/>
+        <inertial pos="0 0 -0.045" mass="0.075" diaginertia="6e-5 6e-5 1e-5"/>
+        <geom type="capsule" fromto="0 0 0 0 0 -0.09" size="0.018"/>
+        <body name="left_forearm" pos="0 0 -0.09">
+          <joint name="left_elbow" axis="0 1 0" range="-2.0 0"/>
+          <inertial pos="0 0 -0.045" mass="0.065" diaginertia="5e-5 5e-5 8e-6"/>
+          <geom type="capsule" fromto="0 0 0 0 0 -0.09" size="0.016"/>
+        </body>
+      </body>
+      <body name="right_upper_arm" pos="0 -0.085 0.19">
+        <joint name="right_shoulder_pitch" axis="0 1 0" range="-2.5 2.5"/>
+        <joint name="right_shoulder_roll" axis="1 0 0" range="-1.6 0.2"/>
+        <inertial pos="0 0 -0.045" mass="0.075" diaginertia="6e-5 6e-5 1e-5"/>
+        <geom type="capsule" fromto="0 0 0 0 0 -0.09" size="0.018"/>
+        <body name="right_forearm" pos="0 0 -0.09">
+          <joint name="right_elbow" axis="0 1 0" range="-2.0 0"/>
+          <inertial pos="0 0 -0.045" mass="0.065" diaginertia="5e-5 5e-5 8e-6"/>
+          <geom type="capsule" fromto="0 0 0 0 0 -0.09" size="0.016"/>
+        </body>
+      </body>
+
+      <!-- legs: hip yaw, roll, pitch intersect; ankle pitch and roll intersect -->
+      <body name="left_hip_yaw_link" pos="0 0.05 0">
+        <joint name="left_hip_yaw" axis="0 0 1" range="-0.8 0.8"/>
+        <inertial pos="0 0 0" mass="0.02" diaginertia="5e-6 5e-6 5e-6"/>
+        <body name="left_hip_roll_link">
+          <joint name="left_hip_roll" axis="1 0 0" range="-0.45 0.8"/>
+          <inertial pos="0 0 0" mass="0.02" diaginertia="5e-6 5e-6 5e-6"/>
+          <body name="left_thigh">
+            <joint name="left_hip_pitch" axis="0 1 0" range="-1.8 0.6"/>
+            <inertial pos="0 0 -0.05" mass="0.14" diaginertia="1.6e-4 1.6e-4 3e-5"/>
+            <geom type="capsule" fromto="0 0 -0.01 0 0 -0.1" size="0.022"/>
+            <body name="left_shank" pos="0 0 -0.11">
+              <joint name="left_knee" axis="0 1 0" range="0 2.3"/>
+              <inertial pos="0 0 -0.05" mass="0.12" diaginertia="1.3e-4 1.3e-4 2.5e-5"/>
+              <geom type="capsule" fromto="0 0 -0.01 0 0 -0.1" size="0.02"/>
+              <body name="left_ankle_link" pos="0 0 -0.11">
+                <joint name="left_ankle_pitch" axis="0 1 0" range="-1.2 1.2"/>
+                <inertial pos="0 0 0" mass="0.02" diaginertia="5e-6 5e-6 5e-6"/>
+                <body name="left_foot">
+                  <joint name="left_ankle_roll" axis="1 0 0" range="-0.6 0.6"/>
+                  <inertial pos="0 0 -0.025" mass="0.11" diaginertia="6e-5 1e-4 1.4e-4"/>
+                  <geom name="left_sole_geom" class="sole" pos="0 0 -0.029"/>
+                  <site name="left_sole" pos="0 0 -0.035" size="0.005"/>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+      <body name="right_hip_yaw_link" pos="0 -0.05 0">
+        <joint name="right_hip_yaw" axis="0 0 1" range="-0.8 0.8"/>
+        <inertial pos="0 0 0" mass="0.02" diaginertia="5e-6 5e-6 5e-6"/>
+        <body name="right_hip_roll_link">
+          <joint name="right_hip_roll" axis="1 0 0" range="-0.8 0.45"/>
+          <inertial pos="0 0 0" mass="0.02" diaginertia="5e-6 5e-6 5e-6"/>
+          <body name="right_thigh">
+            <joint name="right_hip_pitch" axis="0 1 0" range="-1.8 0.6"/>
+            <inertial pos="0 0 -0.05" mass="0.14" diaginertia="1.6e-4 1.6e-4 3e-5"/>
+            <geom type="capsule" fromto="0 0 -0.01 0 0 -0.1" size="0.022"/>
+            <body name="right_shank" pos="0 0 -0.11">
+              <joint name="right_knee" axis="0 1 0" range="0 2.3"/>
+              <inertial pos="0 0 -0.05" mass="0.12" diaginertia="1.3e-4 1.3e-4 2.5e-5"/>
+              <geom type="capsule" fromto="0 0 -0.01 0 0 -0.1" size="0.02"/>
+              <body name="right_ankle_link" pos="0 0 -0.11">
+                <joint name="right_ankle_pitch" axis="0 1 0" range="-1.2 1.2"/>
+                <inertial pos="0 0 0" mass="0.02" diaginertia="5e-6 5e-6 5e-6"/>
+                <body name="right_foot">
+                  <joint name="right_ankle_roll" axis="1 0 0" range="-0.6 0.6"/>
+                  <inertial pos="0 0 -0.025" mass="0.11" diaginertia="6e-5 1e-4 1.4e-4"/>
+                  <geom name="right_sole_geom" class="sole" pos="0 0 -0.029"/>
+                  <site name="right_sole" pos="0 0 -0.035" size="0.005"/>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <actuator>
+    <position name="head_yaw" joint="head_yaw"/>
+    <position name="head_pitch" joint="head_pitch"/>
+    <position name="left_shoulder_pitch" joint="left_shoulder_pitch"/>
+    <position name="left_shoulder_roll" joint="left_shoulder_roll"/>
+    <position name="left_elbow" joint="left_elbow"/>
+    <position name="right_shoulder_pitch" joint="right_shoulder_pitch"/>
+    <position name="right_shoulder_roll" joint="right_shoulder_roll"/>
+    <position name="right_elbow" joint="right_elbow"/>
+    <position name="left_hip_yaw" joint="left_hip_yaw"/>
+    <position name="left_hip_roll" joint="left_hip_roll"/>
+    <position name="left_hip_pitch" joint="left_hip_pitch"/>
+    <position name="left_knee" joint="left_knee"/>
+    <position name="left_ankle_pitch" joint="left_ankle_pitch"/>
+    <position name="left_ankle_roll" joint="left_ankle_roll"/>
+    <position name="right_hip_yaw" joint="right_hip_yaw"/>
+    <position name="right_hip_roll" joint="right_hip_roll"/>
+    <position name="right_hip_pitch" joint="right_hip_pitch"/>
+    <position name="right_knee" joint="right_knee"/>
+    <position name="right_ankle_pitch" joint="right_ankle_pitch"/>
+    <position name="right_ankle_roll" joint="right_ankle_roll"/>
+  </actuator>
+</mujoco>

@@ -1,0 +1,143 @@
+"""Step planners: omnicap's controller and the baselines, on world-frame situations.
+
+Support frame (model.md section 1): origin at the support sole, x forward,
+y mirrored for left support so that the swing foot is on +y.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Optional
+
+import numpy as np
+
+from .control import Plan
+
+CONTROLLERS = ("exact", "nearest-grid", "one-step", "conventional", "none")
+
+
+def _to_support(p, support: str, support_pos) -> np.ndarray:
+    v = np.asarray(p, dtype=float) - np.asarray(support_pos, dtype=float)
+    return np.array([v[0], -v[1] if support == "left" else v[1]])
+
+
+def _to_world(p, support: str, support_pos) -> np.ndarray:
+    v = np.array([p[0], -p[1] if support == "left" else p[1]])
+    return v + np.asarray(support_pos, dtype=float)
+
+
+class OmnicapPlanner:
+    """omnicap's ``Controller.decide`` (``lookup`` exact or nearest-grid)."""
+
+    def __init__(self, omnicap_mod, db, lookup: str) -> None:
+        self.name = lookup
+        self.ctl = omnicap_mod.Controller(db, lookup=lookup)
+
+    def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
+        d = self.ctl.decide(com, com_vel, support=support, support_pos=support_pos, swing=swing, reference=reference)
+        if d.outcome in ("balanced", "invalid-input") or d.landing is None:
+            return Plan(None, 0.0, d.steps)
+        return Plan(np.array(d.landing), float(d.step_duration_s or 0.0), d.steps)
+
+
+class _ModelPlanner:
+    def __init__(self, config) -> None:
+        rb = config.robot
+        self.w = rb.foot_radius_m
+        self.omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
+        self.v = rb.swing_speed_mps
+        self.dt_min = rb.min_step_duration_s
+        self.r_min, self.r_max = rb.step_length_min_m, rb.step_length_max_m
+        self.th_min, self.th_max = math.radians(rb.theta_f_min_deg), math.radians(rb.theta_f_max_deg)
+
+    def icp_predicted(self, icp, tau: float) -> np.ndarray:
+        """ICP after tau with the CoP at the nearest support-disk point (eqs. 10-11)."""
+        r = float(np.hypot(*icp))
+        if r <= self.w:
+            return np.array(icp, dtype=float)
+        rh = (r - self.w) * math.exp(self.omega * tau) + self.w
+        return np.asarray(icp) * (rh / r)
+
+    def clip_to_fan(self, p) -> np.ndarray:
+        """The point of the landing fan (r in [r_min, r_max], theta in [th_min, th_max]) nearest p."""
+        r = float(np.hypot(*p))
+        th = math.atan2(p[1], p[0])
+        if self.r_min <= r <= self.r_max and self.th_min <= th <= self.th_max:
+            return np.array(p, dtype=float)
+        best, best_d = None, math.inf
+        # the nearest point is on the boundary: sample the four edges densely
+        for k in range(401):
+            s = k / 400
+            for rr, tt in (
+                (self.r_min, self.th_min + s * (self.th_max - self.th_min)),
+                (self.r_max, self.th_min + s * (self.th_max - self.th_min)),
+                (self.r_min + s * (self.r_max - self.r_min), self.th_min),
+                (self.r_min + s * (self.r_max - self.r_min), self.th_max),
+            ):
+                q = np.array([rr * math.cos(tt), rr * math.sin(tt)])
+                dd = float(np.hypot(*(q - p)))
+                if dd < best_d:
+                    best, best_d = q, dd
+        assert best is not None
+        return best
+
+    def tau(self, swing, u) -> float:
+        return float(np.hypot(*(np.asarray(u) - np.asarray(swing)))) / self.v + self.dt_min
+
+
+class OneStepPlanner(_ModelPlanner):
+    """Step onto the ICP predicted at touchdown, tau from eq. 7: u = clip(icp(tau(u)))."""
+
+    name = "one-step"
+
+    def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
+        icp = _to_support(np.asarray(com) + np.asarray(com_vel) / self.omega, support, support_pos)
+        sw = _to_support(swing, support, support_pos)
+        if float(np.hypot(*icp)) < self.w:
+            return Plan(None, 0.0, None)
+
+        def target(t: float) -> np.ndarray:
+            return self.clip_to_fan(self.icp_predicted(icp, t))
+
+        lo = self.dt_min
+        hi = lo + (float(np.hypot(*sw)) + self.r_max) / self.v + 1e-3
+        if self.tau(sw, target(lo)) - lo > 0:
+            for _ in range(40):
+                mid = 0.5 * (lo + hi)
+                if self.tau(sw, target(mid)) - mid > 0:
+                    lo = mid
+                else:
+                    hi = mid
+            u = target(hi)
+        else:
+            u = target(lo)
+        return Plan(_to_world(u, support, support_pos), self.tau(sw, u), None)
+
+
+class ConventionalPlanner(_ModelPlanner):
+    """Constant step time tau_s (Koolen et al.): land on clip(icp(tau_s)) at tau_s."""
+
+    name = "conventional"
+
+    def __init__(self, config, tau_s: float) -> None:
+        super().__init__(config)
+        self.tau_s = tau_s
+
+    def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
+        icp = _to_support(np.asarray(com) + np.asarray(com_vel) / self.omega, support, support_pos)
+        if float(np.hypot(*icp)) < self.w:
+            return Plan(None, 0.0, None)
+        u = self.clip_to_fan(self.icp_predicted(icp, self.tau_s))
+        return Plan(_to_world(u, support, support_pos), self.tau_s, None)
+
+
+def make_planner(name: str, config, db, omnicap_mod, tau_s: float) -> Optional[object]:
+    if name in ("exact", "nearest-grid"):
+        return OmnicapPlanner(omnicap_mod, db, name)
+    if name == "one-step":
+        return OneStepPlanner(config)
+    if name == "conventional":
+        return ConventionalPlanner(config, tau_s)
+    if name == "none":
+        return None
+    raise ValueError(f"`--controller`: expected one of {', '.join(CONTROLLERS)}, got {name!r}")

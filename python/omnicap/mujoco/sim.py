@@ -1,0 +1,164 @@
+"""Stand and push experiments on the multibody humanoid (what the commands print)."""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Optional
+
+import mujoco
+import numpy as np
+
+from . import derive
+from .control import Walker
+from .planners import make_planner
+from .robot import HUMANOID_XML, Robot
+
+CONFIG_TOML = HUMANOID_XML.with_suffix(".toml")
+PAPER_FORCE_N = (-650.0, -350.0)
+PAPER_DURATION_S = 0.001
+PAPER_MASS_KG = 2.498
+PAPER_EXCHANGES_S = [0.16, 0.37]
+CONTROL_DT_S = 0.001
+
+
+def load_config(omnicap_mod, path: Path = CONFIG_TOML):
+    """The derived configuration stored next to the model (``derive`` writes it)."""
+    return omnicap_mod.Config.load(path)
+
+
+def _upright(robot: Robot, z_stand: float) -> tuple[bool, float, float]:
+    h = float(robot.torso_pos()[2])
+    tilt = math.degrees(robot.tilt_rad())
+    return (h > 0.8 * z_stand and tilt < 30.0), h, tilt
+
+
+def stand(seconds: float, omnicap_mod) -> dict:
+    """Double support, no push: CoM drift from the start and whether it stayed upright."""
+    robot = Robot()
+    cfg = load_config(omnicap_mod)
+    w = Walker(robot, cfg, None, derive.HIP_HEIGHT_M)
+    feet = {"left": np.array([0.0, 0.05, 0.0]), "right": np.array([0.0, -0.05, 0.0])}
+    w.place([0.0, 0.0], feet, "right", True)
+    m, d = robot.model, robot.data
+    c0 = robot.com()
+    z_stand = float(robot.torso_pos()[2])
+    wall = time.perf_counter()
+    n = int(round(seconds / CONTROL_DT_S))
+    substeps = int(round(CONTROL_DT_S / m.opt.timestep))
+    max_drift = 0.0
+    for i in range(n):
+        w.tick(i * CONTROL_DT_S)
+        mujoco.mj_step(m, d, substeps)
+        max_drift = max(max_drift, float(np.hypot(*(robot.com()[:2] - c0[:2]))))
+    wall = time.perf_counter() - wall
+    up, h, tilt = _upright(robot, z_stand)
+    return {
+        "captured": up,
+        "steps": w.steps,
+        "com_drift_m": float(np.hypot(*(robot.com()[:2] - c0[:2]))),
+        "max_com_drift_m": max_drift,
+        "seconds": seconds,
+        "real_time_factor": seconds / wall,
+    }
+
+
+def lipm(omnicap_mod, db, dv, at_s: float, controller: str, mass_kg: float, tau_s: float) -> Optional[dict]:
+    """omnicap's LIPM simulator on the same configuration and push."""
+    if controller == "none":
+        return None
+    force = [dv[0] * mass_kg / PAPER_DURATION_S, dv[1] * mass_kg / PAPER_DURATION_S]
+    toml = f"""name = "mujoco-push"
+description = "the MuJoCo humanoid's push on its derived configuration"
+[initial]
+support = "right"
+support_foot_m = [0.0, 0.0]
+swing_foot_m = [0.0, 0.10]
+[nominal]
+left_m = [0.0, 0.10]
+right_m = [0.0, 0.0]
+[[impulse]]
+time_s = {at_s!r}
+force_n = [{force[0]!r}, {force[1]!r}]
+duration_s = {PAPER_DURATION_S!r}
+mass_kg = {mass_kg!r}
+"""
+    r = omnicap_mod.simulate(toml, controller=controller, db=db, tau_s=tau_s)
+    return {
+        "captured": r["captured"],
+        "steps": r["steps"],
+        "predicted_steps": r["predicted_steps"],
+        "support_exchanges_s": r["support_exchanges_s"],
+        "landings": r["landings"],
+    }
+
+
+def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5) -> dict:
+    """Standing on the right foot (left lifted at (0, 0.10)), pushed at the torso so that
+    the CoM velocity changes by ``dv`` [m/s] (force dv m / 1 ms for 1 ms)."""
+    robot = Robot()
+    cfg = load_config(omnicap_mod)
+    db = derive.database(cfg, omnicap_mod)
+    planner = make_planner(controller, cfg, db, omnicap_mod, tau_s)
+    w = Walker(robot, cfg, planner, derive.HIP_HEIGHT_M, lift_m=derive.LIFT_M)
+    feet = {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}
+    w.place([0.0, 0.0], feet, "right", False)
+    m, d = robot.model, robot.data
+    substeps = int(round(CONTROL_DT_S / m.opt.timestep))
+    z_stand = float(robot.torso_pos()[2])
+    # settle on one foot (no planner), then t = 0
+    planner_saved, w.planner = w.planner, None
+    for i in range(int(round(settle_s / CONTROL_DT_S))):
+        w.tick(i * CONTROL_DT_S - settle_s)
+        mujoco.mj_step(m, d, substeps)
+    w.planner = planner_saved
+    force = np.array([dv[0], dv[1], 0.0]) * robot.mass_kg / PAPER_DURATION_S
+    n = int(round((at_s + duration_s) / CONTROL_DT_S))
+    fell_at = None
+    max_tilt = 0.0
+    predicted_at_push = None
+    wall = time.perf_counter()
+    for i in range(n):
+        t = i * CONTROL_DT_S
+        w.tick(t)
+        if at_s <= t < at_s + PAPER_DURATION_S - 1e-9:
+            d.xfrc_applied[robot.root, :3] = force
+        else:
+            d.xfrc_applied[robot.root, :3] = 0.0
+        mujoco.mj_step(m, d, substeps)
+        if predicted_at_push is None and t > at_s and w.rec.plans:
+            predicted_at_push = w.rec.first_plan_steps
+        up, h, tilt = _upright(robot, z_stand)
+        max_tilt = max(max_tilt, tilt)
+        if not up and fell_at is None:
+            fell_at = t + CONTROL_DT_S
+            break
+    wall = time.perf_counter() - wall
+    sim_s = (i + 1) * CONTROL_DT_S
+    up, _, _ = _upright(robot, z_stand)
+    return {
+        "controller": controller,
+        "dv_mps": [float(dv[0]), float(dv[1])],
+        "at_s": at_s,
+        "captured": bool(up and fell_at is None),
+        "fell_at_s": fell_at,
+        "steps": w.steps,
+        "predicted_steps": predicted_at_push,
+        "support_exchanges_s": [round(x - at_s, 4) for x in w.rec.support_exchanges_s],
+        "landings": w.rec.landings,
+        "plans": w.rec.plans,
+        "replans": w.rec.replans,
+        "max_tilt_deg": max_tilt,
+        "real_time_factor": sim_s / wall,
+        "lipm": lipm(omnicap_mod, db, dv, at_s, controller, robot.mass_kg, tau_s),
+        "config": cfg.name,
+    }
+
+
+def fig6_dv(mass_kg: float) -> tuple[float, float]:
+    """The paper's push (-650, -350) N for 1 ms on a 2.498 kg robot, scaled to ``mass_kg``:
+    the same force per mass, hence the same dv = F dt / m_paper = (-0.260, -0.140) m/s."""
+    f = np.array(PAPER_FORCE_N) * (mass_kg / PAPER_MASS_KG)
+    dv = f * PAPER_DURATION_S / mass_kg
+    return float(dv[0]), float(dv[1])
