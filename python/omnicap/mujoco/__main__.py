@@ -1,0 +1,73 @@
+"""Command line: ``python -m omnicap.mujoco {stand,push,fig6,derive} [--json]``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Optional, Sequence
+
+import omnicap
+
+from . import derive as derive_mod
+from . import sim
+from .planners import CONTROLLERS
+from .robot import Robot
+
+
+def _dv(text: str) -> tuple[float, float]:
+    try:
+        vx, vy = (float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"`--dv`: expected VX,VY in m/s, got {text!r}") from None
+    return vx, vy
+
+
+def _print(result: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(result, indent=2))
+    else:
+        for k, v in result.items():
+            print(f"{k}: {v}")
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="omnicap-mujoco", description=__doc__)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("stand", help="stand in double support, no push")
+    p.add_argument("--seconds", type=float, default=5.0)
+    p.add_argument("--json", action="store_true")
+    for name in ("push", "fig6"):
+        p = sub.add_parser(name, help="push on the right foot" if name == "push" else "the paper's Fig. 6 push, scaled to the mass")
+        if name == "push":
+            p.add_argument("--dv", type=_dv, required=True, help="CoM velocity change VX,VY [m/s]")
+        p.add_argument("--at", type=float, default=0.0, help="push time [s]")
+        p.add_argument("--controller", choices=CONTROLLERS, default="exact")
+        p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's step time [s]")
+        p.add_argument("--seconds", type=float, default=3.0, help="simulated time after the push [s]")
+        p.add_argument("--json", action="store_true")
+    p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
+    p.add_argument("--out", default=str(sim.CONFIG_TOML))
+    p.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    if a.seconds <= 0 if hasattr(a, "seconds") else False:
+        ap.error("`--seconds` must be positive")
+    if a.cmd == "stand":
+        _print(sim.stand(a.seconds, omnicap), a.json)
+    elif a.cmd in ("push", "fig6"):
+        robot_mass = Robot().mass_kg
+        dv = a.dv if a.cmd == "push" else sim.fig6_dv(robot_mass)
+        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau)
+        if a.cmd == "fig6":
+            r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
+        _print(r, a.json)
+    else:
+        cfg, how = derive_mod.derive(Robot(), omnicap)
+        with open(a.out, "w", encoding="utf-8") as f:
+            f.write(cfg.to_toml())
+        _print({"out": a.out, "config": cfg.to_toml(), "derivation": how}, a.json)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,67 @@
+"""The multibody humanoid in MuJoCo (skipped when mujoco is not importable)."""
+
+import math
+
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+import omnicap  # noqa: E402
+from omnicap.mujoco import derive, sim  # noqa: E402
+from omnicap.mujoco.__main__ import main  # noqa: E402
+from omnicap.mujoco.robot import Robot, RobotModelError  # noqa: E402
+
+
+def test_model_matches_the_issue():
+    r = Robot()
+    assert r.mass_kg == pytest.approx(2.5, abs=0.01)
+    assert r.model.opt.timestep <= 0.001
+    assert 20 <= r.model.nu <= 24
+    a, b = r.sole_half_size_m("left")
+    assert min(a, b) == pytest.approx(0.04)
+    assert r.model.nmocap == 0 and r.model.neq == 0  # honest physics: no mocap bodies, no welds
+
+
+def test_stored_config_is_the_derived_one():
+    cfg = sim.load_config(omnicap)
+    rb = cfg.robot
+    r = Robot()
+    a, b = r.sole_half_size_m("right")
+    assert rb.foot_radius_m == pytest.approx(min(a, b))
+    assert rb.step_length_min_m == pytest.approx(derive.sole_collision_r_min(a, b, math.radians(rb.theta_f_min_deg), math.radians(rb.theta_f_max_deg)), abs=1e-4)
+    reach = derive.reach_m(r, math.radians(rb.theta_f_min_deg), derive.HIP_HEIGHT_M)
+    assert rb.step_length_max_m == pytest.approx(math.floor(reach * 1000) / 1000, abs=2e-3)
+
+
+def test_sole_collision_r_min_lateral_only():
+    # a fan of exactly 90 degrees: the boxes touch at twice the half width
+    assert derive.sole_collision_r_min(0.05, 0.04, math.pi / 2, math.pi / 2, clearance=0.0) == pytest.approx(0.08)
+
+
+def test_bad_model_path_is_a_clear_error(tmp_path):
+    bad = tmp_path / "x.xml"
+    bad.write_text("<mujoco><worldbody/></mujoco>")
+    with pytest.raises(RobotModelError, match="free joint"):
+        Robot(bad)
+
+
+def test_stand_five_seconds():
+    r = sim.stand(5.0, omnicap)
+    assert r["captured"] and r["steps"] == 0
+    assert r["com_drift_m"] < 0.005
+
+
+def test_fig6_without_stepping_falls():
+    r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="none", duration_s=2.0)
+    assert not r["captured"] and r["fell_at_s"] is not None and r["steps"] == 0
+
+
+def test_small_push_absorbed_by_the_ankles():
+    r = sim.push((-0.10, -0.05), omnicap, controller="exact", duration_s=1.5)
+    assert r["captured"] and r["steps"] == 0
+
+
+def test_cli_rejects_bad_dv(capsys):
+    with pytest.raises(SystemExit):
+        main(["push", "--dv", "1;2"])
+    assert "--dv" in capsys.readouterr().err
