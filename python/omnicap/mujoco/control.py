@@ -71,6 +71,7 @@ class Record:
     replans: int = 0
     predicted_steps: Optional[int] = None
     first_plan_steps: Optional[int] = None
+    captured_at_s: Optional[float] = None
 
 
 class Walker:
@@ -83,6 +84,7 @@ class Walker:
         planner: Optional[Planner],
         hip_height_m: float,
         lift_m: float = 0.025,
+        lead_s: float = 0.03,
         replan_tol_m: float = 0.03,
         k_icp: float = 4.0,
         nominal: Optional[dict] = None,
@@ -96,6 +98,7 @@ class Walker:
         self.planner = planner
         self.hip_height_m = hip_height_m
         self.lift_m = lift_m
+        self.lead_s = lead_s
         self.replan_tol_m = replan_tol_m
         self.k_icp = k_icp
         self.nominal = nominal or {"left": np.array([0.0, 0.10]), "right": np.array([0.0, 0.0])}
@@ -108,6 +111,7 @@ class Walker:
         self.swing: Optional[Swing] = None
         self.torso_hold: Optional[np.ndarray] = None  # double support: torso xy target
         self.rec = Record()
+        self.icp_ref: Optional[np.ndarray] = None
         # integral corrections against servo sag: torso attitude (roll, pitch) [rad]
         # and, in double support, the CoM position held [m]
         self.lean = np.zeros(2)
@@ -154,6 +158,7 @@ class Walker:
         self.support_pos = np.array(feet[support][:2])
         self.double = double
         self.torso_hold = tp[:2].copy() if double else None
+        self.other_pos = np.array(feet[OTHER[support]][:2], dtype=float) if double else None
         self.com_ref = np.array(com_xy, dtype=float) if double else None
         self.hold = None if double else np.array(feet[OTHER[support]], dtype=float)
 
@@ -161,9 +166,12 @@ class Walker:
     def _cop(self, icp: np.ndarray) -> np.ndarray:
         rel = icp - self.support_pos
         r = float(np.hypot(*rel))
-        if r >= self.w:
+        if self.icp_ref is not None:  # double support: ICP feedback towards icp_ref
+            p = rel + self.k_icp / self.omega * (icp - self.icp_ref)
+        elif r >= self.w:
             return self.support_pos + self.w * rel / r
-        p = rel + self.k_icp / self.omega * rel
+        else:
+            p = rel + self.k_icp / self.omega * rel
         rp = float(np.hypot(*p))
         if rp > self.w:
             p *= self.w / rp
@@ -194,6 +202,7 @@ class Walker:
         if p.landing is None:
             return
         self.swing = Swing(t, swing_xyz, np.asarray(p.landing, dtype=float), p.tau_s, icp.copy(), self._cop(icp))
+        self.other_pos = None
         self.double = False
         self.hold = None
 
@@ -215,6 +224,7 @@ class Walker:
                 landed = r.sole_pos(sw_side)[:2]
                 self.rec.landings.append([float(landed[0]), float(landed[1])])
                 self.steps += 1
+                self.other_pos = self.support_pos.copy()  # the old support stays put
                 self.support = sw_side
                 self.support_pos = landed
                 self.swing = None
@@ -227,7 +237,21 @@ class Walker:
                 if float(np.hypot(*(icp - pred))) > self.replan_tol_m:
                     self.rec.replans += 1
                     self._plan(t, com, vel, icp)
-        if self.swing is None and r_cp >= self.w:
+        self.icp_ref = None
+        if self.swing is None and self.double and self.torso_hold is None:
+            # both soles down after a step: while the double-support hull (the
+            # capsule of model.md section 4) holds the ICP, no step; the balance
+            # layer drives the ICP to the point of the segment between the soles
+            # nearest to it
+            a = self.support_pos
+            b = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[self.support])[:2]
+            ab = b - a
+            k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            if float(np.hypot(*(icp - (a + k * ab)))) < self.w:
+                self.icp_ref = a + k * ab
+                if self.rec.captured_at_s is None:
+                    self.rec.captured_at_s = t
+        if self.swing is None and r_cp >= self.w and self.torso_hold is None and self.icp_ref is None:
             self._plan(t, com, vel, icp)
 
         cop = self._cop(icp)
@@ -248,16 +272,23 @@ class Walker:
             txy = tpos_meas[:2]
         t_des = np.array([txy[0], txy[1], self.hip_height_m])
         sup = self.support
+        # lower the hip where the stance sole is out of reach at the standing height
+        hip = d.xanchor[int(r.model.body_jntadr[r.legs[sup].hip_body])]
+        horiz = float(np.hypot(*(hip[:2] - self.support_pos)))
+        reach = 0.97 * r.legs[sup].length_m
+        if horiz < reach:
+            t_des[2] = min(t_des[2], math.sqrt(reach * reach - horiz * horiz) + (t_des[2] - self.hip_height_m))
         sup_target = np.array([self.support_pos[0], self.support_pos[1], 0.0])
         self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
         other = OTHER[sup]
         if self.swing is not None or self.hold is not None:
-            target = self._swing_target(t) if self.swing is not None else self.hold
+            # the swing target is previewed by lead_s: a lead against the servos' lag
+            target = self._swing_target(t + self.lead_s) if self.swing is not None else self.hold
             tq = np.zeros(4)
             mujoco.mju_mat2Quat(tq, d.xmat[r.root])
             self.q[other], _ = r.leg_ik(other, tpos_meas, tq, target, 0.0, self.q[other])
         else:
-            fo = r.sole_pos(other)
+            fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]
             self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.0]), 0.0, self.q[other])
         for s in (sup, other):
             ctrl[r.legs[s].act] = self.q[s]

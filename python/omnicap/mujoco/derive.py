@@ -62,7 +62,7 @@ def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) 
     return lo
 
 
-def measure_swing(robot: Robot, provisional, distances=(0.02, 0.06)) -> tuple[float, float, list]:
+def measure_swing(robot: Robot, provisional, distances=(0.04, 0.12)) -> tuple[float, float, list]:
     """Shortest swing duration landing within 1 cm, per distance; fit tau = d / v + dt_min."""
     from .control import Swing, Walker
 
@@ -72,9 +72,9 @@ def measure_swing(robot: Robot, provisional, distances=(0.02, 0.06)) -> tuple[fl
         for _ in range(7):
             tau = 0.5 * (lo + hi)
             w = Walker(robot, provisional, None, HIP_HEIGHT_M, lift_m=LIFT_M)
-            start = np.array([0.0, 0.10, 0.0])
+            start = np.array([-dist / 2, 0.10, 0.0])
             w.place([0.0, 0.0], {"right": np.zeros(3), "left": start}, "right", False)
-            landing = np.array([dist, 0.10])
+            landing = np.array([dist / 2, 0.10])
             m, d = robot.model, robot.data
             w.swing = Swing(0.0, robot.sole_pos("left"), landing, tau, np.zeros(2), np.zeros(2))
             w.hold = None

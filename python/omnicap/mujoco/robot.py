@@ -40,6 +40,8 @@ class Leg:
     act: np.ndarray  # actuator ids
     lower: np.ndarray  # joint limits [rad]
     upper: np.ndarray
+    hip_body: int = 0  # body of the hip yaw joint
+    length_m: float = 0.0  # hip joint to sole site, leg straight [m]
 
 
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
@@ -85,7 +87,13 @@ class Robot:
                 act=np.array(acts),
                 lower=np.array([m.jnt_range[j][0] for j in joints]),
                 upper=np.array([m.jnt_range[j][1] for j in joints]),
+                hip_body=int(m.jnt_bodyid[joints[0]]),
             )
+        d0 = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, d0)
+        for leg in self.legs.values():
+            hip = d0.xanchor[int(m.body_jntadr[leg.hip_body])]
+            leg.length_m = float(np.linalg.norm(d0.site_xpos[leg.site] - hip))
         self.floor_geoms = {
             g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE
         }

@@ -15,8 +15,8 @@
 
   Actuators: position servos in the class of a Kondo KRS-2572HV / Dynamixel
   XL430 hobby servo used on robots of this size: stall torque ~2.5 N m
-  (forcerange), stiffness kp = 20 N m/rad (a digital servo's P gain at full
-  torque over ~7 degrees), kv = 0.15 N m s/rad, reflected rotor inertia
+  (forcerange), stiffness kp = 40 N m/rad (a digital servo's P gain: full
+  torque at ~3.6 degrees of error), kv = 0.2 N m s/rad, reflected rotor inertia
   (armature) 0.003 kg m^2 (rotor ~1e-7 kg m^2 through a ~1:170 gear train),
   joint friction loss 0.01 N m and damping 0.05 N m s/rad.
 -->
@@ -27,7 +27,7 @@
 
   <default>
     <joint armature="0.003" damping="0.05" frictionloss="0.01" limited="true"/>
-    <position kp="20" kv="0.15" forcerange="-2.5 2.5" forcelimited="true" ctrllimited="false"/>
+    <position kp="40" kv="0.2" forcerange="-2.5 2.5" forcelimited="true" ctrllimited="false"/>
     <geom contype="1" conaffinity="0" rgba="0.75 0.75 0.8 1" friction="1.0 0.02 0.002"/>
     <default class="sole">
       <geom type="box" size="0.05 0.04 0.006" contype="3" conaffinity="3" rgba="0.2 0.2 0.25 1" condim="4"/>
