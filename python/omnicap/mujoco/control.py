@@ -19,8 +19,9 @@ Each control tick (``Walker.tick``):
    (CoM height and attitude held, the horizontal CoM left to the pendulum
    dynamics), swing leg for the measured torso pose;
 5. balance layer: the stance ankle (pitch, roll) servos get the target
-   q + (tau + kv q_dot) / kp that makes them exert the torque tau putting the
-   CoP at p: tau_j = -((p - a) x F) . axis_j with F = (m omega0^2 (c - p), m g)
+   q + dq_flat + tau / kp (dq_flat: the rotation that makes the sole flat,
+   so a sole landed on an edge is flattened), which exerts the torque tau
+   putting the CoP at p: tau_j = -((p - a) x F) . axis_j with F = (m omega0^2 (c - p), m g)
    and a the ankle. p is the support-disk point nearest the ICP while the
    ICP is outside the disk (the model's CoP), else the ICP feedback
    p = xi + k_xi / omega0 (xi - s), clipped to the disk.
@@ -118,6 +119,7 @@ class Walker:
         self.com_ref: Optional[np.ndarray] = None
         self.k_lean = 5.0
         self.k_com = 1.0
+        self.c_z = 0.02  # [s]
         self.steps = 0
 
     # -- set-up ------------------------------------------------------------
@@ -270,14 +272,22 @@ class Walker:
             txy = self.torso_hold
         else:
             txy = tpos_meas[:2]
-        t_des = np.array([txy[0], txy[1], self.hip_height_m])
+        # hip height held, with a virtual damper on the CoM's vertical velocity
+        # (the servo target lowered by c_z * z_dot) against the legs' bounce
+        t_des = np.array([txy[0], txy[1], self.hip_height_m - self.c_z * float(vel[2])])
         sup = self.support
-        # lower the hip where the stance sole is out of reach at the standing height
-        hip = d.xanchor[int(r.model.body_jntadr[r.legs[sup].hip_body])]
-        horiz = float(np.hypot(*(hip[:2] - self.support_pos)))
-        reach = 0.97 * r.legs[sup].length_m
-        if horiz < reach:
-            t_des[2] = min(t_des[2], math.sqrt(reach * reach - horiz * horiz) + (t_des[2] - self.hip_height_m))
+        # lower the hip where a sole on the floor is out of reach at the standing
+        # height (both soles in double support, so that neither is lifted)
+        grounded = [(sup, self.support_pos)]
+        if self.swing is None and self.hold is None:
+            other_xy = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[sup])[:2]
+            grounded.append((OTHER[sup], other_xy))
+        for side, xy in grounded:
+            hip = d.xanchor[int(r.model.body_jntadr[r.legs[side].hip_body])]
+            horiz = float(np.hypot(*(hip[:2] - xy)))
+            reach = 0.97 * r.legs[side].length_m
+            if horiz < reach:
+                t_des[2] = min(t_des[2], math.sqrt(reach * reach - horiz * horiz))
         sup_target = np.array([self.support_pos[0], self.support_pos[1], 0.0])
         self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
         other = OTHER[sup]
@@ -300,10 +310,13 @@ class Walker:
             a = d.xanchor[ja[0]]
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
             moment = np.cross(np.array([cop[0], cop[1], 0.0]) - a, f)
-            for k, j in zip((4, 5), ja):
+            # the ankle angles that would make the sole flat (pitch, roll), from its tilt
+            fm = r.sole_mat(sup)
+            flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
+            for k, j, dq in zip((4, 5), ja, flat):
                 tau = -float(moment @ d.xaxis[j])
                 ai = leg.act[k]
                 q = d.qpos[leg.qpos[k]]
-                qd = d.qvel[leg.dof[k]]
                 tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
-                ctrl[ai] = q + (tau + r.kv[ai] * qd) / r.kp[ai]
+                # servo target: flat-sole angle plus the offset that exerts tau
+                ctrl[ai] = q + dq + tau / r.kp[ai]

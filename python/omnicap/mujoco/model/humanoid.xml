@@ -27,7 +27,7 @@
 
   <default>
     <joint armature="0.003" damping="0.05" frictionloss="0.01" limited="true"/>
-    <position kp="40" kv="0.2" forcerange="-2.5 2.5" forcelimited="true" ctrllimited="false"/>
+    <position kp="40" kv="0.3" forcerange="-2.5 2.5" forcelimited="true" ctrllimited="false"/>
     <geom contype="1" conaffinity="0" rgba="0.75 0.75 0.8 1" friction="1.0 0.02 0.002"/>
     <default class="sole">
       <geom type="box" size="0.05 0.04 0.006" contype="3" conaffinity="3" rgba="0.2 0.2 0.25 1" condim="4"/>
