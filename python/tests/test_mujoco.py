@@ -51,6 +51,14 @@ def test_stand_five_seconds():
     assert r["com_drift_m"] < 0.005
 
 
+def test_fig6_recovered_by_stepping():
+    r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=2.0)
+    assert r["predicted_steps"] == 2  # omnicap's N at the push, as in the paper
+    assert r["captured"] and r["fell_at_s"] is None
+    assert r["steps"] >= 2 and len(r["support_exchanges_s"]) == r["steps"]
+    assert r["lipm"]["captured"]
+
+
 def test_fig6_without_stepping_falls():
     r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="none", duration_s=2.0)
     assert not r["captured"] and r["fell_at_s"] is not None and r["steps"] == 0

@@ -168,8 +168,14 @@ class Walker:
     def _cop(self, icp: np.ndarray) -> np.ndarray:
         rel = icp - self.support_pos
         r = float(np.hypot(*rel))
-        if self.icp_ref is not None:  # double support: ICP feedback towards icp_ref
-            p = rel + self.k_icp / self.omega * (icp - self.icp_ref)
+        if self.icp_ref is not None and self.other_pos is not None:
+            # double support: ICP feedback towards icp_ref, CoP in the hull of both disks
+            p = icp + self.k_icp / self.omega * (icp - self.icp_ref)
+            a, ab = self.support_pos, self.other_pos - self.support_pos
+            k = float(np.clip(np.dot(p - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            c = a + k * ab
+            dc = float(np.hypot(*(p - c)))
+            return c + (p - c) * (self.w / dc) if dc > self.w else p
         elif r >= self.w:
             return self.support_pos + self.w * rel / r
         else:
@@ -304,19 +310,39 @@ class Walker:
             ctrl[r.legs[s].act] = self.q[s]
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
-            leg = r.legs[sup]
-            m = r.model
-            ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
-            a = d.xanchor[ja[0]]
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
-            moment = np.cross(np.array([cop[0], cop[1], 0.0]) - a, f)
-            # the ankle angles that would make the sole flat (pitch, roll), from its tilt
-            fm = r.sole_mat(sup)
-            flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
-            for k, j, dq in zip((4, 5), ja, flat):
-                tau = -float(moment @ d.xaxis[j])
-                ai = leg.act[k]
-                q = d.qpos[leg.qpos[k]]
-                tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
-                # servo target: flat-sole angle plus the offset that exerts tau
-                ctrl[ai] = q + dq + tau / r.kp[ai]
+            if self.icp_ref is not None and self.other_pos is not None:
+                # double support: the measured sole loads lambda_i split the force; the
+                # soles' CoPs p_i = s_i + delta with delta = p - sum lambda_i s_i
+                # (clipped to each disk) give sum lambda_i p_i = p
+                fz = np.array([r.sole_normal_force_n(sup), r.sole_normal_force_n(other)])
+                lam = fz / fz.sum() if fz.sum() > 1e-6 else np.array([0.5, 0.5])
+                centres = (self.support_pos, self.other_pos)
+                delta = cop - (lam[0] * centres[0] + lam[1] * centres[1])
+                nd = float(np.hypot(*delta))
+                if nd > self.w:
+                    delta *= self.w / nd
+                for side, c, l in zip((sup, other), centres, lam):
+                    self._ankle(side, c + delta, l * f)
+            else:
+                self._ankle(sup, cop, f)
+
+    def _ankle(self, side: str, cop: np.ndarray, force: np.ndarray) -> None:
+        """Ankle servo targets of ``side`` that exert the torques putting its CoP at
+        ``cop`` under the ground force ``force`` (world)."""
+        r, d = self.r, self.r.data
+        leg = r.legs[side]
+        m = r.model
+        ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
+        a = d.xanchor[ja[0]]
+        moment = np.cross(np.array([cop[0], cop[1], 0.0]) - a, force)
+        # the ankle angles that would make the sole flat (pitch, roll), from its tilt
+        fm = r.sole_mat(side)
+        flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
+        for k, j, dq in zip((4, 5), ja, flat):
+            tau = -float(moment @ d.xaxis[j])
+            ai = leg.act[k]
+            q = d.qpos[leg.qpos[k]]
+            tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
+            # servo target: flat-sole angle plus the offset that exerts tau
+            d.ctrl[ai] = q + dq + tau / r.kp[ai]

@@ -145,6 +145,19 @@ class Robot:
                 return True
         return False
 
+    def sole_normal_force_n(self, side: str) -> float:
+        """Total normal contact force on a sole [N] (a foot force sensor)."""
+        g = self.legs[side].geom
+        d = self.data
+        total = 0.0
+        f6 = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if c.geom1 == g or c.geom2 == g:
+                mujoco.mj_contactForce(self.model, d, i, f6)
+                total += float(f6[0])
+        return total
+
     # -- inverse kinematics ---------------------------------------------------
     def leg_ik(
         self,
