@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Optional, Sequence
 
 import omnicap
@@ -46,11 +47,17 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's step time [s]")
         p.add_argument("--seconds", type=float, default=3.0, help="simulated time after the push [s]")
         p.add_argument("--json", action="store_true")
+    p = sub.add_parser("sweep", help="largest recoverable push per direction for each controller, and the LIPM's")
+    p.add_argument("--directions", type=int, default=24)
+    p.add_argument("--iterations", type=int, default=6, help="bisection steps per direction")
+    p.add_argument("--controllers", default=",".join(CONTROLLERS), help="comma-separated subset")
+    p.add_argument("--out", default="mujoco-sweep", help="directory for sweep.json and sweep.svg")
+    p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
     p.add_argument("--out", default=str(sim.CONFIG_TOML))
     p.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
-    if a.seconds <= 0 if hasattr(a, "seconds") else False:
+    if getattr(a, "seconds", 1.0) <= 0:
         ap.error("`--seconds` must be positive")
     if a.cmd == "stand":
         _print(sim.stand(a.seconds, omnicap), a.json)
@@ -60,6 +67,19 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau)
         if a.cmd == "fig6":
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
+        _print(r, a.json)
+    elif a.cmd == "sweep":
+        if a.directions < 1 or a.iterations < 1:
+            ap.error("`--directions` and `--iterations` must be at least 1")
+        ctls = tuple(c for c in a.controllers.split(",") if c)
+        bad = [c for c in ctls if c not in CONTROLLERS]
+        if bad:
+            ap.error(f"`--controllers`: unknown {', '.join(bad)} (known: {', '.join(CONTROLLERS)})")
+        r = sim.sweep(a.directions, omnicap, controllers=ctls, iters=a.iterations)
+        out = Path(a.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "sweep.json").write_text(json.dumps(r, indent=2), encoding="utf-8")
+        (out / "sweep.svg").write_text(sim.polar_svg(r), encoding="utf-8")
         _print(r, a.json)
     else:
         cfg, how = derive_mod.derive(Robot(), omnicap)

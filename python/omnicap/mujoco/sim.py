@@ -162,3 +162,84 @@ def fig6_dv(mass_kg: float) -> tuple[float, float]:
     f = np.array(PAPER_FORCE_N) * (mass_kg / PAPER_MASS_KG)
     dv = f * PAPER_DURATION_S / mass_kg
     return float(dv[0]), float(dv[1])
+
+
+def _bisect(ok, hi: float, iters: int) -> float:
+    """Largest |dv| in [0, hi] with ok(|dv|), assuming monotonicity, by bisection."""
+    lo = 0.0
+    if ok(hi):
+        return hi
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo
+
+
+def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 6, dv_max_mps: float = 0.8, duration_s: float = 2.0, tau_s: float = 0.32) -> dict:
+    """Per push direction (CoM velocity change at angle 2 pi k / directions from +x),
+    the largest recoverable |dv| [m/s] for each controller on the humanoid, and
+    omnicap's LIPM simulator's for the same configuration. Deterministic."""
+    cfg = load_config(omnicap_mod)
+    db = derive.database(cfg, omnicap_mod)
+    mass = Robot().mass_kg
+    rows = []
+    match = total = 0
+    for k in range(directions):
+        th = 2 * math.pi * k / directions
+        u = (math.cos(th), math.sin(th))
+        row = {"direction_deg": math.degrees(th), "humanoid_mps": {}, "lipm_mps": {}}
+        for c in controllers:
+            steps_seen = []
+
+            def ok(mag: float, c=c, steps_seen=steps_seen) -> bool:
+                r = push((mag * u[0], mag * u[1]), omnicap_mod, controller=c, duration_s=duration_s, tau_s=tau_s)
+                if c == "exact" and r["captured"] and r["predicted_steps"] is not None:
+                    steps_seen.append((r["predicted_steps"], r["steps"]))
+                return bool(r["captured"])
+
+            row["humanoid_mps"][c] = _bisect(ok, dv_max_mps, iters)
+            for pred, taken in steps_seen:
+                total += 1
+                match += int(pred == taken)
+            if c != "none":
+                row["lipm_mps"][c] = _bisect(lambda mag, c=c: bool(lipm(omnicap_mod, db, (mag * u[0], mag * u[1]), 0.0, c, mass, tau_s)["captured"]), dv_max_mps, iters + 4)
+        rows.append(row)
+    ratios = [r["humanoid_mps"]["exact"] / r["lipm_mps"]["exact"] for r in rows if r["lipm_mps"].get("exact")]
+    return {
+        "directions": directions,
+        "iterations": iters,
+        "dv_max_mps": dv_max_mps,
+        "rows": rows,
+        "mean_ratio_humanoid_over_lipm_exact": (sum(ratios) / len(ratios)) if ratios else None,
+        "predicted_steps_equal_taken": {"equal": match, "captured_runs": total},
+        "config": cfg.name,
+    }
+
+
+def polar_svg(result: dict, size: int = 480) -> str:
+    """A polar plot of the sweep (one closed curve per controller, dashed: LIPM exact)."""
+    cx = cy = size / 2
+    rmax = result["dv_max_mps"]
+    scale = (size / 2 - 40) / rmax
+    colors = {"exact": "#1f77b4", "nearest-grid": "#2ca02c", "one-step": "#ff7f0e", "conventional": "#9467bd", "none": "#7f7f7f"}
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}" height="{size + 30}" font-family="sans-serif" font-size="11">', '<rect width="100%" height="100%" fill="white"/>']
+    for frac in (0.25, 0.5, 0.75, 1.0):
+        out.append(f'<circle cx="{cx}" cy="{cy}" r="{frac * rmax * scale:.1f}" fill="none" stroke="#ddd"/>')
+        out.append(f'<text x="{cx + 3}" y="{cy - frac * rmax * scale - 2:.1f}" fill="#999">{frac * rmax:.2f} m/s</text>')
+
+    def curve(values, color, dash=""):
+        pts = []
+        for row, v in zip(result["rows"], values):
+            th = math.radians(row["direction_deg"])
+            pts.append(f"{cx + v * scale * math.cos(th):.1f},{cy - v * scale * math.sin(th):.1f}")
+        return f'<polygon points="{" ".join(pts)}" fill="none" stroke="{color}" stroke-width="1.6" {dash}/>'
+
+    names = list(result["rows"][0]["humanoid_mps"]) if result["rows"] else []
+    for i, c in enumerate(names):
+        out.append(curve([r["humanoid_mps"][c] for r in result["rows"]], colors.get(c, "black")))
+        out.append(f'<text x="{10 + 92 * i}" y="{size + 20}" fill="{colors.get(c, "black")}">{c}</text>')
+    if names and "exact" in result["rows"][0]["lipm_mps"]:
+        out.append(curve([r["lipm_mps"]["exact"] for r in result["rows"]], colors["exact"], 'stroke-dasharray="5,4"'))
+    out.append(f'<text x="10" y="16">largest recoverable push |dv| per direction (x forward up-right); dashed: LIPM exact</text>')
+    out.append("</svg>")
+    return "\n".join(out)
