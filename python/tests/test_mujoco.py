@@ -73,3 +73,24 @@ def test_cli_rejects_bad_dv(capsys):
     with pytest.raises(SystemExit):
         main(["push", "--dv", "1;2"])
     assert "--dv" in capsys.readouterr().err
+
+
+def test_png_encoder_round_trip(tmp_path):
+    import struct
+    import zlib
+
+    import numpy as np
+
+    from omnicap.mujoco.render import write_png
+
+    img = (np.arange(4 * 3 * 3).reshape(4, 3, 3) * 7 % 256).astype(np.uint8)
+    p = tmp_path / "x.png"
+    write_png(p, img)
+    data = p.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    w, h = struct.unpack(">II", data[16:24])
+    assert (w, h) == (3, 4)
+    idat_len = struct.unpack(">I", data[33:37])[0]
+    raw = zlib.decompress(data[41 : 41 + idat_len])
+    rows = [raw[i * (1 + 9) + 1 : (i + 1) * (1 + 9)] for i in range(4)]
+    assert np.array_equal(np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(4, 3, 3), img)

@@ -46,6 +46,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         p.add_argument("--controller", choices=CONTROLLERS, default="exact")
         p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's step time [s]")
         p.add_argument("--seconds", type=float, default=3.0, help="simulated time after the push [s]")
+        p.add_argument("--render", metavar="DIR", default=None, help="write filmstrip.png and push.mp4 there (MUJOCO_GL=egl headless)")
         p.add_argument("--json", action="store_true")
     p = sub.add_parser("sweep", help="largest recoverable push per direction for each controller, and the LIPM's")
     p.add_argument("--directions", type=int, default=24)
@@ -64,7 +65,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     elif a.cmd in ("push", "fig6"):
         robot_mass = Robot().mass_kg
         dv = a.dv if a.cmd == "push" else sim.fig6_dv(robot_mass)
-        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau)
+        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None)
         if a.cmd == "fig6":
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
         _print(r, a.json)

@@ -94,7 +94,7 @@ mass_kg = {mass_kg!r}
     }
 
 
-def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5) -> dict:
+def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None) -> dict:
     """Standing on the right foot (left lifted at (0, 0.10)), pushed at the torso so that
     the CoM velocity changes by ``dv`` [m/s] (force dv m / 1 ms for 1 ms)."""
     robot = Robot()
@@ -118,10 +118,18 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
     fell_at = None
     max_tilt = 0.0
     predicted_at_push = None
+    rec = None
+    if render_dir is not None:
+        from .render import Recorder
+
+        rec = Recorder(robot, Path(render_dir))
     wall = time.perf_counter()
     for i in range(n):
         t = i * CONTROL_DT_S
         w.tick(t)
+        if rec is not None:
+            c, v = robot.com(), robot.com_vel()
+            rec.frame(t, c[:2] + v[:2] / w.omega, w.rec.landings)
         if at_s <= t < at_s + PAPER_DURATION_S - 1e-9:
             d.xfrc_applied[robot.root, :3] = force
         else:
@@ -137,7 +145,9 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
     wall = time.perf_counter() - wall
     sim_s = (i + 1) * CONTROL_DT_S
     up, _, _ = _upright(robot, z_stand)
+    rendered = rec.finish() if rec is not None else None
     return {
+        "rendered": rendered,
         "controller": controller,
         "dv_mps": [float(dv[0]), float(dv[1])],
         "at_s": at_s,
