@@ -120,6 +120,7 @@ class Walker:
         self.k_lean = 5.0
         self.k_com = 1.0
         self.c_z = 0.02  # [s]
+        self.settle_speed_mps = 0.05
         self.steps = 0
 
     # -- set-up ------------------------------------------------------------
@@ -249,16 +250,21 @@ class Walker:
         if self.swing is None and self.double and self.torso_hold is None:
             # both soles down after a step: while the double-support hull (the
             # capsule of model.md section 4) holds the ICP, no step; the balance
-            # layer drives the ICP to the point of the segment between the soles
-            # nearest to it
+            # layer drives the ICP to the midpoint between the soles
             a = self.support_pos
             b = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[self.support])[:2]
             ab = b - a
             k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
             if float(np.hypot(*(icp - (a + k * ab)))) < self.w:
-                self.icp_ref = a + k * ab
+                self.icp_ref = a + 0.5 * ab
                 if self.rec.captured_at_s is None:
                     self.rec.captured_at_s = t
+                if float(np.hypot(*vel[:2])) < self.settle_speed_mps:
+                    # come to rest: stand on both soles as `stand` does, the torso
+                    # servoed where it is and the CoM moved slowly to the midpoint
+                    self.torso_hold = r.torso_pos()[:2]
+                    self.com_ref = self.icp_ref.copy()
+                    self.icp_ref = None
         if self.swing is None and r_cp >= self.w and self.torso_hold is None and self.icp_ref is None:
             self._plan(t, com, vel, icp)
 
