@@ -94,3 +94,10 @@ def test_png_encoder_round_trip(tmp_path):
     raw = zlib.decompress(data[41 : 41 + idat_len])
     rows = [raw[i * (1 + 9) + 1 : (i + 1) * (1 + 9)] for i in range(4)]
     assert np.array_equal(np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(4, 3, 3), img)
+
+
+def test_derive_reproduces_the_stored_toml():
+    # the configuration next to the model is what `derive` computes from the MJCF
+    cfg, how = derive.derive(Robot(), omnicap)
+    assert cfg == sim.load_config(omnicap)
+    assert how["sole_half_size_m"] == pytest.approx([0.05, 0.04])
