@@ -24,7 +24,14 @@ Each control tick (``Walker.tick``):
    putting the CoP at p: tau_j = -((p - a) x F) . axis_j with F = (m omega0^2 (c - p), m g)
    and a the ankle. p is the support-disk point nearest the ICP while the
    ICP is outside the disk (the model's CoP), else the ICP feedback
-   p = xi + k_xi / omega0 (xi - s), clipped to the disk.
+   p = xi + k_xi / omega0 (xi - s), clipped to the disk;
+6. double support after a touchdown: no step while the ICP is inside the
+   hull of both disks (the capsule P0 of model.md section 4); the CoP
+   p = xi + k_xi / omega0 (xi - m) (m: the soles' midpoint), clipped to the
+   hull, is split over the soles by their measured normal forces lambda_i:
+   p_i = s_i + (p - sum lambda_i s_i); once the CoM is slower than
+   ``settle_speed_mps`` both legs hold the torso (as ``stand`` does) and the
+   CoM is moved to m by an integrator.
 """
 
 from __future__ import annotations
@@ -36,7 +43,7 @@ from typing import Optional, Protocol
 import mujoco
 import numpy as np
 
-from .robot import UPRIGHT, Robot, yaw_of
+from .robot import UPRIGHT, Robot
 
 OTHER = {"left": "right", "right": "left"}
 

@@ -224,9 +224,4 @@ class Robot:
         return d.subtree_com[self.root].copy()
 
 
-def yaw_of(mat: np.ndarray) -> float:
-    """Heading of a rotation matrix's x axis in the ground plane [rad]."""
-    return float(np.arctan2(mat[1, 0], mat[0, 0]))
-
-
 UPRIGHT = np.array([1.0, 0.0, 0.0, 0.0])
