@@ -101,3 +101,23 @@ def test_derive_reproduces_the_stored_toml():
     cfg, how = derive.derive(Robot(), omnicap)
     assert cfg == sim.load_config(omnicap)
     assert how["sole_half_size_m"] == pytest.approx([0.05, 0.04])
+
+
+def test_conventional_planner_steps_onto_the_predicted_icp_clipped_to_the_fan():
+    from omnicap.mujoco.planners import ConventionalPlanner
+
+    cfg = sim.load_config(omnicap)
+    rb = cfg.robot
+    omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
+    p = ConventionalPlanner(cfg, tau_s=0.05)
+    # ICP 0.06 m to the left of the right sole: r_hat = (0.06 - w) e^(omega tau) + w
+    r_hat = (0.06 - rb.foot_radius_m) * math.exp(omega * 0.05) + rb.foot_radius_m
+    expect = min(max(r_hat, rb.step_length_min_m), rb.step_length_max_m)
+    plan = p.plan((0.0, 0.06), (0.0, 0.0), "right", (0.0, 0.0), (0.0, 0.10), (0.0, 0.10))
+    assert plan.landing == pytest.approx([0.0, expect], abs=1e-9)
+    assert plan.tau_s == 0.05
+    # left support: the support frame mirrors y
+    plan = p.plan((0.0, 0.04), (0.0, 0.0), "left", (0.0, 0.10), (0.0, 0.0), (0.0, 0.0))
+    assert plan.landing == pytest.approx([0.0, 0.10 - expect], abs=1e-9)
+    # inside the support disk: stand
+    assert p.plan((0.0, 0.01), (0.0, 0.0), "right", (0.0, 0.0), (0.0, 0.10), (0.0, 0.10)).landing is None
