@@ -339,7 +339,7 @@ fn each_database_error_kind_has_its_status() {
     );
 
     let mut newer = good.clone();
-    newer[8..12].copy_from_slice(&2u32.to_le_bytes());
+    newer[8..12].copy_from_slice(&99u32.to_le_bytes());
     assert_eq!(load_status(&newer, "new").0, OMNICAP_DATABASE_TOO_NEW);
     let mut older = good.clone();
     older[8..12].copy_from_slice(&0u32.to_le_bytes());

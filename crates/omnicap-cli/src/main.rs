@@ -511,7 +511,7 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
         print_json(&json!({
             "file": file,
             "file_bytes": file_bytes,
-            "format_version": omnicap_io::FORMAT_VERSION,
+            "format_version": omnicap_io::format_version_for(db.config()),
             "config": db.config(),
             "grid": {"m": grid.m(), "axes": axes},
             "states": grid.state_count(),
@@ -528,7 +528,7 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
         outln!(
             "{} ({file_bytes} bytes, format {})",
             file.display(),
-            omnicap_io::FORMAT_VERSION
+            omnicap_io::format_version_for(db.config())
         );
         if let Some(n) = verified {
             outln!("verified: all {n} levels equal a fresh solve of the stored configuration");

@@ -43,16 +43,7 @@ impl DbArgs {
     pub fn database(&self, quiet: bool) -> Result<Database> {
         match &self.db {
             Some(path) => {
-                let r = &self.robot;
-                let given: Vec<&str> = [
-                    ("--preset", r.preset.is_some()),
-                    ("--config", r.config.is_some()),
-                    ("--grid", r.grid.is_some()),
-                    ("--zero-step", r.zero_step.is_some()),
-                ]
-                .into_iter()
-                .filter_map(|(flag, set)| set.then_some(flag))
-                .collect();
+                let given = self.robot.given_flags();
                 anyhow::ensure!(
                     given.is_empty(),
                     "--db cannot be combined with {}: the database holds its own configuration",
@@ -160,6 +151,9 @@ pub fn decision_json(ctl: &Controller, d: &Decision, region: Option<&[u8]>) -> s
         "landing": d.landing_world(),
         "landing_support_polar": d.landing_support().map(|u| [u.r, u.theta]),
         "step_duration_s": d.step_duration_s(),
+        "cop": d.cop_world(),
+        "cop_choice": d.landing().map(|l| l.cop_choice),
+        "double_support_s": d.double_support_s(),
         "icp": d.icp_world,
         "state": {
             "r_cp_m": d.state.icp.r, "theta_cp_rad": d.state.icp.theta,
@@ -220,6 +214,21 @@ pub fn run(args: &QueryArgs) -> Result<()> {
                     land[1]
                 );
             }
+            let cop = landing.cop_world.unwrap_or(nan2);
+            outln!(
+                "hold the CoP at ({:.4}, {:.4}) m during the step (choice {}){}",
+                cop[0],
+                cop[1],
+                landing.cop_choice,
+                if landing.double_support_s > 0.0 {
+                    format!(
+                        "; after touchdown keep both feet down {:.3} s",
+                        landing.double_support_s
+                    )
+                } else {
+                    String::new()
+                }
+            );
             if let Some(r) = report["regions"].as_object() {
                 let mut txt: Vec<String> =
                     r.iter().map(|(n, c)| format!("{n}-step: {c}")).collect();

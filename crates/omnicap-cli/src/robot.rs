@@ -22,6 +22,18 @@ pub struct RobotArgs {
     /// Override the zero-step set P0.
     #[arg(long, value_name = "SET", value_parser = parse_zero_step)]
     pub zero_step: Option<ZeroStep>,
+    /// Override the CoP rings R of the extended model (E1: the CoP may be
+    /// held at w i / R, i = 1..R; default 1, the paper's).
+    #[arg(long, value_name = "R")]
+    pub cop_rings: Option<u32>,
+    /// Override the CoP directions K per ring of the extended model (E1;
+    /// default 1, the paper's).
+    #[arg(long, value_name = "K")]
+    pub cop_directions: Option<u32>,
+    /// Override the double-support time T_ds after each touchdown, s
+    /// (extended model E2; default 0, the paper's; needs --zero-step capsule).
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub double_support: Option<f64>,
 }
 
 fn parse_zero_step(s: &str) -> Result<ZeroStep, String> {
@@ -43,12 +55,38 @@ impl RobotArgs {
         if let Some(zs) = self.zero_step {
             config.analysis.zero_step = zs;
         }
+        if let Some(r) = self.cop_rings {
+            config.analysis.cop.rings = r;
+        }
+        if let Some(k) = self.cop_directions {
+            config.analysis.cop.directions = k;
+        }
+        if let Some(t) = self.double_support {
+            config.robot.double_support_s = t;
+        }
         Problem::new(&config)?;
         Ok(config)
     }
+
+    /// The override flags given, by name (what `--db` cannot be combined with).
+    pub fn given_flags(&self) -> Vec<&'static str> {
+        [
+            ("--preset", self.preset.is_some()),
+            ("--config", self.config.is_some()),
+            ("--grid", self.grid.is_some()),
+            ("--zero-step", self.zero_step.is_some()),
+            ("--cop-rings", self.cop_rings.is_some()),
+            ("--cop-directions", self.cop_directions.is_some()),
+            ("--double-support", self.double_support.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(flag, set)| set.then_some(flag))
+        .collect()
+    }
 }
 
-/// A short name for file names and reports: `<name>-m<M>-<zero_step>`.
+/// A short name for file names and reports: `<name>-m<M>-<zero_step>`, and
+/// for the extended model `-cop<R>x<K>` and `-ds<T_ds in ms>` after it.
 pub fn slug(config: &Config) -> String {
     let name = config.name.as_deref().unwrap_or("robot");
     let clean: String = name
@@ -61,9 +99,18 @@ pub fn slug(config: &Config) -> String {
             }
         })
         .collect();
-    format!(
+    let mut out = format!(
         "{clean}-m{}-{}",
         config.analysis.grid,
         config.analysis.zero_step.as_str()
-    )
+    );
+    let cop = config.analysis.cop;
+    if !cop.is_paper() {
+        out.push_str(&format!("-cop{}x{}", cop.rings, cop.directions));
+    }
+    let t_ds = config.robot.double_support_s;
+    if t_ds != 0.0 {
+        out.push_str(&format!("-ds{}", t_ds * 1e3));
+    }
+    out
 }

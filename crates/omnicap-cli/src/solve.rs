@@ -185,7 +185,7 @@ pub fn cache_path(config: &Config) -> Option<PathBuf> {
         "{}\nomnicap {} format {}",
         omnicap_io::render_config(config),
         env!("CARGO_PKG_VERSION"),
-        omnicap_io::FORMAT_VERSION
+        omnicap_io::format_version_for(config)
     );
     let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
         (h ^ b as u64).wrapping_mul(0x100_0000_01b3)

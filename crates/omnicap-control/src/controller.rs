@@ -24,6 +24,8 @@ pub struct Controller {
     /// capturable in the level table.
     pub(crate) live_r2: Vec<f64>,
     pub(crate) options: ControllerOptions,
+    /// CoP choices per landing (E1; 1 for the paper's model).
+    pub(crate) choices: usize,
 }
 
 impl Controller {
@@ -45,6 +47,7 @@ impl Controller {
             .map(|(c, h)| c.dead_r2.next_up().min(*h))
             .collect();
         Ok(Controller {
+            choices: problem.model().cop_choices().len(),
             live_r2,
             problem,
             levels,
@@ -115,7 +118,7 @@ impl Controller {
         }
         d.icp_world = Some(icp_world);
         let frame = s.frame();
-        d.set_landing_world(|u| frame.point_to_world(SupportPoint(u.to_xy())).0);
+        d.set_landing_world(|p| frame.point_to_world(SupportPoint(p)).0);
         d
     }
 
@@ -160,17 +163,25 @@ impl Controller {
             },
         };
         let parts = StateParts::new(&lookup_state);
-        let (level, _, k) = self.choose(&parts, x, reference, region);
-        // choose returns an index into the candidates (never empty: M >= 2)
+        let (level, _, input) = self.choose(&parts, x, reference, region);
+        // choose returns an input index `landing * choices + cop` (the
+        // candidates are never empty: M >= 2)
+        let (k, cop) = (input / self.choices, input % self.choices);
         debug_assert!(k < self.candidates.len(), "candidate {k} out of range");
         let Some(c) = self.candidates.as_slice().get(k) else {
             return invalid(*x, "state");
         };
+        // E3: the CoP is placed from the true ICP direction now
+        let (cos_t, sin_t) = (x.icp.theta.cos(), x.icp.theta.sin());
         let landing = Landing {
             candidate: k,
             support: c.input,
             world: None,
             step_duration_s: model.step_duration_xy(x.swing.to_xy(), c.input_xy),
+            cop_choice: cop,
+            cop_support: model.cop_point(x.icp.r, cos_t, sin_t, cop),
+            cop_world: None,
+            double_support_s: model.double_support_s(),
         };
         Decision {
             outcome: if level == UNCAPTURABLE {

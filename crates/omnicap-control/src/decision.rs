@@ -57,6 +57,19 @@ pub struct Landing {
     /// Step duration tau of eq. 7 from the swing foot's true position to
     /// the landing, s.
     pub step_duration_s: f64,
+    /// The CoP choice held during the step: index into
+    /// [`omnicap_core::Model::cop_choices`] (0: the paper's, the point of the
+    /// support foot nearest the ICP; extended.md E1).
+    pub cop_choice: usize,
+    /// The CoP to hold during the step, support frame xy, m (fixed for the
+    /// step: it is placed from the ICP direction at the decision).
+    pub cop_support: [f64; 2],
+    /// The same in world xy, m: `Some` from [`crate::Controller::decide`],
+    /// `None` from [`crate::Controller::decide_state`].
+    pub cop_world: Option<[f64; 2]>,
+    /// T_ds: time both feet stay down after the touchdown before the old
+    /// support foot lifts, s (extended.md E2; 0 in the paper's model).
+    pub double_support_s: f64,
 }
 
 /// What the controller decided, with the data of that decision.
@@ -186,10 +199,22 @@ impl Decision {
         }
     }
 
-    /// Sets the world-frame landing from the support-frame one.
-    pub(crate) fn set_landing_world(&mut self, to_world: impl FnOnce(Polar) -> [f64; 2]) {
+    /// The CoP to hold during the step in world xy, m (`None` when
+    /// balanced, invalid, or from [`crate::Controller::decide_state`]).
+    pub fn cop_world(&self) -> Option<[f64; 2]> {
+        self.landing().and_then(|l| l.cop_world)
+    }
+    /// T_ds of the step, s (`None` when balanced or invalid).
+    pub fn double_support_s(&self) -> Option<f64> {
+        self.landing().map(|l| l.double_support_s)
+    }
+
+    /// Sets the world-frame landing and CoP from the support-frame ones
+    /// (`to_world` maps a support-frame point).
+    pub(crate) fn set_landing_world(&mut self, to_world: impl Fn([f64; 2]) -> [f64; 2]) {
         if let Some(l) = self.outcome.landing_mut() {
-            l.world = Some(to_world(l.support));
+            l.world = Some(to_world(l.support.to_xy()));
+            l.cop_world = Some(to_world(l.cop_support));
         }
     }
 }
@@ -214,6 +239,10 @@ mod tests {
             support: Polar { r: 0.1, theta: 1.0 },
             world: None,
             step_duration_s: 0.25,
+            cop_choice: 2,
+            cop_support: [0.01, 0.02],
+            cop_world: None,
+            double_support_s: 0.05,
         }
     }
 
@@ -238,9 +267,12 @@ mod tests {
             steps: 3,
             landing: landing(),
         };
-        d.set_landing_world(|u| [u.r, -u.theta]);
+        d.set_landing_world(|p| [p[0] + 1.0, -p[1]]);
         assert_eq!((d.steps(), d.input_level()), (Some(3), 3));
-        assert_eq!(d.landing_world(), Some([0.1, -1.0]));
+        let [ux, uy] = Polar { r: 0.1, theta: 1.0 }.to_xy();
+        assert_eq!(d.landing_world(), Some([ux + 1.0, -uy]));
+        assert_eq!(d.cop_world(), Some([1.01, -0.02]));
+        assert_eq!(d.double_support_s(), Some(0.05));
         assert_eq!((d.candidate(), d.step_duration_s()), (Some(7), Some(0.25)));
         assert!(d.is_capturable());
         d.outcome = Outcome::NotCapturable {

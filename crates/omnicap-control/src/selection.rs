@@ -15,14 +15,17 @@ const BUCKETS: usize = 64;
 // Block offsets and bucket counts are u16, bucket numbers u8.
 const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize + 1);
 
-/// Per-block scratch on the stack.
+/// Per-block scratch on the stack. A block holds the pairs (landing i of
+/// the block, CoP choice q) at `q * len + i`, for `len` landings.
 struct Scratch {
+    growth: [f64; BLOCK],
     r_hat: [f64; BLOCK],
+    across: [f64; BLOCK],
     alpha: [f64; BLOCK],
     beta: [f64; BLOCK],
     r2: [f64; BLOCK],
     dist2: [f64; BLOCK],
-    /// block indices of the candidates whose level may be finite
+    /// block pair slots of the inputs whose level may be finite
     live: [u16; BLOCK],
     order: [u16; BLOCK],
 }
@@ -30,7 +33,9 @@ struct Scratch {
 impl Scratch {
     fn new() -> Self {
         Scratch {
+            growth: [0.0; BLOCK],
             r_hat: [0.0; BLOCK],
+            across: [0.0; BLOCK],
             alpha: [0.0; BLOCK],
             beta: [0.0; BLOCK],
             r2: [0.0; BLOCK],
@@ -40,32 +45,86 @@ impl Scratch {
         }
     }
 
-    /// Fills the reset ICPs of candidates `start..end` (at most BLOCK).
+    /// Fills the reset ICPs of landings `start..end` for every CoP choice
+    /// (at most BLOCK pairs).
     fn reset(&mut self, ctl: &Controller, parts: &StateParts, start: usize, end: usize) {
         let len = end - start;
-        ctl.problem.reset_icps(
-            parts,
+        let (ux, uy) = (
             &ctl.candidates.x_m()[start..end],
             &ctl.candidates.y_m()[start..end],
-            ResetSlices {
-                r_hat: &mut self.r_hat[..len],
-                alpha: &mut self.alpha[..len],
-                beta: &mut self.beta[..len],
-                r2: &mut self.r2[..len],
-            },
         );
+        if ctl.choices == 1 {
+            ctl.problem.reset_icps(
+                parts,
+                ux,
+                uy,
+                ResetSlices {
+                    r_hat: &mut self.r_hat[..len],
+                    across: &mut self.across[..len],
+                    alpha: &mut self.alpha[..len],
+                    beta: &mut self.beta[..len],
+                    r2: &mut self.r2[..len],
+                },
+            );
+            return;
+        }
+        ctl.problem
+            .step_growths(parts, ux, uy, &mut self.growth[..len]);
+        for q in 0..ctl.choices {
+            let slots = q * len..(q + 1) * len;
+            ctl.problem.reset_icps_cop(
+                parts,
+                q,
+                &self.growth[..len],
+                ux,
+                uy,
+                ResetSlices {
+                    r_hat: &mut self.r_hat[slots.clone()],
+                    across: &mut self.across[slots.clone()],
+                    alpha: &mut self.alpha[slots.clone()],
+                    beta: &mut self.beta[slots.clone()],
+                    r2: &mut self.r2[slots],
+                },
+            );
+        }
+    }
+}
+
+/// A block of landings `start..end` and the pair slots of its scratch.
+#[derive(Clone, Copy)]
+struct Block {
+    start: usize,
+    len: usize,
+    choices: usize,
+}
+
+impl Block {
+    /// Pair slots in the scratch.
+    fn pairs(self) -> usize {
+        self.len * self.choices
+    }
+    /// Landing (candidate index) of slot `p`.
+    fn landing(self, p: usize) -> usize {
+        self.start + p % self.len
+    }
+    /// Input index `landing * choices + q` of slot `p` (extended.md E1's
+    /// order: ties go to the lowest).
+    fn input(self, p: usize) -> usize {
+        self.landing(p) * self.choices + p / self.len
     }
 }
 
 impl Controller {
-    /// Picks the candidate: smallest level, then nearest to `reference`,
-    /// then lowest index (model.md section 7.4); without a finite level, the
-    /// one that minimises r_cp' from the true state `x` (7.5). Returns
-    /// `(level, squared distance, index)`: a finite level (a step that
-    /// captures), or [`UNCAPTURABLE`] with the best effort's index.
+    /// Picks the input (landing and CoP choice): smallest level, then the
+    /// landing nearest to `reference`, then lowest input index `landing *
+    /// choices + cop` (model.md section 7.4, extended.md E3); without a
+    /// finite level, the one that minimises r_cp' from the true state `x`
+    /// (7.5). Returns `(level, squared distance, input index)`: a finite
+    /// level (a step that captures), or [`UNCAPTURABLE`] with the best
+    /// effort's input.
     ///
-    /// Per block of candidates, one vectorised pass computes every reset
-    /// ICP exactly ([`Problem::reset_icps`]).
+    /// Per block of candidates, one vectorised pass per CoP choice computes
+    /// every reset ICP exactly ([`Problem::reset_icps`]).
     ///
     /// 1. A step into P0 has level 1, the least there is: if any exists, the
     ///    nearest one is the decision, found without a single level lookup.
@@ -76,9 +135,10 @@ impl Controller {
     ///    squared distance); once a level 2 is found nothing farther can
     ///    beat it.
     ///
-    /// With a region requested every level is computed. Comparisons are
-    /// exact and ties go to the lowest index, so the choice is the rule's,
-    /// whatever the visiting order (a brute-force test checks it).
+    /// With a region requested every level is computed (a landing's is the
+    /// least over its CoP choices). Comparisons are exact and ties go to
+    /// the lowest index, so the choice is the rule's, whatever the visiting
+    /// order (a brute-force test checks it).
     pub(crate) fn choose(
         &self,
         parts: &StateParts,
@@ -91,51 +151,64 @@ impl Controller {
         let model = self.problem.model();
         let disk = model.zero_step() == omnicap_core::ZeroStep::Disk;
         let n = self.candidates.len();
+        let per_block = self.block_landings();
+        let block_at = |start: usize| Block {
+            start,
+            len: (start + per_block).min(n) - start,
+            choices: self.choices,
+        };
+        let cands = self.candidates.as_slice();
+        let dist2_of = |k: usize| {
+            let (dx, dy) = (
+                self.candidates.x_m()[k] - reference[0],
+                self.candidates.y_m()[k] - reference[1],
+            );
+            dx * dx + dy * dy
+        };
+        let in_p0 = |sc: &Scratch, p: usize, k: usize| {
+            model.in_zero_step(
+                [sc.alpha[p], sc.beta[p]],
+                parts.touchdown_ab(sc.r_hat[p], sc.across[p]),
+                cands[k].input_xy,
+            )
+        };
         // the block whose reset ICPs `sc` holds
         let mut in_scratch = None;
         // A step into P0 has level 1, the least there is: the nearest such
         // step is the decision, with no level lookups at all. P0 is the test
         // that opens Problem::classify_reset. With one block it is found
         // during the triage below; with several, first, over all of them.
-        if !want_region && n > BLOCK {
+        if !want_region && n > per_block {
             let mut best1 = (f64::INFINITY, usize::MAX);
             let mut start = 0;
             while start < n {
-                let end = (start + BLOCK).min(n);
-                sc.reset(self, parts, start, end);
+                let b = block_at(start);
+                sc.reset(self, parts, start, start + b.len);
                 in_scratch = Some(start);
-                for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
-                    let k = start + i;
-                    if r2 < self.candidates.as_slice()[k].p0_outer_r2
-                        && model.in_zero_step(
-                            [sc.alpha[i], sc.beta[i]],
-                            parts.touchdown(sc.r_hat[i]),
-                            self.candidates.as_slice()[k].input_xy,
-                        )
-                    {
-                        let (dx, dy) = (
-                            self.candidates.x_m()[k] - reference[0],
-                            self.candidates.y_m()[k] - reference[1],
-                        );
-                        let d2 = dx * dx + dy * dy;
-                        if d2 < best1.0 {
-                            best1 = (d2, k);
+                for p in 0..b.pairs() {
+                    let k = b.landing(p);
+                    if sc.r2[p] < cands[k].p0_outer_r2 && in_p0(&sc, p, k) {
+                        let d2 = dist2_of(k);
+                        let input = b.input(p);
+                        if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
+                            best1 = (d2, input);
                         }
                     }
                 }
-                start = end;
+                start += b.len;
             }
-            if best1.1 < n {
+            if best1.1 < n * self.choices {
                 return (1, best1.0, best1.1);
             }
         }
         // No step reaches P0 (or every level is wanted): levels from the table.
         let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
-        // minimum r_cp'^2 (index order), for the best effort
+        // minimum r_cp'^2 (lowest input on ties), for the best effort
         let mut nearest = (f64::INFINITY, usize::MAX);
         let mut start = 0;
         while start < n {
-            let end = (start + BLOCK).min(n);
+            let b = block_at(start);
+            let end = start + b.len;
             if in_scratch != Some(start) {
                 sc.reset(self, parts, start, end);
                 in_scratch = Some(start);
@@ -147,76 +220,67 @@ impl Controller {
                     r.fill(UNCAPTURABLE);
                 }
             }
-            let len = end - start;
-            // nearest for the best effort: the first minimum of r_cp'^2
-            let min_r2 = sc.r2[..len].iter().copied().fold(f64::INFINITY, f64::min);
-            if let Some(i) = sc.r2[..len]
-                .iter()
-                .position(|&r2| r2 == min_r2 && r2 < nearest.0)
-            {
-                nearest = (min_r2, start + i);
+            let pairs = b.pairs();
+            // nearest for the best effort: the least r_cp'^2, lowest input
+            for (p, &r2) in sc.r2[..pairs].iter().enumerate() {
+                if r2 < nearest.0 || (r2 == nearest.0 && b.input(p) < nearest.1) {
+                    nearest = (r2, b.input(p));
+                }
             }
             let mut n_live = 0;
             let mut best1 = (f64::INFINITY, usize::MAX);
-            let limits = &self.live_r2[start..end];
-            for (i, (&r2, &limit)) in sc.r2[..len].iter().zip(limits).enumerate() {
-                let k = start + i;
-                let icp = [sc.alpha[i], sc.beta[i]];
-                let touchdown = parts.touchdown(sc.r_hat[i]);
-                let u_xy = self.candidates.as_slice()[k].input_xy;
+            for p in 0..pairs {
+                let k = b.landing(p);
+                let r2 = sc.r2[p];
                 // disk: live iff r2 < limit; capsule: a step into P0 is
                 // live up to the domain's reach whatever the level table says
-                let live = r2 < limit
-                    || (!disk
-                        && r2 <= self.candidates.as_slice()[k].dead_r2
-                        && model.in_zero_step(icp, touchdown, u_xy));
+                let live =
+                    r2 < self.live_r2[k] || (!disk && r2 <= cands[k].dead_r2 && in_p0(&sc, p, k));
                 if live {
-                    let (dx, dy) = (
-                        self.candidates.x_m()[k] - reference[0],
-                        self.candidates.y_m()[k] - reference[1],
-                    );
-                    let d2 = dx * dx + dy * dy;
+                    let d2 = dist2_of(k);
                     // every step into P0 is live
-                    if d2 < best1.0
-                        && r2 < self.candidates.as_slice()[k].p0_outer_r2
-                        && model.in_zero_step(icp, touchdown, u_xy)
+                    let input = b.input(p);
+                    if (d2 < best1.0 || (d2 == best1.0 && input < best1.1))
+                        && r2 < cands[k].p0_outer_r2
+                        && in_p0(&sc, p, k)
                     {
-                        best1 = (d2, k);
+                        best1 = (d2, input);
                     }
                     sc.dist2[n_live] = d2;
-                    sc.live[n_live] = i as u16;
+                    sc.live[n_live] = p as u16;
                     n_live += 1;
                 }
             }
-            if !want_region && best1.1 < n {
+            if !want_region && best1.1 < n * self.choices {
                 return (1, best1.0, best1.1);
             }
             visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
             for &o in &sc.order[..n_live] {
-                let i = sc.live[o as usize] as usize;
-                let k = start + i;
-                // live indices are block offsets of existing candidates
+                let p = sc.live[o as usize] as usize;
+                let k = b.landing(p);
+                // live slots are pairs of existing candidates
                 debug_assert!(k < n, "live candidate {k} out of range");
-                let Some(c) = self.candidates.as_slice().get(k) else {
+                let Some(c) = cands.get(k) else {
                     continue;
                 };
+                let input = b.input(p);
                 let d2 = sc.dist2[o as usize];
-                let farther = d2 > best.1 || (d2 == best.1 && k > best.2);
+                let farther = d2 > best.1 || (d2 == best.1 && input > best.2);
                 // Without level-1 steps, nothing farther beats a level 2.
                 if !want_region && farther && best.0 == 2 {
                     continue;
                 }
-                let icp = [sc.alpha[i], sc.beta[i]];
-                let touchdown = parts.touchdown(sc.r_hat[i]);
+                let icp = [sc.alpha[p], sc.beta[p]];
+                let touchdown = parts.touchdown_ab(sc.r_hat[p], sc.across[p]);
                 let successor =
                     self.problem
                         .classify_reset(icp, touchdown, c.input_xy, c.swing_next);
                 let level = self.problem.successor_level(&successor, &self.levels);
                 if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
-                    *r = level;
+                    *r = (*r).min(level);
                 }
                 if level < best.0 || (level == best.0 && !farther) {
-                    best = (level, d2, k);
+                    best = (level, d2, input);
                 }
             }
             start = end;
@@ -225,14 +289,20 @@ impl Controller {
             return best;
         }
         let k = match self.options.lookup {
-            Lookup::Exact if nearest.1 < n => nearest.1,
+            Lookup::Exact if nearest.1 < n * self.choices => nearest.1,
             _ => self.best_effort(x, &mut sc),
         };
         (UNCAPTURABLE, f64::INFINITY, k)
     }
 
-    /// The candidate that minimises r_cp' of the exact step map from the
-    /// true state (model.md section 7.5), lowest index on ties.
+    /// Landings per block: as many as fit BLOCK pairs with every CoP choice.
+    fn block_landings(&self) -> usize {
+        (BLOCK / self.choices.max(1)).max(1)
+    }
+
+    /// The input that minimises r_cp' (at touchdown) of the exact step map
+    /// from the true state (model.md section 7.5), lowest input index on
+    /// ties.
     fn best_effort(&self, x: &State, sc: &mut Scratch) -> usize {
         let parts = StateParts::new(x);
         let mut arg = (f64::INFINITY, usize::MAX);
@@ -240,23 +310,33 @@ impl Controller {
         // overflow-safe hypot decides; NaN counts as infinitely far
         let mut arg_far = (f64::INFINITY, 0usize);
         let n = self.candidates.len();
+        let per_block = self.block_landings();
         let mut start = 0;
         while start < n {
-            let end = (start + BLOCK).min(n);
-            sc.reset(self, &parts, start, end);
-            for (i, &r2) in sc.r2[..end - start].iter().enumerate() {
-                if r2 < arg.0 {
-                    arg = (r2, start + i);
+            let b = Block {
+                start,
+                len: (start + per_block).min(n) - start,
+                choices: self.choices,
+            };
+            sc.reset(self, &parts, start, start + b.len);
+            for p in 0..b.pairs() {
+                let (r2, input) = (sc.r2[p], b.input(p));
+                if r2 < arg.0 || (r2 == arg.0 && input < arg.1) {
+                    arg = (r2, input);
                 } else if arg.1 == usize::MAX {
-                    let r = sc.alpha[i].hypot(sc.beta[i]);
-                    if r < arg_far.0 {
-                        arg_far = (r, start + i);
+                    let r = sc.alpha[p].hypot(sc.beta[p]);
+                    if r < arg_far.0 || (r == arg_far.0 && input < arg_far.1) {
+                        arg_far = (r, input);
                     }
                 }
             }
-            start = end;
+            start += b.len;
         }
-        if arg.1 < n { arg.1 } else { arg_far.1 }
+        if arg.1 < n * self.choices {
+            arg.1
+        } else {
+            arg_far.1
+        }
     }
 }
 

@@ -24,7 +24,7 @@
 //!
 //! # Time
 //! The solver's time grows as the number of (state, input) pairs `S I`
-//! (level 1 visits each once; later levels visit the cached codes, a
+//! (times the CoP choices of E1; level 1 visits each once; later levels visit the cached codes, a
 //! fraction of them). The estimate times a real solve of the same
 //! configuration at `M = CALIBRATION_GRID` with the same options and
 //! scales it by the ratio of `S I`:
@@ -87,24 +87,33 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let inputs = grid.input_count();
     let k = SAMPLE_STATES.min(s);
     let inputs_polar: Vec<_> = (0..inputs).map(|j| grid.input(j)).collect();
+    let choices = problem.model().cop_choices().len();
     let mut codes_sampled = 0u64;
     // golden-ratio spread of state indices over the whole table
     let phi = 0.618_033_988_749_894_9_f64;
     for i in 0..k {
         let idx = (((i as f64 + 0.5) * phi).fract() * s as f64) as usize;
         let x = grid.state(idx.min(s - 1));
-        let mut here = 0u64;
-        for u in &inputs_polar {
-            match problem.successor(&x, *u) {
-                Successor::Captured => {
-                    here = 0;
-                    break;
+        // distinct (landing, surrounding set) pairs, as the solver keeps them
+        let mut cells = Vec::new();
+        let mut captured = false;
+        'state: for (j, u) in inputs_polar.iter().enumerate() {
+            for q in 0..choices {
+                match problem.successor_cop(&x, *u, q) {
+                    Successor::Captured => {
+                        captured = true;
+                        break 'state;
+                    }
+                    Successor::Outside => {}
+                    Successor::Cell(c) => cells.push((j, c.spans[0], c.spans[1])),
                 }
-                Successor::Outside => {}
-                Successor::Cell(_) => here += 1,
             }
         }
-        codes_sampled += here;
+        cells.sort_unstable_by_key(|&(j, a, b)| (j, a.lo, a.two, b.lo, b.two));
+        cells.dedup();
+        if !captured {
+            codes_sampled += cells.len() as u64;
+        }
     }
     let codes = (codes_sampled as f64 * s as f64 / k.max(1) as f64).round() as u64;
     let growth_bytes = 8 * s as u64;
@@ -115,7 +124,7 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let cache_bytes = (code_bytes.min(budget * CODE_SLACK) + 4.0 * s as f64) as u64;
     let peak_bytes = growth_bytes + table_bytes + cache_bytes + 64 * inputs as u64;
     let threads = rayon::current_num_threads().max(1);
-    let pairs_here = s as f64 * inputs as f64;
+    let pairs_here = s as f64 * inputs as f64 * choices as f64;
     let seconds = calibration_seconds(problem, options)
         .map_or(f64::NAN, |(t, pairs_small)| t * pairs_here / pairs_small)
         // without the cache every level recomputes the step map
@@ -144,7 +153,8 @@ fn calibration_seconds(problem: &Problem, options: &SolveOptions) -> Option<(f64
     crate::Solve::new(&small).options(options).run().ok()?;
     let t = started.elapsed().as_secs_f64();
     let g = small.grid();
-    Some((t, g.state_count() as f64 * g.input_count() as f64))
+    let choices = small.model().cop_choices().len() as f64;
+    Some((t, g.state_count() as f64 * g.input_count() as f64 * choices))
 }
 
 #[cfg(test)]

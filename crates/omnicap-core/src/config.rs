@@ -84,7 +84,57 @@ pub struct RobotConfig {
     pub theta_f_min_deg: f64,
     /// theta_f,max: largest landing direction, degrees from +x (counter-clockwise).
     pub theta_f_max_deg: f64,
+    /// T_ds: time both feet stay down after each touchdown, with the CoP
+    /// held at the point of the double-support hull nearest the ICP, in s
+    /// (extended model E2; default 0, the paper: the old support foot lifts
+    /// at touchdown). Needs `analysis.zero_step = "capsule"` when > 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub double_support_s: f64,
 }
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0 && v.is_sign_positive()
+}
+
+/// Where the CoP may be held during a step (extended model E1): `rings`
+/// radii `w i / R` (i = 1..R) times `directions` angles `theta_cp + 2 pi j
+/// / K` (j = 0..K-1) in the support disk. The default, one ring and one
+/// direction, is the paper's CoP: the point of the disk nearest the ICP.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
+#[serde(deny_unknown_fields)]
+pub struct CopConfig {
+    /// R: CoP rings, >= 1.
+    pub rings: u32,
+    /// K: CoP directions per ring, >= 1.
+    pub directions: u32,
+}
+
+impl Default for CopConfig {
+    fn default() -> Self {
+        CopConfig {
+            rings: 1,
+            directions: 1,
+        }
+    }
+}
+
+impl CopConfig {
+    /// True for the paper's single CoP choice (R = K = 1).
+    pub fn is_paper(&self) -> bool {
+        *self == CopConfig::default()
+    }
+    /// Number of CoP choices R K.
+    pub fn choices(&self) -> usize {
+        self.rings as usize * self.directions as usize
+    }
+}
+
+/// Largest number of CoP choices R K accepted (the analysis has R K times
+/// the paper's inputs).
+pub const MAX_COP_CHOICES: u32 = 256;
+
+/// Largest double-support time accepted, s.
+pub const MAX_DOUBLE_SUPPORT_S: f64 = 10.0;
 
 /// Settings of the capturability analysis (domain and discretisation).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -97,6 +147,9 @@ pub struct AnalysisConfig {
     /// Zero-step set P0: `"disk"` (eq. 21, default) or `"capsule"`.
     #[serde(default)]
     pub zero_step: ZeroStep,
+    /// CoP choices during a step (extended model E1); default: the paper's.
+    #[serde(default, skip_serializing_if = "CopConfig::is_paper")]
+    pub cop: CopConfig,
 }
 
 /// A whole omnicap configuration: robot and analysis.
@@ -130,13 +183,22 @@ impl Config {
                 step_length_max_m: 0.22,
                 theta_f_min_deg: 20.0,
                 theta_f_max_deg: 160.0,
+                double_support_s: 0.0,
             },
             analysis: AnalysisConfig {
                 icp_max_m: 0.2,
                 grid: 20,
                 zero_step: ZeroStep::Disk,
+                cop: CopConfig::default(),
             },
         }
+    }
+
+    /// True when the configuration uses the paper's model: one CoP choice
+    /// and no double support (extended.md's defaults). Files of such
+    /// configurations keep database format version 1.
+    pub fn is_paper_model(&self) -> bool {
+        self.analysis.cop.is_paper() && self.robot.double_support_s == 0.0
     }
 
     /// A built-in preset by name.
@@ -258,6 +320,40 @@ impl Config {
                 format!("must lie in 2..={MAX_GRID}, got {}", a.grid),
             ));
         }
+        for (field, v) in [
+            ("analysis.cop.rings", a.cop.rings),
+            ("analysis.cop.directions", a.cop.directions),
+        ] {
+            if v < 1 {
+                return Err(CoreError::invalid(field, format!("must be >= 1, got {v}")));
+            }
+        }
+        if a.cop.rings as u64 * a.cop.directions as u64 > MAX_COP_CHOICES as u64 {
+            return Err(CoreError::invalid(
+                "analysis.cop.directions",
+                format!(
+                    "rings x directions = {} x {} exceeds {MAX_COP_CHOICES} CoP choices",
+                    a.cop.rings, a.cop.directions
+                ),
+            ));
+        }
+        let t_ds = r.double_support_s;
+        finite("robot.double_support_s", t_ds)?;
+        if !(0.0..=MAX_DOUBLE_SUPPORT_S).contains(&t_ds) {
+            return Err(CoreError::invalid(
+                "robot.double_support_s",
+                format!("must lie in [0, {MAX_DOUBLE_SUPPORT_S}] s, got {t_ds}"),
+            ));
+        }
+        if t_ds > 0.0 && a.zero_step == ZeroStep::Disk {
+            return Err(CoreError::invalid(
+                "robot.double_support_s",
+                format!(
+                    "{t_ds} s of double support needs analysis.zero_step = \"capsule\" (with \
+                     both feet down the robot can stay in double support), got \"disk\""
+                ),
+            ));
+        }
         Ok(())
     }
 }
@@ -340,6 +436,40 @@ mod tests {
                 |c| c.robot.step_length_max_m = c.robot.step_length_min_m.next_up(),
                 "robot.step_length_max_m",
             ),
+            (|c| c.analysis.cop.rings = 0, "analysis.cop.rings"),
+            (|c| c.analysis.cop.directions = 0, "analysis.cop.directions"),
+            (
+                |c| {
+                    c.analysis.cop = CopConfig {
+                        rings: 17,
+                        directions: 16,
+                    }
+                },
+                "analysis.cop.directions",
+            ),
+            (
+                |c| c.robot.double_support_s = -0.01,
+                "robot.double_support_s",
+            ),
+            (
+                |c| {
+                    c.analysis.zero_step = ZeroStep::Capsule;
+                    c.robot.double_support_s = f64::NAN;
+                },
+                "robot.double_support_s",
+            ),
+            (
+                |c| {
+                    c.analysis.zero_step = ZeroStep::Capsule;
+                    c.robot.double_support_s = 11.0;
+                },
+                "robot.double_support_s",
+            ),
+            // E2 with the disk P0 names both fields
+            (
+                |c| c.robot.double_support_s = 0.05,
+                "robot.double_support_s",
+            ),
         ];
         for (edit, field) in cases {
             let mut c = Config::nao_paper();
@@ -359,6 +489,21 @@ mod tests {
         c.robot.theta_f_min_deg = a;
         c.robot.theta_f_max_deg = a.next_up();
         assert_eq!(field_of(c.check().unwrap_err()), "robot.theta_f_max_deg");
+    }
+
+    #[test]
+    fn double_support_with_disk_names_both_fields() {
+        let mut c = Config::nao_paper();
+        c.robot.double_support_s = 0.05;
+        let e = c.check().unwrap_err().to_string();
+        assert!(
+            e.contains("robot.double_support_s") && e.contains("analysis.zero_step"),
+            "{e}"
+        );
+        c.analysis.zero_step = ZeroStep::Capsule;
+        assert!(c.check().is_ok());
+        assert!(!c.is_paper_model());
+        assert!(Config::nao_paper().is_paper_model());
     }
 
     #[test]

@@ -32,10 +32,12 @@ pub(crate) fn reset_row(
 ) {
     let ResetSlices {
         r_hat,
+        across,
         alpha,
         beta,
         r2,
     } = out;
+    across.fill(0.0);
     let it = growth.zip(ux.iter().zip(uy)).zip(
         r_hat
             .iter_mut()
@@ -52,6 +54,44 @@ pub(crate) fn reset_row(
     }
 }
 
+/// [`reset_row`] for an E1 CoP choice `cop` (not the paper's): the
+/// touchdown ICP `(a, b) = ((r_cp - along) g + along, across - across g)`
+/// in the start ICP's frame ([`crate::Model::touchdown_ab`]), written to
+/// `r_hat` and `across`, and its reset [`crate::Model::reset_icp_ab`].
+#[inline(always)]
+pub(crate) fn reset_row_cop(
+    r_cp: f64,
+    cop: crate::model::CopChoice,
+    (c, s): (f64, f64),
+    growth: impl Iterator<Item = f64>,
+    ux: &[f64],
+    uy: &[f64],
+    out: ResetSlices<'_>,
+) {
+    let ResetSlices {
+        r_hat,
+        across,
+        alpha,
+        beta,
+        r2,
+    } = out;
+    let it = growth.zip(ux.iter().zip(uy)).zip(
+        r_hat
+            .iter_mut()
+            .zip(across.iter_mut())
+            .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut())),
+    );
+    for ((g, (&ux, &uy)), ((r_hat, across), ((alpha, beta), r2))) in it {
+        let (a, b) = crate::model::cop_touchdown_ab(r_cp, cop, g);
+        let [al, be] = crate::Model::reset_icp_ab(a, b, c, s, [ux, uy]);
+        *r_hat = a;
+        *across = b;
+        *alpha = al;
+        *beta = be;
+        *r2 = al * al + be * be;
+    }
+}
+
 /// [`crate::Model::icp_radius_at_touchdown`] as `gain * growth + base`:
 /// `(r_cp - w, w)` outside the foot, and `(0, r_cp)` inside, where
 /// `0 * growth + r_cp = r_cp` exactly (growth is finite).
@@ -63,8 +103,12 @@ pub(crate) fn touchdown_gain_base(r_cp: f64, w: f64) -> (f64, f64) {
 /// Output buffers of [`Problem::reset_icps`].
 #[derive(Debug)]
 pub struct ResetSlices<'a> {
-    /// r_hat: ICP distance at touchdown from the old support foot, m.
+    /// a: the touchdown ICP's component along the start ICP's direction,
+    /// m; for the paper's CoP, r_hat, its distance from the old support foot.
     pub r_hat: &'a mut [f64],
+    /// b: the touchdown ICP's component across the start ICP's direction,
+    /// m (0 for the paper's CoP).
+    pub across: &'a mut [f64],
     /// alpha: x of the ICP in the new support frame, m.
     pub alpha: &'a mut [f64],
     /// beta: y of the ICP in the new support frame, m.
@@ -109,6 +153,25 @@ impl StateParts {
             sin_theta: self.sin_theta,
         }
     }
+
+    /// The ICP at touchdown `(a, b)` in this state's ICP frame (what
+    /// [`ResetSlices`] `r_hat` and `across` hold).
+    #[inline]
+    pub fn touchdown_ab(&self, a: f64, b: f64) -> TouchdownIcp {
+        TouchdownIcp::from_rotated(a, b, self.cos_theta, self.sin_theta)
+    }
+
+    /// `(cos theta_cp, sin theta_cp)` of the state's ICP.
+    #[inline]
+    pub fn icp_direction(&self) -> (f64, f64) {
+        (self.cos_theta, self.sin_theta)
+    }
+
+    /// r_cp of the state, m.
+    #[inline]
+    pub fn icp_radius_m(&self) -> f64 {
+        self.r_cp
+    }
 }
 
 impl Problem {
@@ -124,6 +187,47 @@ impl Problem {
             c.input_xy,
             c.swing_next,
         )
+    }
+
+    /// [`Problem::candidate_successor`] with CoP choice `cop` (E1; 0 is the
+    /// paper's): bit for bit what the block kernel
+    /// [`Problem::reset_icps_cop`] and the solver's rows give.
+    #[inline]
+    pub fn candidate_successor_cop(&self, x: &StateParts, c: &Candidate, cop: usize) -> Successor {
+        let model = self.model();
+        let tau = self.candidate_duration_s(x, c);
+        let (a, b) = model.touchdown_ab(x.r_cp, model.growth(tau), cop);
+        let icp = crate::Model::reset_icp_ab(a, b, x.cos_theta, x.sin_theta, c.input_xy);
+        self.classify_reset(icp, x.touchdown_ab(a, b), c.input_xy, c.swing_next)
+    }
+
+    /// L(x, u, cop) of one candidate and CoP choice.
+    #[inline]
+    pub fn candidate_level_cop(
+        &self,
+        table: &[u8],
+        x: &StateParts,
+        c: &Candidate,
+        cop: usize,
+    ) -> u8 {
+        self.successor_level(&self.candidate_successor_cop(x, c, cop), table)
+    }
+
+    /// min over the CoP choices of L(x, u, cop) for one candidate landing,
+    /// with the first choice that attains it: the landing's level in the
+    /// extended model (the paper's CoP wins ties).
+    pub fn candidate_best_cop(&self, table: &[u8], x: &StateParts, c: &Candidate) -> (u8, usize) {
+        let mut best = (crate::UNCAPTURABLE, 0);
+        for q in 0..self.model().cop_choices().len() {
+            let l = self.candidate_level_cop(table, x, c, q);
+            if l < best.0 {
+                best = (l, q);
+                if l == 1 {
+                    break;
+                }
+            }
+        }
+        best
     }
 
     /// The ICP at touchdown (old support frame, eqs. 10-11) after a step of
@@ -177,6 +281,60 @@ impl Problem {
         );
     }
 
+    /// The ICP growth `exp(omega0 tau)` of the step from `x` to each landing
+    /// `(ux[i], uy[i])` (eq. 7, 4), as [`Problem::reset_icps`] forms it.
+    #[inline]
+    pub fn step_growths(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: &mut [f64]) {
+        let model = self.model();
+        let (inv_v, dt, omega0) = (
+            model.inv_swing_speed_spm(),
+            model.min_step_duration_s(),
+            model.omega0(),
+        );
+        let [sx, sy] = x.swing_xy;
+        for ((g, &ux), &uy) in out.iter_mut().zip(ux).zip(uy) {
+            let t = crate::numerics::radius([sx - ux, sy - uy]) * inv_v + dt;
+            *g = crate::numerics::exp(omega0 * t);
+        }
+    }
+
+    /// [`Problem::reset_icps`] for CoP choice `cop` (E1; 0 or out of range:
+    /// the paper's) from the growths of [`Problem::step_growths`], so that
+    /// several choices share one evaluation of `exp`: `r_hat` and `across`
+    /// receive the touchdown ICP `(a, b)` in the state's ICP frame. Bit for
+    /// bit [`Problem::candidate_successor_cop`]'s numbers.
+    #[inline]
+    pub fn reset_icps_cop(
+        &self,
+        x: &StateParts,
+        cop: usize,
+        growth: &[f64],
+        ux: &[f64],
+        uy: &[f64],
+        out: ResetSlices<'_>,
+    ) {
+        let model = self.model();
+        match model.cop_choices().get(cop).filter(|_| cop > 0) {
+            Some(&choice) => reset_row_cop(
+                x.r_cp,
+                choice,
+                (x.cos_theta, x.sin_theta),
+                growth.iter().copied(),
+                ux,
+                uy,
+                out,
+            ),
+            None => reset_row(
+                touchdown_gain_base(x.r_cp, model.foot_radius_m()),
+                (x.cos_theta, x.sin_theta),
+                growth.iter().copied(),
+                ux,
+                uy,
+                out,
+            ),
+        }
+    }
+
     /// L(x, u) of one candidate.
     #[inline]
     pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
@@ -199,6 +357,7 @@ mod tests {
         let n = cands.len();
         let (mut a, mut b, mut r2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut rh = vec![0.0; n];
+        let mut across = vec![1.0; n];
         for i in 0..200u32 {
             let f = i as f64;
             let x = State::new(
@@ -210,6 +369,7 @@ mod tests {
             let parts = StateParts::new(&x);
             let out = ResetSlices {
                 r_hat: &mut rh,
+                across: &mut across,
                 alpha: &mut a,
                 beta: &mut b,
                 r2: &mut r2,
@@ -221,6 +381,79 @@ mod tests {
                 assert_eq!((a[k], b[k]), (icp[0], icp[1]));
                 assert_eq!(rh[k], p.candidate_touchdown(&parts, tau).r_m);
                 assert_eq!(r2[k], icp[0] * icp[0] + icp[1] * icp[1]);
+                assert_eq!(across[k], 0.0);
+            }
+        }
+    }
+
+    /// The E1 block kernel gives, per CoP choice, bit for bit the scalar
+    /// step map's reset ([`crate::Model::step_with`]) and successor.
+    #[test]
+    fn cop_block_resets_equal_the_scalar_step_map() {
+        let mut config = Config::nao_paper();
+        config.analysis.grid = 6;
+        config.analysis.zero_step = crate::ZeroStep::Capsule;
+        config.analysis.cop = crate::config::CopConfig {
+            rings: 2,
+            directions: 4,
+        };
+        let p = Problem::new(&config).unwrap();
+        let cands = candidates(&p, 1);
+        let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
+        let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
+        let n = cands.len();
+        let mut bufs = [
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+        ];
+        let mut growth = vec![0.0; n];
+        for i in 0..60u32 {
+            let f = f64::from(i);
+            let x = State::new(
+                0.005 + (f * 0.37) % 0.2,
+                f * 0.71,
+                0.09 + (f * 0.13) % 0.13,
+                0.3 + (f * 0.29) % 2.5,
+            );
+            let parts = StateParts::new(&x);
+            p.step_growths(&parts, &ux, &uy, &mut growth);
+            for q in 0..8 {
+                let [rh, across, a, b, r2] = &mut bufs;
+                p.reset_icps_cop(
+                    &parts,
+                    q,
+                    &growth,
+                    &ux,
+                    &uy,
+                    ResetSlices {
+                        r_hat: rh,
+                        across,
+                        alpha: a,
+                        beta: b,
+                        r2,
+                    },
+                );
+                for (k, c) in cands.iter().enumerate() {
+                    let s = p.model().step_with(&x, c.input, q);
+                    assert_eq!(
+                        [bufs[2][k], bufs[3][k]],
+                        s.icp_touchdown_next_xy,
+                        "q {q} k {k}"
+                    );
+                    assert_eq!(s.touchdown(), parts.touchdown_ab(bufs[0][k], bufs[1][k]));
+                    assert_eq!(
+                        p.candidate_successor_cop(&parts, c, q),
+                        p.classify_reset(
+                            s.icp_touchdown_next_xy,
+                            s.touchdown(),
+                            c.input_xy,
+                            c.swing_next
+                        )
+                    );
+                }
             }
         }
     }

@@ -101,28 +101,110 @@ impl TouchdownIcp {
             sin_theta: p.theta.sin(),
         }
     }
+
+    /// From coordinates `(a, b)` in the frame of the start ICP's direction
+    /// `(cos theta_cp, sin theta_cp)`: the point `a (c, s) + b (-s, c)`
+    /// (extended model E1, where a CoP off the ICP ray turns the ICP).
+    /// With `b = 0` and `a >= 0` (the paper's CoP) the point is stored as
+    /// `(a, cos_theta, sin_theta)` exactly.
+    #[inline]
+    pub fn from_rotated(a: f64, b: f64, cos_theta: f64, sin_theta: f64) -> Self {
+        if b == 0.0 && a >= 0.0 {
+            return TouchdownIcp {
+                r_m: a,
+                cos_theta,
+                sin_theta,
+            };
+        }
+        let r_m = a.hypot(b);
+        if r_m > 0.0 {
+            TouchdownIcp {
+                r_m,
+                cos_theta: (a * cos_theta - b * sin_theta) / r_m,
+                sin_theta: (a * sin_theta + b * cos_theta) / r_m,
+            }
+        } else {
+            TouchdownIcp {
+                r_m: 0.0,
+                cos_theta,
+                sin_theta,
+            }
+        }
+    }
+
+    /// Cartesian `(r_hat cos, r_hat sin)`, old support frame, m.
+    #[inline]
+    pub fn xy(&self) -> [f64; 2] {
+        [self.r_m * self.cos_theta, self.r_m * self.sin_theta]
+    }
+
+    /// The polar form `(r_hat, theta_hat)`, theta in `[0, 2 pi)`.
+    pub fn polar(&self) -> Polar {
+        Polar::new(self.r_m, wrap_angle(self.sin_theta.atan2(self.cos_theta)))
+    }
 }
 
-/// The result of one step of the exact step map f (eqs. 7-17).
+/// One CoP choice of the extended model (E1) in the frame of the ICP's
+/// direction at the start of the step: the CoP is held at
+/// `along (cos theta_cp, sin theta_cp) + across (-sin theta_cp, cos theta_cp)`,
+/// i.e. at `w (i / R) (cos(theta_cp + phi_j), sin(theta_cp + phi_j))` with
+/// `phi_j = 2 pi j / K`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CopChoice {
+    /// Ring i, 1..=R (R is the paper's radius w).
+    pub ring: u32,
+    /// Direction j, 0..K; 0 points along the ICP.
+    pub direction: u32,
+    /// w (i / R) cos(2 pi j / K), m.
+    pub along_m: f64,
+    /// w (i / R) sin(2 pi j / K), m.
+    pub across_m: f64,
+}
+
+/// The result of one step of the exact step map f (eqs. 7-17, with the
+/// extended model's CoP choice and double support).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step {
-    /// Step duration tau (eq. 7), s.
+    /// Step duration tau (eq. 7), s: lift-off to touchdown.
     pub duration_s: f64,
+    /// The CoP held during the step, old support frame, Cartesian, m (the
+    /// point of the disk nearest the ICP for the paper's choice).
+    pub cop_xy: [f64; 2],
     /// ICP at touchdown in the *old* support frame, `(r_hat, theta_hat)` (eqs. 10-11).
     pub icp_at_touchdown: Polar,
-    /// ICP after the reset, Cartesian `(alpha, beta)` in the new mirrored
-    /// support frame (eqs. 14-15).
+    /// The ICP at touchdown in the *new* mirrored support frame, Cartesian:
+    /// where P0 is tested.
+    pub icp_touchdown_next_xy: [f64; 2],
+    /// With double support (T_ds > 0): the CoP held during it, the capsule
+    /// point nearest the touchdown ICP, old support frame, m. `None` when
+    /// T_ds = 0.
+    pub double_support_cop_xy: Option<[f64; 2]>,
+    /// ICP after the reset (at lift-off of the next step), Cartesian
+    /// `(alpha, beta)` in the new mirrored support frame (eqs. 14-15); equal
+    /// to `icp_touchdown_next_xy` without double support.
     pub icp_next_xy: [f64; 2],
-    /// The state after the reset (eqs. 14-17).
+    /// The state after the reset (eqs. 14-17), at the next lift-off.
     pub next: State,
+    touchdown: TouchdownIcp,
 }
 
 impl Step {
     /// The ICP at touchdown in the form [`Model::in_zero_step`] takes.
     #[inline]
     pub fn touchdown(&self) -> TouchdownIcp {
-        TouchdownIcp::from_polar(self.icp_at_touchdown)
+        self.touchdown
     }
+}
+
+/// `(a, b)` of the touchdown ICP in the start ICP's frame for an E1 CoP
+/// choice `c`: `a = (r_cp - along) e + along`, `b = across - across e`
+/// (`xi_td = e xi_0 - (e - 1) c`).
+#[inline(always)]
+pub(crate) fn cop_touchdown_ab(r_cp: f64, c: CopChoice, growth: f64) -> (f64, f64) {
+    (
+        (r_cp - c.along_m) * growth + c.along_m,
+        c.across_m - c.across_m * growth,
+    )
 }
 
 /// The checked robot model. Build it with [`crate::Problem::new`].
@@ -154,6 +236,39 @@ pub struct Model {
     pub(crate) theta_f_max: f64,
     /// Zero-step set.
     pub(crate) zero_step: ZeroStep,
+    /// CoP choices (E1), the paper's first.
+    pub(crate) cop: Vec<CopChoice>,
+    /// R, K of the CoP choices.
+    pub(crate) cop_rings: u32,
+    pub(crate) cop_directions: u32,
+    /// T_ds: double-support time (E2), s.
+    pub(crate) t_ds: f64,
+    /// exp(omega0 T_ds).
+    pub(crate) ds_growth: f64,
+}
+
+/// The CoP choices of E1 in input order: the paper's (i = R, j = 0) first,
+/// then i descending from R, j ascending.
+fn cop_choices(w: f64, rings: u32, directions: u32) -> Vec<CopChoice> {
+    let mut out = Vec::with_capacity(rings as usize * directions as usize);
+    for i in (1..=rings).rev() {
+        for j in 0..directions {
+            let rho = w * (f64::from(i) / f64::from(rings));
+            let phi = std::f64::consts::TAU * f64::from(j) / f64::from(directions);
+            let (along_m, across_m) = if j == 0 {
+                (rho, 0.0)
+            } else {
+                (rho * phi.cos(), rho * phi.sin())
+            };
+            out.push(CopChoice {
+                ring: i,
+                direction: j,
+                along_m,
+                across_m,
+            });
+        }
+    }
+    out
 }
 
 impl Model {
@@ -173,6 +288,119 @@ impl Model {
             theta_f_min: r.theta_f_min_deg.to_radians(),
             theta_f_max: r.theta_f_max_deg.to_radians(),
             zero_step: c.analysis.zero_step,
+            cop: cop_choices(
+                r.foot_radius_m,
+                c.analysis.cop.rings,
+                c.analysis.cop.directions,
+            ),
+            cop_rings: c.analysis.cop.rings,
+            cop_directions: c.analysis.cop.directions,
+            t_ds: r.double_support_s,
+            ds_growth: exp((r.gravity_mps2 / r.com_height_m).sqrt() * r.double_support_s),
+        }
+    }
+
+    /// The CoP choices of the extended model (E1), in input order: the
+    /// paper's first. One element for the paper's model.
+    pub fn cop_choices(&self) -> &[CopChoice] {
+        &self.cop
+    }
+    /// `(R, K)`: CoP rings and directions.
+    pub fn cop_grid(&self) -> (u32, u32) {
+        (self.cop_rings, self.cop_directions)
+    }
+    /// T_ds: double-support time after each touchdown (E2), s.
+    pub fn double_support_s(&self) -> f64 {
+        self.t_ds
+    }
+    /// exp(omega0 T_ds): ICP growth over the double support.
+    pub fn double_support_growth(&self) -> f64 {
+        self.ds_growth
+    }
+
+    /// The ICP at touchdown (old support frame) after `growth = exp(omega0
+    /// tau)` with CoP choice `cop` held, as `(a, b)` in the frame of the start
+    /// ICP's direction (the point `a (cos, sin) + b (-sin, cos)`):
+    ///
+    /// - the paper's choice (`cop = 0`, or out of range): eq. 10, `a = r_hat
+    ///   = (r_cp - w) e + w`, or `r_cp` when `r_cp <= w` (the CoP on the
+    ///   ICP), and `b = 0`;
+    /// - choice c = `along (cos, sin) + across (-sin, cos)` (E1):
+    ///   `xi_td = e xi_0 - (e - 1) c`, i.e. `a = (r_cp - along) e + along`,
+    ///   `b = across - across e`.
+    #[inline]
+    pub fn touchdown_ab(&self, r_cp: f64, growth: f64, cop: usize) -> (f64, f64) {
+        match self.cop.get(cop) {
+            Some(c) if cop > 0 => cop_touchdown_ab(r_cp, *c, growth),
+            _ => (self.icp_radius_at_touchdown(r_cp, growth), 0.0),
+        }
+    }
+
+    /// The reset (eqs. 14-15) of the touchdown ICP `(a, b)` (see
+    /// [`Model::touchdown_ab`]) for a start ICP direction `(cos_theta,
+    /// sin_theta)` and landing `u_xy`: `(a c - b s - u_x, u_y - (a s + b c))`,
+    /// bit for bit [`Model::reset_icp`] when `b = 0`. The one formula the
+    /// block kernels and the scalar step map share.
+    #[inline(always)]
+    pub fn reset_icp_ab(
+        a: f64,
+        b: f64,
+        cos_theta: f64,
+        sin_theta: f64,
+        u_xy: [f64; 2],
+    ) -> [f64; 2] {
+        let tx = a * cos_theta - b * sin_theta;
+        let ty = a * sin_theta + b * cos_theta;
+        [tx - u_xy[0], u_xy[1] - ty]
+    }
+
+    /// The CoP of choice `cop` held during a step that starts with the ICP
+    /// at distance `r_cp` in direction `(cos_theta, sin_theta)`, support
+    /// frame, m. The paper's choice is the point of the disk nearest the
+    /// ICP (the ICP itself when `r_cp <= w`).
+    pub fn cop_point(&self, r_cp: f64, cos_theta: f64, sin_theta: f64, cop: usize) -> [f64; 2] {
+        match self.cop.get(cop) {
+            Some(c) if cop > 0 => [
+                c.along_m * cos_theta - c.across_m * sin_theta,
+                c.along_m * sin_theta + c.across_m * cos_theta,
+            ],
+            _ => {
+                let r = r_cp.min(self.w);
+                [r * cos_theta, r * sin_theta]
+            }
+        }
+    }
+
+    /// The double-support phase of E2 in the old support frame, for a
+    /// touchdown ICP outside the capsule (the hull of the old foot's disk at
+    /// the origin and the new one at `u_xy`): the CoP is held at q, the
+    /// capsule point nearest the touchdown ICP `t`, for T_ds, so the lift-off
+    /// ICP is `q + (t - q) exp(omega0 T_ds)`. With p the segment point
+    /// nearest `t` and `d = t - p`, `q = p + w d / |d|`, so the lift-off ICP
+    /// is `p + d (w + (|d| - w) e_ds) / |d|` (eq. 10 about the segment).
+    /// Returns `(q, lift-off ICP)`.
+    #[inline]
+    pub fn double_support(&self, td: TouchdownIcp, u_xy: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        let t = td.xy();
+        let [ux, uy] = u_xy;
+        let uu = ux * ux + uy * uy;
+        let along = t[0] * ux + t[1] * uy;
+        let p = if along <= 0.0 || uu == 0.0 {
+            [0.0, 0.0]
+        } else if along >= uu {
+            u_xy
+        } else {
+            let k = along / uu;
+            [k * ux, k * uy]
+        };
+        let d = [t[0] - p[0], t[1] - p[1]];
+        let dist = radius(d);
+        if dist > 0.0 {
+            let q = [p[0] + self.w * d[0] / dist, p[1] + self.w * d[1] / dist];
+            let k = (self.w + (dist - self.w) * self.ds_growth) / dist;
+            (q, [p[0] + d[0] * k, p[1] + d[1] * k])
+        } else {
+            (p, t)
         }
     }
 
@@ -363,12 +591,28 @@ impl Model {
         }
     }
 
-    /// The exact step map f(x, u) (eqs. 7-17), model.md section 3.
+    /// The exact step map f(x, u) (eqs. 7-17), model.md section 3, with the
+    /// paper's CoP (choice 0).
     pub fn step(&self, x: &State, u: Polar) -> Step {
+        self.step_with(x, u, 0)
+    }
+
+    /// The step map with CoP choice `cop` (E1, index into
+    /// [`Model::cop_choices`]; out of range means the paper's) and, when
+    /// T_ds > 0, the double support after touchdown (E2).
+    pub fn step_with(&self, x: &State, u: Polar, cop: usize) -> Step {
         let duration_s = self.step_duration_s(x.swing, u);
-        let r_hat = self.icp_radius_at_touchdown(x.icp.r, self.growth(duration_s));
+        let (c, s) = (x.icp.theta.cos(), x.icp.theta.sin());
+        let (a, b) = self.touchdown_ab(x.icp.r, self.growth(duration_s), cop);
+        let touchdown = TouchdownIcp::from_rotated(a, b, c, s);
         let u_xy = u.to_xy();
-        let icp_next_xy = Self::reset_icp(r_hat, x.icp.theta.cos(), x.icp.theta.sin(), u_xy);
+        let icp_touchdown_next_xy = Self::reset_icp_ab(a, b, c, s, u_xy);
+        let (double_support_cop_xy, icp_next_xy) = if self.t_ds > 0.0 {
+            let (q, lo) = self.double_support(touchdown, u_xy);
+            (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
+        } else {
+            (None, icp_touchdown_next_xy)
+        };
         let next = State {
             icp: Polar::new(
                 radius(icp_next_xy),
@@ -376,18 +620,33 @@ impl Model {
             ),
             swing: Polar::new(u.r, PI - u.theta),
         };
+        let icp_at_touchdown = if cop == 0 || cop >= self.cop.len() {
+            Polar::new(touchdown.r_m, x.icp.theta)
+        } else {
+            touchdown.polar()
+        };
         Step {
             duration_s,
-            icp_at_touchdown: Polar::new(r_hat, x.icp.theta),
+            cop_xy: self.cop_point(x.icp.r, c, s, cop),
+            icp_at_touchdown,
+            icp_touchdown_next_xy,
+            double_support_cop_xy,
             icp_next_xy,
             next,
+            touchdown,
         }
     }
 
-    /// True when the state after a step with landing `u` lies in P0.
+    /// True when the step with landing `u` (paper's CoP) ends in P0.
     pub fn captures(&self, x: &State, u: Polar) -> bool {
-        let s = self.step(x, u);
-        self.in_zero_step(s.icp_next_xy, s.touchdown(), u.to_xy())
+        self.captures_with(x, u, 0)
+    }
+
+    /// True when the step with landing `u` and CoP choice `cop` ends in P0
+    /// (tested at touchdown).
+    pub fn captures_with(&self, x: &State, u: Polar, cop: usize) -> bool {
+        let s = self.step_with(x, u, cop);
+        self.in_zero_step(s.icp_touchdown_next_xy, s.touchdown(), u.to_xy())
     }
 }
 

@@ -147,7 +147,9 @@ impl Problem {
     /// Where a step leads, from the reset ICP `icp = (alpha, beta)` (new
     /// support frame), the same ICP at touchdown (old frame), the landing
     /// point `u_xy` and the swing spans after the step: the one place a step
-    /// is classified. [`Problem::successor`], the solver's sweeps, the
+    /// is classified. P0 is tested on the touchdown ICP; with double support
+    /// (E2, T_ds > 0) the domain test and the surrounding set use the ICP at
+    /// lift-off ([`Model::double_support`]) after the reset. [`Problem::successor`], the solver's sweeps, the
     /// capture regions and the controller all end here.
     #[inline]
     pub fn classify_reset(
@@ -165,6 +167,25 @@ impl Problem {
         if captured {
             return Successor::Captured;
         }
+        if self.model.t_ds > 0.0 {
+            // E2: both feet stay down for T_ds with the CoP at the capsule
+            // point nearest the ICP; the state is formed at lift-off
+            let (_, lo) = self.model.double_support(touchdown, u_xy);
+            let icp = [lo[0] - u_xy[0], u_xy[1] - lo[1]];
+            return self.classify_in_domain(icp, crate::numerics::radius(icp), swing_next);
+        }
+        self.classify_in_domain(icp, r, swing_next)
+    }
+
+    /// The domain part of [`Problem::classify_reset`]: outside, or the
+    /// surrounding set of the reset ICP `icp` (radius `r`).
+    #[inline]
+    fn classify_in_domain(
+        &self,
+        icp: [f64; 2],
+        r: f64,
+        swing_next: Option<[AxisSpan; 2]>,
+    ) -> Successor {
         // NaN is outside too.
         if r > self.model.r_cp_max || r.is_nan() {
             return Successor::Outside;

@@ -13,15 +13,32 @@ impl Problem {
         self.candidate_successor(&StateParts::new(x), &Candidate::new(self, u, None))
     }
 
-    /// L(x, u): the level of input `u` at any state `x`, grid point or not.
+    /// Where the step from `x` to `u` with CoP choice `cop` leads (E1; 0 is
+    /// the paper's CoP).
+    pub fn successor_cop(&self, x: &State, u: Polar, cop: usize) -> Successor {
+        self.candidate_successor_cop(&StateParts::new(x), &Candidate::new(self, u, None), cop)
+    }
+
+    /// L(x, u): the level of landing `u` at any state `x`, grid point or
+    /// not: the least over the CoP choices (one for the paper's model).
     /// `table` is the solved level table.
     #[inline]
     pub fn input_level(&self, table: &[u8], x: &State, u: Polar) -> u8 {
-        self.successor_level(&self.successor(x, u), table)
+        if self.model().cop_choices().len() == 1 {
+            return self.successor_level(&self.successor(x, u), table);
+        }
+        self.candidate_best_cop(table, &StateParts::new(x), &Candidate::new(self, u, None))
+            .0
     }
 
-    /// The capture regions of `x` over `candidates`: every candidate with its
-    /// level, in candidate order. `table` must fit the grid.
+    /// L(x, (u, cop)): the level of one input of the extended model.
+    pub fn input_level_cop(&self, table: &[u8], x: &State, u: Polar, cop: usize) -> u8 {
+        self.successor_level(&self.successor_cop(x, u, cop), table)
+    }
+
+    /// The capture regions of `x` over `candidates`: every candidate landing
+    /// with its level (the least over the CoP choices), in candidate order.
+    /// `table` must fit the grid.
     pub fn capture_regions(
         &self,
         table: &[u8],
@@ -29,9 +46,17 @@ impl Problem {
         candidates: &[Candidate],
     ) -> Vec<(Polar, u8)> {
         let parts = StateParts::new(x);
+        let paper = self.model().cop_choices().len() == 1;
         candidates
             .iter()
-            .map(|c| (c.input, self.candidate_level(table, &parts, c)))
+            .map(|c| {
+                let level = if paper {
+                    self.candidate_level(table, &parts, c)
+                } else {
+                    self.candidate_best_cop(table, &parts, c).0
+                };
+                (c.input, level)
+            })
             .collect()
     }
 }

@@ -277,6 +277,8 @@ pub struct Sweeper<'p> {
     ux: Vec<f64>,
     uy: Vec<f64>,
     swing_next: Vec<Option<[AxisSpan; 2]>>,
+    /// CoP choices per landing (E1; 1 for the paper's model).
+    choices: usize,
     /// Inner bound of P0: squared r_cp' *below* which the step certainly
     /// lands in P0 (inside the new foot, `(w (1 - PRUNE_MARGIN))^2`). The
     /// opposite side from [`crate::Candidate::p0_outer_r2`].
@@ -286,13 +288,16 @@ pub struct Sweeper<'p> {
     dead_r2: Vec<f64>,
 }
 
-/// Per-thread scratch for one state's row of inputs.
+/// Per-thread scratch for one state's row of inputs: for every CoP choice
+/// q (one for the paper's model) and grid landing j, at `q * inputs + j`.
 #[derive(Debug, Default)]
 struct Row {
     /// cos and sin theta_cp of the row's state.
     cos_theta: f64,
     sin_theta: f64,
+    /// Touchdown ICP `(a, b)` in the state's ICP frame ([`crate::Model::touchdown_ab`]).
     r_hat: Vec<f64>,
+    across: Vec<f64>,
     alpha: Vec<f64>,
     beta: Vec<f64>,
     r2: Vec<f64>,
@@ -354,6 +359,7 @@ impl<'p> Sweeper<'p> {
             ux: set.x_m().to_vec(),
             uy: set.y_m().to_vec(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
+            choices: model.cop_choices().len(),
             p0_inner_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
         }
@@ -365,8 +371,9 @@ impl<'p> Sweeper<'p> {
     }
 
     /// Fills `row` with the reset ICP `(alpha, beta)` and its squared radius
-    /// for grid state `coords` and every grid input (eqs. 7-15 from the
-    /// tables; a branch-free loop the compiler vectorises).
+    /// for grid state `coords`, every CoP choice and every grid landing
+    /// (eqs. 7-15 from the tables; branch-free loops the compiler
+    /// vectorises).
     fn fill_row(&self, coords: [u32; 4], row: &mut Row) {
         let model = self.problem.model();
         let w = model.foot_radius_m();
@@ -375,59 +382,86 @@ impl<'p> Sweeper<'p> {
         let s = self.sin_theta[coords[1] as usize];
         let growth = self.growth_row(coords);
         (row.cos_theta, row.sin_theta) = (c, s);
-        row.r_hat.resize(self.inputs, 0.0);
-        row.alpha.resize(self.inputs, 0.0);
-        row.beta.resize(self.inputs, 0.0);
-        row.r2.resize(self.inputs, 0.0);
-        crate::kernel::reset_row(
-            crate::kernel::touchdown_gain_base(r_cp, w),
-            (c, s),
-            growth.iter().copied(),
-            &self.ux,
-            &self.uy,
-            crate::kernel::ResetSlices {
-                r_hat: &mut row.r_hat,
-                alpha: &mut row.alpha,
-                beta: &mut row.beta,
-                r2: &mut row.r2,
-            },
-        );
+        let len = self.inputs * self.choices;
+        for v in [
+            &mut row.r_hat,
+            &mut row.across,
+            &mut row.alpha,
+            &mut row.beta,
+            &mut row.r2,
+        ] {
+            v.resize(len, 0.0);
+        }
+        let n = self.inputs;
+        for (q, choice) in model.cop_choices().iter().enumerate() {
+            let out = crate::kernel::ResetSlices {
+                r_hat: &mut row.r_hat[q * n..(q + 1) * n],
+                across: &mut row.across[q * n..(q + 1) * n],
+                alpha: &mut row.alpha[q * n..(q + 1) * n],
+                beta: &mut row.beta[q * n..(q + 1) * n],
+                r2: &mut row.r2[q * n..(q + 1) * n],
+            };
+            if q == 0 {
+                crate::kernel::reset_row(
+                    crate::kernel::touchdown_gain_base(r_cp, w),
+                    (c, s),
+                    growth.iter().copied(),
+                    &self.ux,
+                    &self.uy,
+                    out,
+                );
+            } else {
+                crate::kernel::reset_row_cop(
+                    r_cp,
+                    *choice,
+                    (c, s),
+                    growth.iter().copied(),
+                    &self.ux,
+                    &self.uy,
+                    out,
+                );
+            }
+        }
     }
 
-    /// [`Problem::successor`] of the row's state and grid input `j`. Quick
-    /// decisions on the squared radius are taken only where they are
-    /// certain; everything else goes through [`Problem::classify_reset`].
+    /// [`Problem::successor`] of the row's state for row slot `k = q *
+    /// inputs + j` (CoP choice q, grid landing j). Quick decisions on the
+    /// squared radius are taken only where they are certain; everything else
+    /// goes through [`Problem::classify_reset`].
     #[inline]
-    fn successor(&self, row: &Row, j: usize) -> Successor {
-        let r2 = row.r2[j];
+    fn successor(&self, row: &Row, k: usize) -> Successor {
+        let j = k % self.inputs;
+        let r2 = row.r2[k];
         if r2 > self.dead_r2[j] {
             return Successor::Outside;
         }
         if r2 < self.p0_inner_r2 {
             return Successor::Captured;
         }
-        let touchdown = crate::model::TouchdownIcp {
-            r_m: row.r_hat[j],
-            cos_theta: row.cos_theta,
-            sin_theta: row.sin_theta,
-        };
+        let touchdown = crate::model::TouchdownIcp::from_rotated(
+            row.r_hat[k],
+            row.across[k],
+            row.cos_theta,
+            row.sin_theta,
+        );
         self.problem.classify_reset(
-            [row.alpha[j], row.beta[j]],
+            [row.alpha[k], row.beta[k]],
             touchdown,
             [self.ux[j], self.uy[j]],
             self.swing_next[j],
         )
     }
 
-    /// Indices of the inputs that may not lead outside, in increasing order.
+    /// Row slots `q * inputs + j` that may not lead outside, in increasing
+    /// order.
     #[inline]
     fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
         row.r2
             .iter()
-            .zip(self.dead_r2.iter())
+            .zip(self.dead_r2.iter().cycle())
             .enumerate()
             .filter(|(_, (r2, dead))| r2 <= dead)
-            .map(|(j, _)| j)
+            .map(|(k, _)| k)
     }
 
     #[inline]
@@ -607,17 +641,30 @@ impl<'p> Sweeper<'p> {
                     self.fill_row(coords, &mut row);
                     let start = cc.codes.len();
                     let mut captured = false;
-                    for j in self.candidates(&row) {
-                        match self.successor(&row, j) {
+                    for k in self.candidates(&row) {
+                        match self.successor(&row, k) {
                             Successor::Captured => {
                                 captured = true;
                                 break;
                             }
                             Successor::Outside => {}
                             Successor::Cell(c) => {
-                                cc.codes.push(pack(j, c.spans[0], c.spans[1]));
+                                cc.codes.push(pack(k % self.inputs, c.spans[0], c.spans[1]));
                             }
                         }
+                    }
+                    if !captured && self.choices > 1 {
+                        // several CoP choices often lead to one surrounding set
+                        let codes = &mut cc.codes[start..];
+                        codes.sort_unstable();
+                        let mut kept = 0;
+                        for i in 0..codes.len() {
+                            if kept == 0 || codes[i] != codes[kept - 1] {
+                                codes[kept] = codes[i];
+                                kept += 1;
+                            }
+                        }
+                        cc.codes.truncate(start + kept);
                     }
                     if captured {
                         levels[idx - lo] = 1;
@@ -1003,6 +1050,7 @@ mod tests {
             cos_theta: old[0] / r_old,
             sin_theta: old[1] / r_old,
             r_hat: vec![r_old; sweeper.inputs],
+            across: vec![0.0; sweeper.inputs],
             alpha: vec![a; sweeper.inputs],
             beta: vec![b; sweeper.inputs],
             r2: vec![a * a + b * b; sweeper.inputs],
@@ -1124,6 +1172,7 @@ mod tests {
             ux: Vec::new(),
             uy: Vec::new(),
             swing_next: vec![Some([AxisSpan { lo: m, two: false }; 2]); 1 << INPUT_BITS],
+            choices: 1,
             p0_inner_r2: 0.0,
             dead_r2: Vec::new(),
         };

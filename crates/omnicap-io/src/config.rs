@@ -73,7 +73,7 @@ step_length_max_m = {rmax}
 # in the support frame mirrored so that the swing foot is on the +y side [deg]
 theta_f_min_deg = {tmin}
 theta_f_max_deg = {tmax}
-
+{ds}
 [analysis]
 # r_cp,max: largest ICP distance from the support foot in the state domain
 # (eq. 26); it must contain the whole capture basin [m]
@@ -83,7 +83,7 @@ grid = {m}
 # zero-step set P0: "disk" (the paper's eq. 21, r_cp' < w) or "capsule"
 # (ICP within w of the segment joining both feet, as the authors' code does)
 zero_step = {zs}
-"#,
+{cop}"#,
         w = value(r.foot_radius_m),
         z0 = value(r.com_height_m),
         g = value(r.gravity_mps2),
@@ -96,6 +96,41 @@ zero_step = {zs}
         icp = value(a.icp_max_m),
         m = value(i64::from(a.grid)),
         zs = value(a.zero_step.as_str()),
+        ds = double_support_text(r.double_support_s),
+        cop = cop_text(&a.cop),
+    )
+}
+
+/// The optional `robot.double_support_s` line (extended model E2), empty
+/// for the paper's 0 so that paper configurations render as before.
+fn double_support_text(t_ds: f64) -> String {
+    if t_ds == 0.0 {
+        return String::new();
+    }
+    format!(
+        "# T_ds: both feet stay down this long after each touchdown, the CoP at the\n\
+         # double-support point nearest the ICP (extended model E2; optional, default 0;\n\
+         # needs analysis.zero_step = \"capsule\") [s]\n\
+         double_support_s = {}\n",
+        value(t_ds)
+    )
+}
+
+/// The optional `[analysis.cop]` table (extended model E1), empty for the
+/// paper's single CoP.
+fn cop_text(cop: &omnicap_core::config::CopConfig) -> String {
+    if cop.is_paper() {
+        return String::new();
+    }
+    format!(
+        "\n[analysis.cop]\n\
+         # CoP held during each step at w i / R (i = 1..R) from the foot centre, in the\n\
+         # directions theta_cp + 2 pi j / K (j = 0..K-1): R K inputs per landing\n\
+         # (extended model E1; optional, default R = K = 1, the paper's CoP)\n\
+         rings = {}\n\
+         directions = {}\n",
+        value(i64::from(cop.rings)),
+        value(i64::from(cop.directions))
     )
 }
 
@@ -122,6 +157,31 @@ mod tests {
         assert!(text.contains("foot_radius_m = 0.04"));
         assert!(text.contains("theta_f_max_deg = 160.0"));
         assert_eq!(parse_config(&text, "<preset>").unwrap(), c);
+    }
+
+    #[test]
+    fn extended_model_keys_render_and_parse_back() {
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+        c.analysis.cop = omnicap_core::config::CopConfig {
+            rings: 2,
+            directions: 8,
+        };
+        c.robot.double_support_s = 0.05;
+        let text = render_config(&c);
+        assert!(text.contains("double_support_s = 0.05"), "{text}");
+        assert!(text.contains("[analysis.cop]\n"), "{text}");
+        assert_eq!(parse_config(&text, "t").unwrap(), c);
+        // the paper's model renders without them
+        let paper = render_config(&Config::nao_paper());
+        assert!(
+            !paper.contains("double_support") && !paper.contains("cop"),
+            "{paper}"
+        );
+        // unknown keys inside [analysis.cop] are named
+        let bad = text.replace("directions = 8", "directions = 8\nspokes = 3");
+        let msg = chain(&parse_config(&bad, "t").unwrap_err());
+        assert!(msg.contains("spokes"), "{msg}");
     }
 
     #[test]

@@ -1,11 +1,11 @@
 //! The capture-basin database file.
 //!
-//! All integers little-endian. Layout of format version 1:
+//! All integers little-endian. Layout of format versions 1 and 2:
 //!
 //! ```text
 //! file header, 32 bytes
 //!   0..8    magic  "OMNICAP\x1a"
-//!   8..12   format version (u32) = 1
+//!   8..12   format version (u32) = 1 or 2
 //!   12..16  number of sections (u32)
 //!   16..28  reserved, must be zero
 //!   28..32  CRC-32 of bytes 0..28
@@ -22,6 +22,14 @@
 //!           (r_cp, theta_cp, r_sw, theta_sw); 255 = not capturable
 //!   STAT    number of levels L (u32), then |P_N \ P_{N-1}| (u64) for N = 1..=L
 //! ```
+//! Version 2 adds the extended model's keys (`[analysis.cop]`,
+//! `robot.double_support_s`) to the configuration; the layout is the same.
+//! A writer uses the oldest version that holds its configuration: version 1
+//! for the paper's model (byte for byte what earlier builds wrote, and
+//! readable by them), version 2 otherwise, which earlier builds refuse as
+//! newer than they read instead of misreading it. A version 1 file whose
+//! configuration has extension keys is corrupt.
+//!
 //! The file ends right after the last section. A reader checks, in this
 //! order: magic ([`IoError::NotOurs`]), version ([`IoError::TooOld`],
 //! [`IoError::TooNew`]), lengths ([`IoError::Truncated`]), checksums
@@ -39,8 +47,12 @@ use crate::{IoError, Result};
 
 /// First eight bytes of every omnicap database.
 pub const MAGIC: [u8; 8] = *b"OMNICAP\x1a";
-/// Format version this build writes.
-pub const FORMAT_VERSION: u32 = 1;
+/// Newest format version this build writes and reads (for configurations
+/// of the extended model; the paper's model is written as
+/// [`PAPER_FORMAT_VERSION`]).
+pub const FORMAT_VERSION: u32 = 2;
+/// The format version of files holding the paper's model.
+pub const PAPER_FORMAT_VERSION: u32 = 1;
 /// Oldest format version this build reads.
 pub const MIN_FORMAT_VERSION: u32 = 1;
 
@@ -64,6 +76,16 @@ pub const MAX_FILE_BYTES: u64 = (FILE_HEADER
     + (MAX_GRID as usize + 1).pow(4)
     + 4
     + 8 * MAX_LEVEL as usize) as u64;
+
+/// The format version a database of `config` is written with: the oldest
+/// that holds it ([`PAPER_FORMAT_VERSION`] for the paper's model).
+pub fn format_version_for(config: &Config) -> u32 {
+    if config.is_paper_model() {
+        PAPER_FORMAT_VERSION
+    } else {
+        FORMAT_VERSION
+    }
+}
 
 /// A solved analysis: the configuration and its level table.
 ///
@@ -167,7 +189,7 @@ impl Database {
                 .sum::<usize>();
         let mut out = Vec::with_capacity(total);
         out.extend_from_slice(&MAGIC);
-        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&format_version_for(&self.config).to_le_bytes());
         out.extend_from_slice(&(sections.len() as u32).to_le_bytes());
         out.extend_from_slice(&[0u8; 12]);
         let crc = crc32fast::hash(&out[..28]);
@@ -296,6 +318,13 @@ impl Database {
         let text = std::str::from_utf8(conf)
             .map_err(|_| IoError::Corrupt("configuration is not UTF-8".into()))?;
         let config = parse_config(text, "<database>")?;
+        if version < format_version_for(&config) {
+            return Err(IoError::Corrupt(format!(
+                "a format version {version} file holds an extended-model configuration (CoP \
+                 choices or double support need version {})",
+                format_version_for(&config)
+            )));
+        }
         if grid != grid_payload(&config).as_slice() {
             return Err(IoError::Mismatch(
                 "the stored grid differs from the grid of the stored configuration".into(),
@@ -521,14 +550,73 @@ mod tests {
         ));
     }
 
+    fn extended() -> Database {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 5;
+        c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+        c.analysis.cop = omnicap_core::config::CopConfig {
+            rings: 2,
+            directions: 3,
+        };
+        c.robot.double_support_s = 0.05;
+        let p = Problem::new(&c).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
+        Database::new(c, basin).unwrap()
+    }
+
+    /// The paper's model keeps format version 1 (what earlier builds wrote
+    /// and read); the extended model is written as version 2, round-trips,
+    /// and a version 1 header on it is refused as corrupt.
+    #[test]
+    fn format_version_follows_the_model() {
+        let paper = small().to_bytes();
+        assert_eq!(u32_at(&paper, 8), 1);
+        let db = extended();
+        let bytes = db.to_bytes();
+        assert_eq!(u32_at(&bytes, 8), 2);
+        assert_eq!(Database::from_bytes(&bytes).unwrap(), db);
+        let mut old = bytes.clone();
+        old[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let old = with_header_crc(old);
+        match Database::from_bytes(&old) {
+            Err(IoError::Corrupt(m)) => assert!(m.contains("version 2"), "{m}"),
+            other => panic!("{other:?}"),
+        }
+        // a paper-model file marked version 2 still reads (a newer writer
+        // may use version 2 for everything)
+        let mut two = paper.clone();
+        two[8..12].copy_from_slice(&2u32.to_le_bytes());
+        assert_eq!(
+            Database::from_bytes(&with_header_crc(two)).unwrap(),
+            small()
+        );
+    }
+
+    /// A file written by the build before the extended model (committed
+    /// fixture, M = 4, disk) still loads, as the paper's model.
+    #[test]
+    fn files_of_the_previous_build_load_as_paper_model() {
+        let bytes = include_bytes!("../tests/data/v1-m4.ocdb");
+        let db = Database::from_bytes(bytes).unwrap();
+        assert!(db.config().is_paper_model());
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 4;
+        assert_eq!(db.config().robot, c.robot);
+        assert_eq!(db.config().analysis, c.analysis);
+        let p = Problem::new(db.config()).unwrap();
+        assert_eq!(db.levels(), Solve::new(&p).run().unwrap().levels());
+        // and this build writes the same bytes for it
+        assert_eq!(db.to_bytes(), bytes.to_vec());
+    }
+
     #[test]
     fn future_and_old_versions() {
         let mut b = small().to_bytes();
-        b[8..12].copy_from_slice(&2u32.to_le_bytes());
+        b[8..12].copy_from_slice(&3u32.to_le_bytes());
         let b = with_header_crc(b);
         assert!(matches!(
             Database::from_bytes(&b),
-            Err(IoError::TooNew { found: 2, max: 1 })
+            Err(IoError::TooNew { found: 3, max: 2 })
         ));
         let mut b = small().to_bytes();
         b[8..12].copy_from_slice(&0u32.to_le_bytes());

@@ -10,7 +10,7 @@ mod fsutil;
 pub mod npy;
 
 pub use config::{load_config, parse_config, render_config};
-pub use db::{Database, FORMAT_VERSION, MAGIC};
+pub use db::{Database, FORMAT_VERSION, MAGIC, PAPER_FORMAT_VERSION, format_version_for};
 
 use std::path::PathBuf;
 
