@@ -40,6 +40,28 @@ fn decide_allocates_nothing() {
         (Lookup::Exact, 3),
     ] {
         let ctl = controller(10, lookup, refine);
+        check_no_alloc(&ctl, lookup);
+    }
+    // the extended model (E1 + E2): 8 CoP choices, double support
+    let mut c = omnicap_core::Config::nao_paper();
+    c.analysis.grid = 8;
+    c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+    c.analysis.cop = omnicap_core::config::CopConfig {
+        rings: 2,
+        directions: 4,
+    };
+    c.robot.double_support_s = 0.05;
+    let p = omnicap_core::Problem::new(&c).unwrap();
+    let levels = omnicap_core::Solve::new(&p).run().unwrap().into_levels();
+    for lookup in [Lookup::Exact, Lookup::NearestGrid] {
+        let options = omnicap_control::ControllerOptions { lookup, refine: 1 };
+        let ctl = omnicap_control::Controller::new(p.clone(), levels.clone(), options).unwrap();
+        check_no_alloc(&ctl, lookup);
+    }
+}
+
+fn check_no_alloc(ctl: &omnicap_control::Controller, lookup: Lookup) {
+    {
         let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
         let mut situations: Vec<_> = (0..500)
             .map(|i| random_situation(&mut rng, if i % 2 == 0 { Side::Right } else { Side::Left }))

@@ -74,7 +74,10 @@ fn e2_approaches_the_capsule_model_as_t_ds_vanishes() {
         for (a, b) in capsule.levels().iter().zip(e2.levels()) {
             assert!(b >= a, "T_ds {t_ds}: E2 level {b} below the capsule's {a}");
         }
-        assert!(differ <= last, "T_ds {t_ds}: {differ} differ, more than {last}");
+        assert!(
+            differ <= last,
+            "T_ds {t_ds}: {differ} differ, more than {last}"
+        );
         last = differ;
         diffs.push(differ);
     }
@@ -150,6 +153,11 @@ fn extended_table_is_the_fixed_point_of_l() {
             assert_eq!(per_choice, problem.input_level(basin.levels(), &x, u));
             best = best.min(per_choice);
         }
-        assert_eq!(best, basin.levels()[idx], "state {:?}", grid.state_coords(idx));
+        assert_eq!(
+            best,
+            basin.levels()[idx],
+            "state {:?}",
+            grid.state_coords(idx)
+        );
     }
 }

@@ -259,7 +259,10 @@ fn check(config: &Config) -> Vec<u8> {
         naive[differing[0]],
         basin.levels()[differing[0]]
     );
-    assert!(naive.contains(&2), "test grid too coarse to exercise level 2");
+    assert!(
+        naive.contains(&2),
+        "test grid too coarse to exercise level 2"
+    );
     naive
 }
 
@@ -269,7 +272,12 @@ fn e1_cop_choices_m6_equal_naive() {
     let e1 = check(&extended(6, 2, 4, 0.0));
     // the extension is not vacuous at this grid
     let count = |t: &[u8]| t.iter().filter(|&&l| l != INF).count();
-    assert!(count(&e1) > count(&paper), "{} vs {}", count(&e1), count(&paper));
+    assert!(
+        count(&e1) > count(&paper),
+        "{} vs {}",
+        count(&e1),
+        count(&paper)
+    );
 }
 
 #[test]
