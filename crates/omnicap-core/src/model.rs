@@ -177,11 +177,12 @@ pub struct Step {
     pub icp_touchdown_next_xy: [f64; 2],
     /// With double support (T_ds > 0): the CoP held during it, the capsule
     /// point nearest the touchdown ICP, old support frame, m. `None` when
-    /// T_ds = 0.
+    /// T_ds = 0 or the touchdown ICP is in P0 (the robot is captured and
+    /// stays in double support).
     pub double_support_cop_xy: Option<[f64; 2]>,
     /// ICP after the reset (at lift-off of the next step), Cartesian
     /// `(alpha, beta)` in the new mirrored support frame (eqs. 14-15); equal
-    /// to `icp_touchdown_next_xy` without double support.
+    /// to `icp_touchdown_next_xy` without a double-support phase.
     pub icp_next_xy: [f64; 2],
     /// The state after the reset (eqs. 14-17), at the next lift-off.
     pub next: State,
@@ -607,12 +608,14 @@ impl Model {
         let touchdown = TouchdownIcp::from_rotated(a, b, c, s);
         let u_xy = u.to_xy();
         let icp_touchdown_next_xy = Self::reset_icp_ab(a, b, c, s, u_xy);
-        let (double_support_cop_xy, icp_next_xy) = if self.t_ds > 0.0 {
-            let (q, lo) = self.double_support(touchdown, u_xy);
-            (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
-        } else {
-            (None, icp_touchdown_next_xy)
-        };
+        // E2: the double support follows a touchdown outside P0 only
+        let (double_support_cop_xy, icp_next_xy) =
+            if self.t_ds > 0.0 && !self.in_zero_step(icp_touchdown_next_xy, touchdown, u_xy) {
+                let (q, lo) = self.double_support(touchdown, u_xy);
+                (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
+            } else {
+                (None, icp_touchdown_next_xy)
+            };
         let next = State {
             icp: Polar::new(
                 radius(icp_next_xy),
@@ -759,6 +762,138 @@ mod tests {
         assert_eq!(s.icp_at_touchdown.r, 0.03);
         close(s.icp_next_xy[0], 0.03 - 0.09 * (PI / 2.0).cos(), 1e-15);
         close(s.icp_next_xy[1], 0.09, 1e-15);
+    }
+
+    fn e2_model(t_ds: f64) -> Model {
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = ZeroStep::Capsule;
+        c.robot.double_support_s = t_ds;
+        crate::Problem::new(&c).unwrap().model().clone()
+    }
+
+    /// E2 by hand: old foot at the origin, new foot at u = (0, 0.1), the
+    /// touchdown ICP t = (0.06, 0.05) beside the segment: p = (0, 0.05),
+    /// q = p + w (1, 0) = (0.04, 0.05), lift-off q + (t - q) e^{omega0 T_ds}.
+    #[test]
+    fn double_support_by_hand() {
+        let m = e2_model(0.05);
+        let e = (5.718_391_382_198_319f64 * 0.05).exp(); // 1.331013...
+        close(m.double_support_growth(), e, 1e-15);
+        let td = TouchdownIcp::from_polar(Polar::from_xy(0.06, 0.05));
+        let (q, lo) = m.double_support(td, [0.0, 0.1]);
+        close(q[0], 0.04, 1e-15);
+        close(q[1], 0.05, 1e-15);
+        close(lo[0], 0.04 + 0.02 * e, 1e-15);
+        close(lo[1], 0.05, 1e-15);
+        close(lo[0], 0.066_620_3, 1e-6);
+        // beyond the old foot (t . u <= 0): radial from its centre
+        let td = TouchdownIcp::from_polar(Polar::new(0.05, -PI / 2.0));
+        let (q, lo) = m.double_support(td, [0.0, 0.1]);
+        close(q[1], -0.04, 1e-15);
+        close(lo[1], -(0.04 + 0.01 * e), 1e-15);
+        // beyond the new foot: radial from the new foot's centre
+        let td = TouchdownIcp::from_polar(Polar::from_xy(0.0, 0.2));
+        let (q, lo) = m.double_support(td, [0.0, 0.1]);
+        close(q[1], 0.14, 1e-15);
+        close(lo[1], 0.14 + 0.06 * e, 1e-15);
+    }
+
+    /// A step of the E2 model: P0 is tested at touchdown; outside it the
+    /// state is formed from the lift-off ICP; inside it there is no double
+    /// support phase (the robot is captured), even when T_ds is long.
+    #[test]
+    fn e2_step_tests_p0_at_touchdown_and_resets_the_lift_off_icp() {
+        let m = e2_model(0.3);
+        // ICP between the feet: captured at touchdown
+        let u = Polar::new(0.1, PI / 2.0);
+        let x = State::new(0.041, PI / 2.0 - 0.2, 0.1, PI / 2.0);
+        let s = m.step_with(&x, u, 0);
+        assert!(m.captures_with(&x, u, 0));
+        assert_eq!(s.double_support_cop_xy, None);
+        assert_eq!(s.icp_next_xy, s.icp_touchdown_next_xy);
+        // ICP running sideways: outside the capsule, double support follows
+        let x = State::new(0.06, 0.0, 0.1, PI / 2.0);
+        let s = m.step_with(&x, u, 0);
+        assert!(!m.captures_with(&x, u, 0));
+        let q = s.double_support_cop_xy.unwrap();
+        let (_, lo) = m.double_support(s.touchdown(), u.to_xy());
+        let u_xy = u.to_xy();
+        assert_eq!(s.icp_next_xy, [lo[0] - u_xy[0], u_xy[1] - lo[1]]);
+        assert!(radius(s.icp_next_xy) > radius(s.icp_touchdown_next_xy));
+        assert!((radius([q[0], q[1] - 0.05]) - 0.04).abs() < 0.04);
+        // without double support the two coincide and there is no phase
+        let paper = model();
+        let s = paper.step_with(&x, u, 0);
+        assert_eq!(s.icp_next_xy, s.icp_touchdown_next_xy);
+        assert_eq!(s.double_support_cop_xy, None);
+    }
+
+    /// E1 by hand: the touchdown ICP is `e xi_0 - (e - 1) c`; the paper's
+    /// choice is eq. 10 exactly, the others turn the ICP.
+    #[test]
+    fn cop_choice_touchdown_by_hand() {
+        let mut c = Config::nao_paper();
+        c.analysis.cop = crate::config::CopConfig {
+            rings: 2,
+            directions: 4,
+        };
+        let m = crate::Problem::new(&c).unwrap().model().clone();
+        let ch = m.cop_choices();
+        assert_eq!(ch.len(), 8);
+        // order: the paper's (2, 0), then (2, 1..3), then (1, 0..3)
+        let ij: Vec<_> = ch.iter().map(|c| (c.ring, c.direction)).collect();
+        assert_eq!(
+            ij,
+            [
+                (2, 0),
+                (2, 1),
+                (2, 2),
+                (2, 3),
+                (1, 0),
+                (1, 1),
+                (1, 2),
+                (1, 3)
+            ]
+        );
+        assert_eq!((ch[0].along_m, ch[0].across_m), (0.04, 0.0));
+        close(ch[1].along_m, 0.0, 1e-17);
+        close(ch[1].across_m, 0.04, 1e-17);
+        assert_eq!((ch[4].along_m, ch[4].across_m), (0.02, 0.0));
+        // ICP at (0.05, 0) (theta 0), growth e = 2: CoP (0, 0.04) turns it
+        // to 2 (0.05, 0) - (0, 0.04) = (0.1, -0.04)
+        let ab = |r, e, q| {
+            let (a, b) = m.touchdown_ab(r, e, q);
+            [a, b]
+        };
+        let near = |v: [f64; 2], w: [f64; 2]| close(v[0], w[0], 1e-16) == close(v[1], w[1], 1e-16);
+        near(ab(0.05, 2.0, 1), [0.1, -0.04]);
+        // the paper's: (0.05 - 0.04) 2 + 0.04 = 0.06 along theta, exactly eq. 10
+        near(ab(0.05, 2.0, 0), [0.06, 0.0]);
+        assert_eq!(
+            ab(0.05, 2.0, 0),
+            [m.icp_radius_at_touchdown(0.05, 2.0), 0.0]
+        );
+        // ring 1 toward the ICP: (0.05 - 0.02) 2 + 0.02 = 0.08
+        near(ab(0.05, 2.0, 4), [0.08, 0.0]);
+        // a CoP behind the ICP inside the foot: 2 (0.01, 0) - (-0.02, 0)
+        close(m.touchdown_ab(0.01, 2.0, 6).0, 0.04, 1e-17);
+        // the CoP points, turned with theta_cp = 90 deg
+        let p = m.cop_point(0.05, 0.0, 1.0, 1);
+        close(p[0], -0.04, 1e-17);
+        close(p[1], 0.0, 1e-17);
+        // the paper's CoP is the rim point toward the ICP, or the ICP inside
+        assert_eq!(m.cop_point(0.05, 1.0, 0.0, 0), [0.04, 0.0]);
+        assert_eq!(m.cop_point(0.03, 1.0, 0.0, 0), [0.03, 0.0]);
+        // and step_with turns the touchdown ICP accordingly
+        let x = State::new(0.05, 0.0, 0.1, PI / 2.0);
+        let s = m.step_with(&x, Polar::new(0.1, PI / 2.0), 1);
+        let e = m.growth(s.duration_s);
+        close(
+            s.icp_at_touchdown.r,
+            (0.05 * e).hypot(0.04 * (e - 1.0)),
+            1e-15,
+        );
+        assert_eq!(s.cop_xy[1], 0.04);
     }
 
     #[test]

@@ -300,7 +300,9 @@ fn exact_step(model: &Model, x: &mut State, u: Polar) -> Result<bool, Failure> {
         return Err(Failure::OutOfFan);
     }
     let s = model.step(x, u);
-    if model.in_zero_step(s.icp_next_xy, s.touchdown(), u.to_xy()) {
+    // P0 is tested at touchdown (with double support, E2, the state after
+    // the step is formed at lift-off, `s.next`)
+    if model.in_zero_step(s.icp_touchdown_next_xy, s.touchdown(), u.to_xy()) {
         return Ok(true);
     }
     *x = s.next;
