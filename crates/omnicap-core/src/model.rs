@@ -865,7 +865,10 @@ mod tests {
             let (a, b) = m.touchdown_ab(r, e, q);
             [a, b]
         };
-        let near = |v: [f64; 2], w: [f64; 2]| close(v[0], w[0], 1e-16) == close(v[1], w[1], 1e-16);
+        let near = |v: [f64; 2], w: [f64; 2]| {
+            close(v[0], w[0], 1e-16);
+            close(v[1], w[1], 1e-16);
+        };
         near(ab(0.05, 2.0, 1), [0.1, -0.04]);
         // the paper's: (0.05 - 0.04) 2 + 0.04 = 0.06 along theta, exactly eq. 10
         near(ab(0.05, 2.0, 0), [0.06, 0.0]);
