@@ -57,6 +57,9 @@ prop_compose! {
         icp_extra in 1e-3f64..0.5,
         grid in 2u32..5,
         capsule in any::<bool>(),
+        rings in 1u32..4,
+        directions in 1u32..6,
+        t_ds in prop_oneof![Just(0.0), 1e-6f64..0.5],
     ) -> Config {
         let mut c = Config::nao_paper();
         c.name = name;
@@ -71,7 +74,10 @@ prop_compose! {
         c.robot.theta_f_max_deg = tmin + tspan;
         c.analysis.icp_max_m = w + icp_extra;
         c.analysis.grid = grid;
-        c.analysis.zero_step = if capsule { ZeroStep::Capsule } else { ZeroStep::Disk };
+        // the extended model's keys (double support needs the capsule)
+        c.analysis.zero_step = if capsule || t_ds > 0.0 { ZeroStep::Capsule } else { ZeroStep::Disk };
+        c.analysis.cop = omnicap_core::config::CopConfig { rings, directions };
+        c.robot.double_support_s = t_ds;
         c
     }
 }
