@@ -6,6 +6,22 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+/* An omnicap_decision ready for omnicap_controller_decide: struct_size set
+ * to the size this header defines, every other field zero:
+ *   omnicap_decision d = OMNICAP_DECISION_INIT; */
+#ifdef __cplusplus
+#define OMNICAP_DECISION_INIT \
+  ([] { omnicap_decision d_{}; d_.struct_size = static_cast<uint32_t>(sizeof d_); return d_; }())
+#else
+#define OMNICAP_DECISION_INIT { .struct_size = (uint32_t)sizeof(omnicap_decision) }
+#endif
+
+/*
+ The smallest `omnicap_decision::struct_size` the library accepts, bytes:
+ the size of the first versioned decision struct (this one).
+ */
+#define OMNICAP_DECISION_MIN_SIZE 136
+
 /*
  Result of every fallible call: `OMNICAP_OK` (0) or the kind of error;
  `omnicap_last_error_message()` then describes it.
@@ -231,10 +247,23 @@ typedef struct omnicap_situation {
 } omnicap_situation;
 
 /*
- The controller's decision (model.md section 7). Fields may be appended
- in later versions, never reordered.
+ The controller's decision (model.md section 7).
+
+ Versioned by size: the caller sets `struct_size` to
+ `sizeof(omnicap_decision)` before each [`omnicap_controller_decide`]
+ (`omnicap_decision d = OMNICAP_DECISION_INIT;` does it). The library
+ writes only the first `min(struct_size, its own size)` bytes and sets
+ `struct_size` to the number it wrote, so a caller compiled against an
+ older or a newer header keeps working once fields are appended (they are
+ only ever appended, never reordered). A `struct_size` below
+ [`OMNICAP_DECISION_MIN_SIZE`] is refused and nothing is written.
  */
 typedef struct omnicap_decision {
+  /*
+   Size of this struct as the caller knows it, bytes: set by the caller
+   (`sizeof(omnicap_decision)`); on return, the bytes the library wrote.
+   */
+  uint32_t struct_size;
   /*
    What kind of decision this is.
    */
@@ -276,6 +305,23 @@ typedef struct omnicap_decision {
    Level L(x, u) of the chosen landing (255 = not capturable).
    */
   uint32_t input_level;
+  /*
+   The CoP choice held during the step (extended model E1): index into
+   the model's CoP choices, 0 = the paper's (the point of the support
+   foot nearest the ICP); -1 when balanced or invalid.
+   */
+  int32_t cop_choice;
+  /*
+   The CoP to hold during the step in world xy, m (fixed for the step);
+   NaN when balanced or invalid.
+   */
+  double cop[2];
+  /*
+   T_ds: time both feet stay down after the touchdown before the old
+   support foot lifts, s (extended model E2; 0 in the paper's model);
+   NaN when balanced or invalid.
+   */
+  double double_support_s;
 } omnicap_decision;
 
 #ifdef __cplusplus
@@ -337,19 +383,24 @@ void omnicap_controller_free(struct omnicap_controller *ctl);
 
 /*
  Decides the next step (model.md section 7): how many steps the robot
- needs, where the swing foot lands and how long the step takes.
+ needs, where the swing foot lands, how long the step takes, where the CoP
+ is held during it and how long the double support lasts.
 
  Real-time safe: allocates nothing, takes no lock, and may be called from
- several threads on one controller at once. `*out` is first set to an
- `invalid` decision; a NULL controller or situation (`OMNICAP_NULL_POINTER`),
- an unknown `support_side` (`OMNICAP_INVALID_ARGUMENT`) or a NaN or
- infinity (`OMNICAP_NON_FINITE_INPUT`) leave it so. With a NULL `out`
- nothing is written.
+ several threads on one controller at once. The caller sets
+ `out->struct_size` (`omnicap_decision d = OMNICAP_DECISION_INIT;`): below
+ `OMNICAP_DECISION_MIN_SIZE` it is `OMNICAP_INVALID_ARGUMENT` and nothing
+ is written. Otherwise `*out` (its first `struct_size` bytes) is first set
+ to an `invalid` decision; a NULL controller or situation
+ (`OMNICAP_NULL_POINTER`), an unknown `support_side`
+ (`OMNICAP_INVALID_ARGUMENT`) or a NaN or infinity
+ (`OMNICAP_NON_FINITE_INPUT`) leave it so. With a NULL `out` nothing is
+ written.
 
  # Safety
  `ctl` is NULL or a live controller; `situation` is NULL or points to a
- readable `omnicap_situation`; `out` is NULL or points to writable
- storage for an `omnicap_decision`.
+ readable `omnicap_situation`; `out` is NULL or points to a readable
+ `struct_size` followed by writable storage of `struct_size` bytes in all.
  */
 omnicap_status omnicap_controller_decide(const struct omnicap_controller *ctl,
                                          const struct omnicap_situation *situation,

@@ -12,6 +12,9 @@
 //   - decide(situation) -> omnicap_decision: throws omnicap::Error on any
 //     status other than OMNICAP_OK (NULL handle, unknown side, non-finite
 //     input); building the exception's message allocates.
+// Decisions are versioned by size (omnicap_decision::struct_size): both
+// forms set it to this header's sizeof, so the library writes exactly the
+// fields this translation unit knows.
 // A Controller copies the database's level table: the Database may be
 // destroyed once the Controller exists. decide is const and may be called
 // from several threads on one Controller.
@@ -94,14 +97,16 @@ class Controller {
 
   /// Real-time form: never throws or allocates. On an error `out` holds an
   /// invalid decision and omnicap_last_error_message() says why.
+  /// Sets out.struct_size itself.
   omnicap_status decide(const omnicap_situation &situation,
                         omnicap_decision &out) const noexcept {
+    out.struct_size = static_cast<uint32_t>(sizeof(omnicap_decision));
     return omnicap_controller_decide(handle_.get(), &situation, &out);
   }
 
   /// Convenience form: throws omnicap::Error unless the status is OMNICAP_OK.
   omnicap_decision decide(const omnicap_situation &situation) const {
-    omnicap_decision out{};
+    omnicap_decision out = OMNICAP_DECISION_INIT;
     detail::check(decide(situation, out));
     return out;
   }

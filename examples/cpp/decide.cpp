@@ -33,11 +33,13 @@ int main(int argc, char **argv) {
                 d.capturable ? "yes" : "no", static_cast<int>(d.steps));
     std::printf("landing (%.4f, %.4f) m after %.4f s; ICP (%.4f, %.4f) m\n", d.landing[0],
                 d.landing[1], d.step_duration_s, d.icp[0], d.icp[1]);
+    std::printf("CoP (%.4f, %.4f) m (choice %d) held during the step; double support %.3f s\n",
+                d.cop[0], d.cop[1], static_cast<int>(d.cop_choice), d.double_support_s);
 
     // the real-time form: a status, no exception
     omnicap_situation bad = s;
     bad.swing[1] = std::numeric_limits<double>::infinity();
-    omnicap_decision e{};
+    omnicap_decision e = OMNICAP_DECISION_INIT;
     const omnicap_status status = ctl.decide(bad, e);
     std::printf("infinite swing: status %u, outcome %s\n", static_cast<unsigned>(status),
                 omnicap::outcome_name(e.outcome));
@@ -59,8 +61,10 @@ int main(int argc, char **argv) {
       file_error = err.status() == OMNICAP_FILE_ERROR;
     }
 
+    const double cop_r = std::hypot(d.cop[0], d.cop[1]);
     const bool ok = d.outcome == OMNICAP_OUTCOME_STEP && d.capturable && d.steps == 2 &&
-                    status == OMNICAP_NON_FINITE_INPUT && e.outcome == OMNICAP_OUTCOME_INVALID &&
+                    d.struct_size == sizeof d && d.cop_choice >= 0 && cop_r <= 0.04 + 1e-9 &&
+                    d.double_support_s >= 0.0 && std::isnan(e.cop[0]) && status == OMNICAP_NON_FINITE_INPUT && e.outcome == OMNICAP_OUTCOME_INVALID &&
                     threw && file_error;
     if (!ok) {
       std::cerr << "unexpected decision: the paper's analysis says 2 steps\n";

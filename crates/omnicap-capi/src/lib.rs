@@ -5,7 +5,7 @@
 //! `cbindgen.toml`). The Rust names below are the C names.
 //!
 //! ```c
-//! omnicap_database *db; omnicap_controller *ctl; omnicap_decision d;
+//! omnicap_database *db; omnicap_controller *ctl; omnicap_decision d = OMNICAP_DECISION_INIT;
 //! if (omnicap_database_load("nao-paper-m20-disk.ocdb", &db) != OMNICAP_OK) { puts(omnicap_last_error_message()); }
 //! omnicap_controller_new(db, NULL, &ctl);   /* the controller keeps its own copy of the table */
 //! omnicap_database_free(db);
@@ -23,6 +23,10 @@
 //! - NULL pointers give `OMNICAP_NULL_POINTER`. Enumerations coming from C
 //!   are read as integers, so an out-of-range value is an error
 //!   (`OMNICAP_INVALID_ARGUMENT`), never undefined behaviour.
+//! - The decision struct is versioned by size: the caller sets
+//!   `struct_size` (`OMNICAP_DECISION_INIT`), the library writes only that
+//!   many bytes (fields are only ever appended) and refuses a size below
+//!   `OMNICAP_DECISION_MIN_SIZE` without writing anything.
 //! - [`omnicap_controller_decide`] first writes an `invalid` decision to
 //!   `*out`; a NULL situation, an unknown side or a non-finite value leaves
 //!   it there and returns an error status, so no error path yields a
@@ -144,11 +148,22 @@ pub struct omnicap_situation {
     pub reference: [f64; 2],
 }
 
-/// The controller's decision (model.md section 7). Fields may be appended
-/// in later versions, never reordered.
+/// The controller's decision (model.md section 7).
+///
+/// Versioned by size: the caller sets `struct_size` to
+/// `sizeof(omnicap_decision)` before each [`omnicap_controller_decide`]
+/// (`omnicap_decision d = OMNICAP_DECISION_INIT;` does it). The library
+/// writes only the first `min(struct_size, its own size)` bytes and sets
+/// `struct_size` to the number it wrote, so a caller compiled against an
+/// older or a newer header keeps working once fields are appended (they are
+/// only ever appended, never reordered). A `struct_size` below
+/// [`OMNICAP_DECISION_MIN_SIZE`] is refused and nothing is written.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct omnicap_decision {
+    /// Size of this struct as the caller knows it, bytes: set by the caller
+    /// (`sizeof(omnicap_decision)`); on return, the bytes the library wrote.
+    pub struct_size: u32,
     /// What kind of decision this is.
     pub outcome: omnicap_outcome,
     /// True exactly for `balanced` and `step`.
@@ -172,7 +187,24 @@ pub struct omnicap_decision {
     pub state: [f64; 4],
     /// Level L(x, u) of the chosen landing (255 = not capturable).
     pub input_level: u32,
+    /// The CoP choice held during the step (extended model E1): index into
+    /// the model's CoP choices, 0 = the paper's (the point of the support
+    /// foot nearest the ICP); -1 when balanced or invalid.
+    pub cop_choice: i32,
+    /// The CoP to hold during the step in world xy, m (fixed for the step);
+    /// NaN when balanced or invalid.
+    pub cop: [f64; 2],
+    /// T_ds: time both feet stay down after the touchdown before the old
+    /// support foot lifts, s (extended model E2; 0 in the paper's model);
+    /// NaN when balanced or invalid.
+    pub double_support_s: f64,
 }
+
+/// The smallest `omnicap_decision::struct_size` the library accepts, bytes:
+/// the size of the first versioned decision struct (this one).
+pub const OMNICAP_DECISION_MIN_SIZE: u32 = 136;
+const _: () = assert!(size_of::<omnicap_decision>() == OMNICAP_DECISION_MIN_SIZE as usize);
+const _: () = assert!(std::mem::offset_of!(omnicap_decision, struct_size) == 0);
 
 /// Controller settings; pass NULL for the defaults (exact lookup, refine 1).
 #[repr(C)]
@@ -317,6 +349,7 @@ const NAN2: [f64; 2] = [f64::NAN; 2];
 
 /// The decision written for every error of `omnicap_controller_decide`.
 const INVALID_DECISION: omnicap_decision = omnicap_decision {
+    struct_size: OMNICAP_DECISION_MIN_SIZE,
     outcome: omnicap_outcome::OMNICAP_OUTCOME_INVALID,
     capturable: false,
     steps: -1,
@@ -326,6 +359,9 @@ const INVALID_DECISION: omnicap_decision = omnicap_decision {
     landing_support_polar: NAN2,
     state: [f64::NAN; 4],
     input_level: omnicap_core::UNCAPTURABLE as u32,
+    cop_choice: -1,
+    cop: NAN2,
+    double_support_s: f64::NAN,
 };
 
 /// The controller's [`Decision`] as the C struct.
@@ -337,7 +373,9 @@ fn decision_to_c(d: &Decision) -> omnicap_decision {
         OutcomeKind::InvalidInput => return INVALID_DECISION,
     };
     let capturable = d.is_capturable();
+    let landing = d.landing();
     omnicap_decision {
+        struct_size: OMNICAP_DECISION_MIN_SIZE,
         outcome,
         capturable,
         steps: match d.steps() {
@@ -355,6 +393,39 @@ fn decision_to_c(d: &Decision) -> omnicap_decision {
             d.state.swing.theta,
         ],
         input_level: u32::from(d.input_level()),
+        cop_choice: landing
+            .and_then(|l| i32::try_from(l.cop_choice).ok())
+            .unwrap_or(-1),
+        cop: d.cop_world().unwrap_or(NAN2),
+        double_support_s: d.double_support_s().unwrap_or(f64::NAN),
+    }
+}
+
+/// The number of bytes of the decision to write for a caller whose struct
+/// has `struct_size` bytes: `min(struct_size, ours)`, or `None` when it is
+/// below [`OMNICAP_DECISION_MIN_SIZE`] (an unset or pre-versioning struct).
+fn decision_bytes(struct_size: u32) -> Option<usize> {
+    (struct_size >= OMNICAP_DECISION_MIN_SIZE)
+        .then(|| (struct_size as usize).min(size_of::<omnicap_decision>()))
+}
+
+/// Writes the first `bytes` bytes of `d` (with `struct_size = bytes`) to `out`.
+///
+/// # Safety
+/// `out` is writable for `bytes` bytes, `bytes <= size_of::<omnicap_decision>()`.
+unsafe fn write_decision(out: *mut omnicap_decision, d: &omnicap_decision, bytes: usize) {
+    let mut d = *d;
+    d.struct_size = bytes as u32; // bytes <= 136
+    // SAFETY: `out` is writable for `bytes` bytes (the caller's struct_size)
+    // and the source is a whole decision; copying as MaybeUninit<u8> keeps
+    // the padding bytes' uninitialised state, which is sound. Fields are
+    // only appended, so the prefix is the caller's struct.
+    unsafe {
+        std::ptr::copy_nonoverlapping(
+            (&raw const d).cast::<std::mem::MaybeUninit<u8>>(),
+            out.cast::<std::mem::MaybeUninit<u8>>(),
+            bytes,
+        );
     }
 }
 
@@ -633,33 +704,50 @@ pub unsafe extern "C" fn omnicap_controller_free(ctl: *mut omnicap_controller) {
 }
 
 /// Decides the next step (model.md section 7): how many steps the robot
-/// needs, where the swing foot lands and how long the step takes.
+/// needs, where the swing foot lands, how long the step takes, where the CoP
+/// is held during it and how long the double support lasts.
 ///
 /// Real-time safe: allocates nothing, takes no lock, and may be called from
-/// several threads on one controller at once. `*out` is first set to an
-/// `invalid` decision; a NULL controller or situation (`OMNICAP_NULL_POINTER`),
-/// an unknown `support_side` (`OMNICAP_INVALID_ARGUMENT`) or a NaN or
-/// infinity (`OMNICAP_NON_FINITE_INPUT`) leave it so. With a NULL `out`
-/// nothing is written.
+/// several threads on one controller at once. The caller sets
+/// `out->struct_size` (`omnicap_decision d = OMNICAP_DECISION_INIT;`): below
+/// `OMNICAP_DECISION_MIN_SIZE` it is `OMNICAP_INVALID_ARGUMENT` and nothing
+/// is written. Otherwise `*out` (its first `struct_size` bytes) is first set
+/// to an `invalid` decision; a NULL controller or situation
+/// (`OMNICAP_NULL_POINTER`), an unknown `support_side`
+/// (`OMNICAP_INVALID_ARGUMENT`) or a NaN or infinity
+/// (`OMNICAP_NON_FINITE_INPUT`) leave it so. With a NULL `out` nothing is
+/// written.
 ///
 /// # Safety
 /// `ctl` is NULL or a live controller; `situation` is NULL or points to a
-/// readable `omnicap_situation`; `out` is NULL or points to writable
-/// storage for an `omnicap_decision`.
+/// readable `omnicap_situation`; `out` is NULL or points to a readable
+/// `struct_size` followed by writable storage of `struct_size` bytes in all.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn omnicap_controller_decide(
     ctl: *const omnicap_controller,
     situation: *const omnicap_situation,
     out: *mut omnicap_decision,
 ) -> omnicap_status {
+    // The bytes of *out the caller's struct has (None: refused, write nothing).
+    let out_bytes = || -> Option<usize> {
+        // SAFETY: `out` is non-NULL (checked by the caller of this closure)
+        // and, by the contract, its struct_size (offset 0) is readable.
+        decision_bytes(unsafe { out.cast::<u32>().read_unaligned() })
+    };
     // No allocation on any path but a caught panic: errors set static messages.
     match catch_unwind(AssertUnwindSafe(|| {
         if out.is_null() {
             set_static_error(c"omnicap_controller_decide: out is NULL");
             return OMNICAP_NULL_POINTER;
         }
-        // SAFETY: `out` is non-NULL and, by the contract, writable.
-        unsafe { out.write_unaligned(INVALID_DECISION) };
+        let Some(bytes) = out_bytes() else {
+            set_static_error(
+                c"omnicap_controller_decide: out->struct_size is below OMNICAP_DECISION_MIN_SIZE (set it to sizeof(omnicap_decision), e.g. with OMNICAP_DECISION_INIT)",
+            );
+            return OMNICAP_INVALID_ARGUMENT;
+        };
+        // SAFETY: `out` is writable for `bytes` bytes by the contract.
+        unsafe { write_decision(out, &INVALID_DECISION, bytes) };
         if ctl.is_null() {
             set_static_error(c"omnicap_controller_decide: controller is NULL");
             return OMNICAP_NULL_POINTER;
@@ -692,7 +780,7 @@ pub unsafe extern "C" fn omnicap_controller_decide(
             OMNICAP_OK
         };
         // SAFETY: as above.
-        unsafe { out.write_unaligned(decision_to_c(&d)) };
+        unsafe { write_decision(out, &decision_to_c(&d), bytes) };
         status
     })) {
         Ok(status) => status,
@@ -700,9 +788,11 @@ pub unsafe extern "C" fn omnicap_controller_decide(
             set_static_error(
                 c"omnicap_controller_decide: internal error (a panic was caught; please report it)",
             );
-            if !out.is_null() {
+            if !out.is_null()
+                && let Some(bytes) = out_bytes()
+            {
                 // SAFETY: as above.
-                unsafe { out.write_unaligned(INVALID_DECISION) };
+                unsafe { write_decision(out, &INVALID_DECISION, bytes) };
             }
             OMNICAP_INTERNAL_ERROR
         }
@@ -792,6 +882,14 @@ mod tests {
         // SAFETY: as above.
         let m = unsafe { CStr::from_ptr(omnicap_last_error_message()) };
         assert_eq!(m.to_bytes(), b"second");
+    }
+
+    #[test]
+    fn decision_bytes_is_the_known_prefix() {
+        assert_eq!(decision_bytes(0), None);
+        assert_eq!(decision_bytes(OMNICAP_DECISION_MIN_SIZE - 8), None);
+        assert_eq!(decision_bytes(OMNICAP_DECISION_MIN_SIZE), Some(136));
+        assert_eq!(decision_bytes(1000), Some(136));
     }
 
     #[test]

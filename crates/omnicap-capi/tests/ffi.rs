@@ -64,6 +64,16 @@ fn assert_same(c: &omnicap_decision, r: &omnicap_control::Decision) {
     assert!(same_f64(c.state[0], Some(r.state.icp.r)));
     assert!(same_f64(c.state[3], Some(r.state.swing.theta)));
     assert_eq!(c.input_level, u32::from(r.input_level()));
+    assert_eq!(
+        c.cop_choice,
+        r.landing()
+            .map_or(-1, |l| i32::try_from(l.cop_choice).unwrap())
+    );
+    for k in 0..2 {
+        assert!(same_f64(c.cop[k], r.cop_world().map(|p| p[k])));
+    }
+    assert!(same_f64(c.double_support_s, r.double_support_s()));
+    assert_eq!(c.struct_size, OMNICAP_DECISION_MIN_SIZE);
 }
 
 fn assert_invalid(d: &omnicap_decision) {
@@ -71,6 +81,9 @@ fn assert_invalid(d: &omnicap_decision) {
     assert!(!d.capturable);
     assert_eq!(d.steps, -1);
     assert!(d.landing.iter().all(|v| v.is_nan()));
+    assert_eq!(d.cop_choice, -1);
+    assert!(d.cop.iter().all(|v| v.is_nan()));
+    assert!(d.double_support_s.is_nan());
 }
 
 #[test]
@@ -143,6 +156,123 @@ fn random_situations_equal_the_rust_controller() {
     unsafe { omnicap_database_free(c_db) };
 }
 
+/// The extended model (E1 CoP choices, E2 double support) through the C
+/// API: the CoP, its choice and T_ds are the Rust controller's, and some
+/// decisions hold a CoP other than the paper's.
+#[test]
+fn extended_model_decisions_equal_the_rust_controller() {
+    let mut config = omnicap_core::Config::nao_paper();
+    config.analysis.grid = 6;
+    config.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+    config.analysis.cop.rings = 2;
+    config.analysis.cop.directions = 4;
+    config.robot.double_support_s = 0.05;
+    let path = config_database_file(config, "extended");
+    let db = omnicap_io::Database::load(&path).unwrap();
+    let c_db = load(&path);
+    let _ = std::fs::remove_file(&path);
+    let rust = Controller::new(
+        db.problem().unwrap(),
+        db.levels().to_vec(),
+        ControllerOptions::default(),
+    )
+    .unwrap();
+    let mut ctl = ptr::null_mut();
+    // SAFETY: live database, default options, valid out.
+    let status = unsafe { omnicap_controller_new(c_db, ptr::null(), &mut ctl) };
+    assert_eq!(status, OMNICAP_OK, "{}", last_error());
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(10);
+    let (mut steps, mut other_cop) = (0, 0);
+    for _ in 0..400 {
+        let s = random_situation(&mut rng);
+        let (status, d) = decide(ctl, &s);
+        assert_eq!(status, OMNICAP_OK);
+        assert_same(&d, &rust.decide(&rust_situation(&s)));
+        if d.outcome == OMNICAP_OUTCOME_STEP {
+            steps += 1;
+            assert_eq!(d.double_support_s, 0.05);
+            other_cop += usize::from(d.cop_choice > 0);
+        }
+    }
+    assert!(
+        steps > 0 && other_cop > 0,
+        "{steps} steps, {other_cop} off the paper's CoP"
+    );
+    // SAFETY: created above, each freed once.
+    unsafe {
+        omnicap_controller_free(ctl);
+        omnicap_database_free(c_db);
+    }
+}
+
+/// The paper's model reports its CoP too: choice 0, inside the support
+/// foot on the ICP's side, and no double support.
+#[test]
+fn paper_model_reports_the_paper_cop() {
+    let ctl = controller(10, None);
+    let (status, d) = decide(ctl, &fig6());
+    assert_eq!(status, OMNICAP_OK);
+    assert_eq!(d.cop_choice, 0);
+    assert_eq!(d.double_support_s, 0.0);
+    let r = d.cop[0].hypot(d.cop[1]);
+    assert!((r - 0.04).abs() < 1e-12, "{d:?}");
+    // towards the ICP
+    assert!(d.cop[0] * d.icp[0] + d.cop[1] * d.icp[1] > 0.0, "{d:?}");
+    // SAFETY: created above, freed once.
+    unsafe { omnicap_controller_free(ctl) };
+}
+
+/// The decision is versioned by size: an unset (or pre-versioning)
+/// `struct_size` is refused and nothing is written; a caller whose struct
+/// is longer (a newer header) gets the library's fields only, with
+/// `struct_size` saying how many bytes were written.
+#[test]
+fn decision_struct_size_is_checked_and_respected() {
+    let ctl = controller(6, None);
+    // struct_size 0 (a caller that never set it): refused, bytes untouched
+    let mut bytes = [0xA5u8; 256];
+    bytes[..4].copy_from_slice(&0u32.to_ne_bytes());
+    let before = bytes;
+    // SAFETY: 256 writable bytes, aligned enough for unaligned access.
+    let status = unsafe { omnicap_controller_decide(ctl, &fig6(), bytes.as_mut_ptr().cast()) };
+    assert_eq!(status, OMNICAP_INVALID_ARGUMENT);
+    assert!(last_error().contains("struct_size"), "{}", last_error());
+    assert_eq!(bytes, before);
+    // one byte short of the smallest versioned struct: refused too
+    bytes[..4].copy_from_slice(&(OMNICAP_DECISION_MIN_SIZE - 1).to_ne_bytes());
+    let before = bytes;
+    // SAFETY: as above.
+    let status = unsafe { omnicap_controller_decide(ctl, &fig6(), bytes.as_mut_ptr().cast()) };
+    assert_eq!(status, OMNICAP_INVALID_ARGUMENT);
+    assert_eq!(bytes, before);
+
+    // a "newer" caller: the decision followed by a field this library
+    // does not know
+    #[repr(C)]
+    struct Newer {
+        d: omnicap_decision,
+        extra: f64,
+    }
+    let mut newer = std::mem::MaybeUninit::<Newer>::uninit();
+    // SAFETY: writes two fields of the uninitialised struct in place.
+    unsafe {
+        let p = newer.as_mut_ptr();
+        (&raw mut (*p).d.struct_size).write(size_of::<Newer>() as u32);
+        (&raw mut (*p).extra).write(-7.5);
+    }
+    // SAFETY: the struct is writable for struct_size bytes.
+    let status = unsafe { omnicap_controller_decide(ctl, &fig6(), newer.as_mut_ptr().cast()) };
+    assert_eq!(status, OMNICAP_OK);
+    // SAFETY: the library wrote the decision; `extra` was written above.
+    let newer = unsafe { newer.assume_init() };
+    assert_eq!(newer.d.struct_size, OMNICAP_DECISION_MIN_SIZE);
+    assert_eq!(newer.extra, -7.5);
+    assert_eq!(newer.d, decide(ctl, &fig6()).1);
+    assert_ne!(newer.d.outcome, OMNICAP_OUTCOME_INVALID);
+    // SAFETY: created above, freed once.
+    unsafe { omnicap_controller_free(ctl) };
+}
+
 #[test]
 fn null_pointers_are_errors() {
     let mut db = ptr::null_mut();
@@ -173,7 +303,7 @@ fn null_pointers_are_errors() {
     assert!(last_error().contains("controller is NULL"));
 
     let ctl = controller(6, None);
-    let mut d = std::mem::MaybeUninit::<omnicap_decision>::uninit();
+    let mut d = sized_out();
     // SAFETY: live controller, NULL situation, writable out.
     let status = unsafe { omnicap_controller_decide(ctl, ptr::null(), d.as_mut_ptr()) };
     assert_eq!(status, OMNICAP_NULL_POINTER);
@@ -246,7 +376,7 @@ fn out_of_range_enumerations_are_rejected() {
         swing: s.swing,
         reference: s.reference,
     };
-    let mut d = std::mem::MaybeUninit::<omnicap_decision>::uninit();
+    let mut d = sized_out();
     // SAFETY: same layout as omnicap_situation; the library reads the side as an integer.
     let status = unsafe {
         omnicap_controller_decide(ctl, (&any as *const AnySituation).cast(), d.as_mut_ptr())

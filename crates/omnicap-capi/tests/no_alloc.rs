@@ -10,7 +10,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::ptr;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use common::{controller, random_situation};
+use common::{controller, random_situation, sized_out};
 use omnicap::*;
 use rand::SeedableRng;
 
@@ -63,7 +63,7 @@ fn decide_allocates_nothing() {
             bytes[side..side + 4].copy_from_slice(&9u32.to_ne_bytes());
             bytes
         };
-        let mut out = std::mem::MaybeUninit::<omnicap_decision>::uninit();
+        let mut out = sized_out();
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         let mut checksum = 0i64;
         let mut errors = 0;
@@ -75,9 +75,11 @@ fn decide_allocates_nothing() {
             errors += usize::from(status != omnicap_status::OMNICAP_OK);
         }
         // SAFETY: the error paths: NULL arguments, an unknown side (the
-        // byte buffer is aligned enough for read_unaligned).
+        // byte buffer is aligned enough for read_unaligned), an unset struct_size.
         unsafe {
+            let mut unsized_out = [0u8; 256];
             for status in [
+                omnicap_controller_decide(ctl, &situations[0], unsized_out.as_mut_ptr().cast()),
                 omnicap_controller_decide(ptr::null(), &situations[0], out.as_mut_ptr()),
                 omnicap_controller_decide(ctl, ptr::null(), out.as_mut_ptr()),
                 omnicap_controller_decide(ctl, &situations[0], ptr::null_mut()),
@@ -94,7 +96,7 @@ fn decide_allocates_nothing() {
             "{options:?}: {} allocations",
             after - before
         );
-        assert_eq!(errors, 5);
+        assert_eq!(errors, 6);
         assert!(checksum != 0);
         // SAFETY: created above, freed once.
         unsafe { omnicap_controller_free(ctl) };

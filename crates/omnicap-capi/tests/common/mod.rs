@@ -15,6 +15,12 @@ use omnicap_core::{Config, Problem, Solve};
 pub fn database_file(m: u32, tag: &str) -> PathBuf {
     let mut config = Config::nao_paper();
     config.analysis.grid = m;
+    config_database_file(config, tag)
+}
+
+/// A database of `config`, saved to a file unique to this process and test.
+pub fn config_database_file(config: Config, tag: &str) -> PathBuf {
+    let m = config.analysis.grid;
     let problem = Problem::new(&config).unwrap();
     let basin = Solve::new(&problem).run().unwrap();
     let db = omnicap_io::Database::new(config, basin).unwrap();
@@ -108,12 +114,21 @@ pub fn random_situation(rng: &mut impl rand::Rng) -> omnicap_situation {
     }
 }
 
+/// Uninitialised storage for a decision with only `struct_size` set (what
+/// `OMNICAP_DECISION_INIT` does in C, less the zeroing).
+pub fn sized_out() -> std::mem::MaybeUninit<omnicap_decision> {
+    let mut d = std::mem::MaybeUninit::<omnicap_decision>::uninit();
+    // SAFETY: writes one field of the (uninitialised) struct in place.
+    unsafe { (&raw mut (*d.as_mut_ptr()).struct_size).write(OMNICAP_DECISION_MIN_SIZE) };
+    d
+}
+
 /// Calls decide and returns status and decision.
 pub fn decide(
     ctl: *const omnicap_controller,
     s: &omnicap_situation,
 ) -> (omnicap_status, omnicap_decision) {
-    let mut d = std::mem::MaybeUninit::<omnicap_decision>::uninit();
+    let mut d = sized_out();
     // SAFETY: live controller, valid situation, writable out.
     let status = unsafe { omnicap_controller_decide(ctl, s, d.as_mut_ptr()) };
     // SAFETY: decide writes *out on every path with a non-NULL out.
