@@ -22,6 +22,7 @@ __all__ = [
     "AnalysisSection",
     "Config",
     "Controller",
+    "CopSection",
     "Database",
     "DatabaseChecksumError",
     "DatabaseCorruptError",
@@ -70,6 +71,10 @@ class RobotSection:
     """theta_f,min: smallest landing direction, counter-clockwise from +x, support frame [deg]."""
     theta_f_max_deg: float
     """theta_f,max: largest landing direction [deg]."""
+    double_support_s: float
+    """T_ds: time both feet stay down after each touchdown, the CoP held at the point of the
+    double-support hull nearest the ICP (extended model E2) [s]; 0 (the paper's model) or > 0,
+    which needs ``analysis.zero_step == "capsule"``; at most 10."""
 
 @final
 class AnalysisSection:
@@ -81,6 +86,23 @@ class AnalysisSection:
     """M: grid resolution, intervals per axis (eq. 27); (M+1)^4 states, (M+1)^2 inputs; 2..=127."""
     zero_step: Literal["disk", "capsule"]
     """The zero-step set P0: "disk" (eq. 21) or "capsule"."""
+    @property
+    def cop(self) -> CopSection:
+        """The ``[analysis.cop]`` table (extended model E1): a live view; set its keys."""
+
+@final
+class CopSection:
+    """The ``[analysis.cop]`` table of a Config (extended model E1): a live, validated view.
+
+    During a step the CoP may be held at ``w (i / R) (cos, sin)(theta_cp + 2 pi j / K)`` in the
+    support disk, i = 1..R, j = 0..K-1; R = K = 1 is the paper's CoP (the point of the foot
+    nearest the ICP). R * K <= 256.
+    """
+
+    rings: int
+    """R: CoP rings, >= 1."""
+    directions: int
+    """K: CoP directions per ring, >= 1."""
 
 @final
 class Config:
@@ -165,6 +187,18 @@ class Decision:
     def step_duration_s(self) -> Optional[float]:
         """Step duration tau of eq. 7 [s]."""
     @property
+    def cop(self) -> Optional[tuple[float, float]]:
+        """The CoP to hold during the step (fixed for the step), world xy [m]; None when balanced
+        or invalid."""
+    @property
+    def cop_choice(self) -> Optional[int]:
+        """Index of the CoP choice held during the step (extended model E1; 0 = the paper's, the
+        point of the support foot nearest the ICP); None when balanced or invalid."""
+    @property
+    def double_support_s(self) -> Optional[float]:
+        """T_ds: time both feet stay down after the touchdown (extended model E2; 0 in the
+        paper's model) [s]; None when balanced or invalid."""
+    @property
     def icp(self) -> tuple[float, float]:
         """The instantaneous capture point com + com_vel / omega0 (eq. 2), world xy [m]."""
     @property
@@ -221,7 +255,9 @@ class Controller:
     ) -> dict[str, npt.NDArray[Any]]:
         """``decide`` for n rows in parallel without the GIL. Returns ``steps`` (int16, -1 when not
         capturable), ``capturable`` (bool), ``landing`` ((n, 2) float64 [m], NaN when none),
-        ``step_duration_s`` ((n,) [s], NaN when none), ``icp`` ((n, 2) [m]), ``input_level`` (uint8)."""
+        ``step_duration_s`` ((n,) [s], NaN when none), ``icp`` ((n, 2) [m]), ``input_level`` (uint8),
+        ``cop`` ((n, 2) world xy [m], NaN when none), ``cop_choice`` (int16, -1 when none) and
+        ``double_support_s`` ((n,) [s], NaN when none)."""
     def capture_region(
         self,
         com: _Point,

@@ -14,7 +14,7 @@ use pyo3::types::PyBool;
 use crate::errors::{core_error, io_error};
 
 /// Keys of the `[robot]` table, in TOML order.
-const ROBOT_KEYS: [&str; 9] = [
+const ROBOT_KEYS: [&str; 10] = [
     "foot_radius_m",
     "com_height_m",
     "gravity_mps2",
@@ -24,9 +24,13 @@ const ROBOT_KEYS: [&str; 9] = [
     "step_length_max_m",
     "theta_f_min_deg",
     "theta_f_max_deg",
+    "double_support_s",
 ];
-/// Keys of the `[analysis]` table, in TOML order.
-const ANALYSIS_KEYS: [&str; 3] = ["icp_max_m", "grid", "zero_step"];
+/// Keys of the `[analysis]` table, in TOML order (`cop` is the
+/// `[analysis.cop]` table).
+const ANALYSIS_KEYS: [&str; 4] = ["icp_max_m", "grid", "zero_step", "cop"];
+/// Keys of the `[analysis.cop]` table (extended model E1).
+const COP_KEYS: [&str; 2] = ["rings", "directions"];
 
 /// The robot and analysis configuration (model.md section 2; the paper's
 /// Table I for the `nao-paper` preset).
@@ -155,7 +159,7 @@ impl Config {
         let r = &self.inner.robot;
         let a = &self.inner.analysis;
         format!(
-            "Config(name={:?}, foot_radius_m={}, com_height_m={}, step_length_m=({}, {}), theta_f_deg=({}, {}), icp_max_m={}, grid={}, zero_step={:?})",
+            "Config(name={:?}, foot_radius_m={}, com_height_m={}, step_length_m=({}, {}), theta_f_deg=({}, {}), icp_max_m={}, grid={}, zero_step={:?}{})",
             self.inner.name.as_deref().unwrap_or(""),
             r.foot_radius_m,
             r.com_height_m,
@@ -165,9 +169,27 @@ impl Config {
             r.theta_f_max_deg,
             a.icp_max_m,
             a.grid,
-            a.zero_step.as_str()
+            a.zero_step.as_str(),
+            extended_repr(&self.inner)
         )
     }
+}
+
+/// The extended model's settings for `Config.__repr__` (empty for the
+/// paper's model).
+fn extended_repr(c: &omnicap_core::Config) -> String {
+    let mut out = String::new();
+    let cop = c.analysis.cop;
+    if !cop.is_paper() {
+        out.push_str(&format!(
+            ", cop_rings={}, cop_directions={}",
+            cop.rings, cop.directions
+        ));
+    }
+    if c.robot.double_support_s != 0.0 {
+        out.push_str(&format!(", double_support_s={}", c.robot.double_support_s));
+    }
+    out
 }
 
 /// The `[robot]` table of a `Config` (a live view; see `Config`).
@@ -191,6 +213,7 @@ impl RobotSection {
             "step_length_max_m" => r.step_length_max_m,
             "theta_f_min_deg" => r.theta_f_min_deg,
             "theta_f_max_deg" => r.theta_f_max_deg,
+            "double_support_s" => r.double_support_s,
             _ => return Err(no_key("robot", name, &ROBOT_KEYS)),
         })
     }
@@ -214,6 +237,7 @@ impl RobotSection {
                 "step_length_max_m" => &mut r.step_length_max_m,
                 "theta_f_min_deg" => &mut r.theta_f_min_deg,
                 "theta_f_max_deg" => &mut r.theta_f_max_deg,
+                "double_support_s" => &mut r.double_support_s,
                 _ => return Err(no_key("robot", name, &ROBOT_KEYS)),
             };
             *slot = v;
@@ -249,6 +273,13 @@ impl AnalysisSection {
             "icp_max_m" => a.icp_max_m.into_pyobject(py)?.into_any(),
             "grid" => a.grid.into_pyobject(py)?.into_any(),
             "zero_step" => a.zero_step.as_str().into_pyobject(py)?.into_any(),
+            "cop" => Bound::new(
+                py,
+                CopSection {
+                    parent: self.parent.clone_ref(py),
+                },
+            )?
+            .into_any(),
             _ => return Err(no_key("analysis", name, &ANALYSIS_KEYS)),
         })
     }
@@ -265,18 +296,11 @@ impl AnalysisSection {
                 })
             }
             "grid" => {
-                if value.is_instance_of::<PyBool>() {
-                    return Err(PyTypeError::new_err("`analysis.grid` must be an int"));
-                }
-                let v: i64 = value
-                    .extract()
-                    .map_err(|_| PyTypeError::new_err("`analysis.grid` must be an int"))?;
-                let v = u32::try_from(v).map_err(|_| {
-                    PyValueError::new_err(format!(
-                        "invalid configuration: `analysis.grid` must lie in 2..={}, got {v}",
-                        omnicap_core::config::MAX_GRID
-                    ))
-                })?;
+                let v = u32_field(
+                    &field,
+                    value,
+                    format!("2..={}", omnicap_core::config::MAX_GRID),
+                )?;
                 edit_validated(&mut c.inner, |c| {
                     c.analysis.grid = v;
                     Ok(())
@@ -292,6 +316,9 @@ impl AnalysisSection {
                     Ok(())
                 })
             }
+            "cop" => Err(PyAttributeError::new_err(
+                "[analysis.cop] is a table: set its keys, `analysis.cop.rings` and `analysis.cop.directions`",
+            )),
             _ => Err(no_key("analysis", name, &ANALYSIS_KEYS)),
         }
     }
@@ -307,6 +334,70 @@ impl AnalysisSection {
             .collect::<PyResult<Vec<_>>>()?;
         Ok(format!("AnalysisSection({})", parts.join(", ")))
     }
+}
+
+/// The `[analysis.cop]` table of a `Config` (extended model E1: the CoP
+/// choices during a step; a live view, see `Config`).
+#[pyclass(module = "omnicap")]
+pub struct CopSection {
+    parent: Py<Config>,
+}
+
+#[pymethods]
+impl CopSection {
+    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<u32> {
+        let c = self.parent.borrow(py);
+        let cop = &c.inner.analysis.cop;
+        Ok(match name {
+            "rings" => cop.rings,
+            "directions" => cop.directions,
+            _ => return Err(no_key("analysis.cop", name, &COP_KEYS)),
+        })
+    }
+
+    fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        if !COP_KEYS.contains(&name) {
+            return Err(no_key("analysis.cop", name, &COP_KEYS));
+        }
+        let field = format!("analysis.cop.{name}");
+        let v = u32_field(&field, value, ">= 1".into())?;
+        let mut c = self.parent.borrow_mut(py);
+        edit_validated(&mut c.inner, |c| {
+            let cop = &mut c.analysis.cop;
+            match name {
+                "rings" => cop.rings = v,
+                _ => cop.directions = v,
+            }
+            Ok(())
+        })
+    }
+
+    fn __dir__(&self) -> Vec<&'static str> {
+        COP_KEYS.to_vec()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "CopSection(rings={}, directions={})",
+            self.__getattr__(py, "rings")?,
+            self.__getattr__(py, "directions")?
+        ))
+    }
+}
+
+/// A Python int as `u32` (bools and floats are a `TypeError`; a negative
+/// or too large value a `ValueError` naming the field and `range`).
+fn u32_field(field: &str, value: &Bound<'_, PyAny>, range: String) -> PyResult<u32> {
+    let wrong_type = || PyTypeError::new_err(format!("`{field}` must be an int"));
+    if value.is_instance_of::<PyBool>() {
+        return Err(wrong_type());
+    }
+    let v: i64 = value.extract().map_err(|_| wrong_type())?;
+    u32::try_from(v).map_err(|_| {
+        PyValueError::new_err(format!(
+            "invalid configuration: `{field}` must lie in {range}, got {v}"
+        ))
+    })
 }
 
 fn no_key(table: &str, name: &str, keys: &[&str]) -> PyErr {

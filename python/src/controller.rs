@@ -137,7 +137,9 @@ impl Controller {
     /// row i: `steps` (`int16`, -1 when not capturable), `capturable`
     /// (`bool`), `landing` (`(n, 2)` `float64`, NaN when balanced or
     /// invalid), `step_duration_s` (`(n,)`, NaN likewise), `icp`
-    /// (`(n, 2)`), `input_level` (`uint8`).
+    /// (`(n, 2)`), `input_level` (`uint8`), `cop` (`(n, 2)` world xy, NaN
+    /// when balanced or invalid), `cop_choice` (`int16`, -1 likewise),
+    /// `double_support_s` (`(n,)`, NaN likewise).
     #[pyo3(signature = (com, com_vel, support_pos, swing, reference, support=None))]
     #[pyo3(text_signature = "(self, com, com_vel, support_pos, swing, reference, support='right')")]
     #[allow(clippy::too_many_arguments)] // the Python signature fixes them
@@ -384,6 +386,9 @@ struct BatchRow {
     step_duration_s: f64,
     icp: [f64; 2],
     input_level: u8,
+    cop: [f64; 2],
+    cop_choice: i16,
+    double_support_s: f64,
 }
 
 impl From<&RustDecision> for BatchRow {
@@ -395,6 +400,12 @@ impl From<&RustDecision> for BatchRow {
             step_duration_s: d.step_duration_s().unwrap_or(f64::NAN),
             icp: d.icp_world.unwrap_or([f64::NAN; 2]),
             input_level: d.input_level(),
+            cop: d.cop_world().unwrap_or([f64::NAN; 2]),
+            cop_choice: d
+                .landing()
+                .and_then(|l| i16::try_from(l.cop_choice).ok())
+                .unwrap_or(-1),
+            double_support_s: d.double_support_s().unwrap_or(f64::NAN),
         }
     }
 }
@@ -425,6 +436,15 @@ fn batch_dict<'py>(py: Python<'py>, rows: &[BatchRow]) -> PyResult<Bound<'py, Py
     out.set_item(
         "input_level",
         PyArray1::from_vec(py, rows.iter().map(|r| r.input_level).collect()),
+    )?;
+    out.set_item("cop", pairs(|r| r.cop)?)?;
+    out.set_item(
+        "cop_choice",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.cop_choice).collect()),
+    )?;
+    out.set_item(
+        "double_support_s",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.double_support_s).collect()),
     )?;
     Ok(out)
 }
@@ -487,6 +507,25 @@ impl Decision {
     #[getter]
     fn step_duration_s(&self) -> Option<f64> {
         self.d.step_duration_s()
+    }
+    /// The CoP to hold during the step (fixed for the step), world xy [m];
+    /// None when balanced or invalid.
+    #[getter]
+    fn cop(&self) -> Option<(f64, f64)> {
+        self.d.cop_world().map(|p| (p[0], p[1]))
+    }
+    /// Index of the CoP choice held during the step (extended model E1; 0
+    /// = the paper's, the point of the support foot nearest the ICP); None
+    /// when balanced or invalid.
+    #[getter]
+    fn cop_choice(&self) -> Option<usize> {
+        self.d.landing().map(|l| l.cop_choice)
+    }
+    /// T_ds: time both feet stay down after the touchdown (extended model
+    /// E2; 0 in the paper's model) [s]; None when balanced or invalid.
+    #[getter]
+    fn double_support_s(&self) -> Option<f64> {
+        self.d.double_support_s()
     }
     /// The instantaneous capture point (eq. 2), world xy [m].
     #[getter]

@@ -125,6 +125,9 @@ pub(crate) fn decision_dict<'py>(
         d.landing_support().map(|u| vec![u.r, u.theta]),
     )?;
     out.set_item("step_duration_s", d.step_duration_s())?;
+    out.set_item("cop", d.cop_world().map(|p| p.to_vec()))?;
+    out.set_item("cop_choice", d.landing().map(|l| l.cop_choice))?;
+    out.set_item("double_support_s", d.double_support_s())?;
     out.set_item("icp", d.icp_world.unwrap_or([f64::NAN; 2]).to_vec())?;
     let state = PyDict::new(py);
     state.set_item("r_cp_m", d.state.icp.r)?;

@@ -16,7 +16,12 @@ def test_preset_attributes_mirror_toml_keys():
     assert c.analysis.icp_max_m == 0.2
     assert c.analysis.zero_step == "disk"
     assert set(dir(c.robot)) >= {"foot_radius_m", "step_length_max_m", "gravity_mps2"}
-    assert set(dir(c.analysis)) == {"icp_max_m", "grid", "zero_step"}
+    assert set(dir(c.analysis)) == {"icp_max_m", "grid", "zero_step", "cop"}
+    # the extended model's keys, at the paper's defaults
+    assert (c.analysis.cop.rings, c.analysis.cop.directions) == (1, 1)
+    assert isinstance(c.analysis.cop.rings, int)
+    assert c.robot.double_support_s == 0.0
+    assert set(dir(c.analysis.cop)) == {"rings", "directions"}
 
 
 def test_unknown_preset():
@@ -52,6 +57,10 @@ def test_attributes_are_settable_and_live():
         ("analysis", "grid", -3, "analysis.grid"),
         ("analysis", "icp_max_m", 0.01, "analysis.icp_max_m"),
         ("analysis", "zero_step", "square", "analysis.zero_step"),
+        # T_ds > 0 needs the capsule P0 (the preset's is the disk)
+        ("robot", "double_support_s", 0.05, "robot.double_support_s"),
+        ("robot", "double_support_s", -0.01, "robot.double_support_s"),
+        ("robot", "double_support_s", float("inf"), "robot.double_support_s"),
     ],
 )
 def test_invalid_value_names_the_field_and_changes_nothing(table, key, value, field):
@@ -120,3 +129,55 @@ def test_invalid_toml_names_the_key(tmp_path):
 def test_missing_file_is_file_not_found(tmp_path):
     with pytest.raises(FileNotFoundError, match="nope.toml"):
         omnicap.Config.load(tmp_path / "nope.toml")
+
+
+def test_extended_model_keys_are_settable_live_and_in_toml():
+    c = omnicap.Config.preset("nao-paper")
+    cop = c.analysis.cop
+    cop.rings = 2
+    c.analysis.cop.directions = 8
+    assert (c.analysis.cop.rings, c.analysis.cop.directions) == (2, 8)
+    c.analysis.zero_step = "capsule"
+    c.robot.double_support_s = 0.05
+    assert c.robot.double_support_s == 0.05
+    text = c.to_toml()
+    assert "[analysis.cop]" in text and "rings = 2" in text and "directions = 8" in text
+    assert "double_support_s = 0.05" in text
+    assert omnicap.Config.from_toml(text) == c
+    assert "cop_rings=2" in repr(c) and "double_support_s=0.05" in repr(c)
+    assert "rings=2" in repr(c.analysis.cop)
+    # back to the paper's model: the keys leave the TOML
+    c.robot.double_support_s = 0
+    c.analysis.cop.rings = 1
+    c.analysis.cop.directions = 1
+    assert "[analysis.cop]" not in c.to_toml() and "double_support_s" not in c.to_toml()
+
+
+@pytest.mark.parametrize(
+    "key, value, error, match",
+    [
+        ("rings", 0, ValueError, r"analysis\.cop\.rings"),
+        ("directions", 0, ValueError, r"analysis\.cop\.directions"),
+        ("rings", -2, ValueError, r"analysis\.cop\.rings"),
+        ("directions", 300, ValueError, r"analysis\.cop\.directions"),  # R K > 256
+        ("rings", 2.5, TypeError, "rings"),
+        ("rings", True, TypeError, "rings"),
+        ("directions", "8", TypeError, "directions"),
+    ],
+)
+def test_invalid_cop_value_names_the_field_and_changes_nothing(key, value, error, match):
+    c = omnicap.Config.preset("nao-paper")
+    before = c.to_toml()
+    with pytest.raises(error, match=match):
+        setattr(c.analysis.cop, key, value)
+    assert c.to_toml() == before
+
+
+def test_cop_table_has_only_its_keys():
+    c = omnicap.Config.preset("nao-paper")
+    with pytest.raises(AttributeError, match="rings, directions"):
+        c.analysis.cop.radius = 2
+    with pytest.raises(AttributeError, match="rings, directions"):
+        _ = c.analysis.cop.radius
+    with pytest.raises(AttributeError, match="analysis.cop.rings"):
+        c.analysis.cop = 2

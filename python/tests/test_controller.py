@@ -35,6 +35,11 @@ def test_fig6_decision(preset_db):
     dflt = ctl.decide((0.0, 0.0), [-0.26, -0.14], swing=np.array([0.0, 0.10]), reference=(0.0, 0.10))
     assert dflt.to_dict() == d.to_dict()
     assert "steps=2" in repr(d)
+    # the paper's model: its CoP (choice 0), the point of the support foot
+    # nearest the ICP, and no double support
+    assert d.cop_choice == 0 and d.double_support_s == 0.0
+    assert math.hypot(*d.cop) == pytest.approx(0.04, rel=1e-12)
+    assert d.cop == pytest.approx(tuple(0.04 * v / math.hypot(*d.icp) for v in d.icp), rel=1e-9)
 
 
 def test_balanced_and_invalid(small_db):
@@ -72,9 +77,14 @@ def test_batch_equals_single(small_db, small_config):
             assert np.array_equal(b["icp"][i], d.icp, equal_nan=True)
             if d.landing is None:
                 assert np.isnan(b["landing"][i]).all() and np.isnan(b["step_duration_s"][i])
+                assert np.isnan(b["cop"][i]).all() and np.isnan(b["double_support_s"][i])
+                assert b["cop_choice"][i] == -1 and d.cop is None and d.cop_choice is None
             else:
                 assert tuple(b["landing"][i]) == d.landing
                 assert b["step_duration_s"][i] == d.step_duration_s
+                assert tuple(b["cop"][i]) == d.cop
+                assert b["cop_choice"][i] == d.cop_choice
+                assert b["double_support_s"][i] == d.double_support_s
         assert outcomes == {"balanced", "step", "not-capturable", "invalid-input"}
 
 
@@ -85,7 +95,8 @@ def test_batch_shapes_dtypes_and_broadcast(small_db, small_config):
     b = ctl.decide_batch(s["com"], s["com_vel"], s["support_pos"], s["swing"], s["reference"])
     expect = {"steps": (np.int16, (n,)), "capturable": (np.bool_, (n,)), "landing": (np.float64, (n, 2)),
               "step_duration_s": (np.float64, (n,)), "icp": (np.float64, (n, 2)),
-              "input_level": (np.uint8, (n,))}
+              "input_level": (np.uint8, (n,)), "cop": (np.float64, (n, 2)),
+              "cop_choice": (np.int16, (n,)), "double_support_s": (np.float64, (n,))}
     assert set(b) == set(expect)
     for k, (dtype, shape) in expect.items():
         assert b[k].dtype == dtype and b[k].shape == shape, k

@@ -48,6 +48,36 @@ def test_random_query_parity(omnicap_bin, preset_db, preset_db_path):
     assert outcomes == {"balanced", "step", "not-capturable"}
 
 
+def test_extended_model_query_parity(omnicap_bin, tmp_path):
+    """The new keys (cop, cop_choice, double_support_s) on a database of the
+    extended model (E1 CoP choices and E2 double support, small grid)."""
+    c = omnicap.Config.preset("nao-paper")
+    c.analysis.grid = 6
+    c.analysis.zero_step = "capsule"
+    c.analysis.cop.rings = 2
+    c.analysis.cop.directions = 4
+    c.robot.double_support_s = 0.05
+    db = omnicap.solve(c, threads=2)
+    path = tmp_path / "extended-m6.ocdb"
+    db.save(path)
+    ctl = omnicap.Controller(db)
+    s = random_situations(c, 120, seed=3)
+    steps, other_cop = 0, 0
+    for i in range(120):
+        args = row(s, i)
+        if not all(abs(v) < float("inf") for k, p in args.items() if k != "support" for v in p):
+            continue  # the CLI rejects non-finite coordinates at parse time
+        expected = cli_query(omnicap_bin, path, args)
+        got = ctl.decide(**args).to_dict()
+        assert got == expected, (i, args)
+        assert {"cop", "cop_choice", "double_support_s"} <= set(got)
+        if got["outcome"] == "step":
+            steps += 1
+            assert got["double_support_s"] == 0.05
+            other_cop += got["cop_choice"] > 0
+    assert steps > 0 and other_cop > 0, (steps, other_cop)
+
+
 def test_conventional_parity(omnicap_bin):
     for tau_s, steps in [(0.1, 4), (0.32, 6)]:
         expected = omnicap_bin("conventional", "--tau-s", repr(tau_s), "--steps", str(steps))

@@ -22,3 +22,25 @@ def test_docstrings_carry_units():
     assert "[m/s]" in omnicap.Controller.decide.__doc__
     assert "[s]" in omnicap.Decision.step_duration_s.__doc__
     assert "metres and radians" in omnicap.Database.axes.__doc__ or "[rad]" in omnicap.Database.axes.__doc__
+
+
+def _stub_class(name: str) -> ast.ClassDef:
+    stub = ast.parse((Path(omnicap.__file__).parent / "__init__.pyi").read_text())
+    return next(n for n in stub.body if isinstance(n, ast.ClassDef) and n.name == name)
+
+
+def _stub_members(name: str) -> set:
+    body = _stub_class(name).body
+    out = {n.name for n in body if isinstance(n, ast.FunctionDef)}
+    return out | {n.target.id for n in body if isinstance(n, ast.AnnAssign)}
+
+
+def test_stubs_cover_decision_and_config_tables():
+    public = {k for k in dir(omnicap.Decision) if not k.startswith("_")}
+    assert public >= {"cop", "cop_choice", "double_support_s"}
+    assert public <= _stub_members("Decision"), public - _stub_members("Decision")
+    c = omnicap.Config.preset("nao-paper")
+    for cls, view in [("RobotSection", c.robot), ("AnalysisSection", c.analysis),
+                      ("CopSection", c.analysis.cop)]:
+        keys = set(dir(view))
+        assert keys <= _stub_members(cls), (cls, keys - _stub_members(cls))
