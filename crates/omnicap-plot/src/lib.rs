@@ -7,7 +7,13 @@
 //! * [`ConventionalFigure`]: the conventional, constant-step-time regions of
 //!   model.md section 8 (paper Fig. 5);
 //! * [`BasinFigure`]: a polar heat map of the stored level over
-//!   `(r_cp, theta_cp)` at one swing-foot grid point.
+//!   `(r_cp, theta_cp)` at one swing-foot grid point;
+//! * [`RegionComparison`]: the capture regions of one state under several
+//!   models side by side (the paper's beside the extended model's E1 / E2,
+//!   same axes and colours), with each model's chosen CoP in the support
+//!   foot ([`ChosenStep`], [`RegionFigure::cop_choices`]);
+//! * [`BasinGrowthFigure`]: how the basin grows with each extension, |P_N|
+//!   over N, one curve per model.
 //!
 //! Every figure is plain data: build it by hand or from a solved level
 //! table, then call `to_svg` or `to_png`. The same data always gives the same
@@ -28,20 +34,25 @@
 //! ```
 
 mod basin;
+mod compare;
 mod conventional;
 mod error;
 mod geometry;
+mod growth;
 mod region;
 mod render;
 mod style;
 
 pub use basin::BasinFigure;
+pub use compare::{MAX_PANELS, RegionComparison, RegionPanel};
 pub use conventional::ConventionalFigure;
 pub use error::{PlotError, Result};
 pub use geometry::Geometry;
-pub use region::RegionFigure;
+pub use growth::{BasinGrowthFigure, GrowthSeries};
+pub use region::{ChosenStep, RegionFigure};
 pub use render::{encode_png_rgb, svg_to_png};
 pub use style::{
-    BACKGROUND_RGB, FAN_FILL_RGB, FONT_FAMILY, LEVEL_PALETTE, NOT_CAPTURABLE_RGB, SUPPORT_FOOT_RGB,
-    Size, TAU_S, TOUCHDOWN_RGB, ensure_font, level_rgb,
+    BACKGROUND_RGB, CHOSEN_COP_RGB, COP_CHOICE_RGB, FAN_FILL_RGB, FONT_FAMILY, LEVEL_PALETTE,
+    NOT_CAPTURABLE_RGB, SERIES_PALETTE, SUPPORT_FOOT_RGB, Size, TAU_S, TOUCHDOWN_RGB, ensure_font,
+    level_rgb,
 };

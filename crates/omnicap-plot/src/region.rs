@@ -10,7 +10,20 @@ use crate::geometry::{Geometry, draw_swing_and_icp, include_swing_icp, swing_icp
 use crate::render::{
     Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, dots, halos, include,
 };
-use crate::style::{Size, TOUCHDOWN_RGB, level_rgb, rgb};
+use crate::style::{CHOSEN_COP_RGB, COP_CHOICE_RGB, Size, TOUCHDOWN_RGB, level_rgb, rgb};
+
+/// A Cartesian point in data units (m).
+type Xy = (f64, f64);
+
+/// The step a controller chose for the drawn state (model.md section 7, E3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChosenStep {
+    /// The chosen landing u, support frame, drawn as a black ring.
+    pub landing: Polar,
+    /// The CoP held during the step, support frame xy, m, drawn as a
+    /// crimson dot in the support foot.
+    pub cop_xy: [f64; 2],
+}
 
 /// Data of a capture-region figure (paper Fig. 4), all in the support frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +42,11 @@ pub struct RegionFigure {
     pub inputs: Vec<(Polar, u8)>,
     /// Optional ICP-at-touchdown points, drawn as orange markers.
     pub touchdown_icps: Vec<Polar>,
+    /// The CoP choices of the extended model (E1) at this state, support
+    /// frame xy, m: small grey rings in the support foot (empty: not drawn).
+    pub cop_choices: Vec<[f64; 2]>,
+    /// The chosen step (landing and CoP), if any.
+    pub chosen: Option<ChosenStep>,
 }
 
 impl RegionFigure {
@@ -66,7 +84,22 @@ impl RegionFigure {
             swing: state.swing,
             inputs,
             touchdown_icps: Vec::new(),
+            cop_choices: Vec::new(),
+            chosen: None,
         })
+    }
+
+    /// Sets [`RegionFigure::cop_choices`] to every CoP choice of the
+    /// problem's model at the figure's ICP (E1: `c(i, j) = w (i / R)
+    /// (cos, sin)(theta_cp + 2 pi j / K)`; the paper's choice is the point
+    /// of the foot nearest the ICP). Returns the figure.
+    pub fn with_cop_choices(mut self, problem: &Problem) -> Self {
+        let model = problem.model();
+        let (c, s) = (self.icp.theta.cos(), self.icp.theta.sin());
+        self.cop_choices = (0..model.cop_choices().len())
+            .map(|q| model.cop_point(self.icp.r, c, s, q))
+            .collect();
+        self
     }
 
     /// The levels present among the drawn inputs, ascending.
@@ -134,8 +167,13 @@ impl Figure for RegionFigure {
             let (x, y) = xy("touchdown_icps", p)?;
             include(&mut bbox, x, y);
         }
+        let chosen = self.checked_chosen()?;
+        if let Some((u, _)) = chosen {
+            include(&mut bbox, u.0, u.1);
+        }
         let mut legend = self.geometry.legend(true);
         legend.extend(swing_icp_legend());
+        legend.extend(self.cop_legend()?);
         if !self.touchdown_icps.is_empty() {
             legend.push(LegendEntry::new(
                 "ICP at touchdown",
@@ -182,6 +220,81 @@ impl Figure for RegionFigure {
             .map(|&p| xy("touchdown_icps", p))
             .collect::<Result<_>>()?;
         halos(chart, &td, m)?;
-        dots(chart, &td, rgb(TOUCHDOWN_RGB), m)
+        dots(chart, &td, rgb(TOUCHDOWN_RGB), m)?;
+        self.draw_cop(chart, m)
+    }
+}
+
+impl RegionFigure {
+    /// The chosen landing and CoP as Cartesian points, checked finite.
+    fn checked_chosen(&self) -> Result<Option<(Xy, Xy)>> {
+        let Some(c) = &self.chosen else {
+            return Ok(None);
+        };
+        let u = xy("chosen.landing", c.landing)?;
+        crate::render::finite("chosen.cop_xy", &c.cop_xy)?;
+        Ok(Some((u, (c.cop_xy[0], c.cop_xy[1]))))
+    }
+
+    /// Legend rows of the CoP choices, the chosen CoP and landing.
+    pub(crate) fn cop_legend(&self) -> Result<Vec<LegendEntry>> {
+        let mut legend = Vec::new();
+        for p in &self.cop_choices {
+            crate::render::finite("cop_choices", p)?;
+        }
+        if self.cop_choices.len() > 1 {
+            legend.push(LegendEntry::new(
+                "CoP choices",
+                Mark::OpenDot(rgb(COP_CHOICE_RGB)),
+            ));
+        }
+        if self.checked_chosen()?.is_some() {
+            legend.push(LegendEntry::new(
+                "chosen CoP",
+                Mark::Dot(rgb(CHOSEN_COP_RGB)),
+            ));
+            legend.push(LegendEntry::new("chosen landing", Mark::Ring(BLACK)));
+        }
+        Ok(legend)
+    }
+
+    /// Draws the CoP choices (when more than the paper's one), the chosen
+    /// landing ring and the chosen CoP, on top of everything else.
+    pub(crate) fn draw_cop<DB: DrawingBackend>(
+        &self,
+        chart: &mut Chart<'_, DB>,
+        m: &Metrics,
+    ) -> Result<()> {
+        if self.cop_choices.len() > 1 {
+            // white dots with a dark rim: seen on the grey foot
+            let r = (m.marker * 2 / 3).max(2);
+            let pts = || self.cop_choices.iter().map(|p| (p[0], p[1]));
+            chart
+                .draw_series(pts().map(|p| Circle::new(p, r, WHITE.filled())))
+                .map_err(|e| PlotError::Drawing(e.to_string()))?;
+            chart
+                .draw_series(pts().map(|p| Circle::new(p, r, rgb(COP_CHOICE_RGB).stroke_width(1))))
+                .map_err(|e| PlotError::Drawing(e.to_string()))?;
+        }
+        let Some((u, cop)) = self.checked_chosen()? else {
+            return Ok(());
+        };
+        let ring = m.marker * 2 + 2;
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                u,
+                ring,
+                BLACK.stroke_width(m.stroke.max(2)),
+            )))
+            .map_err(|e| PlotError::Drawing(e.to_string()))?;
+        halos(chart, &[cop], m)?;
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                cop,
+                m.marker + 1,
+                rgb(CHOSEN_COP_RGB).filled(),
+            )))
+            .map_err(|e| PlotError::Drawing(e.to_string()))?;
+        Ok(())
     }
 }

@@ -54,6 +54,8 @@ pub(crate) enum Mark {
     Cross(RGBColor),
     /// A filled square with an outline.
     Patch(RGBColor),
+    /// A small white disk with a thin outline of this colour.
+    OpenDot(RGBColor),
 }
 
 /// One legend row.
@@ -90,6 +92,159 @@ pub(crate) trait Figure {
     fn scene(&self) -> Result<Scene>;
     /// Draws the data on the chart (after the mesh).
     fn draw_data<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, m: &Metrics) -> Result<()>;
+}
+
+/// What the layout of a figure of several panels needs to know: one title,
+/// one legend, one data box (the same axes in every panel) and a subtitle
+/// per panel.
+#[derive(Debug, Clone)]
+pub(crate) struct PanelScene {
+    pub scene: Scene,
+    pub subtitles: Vec<String>,
+}
+
+/// A figure of several equal-aspect panels side by side, sharing axes,
+/// colour scale and legend.
+pub(crate) trait PanelFigure {
+    /// Validates the data and describes the page.
+    fn panel_scene(&self) -> Result<PanelScene>;
+    /// Draws the data of panel `k` on its chart (after the mesh).
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        k: usize,
+        chart: &mut Chart<'_, DB>,
+        m: &Metrics,
+    ) -> Result<()>;
+}
+
+/// Renders a panel figure to an SVG document.
+pub(crate) fn svg_panels<F: PanelFigure>(figure: &F, size: Size) -> Result<String> {
+    size.validate()?;
+    ensure_font()?;
+    let scene = figure.panel_scene()?;
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (size.width, size.height)).into_drawing_area();
+        let m = Metrics::new(size);
+        root.fill(&rgb(crate::style::BACKGROUND_RGB)).drawing()?;
+        let (charts, legend_area) = layout_panels(&scene, &root, &m)?;
+        for (k, mut chart) in charts.into_iter().enumerate() {
+            draw_mesh(&mut chart, &scene.scene, &m)?;
+            figure.draw_panel(k, &mut chart, &m)?;
+        }
+        draw_legend(&scene.scene, &legend_area, &m)?;
+        root.present().drawing()?;
+    }
+    Ok(out)
+}
+
+/// Renders a panel figure to PNG bytes (its SVG rasterized).
+pub(crate) fn png_panels<F: PanelFigure>(figure: &F, size: Size) -> Result<Vec<u8>> {
+    svg_to_png(&svg_panels(figure, size)?)
+}
+
+/// The pixel where the data point `(x, y)` (m) lands in panel `k`.
+pub(crate) fn pixel_of_panel<F: PanelFigure>(
+    figure: &F,
+    size: Size,
+    k: usize,
+    x: f64,
+    y: f64,
+) -> Result<(i32, i32)> {
+    size.validate()?;
+    ensure_font()?;
+    finite("point", &[x, y])?;
+    let scene = figure.panel_scene()?;
+    let mut sink = String::new();
+    let root = SVGBackend::with_string(&mut sink, (size.width, size.height)).into_drawing_area();
+    let m = Metrics::new(size);
+    let (charts, _) = layout_panels(&scene, &root, &m)?;
+    let n = charts.len();
+    let chart = charts
+        .into_iter()
+        .nth(k)
+        .ok_or_else(|| PlotError::data("panel", format!("index {k} is out of range (0..{n})")))?;
+    Ok(chart.backend_coord(&(x, y)))
+}
+
+/// The charts of the panels, left to right, and the legend's area.
+type PanelCharts<'a, DB> = (Vec<Chart<'a, DB>>, DrawingArea<DB, Shift>);
+
+/// Title, one equal-aspect chart per panel (the same data ranges in each)
+/// and the legend panel on the right.
+fn layout_panels<'a, DB: DrawingBackend + 'a>(
+    ps: &PanelScene,
+    root: &DrawingArea<DB, Shift>,
+    m: &Metrics,
+) -> Result<PanelCharts<'a, DB>> {
+    let n = ps.subtitles.len();
+    if n == 0 {
+        return Err(PlotError::data("panels", "needs at least one panel"));
+    }
+    let scene = &ps.scene;
+    let body = if scene.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&scene.title, (FONT_FAMILY, m.title_font))
+            .drawing()?
+    };
+    let (aw, _) = body.dim_in_pixel();
+    let legend_w = legend_width(scene, root, m, aw)?;
+    let (plot_area, legend_area) = body.split_horizontally(aw.saturating_sub(legend_w));
+    let columns = plot_area.split_evenly((1, n));
+    let x_label_area = 3 * m.font;
+    let y_label_area = 4 * m.font + m.font / 2;
+    let mut areas = Vec::with_capacity(n);
+    let (mut pw, mut ph) = (f64::INFINITY, f64::INFINITY);
+    for (column, subtitle) in columns.iter().zip(&ps.subtitles) {
+        let area = column.titled(subtitle, (FONT_FAMILY, m.font)).drawing()?;
+        let (w, h) = area.dim_in_pixel();
+        pw = pw.min(f64::from(w) - f64::from(2 * m.margin + y_label_area));
+        ph = ph.min(f64::from(h) - f64::from(2 * m.margin + x_label_area));
+        areas.push(area);
+    }
+    if pw < 40.0 || ph < 40.0 {
+        return Err(PlotError::InvalidSize {
+            width: root.dim_in_pixel().0,
+            height: root.dim_in_pixel().1,
+            reason: format!("too small for {n} panels and their legend"),
+        });
+    }
+    let [x0, x1, y0, y1] = equal_aspect(scene.bbox, pw, ph)?;
+    let charts = areas
+        .iter()
+        .map(|area| {
+            ChartBuilder::on(area)
+                .margin(m.margin)
+                .x_label_area_size(x_label_area)
+                .y_label_area_size(y_label_area)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .drawing()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((charts, legend_area))
+}
+
+/// Width of the legend panel: the widest label plus its mark, at most 45 %
+/// of `available` pixels.
+fn legend_width<DB: DrawingBackend>(
+    scene: &Scene,
+    root: &DrawingArea<DB, Shift>,
+    m: &Metrics,
+    available: u32,
+) -> Result<u32> {
+    let text = (FONT_FAMILY, m.font).into_text_style(root);
+    let mut widest = 0u32;
+    for label in scene
+        .legend
+        .iter()
+        .map(|e| e.label.as_str())
+        .chain(scene.legend_title.as_deref())
+    {
+        let (tw, _) = root.estimate_text_size(label, &text).drawing()?;
+        widest = widest.max(tw);
+    }
+    Ok((widest + 3 * m.font + 2 * m.margin).min(available * 9 / 20))
 }
 
 /// Renders to an SVG document.
@@ -207,18 +362,7 @@ fn layout<'a, DB: DrawingBackend + 'a>(
             .drawing()?
     };
     let (aw, ah) = body.dim_in_pixel();
-    let text = (FONT_FAMILY, m.font).into_text_style(root);
-    let mut widest = 0u32;
-    for label in scene
-        .legend
-        .iter()
-        .map(|e| e.label.as_str())
-        .chain(scene.legend_title.as_deref())
-    {
-        let (tw, _) = root.estimate_text_size(label, &text).drawing()?;
-        widest = widest.max(tw);
-    }
-    let legend_w = (widest + 3 * m.font + 2 * m.margin).min(aw * 9 / 20);
+    let legend_w = legend_width(scene, root, m, aw)?;
     let (plot_area, legend_area) = body.split_horizontally(aw.saturating_sub(legend_w));
 
     let x_label_area = 3 * m.font;
@@ -290,6 +434,18 @@ fn draw_page<DB: DrawingBackend, F: Figure>(
     let m = Metrics::new(size);
     root.fill(&rgb(crate::style::BACKGROUND_RGB)).drawing()?;
     let (mut chart, legend_area) = layout(scene, root, &m)?;
+    draw_mesh(&mut chart, scene, &m)?;
+    figure.draw_data(&mut chart, &m)?;
+    draw_legend(scene, &legend_area, &m)
+}
+
+/// The grid, axes, tick labels (decimals fitted to the range) and axis
+/// descriptions of a chart in metres.
+fn draw_mesh<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    scene: &Scene,
+    m: &Metrics,
+) -> Result<()> {
     let (xr, yr) = (chart.x_range(), chart.y_range());
     let (dx, dy) = (decimals(xr.end - xr.start), decimals(yr.end - yr.start));
     let fx = move |v: &f64| tick_label(*v, dx);
@@ -309,11 +465,10 @@ fn draw_page<DB: DrawingBackend, F: Figure>(
         .axis_style(BLACK.stroke_width(1))
         .draw()
         .drawing()?;
-    figure.draw_data(&mut chart, &m)?;
-    draw_legend(scene, &legend_area, &m)
+    Ok(())
 }
 
-fn draw_legend<DB: DrawingBackend>(
+pub(crate) fn draw_legend<DB: DrawingBackend>(
     scene: &Scene,
     area: &DrawingArea<DB, Shift>,
     m: &Metrics,
@@ -374,6 +529,13 @@ fn draw_legend<DB: DrawingBackend>(
                     area.draw(&PathElement::new(pts, c.stroke_width(m.stroke)))
                         .drawing()?;
                 }
+            }
+            Mark::OpenDot(c) => {
+                let r = m.marker.max(half / 2);
+                area.draw(&Circle::new((cx, y), r, WHITE.filled()))
+                    .drawing()?;
+                area.draw(&Circle::new((cx, y), r, c.stroke_width(1)))
+                    .drawing()?;
             }
             Mark::Cross(c) => area
                 .draw(&Cross::new((cx, y), half, c.stroke_width(2 * m.stroke)))

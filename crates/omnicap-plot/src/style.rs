@@ -58,6 +58,24 @@ pub fn level_rgb(n: u32) -> (u8, u8, u8) {
 
 /// Orange of ICP-at-touchdown points (Okabe-Ito orange, paper Fig. 5).
 pub const TOUCHDOWN_RGB: (u8, u8, u8) = (230, 159, 0);
+/// Colour of the chosen CoP (crimson; E3).
+pub const CHOSEN_COP_RGB: (u8, u8, u8) = (220, 20, 60);
+/// Outline of the CoP choices in the support foot (E1): dark grey, seen on
+/// the grey foot and on the white legend.
+pub const COP_CHOICE_RGB: (u8, u8, u8) = (40, 40, 40);
+/// Colours of the model series in the basin-growth figure: Okabe-Ito
+/// black, orange, sky blue, bluish green, vermillion, then blue, reddish
+/// purple and yellow.
+pub const SERIES_PALETTE: [(u8, u8, u8); 8] = [
+    (0, 0, 0),
+    (230, 159, 0),
+    (86, 180, 233),
+    (0, 158, 115),
+    (213, 94, 0),
+    (0, 114, 178),
+    (204, 121, 167),
+    (240, 228, 66),
+];
 /// Fill of the support foot disk.
 pub const SUPPORT_FOOT_RGB: (u8, u8, u8) = (128, 128, 128);
 /// Fill of the admissible landing fan.
@@ -144,6 +162,12 @@ mod tests {
             assert_ne!(*a, TOUCHDOWN_RGB);
             assert_ne!(*a, SUPPORT_FOOT_RGB);
             assert_ne!(*a, NOT_CAPTURABLE_RGB);
+            assert_ne!(*a, CHOSEN_COP_RGB);
+        }
+        for (i, a) in SERIES_PALETTE.iter().enumerate() {
+            for b in &SERIES_PALETTE[i + 1..] {
+                assert_ne!(a, b);
+            }
         }
         assert_eq!(level_rgb(1), LEVEL_PALETTE[0]);
         assert_eq!(level_rgb(11), LEVEL_PALETTE[0]);

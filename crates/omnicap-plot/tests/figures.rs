@@ -251,6 +251,8 @@ fn inputs_are_drawn_above_the_swing_cross() {
         swing,
         inputs: vec![(swing, 2), (Polar::new(0.1, 162f64.to_radians()), 2)],
         touchdown_icps: vec![],
+        cop_choices: vec![],
+        chosen: None,
     };
     let size = Size::new(800, 600);
     let img = decode(&fig.to_png(size).unwrap());
@@ -485,6 +487,8 @@ fn hand_built_region_figure() {
             (Polar::new(0.15, 1.4), UNCAPTURABLE),
         ],
         touchdown_icps: vec![],
+        cop_choices: vec![],
+        chosen: None,
     };
     let svg = fig.to_svg(Size::default()).unwrap();
     assert!(has_text(&svg, "1-step"));

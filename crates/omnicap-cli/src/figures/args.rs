@@ -11,6 +11,8 @@ use omnicap_core::{Model, Polar, State};
 use omnicap_plot::Size;
 use omnicap_study::{CompareOptions, Population, Reference};
 
+use super::extended::{DEFAULT_GROWTH_MODELS, ModelSpec};
+
 use crate::query::{DbArgs, parse_xy};
 use crate::robot::RobotArgs;
 
@@ -96,6 +98,9 @@ pub enum PlotCommand {
     Conventional(PlotConventionalArgs),
     /// The stored level over (r_cp, theta_cp) at one swing foot position.
     Basin(PlotBasinArgs),
+    /// How the basin grows with each extension of the model: |P_N| over N,
+    /// one curve per model (paper, capsule P0, E1, E2, E1 + E2).
+    BasinGrowth(PlotBasinGrowthArgs),
 }
 
 /// Output options every figure takes.
@@ -104,12 +109,32 @@ pub struct FigureOut {
     /// Output file; the extension (.png or .svg) picks the format.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// Image size WIDTHxHEIGHT [px].
-    #[arg(long, default_value_t = Size::default(), value_parser = parse_size)]
-    pub size: Size,
+    /// Image size WIDTHxHEIGHT [px] (default 960x720; a region figure of
+    /// n panels: 560 n + 400 wide).
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<Size>,
     /// Print one JSON object on stdout (what was drawn).
     #[arg(long)]
     pub json: bool,
+}
+
+impl FigureOut {
+    /// The size given, or the default.
+    pub(super) fn size(&self) -> Size {
+        self.size.unwrap_or_default()
+    }
+
+    /// The size given, or one with room for `panels` panels side by side.
+    pub(super) fn size_for_panels(&self, panels: usize) -> Size {
+        self.size.unwrap_or_else(|| {
+            if panels <= 1 {
+                Size::default()
+            } else {
+                let w = (560 * panels as u32 + 400).min(Size::MAX_SIDE);
+                Size::new(w, 640)
+            }
+        })
+    }
 }
 
 /// A world-frame situation as `omnicap query` takes it (all optional here:
@@ -184,7 +209,37 @@ pub struct PlotRegionArgs {
     /// Draw the candidates of the input grid refined this many times per axis.
     #[arg(long, default_value_t = omnicap_control::ControllerOptions::default().refine)]
     pub refine: u32,
+    /// Also draw the regions of these models, one panel each beside the
+    /// database's (same axes and colours): MODEL,... of `paper`, `capsule`,
+    /// `cop[:RxK]` (E1, default 2x8), `ds[:SECONDS]` (E2, default 0.05) and
+    /// `+`-joined parts, e.g. `--compare cop,cop+ds`. Each is the
+    /// database's robot and grid, solved once and cached.
+    #[arg(long, value_delimiter = ',', value_name = "MODEL,...")]
+    pub compare: Vec<ModelSpec>,
+    /// The reference landing of the drawn decision (chosen landing and
+    /// CoP, model.md section 7): `icp` or `swing`.
+    #[arg(long, default_value_t = Reference::Icp)]
+    pub reference: Reference,
     /// Title (default: the state).
+    #[arg(long)]
+    pub title: Option<String>,
+    #[command(flatten)]
+    pub out: FigureOut,
+}
+
+/// `omnicap plot basin-growth` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct PlotBasinGrowthArgs {
+    /// The base robot, domain and grid (`--grid M`); the models set P0, the
+    /// CoP choices and the double support.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// The models, one curve each: MODEL,... of `paper`, `capsule`,
+    /// `cop[:RxK]` (E1, default 2x8), `ds[:SECONDS]` (E2, default 0.05) and
+    /// `+`-joined parts. Each is solved once and cached.
+    #[arg(long, value_delimiter = ',', value_name = "MODEL,...", default_value = DEFAULT_GROWTH_MODELS)]
+    pub models: Vec<ModelSpec>,
+    /// Title (default: the robot and grid).
     #[arg(long)]
     pub title: Option<String>,
     #[command(flatten)]

@@ -9,19 +9,24 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use omnicap_control::{Controller, ControllerOptions, Outcome};
 use omnicap_core::conventional::Conventional;
 use omnicap_core::{Polar, Problem, State, UNCAPTURABLE};
-use omnicap_plot::{BasinFigure, ConventionalFigure, RegionFigure, Size, TAU_S};
+use omnicap_plot::{
+    BasinFigure, BasinGrowthFigure, ChosenStep, ConventionalFigure, GrowthSeries, RegionComparison,
+    RegionFigure, RegionPanel, Size, TAU_S,
+};
 use omnicap_study::{
-    Comparison, FiguresReport, PAPER_TAU_S, PolarPoint, Skipped, StatePoint, TimedComparison,
-    conventional_plan,
+    Comparison, FiguresReport, PAPER_TAU_S, PolarPoint, Reference, Skipped, StatePoint,
+    TimedComparison, conventional_plan,
 };
 use serde_json::{Value, json};
 
 use super::args::{
-    CompareArgs, ConventionalArgs, FiguresArgs, PlotBasinArgs, PlotCommand, PlotConventionalArgs,
-    PlotRegionArgs, StudyArgs,
+    CompareArgs, ConventionalArgs, FiguresArgs, PlotBasinArgs, PlotBasinGrowthArgs, PlotCommand,
+    PlotConventionalArgs, PlotRegionArgs, StudyArgs,
 };
+use super::extended::ModelSpec;
 use super::report;
 
 // ---------------------------------------------------------------------------
@@ -62,6 +67,8 @@ pub(super) enum Drawing {
     Region(RegionFigure),
     Conventional(ConventionalFigure),
     Basin(BasinFigure),
+    Comparison(RegionComparison),
+    Growth(BasinGrowthFigure),
 }
 
 impl Drawing {
@@ -70,6 +77,8 @@ impl Drawing {
             Drawing::Region(f) => f.to_svg(size)?,
             Drawing::Conventional(f) => f.to_svg(size)?,
             Drawing::Basin(f) => f.to_svg(size)?,
+            Drawing::Comparison(f) => f.to_svg(size)?,
+            Drawing::Growth(f) => f.to_svg(size)?,
         })
     }
     fn png(&self, size: Size) -> Result<Vec<u8>> {
@@ -77,6 +86,8 @@ impl Drawing {
             Drawing::Region(f) => f.to_png(size)?,
             Drawing::Conventional(f) => f.to_png(size)?,
             Drawing::Basin(f) => f.to_png(size)?,
+            Drawing::Comparison(f) => f.to_png(size)?,
+            Drawing::Growth(f) => f.to_png(size)?,
         })
     }
 
@@ -268,7 +279,77 @@ pub fn plot(cmd: &PlotCommand) -> Result<()> {
         PlotCommand::Region(a) => plot_region(a),
         PlotCommand::Conventional(a) => plot_conventional(a),
         PlotCommand::Basin(a) => plot_basin(a),
+        PlotCommand::BasinGrowth(a) => plot_basin_growth(a),
     }
+}
+
+/// The step the controller decides at the support-frame state `x` (exact
+/// lookup, the figure's candidate refinement; `reference` breaks ties):
+/// `None` unless it is a capturing step.
+fn chosen_step(
+    problem: &Problem,
+    levels: &[u8],
+    x: &State,
+    refine: u32,
+    reference: Reference,
+) -> Result<Option<(ChosenStep, Value)>> {
+    let ctl = Controller::new(
+        problem.clone(),
+        levels.to_vec(),
+        ControllerOptions {
+            refine,
+            ..Default::default()
+        },
+    )?;
+    let reference_xy = match reference {
+        Reference::Icp => x.icp.to_xy(),
+        Reference::Swing => x.swing.to_xy(),
+    };
+    let d = ctl.decide_state(x, reference_xy, None);
+    let Outcome::Step { steps, landing } = d.outcome else {
+        return Ok(None);
+    };
+    let json = json!({
+        "steps": steps,
+        "landing_support_polar": [landing.support.r, landing.support.theta],
+        "cop_support": landing.cop_support,
+        "cop_choice": landing.cop_choice,
+        "double_support_s": landing.double_support_s,
+        "step_duration_s": landing.step_duration_s,
+    });
+    Ok(Some((
+        ChosenStep {
+            landing: landing.support,
+            cop_xy: landing.cop_support,
+        },
+        json,
+    )))
+}
+
+/// One model's region figure at `x`, with its CoP choices and chosen step,
+/// and the JSON of what was drawn.
+fn region_panel(
+    problem: &Problem,
+    levels: &[u8],
+    x: &State,
+    a: &PlotRegionArgs,
+    title: String,
+) -> Result<(RegionFigure, Value)> {
+    let mut fig = region_figure(problem, levels, x, a.refine, title)?.with_cop_choices(problem);
+    let chosen = chosen_step(problem, levels, x, a.refine, a.reference)?;
+    fig.chosen = chosen.as_ref().map(|(c, _)| *c);
+    let counts = region_counts(&fig);
+    let config = problem.config();
+    let json = json!({
+        "model": ModelSpec::of(config).to_string(),
+        "label": ModelSpec::of(config).label(),
+        "config": crate::robot::slug(config),
+        "candidates": fig.inputs.len(),
+        "region_sizes": counts_json(&counts),
+        "state_level": counts.keys().next().copied(),
+        "chosen": chosen.map(|(_, j)| j),
+    });
+    Ok((fig, json))
 }
 
 fn plot_region(a: &PlotRegionArgs) -> Result<()> {
@@ -282,41 +363,166 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
             "give the state: --state R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG, or --com, --com-vel, --support, --support-pos and --swing"
         ),
     };
+    let panels_n = 1 + a.compare.len();
+    if panels_n > omnicap_plot::MAX_PANELS {
+        bail!(
+            "--compare: at most {} models beside the database's, got {}",
+            omnicap_plot::MAX_PANELS - 1,
+            a.compare.len()
+        );
+    }
     let title = a
         .title
         .clone()
         .unwrap_or_else(|| format!("Capture regions: {}", state_label(&x)));
-    let fig = region_figure(&problem, db.levels(), &x, a.refine, title)?;
-    Drawing::Region(fig.clone()).write(&a.out.out, a.out.size)?;
+    let (fig, first) = region_panel(&problem, db.levels(), &x, a, title.clone())?;
+    let size = a.out.size_for_panels(panels_n);
+    let mut panels_json = vec![first.clone()];
+    if a.compare.is_empty() {
+        Drawing::Region(fig.clone()).write(&a.out.out, size)?;
+    } else {
+        let mut panels = vec![RegionPanel {
+            label: ModelSpec::of(db.config()).label(),
+            figure: fig.clone(),
+        }];
+        for spec in &a.compare {
+            let config = spec.apply(db.config())?;
+            let other = crate::solve::cached_database(&config, a.out.json)?;
+            let p = other.problem()?;
+            let (f, j) = region_panel(&p, other.levels(), &x, a, String::new())?;
+            panels.push(RegionPanel {
+                label: spec.label(),
+                figure: f,
+            });
+            panels_json.push(j);
+        }
+        Drawing::Comparison(RegionComparison { title, panels }).write(&a.out.out, size)?;
+    }
     let counts = region_counts(&fig);
     let level = counts.keys().next().copied();
     if a.out.json {
         return crate::print_json(&json!({
             "out": a.out.out,
-            "figure": "region",
+            "figure": if a.compare.is_empty() { "region" } else { "region-comparison" },
             "state": state_json(&x),
             "grid": problem.grid().m(),
             "refine": a.refine,
+            "size": size.to_string(),
             "candidates": fig.inputs.len(),
             "region_sizes": counts_json(&counts),
             "state_level": level,
+            "chosen": first["chosen"],
+            "panels": panels_json,
         }));
     }
-    let txt: Vec<String> = counts
-        .iter()
-        .map(|(n, c)| format!("{n}-step: {c}"))
-        .collect();
-    outln!(
-        "wrote {}: {}; regions over {} candidates: {}",
-        a.out.out.display(),
-        state_label(&x),
-        fig.inputs.len(),
-        if txt.is_empty() {
-            "none (not capturable)".into()
-        } else {
-            txt.join(", ")
-        }
-    );
+    outln!("wrote {}: {}", a.out.out.display(), state_label(&x));
+    for p in &panels_json {
+        let txt: Vec<String> = p["region_sizes"]
+            .as_object()
+            .map(|m| m.iter().map(|(n, c)| format!("{n}-step: {c}")).collect())
+            .unwrap_or_default();
+        outln!(
+            "  {}: regions over {} candidates: {}{}",
+            p["label"].as_str().unwrap_or("?"),
+            p["candidates"],
+            if txt.is_empty() {
+                "none (not capturable)".into()
+            } else {
+                txt.join(", ")
+            },
+            match p["chosen"].as_object() {
+                Some(c) => format!(
+                    "; chosen: N = {}, CoP choice {} at ({:.4}, {:.4}) m",
+                    c["steps"],
+                    c["cop_choice"],
+                    c["cop_support"][0].as_f64().unwrap_or(f64::NAN),
+                    c["cop_support"][1].as_f64().unwrap_or(f64::NAN)
+                ),
+                None => String::new(),
+            }
+        );
+    }
+    Ok(())
+}
+
+/// `omnicap plot basin-growth`: each model solved (cached) at the base
+/// robot's grid, |P_N| over N.
+fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
+    let set: Vec<&str> = [
+        ("--zero-step", a.robot.zero_step.is_some()),
+        ("--cop-rings", a.robot.cop_rings.is_some()),
+        ("--cop-directions", a.robot.cop_directions.is_some()),
+        ("--double-support", a.robot.double_support.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(f, on)| on.then_some(f))
+    .collect();
+    if !set.is_empty() {
+        bail!(
+            "plot basin-growth: {} cannot be given: --models sets P0, the CoP choices and the double support of each curve",
+            set.join(", ")
+        );
+    }
+    if a.models.is_empty() || a.models.len() > omnicap_plot::SERIES_PALETTE.len() {
+        bail!(
+            "--models: 1..={} models, got {}",
+            omnicap_plot::SERIES_PALETTE.len(),
+            a.models.len()
+        );
+    }
+    let base = a.robot.config()?;
+    let mut series = Vec::new();
+    let mut rows = Vec::new();
+    for spec in &a.models {
+        let config = spec.apply(&base)?;
+        let start = Instant::now();
+        let db = crate::solve::cached_database(&config, a.out.json)?;
+        let basin = db.basin();
+        series.push(GrowthSeries {
+            label: spec.label(),
+            basin_sizes: basin.basin_sizes(),
+        });
+        rows.push(json!({
+            "model": spec.to_string(),
+            "label": spec.label(),
+            "config": crate::robot::slug(&config),
+            "basin_sizes": basin.basin_sizes(),
+            "capturable_states": basin.capturable(),
+            "converged_n": basin.converged_at(),
+            "seconds": start.elapsed().as_secs_f64(),
+        }));
+    }
+    let m = base.analysis.grid;
+    let title = a.title.clone().unwrap_or_else(|| {
+        format!(
+            "Basin growth per extension: {}, M = {m} ({} grid states)",
+            base.name.as_deref().unwrap_or("robot"),
+            (u64::from(m) + 1).pow(4)
+        )
+    });
+    let fig = BasinGrowthFigure { title, series };
+    let size = a.out.size();
+    Drawing::Growth(fig).write(&a.out.out, size)?;
+    if a.out.json {
+        return crate::print_json(&json!({
+            "out": a.out.out,
+            "figure": "basin-growth",
+            "grid": m,
+            "states": (u64::from(m) + 1).pow(4),
+            "size": size.to_string(),
+            "models": rows,
+        }));
+    }
+    outln!("wrote {}: M = {m}", a.out.out.display());
+    for r in &rows {
+        let sizes = r["basin_sizes"].as_array().map_or(0, Vec::len);
+        outln!(
+            "  {:<32} |P_1| = {:>7}, |P_inf| = {:>7}, converged at N = {sizes}",
+            r["label"].as_str().unwrap_or("?"),
+            r["basin_sizes"][0].as_u64().unwrap_or(0),
+            r["capturable_states"]
+        );
+    }
     Ok(())
 }
 
@@ -330,7 +536,7 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format!("Conventional capture regions, {TAU_S} = {} s", a.tau_s));
     let fig = ConventionalFigure::new(&conv, a.icp, a.swing, steps, title);
-    Drawing::Conventional(fig.clone()).write(&a.out.out, a.out.size)?;
+    Drawing::Conventional(fig.clone()).write(&a.out.out, a.out.size())?;
     let x = State {
         icp: a.icp,
         swing: a.swing,
@@ -421,7 +627,7 @@ fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
         )
     });
     let fig = BasinFigure::from_table(&problem, db.levels(), idx, title)?;
-    Drawing::Basin(fig.clone()).write(&a.out.out, a.out.size)?;
+    Drawing::Basin(fig.clone()).write(&a.out.out, a.out.size())?;
     let (counts, dead) = basin_counts(&fig);
     if a.out.json {
         return crate::print_json(&json!({

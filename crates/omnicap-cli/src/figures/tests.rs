@@ -419,3 +419,171 @@ fn figures_on_small_grids_skip_what_they_cannot_draw() {
 fn db_problem(path: &Path) -> Problem {
     omnicap_io::Database::load(path).unwrap().problem().unwrap()
 }
+
+/// `omnicap plot ...` as the command line gives it.
+fn run_plot(args: &[&str]) -> anyhow::Result<()> {
+    use clap::Parser;
+    #[derive(Parser)]
+    struct Plot {
+        #[command(subcommand)]
+        what: super::PlotCommand,
+    }
+    let mut argv = vec!["plot"];
+    argv.extend(args);
+    let p = Plot::try_parse_from(argv).map_err(|e| anyhow::anyhow!("{e}"))?;
+    super::plot(&p.what)
+}
+
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+/// `plot region --compare`: one panel per model beside the database's, a
+/// wide default size, the same bytes for the same input; E1's regions
+/// hold the paper's.
+#[test]
+fn plot_region_compare_draws_a_panel_per_model() {
+    let dir = std::env::temp_dir().join(format!("omnicap-plot-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut config = omnicap_core::Config::nao_paper();
+    config.analysis.grid = 6;
+    let (basin, _) = crate::solve::solve_with_progress(&config, true).unwrap();
+    let db = dir.join("m6.ocdb");
+    omnicap_io::Database::new(config, basin)
+        .unwrap()
+        .save(&db)
+        .unwrap();
+    let png = dir.join("cmp.png");
+    let svg = dir.join("cmp.svg");
+    let common = [
+        "region",
+        "--db",
+        db.to_str().unwrap(),
+        "--state",
+        "0.07,60,0.15,80",
+        "--compare",
+        "cop:2x4,cop:2x4+ds",
+        "--json",
+    ];
+    for out in [&png, &svg] {
+        let mut args = common.to_vec();
+        args.extend(["--out", out.to_str().unwrap()]);
+        run_plot(&args).unwrap();
+    }
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(png_size(&bytes), (560 * 3 + 400, 640));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for label in [
+        "paper",
+        "E1 (R = 2, K = 4)",
+        "E1 + E2 (R = 2, K = 4, 0.05 s)",
+        "chosen CoP",
+        "CoP choices",
+    ] {
+        assert!(has_text(&text, label), "missing {label:?}");
+    }
+    // again: the same bytes (the compared models come from the cache now)
+    let again = dir.join("again.png");
+    let mut args = common.to_vec();
+    args.extend(["--out", again.to_str().unwrap()]);
+    run_plot(&args).unwrap();
+    assert_eq!(std::fs::read(&again).unwrap(), bytes);
+    // an explicit size wins; a bad model is refused naming it
+    let mut args = common.to_vec();
+    args.extend(["--out", png.to_str().unwrap(), "--size", "1500x500"]);
+    run_plot(&args).unwrap();
+    assert_eq!(png_size(&std::fs::read(&png).unwrap()), (1500, 500));
+    let e = run_plot(&[
+        "region",
+        "--db",
+        db.to_str().unwrap(),
+        "--state",
+        "0.07,60,0.15,80",
+        "--compare",
+        "ankle",
+        "--out",
+        png.to_str().unwrap(),
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("\"ankle\"") && e.contains("cop[:RxK]"), "{e}");
+    let e = run_plot(&[
+        "region",
+        "--db",
+        db.to_str().unwrap(),
+        "--state",
+        "0.07,60,0.15,80",
+        "--compare",
+        "cop:0x4",
+        "--out",
+        png.to_str().unwrap(),
+    ])
+    .unwrap_err();
+    assert!(
+        omnicap_core::error::display_chain(e.as_ref()).contains("analysis.cop.rings"),
+        "{e:#}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `plot basin-growth`: one curve per model with its |P_1| and |P_inf| in
+/// the legend, the numbers of an independent solve; robot flags the models
+/// set are refused.
+#[test]
+fn plot_basin_growth_draws_each_model() {
+    let dir = std::env::temp_dir().join(format!("omnicap-plot-growth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("growth.svg");
+    run_plot(&[
+        "basin-growth",
+        "--grid",
+        "5",
+        "--models",
+        "paper,capsule,cop:2x2,ds,cop:2x2+ds",
+        "--out",
+        svg.to_str().unwrap(),
+        "--json",
+    ])
+    .unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for (spec, label) in [
+        ("paper", "paper"),
+        ("capsule", "capsule P0"),
+        ("cop:2x2", "E1 (R = 2, K = 2)"),
+        ("ds", "E2 (0.05 s double support)"),
+        ("cop:2x2+ds", "E1 + E2 (R = 2, K = 2, 0.05 s)"),
+    ] {
+        let mut c = omnicap_core::Config::nao_paper();
+        c.analysis.grid = 5;
+        let c = spec
+            .parse::<super::extended::ModelSpec>()
+            .unwrap()
+            .apply(&c)
+            .unwrap();
+        let p = Problem::new(&c).unwrap();
+        let b = omnicap_core::Solve::new(&p).run().unwrap();
+        let sizes = b.basin_sizes();
+        let row = format!(
+            "{label}: |P\u{2081}| = {}, |P\u{221e}| = {} (N = {})",
+            sizes.first().copied().unwrap_or(0),
+            b.capturable(),
+            sizes.len()
+        );
+        assert!(has_text(&text, &row), "missing {row:?}");
+    }
+    let e = run_plot(&[
+        "basin-growth",
+        "--grid",
+        "5",
+        "--cop-rings",
+        "2",
+        "--out",
+        svg.to_str().unwrap(),
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("--cop-rings") && e.contains("--models"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,296 @@
+//! How the basin grows with each extension of the model: |P_N| over N, one
+//! curve per model (paper, capsule P0, E1, E2, E1 + E2) at one grid.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{DrawResult, PlotError, Result};
+use crate::render::{Chart, LegendEntry, Mark, Metrics, Scene, draw_legend, svg_to_png};
+use crate::style::{FONT_FAMILY, SERIES_PALETTE, Size, ensure_font, rgb};
+
+/// One model's basin: |P_N| for N = 1, 2, ... up to the level where it
+/// converged (what `Basin::basin_sizes` returns).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GrowthSeries {
+    /// Legend label, e.g. `"paper"` or `"E1 + E2"`.
+    pub label: String,
+    /// |P_N| for N = 1..=len (non-decreasing), grid states.
+    pub basin_sizes: Vec<u64>,
+}
+
+impl GrowthSeries {
+    /// |P_inf|: the last entry (0 for an empty basin).
+    pub fn capturable(&self) -> u64 {
+        self.basin_sizes.last().copied().unwrap_or(0)
+    }
+}
+
+/// |P_N| over N for several models at one grid: a line and markers per
+/// model up to its convergence, then a dashed line at |P_inf| to the
+/// largest N any model needs (P_N = P_inf from there on). The legend gives
+/// each model's |P_1| and |P_inf|. The |P_N| axis starts at 0 unless every
+/// |P_1| exceeds half the largest |P_inf| (then it spans the data).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BasinGrowthFigure {
+    /// Title at the top of the figure (may be empty).
+    pub title: String,
+    /// One curve per model, drawn in [`SERIES_PALETTE`] order (at most 8).
+    pub series: Vec<GrowthSeries>,
+}
+
+impl BasinGrowthFigure {
+    /// Renders the figure as an SVG document.
+    pub fn to_svg(&self, size: Size) -> Result<String> {
+        size.validate()?;
+        ensure_font()?;
+        let scene = self.scene()?;
+        let mut out = String::new();
+        {
+            let root =
+                SVGBackend::with_string(&mut out, (size.width, size.height)).into_drawing_area();
+            let m = Metrics::new(size);
+            root.fill(&rgb(crate::style::BACKGROUND_RGB)).drawing()?;
+            let (mut chart, legend_area) = self.layout(&scene, &root, &m)?;
+            self.draw(&mut chart, &m)?;
+            draw_legend(&scene, &legend_area, &m)?;
+            root.present().drawing()?;
+        }
+        Ok(out)
+    }
+
+    /// Renders the figure as PNG bytes (its SVG rasterized; deterministic).
+    pub fn to_png(&self, size: Size) -> Result<Vec<u8>> {
+        svg_to_png(&self.to_svg(size)?)
+    }
+
+    /// The pixel where the point `(N, |P_N|)` is drawn.
+    pub fn pixel_of(&self, size: Size, n: f64, states: f64) -> Result<(i32, i32)> {
+        size.validate()?;
+        ensure_font()?;
+        crate::render::finite("point", &[n, states])?;
+        let scene = self.scene()?;
+        let mut sink = String::new();
+        let root =
+            SVGBackend::with_string(&mut sink, (size.width, size.height)).into_drawing_area();
+        let (chart, _) = self.layout(&scene, &root, &Metrics::new(size))?;
+        Ok(chart.backend_coord(&(n, states)))
+    }
+
+    /// The largest N of any series (at least 1).
+    pub fn n_max(&self) -> usize {
+        self.series
+            .iter()
+            .map(|s| s.basin_sizes.len())
+            .max()
+            .unwrap_or(0)
+            .max(1)
+    }
+
+    fn check(&self) -> Result<()> {
+        if self.series.is_empty() || self.series.len() > SERIES_PALETTE.len() {
+            return Err(PlotError::data(
+                "series",
+                format!(
+                    "must hold 1..={} models, got {}",
+                    SERIES_PALETTE.len(),
+                    self.series.len()
+                ),
+            ));
+        }
+        for s in &self.series {
+            if s.basin_sizes.windows(2).any(|w| w[1] < w[0]) {
+                return Err(PlotError::data(
+                    "series.basin_sizes",
+                    format!("of {:?} must not decrease with N", s.label),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn scene(&self) -> Result<Scene> {
+        self.check()?;
+        let legend = self
+            .series
+            .iter()
+            .zip(SERIES_PALETTE)
+            .map(|(s, c)| {
+                let p1 = s.basin_sizes.first().copied().unwrap_or(0);
+                LegendEntry::new(
+                    format!(
+                        "{}: |P\u{2081}| = {p1}, |P\u{221e}| = {} (N = {})",
+                        s.label,
+                        s.capturable(),
+                        s.basin_sizes.len()
+                    ),
+                    Mark::Dot(rgb(c)),
+                )
+            })
+            .collect();
+        let y_max = self
+            .series
+            .iter()
+            .map(GrowthSeries::capturable)
+            .max()
+            .unwrap_or(0);
+        let y_min = self
+            .series
+            .iter()
+            .filter_map(|s| s.basin_sizes.first().copied())
+            .min()
+            .unwrap_or(0);
+        Ok(Scene {
+            title: self.title.clone(),
+            bbox: [1.0, self.n_max() as f64, y_min as f64, y_max.max(1) as f64],
+            x_desc: "N [steps]".into(),
+            y_desc: "|P\u{2099}| [grid states]".into(),
+            legend_title: Some("model".into()),
+            legend,
+        })
+    }
+
+    fn layout<'a, DB: DrawingBackend + 'a>(
+        &self,
+        scene: &Scene,
+        root: &DrawingArea<DB, Shift>,
+        m: &Metrics,
+    ) -> Result<(Chart<'a, DB>, DrawingArea<DB, Shift>)> {
+        let body = if scene.title.is_empty() {
+            root.clone()
+        } else {
+            root.titled(&scene.title, (FONT_FAMILY, m.title_font))
+                .drawing()?
+        };
+        let (aw, ah) = body.dim_in_pixel();
+        let text = (FONT_FAMILY, m.font).into_text_style(root);
+        let mut widest = 0u32;
+        for label in scene.legend.iter().map(|e| e.label.as_str()) {
+            widest = widest.max(root.estimate_text_size(label, &text).drawing()?.0);
+        }
+        // The legend under the chart, aligned with the plot's left edge.
+        let y_label_area = 5 * m.font;
+        let rows = scene.legend.len() as u32 + u32::from(scene.legend_title.is_some());
+        let legend_h = rows * (m.font * 8 / 5) + 2 * m.margin;
+        let legend_w = widest + 3 * m.font + 2 * m.margin;
+        if ah < legend_h + 8 * m.font || aw < y_label_area + legend_w.max(8 * m.font) {
+            return Err(PlotError::InvalidSize {
+                width: root.dim_in_pixel().0,
+                height: root.dim_in_pixel().1,
+                reason: "too small for the plot and its legend".into(),
+            });
+        }
+        let (plot_area, below) = body.split_vertically(ah - legend_h);
+        let (_, right) = below.split_horizontally(y_label_area + m.margin);
+        let (legend_area, _) = right.split_horizontally(legend_w);
+        let [x0, x1, y0, y1] = scene.bbox;
+        let (y_lo, y_hi) = y_range(y0, y1);
+        let chart = ChartBuilder::on(&plot_area)
+            .margin(m.margin)
+            .x_label_area_size(3 * m.font)
+            .y_label_area_size(y_label_area)
+            .build_cartesian_2d((x0 - 0.4)..(x1 + 0.4), y_lo..y_hi)
+            .drawing()?;
+        Ok((chart, legend_area))
+    }
+
+    fn draw<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, m: &Metrics) -> Result<()> {
+        let n_max = self.n_max();
+        let int_label = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 && *v >= 0.0 {
+                format!("{}", v.round() as u64)
+            } else {
+                String::new()
+            }
+        };
+        chart
+            .configure_mesh()
+            .x_desc("N [steps]")
+            .y_desc("|P\u{2099}| [grid states]")
+            .label_style((FONT_FAMILY, m.font))
+            .axis_desc_style((FONT_FAMILY, m.font))
+            .x_labels(n_max.clamp(2, 12))
+            .y_labels(8)
+            .x_label_formatter(&int_label)
+            .y_label_formatter(&int_label)
+            .bold_line_style(RGBColor(225, 225, 225))
+            .light_line_style(RGBColor(243, 243, 243))
+            .axis_style(BLACK.stroke_width(1))
+            .draw()
+            .drawing()?;
+        // Earlier series are drawn wider, so that a later one on top of it
+        // (two models with equal |P_N|) leaves it visible at the edges.
+        let n = self.series.len() as u32;
+        for (i, (s, c)) in self.series.iter().zip(SERIES_PALETTE).enumerate() {
+            let color = rgb(c);
+            let wider = n - 1 - i as u32;
+            let width = m.stroke + wider * m.stroke * 3 / 4;
+            let pts: Vec<(f64, f64)> = s
+                .basin_sizes
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| ((i + 1) as f64, v as f64))
+                .collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    pts.clone(),
+                    color.stroke_width(width),
+                )))
+                .drawing()?;
+            // P_N = P_inf once converged: dashes at |P_inf| to n_max
+            if let Some(&(n_last, v)) = pts.last() {
+                let dashes = dash_segments(n_last, n_max as f64, v, 0.15);
+                chart
+                    .draw_series(
+                        dashes
+                            .into_iter()
+                            .map(|seg| PathElement::new(seg, color.stroke_width(m.stroke))),
+                    )
+                    .drawing()?;
+            }
+        }
+        // the markers on top of every line, each on a white halo
+        let r = 2 * m.marker;
+        let halo = r + m.stroke as i32 + 1;
+        for (s, c) in self.series.iter().zip(SERIES_PALETTE) {
+            let pts = s
+                .basin_sizes
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| ((i + 1) as f64, v as f64));
+            chart
+                .draw_series(pts.clone().map(|p| Circle::new(p, halo, WHITE.filled())))
+                .drawing()?;
+            chart
+                .draw_series(pts.map(|p| Circle::new(p, r, rgb(c).filled())))
+                .drawing()?;
+        }
+        Ok(())
+    }
+}
+
+/// The |P_N| axis range for data from `y0` to `y1`: from 0 when the
+/// smallest value is under half the largest, otherwise from 8 % of the
+/// data's span below it (the curves of nearby models would be a band at
+/// the top of an axis from 0), and 8 % above the largest.
+fn y_range(y0: f64, y1: f64) -> (f64, f64) {
+    let span = (y1 - y0).max(1.0);
+    let lo = if y0 < 0.5 * y1 {
+        0.0
+    } else {
+        (y0 - 0.08 * span).max(0.0)
+    };
+    (lo, y1 + 0.08 * span.max(0.1 * y1))
+}
+
+/// Horizontal dashes at height `y` from `x0` to `x1`, each `len` long with
+/// gaps as long.
+fn dash_segments(x0: f64, x1: f64, y: f64, len: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut x = x0;
+    while x < x1 {
+        let end = (x + len).min(x1);
+        out.push(vec![(x, y), (end, y)]);
+        x += 2.0 * len;
+    }
+    out
+}
