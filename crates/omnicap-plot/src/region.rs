@@ -43,7 +43,8 @@ pub struct RegionFigure {
     /// Optional ICP-at-touchdown points, drawn as orange markers.
     pub touchdown_icps: Vec<Polar>,
     /// The CoP choices of the extended model (E1) at this state, support
-    /// frame xy, m: small grey rings in the support foot (empty: not drawn).
+    /// frame xy, m: small white dots with a dark rim in the support foot
+    /// (drawn when there are more than the paper's one).
     pub cop_choices: Vec<[f64; 2]>,
     /// The chosen step (landing and CoP), if any.
     pub chosen: Option<ChosenStep>,
