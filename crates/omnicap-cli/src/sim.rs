@@ -98,14 +98,10 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
+/// The omnicap controller on a database. The simulator counts capture with
+/// the database's own P0 (the capsule: at rest in double support) and runs
+/// its double support and CoP choices (omnicap-sim, extended.md E4).
 fn omnicap(db: &Database, options: ControllerOptions) -> Result<OmnicapStepper> {
-    if db.config().analysis.zero_step == omnicap_core::ZeroStep::Capsule {
-        // The simulator has no double-support phase: it counts a capture
-        // only with the ICP inside one foot (the disk P0).
-        tracing::warn!(
-            "the database uses the capsule P0, the simulator the disk: predicted and simulated steps may differ"
-        );
-    }
     Ok(OmnicapStepper::new(Controller::new(
         db.problem()?,
         db.levels().to_vec(),

@@ -2,9 +2,19 @@
 //! controller (either lookup mode) and two baselines.
 //!
 //! All controllers see the same [`Situation`] (world xy) and answer with a
-//! [`Plan`]: stand, or land the swing foot at a point. The simulator derives
-//! the step duration from eq. 7 for every controller alike (the swing foot
-//! cannot move faster), so controllers differ only in where they step.
+//! [`Plan`]: stand, or land the swing foot at a point, with the CoP to hold
+//! during the step and the double-support time after it. The simulator
+//! derives the step duration from eq. 7 for every controller alike (the
+//! swing foot cannot move faster).
+//!
+//! The omnicap controller executes its decision (extended.md E3/E4): the CoP
+//! of the chosen CoP choice (`Landing::cop_world`, held for the step; the
+//! paper's choice is the support-disk point nearest the ICP) and the
+//! decision's T_ds. The baselines plan only a landing point: they use the
+//! paper's CoP (nearest disk point) and the double support of the robot
+//! model they are given (`Model::double_support_s`, 0 for the paper's
+//! model), so on an E2 robot every controller's steps include the same
+//! double-support phase.
 
 use std::f64::consts::PI;
 
@@ -21,6 +31,15 @@ pub struct Plan {
     /// Steps to capture the controller predicts (counting this one), when it
     /// predicts any.
     pub predicted_steps: Option<u8>,
+    /// The CoP to hold during the step, world xy, m (extended.md E1; inside
+    /// the support disk). `None`: the paper's CoP, the point of the support
+    /// disk nearest the ICP at every instant (which stays the same point
+    /// along an undisturbed step).
+    pub cop_world: Option<[f64; 2]>,
+    /// T_ds: after the touchdown both feet stay down this long, s, with the
+    /// CoP at the capsule point nearest the ICP, before the old support foot
+    /// lifts (extended.md E2; 0: it lifts at the touchdown).
+    pub double_support_s: f64,
 }
 
 impl Plan {
@@ -28,7 +47,20 @@ impl Plan {
     pub const STAND: Plan = Plan {
         landing_world: None,
         predicted_steps: None,
+        cop_world: None,
+        double_support_s: 0.0,
     };
+
+    /// A step to `landing_world` with the paper's CoP and the double support
+    /// of `model` (what the baselines plan).
+    pub fn step_to(model: &Model, landing_world: [f64; 2]) -> Plan {
+        Plan {
+            landing_world: Some(landing_world),
+            predicted_steps: None,
+            cop_world: None,
+            double_support_s: model.double_support_s(),
+        }
+    }
 }
 
 /// A stepping controller the simulator can run in its loop.
@@ -79,10 +111,24 @@ impl StepController for OmnicapStepper {
                 tracing::warn!(?s, field, "controller rejected the situation; standing");
                 Plan::STAND
             }
-            Outcome::Step { .. } | Outcome::NotCapturable { .. } => Plan {
-                landing_world: d.landing_world(),
-                predicted_steps: d.steps(),
-            },
+            Outcome::Step { landing, .. }
+            | Outcome::NotCapturable {
+                best_effort: landing,
+            } => {
+                Plan {
+                    landing_world: landing.world,
+                    predicted_steps: d.steps(),
+                    // the paper's choice is the nearest disk point, which
+                    // the simulator forms itself (bit for bit the paper's
+                    // runs); other choices are held where decided
+                    cop_world: if landing.cop_choice == 0 {
+                        None
+                    } else {
+                        landing.cop_world
+                    },
+                    double_support_s: landing.double_support_s,
+                }
+            }
         }
     }
 }
@@ -154,10 +200,7 @@ impl StepController for ConventionalStepper {
             return Plan::STAND;
         }
         let target = clip_to_fan(&self.model, icp_predicted(&self.model, icp, self.tau_s));
-        Plan {
-            landing_world: Some(s.frame().world_from_support(target)),
-            predicted_steps: None,
-        }
+        Plan::step_to(&self.model, s.frame().world_from_support(target))
     }
 }
 
@@ -212,10 +255,7 @@ impl StepController for OneStepStepper {
             return Plan::STAND;
         }
         let u = self.landing_support(icp, swing);
-        Plan {
-            landing_world: Some(s.frame().world_from_support(u)),
-            predicted_steps: None,
-        }
+        Plan::step_to(&self.model, s.frame().world_from_support(u))
     }
 }
 

@@ -1,5 +1,6 @@
 //! Closed-form dynamics: the LIPM of eq. 1 with a fixed CoP, the ICP of
-//! eq. 4, the CoP of a disk foot, and the cubic swing-foot trajectory.
+//! eq. 4, the CoP of a disk foot and of two feet in double support, and the
+//! cubic swing-foot trajectory.
 //!
 //! With the CoP `p` fixed, eq. 1 (`x'' = omega0^2 (x - p)`) has the solution
 //! `x(t) = p + A e^{omega0 t} + B e^{-omega0 t}` with
@@ -71,6 +72,34 @@ pub fn cop_in_disk(icp: [f64; 2], centre: [f64; 2], w: f64) -> [f64; 2] {
         let s = w / r;
         [centre[0] + d[0] * s, centre[1] + d[1] * s]
     }
+}
+
+/// The CoP in double support (extended.md E2): the point of the capsule
+/// (the convex hull of the two foot disks of radius `w` centred at `a` and
+/// `b`, world xy) nearest the ICP; the ICP itself when it lies inside.
+///
+/// With `p` the point of the segment `ab` nearest the ICP and `d = icp - p`,
+/// the CoP is `p + w d / |d|` for `|d| > w`. Held fixed, it keeps the ICP on
+/// the ray from `p` through it (eq. 4), whose nearest capsule point is the
+/// same: as for one disk, a CoP held over a control period is exactly the
+/// continuous policy. The same point as [`omnicap_core::Model::double_support`]
+/// computes in the old support frame (the capsule is symmetric, so no
+/// mirror is needed here).
+#[inline]
+pub fn cop_in_capsule(icp: [f64; 2], a: [f64; 2], b: [f64; 2], w: f64) -> [f64; 2] {
+    let u = [b[0] - a[0], b[1] - a[1]];
+    let t = [icp[0] - a[0], icp[1] - a[1]];
+    let uu = u[0] * u[0] + u[1] * u[1];
+    let along = t[0] * u[0] + t[1] * u[1];
+    let p = if along <= 0.0 || uu == 0.0 {
+        a
+    } else if along >= uu {
+        b
+    } else {
+        let k = along / uu;
+        [a[0] + k * u[0], a[1] + k * u[1]]
+    };
+    cop_in_disk(icp, p, w)
 }
 
 /// A cubic (Hermite) swing-foot trajectory in world xy from `from` with
@@ -156,6 +185,46 @@ mod tests {
         assert!((m[0] - 0.05).abs() < 1e-15);
         let v = c.velocity(1.1);
         assert!((v[0] - 1.5 * 0.1 / 0.2).abs() < 1e-12);
+    }
+
+    /// The capsule CoP is the model's double-support CoP (old support
+    /// frame, mirrored for a left foot), and the ICP itself inside.
+    #[test]
+    fn capsule_cop_is_the_models() {
+        use omnicap_control::{Side, SupportFrame};
+        use omnicap_core::{Config, Polar, Problem, TouchdownIcp};
+        let mut c = Config::nao_paper();
+        c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+        c.robot.double_support_s = 0.05;
+        let p = Problem::new(&c).unwrap_or_else(|e| panic!("{e}"));
+        let m = p.model();
+        let w = m.foot_radius_m();
+        for side in [Side::Right, Side::Left] {
+            let old = SupportFrame {
+                origin_world: [0.3, -0.2],
+                side,
+            };
+            let u = [-0.03, 0.12];
+            let landing = old.world_from_support(u);
+            for icp_old in [[0.1, 0.2], [-0.08, 0.05], [0.04, 0.3], [0.0, -0.1]] {
+                let td = TouchdownIcp::from_polar(Polar::from_xy(icp_old[0], icp_old[1]));
+                let (q, _) = m.double_support(td, u);
+                let got = cop_in_capsule(
+                    old.world_from_support(icp_old),
+                    old.origin_world,
+                    landing,
+                    w,
+                );
+                let want = old.world_from_support(q);
+                assert!(
+                    (got[0] - want[0]).abs() < 1e-15 && (got[1] - want[1]).abs() < 1e-15,
+                    "{side:?} {icp_old:?}: {got:?} {want:?}"
+                );
+            }
+            // inside the capsule (between the feet): the ICP itself
+            let mid = old.world_from_support([-0.015, 0.07]);
+            assert_eq!(cop_in_capsule(mid, old.origin_world, landing, w), mid);
+        }
     }
 
     #[test]

@@ -12,15 +12,31 @@
 //! 2. the ICP is measured; farther than `fall_icp_m` from the support foot
 //!    centre means the robot fell;
 //! 3. the controller is consulted (see *re-planning* below);
-//! 4. the plant is integrated exactly to the next control instant: the CoP
-//!    is the point of the support disk nearest the ICP, held fixed over the
-//!    interval (which is exact: the ICP moves radially away from the foot,
-//!    so the nearest point does not change), the CoM follows the closed-form
-//!    LIPM solution and the ICP eq. 4; the swing foot follows its cubic.
-//!    A touchdown inside a period splits the period at the touchdown time.
+//! 4. the plant is integrated exactly to the next control instant with the
+//!    CoP held fixed over the interval: during a step, the CoP the plan
+//!    asked for ([`crate::Plan::cop_world`], held for the whole step), or,
+//!    for the paper's CoP, the point of the support disk nearest the ICP
+//!    (which is exact: the ICP moves radially away from the foot, so the
+//!    nearest point does not change); standing on one foot, the nearest
+//!    disk point; in double support, the point of the capsule nearest the
+//!    ICP ([`crate::dynamics::cop_in_capsule`], exact for the same reason).
+//!    The CoM follows the closed-form LIPM solution and the ICP eq. 4; the
+//!    swing foot follows its cubic. A touchdown or the end of a double
+//!    support inside a period splits the period at that time.
 //!
-//! At touchdown the swing foot becomes the support foot, and the old support
-//! foot lifts (it is the new swing foot, at rest where it stood).
+//! At touchdown the swing foot becomes the support foot. With the paper's
+//! model the old support foot lifts at once (it is the new swing foot, at
+//! rest where it stood). When the robot model's P0 is the capsule, or the
+//! plan asked for a double support (`T_ds > 0`, extended.md E2), both feet
+//! stay down instead:
+//!
+//! * if the ICP lies in the capsule P0 (`Model::in_zero_step`, the
+//!   analysis's test at touchdown), the robot rests in double support with
+//!   the CoP on the ICP: it is captured;
+//! * otherwise the CoP is held at the capsule point nearest the ICP for
+//!   `T_ds`, then the old support foot lifts and the controller is asked
+//!   at that lift-off instant ([`PlanReason::LiftOff`]) with the lift-off
+//!   ICP, as the analysis's next state has it (`T_ds = 0`: at once).
 //!
 //! # Re-planning: when a step under way may change
 //!
@@ -52,13 +68,24 @@
 //!
 //! The robot is captured when the ICP comes to rest inside the support foot
 //! (the disk P0: distance to the foot centre < w) with no step under way,
-//! within `max_steps` steps and with every landing inside the admissible fan.
+//! or, for a robot model with the capsule P0, inside the capsule of the two
+//! feet in double support (the same P0 as the analysis), within
+//! `max_steps` steps and with every landing inside the admissible fan.
+//!
+//! # Re-planning with a held CoP
+//!
+//! For a step with a held CoP `c` (E1), the prediction above is eq. 4 with
+//! `c`, and the ICP shown to the controller at a re-plan is moved back
+//! along that path (`c + (icp - c) e^{-omega0 t_e}`); the new plan's CoP is
+//! held for the rest of the step. A mid-step re-plan is the simulator's
+//! approximation in either model: the controller plans a whole step from
+//! the lift-off, of which only the remainder is executed.
 
-use omnicap_control::{Side, Situation};
-use omnicap_core::Model;
+use omnicap_control::{Side, Situation, SupportFrame};
+use omnicap_core::{Model, Polar, TouchdownIcp, ZeroStep};
 
 use crate::controllers::{StepController, in_fan};
-use crate::dynamics::{Lipm, SwingCubic, cop_in_disk, icp_after};
+use crate::dynamics::{Lipm, SwingCubic, cop_in_capsule, cop_in_disk, icp_after};
 use crate::{Result, SimError};
 
 /// Times closer than this are one instant, s.
@@ -314,6 +341,9 @@ pub enum PlanReason {
     Touchdown,
     /// A disturbance during a step (measured ICP off the prediction).
     Disturbance,
+    /// At the end of a double-support phase, when the old support foot
+    /// lifts (extended.md E2).
+    LiftOff,
 }
 
 /// One plan the controller made.
@@ -333,6 +363,17 @@ pub struct PlanRecord {
     pub step_duration_s: Option<f64>,
     /// Steps to capture the controller predicted.
     pub predicted_steps: Option<u8>,
+    /// The CoP held during the step, world xy, m (absent: the paper's, the
+    /// support-disk point nearest the ICP).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cop_world: Option<[f64; 2]>,
+    /// Double support after the touchdown, s (absent when 0).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub double_support_s: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// Why a run failed.
@@ -437,6 +478,20 @@ struct ActiveStep {
     lift_pos: [f64; 2],
     cubic: SwingCubic,
     prediction: Prediction,
+    /// The CoP held during the step (`None`: the nearest disk point).
+    cop_held: Option<[f64; 2]>,
+    /// Double support after its touchdown, s.
+    double_support_s: f64,
+}
+
+/// Both feet down after a touchdown (extended.md E2).
+#[derive(Debug, Clone, Copy)]
+struct DoubleSupport {
+    /// Its length, s.
+    duration_s: f64,
+    /// When the old support foot lifts, s; `None` while resting in the
+    /// capsule P0 (the clock starts when the ICP leaves it).
+    end_s: Option<f64>,
 }
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -486,6 +541,10 @@ struct Run<'a> {
     swing: [f64; 2],
     swing_vel: [f64; 2],
     step: Option<ActiveStep>,
+    /// Both feet down (the swing foot is the old support foot, on the ground).
+    double: Option<DoubleSupport>,
+    /// The model's P0 is the capsule: a touchdown starts a double support.
+    capsule: bool,
     res: SimResult,
     /// Control instants seen by `record`.
     instants: usize,
@@ -519,6 +578,8 @@ impl<'a> Run<'a> {
             swing: init.swing_world,
             swing_vel: [0.0, 0.0],
             step: None,
+            double: None,
+            capsule: model.zero_step() == ZeroStep::Capsule,
             res: SimResult {
                 controller: ctl.name(),
                 captured: false,
@@ -563,12 +624,47 @@ impl<'a> Run<'a> {
         }
     }
 
-    fn prediction(&self, t: f64, icp: [f64; 2]) -> Prediction {
+    fn prediction(&self, t: f64, icp: [f64; 2], cop_held: Option<[f64; 2]>) -> Prediction {
         Prediction {
             t0: t,
             icp0: icp,
-            cop: cop_in_disk(icp, self.support, self.w),
+            cop: cop_held.unwrap_or_else(|| cop_in_disk(icp, self.support, self.w)),
         }
+    }
+
+    /// The CoP the plant holds from now to the next control instant (see
+    /// the module docs, step 4).
+    fn cop_now(&self, icp: [f64; 2]) -> [f64; 2] {
+        match (&self.step, &self.double) {
+            (
+                Some(ActiveStep {
+                    cop_held: Some(c), ..
+                }),
+                _,
+            ) => *c,
+            (None, Some(_)) => cop_in_capsule(icp, self.swing, self.support, self.w),
+            _ => cop_in_disk(icp, self.support, self.w),
+        }
+    }
+
+    /// In double support: the ICP lies in the capsule P0 of the model, the
+    /// analysis's test at touchdown (`Model::in_zero_step` in the old
+    /// support frame, whose origin is the foot still down behind).
+    fn in_capsule_p0(&self, icp: [f64; 2]) -> bool {
+        let old = SupportFrame {
+            origin_world: self.swing,
+            side: self.support_side.other(),
+        };
+        let new = SupportFrame {
+            origin_world: self.support,
+            side: self.support_side,
+        };
+        let td = old.support_from_world(icp);
+        self.model.in_zero_step(
+            new.support_from_world(icp),
+            TouchdownIcp::from_polar(Polar::from_xy(td[0], td[1])),
+            old.support_from_world(self.support),
+        )
     }
 
     fn record(&mut self, t: f64) {
@@ -581,6 +677,7 @@ impl<'a> Run<'a> {
             return;
         }
         let icp = self.lipm.icp(self.model);
+        let cop = self.cop_now(icp);
         let (left, right) = match self.support_side {
             Side::Right => (self.swing, self.support),
             Side::Left => (self.support, self.swing),
@@ -590,11 +687,20 @@ impl<'a> Run<'a> {
             com: self.lipm.com,
             com_vel: self.lipm.vel,
             icp,
-            cop: cop_in_disk(icp, self.support, self.w),
+            cop,
             support: self.support_side,
             left,
             right,
         });
+    }
+
+    /// The sample of instant `t` was recorded before the controller acted
+    /// there: give it the CoP actually held from `t` on.
+    fn record_cop(&mut self, t: f64, icp: [f64; 2]) {
+        let cop = self.cop_now(icp);
+        if let Some(last) = self.res.trace.last_mut().filter(|s| s.t == t) {
+            last.cop = cop;
+        }
     }
 
     /// Checks a landing point; returns the step duration from `from` (eq. 7).
@@ -615,14 +721,47 @@ impl<'a> Run<'a> {
         Some(tau)
     }
 
-    /// Control with no step under way. Returns false when the run failed.
-    fn control_idle(&mut self, t: f64, icp: [f64; 2], at_touchdown: bool) -> bool {
-        let plan = self.ctl.plan(&self.situation(icp, self.swing));
+    /// Control in double support: rest while the ICP lies in the capsule
+    /// P0; otherwise hold the capsule CoP until the double support ends,
+    /// then lift the old support foot and plan. Returns false when the run
+    /// failed.
+    fn control_double(
+        &mut self,
+        t: f64,
+        icp: [f64; 2],
+        ds: DoubleSupport,
+        at_touchdown: bool,
+    ) -> bool {
+        if self.capsule && self.in_capsule_p0(icp) {
+            self.double = Some(DoubleSupport { end_s: None, ..ds });
+            if self.res.capture_time_s.is_none() {
+                self.res.capture_time_s = Some(t);
+            }
+            return true;
+        }
+        self.res.capture_time_s = None;
+        let end = ds.end_s.unwrap_or(t + ds.duration_s);
+        if t < end - EPS_T {
+            self.double = Some(DoubleSupport {
+                end_s: Some(end),
+                ..ds
+            });
+            return true;
+        }
+        self.double = None;
         let reason = if at_touchdown {
             PlanReason::Touchdown
+        } else if ds.duration_s > 0.0 {
+            PlanReason::LiftOff
         } else {
             PlanReason::Standing
         };
+        self.control_idle(t, icp, reason)
+    }
+
+    /// Control with no step under way. Returns false when the run failed.
+    fn control_idle(&mut self, t: f64, icp: [f64; 2], reason: PlanReason) -> bool {
+        let plan = self.ctl.plan(&self.situation(icp, self.swing));
         let Some(landing) = plan.landing_world else {
             if dist(icp, self.support) < self.w {
                 if self.res.capture_time_s.is_none() {
@@ -654,6 +793,8 @@ impl<'a> Run<'a> {
             landing_world: Some(landing),
             step_duration_s: Some(tau),
             predicted_steps: plan.predicted_steps,
+            cop_world: plan.cop_world,
+            double_support_s: plan.double_support_s,
         });
         self.step = Some(ActiveStep {
             lift_time: t,
@@ -665,7 +806,9 @@ impl<'a> Run<'a> {
                 from_vel: [0.0, 0.0],
                 to: landing,
             },
-            prediction: self.prediction(t, icp),
+            prediction: self.prediction(t, icp, plan.cop_world),
+            cop_held: plan.cop_world,
+            double_support_s: plan.double_support_s,
         });
         true
     }
@@ -679,11 +822,13 @@ impl<'a> Run<'a> {
         }
         self.res.replans += 1;
         let elapsed = t - st.lift_time;
-        let icp_virtual = if dist(icp, self.support) > self.w {
-            let cop = cop_in_disk(icp, self.support, self.w);
-            icp_after(icp, cop, self.omega0, -elapsed)
-        } else {
-            icp
+        let icp_virtual = match st.cop_held {
+            Some(cop) => icp_after(icp, cop, self.omega0, -elapsed),
+            None if dist(icp, self.support) > self.w => {
+                let cop = cop_in_disk(icp, self.support, self.w);
+                icp_after(icp, cop, self.omega0, -elapsed)
+            }
+            None => icp,
         };
         let plan = self.ctl.plan(&self.situation(icp_virtual, st.lift_pos));
         tracing::debug!(
@@ -702,6 +847,8 @@ impl<'a> Run<'a> {
                 landing_world: None,
                 step_duration_s: None,
                 predicted_steps: plan.predicted_steps,
+                cop_world: None,
+                double_support_s: 0.0,
             });
             self.step = None;
             self.swing_vel = [0.0, 0.0];
@@ -719,6 +866,8 @@ impl<'a> Run<'a> {
             landing_world: Some(landing),
             step_duration_s: Some(elapsed + remaining),
             predicted_steps: plan.predicted_steps,
+            cop_world: plan.cop_world,
+            double_support_s: plan.double_support_s,
         });
         self.step = Some(ActiveStep {
             lift_time: st.lift_time,
@@ -730,7 +879,9 @@ impl<'a> Run<'a> {
                 from_vel: self.swing_vel,
                 to: landing,
             },
-            prediction: self.prediction(t, icp),
+            prediction: self.prediction(t, icp, plan.cop_world),
+            cop_held: plan.cop_world,
+            double_support_s: plan.double_support_s,
         });
         true
     }
@@ -753,11 +904,14 @@ impl<'a> Run<'a> {
                 self.res.failure = Some(Failure::Fell);
                 break;
             }
-            let ok = match self.step {
-                None => self.control_idle(t, icp, at_touchdown),
-                Some(st) => self.control_swing(t, icp, st),
+            let ok = match (self.step, self.double) {
+                (Some(st), _) => self.control_swing(t, icp, st),
+                (None, Some(ds)) => self.control_double(t, icp, ds, at_touchdown),
+                (None, None) if at_touchdown => self.control_idle(t, icp, PlanReason::Touchdown),
+                (None, None) => self.control_idle(t, icp, PlanReason::Standing),
             };
             at_touchdown = false;
+            self.record_cop(t, icp);
             if !ok {
                 break;
             }
@@ -779,11 +933,15 @@ impl<'a> Run<'a> {
                 .step
                 .map(|s| s.cubic.t_end())
                 .filter(|&te| te <= t_b + EPS_T);
-            let t_end = match touchdown {
+            let lift_off = self
+                .double
+                .and_then(|d| d.end_s)
+                .filter(|&te| te <= t_b + EPS_T);
+            let t_end = match touchdown.or(lift_off) {
                 Some(te) if te < t_b - EPS_T => te.max(t),
                 _ => t_b,
             };
-            let cop = cop_in_disk(icp, self.support, self.w);
+            let cop = self.cop_now(icp);
             self.lipm = self.lipm.advance(cop, self.omega0, t_end - t);
             if let Some(st) = &self.step {
                 self.swing = st.cubic.position(t_end);
@@ -802,6 +960,12 @@ impl<'a> Run<'a> {
                 self.res.landings.push(landing);
                 self.res.landing_feet.push(self.support_side);
                 self.res.step_durations_s.push(t_end - st.lift_time);
+                if self.capsule || st.double_support_s > 0.0 {
+                    self.double = Some(DoubleSupport {
+                        duration_s: st.double_support_s,
+                        end_s: None,
+                    });
+                }
                 at_touchdown = true;
             }
             if t_end >= t_b - EPS_T {

@@ -32,7 +32,10 @@ fn check(name: &str, got: &str) {
 }
 
 fn scenarios() -> Vec<Scenario> {
-    let mut out = vec![Scenario::fig6(), Scenario::builtin("fig6-mirrored").unwrap()];
+    let mut out = vec![
+        Scenario::fig6(),
+        Scenario::builtin("fig6-mirrored").unwrap(),
+    ];
     for text in [
         include_str!("../../../scenarios/push-during-step.toml"),
         include_str!("../../../scenarios/side-push-270.toml"),
