@@ -157,62 +157,6 @@ fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Res
     Ok(())
 }
 
-/// Random situations whose state lies inside the grid domain (ICP radius in
-/// [w, r_cp,max], any direction; swing foot in the landing fan), alternating
-/// support sides, with the reference landing anywhere in the fan.
-fn random_situations(
-    problem: &omnicap_core::Problem,
-    n: usize,
-    seed: u64,
-) -> Vec<omnicap_control::Situation> {
-    use omnicap_control::{Side, Situation};
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand::rngs::SmallRng::seed_from_u64(seed);
-    let m = problem.model();
-    let (r_min, r_max) = m.step_length_range_m();
-    let (t_min, t_max) = m.step_angle_range_rad();
-    let omega0 = m.omega0();
-    (0..n)
-        .map(|i| {
-            let side = if i % 2 == 0 { Side::Right } else { Side::Left };
-            let sgn = if side == Side::Right { 1.0 } else { -1.0 };
-            let support = [rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)];
-            let r_cp = rng.gen_range(m.foot_radius_m()..m.icp_max_m());
-            let t_cp: f64 = rng.gen_range(0.0..std::f64::consts::TAU);
-            let r_sw = rng.gen_range(r_min..r_max);
-            let t_sw: f64 = rng.gen_range(t_min..t_max);
-            let r_ref = rng.gen_range(r_min..r_max);
-            let t_ref: f64 = rng.gen_range(t_min..t_max);
-            Situation {
-                com_world: support.into(),
-                com_vel_world: [r_cp * t_cp.cos() * omega0, sgn * r_cp * t_cp.sin() * omega0]
-                    .into(),
-                support_side: side,
-                support_world: support.into(),
-                swing_world: [
-                    support[0] + r_sw * t_sw.cos(),
-                    support[1] + sgn * r_sw * t_sw.sin(),
-                ]
-                .into(),
-                reference_world: [
-                    support[0] + r_ref * t_ref.cos(),
-                    support[1] + sgn * r_ref * t_ref.sin(),
-                ]
-                .into(),
-            }
-        })
-        .collect()
-}
-
-/// Percentile of sorted data (nearest rank).
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
-    sorted[rank.clamp(1, sorted.len()) - 1]
-}
-
 fn bench_query(
     db: &crate::query::DbArgs,
     samples: usize,
@@ -222,10 +166,9 @@ fn bench_query(
     json: bool,
 ) -> Result<()> {
     use omnicap_control::{Controller, ControllerOptions, Lookup};
-    use std::time::Instant;
     let db = db.database(json)?;
     let problem = db.problem()?;
-    let situations = random_situations(&problem, samples, seed);
+    let situations = omnicap_sim::random_situations(&problem, samples, seed);
     let mut modes = Vec::new();
     if !json {
         outln!("{samples} random situations, one thread, candidate refinement {refine}");
@@ -249,49 +192,22 @@ fn bench_query(
             db.levels().to_vec(),
             ControllerOptions { lookup, refine },
         )?;
-        // warm-up
-        let mut sink = 0u64;
-        for s in situations.iter().take(1000) {
-            sink += ctl.decide(s).input_level() as u64;
-        }
-        // Each situation is decided `repeats` times in a row: the first call
-        // is the raw latency; the fastest of the repeats is the call's own
-        // cost with the operating system's interruptions filtered out.
-        let mut times = Vec::with_capacity(samples);
-        let mut best_times = Vec::with_capacity(samples);
-        let mut capturable = 0usize;
-        for s in &situations {
-            let mut best = f64::INFINITY;
-            for r in 0..repeats {
-                let t = Instant::now();
-                let d = std::hint::black_box(ctl.decide(std::hint::black_box(s)));
-                let us = t.elapsed().as_secs_f64() * 1e6;
-                if r == 0 {
-                    times.push(us);
-                    capturable += d.is_capturable() as usize;
-                }
-                best = best.min(us);
-            }
-            best_times.push(best);
-        }
-        std::hint::black_box(sink);
-        times.sort_by(f64::total_cmp);
-        best_times.sort_by(f64::total_cmp);
-        let mean = times.iter().sum::<f64>() / times.len() as f64;
+        let t = omnicap_sim::decision_latency(&ctl, &situations, repeats);
+        let mean = t.mean_us;
         let row = json!({
             "lookup": lookup.as_str(),
             "samples": samples,
-            "p50_us": percentile(&times, 50.0),
-            "p99_us": percentile(&times, 99.0),
-            "max_us": times.last().copied().unwrap_or(f64::NAN),
+            "p50_us": t.p50_us,
+            "p99_us": t.p99_us,
+            "max_us": t.max_us,
             "mean_us": mean,
             "repeats": repeats,
             "best_of_repeats": {
-                "p50_us": percentile(&best_times, 50.0),
-                "p99_us": percentile(&best_times, 99.0),
-                "max_us": best_times.last().copied().unwrap_or(f64::NAN),
+                "p50_us": t.best_p50_us,
+                "p99_us": t.best_p99_us,
+                "max_us": t.best_max_us,
             },
-            "capturable_fraction": capturable as f64 / samples as f64,
+            "capturable_fraction": t.capturable_fraction,
             "candidates": ctl.candidates().len(),
         });
         if !json {
@@ -302,7 +218,7 @@ fn bench_query(
                 row["p99_us"].as_f64().unwrap_or(f64::NAN),
                 row["max_us"].as_f64().unwrap_or(f64::NAN),
                 mean,
-                100.0 * capturable as f64 / samples as f64,
+                100.0 * t.capturable_fraction,
                 row["best_of_repeats"]["p99_us"]
                     .as_f64()
                     .unwrap_or(f64::NAN),

@@ -24,6 +24,7 @@ macro_rules! out {
 
 mod bench;
 mod figures;
+mod models;
 mod query;
 mod robot;
 mod sim;
@@ -129,6 +130,9 @@ enum Command {
     Sweep(sim::SweepArgs),
     /// Predicted against simulated step counts over random capturable states.
     PredictCheck(sim::CheckArgs),
+    /// The paper's model against the extended ones (CoP choices, double
+    /// support): basins, solve time and memory, latency, push sweep.
+    CompareModels(models::CompareModelsArgs),
     /// Benchmarks (medians of several runs).
     Bench {
         #[command(subcommand)]
@@ -283,6 +287,7 @@ impl Command {
             Command::Compare(a) => a.study.threads,
             Command::Sweep(a) => a.threads,
             Command::PredictCheck(a) => a.threads,
+            Command::CompareModels(a) => a.threads,
             _ => None,
         }
     }
@@ -344,6 +349,7 @@ fn dispatch(command: Command) -> Result<()> {
         Command::Simulate(args) => sim::run_simulate(&args),
         Command::Sweep(args) => sim::run_sweep(&args),
         Command::PredictCheck(args) => sim::run_check(&args),
+        Command::CompareModels(args) => models::run(&args),
         Command::Bench { what } => bench::run(what),
     }
 }
@@ -622,6 +628,7 @@ mod tests {
             vec!["predict-check"],
             vec!["compare"],
             vec!["figures", "--out", "figs"],
+            vec!["compare-models", "--out", "cmp"],
             vec!["bench", "solve"],
         ] {
             let mut argv = vec!["omnicap"];

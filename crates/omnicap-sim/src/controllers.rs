@@ -80,12 +80,22 @@ pub trait StepController: Sync {
 #[derive(Debug, Clone)]
 pub struct OmnicapStepper {
     controller: Controller,
+    name: Option<String>,
 }
 
 impl OmnicapStepper {
     /// Wraps a controller.
     pub fn new(controller: Controller) -> Self {
-        OmnicapStepper { controller }
+        OmnicapStepper {
+            controller,
+            name: None,
+        }
+    }
+    /// The same, reporting `name` (default: `omnicap-exact` or
+    /// `omnicap-nearest-grid`), e.g. the model it was built on.
+    pub fn with_name(mut self, name: impl Into<String>) -> Self {
+        self.name = Some(name.into());
+        self
     }
     /// The wrapped controller.
     pub fn controller(&self) -> &Controller {
@@ -95,6 +105,9 @@ impl OmnicapStepper {
 
 impl StepController for OmnicapStepper {
     fn name(&self) -> String {
+        if let Some(name) = &self.name {
+            return name.clone();
+        }
         match self.controller.options().lookup {
             Lookup::Exact => "omnicap-exact".into(),
             Lookup::NearestGrid => "omnicap-nearest-grid".into(),

@@ -13,6 +13,7 @@
 //! * [`scenario`]: TOML scenarios and the built-in `fig6`;
 //! * [`sweep`]: the push sweep (largest recoverable push per direction);
 //! * [`check`]: predicted against simulated step counts;
+//! * [`latency`]: decision latency of the controller on random situations;
 //! * [`plot`]: the figures (Fig. 6 style feet and top views, sweep polar plot).
 //!
 //! ```
@@ -33,6 +34,7 @@ pub mod check;
 pub mod controllers;
 pub mod dynamics;
 mod error;
+pub mod latency;
 pub mod plot;
 pub mod report;
 pub mod scenario;
@@ -44,6 +46,7 @@ pub use controllers::{
     ConventionalStepper, OmnicapStepper, OneStepStepper, Plan, StepController, clip_to_fan,
 };
 pub use error::{Result, SimError};
+pub use latency::{LatencyStats, decision_latency, random_situations};
 pub use report::RunReport;
 pub use scenario::{BUILTIN_SCENARIOS, Scenario};
 pub use sim::{Failure, Impulse, InitialState, PlanReason, SimOptions, SimResult, simulate};
