@@ -20,7 +20,7 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicIsize, Ordering};
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -35,31 +35,48 @@ use serde_json::json;
 
 use crate::robot::RobotArgs;
 
-/// The system allocator, counting the bytes live and their peak (for the
-/// solver's peak heap in `compare-models`). Two relaxed atomic updates per
+/// The system allocator, counting the bytes live and their peak while
+/// [`CountingAlloc::start`] has switched counting on (only `compare-models`
+/// does, for the solver's peak heap; every other command pays one relaxed
+/// load per allocation). Counting costs two relaxed atomic updates per
 /// allocation; the controller's `decide` allocates nothing, so its latency
-/// is unaffected.
+/// is unaffected either way.
 pub struct CountingAlloc;
 
-static LIVE_BYTES: AtomicUsize = AtomicUsize::new(0);
-static PEAK_BYTES: AtomicUsize = AtomicUsize::new(0);
+static COUNTING: AtomicBool = AtomicBool::new(false);
+/// Bytes allocated less bytes freed since [`CountingAlloc::start`]: signed,
+/// since blocks allocated before may be freed after.
+static LIVE_BYTES: AtomicIsize = AtomicIsize::new(0);
+static PEAK_BYTES: AtomicIsize = AtomicIsize::new(0);
 
 impl CountingAlloc {
     fn added(size: usize) {
-        let live = LIVE_BYTES.fetch_add(size, Ordering::Relaxed) + size;
-        PEAK_BYTES.fetch_max(live, Ordering::Relaxed);
+        if COUNTING.load(Ordering::Relaxed) {
+            // a Layout's size is at most isize::MAX
+            let size = size as isize;
+            let live = LIVE_BYTES.fetch_add(size, Ordering::Relaxed) + size;
+            PEAK_BYTES.fetch_max(live, Ordering::Relaxed);
+        }
     }
     fn removed(size: usize) {
-        LIVE_BYTES.fetch_sub(size, Ordering::Relaxed);
+        if COUNTING.load(Ordering::Relaxed) {
+            LIVE_BYTES.fetch_sub(size as isize, Ordering::Relaxed);
+        }
+    }
+    /// Switches counting on with the live count and the peak at zero.
+    pub fn start() {
+        LIVE_BYTES.store(0, Ordering::Relaxed);
+        PEAK_BYTES.store(0, Ordering::Relaxed);
+        COUNTING.store(true, Ordering::Relaxed);
     }
     /// Starts a new peak at the bytes live now; returns them.
-    pub fn reset_peak() -> usize {
+    pub fn reset_peak() -> isize {
         let live = LIVE_BYTES.load(Ordering::Relaxed);
         PEAK_BYTES.store(live, Ordering::Relaxed);
         live
     }
     /// The most bytes live at once since the last [`CountingAlloc::reset_peak`].
-    pub fn peak() -> usize {
+    pub fn peak() -> isize {
         PEAK_BYTES.load(Ordering::Relaxed)
     }
 }
@@ -388,6 +405,7 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         ..SweepOptions::default()
     };
     let mut solved = Vec::with_capacity(models.len());
+    CountingAlloc::start();
     for &kind in &models {
         let config = kind.config(&base, &ext);
         let problem = Problem::new(&config).with_context(|| format!("model {}", kind.name()))?;
@@ -396,7 +414,7 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         }
         let before = CountingAlloc::reset_peak();
         let (basin, solve_s) = crate::solve::solve_with_progress(&config, args.json)?;
-        let peak = CountingAlloc::peak().saturating_sub(before);
+        let peak = (CountingAlloc::peak() - before).max(0);
         let warnings = crate::basin_warnings(&problem, &basin);
         let levels = basin.levels().to_vec();
         let ctl = Controller::new(problem.clone(), levels.clone(), options)?;
@@ -515,4 +533,66 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         outln!("wrote {}", f.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// The counting allocator sees a large block come and go.
+    #[test]
+    fn counting_allocator_sees_the_peak() {
+        CountingAlloc::start();
+        let before = CountingAlloc::reset_peak();
+        let block = vec![1u8; 64 << 20];
+        std::hint::black_box(&block);
+        drop(block);
+        let peak = CountingAlloc::peak() - before;
+        assert!(peak >= 64 << 20, "{peak}");
+        assert!(LIVE_BYTES.load(Ordering::Relaxed) < before + (64 << 20));
+    }
+
+    /// Each model sets its P0, CoP grid and double support, whatever the
+    /// base configuration has, and every one validates.
+    #[test]
+    fn models_set_their_own_extensions() {
+        let mut base = Config::nao_paper();
+        base.analysis.cop.rings = 3;
+        base.robot.double_support_s = 0.2;
+        base.analysis.zero_step = ZeroStep::Capsule;
+        let ext = Extensions {
+            cop_rings: 2,
+            cop_directions: 8,
+            double_support_s: 0.05,
+        };
+        let got: Vec<_> = ALL_MODELS
+            .iter()
+            .map(|m| {
+                let c = m.config(&base, &ext);
+                Problem::new(&c).unwrap();
+                (
+                    c.analysis.zero_step,
+                    c.analysis.cop.rings,
+                    c.analysis.cop.directions,
+                    c.robot.double_support_s,
+                )
+            })
+            .collect();
+        use ZeroStep::{Capsule, Disk};
+        assert_eq!(
+            got,
+            [
+                (Disk, 1, 1, 0.0),
+                (Capsule, 1, 1, 0.0),
+                (Disk, 2, 8, 0.0),
+                (Capsule, 1, 1, 0.05),
+                (Capsule, 2, 8, 0.05),
+            ]
+        );
+        assert!(ModelKind::Paper.config(&base, &ext).is_paper_model());
+        for m in ALL_MODELS {
+            assert_eq!(m.name().parse::<ModelKind>().unwrap(), m);
+        }
+    }
 }
