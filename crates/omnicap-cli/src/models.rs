@@ -1,4 +1,4 @@
-//! `omnicap compare-models`: every measurement of extended.md E5 for the
+//! `omnicap compare-models`: every measurement of model.md section 10, E5 for the
 //! paper's model and the extended ones, side by side in one run.
 //!
 //! Models (same robot, same grid): `paper` (the paper's), `capsule` (the
@@ -167,7 +167,7 @@ impl ModelKind {
             ModelKind::Ds => (false, true),
             ModelKind::CopDs => (true, true),
         };
-        // E2 needs the capsule P0 (extended.md E2); E1 alone keeps the disk
+        // E2 needs the capsule P0 (model.md section 10, E2); E1 alone keeps the disk
         c.analysis.zero_step = if ds || self == ModelKind::Capsule {
             ZeroStep::Capsule
         } else {
@@ -322,8 +322,10 @@ fn write(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
 /// The markdown table.
 fn markdown(grid: u32, ext: &Extensions, rows: &[ModelRow], sweep: &SweepOptions) -> String {
     let mut s = format!(
-        "# Model comparison (extended.md E5), M = {grid}\n\n\
-         E1: R = {}, K = {}; E2: T_ds = {} s. Latency: exact lookup, one thread. \
+        "# Model comparison (model.md section 10, E5), M = {grid}\n\n\
+         E1: R = {}, K = {}; E2: T_ds = {} s. Latency: exact lookup, one thread, the \
+         first call per situation (best p99: the fastest of the repeated calls, without \
+         operating-system interruptions). \
          Push: largest recoverable CoM velocity change from the Fig. 6 posture over \
          {} directions (bisection to {} m/s), each model's controller in the simulator \
          running that model. Peak heap: counting allocator, the solve's peak above the \
@@ -335,12 +337,12 @@ fn markdown(grid: u32, ext: &Extensions, rows: &[ModelRow], sweep: &SweepOptions
         sweep.tolerance_mps
     );
     s.push_str(
-        "| model | P0 | R x K | T_ds [s] | inputs | \\|P_1\\| | \\|P_inf\\| | N | solve [s] | peak heap [MB] | p50 [us] | p99 [us] | mean dv [m/s] | min dv [m/s] |\n",
+        "| model | P0 | R x K | T_ds [s] | inputs | \\|P_1\\| | \\|P_inf\\| | N | solve [s] | peak heap [MB] | p50 [us] | p99 [us] | best p99 [us] | mean dv [m/s] | min dv [m/s] |\n",
     );
-    s.push_str("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    s.push_str("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
         s.push_str(&format!(
-            "| {} | {} | {} x {} | {} | {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {:.3} | {:.3} |\n",
+            "| {} | {} | {} x {} | {} | {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} |\n",
             r.model,
             r.zero_step,
             r.cop_rings,
@@ -354,6 +356,7 @@ fn markdown(grid: u32, ext: &Extensions, rows: &[ModelRow], sweep: &SweepOptions
             r.peak_heap_bytes as f64 / 1e6,
             r.latency_p50_us,
             r.latency_p99_us,
+            r.latency.best_p99_us,
             r.push_mean_dv_mps,
             r.push_min_dv_mps
         ));

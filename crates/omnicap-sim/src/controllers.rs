@@ -7,7 +7,7 @@
 //! derives the step duration from eq. 7 for every controller alike (the
 //! swing foot cannot move faster).
 //!
-//! The omnicap controller executes its decision (extended.md E3/E4): the CoP
+//! The omnicap controller executes its decision (model.md section 10, E3/E4): the CoP
 //! of the chosen CoP choice (`Landing::cop_world`, held for the step; the
 //! paper's choice is the support-disk point nearest the ICP) and the
 //! decision's T_ds. The baselines plan only a landing point: they use the
@@ -31,14 +31,14 @@ pub struct Plan {
     /// Steps to capture the controller predicts (counting this one), when it
     /// predicts any.
     pub predicted_steps: Option<u8>,
-    /// The CoP to hold during the step, world xy, m (extended.md E1; inside
+    /// The CoP to hold during the step, world xy, m (model.md section 10, E1; inside
     /// the support disk). `None`: the paper's CoP, the point of the support
     /// disk nearest the ICP at every instant (which stays the same point
     /// along an undisturbed step).
     pub cop_world: Option<[f64; 2]>,
     /// T_ds: after the touchdown both feet stay down this long, s, with the
     /// CoP at the capsule point nearest the ICP, before the old support foot
-    /// lifts (extended.md E2; 0: it lifts at the touchdown).
+    /// lifts (model.md section 10, E2; 0: it lifts at the touchdown).
     pub double_support_s: f64,
 }
 

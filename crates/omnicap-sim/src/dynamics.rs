@@ -74,7 +74,7 @@ pub fn cop_in_disk(icp: [f64; 2], centre: [f64; 2], w: f64) -> [f64; 2] {
     }
 }
 
-/// The CoP in double support (extended.md E2): the point of the capsule
+/// The CoP in double support (model.md section 10, E2): the point of the capsule
 /// (the convex hull of the two foot disks of radius `w` centred at `a` and
 /// `b`, world xy) nearest the ICP; the ICP itself when it lies inside.
 ///

@@ -5,8 +5,12 @@
 //! control period, with a stepping controller in the loop.
 //!
 //! * [`dynamics`]: the closed-form LIPM, the ICP of eq. 4, the CoP of a disk
-//!   foot and the cubic swing-foot trajectory;
-//! * [`sim`]: the simulation loop, its re-planning rule and its results;
+//!   foot and of two feet in double support, and the cubic swing-foot
+//!   trajectory;
+//! * [`sim`]: the simulation loop, its re-planning rule and its results; it
+//!   runs the extended model of `docs/model.md` (section 10, E4) as the
+//!   controller decides it: the CoP held during a step, the double support
+//!   after a touchdown, and capture with the model's P0;
 //! * [`controllers`]: the [`StepController`] trait, the omnicap controller
 //!   and two baselines (a conventional constant-step-time capture stepper
 //!   and a one-step heuristic);

@@ -578,8 +578,12 @@ impl Draw for Polar<'_> {
         }
         let mut entries: Vec<(String, Glyph)> = Vec::new();
         let mut any_non_monotone = false;
+        // Earlier curves are drawn wider, so that a curve that coincides
+        // with a later one still shows as a band around it.
+        let n = rep.controllers.len();
         for (i, c) in rep.controllers.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
+            let width = 2 + 2 * (n - 1 - i).min(4) as u32;
             let at = |dv: f64, deg: f64| {
                 let (s, co) = deg.to_radians().sin_cos();
                 (dv * co, dv * s)
@@ -593,14 +597,14 @@ impl Draw for Polar<'_> {
                 pts.push(p);
             }
             chart
-                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(width)))
                 .plot()?;
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
                 .plot()?;
             entries.push((
                 format!("{} (mean {:.3} m/s)", c.controller, c.mean_dv_mps),
-                Glyph::Line(color, 2),
+                Glyph::Line(color, width),
             ));
             // Directions where the coarse scan found a success above the
             // first failure: a ring on the bisection result and a cross

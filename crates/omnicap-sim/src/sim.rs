@@ -27,7 +27,7 @@
 //! At touchdown the swing foot becomes the support foot. With the paper's
 //! model the old support foot lifts at once (it is the new swing foot, at
 //! rest where it stood). When the robot model's P0 is the capsule, or the
-//! plan asked for a double support (`T_ds > 0`, extended.md E2), both feet
+//! plan asked for a double support (`T_ds > 0`, model.md section 10, E2), both feet
 //! stay down instead:
 //!
 //! * if the ICP lies in the capsule P0 (`Model::in_zero_step`, the
@@ -342,7 +342,7 @@ pub enum PlanReason {
     /// A disturbance during a step (measured ICP off the prediction).
     Disturbance,
     /// At the end of a double-support phase, when the old support foot
-    /// lifts (extended.md E2).
+    /// lifts (model.md section 10, E2).
     LiftOff,
 }
 
@@ -484,7 +484,7 @@ struct ActiveStep {
     double_support_s: f64,
 }
 
-/// Both feet down after a touchdown (extended.md E2).
+/// Both feet down after a touchdown (model.md section 10, E2).
 #[derive(Debug, Clone, Copy)]
 struct DoubleSupport {
     /// Its length, s.

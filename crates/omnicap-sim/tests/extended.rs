@@ -1,4 +1,4 @@
-//! The simulator on the extended models (extended.md E4): it holds the
+//! The simulator on the extended models (model.md section 10, E4): it holds the
 //! decided CoP (E1), simulates the double support (E2) and counts capture
 //! with the analysis's P0, so that the controller's predicted step counts
 //! hold in simulation for E1, E2 and E1 + E2 as they do for the paper.
