@@ -5,14 +5,19 @@
 //! control period, with a stepping controller in the loop.
 //!
 //! * [`dynamics`]: the closed-form LIPM, the ICP of eq. 4, the CoP of a disk
-//!   foot and the cubic swing-foot trajectory;
-//! * [`sim`]: the simulation loop, its re-planning rule and its results;
+//!   foot and of two feet in double support, and the cubic swing-foot
+//!   trajectory;
+//! * [`sim`]: the simulation loop, its re-planning rule and its results; it
+//!   runs the extended model of `docs/model.md` (section 10, E4) as the
+//!   controller decides it: the CoP held during a step, the double support
+//!   after a touchdown, and capture with the model's P0;
 //! * [`controllers`]: the [`StepController`] trait, the omnicap controller
 //!   and two baselines (a conventional constant-step-time capture stepper
 //!   and a one-step heuristic);
 //! * [`scenario`]: TOML scenarios and the built-in `fig6`;
 //! * [`sweep`]: the push sweep (largest recoverable push per direction);
 //! * [`check`]: predicted against simulated step counts;
+//! * [`latency`]: decision latency of the controller on random situations;
 //! * [`plot`]: the figures (Fig. 6 style feet and top views, sweep polar plot).
 //!
 //! ```
@@ -33,6 +38,7 @@ pub mod check;
 pub mod controllers;
 pub mod dynamics;
 mod error;
+pub mod latency;
 pub mod plot;
 pub mod report;
 pub mod scenario;
@@ -44,6 +50,7 @@ pub use controllers::{
     ConventionalStepper, OmnicapStepper, OneStepStepper, Plan, StepController, clip_to_fan,
 };
 pub use error::{Result, SimError};
+pub use latency::{LatencyStats, decision_latency, random_situations};
 pub use report::RunReport;
 pub use scenario::{BUILTIN_SCENARIOS, Scenario};
 pub use sim::{Failure, Impulse, InitialState, PlanReason, SimOptions, SimResult, simulate};
