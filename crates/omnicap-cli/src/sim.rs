@@ -100,7 +100,7 @@ pub struct CheckArgs {
 
 /// The omnicap controller on a database. The simulator counts capture with
 /// the database's own P0 (the capsule: at rest in double support) and runs
-/// its double support and CoP choices (omnicap-sim, extended.md E4).
+/// its double support and CoP choices (omnicap-sim, model.md section 10, E4).
 fn omnicap(db: &Database, options: ControllerOptions) -> Result<OmnicapStepper> {
     Ok(OmnicapStepper::new(Controller::new(
         db.problem()?,

@@ -59,7 +59,7 @@ pub struct Landing {
     pub step_duration_s: f64,
     /// The CoP choice held during the step: index into
     /// [`omnicap_core::Model::cop_choices`] (0: the paper's, the point of the
-    /// support foot nearest the ICP; extended.md E1).
+    /// support foot nearest the ICP; model.md section 10, E1).
     pub cop_choice: usize,
     /// The CoP to hold during the step, support frame xy, m (fixed for the
     /// step: it is placed from the ICP direction at the decision).
@@ -68,7 +68,7 @@ pub struct Landing {
     /// `None` from [`crate::Controller::decide_state`].
     pub cop_world: Option<[f64; 2]>,
     /// T_ds: time both feet stay down after the touchdown before the old
-    /// support foot lifts, s (extended.md E2; 0 in the paper's model).
+    /// support foot lifts, s (model.md section 10, E2; 0 in the paper's model).
     pub double_support_s: f64,
 }
 

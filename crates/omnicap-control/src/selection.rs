@@ -107,7 +107,7 @@ impl Block {
     fn landing(self, p: usize) -> usize {
         self.start + p % self.len
     }
-    /// Input index `landing * choices + q` of slot `p` (extended.md E1's
+    /// Input index `landing * choices + q` of slot `p` (model.md section 10, E1's
     /// order: ties go to the lowest).
     fn input(self, p: usize) -> usize {
         self.landing(p) * self.choices + p / self.len
@@ -117,7 +117,7 @@ impl Block {
 impl Controller {
     /// Picks the input (landing and CoP choice): smallest level, then the
     /// landing nearest to `reference`, then lowest input index `landing *
-    /// choices + cop` (model.md section 7.4, extended.md E3); without a
+    /// choices + cop` (model.md section 7.4, model.md section 10, E3); without a
     /// finite level, the one that minimises r_cp' from the true state `x`
     /// (7.5). Returns `(level, squared distance, input index)`: a finite
     /// level (a step that captures), or [`UNCAPTURABLE`] with the best

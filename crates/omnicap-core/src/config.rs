@@ -195,7 +195,7 @@ impl Config {
     }
 
     /// True when the configuration uses the paper's model: one CoP choice
-    /// and no double support (extended.md's defaults). Files of such
+    /// and no double support (model.md section 10's defaults). Files of such
     /// configurations keep database format version 1.
     pub fn is_paper_model(&self) -> bool {
         self.analysis.cop.is_paper() && self.robot.double_support_s == 0.0

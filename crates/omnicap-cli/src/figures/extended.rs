@@ -1,4 +1,4 @@
-//! The models the extended-model figures compare (extended.md E5): the
+//! The models the extended-model figures compare (model.md section 10, E5): the
 //! paper's, the capsule P0, E1 (CoP choices), E2 (double support) and
 //! E1 + E2, each derived from one base configuration (its robot, domain
 //! and grid).
@@ -9,7 +9,7 @@ use std::str::FromStr;
 use anyhow::Result;
 use omnicap_core::{Config, Problem, ZeroStep};
 
-/// E1's CoP grid when `cop` is given without one (extended.md E5: R = 2, K = 8).
+/// E1's CoP grid when `cop` is given without one (model.md section 10, E5: R = 2, K = 8).
 pub const DEFAULT_COP: (u32, u32) = (2, 8);
 /// E2's double-support time when `ds` is given without one (E5: 0.05 s).
 pub const DEFAULT_DOUBLE_SUPPORT_S: f64 = 0.05;
