@@ -296,6 +296,8 @@ fn e2_double_support_m10_equals_naive() {
 }
 
 #[test]
-fn e1_and_e2_together_m8_equal_naive() {
-    check(&extended(8, 2, 4, 0.05));
+fn e1_and_e2_together_m10_equal_naive() {
+    // at M = 10 the turned touchdown ICP of the CoP choices off the ICP's
+    // ray decides some lift-off ICPs (at M = 8 none: a mutation test found it)
+    check(&extended(10, 2, 4, 0.05));
 }
