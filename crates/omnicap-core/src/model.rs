@@ -828,6 +828,38 @@ mod tests {
         assert_eq!(s.double_support_cop_xy, None);
     }
 
+    /// `a (c, s) + b (-s, c)` by hand; the paper's `(a, 0)` with `a >= 0` is
+    /// stored exactly (bit for bit the direction given), a negative `a`
+    /// turns the direction around.
+    #[test]
+    fn touchdown_from_rotated_by_hand() {
+        // a = 0.03, b = 0.04 along +y: 0.03 (0, 1) + 0.04 (-1, 0) = (-0.04, 0.03)
+        let t = TouchdownIcp::from_rotated(0.03, 0.04, 0.0, 1.0);
+        close(t.r_m, 0.05, 1e-17);
+        close(t.cos_theta, -0.8, 1e-15);
+        close(t.sin_theta, 0.6, 1e-15);
+        let [x, y] = t.xy();
+        close(x, -0.04, 1e-17);
+        close(y, 0.03, 1e-17);
+        // and turned the other way along +x: 0.03 (1, 0) - 0.04 (0, 1)
+        let t = TouchdownIcp::from_rotated(0.03, -0.04, 1.0, 0.0);
+        close(t.cos_theta, 0.6, 1e-15);
+        close(t.sin_theta, -0.8, 1e-15);
+        // b = 0, a >= 0: the given direction, exactly, for every angle
+        for i in 0..200 {
+            let th = 0.031 * f64::from(i);
+            let (c, s) = (th.cos(), th.sin());
+            let a = 0.041 + 0.0007 * f64::from(i);
+            let t = TouchdownIcp::from_rotated(a, 0.0, c, s);
+            assert_eq!((t.r_m, t.cos_theta, t.sin_theta), (a, c, s));
+        }
+        // b = 0, a < 0: the opposite direction
+        let t = TouchdownIcp::from_rotated(-0.03, 0.0, 0.6, 0.8);
+        close(t.r_m, 0.03, 1e-17);
+        close(t.cos_theta, -0.6, 1e-15);
+        close(t.sin_theta, -0.8, 1e-15);
+    }
+
     /// E1 by hand: the touchdown ICP is `e xi_0 - (e - 1) c`; the paper's
     /// choice is eq. 10 exactly, the others turn the ICP.
     #[test]
