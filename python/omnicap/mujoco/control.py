@@ -63,12 +63,52 @@ class Planner(Protocol):
 
 @dataclass
 class Swing:
+    """A step under way: the swing sole's current xy segment (a cubic Hermite from
+    ``start`` with velocity ``v0`` to ``landing`` at rest, over ``tau_s`` from
+    ``t0_s``), its lift-off (time, height, the step duration from lift-off) and
+    the ICP prediction made at the latest (re)plan."""
+
     t0_s: float
-    start: np.ndarray  # sole xyz at the (re)plan [m]
+    start: np.ndarray  # sole xyz at the segment's start [m]
     landing: np.ndarray  # xy [m]
-    tau_s: float
-    icp0: np.ndarray  # ICP at the plan, xy
+    tau_s: float  # segment duration [s]
+    icp0: np.ndarray  # ICP at the (re)plan, xy
     cop: np.ndarray  # CoP assumed by the prediction, xy
+    com0: Optional[np.ndarray] = None  # CoM xy at the (re)plan [m]
+    vel0: Optional[np.ndarray] = None  # CoM xy velocity at the (re)plan [m/s]
+    v0: Optional[np.ndarray] = None  # sole xy velocity at the segment's start [m/s]; None: at rest
+    t_lift_s: Optional[float] = None  # lift-off time; None: t0_s
+    tau_total_s: Optional[float] = None  # step duration from lift-off; None: tau_s
+    z_lift_m: Optional[float] = None  # sole height at lift-off; None: start[2]
+    lift_xy_m: Optional[np.ndarray] = None  # sole xy at lift-off; None: start[:2]
+
+    def __post_init__(self) -> None:
+        if self.v0 is None:
+            self.v0 = np.zeros(2)
+        if self.t_lift_s is None:
+            self.t_lift_s = self.t0_s
+        if self.tau_total_s is None:
+            self.tau_total_s = self.tau_s
+        if self.z_lift_m is None:
+            self.z_lift_m = float(self.start[2])
+        if self.lift_xy_m is None:
+            self.lift_xy_m = np.array(self.start[:2], dtype=float)
+
+    def phase(self, t: float) -> float:
+        """Elapsed fraction of the step since lift-off (not clipped)."""
+        return (t - self.t_lift_s) / self.tau_total_s
+
+    def xy(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Sole xy target and its velocity at t: with s = (t - t0) / T,
+        x(s) = (2s^3 - 3s^2 + 1) x0 + (s^3 - 2s^2 + s) T v0 + (3s^2 - 2s^3) u."""
+        T = self.tau_s
+        s = min(max((t - self.t0_s) / T, 0.0), 1.0)
+        x0, u, v0 = self.start[:2], self.landing, self.v0
+        pos = (2 * s**3 - 3 * s**2 + 1) * x0 + (s**3 - 2 * s**2 + s) * T * v0 + (3 * s**2 - 2 * s**3) * u
+        if s >= 1.0:
+            return pos, np.zeros(2)
+        vel = ((6 * s**2 - 6 * s) * x0 + (3 * s**2 - 4 * s + 1) * T * v0 + (6 * s - 6 * s**2) * u) / T
+        return pos, vel
 
 
 @dataclass
@@ -92,7 +132,7 @@ class Walker:
         planner: Optional[Planner],
         hip_height_m: float,
         lift_m: float = 0.025,
-        lead_s: float = 0.03,
+        lead_s: float = 0.0,
         replan_tol_m: float = 0.03,
         k_icp: float = 4.0,
         nominal: Optional[dict] = None,
@@ -104,6 +144,8 @@ class Walker:
         self.omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
         self.g = rb.gravity_mps2
         self.planner = planner
+        self.zero_step = str(config.analysis.zero_step)
+        self.ds_captured = False  # double support: the ICP entered P0 since the touchdown
         self.hip_height_m = hip_height_m
         self.lift_m = lift_m
         self.lead_s = lead_s
@@ -129,6 +171,21 @@ class Walker:
         self.c_z = 0.02  # [s]
         self.settle_speed_mps = 0.05
         self.steps = 0
+        self.replan_until = 0.6  # re-plans only before this fraction of the step
+        self.torso_lead_s = 0.03
+        self.stance_lead_s = 0.0
+        self.land_depth_m = 0.002
+        self.blend_from = 0.6
+        self.min_hip_frac = 0.95
+        self.ankle_measured_force = False
+        self.k_cop_i = 0.0
+        self.ankle_gain = 1.0
+        self.cop_leak = 5.0
+        self.cop_int: dict[str, np.ndarray] = {}
+        self.ankle_rate_comp = False
+        self.track_com = False
+        self.com_lead_s = 0.0
+        self.k_track = 1.0
 
     # -- set-up ------------------------------------------------------------
     def pose(self, torso_xy, feet: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -196,14 +253,24 @@ class Walker:
     def _swing_target(self, t: float) -> np.ndarray:
         sw = self.swing
         assert sw is not None
-        s = min(max((t - sw.t0_s) / sw.tau_s, 0.0), 1.0)
-        b = 3 * s * s - 2 * s**3
-        xy = sw.start[:2] + (sw.landing - sw.start[:2]) * b
-        z0 = sw.start[2] * (1 - b)
-        z = z0 + self.lift_m * 16 * s * s * (1 - s) ** 2 - 0.006 * s**4
-        if t - sw.t0_s > sw.tau_s:  # late: keep pressing down
-            z -= 0.02 * (t - sw.t0_s - sw.tau_s) / 0.05
+        xy, _ = sw.xy(t)
+        S = min(max(sw.phase(t), 0.0), 1.0)
+        b = 3 * S * S - 2 * S**3
+        z = sw.z_lift_m * (1 - b) + self.lift_m * 16 * S * S * (1 - S) ** 2 - self.land_depth_m * S**4
+        late = t - sw.t_lift_s - sw.tau_total_s
+        if late > 0:  # late: keep pressing down
+            z -= 0.02 * late / 0.05
         return np.array([xy[0], xy[1], z])
+
+    def lipm_com(self, t: float) -> Optional[np.ndarray]:
+        """The LIPM CoM xy of the current step's prediction at time t:
+        c(t) = p + (c_0 - p) cosh(omega0 (t - t_0)) + v_0 / omega0 sinh(omega0 (t - t_0))
+        (p: the CoP the prediction assumes; c_0, v_0: the CoM at the plan)."""
+        sw = self.swing
+        if sw is None or sw.com0 is None or sw.vel0 is None:
+            return None
+        x = self.omega * (t - sw.t0_s)
+        return sw.cop + (sw.com0 - sw.cop) * math.cosh(x) + sw.vel0 / self.omega * math.sinh(x)
 
     def _plan(self, t: float, com, vel, icp) -> None:
         if self.planner is None or self.steps >= self.max_steps:
@@ -217,10 +284,38 @@ class Walker:
         self.rec.predicted_steps = p.predicted_steps
         if p.landing is None:
             return
-        self.swing = Swing(t, swing_xyz, np.asarray(p.landing, dtype=float), p.tau_s, icp.copy(), self._cop(icp))
+        self.swing = Swing(t, swing_xyz, np.asarray(p.landing, dtype=float), p.tau_s, icp.copy(), self._cop(icp), com[:2].copy(), vel[:2].copy())
         self.other_pos = None
         self.double = False
         self.hold = None
+
+    def _replan(self, t: float, com, vel, icp) -> None:
+        """Re-plan a step under way with its elapsed time kept consistent (as
+        omnicap's LIPM simulator does): the planner sees the step as if it had
+        just lifted off, the swing sole at its lift-off point and the ICP moved
+        back along its path to the lift-off, cop + (icp - cop) e^(-omega0 t_e);
+        its step duration tau' counts from the lift-off, and the sole goes from
+        its current target and velocity to the new landing in max(tau' - t_e, 1 ms)."""
+        sw = self.swing
+        assert sw is not None
+        self.rec.replans += 1
+        self.rec.plans += 1
+        t_e = t - sw.t_lift_s
+        cop = self._cop(icp)
+        icp_lo = cop + (icp - cop) * math.exp(-self.omega * t_e)
+        p = self.planner.plan(icp_lo, np.zeros(2), self.support, self.support_pos, sw.lift_xy_m, self.nominal[OTHER[self.support]])
+        self.rec.predicted_steps = p.predicted_steps
+        pos, v = sw.xy(t)
+        z = self._swing_target(t)[2]
+        if p.landing is None:  # stand: the foot stops where it is, lifted
+            self.swing = None
+            self.hold = np.array([pos[0], pos[1], z])
+            return
+        remaining = max(p.tau_s - t_e, 0.001)
+        self.swing = Swing(
+            t, np.array([pos[0], pos[1], z]), np.asarray(p.landing, dtype=float), remaining, icp.copy(), cop, com[:2].copy(), vel[:2].copy(),
+            v0=v, t_lift_s=sw.t_lift_s, tau_total_s=t_e + remaining, z_lift_m=sw.z_lift_m, lift_xy_m=sw.lift_xy_m,
+        )
 
     # -- the control tick ----------------------------------------------------
     def tick(self, t: float) -> None:
@@ -232,7 +327,7 @@ class Walker:
 
         if self.swing is not None:
             sw = self.swing
-            s = (t - sw.t0_s) / sw.tau_s
+            s = sw.phase(t)
             sw_side = OTHER[self.support]
             if s > 0.5 and r.foot_on_floor(sw_side):
                 # support exchange at touchdown
@@ -242,17 +337,18 @@ class Walker:
                 self.steps += 1
                 self.other_pos = self.support_pos.copy()  # the old support stays put
                 self.support = sw_side
+                self.cop_int.pop(sw_side, None)
+                self.ds_captured = False
                 self.support_pos = landed
                 self.swing = None
                 self.double = True
                 self.torso_hold = None
                 self.com_ref = None
                 r_cp = float(np.hypot(*(icp - self.support_pos)))
-            elif s < 0.6:
+            elif s < self.replan_until and self.planner is not None:
                 pred = sw.cop + (sw.icp0 - sw.cop) * math.exp(self.omega * (t - sw.t0_s))
                 if float(np.hypot(*(icp - pred))) > self.replan_tol_m:
-                    self.rec.replans += 1
-                    self._plan(t, com, vel, icp)
+                    self._replan(t, com, vel, icp)
         self.icp_ref = None
         if self.swing is None and self.double and self.torso_hold is None:
             # both soles down after a step: while the double-support hull (the
@@ -262,8 +358,17 @@ class Walker:
             b = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[self.support])[:2]
             ab = b - a
             k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-            if float(np.hypot(*(icp - (a + k * ab)))) < self.w:
-                self.icp_ref = a + 0.5 * ab
+            # P0 as the configuration's analysis has it (model.md section 4):
+            # "disk", the ICP within w of the new support; "capsule", within w
+            # of the segment joining both soles
+            # at the touchdown; once inside, both soles hold it in their hull
+            disk = self.zero_step == "disk" and not self.ds_captured
+            d_p0 = float(np.hypot(*(icp - a))) if disk else float(np.hypot(*(icp - (a + k * ab))))
+            if d_p0 < self.w:
+                self.ds_captured = True
+                # the ICP is held where P0 caught it: the new support's centre
+                # ("disk"), or the midpoint between the soles ("capsule")
+                self.icp_ref = a.copy() if self.zero_step == "disk" else a + 0.5 * ab
                 if self.rec.captured_at_s is None:
                     self.rec.captured_at_s = t
                 if float(np.hypot(*vel[:2])) < self.settle_speed_mps:
@@ -287,10 +392,17 @@ class Walker:
         ctrl = d.ctrl
         ctrl[:] = 0.0
         tpos_meas = r.torso_pos()
+        c_ref = self.lipm_com(t + self.com_lead_s) if self.track_com else None
         if self.torso_hold is not None:
             txy = self.torso_hold
+        elif c_ref is not None:
+            # CoM shifting: the torso where the whole-body CoM (swing leg included)
+            # is on the prediction's LIPM trajectory
+            txy = tpos_meas[:2] + self.k_track * (c_ref - com[:2])
         else:
-            txy = tpos_meas[:2]
+            # the measured torso moved on by its velocity over stance_lead_s: the
+            # stance servos' targets where the torso will be, not behind it
+            txy = tpos_meas[:2] + d.qvel[r.root_dof : r.root_dof + 2] * self.stance_lead_s
         # hip height held, with a virtual damper on the CoM's vertical velocity
         # (the servo target lowered by c_z * z_dot) against the legs' bounce
         t_des = np.array([txy[0], txy[1], self.hip_height_m - self.c_z * float(vel[2])])
@@ -306,7 +418,13 @@ class Walker:
             horiz = float(np.hypot(*(hip[:2] - xy)))
             reach = 0.97 * r.legs[side].length_m
             if horiz < reach:
-                t_des[2] = min(t_des[2], math.sqrt(reach * reach - horiz * horiz))
+                z_reach = math.sqrt(reach * reach - horiz * horiz)
+                if side != sup:
+                    # the other sole is not lowered for below min_hip_frac of the
+                    # standing height: beyond, it is left to lift (the support
+                    # sole holds the ICP)
+                    z_reach = max(z_reach, self.min_hip_frac * self.hip_height_m)
+                t_des[2] = min(t_des[2], z_reach)
         sup_target = np.array([self.support_pos[0], self.support_pos[1], 0.0])
         self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
         other = OTHER[sup]
@@ -315,7 +433,18 @@ class Walker:
             target = self._swing_target(t + self.lead_s) if self.swing is not None else self.hold
             tq = np.zeros(4)
             mujoco.mju_mat2Quat(tq, d.xmat[r.root])
-            self.q[other], _ = r.leg_ik(other, tpos_meas, tq, target, 0.0, self.q[other])
+            # for the torso pose the servos will meet: the measured one moved on
+            # by its velocity over torso_lead_s (the servos' lag)
+            tpos_pred = tpos_meas + d.qvel[r.root_dof : r.root_dof + 3] * self.torso_lead_s
+            if self.swing is not None and self.blend_from < 1.0:
+                # towards touchdown the torso pose assumed for the swing leg blends
+                # into the one the support leg is servoed to (t_des, tquat), so that
+                # the support exchange makes no jump in the joint targets
+                bl = min(max((self.swing.phase(t) - self.blend_from) / (1.0 - self.blend_from), 0.0), 1.0)
+                tpos_pred = (1 - bl) * tpos_pred + bl * t_des
+                tq = (1 - bl) * tq + bl * tquat * (1.0 if float(tq @ tquat) >= 0 else -1.0)
+                tq /= float(np.linalg.norm(tq))
+            self.q[other], _ = r.leg_ik(other, tpos_pred, tq, target, 0.0, self.q[other])
         else:
             fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]
             self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.0]), 0.0, self.q[other])
@@ -348,14 +477,33 @@ class Walker:
         m = r.model
         ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
         a = d.xanchor[ja[0]]
+        if self.ankle_measured_force:
+            f_meas, _ = r.sole_contact(side)
+            if f_meas[2] > 0.2 * float(force[2]):
+                force = f_meas
         moment = np.cross(np.array([cop[0], cop[1], 0.0]) - a, force)
+        corr = self.cop_int.setdefault(side, np.zeros(2))
+        if self.k_cop_i > 0.0:
+            # CoP feedback from the sole's force sensor: the torque error
+            # -((p_des - p_meas) x F) . axis_j, integrated (a leaky integrator)
+            f_meas, p_meas = r.sole_contact(side)
+            if f_meas[2] > 0.2 * float(force[2]) and not np.isnan(p_meas[0]):
+                m_err = np.cross(np.array([cop[0] - p_meas[0], cop[1] - p_meas[1], 0.0]), f_meas)
+                for k, j in enumerate(ja):
+                    corr[k] += 0.001 * (self.k_cop_i * -float(m_err @ d.xaxis[j]) - self.cop_leak * corr[k])
+                np.clip(corr, -1.0, 1.0, out=corr)
         # the ankle angles that would make the sole flat (pitch, roll), from its tilt
         fm = r.sole_mat(side)
         flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
-        for k, j, dq in zip((4, 5), ja, flat):
-            tau = -float(moment @ d.xaxis[j])
+        for k, j, dq, dtau in zip((4, 5), ja, flat, corr):
+            tau = self.ankle_gain * -float(moment @ d.xaxis[j]) + dtau
             ai = leg.act[k]
             q = d.qpos[leg.qpos[k]]
             tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
+            if self.ankle_rate_comp:
+                # the servo's damping and the joint's subtract (kv + b) q_dot: add it back
+                tau_servo = tau + (r.kv[ai] + r.joint_damping[ai]) * float(d.qvel[leg.dof[k]])
+            else:
+                tau_servo = tau
             # servo target: flat-sole angle plus the offset that exerts tau
-            d.ctrl[ai] = q + dq + tau / r.kp[ai]
+            d.ctrl[ai] = q + dq + tau_servo / r.kp[ai]

@@ -62,8 +62,11 @@ def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) 
     return lo
 
 
-def measure_swing(robot: Robot, provisional, distances=(0.04, 0.12)) -> tuple[float, float, list]:
-    """Shortest swing duration landing within 1 cm, per distance; fit tau = d / v + dt_min."""
+def measure_swing(robot: Robot, provisional, distances=(0.0, 0.14), settle_s: float = 0.3, max_tilt_deg: float = 5.0) -> tuple[float, float, list]:
+    """Shortest swing duration, per distance, whose touchdown lands within 1 cm of
+    the target and within max(15 ms, 10 %) of the decided time, from the posture the pushes
+    start from (on the right sole, the left one held 2 cm up, settled for
+    ``settle_s``); fit tau = d / v + dt_min (eq. 7)."""
     from .control import Swing, Walker
 
     rows = []
@@ -72,21 +75,30 @@ def measure_swing(robot: Robot, provisional, distances=(0.04, 0.12)) -> tuple[fl
         for _ in range(7):
             tau = 0.5 * (lo + hi)
             w = Walker(robot, provisional, None, HIP_HEIGHT_M, lift_m=LIFT_M)
-            start = np.array([-dist / 2, 0.10, 0.0])
+            start = np.array([-dist / 2, 0.10, 0.02])
             w.place([0.0, 0.0], {"right": np.zeros(3), "left": start}, "right", False)
             landing = np.array([dist / 2, 0.10])
             m, d = robot.model, robot.data
+            for i in range(int(round(settle_s / 0.001))):
+                w.tick(i * 0.001 - settle_s)
+                mujoco.mj_step(m, d, 2)
             w.swing = Swing(0.0, robot.sole_pos("left"), landing, tau, np.zeros(2), np.zeros(2))
             w.hold = None
             good = False
-            for i in range(int((tau + 0.1) / 0.001)):
+            touchdown_s = None
+            max_tilt = 0.0
+            for i in range(int((tau + 0.2) / 0.001)):
                 t = i * 0.001
                 w.tick(t)
                 mujoco.mj_step(m, d, 2)
-                if w.rec.support_exchanges_s:
+                max_tilt = max(max_tilt, math.degrees(robot.tilt_rad()))
+                if touchdown_s is None and w.rec.support_exchanges_s:
+                    touchdown_s = w.rec.support_exchanges_s[0]
                     err = float(np.hypot(*(np.array(w.rec.landings[0]) - landing)))
-                    good = err < 0.01 and w.rec.support_exchanges_s[0] <= tau + 0.03
+                    good = err < 0.01 and abs(touchdown_s - tau) <= max(0.015, 0.1 * tau)
+                if touchdown_s is not None and t >= touchdown_s + 0.1:
                     break
+            good = good and max_tilt < max_tilt_deg
             lo, hi = (lo, tau) if good else (tau, hi)
         rows.append((dist, hi))
     (d1, t1), (d2, t2) = rows

@@ -27,13 +27,28 @@ def _to_world(p, support: str, support_pos) -> np.ndarray:
 
 
 class OmnicapPlanner:
-    """omnicap's ``Controller.decide`` (``lookup`` exact or nearest-grid)."""
+    """omnicap's ``Controller.decide`` (``lookup`` exact or nearest-grid).
 
-    def __init__(self, omnicap_mod, db, lookup: str) -> None:
+    The footstep planner's reference landing is, with ``reference="capture-point"``,
+    the ICP the model predicts at the touchdown of a step onto it (u = xi_hat(tau(u)),
+    eqs. 7, 10-11, clipped to the landing fan: ``OneStepPlanner``'s landing), so that among the inputs of the
+    least level the decision takes the one nearest the capture point: the ICP
+    then ends inside the new support disk with the largest margin the region
+    allows. With ``reference="nominal"`` it is the nominal foothold (the
+    paper's Fig. 6 rule, which puts a one-step landing on the region's edge).
+    """
+
+    def __init__(self, omnicap_mod, db, lookup: str, config=None, reference: str = "capture-point") -> None:
         self.name = lookup
         self.ctl = omnicap_mod.Controller(db, lookup=lookup)
+        self.reference = reference
+        self.model = OneStepPlanner(config) if config is not None else None
 
     def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
+        if self.reference == "capture-point" and self.model is not None:
+            one = self.model.plan(com, com_vel, support, support_pos, swing, reference)
+            if one.landing is not None:
+                reference = one.landing
         d = self.ctl.decide(com, com_vel, support=support, support_pos=support_pos, swing=swing, reference=reference)
         if d.outcome in ("balanced", "invalid-input") or d.landing is None:
             return Plan(None, 0.0, d.steps)
@@ -131,9 +146,9 @@ class ConventionalPlanner(_ModelPlanner):
         return Plan(_to_world(u, support, support_pos), self.tau_s, None)
 
 
-def make_planner(name: str, config, db, omnicap_mod, tau_s: float) -> Optional[object]:
+def make_planner(name: str, config, db, omnicap_mod, tau_s: float, reference: str = "capture-point") -> Optional[object]:
     if name in ("exact", "nearest-grid"):
-        return OmnicapPlanner(omnicap_mod, db, name)
+        return OmnicapPlanner(omnicap_mod, db, name, config, reference)
     if name == "one-step":
         return OneStepPlanner(config)
     if name == "conventional":

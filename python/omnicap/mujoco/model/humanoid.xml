@@ -13,12 +13,15 @@
     {side}_knee, {side}_ankle_pitch, {side}_ankle_roll, each with a position
     actuator of the same name.
 
-  Actuators: position servos in the class of a Kondo KRS-2572HV / Dynamixel
-  XL430 hobby servo used on robots of this size: stall torque ~2.5 N m
-  (forcerange), stiffness kp = 40 N m/rad (a digital servo's P gain: full
-  torque at ~3.6 degrees of error), kv = 0.2 N m s/rad, reflected rotor inertia
-  (armature) 0.003 kg m^2 (rotor ~1e-7 kg m^2 through a ~1:170 gear train),
-  joint friction loss 0.01 N m and damping 0.05 N m s/rad.
+  Actuators: position servos in the class of a ROBOTIS Dynamixel XM430-W350
+  (the servo of the 3.5 kg ROBOTIS OP3): stall torque 4.1 N m (forcerange),
+  no-load speed 46 rpm = 4.8 rad/s, hence a back-EMF damping of
+  stall torque / no-load speed = 0.85 N m s/rad (kv; the servo's torque falls
+  linearly with speed as a DC motor's does), stiffness kp = 60 N m/rad (full
+  torque at ~4 degrees of error), reflected rotor inertia (armature)
+  0.003 kg m^2, joint friction loss 0.01 N m and damping 0.05 N m s/rad.
+  A 2.5 N m hobby servo (KRS-2572HV class, kv 0.3) was tried first: its legs
+  saturate during a 0.15 s swing and the reaction tips the torso.
 -->
 <mujoco model="omnicap-mini">
   <compiler angle="radian" autolimits="true"/>
@@ -27,7 +30,7 @@
 
   <default>
     <joint armature="0.003" damping="0.05" frictionloss="0.01" limited="true"/>
-    <position kp="40" kv="0.3" forcerange="-2.5 2.5" forcelimited="true" ctrllimited="false"/>
+    <position kp="60" kv="0.85" forcerange="-4.1 4.1" forcelimited="true" ctrllimited="false"/>
     <geom contype="1" conaffinity="0" rgba="0.75 0.75 0.8 1" friction="1.0 0.02 0.002"/>
     <default class="sole">
       <geom type="box" size="0.05 0.04 0.006" contype="3" conaffinity="3" rgba="0.2 0.2 0.25 1" condim="4"/>
