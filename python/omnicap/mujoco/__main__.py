@@ -52,6 +52,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--directions", type=int, default=24)
     p.add_argument("--iterations", type=int, default=6, help="bisection steps per direction")
     p.add_argument("--controllers", default=",".join(CONTROLLERS), help="comma-separated subset")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (the directions are split; results do not depend on it)")
     p.add_argument("--out", default="mujoco-sweep", help="directory for sweep.json and sweep.svg")
     p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
@@ -70,13 +71,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
         _print(r, a.json)
     elif a.cmd == "sweep":
-        if a.directions < 1 or a.iterations < 1:
-            ap.error("`--directions` and `--iterations` must be at least 1")
+        if a.directions < 1 or a.iterations < 1 or a.jobs < 1:
+            ap.error("`--directions`, `--iterations` and `--jobs` must be at least 1")
         ctls = tuple(c for c in a.controllers.split(",") if c)
         bad = [c for c in ctls if c not in CONTROLLERS]
         if bad:
             ap.error(f"`--controllers`: unknown {', '.join(bad)} (known: {', '.join(CONTROLLERS)})")
-        r = sim.sweep(a.directions, omnicap, controllers=ctls, iters=a.iterations)
+        r = sim.sweep(a.directions, omnicap, controllers=ctls, iters=a.iterations, jobs=a.jobs)
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
         (out / "sweep.json").write_text(json.dumps(r, indent=2), encoding="utf-8")

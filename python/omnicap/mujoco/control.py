@@ -173,19 +173,9 @@ class Walker:
         self.steps = 0
         self.replan_until = 0.6  # re-plans only before this fraction of the step
         self.torso_lead_s = 0.03
-        self.stance_lead_s = 0.0
         self.land_depth_m = 0.002
         self.blend_from = 0.6
         self.min_hip_frac = 0.95
-        self.ankle_measured_force = False
-        self.k_cop_i = 0.0
-        self.ankle_gain = 1.0
-        self.cop_leak = 5.0
-        self.cop_int: dict[str, np.ndarray] = {}
-        self.ankle_rate_comp = False
-        self.track_com = False
-        self.com_lead_s = 0.0
-        self.k_track = 1.0
 
     # -- set-up ------------------------------------------------------------
     def pose(self, torso_xy, feet: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -262,16 +252,6 @@ class Walker:
             z -= 0.02 * late / 0.05
         return np.array([xy[0], xy[1], z])
 
-    def lipm_com(self, t: float) -> Optional[np.ndarray]:
-        """The LIPM CoM xy of the current step's prediction at time t:
-        c(t) = p + (c_0 - p) cosh(omega0 (t - t_0)) + v_0 / omega0 sinh(omega0 (t - t_0))
-        (p: the CoP the prediction assumes; c_0, v_0: the CoM at the plan)."""
-        sw = self.swing
-        if sw is None or sw.com0 is None or sw.vel0 is None:
-            return None
-        x = self.omega * (t - sw.t0_s)
-        return sw.cop + (sw.com0 - sw.cop) * math.cosh(x) + sw.vel0 / self.omega * math.sinh(x)
-
     def _plan(self, t: float, com, vel, icp) -> None:
         if self.planner is None or self.steps >= self.max_steps:
             return
@@ -337,7 +317,6 @@ class Walker:
                 self.steps += 1
                 self.other_pos = self.support_pos.copy()  # the old support stays put
                 self.support = sw_side
-                self.cop_int.pop(sw_side, None)
                 self.ds_captured = False
                 self.support_pos = landed
                 self.swing = None
@@ -392,17 +371,7 @@ class Walker:
         ctrl = d.ctrl
         ctrl[:] = 0.0
         tpos_meas = r.torso_pos()
-        c_ref = self.lipm_com(t + self.com_lead_s) if self.track_com else None
-        if self.torso_hold is not None:
-            txy = self.torso_hold
-        elif c_ref is not None:
-            # CoM shifting: the torso where the whole-body CoM (swing leg included)
-            # is on the prediction's LIPM trajectory
-            txy = tpos_meas[:2] + self.k_track * (c_ref - com[:2])
-        else:
-            # the measured torso moved on by its velocity over stance_lead_s: the
-            # stance servos' targets where the torso will be, not behind it
-            txy = tpos_meas[:2] + d.qvel[r.root_dof : r.root_dof + 2] * self.stance_lead_s
+        txy = self.torso_hold if self.torso_hold is not None else tpos_meas[:2]
         # hip height held, with a virtual damper on the CoM's vertical velocity
         # (the servo target lowered by c_z * z_dot) against the legs' bounce
         t_des = np.array([txy[0], txy[1], self.hip_height_m - self.c_z * float(vel[2])])
@@ -477,33 +446,14 @@ class Walker:
         m = r.model
         ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
         a = d.xanchor[ja[0]]
-        if self.ankle_measured_force:
-            f_meas, _ = r.sole_contact(side)
-            if f_meas[2] > 0.2 * float(force[2]):
-                force = f_meas
         moment = np.cross(np.array([cop[0], cop[1], 0.0]) - a, force)
-        corr = self.cop_int.setdefault(side, np.zeros(2))
-        if self.k_cop_i > 0.0:
-            # CoP feedback from the sole's force sensor: the torque error
-            # -((p_des - p_meas) x F) . axis_j, integrated (a leaky integrator)
-            f_meas, p_meas = r.sole_contact(side)
-            if f_meas[2] > 0.2 * float(force[2]) and not np.isnan(p_meas[0]):
-                m_err = np.cross(np.array([cop[0] - p_meas[0], cop[1] - p_meas[1], 0.0]), f_meas)
-                for k, j in enumerate(ja):
-                    corr[k] += 0.001 * (self.k_cop_i * -float(m_err @ d.xaxis[j]) - self.cop_leak * corr[k])
-                np.clip(corr, -1.0, 1.0, out=corr)
         # the ankle angles that would make the sole flat (pitch, roll), from its tilt
         fm = r.sole_mat(side)
         flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
-        for k, j, dq, dtau in zip((4, 5), ja, flat, corr):
-            tau = self.ankle_gain * -float(moment @ d.xaxis[j]) + dtau
+        for k, j, dq in zip((4, 5), ja, flat):
+            tau = -float(moment @ d.xaxis[j])
             ai = leg.act[k]
             q = d.qpos[leg.qpos[k]]
             tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
-            if self.ankle_rate_comp:
-                # the servo's damping and the joint's subtract (kv + b) q_dot: add it back
-                tau_servo = tau + (r.kv[ai] + r.joint_damping[ai]) * float(d.qvel[leg.dof[k]])
-            else:
-                tau_servo = tau
             # servo target: flat-sole angle plus the offset that exerts tau
-            d.ctrl[ai] = q + dq + tau_servo / r.kp[ai]
+            d.ctrl[ai] = q + dq + tau / r.kp[ai]

@@ -103,7 +103,6 @@ class Robot:
         self.act_dof = np.array([m.jnt_dofadr[m.actuator_trnid[a][0]] for a in range(m.nu)])
         self.kp = np.array([m.actuator_gainprm[a][0] for a in range(m.nu)])
         self.kv = np.array([-m.actuator_biasprm[a][2] for a in range(m.nu)])
-        self.joint_damping = np.array([m.dof_damping[self.act_dof[a]] for a in range(m.nu)])
         self.force_max = np.array([m.actuator_forcerange[a][1] for a in range(m.nu)])
 
     # -- geometry -------------------------------------------------------------
@@ -159,30 +158,6 @@ class Robot:
                 mujoco.mj_contactForce(self.model, d, i, f6)
                 total += float(f6[0])
         return total
-
-    def sole_contact(self, side: str) -> tuple[np.ndarray, np.ndarray]:
-        """The floor's force on a sole (world, [N]) and its CoP (world xy [m], NaN
-        without contact): what a 6-axis foot force sensor measures."""
-        g = self.legs[side].geom
-        d = self.data
-        force = np.zeros(3)
-        moment_xy = np.zeros(2)
-        fn_sum = 0.0
-        f6 = np.zeros(6)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            if c.geom1 == g and c.geom2 in self.floor_geoms:
-                sign = -1.0  # the frame's normal points from geom1 (the sole) to the floor
-            elif c.geom2 == g and c.geom1 in self.floor_geoms:
-                sign = 1.0
-            else:
-                continue
-            mujoco.mj_contactForce(self.model, d, i, f6)
-            force += sign * (c.frame.reshape(3, 3).T @ f6[:3])
-            moment_xy += f6[0] * c.pos[:2]
-            fn_sum += f6[0]
-        cop = moment_xy / fn_sum if fn_sum > 1e-9 else np.full(2, np.nan)
-        return force, cop
 
     # -- inverse kinematics ---------------------------------------------------
     def leg_ik(

@@ -185,35 +185,50 @@ def _bisect(ok, hi: float, iters: int) -> float:
     return lo
 
 
-def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 6, dv_max_mps: float = 0.8, duration_s: float = 2.0, tau_s: float = 0.32) -> dict:
-    """Per push direction (CoM velocity change at angle 2 pi k / directions from +x),
-    the largest recoverable |dv| [m/s] for each controller on the humanoid, and
-    omnicap's LIPM simulator's for the same configuration. Deterministic."""
+def _sweep_direction(args) -> tuple[dict, list]:
+    """One direction of ``sweep``: (row, [(predicted, taken) of the exact runs that recovered])."""
+    k, directions, controllers, iters, dv_max_mps, duration_s, tau_s = args
+    import omnicap as omnicap_mod
+
     cfg = load_config(omnicap_mod)
     db = derive.database(cfg, omnicap_mod)
     mass = Robot().mass_kg
-    rows = []
-    match = total = 0
-    for k in range(directions):
-        th = 2 * math.pi * k / directions
-        u = (math.cos(th), math.sin(th))
-        row = {"direction_deg": math.degrees(th), "humanoid_mps": {}, "lipm_mps": {}}
-        for c in controllers:
-            steps_seen = []
+    th = 2 * math.pi * k / directions
+    u = (math.cos(th), math.sin(th))
+    row = {"direction_deg": math.degrees(th), "humanoid_mps": {}, "lipm_mps": {}}
+    steps_seen: list = []
+    for c in controllers:
 
-            def ok(mag: float, c=c, steps_seen=steps_seen) -> bool:
-                r = push((mag * u[0], mag * u[1]), omnicap_mod, controller=c, duration_s=duration_s, tau_s=tau_s)
-                if c == "exact" and r["captured"] and r["predicted_steps"] is not None:
-                    steps_seen.append((r["predicted_steps"], r["steps"]))
-                return bool(r["captured"])
+        def ok(mag: float, c=c) -> bool:
+            r = push((mag * u[0], mag * u[1]), omnicap_mod, controller=c, duration_s=duration_s, tau_s=tau_s)
+            if c == "exact" and r["captured"] and r["predicted_steps"] is not None:
+                steps_seen.append((r["predicted_steps"], r["steps"]))
+            return bool(r["captured"])
 
-            row["humanoid_mps"][c] = _bisect(ok, dv_max_mps, iters)
-            for pred, taken in steps_seen:
-                total += 1
-                match += int(pred == taken)
-            if c != "none":
-                row["lipm_mps"][c] = _bisect(lambda mag, c=c: bool(lipm(omnicap_mod, db, (mag * u[0], mag * u[1]), 0.0, c, mass, tau_s)["captured"]), dv_max_mps, iters + 4)
-        rows.append(row)
+        row["humanoid_mps"][c] = _bisect(ok, dv_max_mps, iters)
+        if c != "none":
+            row["lipm_mps"][c] = _bisect(lambda mag, c=c: bool(lipm(omnicap_mod, db, (mag * u[0], mag * u[1]), 0.0, c, mass, tau_s)["captured"]), dv_max_mps, iters + 4)
+    return row, steps_seen
+
+
+def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 6, dv_max_mps: float = 0.8, duration_s: float = 2.0, tau_s: float = 0.32, jobs: int = 1) -> dict:
+    """Per push direction (CoM velocity change at angle 2 pi k / directions from +x),
+    the largest recoverable |dv| [m/s] for each controller on the humanoid, and
+    omnicap's LIPM simulator's for the same configuration. Deterministic: every
+    run is, and ``jobs`` worker processes only split the directions."""
+    cfg = load_config(omnicap_mod)
+    derive.database(cfg, omnicap_mod)  # solved and cached once, before the workers load it
+    work = [(k, directions, tuple(controllers), iters, dv_max_mps, duration_s, tau_s) for k in range(directions)]
+    if jobs > 1:
+        import multiprocessing
+
+        with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+            results = pool.map(_sweep_direction, work, chunksize=1)
+    else:
+        results = [_sweep_direction(w) for w in work]
+    rows = [r for r, _ in results]
+    pairs = [p for _, seen in results for p in seen]
+    match = sum(int(pred == taken) for pred, taken in pairs)
     ratios = [r["humanoid_mps"]["exact"] / r["lipm_mps"]["exact"] for r in rows if r["lipm_mps"].get("exact")]
     return {
         "directions": directions,
@@ -221,7 +236,7 @@ def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "o
         "dv_max_mps": dv_max_mps,
         "rows": rows,
         "mean_ratio_humanoid_over_lipm_exact": (sum(ratios) / len(ratios)) if ratios else None,
-        "predicted_steps_equal_taken": {"equal": match, "captured_runs": total},
+        "predicted_steps_equal_taken": {"equal": match, "captured_runs": len(pairs)},
         "config": cfg.name,
     }
 
