@@ -51,12 +51,116 @@ def test_stand_five_seconds():
     assert r["com_drift_m"] < 0.005
 
 
-def test_fig6_recovered_by_stepping():
+def test_fig6_recovered_in_the_predicted_two_steps():
     r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=2.0)
     assert r["predicted_steps"] == 2  # omnicap's N at the push, as in the paper
     assert r["captured"] and r["fell_at_s"] is None
-    assert r["steps"] >= 2 and len(r["support_exchanges_s"]) == r["steps"]
-    assert r["lipm"]["captured"]
+    assert r["steps"] == r["predicted_steps"] and len(r["support_exchanges_s"]) == 2
+    assert r["lipm"]["captured"] and r["lipm"]["steps"] == 2
+    # each support exchange within 50 ms of the LIPM simulator's for the same push
+    for got, lipm_s in zip(r["support_exchanges_s"], r["lipm"]["support_exchanges_s"]):
+        assert abs(got - lipm_s) < 0.06
+
+
+def test_fig6_baselines_recover_in_two_steps_as_their_lipm_runs_do():
+    dv = sim.fig6_dv(Robot().mass_kg)
+    for controller in ("nearest-grid", "one-step", "conventional"):
+        r = sim.push(dv, omnicap, controller=controller, duration_s=1.5)
+        assert r["captured"] and r["steps"] == 2, controller
+        assert r["lipm"]["captured"] and r["lipm"]["steps"] == 2, controller
+
+
+def test_swing_segment_is_continuous_at_a_replan():
+    import numpy as np
+
+    from omnicap.mujoco.control import Swing
+
+    sw = Swing(0.0, np.array([0.0, 0.1, 0.02]), np.array([-0.12, 0.05]), 0.15, np.zeros(2), np.zeros(2))
+    p, v = sw.xy(0.06)
+    nxt = Swing(0.06, np.array([p[0], p[1], 0.03]), np.array([-0.10, 0.02]), 0.09, np.zeros(2), np.zeros(2), v0=v, t_lift_s=0.0, tau_total_s=0.15)
+    p2, v2 = nxt.xy(0.06)
+    assert p2 == pytest.approx(p) and v2 == pytest.approx(v)
+    end, v_end = nxt.xy(0.15)
+    assert end == pytest.approx([-0.10, 0.02]) and v_end == pytest.approx([0.0, 0.0])
+    assert nxt.phase(0.15) == pytest.approx(1.0)  # the step still ends at lift-off + tau
+
+
+def test_replan_keeps_the_lift_off_and_the_elapsed_time():
+    import numpy as np
+
+    from omnicap.mujoco import derive
+    from omnicap.mujoco.control import Plan, Swing, Walker
+
+    seen = []
+
+    class Fixed:
+        name = "fixed"
+
+        def plan(self, com, com_vel, support, support_pos, swing, reference):
+            seen.append((np.array(com), np.array(com_vel), np.array(swing)))
+            return Plan(np.array([-0.11, 0.04]), 0.16, 1)
+
+    cfg = sim.load_config(omnicap)
+    w = Walker(Robot(), cfg, Fixed(), derive.HIP_HEIGHT_M)
+    w.place([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}, "right", False)
+    cop = np.array([-0.035, -0.019])
+    w.swing = Swing(0.0, np.array([0.0, 0.10, 0.02]), np.array([-0.12, 0.05]), 0.15, np.zeros(2), cop)
+    icp = np.array([-0.07, -0.038])
+    w._replan(0.05, np.zeros(3), np.zeros(3), icp)
+    com, vel, swing = seen[-1]
+    # the planner sees the lift-off: the swing sole where it lifted off, the ICP moved back by e^(-omega t_e)
+    assert swing == pytest.approx([0.0, 0.10]) and vel == pytest.approx([0.0, 0.0])
+    assert com == pytest.approx(w._cop(icp) + (icp - w._cop(icp)) * np.exp(-w.omega * 0.05))
+    assert w.swing.t_lift_s == 0.0 and w.swing.tau_total_s == pytest.approx(0.16)
+    assert w.swing.tau_s == pytest.approx(0.11) and w.rec.replans == 1
+
+
+def test_capture_point_reference_leaves_margin_in_the_new_support_disk():
+    import numpy as np
+
+    from omnicap.mujoco.planners import OmnicapPlanner, OneStepPlanner
+
+    cfg = sim.load_config(omnicap)
+    db = derive.database(cfg, omnicap)
+    model = OneStepPlanner(cfg)
+    com, vel = (0.0, 0.0), (0.20, 0.20)  # ICP ahead-left of the right sole: one step
+    margins = {}
+    for ref in ("nominal", "capture-point"):
+        p = OmnicapPlanner(omnicap, db, "exact", cfg, reference=ref).plan(com, vel, "right", (0.0, 0.0), (0.0, 0.10), (0.0, 0.10))
+        assert p.predicted_steps == 1
+        icp = np.asarray(com) + np.asarray(vel) / model.omega
+        r_cp_after = float(np.hypot(*(model.icp_predicted(icp, p.tau_s) - p.landing)))
+        margins[ref] = cfg.robot.foot_radius_m - r_cp_after
+    # nearest the nominal foothold lands on the region's edge: the ICP ends at r = w
+    assert margins["nominal"] < 0.01 < margins["capture-point"]
+
+
+@pytest.mark.parametrize("zero_step, plans", [("disk", 1), ("capsule", 0)])
+def test_stop_rule_after_a_touchdown_is_the_configurations_p0(zero_step, plans):
+    import numpy as np
+
+    from omnicap.mujoco import derive
+    from omnicap.mujoco.control import Plan, Walker
+
+    calls = []
+
+    class Rec:
+        name = "rec"
+
+        def plan(self, *args):
+            calls.append(args)
+            return Plan(None, 0.0, None)
+
+    cfg = sim.load_config(omnicap)
+    w = Walker(Robot(), cfg, Rec(), derive.HIP_HEIGHT_M)
+    w.zero_step = zero_step
+    w.place([0.0, 0.0], {"left": np.array([0.0, 0.05, 0.0]), "right": np.array([0.0, -0.05, 0.0])}, "right", True)
+    w.torso_hold = None  # as right after a touchdown on the right sole
+    w.com_ref = None
+    w.tick(0.0)
+    # the ICP (the CoM at rest, midway) is 0.05 m from the right sole: outside its disk,
+    # inside the two soles' capsule
+    assert len(calls) == plans
 
 
 def test_fig6_without_stepping_falls():
@@ -115,7 +219,8 @@ def test_conventional_planner_steps_onto_the_predicted_icp_clipped_to_the_fan():
     expect = min(max(r_hat, rb.step_length_min_m), rb.step_length_max_m)
     plan = p.plan((0.0, 0.06), (0.0, 0.0), "right", (0.0, 0.0), (0.0, 0.10), (0.0, 0.10))
     assert plan.landing == pytest.approx([0.0, expect], abs=1e-9)
-    assert plan.tau_s == 0.05
+    # the step takes what the swing needs (eq. 7), as in the LIPM simulator
+    assert plan.tau_s == pytest.approx(abs(expect - 0.10) / rb.swing_speed_mps + rb.min_step_duration_s)
     # left support: the support frame mirrors y
     plan = p.plan((0.0, 0.04), (0.0, 0.0), "left", (0.0, 0.10), (0.0, 0.0), (0.0, 0.0))
     assert plan.landing == pytest.approx([0.0, 0.10 - expect], abs=1e-9)

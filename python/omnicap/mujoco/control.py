@@ -9,15 +9,23 @@ Each control tick (``Walker.tick``):
    ICP leaves the support disk |xi - s| >= w, and re-plan during a step only
    when the measured ICP leaves the prediction
    xi(t) = p + (xi_0 - p) exp(omega0 (t - t_0)) by more than ``replan_tol_m``
-   (p: the CoP, the support-disk point nearest the ICP, eqs. 10-11);
-3. swing foot on a cubic in xy, x(s) = x_0 + (u - x_0)(3 s^2 - 2 s^3),
-   s = (t - t_0) / tau, with a lift z(s) = h 16 s^2 (1 - s)^2 - d s^4 that
-   ends a few mm below the floor, so that the sole lands at the decided time;
-   support exchange at the first sole-floor contact with s > 0.5;
+   (p: the CoP, the support-disk point nearest the ICP, eqs. 10-11). A
+   re-plan keeps the elapsed swing time t_e, as omnicap's LIPM simulator does:
+   the planner sees the lift-off (swing sole at its lift-off point, ICP
+   p + (xi - p) e^(-omega0 t_e)); its duration tau' counts from the lift-off;
+3. swing foot on a cubic in xy (a Hermite segment from the current target and
+   velocity to the landing u, at rest after tau' - t_e; the paper's
+   x_0 + (u - x_0)(3 s^2 - 2 s^3) without re-plans), with a lift
+   z(S) = h 16 S^2 (1 - S)^2 - d S^4 over the step's phase S = (t - t_lift) / tau'
+   that ends ``land_depth_m`` below the floor, so that the sole lands at the
+   decided time; support exchange at the first sole-floor contact with S > 0.5;
 4. joint targets by damped-least-squares IK (``Robot.leg_ik``): stance leg
    for an upright torso at the measured torso xy and the standing hip height
    (CoM height and attitude held, the horizontal CoM left to the pendulum
-   dynamics), swing leg for the measured torso pose;
+   dynamics), swing leg for the measured torso pose moved on by its velocity
+   over ``torso_lead_s`` (the servos' lag), blended from S = ``blend_from``
+   into the stance leg's torso pose so that the exchange makes no jump in
+   the joint targets;
 5. balance layer: the stance ankle (pitch, roll) servos get the target
    q + dq_flat + tau / kp (dq_flat: the rotation that makes the sole flat,
    so a sole landed on an edge is flattened), which exerts the torque tau
@@ -25,13 +33,18 @@ Each control tick (``Walker.tick``):
    and a the ankle. p is the support-disk point nearest the ICP while the
    ICP is outside the disk (the model's CoP), else the ICP feedback
    p = xi + k_xi / omega0 (xi - s), clipped to the disk;
-6. double support after a touchdown: no step while the ICP is inside the
-   hull of both disks (the capsule P0 of model.md section 4); the CoP
-   p = xi + k_xi / omega0 (xi - m) (m: the soles' midpoint), clipped to the
-   hull, is split over the soles by their measured normal forces lambda_i:
+6. after a touchdown: no further step once the ICP is in the configuration's
+   P0 (model.md section 4; ``zero_step = "disk"``: within w of the new
+   support; ``"capsule"``: of the segment joining both soles), and from then
+   on while it stays in the hull of both disks. The CoP
+   p = xi + k_xi / omega0 (xi - m) (m: the new support's centre for "disk",
+   the soles' midpoint for "capsule"), clipped to the hull, is split over
+   the soles by their measured normal forces lambda_i:
    p_i = s_i + (p - sum lambda_i s_i); once the CoM is slower than
    ``settle_speed_mps`` both legs hold the torso (as ``stand`` does) and the
-   CoM is moved to m by an integrator.
+   CoM is moved to m by an integrator. The hip is lowered where a grounded
+   sole is out of reach at the standing height, for the other sole only down
+   to ``min_hip_frac`` of it.
 """
 
 from __future__ import annotations
@@ -132,7 +145,7 @@ class Walker:
         planner: Optional[Planner],
         hip_height_m: float,
         lift_m: float = 0.025,
-        lead_s: float = 0.0,
+        lead_s: float = 0.0,  # swing target previewed this far ahead [s]
         replan_tol_m: float = 0.03,
         k_icp: float = 4.0,
         nominal: Optional[dict] = None,
@@ -172,10 +185,10 @@ class Walker:
         self.settle_speed_mps = 0.05
         self.steps = 0
         self.replan_until = 0.6  # re-plans only before this fraction of the step
-        self.torso_lead_s = 0.03
-        self.land_depth_m = 0.002
-        self.blend_from = 0.6
-        self.min_hip_frac = 0.95
+        self.torso_lead_s = 0.03  # swing IK: torso pose predicted this far ahead [s]
+        self.land_depth_m = 0.002  # the lift profile ends this far below the floor [m]
+        self.blend_from = 0.6  # swing IK torso pose blends into the stance one from this phase
+        self.min_hip_frac = 0.95  # the other sole lowers the hip at most to this fraction
 
     # -- set-up ------------------------------------------------------------
     def pose(self, torso_xy, feet: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, np.ndarray]]:

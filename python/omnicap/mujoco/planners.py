@@ -130,7 +130,9 @@ class OneStepPlanner(_ModelPlanner):
 
 
 class ConventionalPlanner(_ModelPlanner):
-    """Constant step time tau_s (Koolen et al.): land on clip(icp(tau_s)) at tau_s."""
+    """Constant step time tau_s (Koolen et al., model.md section 8): aim at the ICP
+    predicted tau_s ahead, clip(icp(tau_s)); the step itself takes what the swing
+    needs, eq. 7, as in omnicap's LIPM simulator (``ConventionalStepper``)."""
 
     name = "conventional"
 
@@ -143,7 +145,8 @@ class ConventionalPlanner(_ModelPlanner):
         if float(np.hypot(*icp)) < self.w:
             return Plan(None, 0.0, None)
         u = self.clip_to_fan(self.icp_predicted(icp, self.tau_s))
-        return Plan(_to_world(u, support, support_pos), self.tau_s, None)
+        sw = _to_support(swing, support, support_pos)
+        return Plan(_to_world(u, support, support_pos), self.tau(sw, u), None)
 
 
 def make_planner(name: str, config, db, omnicap_mod, tau_s: float, reference: str = "capture-point") -> Optional[object]:
