@@ -123,16 +123,16 @@ def test_capture_point_reference_leaves_margin_in_the_new_support_disk():
     cfg = sim.load_config(omnicap)
     db = derive.database(cfg, omnicap)
     model = OneStepPlanner(cfg)
-    com, vel = (0.0, 0.0), (0.20, 0.20)  # ICP ahead-left of the right sole: one step
-    margins = {}
-    for ref in ("nominal", "capture-point"):
-        p = OmnicapPlanner(omnicap, db, "exact", cfg, reference=ref).plan(com, vel, "right", (0.0, 0.0), (0.0, 0.10), (0.0, 0.10))
-        assert p.predicted_steps == 1
-        icp = np.asarray(com) + np.asarray(vel) / model.omega
-        r_cp_after = float(np.hypot(*(model.icp_predicted(icp, p.tau_s) - p.landing)))
-        margins[ref] = cfg.robot.foot_radius_m - r_cp_after
-    # nearest the nominal foothold lands on the region's edge: the ICP ends at r = w
-    assert margins["nominal"] < 0.01 < margins["capture-point"]
+    for vel in ((0.2, 0.5), (-0.3, 0.4)):  # ICP to the left of the right sole: one step
+        margins = {}
+        for ref in ("nominal", "capture-point"):
+            p = OmnicapPlanner(omnicap, db, "exact", cfg, reference=ref).plan((0.0, 0.0), vel, "right", (0.0, 0.0), (0.0, 0.10), (0.0, 0.10))
+            assert p.predicted_steps == 1
+            icp = np.asarray(vel) / model.omega
+            r_cp_after = float(np.hypot(*(model.icp_predicted(icp, p.tau_s) - p.landing)))
+            margins[ref] = cfg.robot.foot_radius_m - r_cp_after
+        # nearest the nominal foothold lands on the region's edge (to the grid): the ICP ends at r ~ w
+        assert 0.0 < margins["nominal"] < 0.01 < 0.03 < margins["capture-point"]
 
 
 @pytest.mark.parametrize("zero_step, plans", [("disk", 1), ("capsule", 0)])

@@ -12,7 +12,7 @@ import omnicap
 
 from . import derive as derive_mod
 from . import sim
-from .planners import CONTROLLERS
+from .planners import CONTROLLERS, REFERENCES
 from .robot import Robot
 
 
@@ -44,7 +44,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             p.add_argument("--dv", type=_dv, required=True, help="CoM velocity change VX,VY [m/s]")
         p.add_argument("--at", type=float, default=0.0, help="push time [s]")
         p.add_argument("--controller", choices=CONTROLLERS, default="exact")
-        p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's step time [s]")
+        p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's assumed step time [s]")
+        p.add_argument("--reference", choices=REFERENCES, default="capture-point", help="omnicap's reference landing: the one-step capture point, or the nominal foothold (the paper's)")
         p.add_argument("--seconds", type=float, default=3.0, help="simulated time after the push [s]")
         p.add_argument("--render", metavar="DIR", default=None, help="write filmstrip.png and push.mp4 there (MUJOCO_GL=egl headless)")
         p.add_argument("--json", action="store_true")
@@ -66,7 +67,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     elif a.cmd in ("push", "fig6"):
         robot_mass = Robot().mass_kg
         dv = a.dv if a.cmd == "push" else sim.fig6_dv(robot_mass)
-        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None)
+        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None, reference=a.reference)
         if a.cmd == "fig6":
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
         _print(r, a.json)

@@ -14,6 +14,7 @@ import numpy as np
 from .control import Plan
 
 CONTROLLERS = ("exact", "nearest-grid", "one-step", "conventional", "none")
+REFERENCES = ("capture-point", "nominal")
 
 
 def _to_support(p, support: str, support_pos) -> np.ndarray:
@@ -39,6 +40,8 @@ class OmnicapPlanner:
     """
 
     def __init__(self, omnicap_mod, db, lookup: str, config=None, reference: str = "capture-point") -> None:
+        if reference not in REFERENCES:
+            raise ValueError(f"`reference`: expected one of {', '.join(REFERENCES)}, got {reference!r}")
         self.name = lookup
         self.ctl = omnicap_mod.Controller(db, lookup=lookup)
         self.reference = reference

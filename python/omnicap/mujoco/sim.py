@@ -45,6 +45,7 @@ def stand(seconds: float, omnicap_mod) -> dict:
     c0 = robot.com()
     z_stand = float(robot.torso_pos()[2])
     wall = time.perf_counter()
+    cpu = time.process_time()
     n = int(round(seconds / CONTROL_DT_S))
     substeps = int(round(CONTROL_DT_S / m.opt.timestep))
     max_drift = 0.0
@@ -53,6 +54,7 @@ def stand(seconds: float, omnicap_mod) -> dict:
         mujoco.mj_step(m, d, substeps)
         max_drift = max(max_drift, float(np.hypot(*(robot.com()[:2] - c0[:2]))))
     wall = time.perf_counter() - wall
+    cpu = time.process_time() - cpu
     up, h, tilt = _upright(robot, z_stand)
     return {
         "captured": up,
@@ -61,6 +63,7 @@ def stand(seconds: float, omnicap_mod) -> dict:
         "max_com_drift_m": max_drift,
         "seconds": seconds,
         "real_time_factor": seconds / wall,
+        "real_time_factor_cpu": seconds / cpu,  # on this process's CPU time (one core), load-independent
     }
 
 
@@ -94,13 +97,13 @@ mass_kg = {mass_kg!r}
     }
 
 
-def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None) -> dict:
+def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None, reference: str = "capture-point") -> dict:
     """Standing on the right foot (left lifted at (0, 0.10)), pushed at the torso so that
     the CoM velocity changes by ``dv`` [m/s] (force dv m / 1 ms for 1 ms)."""
     robot = Robot()
     cfg = load_config(omnicap_mod)
     db = derive.database(cfg, omnicap_mod)
-    planner = make_planner(controller, cfg, db, omnicap_mod, tau_s)
+    planner = make_planner(controller, cfg, db, omnicap_mod, tau_s, reference)
     w = Walker(robot, cfg, planner, derive.HIP_HEIGHT_M, lift_m=derive.LIFT_M)
     feet = {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}
     w.place([0.0, 0.0], feet, "right", False)
@@ -124,6 +127,7 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
 
         rec = Recorder(robot, Path(render_dir))
     wall = time.perf_counter()
+    cpu = time.process_time()
     for i in range(n):
         t = i * CONTROL_DT_S
         w.tick(t)
@@ -143,12 +147,14 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
             fell_at = t + CONTROL_DT_S
             break
     wall = time.perf_counter() - wall
+    cpu = time.process_time() - cpu
     sim_s = (i + 1) * CONTROL_DT_S
     up, _, _ = _upright(robot, z_stand)
     rendered = rec.finish() if rec is not None else None
     return {
         "rendered": rendered,
         "controller": controller,
+        "reference": reference if controller in ("exact", "nearest-grid") else None,
         "dv_mps": [float(dv[0]), float(dv[1])],
         "at_s": at_s,
         "captured": bool(up and fell_at is None),
@@ -161,6 +167,7 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
         "replans": w.rec.replans,
         "max_tilt_deg": max_tilt,
         "real_time_factor": sim_s / wall,
+        "real_time_factor_cpu": sim_s / cpu,  # on this process's CPU time (one core), load-independent
         "lipm": lipm(omnicap_mod, db, dv, at_s, controller, robot.mass_kg, tau_s),
         "config": cfg.name,
     }
@@ -241,30 +248,53 @@ def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "o
     }
 
 
-def polar_svg(result: dict, size: int = 480) -> str:
-    """A polar plot of the sweep (one closed curve per controller, dashed: LIPM exact)."""
-    cx = cy = size / 2
+def polar_svg(result: dict, size: int = 520) -> str:
+    """A polar plot of the sweep: per push direction (the CoM velocity change's
+    angle from world +x, counter-clockwise, +y left), the largest recoverable
+    |dv| [m/s] of each controller on the humanoid (solid), and omnicap's LIPM
+    simulator's for the exact controller (dashed)."""
+    pad_top, pad_side, legend_h = 34, 70, 80
+    width = size + 2 * pad_side
+    cx, cy = width / 2, pad_top + size / 2
     rmax = result["dv_max_mps"]
-    scale = (size / 2 - 40) / rmax
+    scale = (size / 2 - 46) / rmax
     colors = {"exact": "#1f77b4", "nearest-grid": "#2ca02c", "one-step": "#ff7f0e", "conventional": "#9467bd", "none": "#7f7f7f"}
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}" height="{size + 30}" font-family="sans-serif" font-size="11">', '<rect width="100%" height="100%" fill="white"/>']
+    out = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{pad_top + size + legend_h}" font-family="sans-serif" font-size="11">',
+        '<rect width="100%" height="100%" fill="white"/>',
+        f'<text x="{width / 2}" y="18" text-anchor="middle" font-size="13">largest recoverable push |dv| (m/s) per push direction, humanoid vs LIPM</text>',
+    ]
     for frac in (0.25, 0.5, 0.75, 1.0):
-        out.append(f'<circle cx="{cx}" cy="{cy}" r="{frac * rmax * scale:.1f}" fill="none" stroke="#ddd"/>')
-        out.append(f'<text x="{cx + 3}" y="{cy - frac * rmax * scale - 2:.1f}" fill="#999">{frac * rmax:.2f} m/s</text>')
+        out.append(f'<circle cx="{cx}" cy="{cy}" r="{frac * rmax * scale:.1f}" fill="none" stroke="#ccc"/>')
+        out.append(f'<text x="{cx + 3}" y="{cy + frac * rmax * scale - 3:.1f}" fill="#777">{frac * rmax:.2f} m/s</text>')
+    for deg in range(0, 360, 45):
+        th = math.radians(deg)
+        x, y = cx + rmax * scale * math.cos(th), cy - rmax * scale * math.sin(th)
+        out.append(f'<line x1="{cx}" y1="{cy}" x2="{x:.1f}" y2="{y:.1f}" stroke="#ddd"/>')
+        lx, ly = cx + (rmax * scale + 18) * math.cos(th), cy - (rmax * scale + 18) * math.sin(th) + 4
+        name = {0: "0 deg (+x)", 90: "90 deg (+y, left)", 180: "180 deg (-x)", 270: "270 deg (right)"}.get(deg, f"{deg} deg")
+        out.append(f'<text x="{lx:.1f}" y="{ly:.1f}" text-anchor="middle" fill="#555">{name}</text>')
 
     def curve(values, color, dash=""):
         pts = []
         for row, v in zip(result["rows"], values):
             th = math.radians(row["direction_deg"])
             pts.append(f"{cx + v * scale * math.cos(th):.1f},{cy - v * scale * math.sin(th):.1f}")
-        return f'<polygon points="{" ".join(pts)}" fill="none" stroke="{color}" stroke-width="1.6" {dash}/>'
+        return f'<polygon points="{" ".join(pts)}" fill="none" stroke="{color}" stroke-width="1.8" {dash}/>'
 
     names = list(result["rows"][0]["humanoid_mps"]) if result["rows"] else []
-    for i, c in enumerate(names):
+    entries = []
+    for c in names:
         out.append(curve([r["humanoid_mps"][c] for r in result["rows"]], colors.get(c, "black")))
-        out.append(f'<text x="{10 + 92 * i}" y="{size + 20}" fill="{colors.get(c, "black")}">{c}</text>')
+        entries.append((f"humanoid {c}", colors.get(c, "black"), ""))
     if names and "exact" in result["rows"][0]["lipm_mps"]:
-        out.append(curve([r["lipm_mps"]["exact"] for r in result["rows"]], colors["exact"], 'stroke-dasharray="5,4"'))
-    out.append(f'<text x="10" y="16">largest recoverable push |dv| per direction (x forward up-right); dashed: LIPM exact</text>')
+        out.append(curve([r["lipm_mps"]["exact"] for r in result["rows"]], colors["exact"], 'stroke-dasharray="6,4"'))
+        entries.append(("LIPM exact", colors["exact"], 'stroke-dasharray="6,4"'))
+    y0 = pad_top + size + 12
+    for i, (label, color, dash) in enumerate(entries):
+        x = 20 + (i % 3) * (width - 20) / 3
+        y = y0 + (i // 3) * 18
+        out.append(f'<line x1="{x:.0f}" y1="{y - 4}" x2="{x + 24:.0f}" y2="{y - 4}" stroke="{color}" stroke-width="2" {dash}/>')
+        out.append(f'<text x="{x + 30:.0f}" y="{y}">{label}</text>')
     out.append("</svg>")
     return "\n".join(out)
