@@ -14,8 +14,11 @@
   direction with the torso upright at the standing hip height, midway
   between the feet (position residual < 1 mm, joints inside their limits).
 - v_max, dt_min: from what the swing controller achieves (``measure_swing``):
-  the shortest step duration at which the swing sole lands within 1 cm of
-  the target, for two distances, fitted as tau = dist / v_max + dt_min (eq. 7).
+  the shortest step duration at which the swing sole, starting from the
+  one-foot posture the pushes start from, lands within 1 cm of the target
+  and within max(15 ms, 10 %) of the decided time with the torso tilted
+  less than 5 degrees, for an in-place step (dt_min) and a 0.14 m one,
+  fitted as tau = dist / v_max + dt_min (eq. 7).
 """
 
 from __future__ import annotations
