@@ -12,7 +12,7 @@ import omnicap
 
 from . import derive as derive_mod
 from . import sim
-from .planners import CONTROLLERS
+from .planners import CONTROLLERS, REFERENCES
 from .robot import Robot
 
 
@@ -44,7 +44,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             p.add_argument("--dv", type=_dv, required=True, help="CoM velocity change VX,VY [m/s]")
         p.add_argument("--at", type=float, default=0.0, help="push time [s]")
         p.add_argument("--controller", choices=CONTROLLERS, default="exact")
-        p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's step time [s]")
+        p.add_argument("--tau", type=float, default=0.32, help="conventional stepper's assumed step time [s]")
+        p.add_argument("--reference", choices=REFERENCES, default="capture-point", help="omnicap's reference landing: the one-step capture point, or the nominal foothold (the paper's)")
         p.add_argument("--seconds", type=float, default=3.0, help="simulated time after the push [s]")
         p.add_argument("--render", metavar="DIR", default=None, help="write filmstrip.png and push.mp4 there (MUJOCO_GL=egl headless)")
         p.add_argument("--json", action="store_true")
@@ -52,6 +53,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--directions", type=int, default=24)
     p.add_argument("--iterations", type=int, default=6, help="bisection steps per direction")
     p.add_argument("--controllers", default=",".join(CONTROLLERS), help="comma-separated subset")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (the directions are split; results do not depend on it)")
     p.add_argument("--out", default="mujoco-sweep", help="directory for sweep.json and sweep.svg")
     p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
@@ -65,18 +67,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     elif a.cmd in ("push", "fig6"):
         robot_mass = Robot().mass_kg
         dv = a.dv if a.cmd == "push" else sim.fig6_dv(robot_mass)
-        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None)
+        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None, reference=a.reference)
         if a.cmd == "fig6":
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
         _print(r, a.json)
     elif a.cmd == "sweep":
-        if a.directions < 1 or a.iterations < 1:
-            ap.error("`--directions` and `--iterations` must be at least 1")
+        if a.directions < 1 or a.iterations < 1 or a.jobs < 1:
+            ap.error("`--directions`, `--iterations` and `--jobs` must be at least 1")
         ctls = tuple(c for c in a.controllers.split(",") if c)
         bad = [c for c in ctls if c not in CONTROLLERS]
         if bad:
             ap.error(f"`--controllers`: unknown {', '.join(bad)} (known: {', '.join(CONTROLLERS)})")
-        r = sim.sweep(a.directions, omnicap, controllers=ctls, iters=a.iterations)
+        r = sim.sweep(a.directions, omnicap, controllers=ctls, iters=a.iterations, jobs=a.jobs)
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
         (out / "sweep.json").write_text(json.dumps(r, indent=2), encoding="utf-8")

@@ -68,6 +68,7 @@ class Robot:
             raise RobotModelError(f"{xml_path}: expected one free joint, found {len(free)}")
         self.root = int(m.jnt_bodyid[free[0]])
         self.root_qpos = int(m.jnt_qposadr[free[0]])
+        self.root_dof = int(m.jnt_dofadr[free[0]])  # qvel[root_dof:+3]: linear velocity (world) [m/s]
         self.mass_kg = float(m.body_subtreemass[self.root])
         self.legs: dict[str, Leg] = {}
         for side in SIDES:
