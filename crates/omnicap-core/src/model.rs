@@ -777,6 +777,8 @@ mod tests {
     #[test]
     fn double_support_by_hand() {
         let m = e2_model(0.05);
+        assert_eq!(m.double_support_s(), 0.05);
+        assert_eq!(model().double_support_s(), 0.0);
         let e = (5.718_391_382_198_319f64 * 0.05).exp(); // 1.331013...
         close(m.double_support_growth(), e, 1e-15);
         let td = TouchdownIcp::from_polar(Polar::from_xy(0.06, 0.05));
@@ -872,6 +874,7 @@ mod tests {
         let m = crate::Problem::new(&c).unwrap().model().clone();
         let ch = m.cop_choices();
         assert_eq!(ch.len(), 8);
+        assert_eq!((m.cop_grid(), model().cop_grid()), ((2, 4), (1, 1)));
         // order: the paper's (2, 0), then (2, 1..3), then (1, 0..3)
         let ij: Vec<_> = ch.iter().map(|c| (c.ring, c.direction)).collect();
         assert_eq!(
