@@ -3,24 +3,26 @@
 //! timed solve of the same configuration on a small grid.
 //!
 //! # Memory
-//! With `S = (M+1)^4` grid states, `I = (M+1)^2` grid inputs and `C` the
-//! number of cached surrounding-set codes (in-domain (state, input) pairs
-//! of states without level 1), the solver holds at its peak (level 1):
+//! With `S = (M+1)^4` grid states, `I = (M+1)^2` grid inputs and `W` the
+//! number of cached 16-bit code words (about 1.1 per in-domain (state,
+//! landing, surrounding set) of states without level 1, see
+//! `solver::put_code`), the solver holds at its peak (level 1):
 //!
 //! * the step-growth table `exp(omega0 tau)` per (swing state, input):
 //!   `8 (M+1)^2 I = 8 S` bytes;
-//! * two level tables (the one being read and the one being written):
-//!   `2 S` bytes;
-//! * the code cache: 4 bytes per code, grown by doubling (so up to twice
-//!   that; [`CODE_SLACK`] = 1.5 is the expected factor), plus a 4-byte
-//!   offset per state, all within [`SolveOptions::cache_budget_bytes`]
-//!   (past the budget the cache is dropped and later levels recompute);
+//! * two level tables (the one being read and the one being written) and
+//!   the dead-state screen: `3 S` bytes;
+//! * the code cache: 2 bytes per word (each chunk's vector is shrunk to
+//!   fit, so [`CODE_SLACK`] is near 1), plus a 4-byte offset per state,
+//!   all within [`SolveOptions::cache_budget_bytes`] (past the budget the
+//!   cache is dropped and later levels recompute; grids above
+//!   [`crate::solver::MAX_CACHED_GRID`] always recompute);
 //! * per-input tables, `~64 I` bytes.
 //!
-//! `C` is estimated by evaluating [`Problem::successor`] (the values the
-//! solver's tables hold) for every input of `SAMPLE_STATES` states spread
-//! over the grid: `C ~ S * (codes per sampled state)`, a state with a
-//! captured input counting zero (the solver drops its codes).
+//! `W` is estimated by running the solver's own level-1 routine (with its
+//! dead-state screen, which drops every code whose surrounding set touches
+//! a state that has no step inside the domain) on `SAMPLE_STATES` states
+//! spread over the grid: `W ~ S * (words per sampled state)`.
 //!
 //! # Time
 //! The solver's time grows as the number of (state, input) pairs `S I`
@@ -34,17 +36,17 @@
 
 use std::time::Instant;
 
-use crate::problem::{Problem, Successor};
+use crate::problem::Problem;
 use crate::solver::SolveOptions;
 
 /// States whose every input is sampled for the estimate.
 const SAMPLE_STATES: usize = 64;
 
-/// Memory of the code vectors over their length: they grow by doubling,
-/// but the untouched part of the capacity costs no resident memory, so the
-/// resident factor is near 1 (RSS at M = 40: 2.35 GB for 2.75 GB of codes
-/// and 0.2 GB of tables) while the allocated one is up to 2.
-pub const CODE_SLACK: f64 = 1.25;
+/// Memory of the code vectors over their length: each chunk's vector grows
+/// by doubling and is shrunk to fit when the chunk is done, so the factor
+/// is near 1 (RSS at M = 40: 0.59 GB for 0.54 GB of code words and 0.04 GB
+/// of tables).
+pub const CODE_SLACK: f64 = 1.1;
 
 /// Grid of the timed calibration solve.
 pub const CALIBRATION_GRID: u32 = 10;
@@ -58,10 +60,12 @@ pub struct SolveEstimate {
     pub inputs: usize,
     /// Step-growth table, bytes (8 S).
     pub growth_bytes: u64,
-    /// Level tables at the peak, bytes (2 S).
+    /// Level tables and the dead-state screen at the peak, bytes (3 S).
     pub table_bytes: u64,
-    /// Estimated surrounding-set codes C.
+    /// Estimated cached surrounding-set codes.
     pub codes: u64,
+    /// Estimated 16-bit words those codes take, W.
+    pub code_words: u64,
     /// Code cache at its peak, bytes (codes with slack and offsets, capped
     /// by the cache budget).
     pub cache_bytes: u64,
@@ -77,8 +81,9 @@ pub struct SolveEstimate {
 }
 
 /// Estimates memory and time of [`crate::Solve::run`] for `problem` with
-/// `options` (see the module docs for the formulas). Costs about
-/// `64 (M+1)^2` step-map evaluations and one solve at
+/// `options` (see the module docs for the formulas). Costs the solver's
+/// tables, its dead-state screen (`(M+1)^3` rows of inputs), level 1 of
+/// 64 states and one solve at
 /// [`CALIBRATION_GRID`] (tens of milliseconds). The calibration solve runs
 /// on the caller's rayon pool, and the estimate assumes that pool's threads.
 pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
@@ -86,41 +91,22 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
     let s = grid.state_count();
     let inputs = grid.input_count();
     let k = SAMPLE_STATES.min(s);
-    let inputs_polar: Vec<_> = (0..inputs).map(|j| grid.input(j)).collect();
     let choices = problem.model().cop_choices().len();
-    let mut codes_sampled = 0u64;
     // golden-ratio spread of state indices over the whole table
     let phi = 0.618_033_988_749_894_9_f64;
-    for i in 0..k {
-        let idx = (((i as f64 + 0.5) * phi).fract() * s as f64) as usize;
-        let x = grid.state(idx.min(s - 1));
-        // distinct (landing, surrounding set) pairs, as the solver keeps them
-        let mut cells = Vec::new();
-        let mut captured = false;
-        'state: for (j, u) in inputs_polar.iter().enumerate() {
-            for q in 0..choices {
-                match problem.successor_cop(&x, *u, q) {
-                    Successor::Captured => {
-                        captured = true;
-                        break 'state;
-                    }
-                    Successor::Outside => {}
-                    Successor::Cell(c) => cells.push((j, c.spans[0], c.spans[1])),
-                }
-            }
-        }
-        cells.sort_unstable_by_key(|&(j, a, b)| (j, a.lo, a.two, b.lo, b.two));
-        cells.dedup();
-        if !captured {
-            codes_sampled += cells.len() as u64;
-        }
-    }
-    let codes = (codes_sampled as f64 * s as f64 / k.max(1) as f64).round() as u64;
+    let sample: Vec<usize> = (0..k)
+        .map(|i| ((((i as f64 + 0.5) * phi).fract() * s as f64) as usize).min(s - 1))
+        .collect();
+    let (codes_sampled, words_sampled) = crate::solver::sampled_cache(problem, &sample);
+    let scale = s as f64 / k.max(1) as f64;
+    let codes = (codes_sampled as f64 * scale).round() as u64;
+    let code_words = (words_sampled as f64 * scale).round() as u64;
     let growth_bytes = 8 * s as u64;
-    let table_bytes = 2 * s as u64;
-    let code_bytes = codes as f64 * 4.0 * CODE_SLACK;
+    let table_bytes = 3 * s as u64;
+    let code_bytes = code_words as f64 * 2.0 * CODE_SLACK;
     let budget = options.cache_budget_bytes as f64;
-    let cache_fits = (codes as f64) * 4.0 <= budget;
+    let cache_fits =
+        (code_words as f64) * 2.0 <= budget && problem.grid().m() <= crate::solver::MAX_CACHED_GRID;
     let cache_bytes = (code_bytes.min(budget * CODE_SLACK) + 4.0 * s as f64) as u64;
     let peak_bytes = growth_bytes + table_bytes + cache_bytes + 64 * inputs as u64;
     let threads = rayon::current_num_threads().max(1);
@@ -135,6 +121,7 @@ pub fn estimate(problem: &Problem, options: &SolveOptions) -> SolveEstimate {
         growth_bytes,
         table_bytes,
         codes,
+        code_words,
         cache_bytes,
         cache_fits,
         peak_bytes,

@@ -235,32 +235,116 @@ impl Basin {
     }
 }
 
-/// Bits of the input index in a packed surrounding set.
-const INPUT_BITS: u32 = 14;
-/// Bits of a span's first index in a packed surrounding set.
-const SPAN_BITS: u32 = 7;
-const SHIFT_A: u32 = INPUT_BITS;
-const SHIFT_A_TWO: u32 = SHIFT_A + SPAN_BITS;
-const SHIFT_B: u32 = SHIFT_A_TWO + 1;
-const SHIFT_B_TWO: u32 = SHIFT_B + SPAN_BITS;
-// The widths hold every grid the configuration accepts: (M+1)^2 inputs
-// (indices up to (M+1)^2 - 1) and span indices up to M, in 32 bits.
-const _: () = assert!((crate::config::MAX_GRID as u64 + 1).pow(2) <= 1 << INPUT_BITS);
-const _: () = assert!((crate::config::MAX_GRID as u64) < 1 << SPAN_BITS);
-const _: () = assert!(SHIFT_B_TWO < 32);
+/// Bits of a span's first index in a cached code: grids up to
+/// [`MAX_CACHED_GRID`] keep the code cache, larger ones recompute.
+const SPAN_BITS: u32 = 6;
+/// The largest M whose solve caches surrounding-set codes (larger grids,
+/// past 17 million states, recompute the step map per level).
+pub const MAX_CACHED_GRID: u32 = (1 << SPAN_BITS) - 1;
+/// Bits of the two spans in a code word; the top two bits are its tag.
+const SPANS_BITS: u32 = 2 * (SPAN_BITS + 1);
+const SPANS_MASK: u16 = (1 << SPANS_BITS) - 1;
+/// Tag of a code word: the landing is the previous code's (E1: another
+/// surrounding set of the same landing).
+const TAG_SAME: u16 = 0;
+/// Tag: the landing after the previous code's.
+const TAG_NEXT: u16 = 1;
+/// Tag: two landings after the previous code's.
+const TAG_SKIP: u16 = 2;
+/// Tag: the landing index follows in the next word.
+const TAG_FAR: u16 = 3;
+// (M+1)^2 landings of a cached grid fit the 16-bit word after TAG_FAR, and
+// the two spans the 14 bits below the tag.
+const _: () = assert!((MAX_CACHED_GRID as u64 + 1).pow(2) <= 1 << 16);
+const _: () = assert!(SPANS_BITS + 2 == 16);
+const _: () = assert!(MAX_CACHED_GRID <= crate::config::MAX_GRID);
 
-/// Packed surrounding set: input index ([`INPUT_BITS`] bits), r_cp span
-/// ([`SPAN_BITS`] + 1 bits), theta_cp span ([`SPAN_BITS`] + 1 bits). The
-/// swing spans follow from the input.
+/// The r_cp and theta_cp spans of a surrounding set in [`SPANS_BITS`]
+/// bits (the swing spans follow from the landing).
 #[inline]
-fn pack(j: usize, a: AxisSpan, b: AxisSpan) -> u32 {
-    debug_assert!(j < 1 << INPUT_BITS && u32::from(a.lo.max(b.lo)) < 1 << SPAN_BITS);
-    j as u32
-        | (a.lo as u32) << SHIFT_A
-        | (a.two as u32) << SHIFT_A_TWO
-        | (b.lo as u32) << SHIFT_B
-        | (b.two as u32) << SHIFT_B_TWO
+fn pack_spans(a: AxisSpan, b: AxisSpan) -> u16 {
+    debug_assert!(u32::from(a.lo.max(b.lo)) < 1 << SPAN_BITS);
+    a.lo | (a.two as u16) << SPAN_BITS
+        | b.lo << (SPAN_BITS + 1)
+        | (b.two as u16) << (2 * SPAN_BITS + 1)
 }
+
+/// Inverse of [`pack_spans`].
+#[inline]
+fn unpack_spans(bits: u16) -> [AxisSpan; 2] {
+    const LO: u16 = (1 << SPAN_BITS) - 1;
+    [
+        AxisSpan {
+            lo: bits & LO,
+            two: (bits >> SPAN_BITS) & 1 == 1,
+        },
+        AxisSpan {
+            lo: (bits >> (SPAN_BITS + 1)) & LO,
+            two: (bits >> (2 * SPAN_BITS + 1)) & 1 == 1,
+        },
+    ]
+}
+
+/// A state's cached codes are a stream of 16-bit words, landings in
+/// increasing order: one word `spans | tag << 14` per surrounding set,
+/// where the tag gives the landing from the previous code's (the same, the
+/// next, the one after; or [`TAG_FAR`]: the landing index is the next
+/// word). Neighbouring landings of a state mostly stay in the domain
+/// together, so a code takes about 2.2 bytes.
+///
+/// Writes the code of landing `j` with packed spans `spans` after a code of
+/// landing `prev` (-1 at a state's start) into `out[at..]`; returns the
+/// words written (1 or 2).
+#[inline]
+fn put_code(out: &mut [u16], at: usize, prev: i32, j: i32, spans: u16) -> usize {
+    debug_assert!(j >= prev);
+    let tag = match j - prev {
+        0 => TAG_SAME,
+        1 => TAG_NEXT,
+        2 => TAG_SKIP,
+        _ => TAG_FAR,
+    };
+    out[at] = spans | tag << SPANS_BITS;
+    if tag == TAG_FAR {
+        out[at + 1] = j as u16;
+        2
+    } else {
+        1
+    }
+}
+
+/// Appends a code (see [`put_code`]).
+#[inline]
+fn push_code(out: &mut Vec<u16>, prev: i32, j: i32, spans: u16) {
+    let mut words = [0u16; 2];
+    let n = put_code(&mut words, 0, prev, j, spans);
+    out.extend_from_slice(&words[..n]);
+}
+
+/// Reads the code at `codes[*at]` after one of landing `prev`: (landing,
+/// packed spans), advancing `at`.
+#[inline]
+fn read_code(codes: &[u16], at: &mut usize, prev: i32) -> (i32, u16) {
+    let word = codes[*at];
+    *at += 1;
+    let j = match word >> SPANS_BITS {
+        TAG_SAME => prev,
+        TAG_NEXT => prev + 1,
+        TAG_SKIP => prev + 2,
+        _ => {
+            let j = i32::from(codes[*at]);
+            *at += 1;
+            j
+        }
+    };
+    (j, word & SPANS_MASK)
+}
+
+/// Relative margin of the dead-state screen ([`Sweeper::dead_screen`]) on
+/// the reach radius, far above the rounding of either computation.
+const SCREEN_MARGIN: f64 = 1e-7;
+/// Slack of the dead-state screen in r_cp cells.
+const SCREEN_SLACK_CELLS: f64 = 1e-6;
 
 /// Lookup tables holding exactly the values [`Problem::successor`] computes
 /// for grid states and grid inputs.
@@ -308,7 +392,8 @@ struct Row {
 struct ChunkCache {
     /// `offsets[k]..offsets[k+1]` indexes `codes` for the chunk's state k.
     offsets: Vec<u32>,
-    codes: Vec<u32>,
+    /// The code words ([`put_code`]).
+    codes: Vec<u16>,
 }
 
 /// Table value of a state still without a level during a cached solve.
@@ -470,24 +555,16 @@ impl<'p> Sweeper<'p> {
         &self.growth[s * self.inputs..(s + 1) * self.inputs]
     }
 
+    /// The surrounding set of a code: landing `j`, packed r_cp and
+    /// theta_cp spans.
     #[inline]
-    fn decode(&self, code: u32) -> Cell {
-        const INPUT_MASK: u32 = (1 << INPUT_BITS) - 1;
-        const SPAN_MASK: u32 = (1 << SPAN_BITS) - 1;
-        let j = (code & INPUT_MASK) as usize;
-        let a = AxisSpan {
-            lo: ((code >> SHIFT_A) & SPAN_MASK) as u16,
-            two: (code >> SHIFT_A_TWO) & 1 == 1,
-        };
-        let b = AxisSpan {
-            lo: ((code >> SHIFT_B) & SPAN_MASK) as u16,
-            two: (code >> SHIFT_B_TWO) & 1 == 1,
-        };
+    fn decode(&self, j: usize, spans: u16) -> Cell {
+        let [a, b] = unpack_spans(spans);
         // Codes are only made for inputs whose swing spans exist.
         let swing = self.swing_next[j];
         debug_assert!(
             swing.is_some(),
-            "code {code:#x} for input {j} without swing spans"
+            "code {spans:#x} for input {j} without swing spans"
         );
         let [c, d] = swing.unwrap_or([AxisSpan { lo: 0, two: false }; 2]);
         Cell {
@@ -547,11 +624,11 @@ impl<'p> Sweeper<'p> {
 
     /// Status of a cached code against the table of P_{limit}.
     #[inline]
-    fn code_status(&self, code: u32, table: &[u8], limit: u8) -> CodeStatus {
+    fn code_status(&self, j: usize, spans: u16, table: &[u8], limit: u8) -> CodeStatus {
         match self
             .problem
             .grid()
-            .first_level_above(&self.decode(code), table, limit)
+            .first_level_above(&self.decode(j, spans), table, limit)
         {
             None => CodeStatus::Within,
             Some(DEAD) => CodeStatus::Dead,
@@ -561,7 +638,10 @@ impl<'p> Sweeper<'p> {
 
     /// A level sweep over the code cache. Codes that touch a dead state are
     /// dropped for good; a pending state left without codes is dead (every
-    /// input leads outside or to a dead state).
+    /// input leads outside or to a dead state). The kept codes are written
+    /// back in place: a kept code takes one word more than it did only
+    /// after a dropped one freed at least one, so writing never overtakes
+    /// reading.
     fn sweep_cached(
         &self,
         table: &[u8],
@@ -584,16 +664,19 @@ impl<'p> Sweeper<'p> {
                     }
                     let start = write;
                     let mut hit = false;
-                    for p in lo..hi {
-                        let code = cc.codes[p];
-                        match self.code_status(code, table, level - 1) {
+                    let (mut at, mut read_prev, mut write_prev) = (lo, -1i32, -1i32);
+                    while at < hi {
+                        let (j, spans) = read_code(&cc.codes, &mut at, read_prev);
+                        read_prev = j;
+                        match self.code_status(j as usize, spans, table, level - 1) {
                             CodeStatus::Within => {
                                 hit = true;
                                 break;
                             }
                             CodeStatus::Blocked => {
-                                cc.codes[write] = code;
-                                write += 1;
+                                debug_assert!(write < at, "in-place write overtook reading");
+                                write += put_code(&mut cc.codes, write, write_prev, j, spans);
+                                write_prev = j;
                             }
                             CodeStatus::Dead => {}
                         }
@@ -612,70 +695,229 @@ impl<'p> Sweeper<'p> {
         next
     }
 
+    /// A table of the grid states that certainly have no input leading
+    /// into P0 or into the domain ([`DEAD`]; all others [`PENDING`]):
+    /// uncapturable from the start, so that level 1 skips them and drops
+    /// every code whose surrounding set touches one.
+    ///
+    /// For a grid state (r_cp, theta_cp, swing), CoP choice (along, across)
+    /// and landing u with growth g, the touchdown ICP (old support frame)
+    /// is affine in r_cp: `T(r_cp) = (1 - g) R(theta_cp) (along, across) +
+    /// r_cp g e(theta_cp)` (extended.md E1; the paper's choice is (w, 0),
+    /// and at r_cp = w, the axis' start, both of its formulas give w), and
+    /// the reset ICP's radius is `|T - u|`. The step can avoid L = inf only
+    /// where `|T - u|` is at most the candidate's reach (r_cp,max, or r_u +
+    /// w for the capsule P0: `dead_r2`), an interval of r_cp; the screen
+    /// marks every grid r_cp in it, widened by [`SCREEN_MARGIN`] and
+    /// [`SCREEN_SLACK_CELLS`], as possibly alive. Costs `(M+1)^3` rows of
+    /// the inputs, a (M+1)-th of level 1. With double support (E2) the
+    /// domain test is on the lift-off ICP, which is not affine: no state
+    /// is screened.
+    fn dead_screen(&self) -> Vec<u8> {
+        let grid = self.problem.grid();
+        let model = self.problem.model();
+        let n = grid.state_count();
+        let s = self.side;
+        if model.double_support_s() > 0.0 || s > 128 {
+            return vec![PENDING; n];
+        }
+        let w = model.foot_radius_m();
+        let ax_r = grid.axes()[0];
+        let (r_min, h, m) = (ax_r.min(), ax_r.spacing(), grid.m());
+        let all = if s == 128 {
+            u128::MAX
+        } else {
+            (1u128 << s) - 1
+        };
+        let ab: Vec<(f64, f64)> = model
+            .cop_choices()
+            .iter()
+            .enumerate()
+            .map(|(q, c)| {
+                if q == 0 {
+                    (w, 0.0)
+                } else {
+                    (c.along_m, c.across_m)
+                }
+            })
+            .collect();
+        let reach: Vec<f64> = self
+            .dead_r2
+            .iter()
+            .map(|r2| r2.sqrt() * (1.0 + SCREEN_MARGIN))
+            .collect();
+        // per (theta_cp, swing) row, a bit per r_cp index: possibly alive
+        let rows: Vec<u128> = (0..s * s * s)
+            .into_par_iter()
+            .map(|bcd| {
+                let (b, cd) = (bcd / (s * s), bcd % (s * s));
+                let (ct, st) = (self.cos_theta[b], self.sin_theta[b]);
+                let growth = &self.growth[cd * self.inputs..(cd + 1) * self.inputs];
+                let mut alive = 0u128;
+                for &(along, across) in &ab {
+                    let (tx, ty) = (along * ct - across * st, along * st + across * ct);
+                    for j in 0..self.inputs {
+                        if self.swing_next[j].is_none() {
+                            continue;
+                        }
+                        let g = growth[j];
+                        let (px, py) = ((1.0 - g) * tx - self.ux[j], (1.0 - g) * ty - self.uy[j]);
+                        // |P + t e|^2 <= reach^2, t = r_cp g
+                        let pe = px * ct + py * st;
+                        let disc = pe * pe - (px * px + py * py) + reach[j] * reach[j];
+                        if !(g.is_finite() && g > 0.0 && !disc.is_nan()) {
+                            return all;
+                        }
+                        if disc < 0.0 {
+                            continue;
+                        }
+                        let root = disc.sqrt();
+                        let q_lo = ((-pe - root) / g - r_min) / h - SCREEN_SLACK_CELLS;
+                        let q_hi = ((-pe + root) / g - r_min) / h + SCREEN_SLACK_CELLS;
+                        if !(q_lo.is_finite() && q_hi.is_finite()) {
+                            return all;
+                        }
+                        if q_hi < 0.0 || q_lo > f64::from(m) {
+                            continue;
+                        }
+                        let lo = q_lo.max(0.0).ceil() as u32;
+                        let hi = q_hi.min(f64::from(m)).floor() as u32;
+                        if lo <= hi {
+                            let width = hi - lo + 1;
+                            let bits = if width >= 128 {
+                                u128::MAX
+                            } else {
+                                (1u128 << width) - 1
+                            };
+                            alive |= bits << lo;
+                        }
+                    }
+                    if alive == all {
+                        break;
+                    }
+                }
+                alive
+            })
+            .collect();
+        let s3 = s * s * s;
+        (0..n)
+            .into_par_iter()
+            .map(|idx| {
+                if rows[idx % s3] >> (idx / s3) & 1 == 1 {
+                    PENDING
+                } else {
+                    DEAD
+                }
+            })
+            .collect()
+    }
+
+    /// Level 1 of one state: 1 when an input reaches P0, [`DEAD`] when no
+    /// code is left, else [`PENDING`] with the state's codes appended to
+    /// `out` (the in-domain (landing, surrounding set) pairs, deduplicated
+    /// over the CoP choices, without those touching a state of `screen`
+    /// that is [`DEAD`]; none when `keep` is false).
+    fn state_level_one(
+        &self,
+        idx: usize,
+        screen: &[u8],
+        keep: bool,
+        row: &mut Row,
+        scratch: &mut Vec<u32>,
+        out: &mut Vec<u16>,
+    ) -> u8 {
+        if screen[idx] == DEAD {
+            return DEAD;
+        }
+        let grid = self.problem.grid();
+        self.fill_row(grid.state_coords(idx), row);
+        scratch.clear();
+        for k in self.candidates(row) {
+            match self.successor(row, k) {
+                Successor::Captured => return 1,
+                Successor::Outside => {}
+                Successor::Cell(c) => {
+                    if keep && grid.first_level_above(&c, screen, PENDING).is_none() {
+                        let j = (k % self.inputs) as u32;
+                        scratch
+                            .push(j << SPANS_BITS | u32::from(pack_spans(c.spans[0], c.spans[1])));
+                    }
+                }
+            }
+        }
+        if !keep {
+            return PENDING;
+        }
+        if self.choices > 1 {
+            // landings in increasing order; several CoP choices often lead
+            // to one surrounding set
+            scratch.sort_unstable();
+            scratch.dedup();
+        }
+        if scratch.is_empty() {
+            return DEAD;
+        }
+        let mut prev = -1i32;
+        for &code in scratch.iter() {
+            let j = (code >> SPANS_BITS) as i32;
+            push_code(out, prev, j, code as u16 & SPANS_MASK);
+            prev = j;
+        }
+        PENDING
+    }
+
     /// Level 1 with the code cache built on the way. Returns the table
     /// (pending states hold [`PENDING`], states without any input inside the
-    /// domain [`DEAD`]) and the cache (`None` when it would exceed the budget;
-    /// the table then holds [`UNCAPTURABLE`] for every state without level 1).
+    /// domain or whose every code touches such a state [`DEAD`]) and the
+    /// cache (`None` when it would exceed `budget_words` 16-bit words, or
+    /// for grids above [`MAX_CACHED_GRID`]; the table then holds
+    /// [`UNCAPTURABLE`] for every state without level 1).
     fn first_level(
         &self,
-        budget_codes: usize,
+        budget_words: usize,
         on_chunk: &(dyn Fn(usize) + Sync),
     ) -> (Vec<u8>, Option<Vec<ChunkCache>>) {
         let n = self.problem.grid().state_count();
+        let cacheable = self.problem.grid().m() <= MAX_CACHED_GRID;
+        let screen = if cacheable {
+            self.dead_screen()
+        } else {
+            vec![PENDING; n]
+        };
         let stored = AtomicUsize::new(0);
-        let over = AtomicBool::new(false);
+        let over = AtomicBool::new(!cacheable);
         let parts: Vec<(Vec<u8>, ChunkCache)> = (0..n.div_ceil(CHUNK_STATES))
             .into_par_iter()
             .map(|ci| {
                 let lo = ci * CHUNK_STATES;
                 let hi = (lo + CHUNK_STATES).min(n);
-                let mut levels = vec![PENDING; hi - lo];
+                let keep = !over.load(Ordering::Relaxed);
                 let mut cc = ChunkCache {
                     offsets: Vec::with_capacity(hi - lo + 1),
                     codes: Vec::new(),
                 };
                 cc.offsets.push(0);
                 let mut row = Row::default();
-                for idx in lo..hi {
-                    let coords = self.problem.grid().state_coords(idx);
-                    self.fill_row(coords, &mut row);
-                    let start = cc.codes.len();
-                    let mut captured = false;
-                    for k in self.candidates(&row) {
-                        match self.successor(&row, k) {
-                            Successor::Captured => {
-                                captured = true;
-                                break;
-                            }
-                            Successor::Outside => {}
-                            Successor::Cell(c) => {
-                                cc.codes.push(pack(k % self.inputs, c.spans[0], c.spans[1]));
-                            }
-                        }
-                    }
-                    if !captured && self.choices > 1 {
-                        // several CoP choices often lead to one surrounding set
-                        let codes = &mut cc.codes[start..];
-                        codes.sort_unstable();
-                        let mut kept = 0;
-                        for i in 0..codes.len() {
-                            if kept == 0 || codes[i] != codes[kept - 1] {
-                                codes[kept] = codes[i];
-                                kept += 1;
-                            }
-                        }
-                        cc.codes.truncate(start + kept);
-                    }
-                    if captured {
-                        levels[idx - lo] = 1;
-                        cc.codes.truncate(start);
-                    } else if cc.codes.len() == start {
-                        levels[idx - lo] = DEAD;
-                    }
-                    cc.offsets.push(cc.codes.len() as u32);
-                }
+                let mut scratch = Vec::new();
+                let levels: Vec<u8> = (lo..hi)
+                    .map(|idx| {
+                        let start = cc.codes.len();
+                        let l = self.state_level_one(
+                            idx,
+                            &screen,
+                            keep,
+                            &mut row,
+                            &mut scratch,
+                            &mut cc.codes,
+                        );
+                        debug_assert!(l == PENDING || cc.codes.len() == start);
+                        cc.offsets.push(cc.codes.len() as u32);
+                        l
+                    })
+                    .collect();
+                cc.codes.shrink_to_fit();
                 let total = stored.fetch_add(cc.codes.len(), Ordering::Relaxed) + cc.codes.len();
-                if total > budget_codes || over.load(Ordering::Relaxed) {
+                if total > budget_words || over.load(Ordering::Relaxed) {
                     over.store(true, Ordering::Relaxed);
                     cc = ChunkCache::default();
                 }
@@ -683,6 +925,7 @@ impl<'p> Sweeper<'p> {
                 (levels, cc)
             })
             .collect();
+        drop(screen);
         let over = over.load(Ordering::Relaxed);
         let mut table = Vec::with_capacity(n);
         let mut cache = Vec::with_capacity(if over { 0 } else { parts.len() });
@@ -701,6 +944,34 @@ impl<'p> Sweeper<'p> {
         }
         (table, (!over).then_some(cache))
     }
+}
+
+/// What level 1 caches for the grid states `indices`: (codes, 16-bit
+/// words) summed over them, states with level 1 or dead counting none;
+/// the sample [`crate::budget::estimate`] scales up. Builds the solver's
+/// tables and its dead-state screen (a (M+1)-th of level 1's work).
+pub(crate) fn sampled_cache(problem: &Problem, indices: &[usize]) -> (u64, u64) {
+    if problem.grid().m() > MAX_CACHED_GRID {
+        return (0, 0);
+    }
+    let sweeper = Sweeper::new(problem);
+    let screen = sweeper.dead_screen();
+    let (mut row, mut scratch, mut words) = (Row::default(), Vec::new(), Vec::new());
+    let (mut codes, mut total_words) = (0u64, 0u64);
+    for &idx in indices {
+        words.clear();
+        let level = sweeper.state_level_one(idx, &screen, true, &mut row, &mut scratch, &mut words);
+        if level == PENDING {
+            let mut at = 0;
+            let mut prev = -1;
+            while at < words.len() {
+                prev = read_code(&words, &mut at, prev).0;
+                codes += 1;
+            }
+            total_words += words.len() as u64;
+        }
+    }
+    (codes, total_words)
 }
 
 /// One solve of the basin recursion, configured by builder methods and
@@ -841,12 +1112,12 @@ fn solve(
             });
         }
     };
-    let (mut table, mut cache) = sweeper.first_level(options.cache_budget_bytes / 4, &report(1, n));
+    let (mut table, mut cache) = sweeper.first_level(options.cache_budget_bytes / 2, &report(1, n));
     let added = table.iter().filter(|&&l| l == 1).count();
     tracing::debug!(
         level = 1,
         added,
-        cached_codes = cache
+        cached_words = cache
             .as_ref()
             .map(|c| c.iter().map(|cc| cc.codes.len()).sum::<usize>()),
         "level finished"
@@ -1154,36 +1425,62 @@ mod tests {
         }
     }
 
+    /// Spans at the largest cached grid and every landing step (the same,
+    /// next, the one after, far, the largest index) survive the word
+    /// stream, and in-place rewriting after drops never overtakes reading.
     #[test]
-    fn packed_codes_round_trip_at_the_largest_grid() {
-        let mut c = Config::nao_paper();
-        c.analysis.grid = crate::config::MAX_GRID;
-        // only the tables' shapes matter here, not a solve
-        let problem = Problem::new(&c).unwrap();
-        let m = crate::config::MAX_GRID as u16;
-        let sweeper = Sweeper {
-            problem: &problem,
-            side: m as usize + 1,
-            inputs: 1 << INPUT_BITS,
-            growth: Vec::new(),
-            r_cp: Vec::new(),
-            cos_theta: Vec::new(),
-            sin_theta: Vec::new(),
-            ux: Vec::new(),
-            uy: Vec::new(),
-            swing_next: vec![Some([AxisSpan { lo: m, two: false }; 2]); 1 << INPUT_BITS],
-            choices: 1,
-            p0_inner_r2: 0.0,
-            dead_r2: Vec::new(),
-        };
-        let last = (m as usize + 1).pow(2) - 1;
-        for (j, a, b) in [(0, 0, 0), (last, m, m - 1), (last, m - 1, m)] {
-            for (ta, tb) in [(false, true), (true, false)] {
-                let (sa, sb) = (AxisSpan { lo: a, two: ta }, AxisSpan { lo: b, two: tb });
-                let cell = sweeper.decode(pack(j, sa, sb));
-                assert_eq!(cell.spans[..2], [sa, sb]);
-            }
+    fn code_words_round_trip_at_the_largest_cached_grid() {
+        let m = MAX_CACHED_GRID as u16;
+        let last = (i32::from(m) + 1).pow(2) - 1;
+        let spans: Vec<u16> = [(0, 0), (m, m - 1), (m - 1, m)]
+            .iter()
+            .flat_map(|&(a, b)| {
+                [(false, true), (true, false), (true, true)].map(|(ta, tb)| {
+                    pack_spans(AxisSpan { lo: a, two: ta }, AxisSpan { lo: b, two: tb })
+                })
+            })
+            .collect();
+        for (i, &bits) in spans.iter().enumerate() {
+            let [a, b] = unpack_spans(bits);
+            assert_eq!(pack_spans(a, b), bits, "spans {i}");
         }
+        let landings = [0, 0, 1, 3, 4, 5, 40, 41, 43, last - 1, last];
+        let mut words = Vec::new();
+        let mut prev = -1;
+        for (i, &j) in landings.iter().enumerate() {
+            push_code(&mut words, prev, j, spans[i % spans.len()]);
+            prev = j;
+        }
+        let (mut at, mut prev) = (0, -1);
+        for (i, &j) in landings.iter().enumerate() {
+            let (got, bits) = read_code(&words, &mut at, prev);
+            assert_eq!((got, bits), (j, spans[i % spans.len()]), "code {i}");
+            prev = got;
+        }
+        assert_eq!(at, words.len());
+        // keep every other code, rewriting in place as sweep_cached does
+        let (mut at, mut read_prev, mut write, mut write_prev) = (0, -1, 0, -1);
+        let mut kept = Vec::new();
+        let mut i = 0;
+        while at < words.len() {
+            let (j, bits) = read_code(&words, &mut at, read_prev);
+            read_prev = j;
+            if i % 2 == 1 {
+                assert!(write < at);
+                write += put_code(&mut words, write, write_prev, j, bits);
+                write_prev = j;
+                kept.push((j, bits));
+            }
+            i += 1;
+        }
+        words.truncate(write);
+        let (mut at, mut prev) = (0, -1);
+        for &want in &kept {
+            let got = read_code(&words, &mut at, prev);
+            assert_eq!(got, want);
+            prev = got.0;
+        }
+        assert_eq!(at, words.len());
     }
 
     #[test]
@@ -1202,7 +1499,73 @@ mod tests {
             .find(|&j| sweeper.swing_next[j].is_none())
             .unwrap();
         let span = AxisSpan { lo: 1, two: true };
-        sweeper.decode(pack(j, span, span));
+        sweeper.decode(j, pack_spans(span, span));
+    }
+
+    /// The dead-state screen is sound: every state it marks dead has every
+    /// input (landing and CoP choice) leading outside the domain by the
+    /// exact step map, for both P0s, E1 choices and an asymmetric fan; and
+    /// it is sharp: it finds almost every such state.
+    #[test]
+    fn dead_screen_marks_only_states_whose_every_step_leaves() {
+        let mut configs = Vec::new();
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 8;
+            c.analysis.zero_step = zero_step;
+            configs.push(c.clone());
+            c.analysis.cop = crate::config::CopConfig {
+                rings: 2,
+                directions: 3,
+            };
+            configs.push(c.clone());
+            c.analysis.cop = crate::config::CopConfig::default();
+            c.analysis.grid = 7;
+            c.robot.theta_f_min_deg = 25.0;
+            c.robot.theta_f_max_deg = 150.0;
+            configs.push(c);
+        }
+        for c in configs {
+            let p = Problem::new(&c).unwrap();
+            let sweeper = Sweeper::new(&p);
+            let screen = sweeper.dead_screen();
+            let grid = p.grid();
+            let choices = p.model().cop_choices().len();
+            let (mut screened, mut all_outside) = (0, 0);
+            for (idx, &mark) in screen.iter().enumerate() {
+                let x = grid.state(idx);
+                let outside = (0..grid.input_count()).all(|j| {
+                    (0..choices)
+                        .all(|q| p.successor_cop(&x, grid.input(j), q) == Successor::Outside)
+                });
+                all_outside += outside as usize;
+                if mark == DEAD {
+                    screened += 1;
+                    assert!(
+                        outside,
+                        "{:?} state {idx} screened but has a step inside",
+                        c.analysis
+                    );
+                }
+            }
+            assert!(
+                screened > 0 && screened as f64 >= 0.95 * all_outside as f64,
+                "{:?}: screened {screened} of {all_outside}",
+                c.analysis
+            );
+        }
+    }
+
+    /// With double support (E2) the screen marks nothing (the domain test
+    /// is on the lift-off ICP).
+    #[test]
+    fn dead_screen_is_off_with_double_support() {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 6;
+        c.analysis.zero_step = ZeroStep::Capsule;
+        c.robot.double_support_s = 0.05;
+        let p = Problem::new(&c).unwrap();
+        assert!(Sweeper::new(&p).dead_screen().iter().all(|&l| l == PENDING));
     }
 
     /// The builder's settings reach the driver: the observer sees every
