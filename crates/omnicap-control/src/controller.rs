@@ -8,7 +8,7 @@ use crate::ControlError;
 use crate::decision::{Decision, Landing, Outcome, invalid};
 use crate::frames::{Situation, SupportPoint, SupportVector, WorldVector};
 use crate::options::{ControllerOptions, Lookup};
-use crate::pruning::hopeless_radii;
+use crate::pruning::{DirectionalHopeless, hopeless_of, reach_radii};
 
 /// The fall-avoidance controller over a solved level table.
 #[derive(Debug, Clone)]
@@ -23,6 +23,14 @@ pub struct Controller {
     /// every grid state at the swing coordinates after the step is not
     /// capturable in the level table.
     pub(crate) live_r2: Vec<f64>,
+    /// The highest finite level of the table (0 when none is finite).
+    pub(crate) top_level: u8,
+    /// `reach_r2[(N - 1) * candidates + k]`, N = 1..=`top_level`: a step to
+    /// candidate k that misses P0 has a level <= N + 1 only if r_cp'^2 is
+    /// below it ([`crate::pruning::reach_radii`]).
+    pub(crate) reach_r2: Vec<f64>,
+    /// The hopeless radius by the direction of the ICP after the step.
+    pub(crate) hopeless_dir: DirectionalHopeless,
     pub(crate) options: ControllerOptions,
     /// CoP choices per landing (E1; 1 for the paper's model).
     pub(crate) choices: usize,
@@ -38,7 +46,8 @@ impl Controller {
         problem.check_table(&levels)?;
         options.validate()?;
         let candidates = CandidateSet::new(&problem, options.refine);
-        let hopeless_r2 = hopeless_radii(&problem, &levels, candidates.as_slice());
+        let (top_level, reach_r2) = reach_radii(&problem, &levels, candidates.as_slice());
+        let hopeless_r2 = hopeless_of(&problem, candidates.as_slice(), top_level, &reach_r2);
         // live iff r2 <= dead_r2 and r2 < hopeless_r2
         let live_r2 = candidates
             .as_slice()
@@ -49,6 +58,9 @@ impl Controller {
         Ok(Controller {
             choices: problem.model().cop_choices().len(),
             live_r2,
+            top_level,
+            reach_r2,
+            hopeless_dir: DirectionalHopeless::new(&problem, &levels, candidates.as_slice()),
             problem,
             levels,
             candidates,

@@ -8,26 +8,76 @@ use omnicap_core::{Candidate, Problem, UNCAPTURABLE};
 /// capturable state at any theta_cp; an ICP at r_cp' >= r(i0) puts the
 /// lower r_cp corner of B at index >= i0 (the on-grid tolerance only rounds
 /// up to i0), so L = inf unless P0 is reached first.
-pub(crate) fn hopeless_radii(
+#[cfg(test)]
+fn hopeless_radii(problem: &Problem, levels: &[u8], candidates: &[Candidate]) -> Vec<f64> {
+    let (top, reach) = reach_radii(problem, levels, candidates);
+    hopeless_of(problem, candidates, top, &reach)
+}
+
+/// The hopeless radii from [`reach_radii`]'s result: its last level's,
+/// or, with no capturable state at all, r_cp,min = w for every candidate
+/// with swing spans.
+pub(crate) fn hopeless_of(
+    problem: &Problem,
+    candidates: &[Candidate],
+    top: u8,
+    reach: &[f64],
+) -> Vec<f64> {
+    let n = candidates.len();
+    match top {
+        0 => candidates
+            .iter()
+            .map(|c| match c.swing_next {
+                Some(_) => {
+                    omnicap_core::problem::r2_certainly_above(problem.grid().axes()[0].min())
+                }
+                None => f64::INFINITY,
+            })
+            .collect(),
+        t => reach[(t as usize - 1) * n..].to_vec(),
+    }
+}
+
+/// [`hopeless_radii`] for every level bound N = 1..=top, where top is the
+/// highest finite level of the table: `reach[(N - 1) * candidates + k]`
+/// is the squared r_cp' from which the surrounding set after the step to
+/// candidate k surely holds a state outside P_N (i0 counts only states of
+/// level <= N), so that the step's level exceeds N + 1 unless it reaches
+/// P0. Returns `(top, reach)`.
+pub(crate) fn reach_radii(
     problem: &Problem,
     levels: &[u8],
     candidates: &[Candidate],
-) -> Vec<f64> {
+) -> (u8, Vec<f64>) {
     let grid = problem.grid();
     let side = grid.side();
-    // i0 per swing grid point (c, d)
-    let mut i0 = vec![0u32; side * side];
+    let top = levels
+        .iter()
+        .copied()
+        .filter(|&l| l != UNCAPTURABLE)
+        .max()
+        .unwrap_or(0);
+    // i0 per level N and swing grid point (c, d): states of level exactly N
+    // first, then a running maximum over N
+    let slots = side * side;
+    let mut i0 = vec![0u32; top as usize * slots];
     for (idx, &l) in levels.iter().enumerate() {
-        if l != UNCAPTURABLE {
+        if l != UNCAPTURABLE && l >= 1 {
             let [a, _, c, d] = grid.state_coords(idx);
-            let slot = &mut i0[c as usize * side + d as usize];
+            let slot = &mut i0[(l as usize - 1) * slots + c as usize * side + d as usize];
             *slot = (*slot).max(a + 1);
         }
     }
+    for n in 1..top as usize {
+        for s in 0..slots {
+            i0[n * slots + s] = i0[n * slots + s].max(i0[(n - 1) * slots + s]);
+        }
+    }
     let r_axis = grid.axes()[0];
-    candidates
-        .iter()
-        .map(|cand| {
+    let mut reach = Vec::with_capacity(top as usize * candidates.len());
+    for n in 0..top as usize {
+        let i0 = &i0[n * slots..(n + 1) * slots];
+        reach.extend(candidates.iter().map(|cand| {
             let Some([c, d]) = cand.swing_next else {
                 return f64::INFINITY;
             };
@@ -44,8 +94,111 @@ pub(crate) fn hopeless_radii(
             } else {
                 omnicap_core::problem::r2_certainly_above(r_axis.value(thr))
             }
-        })
-        .collect()
+        }));
+    }
+    (top, reach)
+}
+
+/// The hopeless radius refined by the direction of the ICP after the step:
+/// per candidate k and theta_cp grid line b, `i0[k * (M+1) + b]` is one
+/// past the largest r_cp index with a capturable state at theta_cp line b
+/// and the candidate's swing coordinates (the least over its swing spans).
+/// A surrounding set whose theta_cp lines include b and whose lower r_cp
+/// line is at or beyond that index holds a state that is not capturable.
+#[derive(Debug, Clone)]
+pub(crate) struct DirectionalHopeless {
+    side: usize,
+    i0: Vec<u8>,
+    /// `r2_certainly_above(r(i))` for i = 0..=M, then infinity (i > M).
+    r2_of_index: Vec<f64>,
+    /// theta_cp cells the approximate angle may be off by, with the
+    /// on-grid tolerance.
+    margin_cells: f64,
+    inv_spacing: f64,
+}
+
+impl DirectionalHopeless {
+    pub(crate) fn new(problem: &Problem, levels: &[u8], candidates: &[Candidate]) -> Self {
+        let grid = problem.grid();
+        let side = grid.side();
+        // per (theta line, swing c, swing d)
+        let mut per_line = vec![0u8; side * side * side];
+        for (idx, &l) in levels.iter().enumerate() {
+            if l != UNCAPTURABLE {
+                let [a, b, c, d] = grid.state_coords(idx);
+                let slot = &mut per_line[(b as usize * side + c as usize) * side + d as usize];
+                *slot = (*slot).max(a as u8 + 1);
+            }
+        }
+        let mut i0 = Vec::with_capacity(candidates.len() * side);
+        for cand in candidates {
+            for b in 0..side {
+                let v = match cand.swing_next {
+                    // no swing spans: L = inf, as with index 0
+                    None => 0,
+                    Some([c, d]) => c
+                        .indices()
+                        .flat_map(|ic| d.indices().map(move |id| (ic as usize, id as usize)))
+                        .map(|(ic, id)| {
+                            per_line
+                                .get((b * side + ic) * side + id)
+                                .copied()
+                                .unwrap_or(0)
+                        })
+                        .min()
+                        .unwrap_or(0),
+                };
+                i0.push(v);
+            }
+        }
+        let [r_axis, t_axis, _, _] = *grid.axes();
+        let mut r2_of_index: Vec<f64> = (0..side as u32)
+            .map(|i| omnicap_core::problem::r2_certainly_above(r_axis.value(i)))
+            .collect();
+        r2_of_index.push(f64::INFINITY);
+        DirectionalHopeless {
+            side,
+            i0,
+            r2_of_index,
+            margin_cells: (omnicap_core::kernel::ATAN2_APPROX_MARGIN_RAD / t_axis.spacing())
+                + omnicap_core::grid::ON_GRID_TOLERANCE
+                + 1e-6,
+            inv_spacing: 1.0 / t_axis.spacing(),
+        }
+    }
+
+    /// The squared r_cp' from which a step to candidate k whose ICP after
+    /// the step is `(alpha, beta)` (new support frame) surely has L = inf
+    /// unless it reaches P0. With q the approximate angle in theta_cp
+    /// cells: far from every line, the surrounding set holds lines
+    /// floor(q) and floor(q) + 1; within `margin_cells` of line k it holds
+    /// line k (and perhaps a neighbour); near the seam 0 = 2 pi, line 0 or
+    /// line M. The radius is that of the least i0 over lines surely in the
+    /// set (the larger of lines 0 and M at the seam).
+    #[inline]
+    pub(crate) fn r2(&self, k: usize, alpha: f64, beta: f64) -> f64 {
+        let m = self.side - 1;
+        let q = omnicap_core::wrap_angle(omnicap_core::kernel::atan2_approx(beta, alpha))
+            * self.inv_spacing;
+        if !(q.is_finite() && q >= 0.0) {
+            return f64::INFINITY;
+        }
+        let row = &self.i0[k * self.side..(k + 1) * self.side];
+        let at = |b: usize| row.get(b).copied().unwrap_or(u8::MAX);
+        let line = q.round();
+        let least = if (q - line).abs() > self.margin_cells {
+            let b = q as usize;
+            at(b).min(at(b + 1))
+        } else if line < 0.5 || line > m as f64 - 0.5 {
+            at(0).max(at(m))
+        } else {
+            at(line as usize)
+        };
+        self.r2_of_index
+            .get(least as usize)
+            .copied()
+            .unwrap_or(f64::INFINITY)
+    }
 }
 
 #[cfg(test)]
@@ -114,6 +267,107 @@ mod tests {
                 probed > 1000 && finite_below > 100,
                 "{probed} {finite_below}"
             );
+        }
+    }
+
+    /// The per-level radii are sound: an ICP at or beyond the radius of
+    /// level N never gives a level <= N + 1 unless it reaches P0; below it
+    /// such levels occur (the radii are not vacuous).
+    #[test]
+    fn reach_radii_are_sound_for_every_level() {
+        let (p, levels) = solved(9, ZeroStep::Disk);
+        let cands = omnicap_core::candidates(&p, 2);
+        let (top, reach) = reach_radii(&p, &levels, &cands);
+        assert!(top >= 3, "top {top}");
+        let grid = p.grid();
+        let [ax_r, ax_t, _, _] = *grid.axes();
+        let h = ax_r.spacing();
+        let n = cands.len();
+        for level in 1..=top {
+            let (mut probed, mut low_below) = (0usize, 0usize);
+            for (k, c) in cands.iter().enumerate() {
+                let r2_reach = reach[(level as usize - 1) * n + k];
+                for i in 0..=grid.m() {
+                    for off in [0.0, 0.5e-6, -0.5e-6, 0.3, -0.3] {
+                        let r = ax_r.value(i) + off * h;
+                        for t in 0..2 * grid.m() {
+                            let theta = ax_t.spacing() * t as f64 * 0.5 + 1e-3;
+                            let icp = [r * theta.cos(), r * theta.sin()];
+                            let r2 = icp[0] * icp[0] + icp[1] * icp[1];
+                            let u = c.input_xy;
+                            let old = [icp[0] + u[0], u[1] - icp[1]];
+                            let td = omnicap_core::TouchdownIcp::from_polar(Polar::from_xy(
+                                old[0], old[1],
+                            ));
+                            let s = p.classify_reset(icp, td, u, c.swing_next);
+                            let l = p.successor_level(&s, &levels);
+                            if s == Successor::Captured {
+                                continue;
+                            }
+                            if r2 >= r2_reach {
+                                probed += 1;
+                                assert!(l > level + 1, "level {level} cand {k} r {r}: {l}");
+                            } else if l <= level + 1 {
+                                low_below += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(
+                probed > 1000 && low_below > 10,
+                "level {level}: {probed} {low_below}"
+            );
+        }
+    }
+
+    /// The directional hopeless radius is sound: an ICP at or beyond it,
+    /// on and off every grid line in both axes, around the seam at 0 = 2 pi
+    /// too, never has a finite level unless it reaches P0; and it is
+    /// sharper than the radius alone.
+    #[test]
+    fn directional_hopeless_radius_is_sound() {
+        for (zero_step, refine) in [(ZeroStep::Disk, 1), (ZeroStep::Capsule, 2)] {
+            let (p, levels) = solved(8, zero_step);
+            let cands = omnicap_core::candidates(&p, refine);
+            let dir = DirectionalHopeless::new(&p, &levels, &cands);
+            let plain = hopeless_radii(&p, &levels, &cands);
+            let grid = p.grid();
+            let [ax_r, ax_t, _, _] = *grid.axes();
+            let (h, ht) = (ax_r.spacing(), ax_t.spacing());
+            let (mut probed, mut sharper) = (0usize, 0usize);
+            for (k, c) in cands.iter().enumerate() {
+                for i in 0..=grid.m() {
+                    for off in [0.0, 0.5e-6, -0.5e-6, 0.3, -0.3] {
+                        let r = ax_r.value(i) + off * h;
+                        for t in 0..=2 * grid.m() {
+                            for toff in [0.0, 0.4e-6, -0.4e-6, 2e-5, -2e-5, 0.2] {
+                                let theta = ht * (t as f64 * 0.5 + toff);
+                                let icp = [r * theta.cos(), r * theta.sin()];
+                                let r2 = icp[0] * icp[0] + icp[1] * icp[1];
+                                let bound = dir.r2(k, icp[0], icp[1]);
+                                if r2 < bound {
+                                    continue;
+                                }
+                                probed += 1;
+                                sharper += (r2 < plain[k]) as usize;
+                                let u = c.input_xy;
+                                let old = [icp[0] + u[0], u[1] - icp[1]];
+                                let td = omnicap_core::TouchdownIcp::from_polar(Polar::from_xy(
+                                    old[0], old[1],
+                                ));
+                                let s = p.classify_reset(icp, td, u, c.swing_next);
+                                let l = p.successor_level(&s, &levels);
+                                assert!(
+                                    l == UNCAPTURABLE || s == Successor::Captured,
+                                    "{zero_step:?} cand {k} r {r} theta {theta}: {l}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(probed > 10_000 && sharper > 1000, "{probed} {sharper}");
         }
     }
 

@@ -123,17 +123,22 @@ impl Controller {
     /// level (a step that captures), or [`UNCAPTURABLE`] with the best
     /// effort's input.
     ///
-    /// Per block of candidates, one vectorised pass per CoP choice computes
-    /// every reset ICP exactly ([`Problem::reset_icps`]).
+    /// One pass over blocks of candidates; per block, one vectorised pass
+    /// per CoP choice computes every reset ICP exactly
+    /// ([`Problem::reset_icps`]).
     ///
-    /// 1. A step into P0 has level 1, the least there is: if any exists, the
-    ///    nearest one is the decision, found without a single level lookup.
-    /// 2. Otherwise steps certainly outside the domain, or into swing
+    /// 1. A step into P0 has level 1, the least there is: once one is known,
+    ///    the rest of the pass only looks for nearer ones, without a single
+    ///    level lookup.
+    /// 2. Until then, steps certainly outside the domain, or into swing
     ///    coordinates where the table holds no capturable state from that
     ///    radius on, get L = inf at once (as in the solver). The others are
     ///    visited nearest to the reference first (a counting sort on the
-    ///    squared distance); once a level 2 is found nothing farther can
-    ///    beat it.
+    ///    squared distance). A step is looked up only if its level could
+    ///    still be chosen: below the best level so far, or equal to it and
+    ///    nearer. Its level is at most N + 1 only below the per-level radius
+    ///    of N ([`crate::pruning::reach_radii`]), and the lookup stops at the
+    ///    first grid state above N.
     ///
     /// With a region requested every level is computed (a landing's is the
     /// least over its CoP choices). Comparisons are exact and ties go to
@@ -149,7 +154,6 @@ impl Controller {
         let want_region = region.is_some();
         let mut sc = Scratch::new();
         let model = self.problem.model();
-        let disk = model.zero_step() == omnicap_core::ZeroStep::Disk;
         let n = self.candidates.len();
         let per_block = self.block_landings();
         let block_at = |start: usize| Block {
@@ -172,36 +176,16 @@ impl Controller {
                 cands[k].input_xy,
             )
         };
-        // the block whose reset ICPs `sc` holds
-        let mut in_scratch = None;
-        // A step into P0 has level 1, the least there is: the nearest such
-        // step is the decision, with no level lookups at all. P0 is the test
-        // that opens Problem::classify_reset. With one block it is found
-        // during the triage below; with several, first, over all of them.
-        if !want_region && n > per_block {
-            let mut best1 = (f64::INFINITY, usize::MAX);
-            let mut start = 0;
-            while start < n {
-                let b = block_at(start);
-                sc.reset(self, parts, start, start + b.len);
-                in_scratch = Some(start);
-                for p in 0..b.pairs() {
-                    let k = b.landing(p);
-                    if sc.r2[p] < cands[k].p0_outer_r2 && in_p0(&sc, p, k) {
-                        let d2 = dist2_of(k);
-                        let input = b.input(p);
-                        if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
-                            best1 = (d2, input);
-                        }
-                    }
-                }
-                start += b.len;
-            }
-            if best1.1 < n * self.choices {
-                return (1, best1.0, best1.1);
-            }
-        }
-        // No step reaches P0 (or every level is wanted): levels from the table.
+        let total = n * self.choices;
+        let top = self.top_level;
+        let levels = &self.levels;
+        let grid = self.problem.grid();
+        // the nearest step into P0 (level 1, the least there is; lowest input
+        // on ties): once one is known, only nearer steps into P0 matter and
+        // no level is looked up. P0 is the test that opens
+        // Problem::classify_reset.
+        let mut best1 = (f64::INFINITY, usize::MAX);
+        // the best step from the level table
         let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
         // minimum r_cp'^2 (lowest input on ties), for the best effort
         let mut nearest = (f64::INFINITY, usize::MAX);
@@ -209,10 +193,7 @@ impl Controller {
         while start < n {
             let b = block_at(start);
             let end = start + b.len;
-            if in_scratch != Some(start) {
-                sc.reset(self, parts, start, end);
-                in_scratch = Some(start);
-            }
+            sc.reset(self, parts, start, end);
             if let Some(r) = region.as_deref_mut() {
                 // overwritten below for the candidates that may be finite
                 let stop = end.min(r.len());
@@ -227,32 +208,40 @@ impl Controller {
                     nearest = (r2, b.input(p));
                 }
             }
+            // Landing i of the block and CoP choice q at slot p = q * len + i
+            // (nested loops: no division per slot). Branch-free collection
+            // of the live slots: their threshold tests are data-dependent
+            // and would be mispredicted.
             let mut n_live = 0;
-            let mut best1 = (f64::INFINITY, usize::MAX);
-            for p in 0..pairs {
-                let k = b.landing(p);
-                let r2 = sc.r2[p];
-                // disk: live iff r2 < limit; capsule: a step into P0 is
-                // live up to the domain's reach whatever the level table says
-                let live =
-                    r2 < self.live_r2[k] || (!disk && r2 <= cands[k].dead_r2 && in_p0(&sc, p, k));
-                if live {
-                    let d2 = dist2_of(k);
-                    // every step into P0 is live
-                    let input = b.input(p);
-                    if (d2 < best1.0 || (d2 == best1.0 && input < best1.1))
-                        && r2 < cands[k].p0_outer_r2
-                        && in_p0(&sc, p, k)
-                    {
-                        best1 = (d2, input);
+            for q in 0..b.choices {
+                let base = q * b.len;
+                for i in 0..b.len {
+                    let (p, k) = (base + i, start + i);
+                    let r2 = sc.r2[p];
+                    let p0 = r2 < cands[k].p0_outer_r2 && in_p0(&sc, p, k);
+                    if p0 {
+                        let (d2, input) = (dist2_of(k), k * b.choices + q);
+                        if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
+                            best1 = (d2, input);
+                        }
                     }
-                    sc.dist2[n_live] = d2;
+                    // live: every step into P0, and those whose level may be
+                    // finite by the hopeless radius
+                    let live = p0 | (r2 < self.live_r2[k]);
                     sc.live[n_live] = p as u16;
-                    n_live += 1;
+                    n_live += usize::from(live);
                 }
             }
-            if !want_region && best1.1 < n * self.choices {
-                return (1, best1.0, best1.1);
+            if !want_region && best1.1 < total {
+                start = end;
+                continue;
+            }
+            for (d2, &p) in sc.dist2[..n_live].iter_mut().zip(&sc.live[..n_live]) {
+                *d2 = dist2_of(b.landing(p as usize));
+            }
+            if !want_region && best1.1 < total {
+                start = end;
+                continue;
             }
             visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
             for &o in &sc.order[..n_live] {
@@ -266,16 +255,51 @@ impl Controller {
                 let input = b.input(p);
                 let d2 = sc.dist2[o as usize];
                 let farther = d2 > best.1 || (d2 == best.1 && input > best.2);
-                // Without level-1 steps, nothing farther beats a level 2.
-                if !want_region && farther && best.0 == 2 {
+                // Without a region: the highest level that would still be
+                // chosen over `best`. The block holds no step into P0 here,
+                // so a level is at least 2, and at most N + 1 only below the
+                // radius of level N.
+                let limit = if want_region {
+                    UNCAPTURABLE
+                } else if best.0 == UNCAPTURABLE {
+                    omnicap_core::MAX_LEVEL
+                } else {
+                    best.0 - u8::from(farther)
+                };
+                if limit < 2 {
                     continue;
+                }
+                let bound = limit - 1;
+                if !want_region {
+                    if bound >= 1 && bound <= top {
+                        let reach = self.reach_r2[(bound as usize - 1) * n + k];
+                        if sc.r2[p] >= reach {
+                            continue;
+                        }
+                    }
+                    // no P0 in this block: beyond the directional radius L = inf
+                    if sc.r2[p] >= self.hopeless_dir.r2(k, sc.alpha[p], sc.beta[p]) {
+                        continue;
+                    }
                 }
                 let icp = [sc.alpha[p], sc.beta[p]];
                 let touchdown = parts.touchdown_ab(sc.r_hat[p], sc.across[p]);
                 let successor =
                     self.problem
                         .classify_reset(icp, touchdown, c.input_xy, c.swing_next);
-                let level = self.problem.successor_level(&successor, &self.levels);
+                let level = if want_region {
+                    self.problem.successor_level(&successor, levels)
+                } else {
+                    match successor {
+                        omnicap_core::Successor::Cell(cell)
+                            if grid.first_level_above(&cell, levels, bound).is_none() =>
+                        {
+                            grid.max_level(&cell, levels) + 1
+                        }
+                        omnicap_core::Successor::Captured => 1,
+                        _ => continue,
+                    }
+                };
                 if let Some(r) = region.as_deref_mut().and_then(|r| r.get_mut(k)) {
                     *r = (*r).min(level);
                 }
@@ -285,11 +309,14 @@ impl Controller {
             }
             start = end;
         }
+        if !want_region && best1.1 < total {
+            return (1, best1.0, best1.1);
+        }
         if best.0 != UNCAPTURABLE {
             return best;
         }
         let k = match self.options.lookup {
-            Lookup::Exact if nearest.1 < n * self.choices => nearest.1,
+            Lookup::Exact if nearest.1 < total => nearest.1,
             _ => self.best_effort(x, &mut sc),
         };
         (UNCAPTURABLE, f64::INFINITY, k)
