@@ -201,13 +201,6 @@ impl Controller {
                     r.fill(UNCAPTURABLE);
                 }
             }
-            let pairs = b.pairs();
-            // nearest for the best effort: the least r_cp'^2, lowest input
-            for (p, &r2) in sc.r2[..pairs].iter().enumerate() {
-                if r2 < nearest.0 || (r2 == nearest.0 && b.input(p) < nearest.1) {
-                    nearest = (r2, b.input(p));
-                }
-            }
             // Landing i of the block and CoP choice q at slot p = q * len + i
             // (nested loops: no division per slot). Branch-free collection
             // of the live slots: their threshold tests are data-dependent
@@ -218,6 +211,11 @@ impl Controller {
                 for i in 0..b.len {
                     let (p, k) = (base + i, start + i);
                     let r2 = sc.r2[p];
+                    // nearest for the best effort: the least r_cp'^2, lowest
+                    // input (input k * choices + q)
+                    if r2 < nearest.0 || (r2 == nearest.0 && k * b.choices + q < nearest.1) {
+                        nearest = (r2, k * b.choices + q);
+                    }
                     let p0 = r2 < cands[k].p0_outer_r2 && in_p0(&sc, p, k);
                     if p0 {
                         let (d2, input) = (dist2_of(k), k * b.choices + q);
