@@ -403,3 +403,113 @@ fn visiting_order(dist2: &[f64], order: &mut [u16]) {
         first[b as usize] += 1;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use omnicap_core::config::CopConfig;
+    use omnicap_core::kernel::StateParts;
+    use omnicap_core::{Config, Model, Problem, Solve, State, UNCAPTURABLE, ZeroStep};
+
+    use crate::{Controller, ControllerOptions, Lookup};
+
+    /// The rule of extended.md E3 by brute force over every (landing, CoP
+    /// choice): least level, then nearest landing, then lowest input;
+    /// without a finite level the least r_cp'^2 from the state, lowest
+    /// input on ties. Returns (level, input).
+    fn brute_force(ctl: &Controller, x: &State, reference: [f64; 2]) -> (u8, usize) {
+        let p = ctl.problem();
+        let choices = p.model().cop_choices().len();
+        let parts = StateParts::new(x);
+        let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
+        let mut nearest = (f64::INFINITY, usize::MAX);
+        for (k, c) in ctl.candidates().iter().enumerate() {
+            let d2 =
+                (c.input_xy[0] - reference[0]).powi(2) + (c.input_xy[1] - reference[1]).powi(2);
+            let tau = p.candidate_duration_s(&parts, c);
+            for q in 0..choices {
+                let input = k * choices + q;
+                let l = p.candidate_level_cop(ctl.levels(), &parts, c, q);
+                if l != UNCAPTURABLE && (l, d2) < (best.0, best.1) {
+                    best = (l, d2, input);
+                }
+                let (a, b) = p
+                    .model()
+                    .touchdown_ab(parts.icp_radius_m(), p.model().growth(tau), q);
+                let (cos, sin) = parts.icp_direction();
+                let icp = Model::reset_icp_ab(a, b, cos, sin, c.input_xy);
+                let r2 = icp[0] * icp[0] + icp[1] * icp[1];
+                if r2 < nearest.0 {
+                    nearest = (r2, input);
+                }
+            }
+        }
+        if best.0 != UNCAPTURABLE {
+            (best.0, best.2)
+        } else {
+            (UNCAPTURABLE, nearest.1)
+        }
+    }
+
+    /// The pruned single pass over blocks decides as the brute force does
+    /// with several CoP choices (E1), for both P0s, one block and several
+    /// (refine 2), and a reference on the support foot (ties).
+    #[test]
+    fn cop_choices_decide_as_the_brute_force() {
+        use rand::{Rng, SeedableRng};
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 8;
+            c.analysis.zero_step = zero_step;
+            c.analysis.cop = CopConfig {
+                rings: 2,
+                directions: 3,
+            };
+            let p = Problem::new(&c).unwrap();
+            let levels = Solve::new(&p).run().unwrap().into_levels();
+            let m = p.model();
+            let (r_min, r_max) = m.step_length_range_m();
+            let (t_min, t_max) = m.step_angle_range_rad();
+            for refine in [1, 2] {
+                let options = ControllerOptions {
+                    lookup: Lookup::Exact,
+                    refine,
+                };
+                let ctl = Controller::new(p.clone(), levels.clone(), options).unwrap();
+                assert_eq!(refine == 2, ctl.candidates().len() > ctl.block_landings());
+                let mut rng = rand::rngs::SmallRng::seed_from_u64(11);
+                let mut seen = [0usize; 3];
+                for i in 0..400 {
+                    let x = State::new(
+                        rng.gen_range(m.foot_radius_m()..m.icp_max_m()),
+                        rng.gen_range(0.0..std::f64::consts::TAU),
+                        rng.gen_range(r_min..r_max),
+                        rng.gen_range(t_min..t_max),
+                    );
+                    let reference = if i % 4 == 0 {
+                        [0.0, 0.0]
+                    } else {
+                        omnicap_core::Polar::new(
+                            rng.gen_range(r_min..r_max),
+                            rng.gen_range(t_min..t_max),
+                        )
+                        .to_xy()
+                    };
+                    let parts = StateParts::new(&x);
+                    let (level, _, input) = ctl.choose(&parts, &x, reference, None);
+                    assert_eq!(
+                        (level, input),
+                        brute_force(&ctl, &x, reference),
+                        "{zero_step:?} refine {refine} state {x:?}"
+                    );
+                    seen[match level {
+                        1 => 0,
+                        UNCAPTURABLE => 2,
+                        _ => 1,
+                    }] += 1;
+                }
+                assert!(seen.iter().all(|&s| s > 0), "{seen:?}");
+            }
+        }
+    }
+}
