@@ -340,6 +340,13 @@ fn read_code(codes: &[u16], at: &mut usize, prev: i32) -> (i32, u16) {
     (j, word & SPANS_MASK)
 }
 
+/// A code before encoding: landing `j` (of slot `k = q * inputs + j`, the
+/// caller reduces it) above the packed spans of `cell`.
+#[inline]
+fn code_key(j: usize, cell: Cell) -> u32 {
+    (j as u32) << SPANS_BITS | u32::from(pack_spans(cell.spans[0], cell.spans[1]))
+}
+
 /// Relative margin of the dead-state screen ([`Sweeper::dead_screen`]) on
 /// the reach radius, far above the rounding of either computation.
 const SCREEN_MARGIN: f64 = 1e-7;
@@ -370,6 +377,9 @@ pub struct Sweeper<'p> {
     /// Per input: squared radius above which the reset ICP is certainly
     /// outside r_cp,max and outside P0 (disk, or capsule of length r_u).
     dead_r2: Vec<f64>,
+    /// Per input: squared radius from which the reset ICP certainly misses
+    /// P0 ([`crate::Candidate::p0_outer_r2`]).
+    p0_outer_r2: Vec<f64>,
 }
 
 /// Per-thread scratch for one state's row of inputs: for every CoP choice
@@ -447,6 +457,7 @@ impl<'p> Sweeper<'p> {
             choices: model.cop_choices().len(),
             p0_inner_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
+            p0_outer_r2: cands.iter().map(|c| c.p0_outer_r2).collect(),
         }
     }
 
@@ -708,7 +719,9 @@ impl<'p> Sweeper<'p> {
     /// the reset ICP's radius is `|T - u|`. The step can avoid L = inf only
     /// where `|T - u|` is at most the candidate's reach (r_cp,max, or r_u +
     /// w for the capsule P0: `dead_r2`), an interval of r_cp; the screen
-    /// marks every grid r_cp in it, widened by [`SCREEN_MARGIN`] and
+    /// marks every grid r_cp in it (for every input: one without swing
+    /// spans leaves the domain but may reach P0, so its reach is P0's
+    /// `p0_outer_r2`), widened by [`SCREEN_MARGIN`] and
     /// [`SCREEN_SLACK_CELLS`], as possibly alive. Costs `(M+1)^3` rows of
     /// the inputs, a (M+1)-th of level 1. With double support (E2) the
     /// domain test is on the lift-off ICP, which is not affine: no state
@@ -741,9 +754,12 @@ impl<'p> Sweeper<'p> {
                 }
             })
             .collect();
-        let reach: Vec<f64> = self
-            .dead_r2
-            .iter()
+        // an input without swing spans leaves the domain: only P0 counts
+        let reach: Vec<f64> = (0..self.inputs)
+            .map(|j| match self.swing_next[j] {
+                Some(_) => self.dead_r2[j],
+                None => self.p0_outer_r2[j],
+            })
             .map(|r2| r2.sqrt() * (1.0 + SCREEN_MARGIN))
             .collect();
         // per (theta_cp, swing) row, a bit per r_cp index: possibly alive
@@ -756,10 +772,9 @@ impl<'p> Sweeper<'p> {
                 let mut alive = 0u128;
                 for &(along, across) in &ab {
                     let (tx, ty) = (along * ct - across * st, along * st + across * ct);
+                    // every input, those without swing spans too: they
+                    // leave the domain, but may reach P0 first (`reach`)
                     for j in 0..self.inputs {
-                        if self.swing_next[j].is_none() {
-                            continue;
-                        }
                         let g = growth[j];
                         let (px, py) = ((1.0 - g) * tx - self.ux[j], (1.0 - g) * ty - self.uy[j]);
                         // |P + t e|^2 <= reach^2, t = r_cp g
@@ -832,27 +847,47 @@ impl<'p> Sweeper<'p> {
         let grid = self.problem.grid();
         self.fill_row(grid.state_coords(idx), row);
         scratch.clear();
-        for k in self.candidates(row) {
-            match self.successor(row, k) {
-                Successor::Captured => return 1,
-                Successor::Outside => {}
-                Successor::Cell(c) => {
-                    if keep && grid.first_level_above(&c, screen, PENDING).is_none() {
-                        let j = (k % self.inputs) as u32;
-                        scratch
-                            .push(j << SPANS_BITS | u32::from(pack_spans(c.spans[0], c.spans[1])));
+        if self.choices == 1 {
+            for k in self.candidates(row) {
+                match self.successor(row, k) {
+                    Successor::Captured => return 1,
+                    Successor::Outside => {}
+                    Successor::Cell(c) => {
+                        if keep && grid.first_level_above(&c, screen, PENDING).is_none() {
+                            scratch.push(code_key(k, c));
+                        }
+                    }
+                }
+            }
+        } else {
+            // landing-major, so that codes come in increasing landing order
+            // and several CoP choices leading to one surrounding set are
+            // deduplicated among the landing's own (no sort)
+            for j in 0..self.inputs {
+                let first = scratch.len();
+                for q in 0..self.choices {
+                    let k = q * self.inputs + j;
+                    if row.r2[k] > self.dead_r2[j] {
+                        continue;
+                    }
+                    match self.successor(row, k) {
+                        Successor::Captured => return 1,
+                        Successor::Outside => {}
+                        Successor::Cell(c) => {
+                            let key = code_key(j, c);
+                            if keep
+                                && !scratch[first..].contains(&key)
+                                && grid.first_level_above(&c, screen, PENDING).is_none()
+                            {
+                                scratch.push(key);
+                            }
+                        }
                     }
                 }
             }
         }
         if !keep {
             return PENDING;
-        }
-        if self.choices > 1 {
-            // landings in increasing order; several CoP choices often lead
-            // to one surrounding set
-            scratch.sort_unstable();
-            scratch.dedup();
         }
         if scratch.is_empty() {
             return DEAD;
@@ -1504,8 +1539,9 @@ mod tests {
 
     /// The dead-state screen is sound: every state it marks dead has every
     /// input (landing and CoP choice) leading outside the domain by the
-    /// exact step map, for both P0s, E1 choices and an asymmetric fan; and
-    /// it is sharp: it finds almost every such state.
+    /// exact step map (none reaches P0 either), for both P0s, E1 choices,
+    /// an asymmetric fan and a fan no step keeps the swing foot in; and it
+    /// is sharp: it finds almost every such state.
     #[test]
     fn dead_screen_marks_only_states_whose_every_step_leaves() {
         let mut configs = Vec::new();
@@ -1523,6 +1559,18 @@ mod tests {
             c.analysis.grid = 7;
             c.robot.theta_f_min_deg = 25.0;
             c.robot.theta_f_max_deg = 150.0;
+            configs.push(c.clone());
+            // a narrow fan where no grid input keeps the swing foot in it,
+            // so that only steps into P0 keep states alive
+            c.robot.foot_radius_m = 0.02;
+            c.robot.swing_speed_mps = 0.5;
+            c.robot.min_step_duration_s = 0.0;
+            c.robot.step_length_min_m = 0.06;
+            c.robot.step_length_max_m = 0.11;
+            c.robot.theta_f_min_deg = 5.0;
+            c.robot.theta_f_max_deg = 45.0;
+            c.analysis.icp_max_m = 0.18;
+            c.analysis.grid = 3;
             configs.push(c);
         }
         for c in configs {
@@ -1535,6 +1583,7 @@ mod tests {
             for (idx, &mark) in screen.iter().enumerate() {
                 let x = grid.state(idx);
                 let outside = (0..grid.input_count()).all(|j| {
+                    // Outside: neither P0 nor the domain
                     (0..choices)
                         .all(|q| p.successor_cop(&x, grid.input(j), q) == Successor::Outside)
                 });
@@ -1548,11 +1597,45 @@ mod tests {
                     );
                 }
             }
+            // the narrow fan's states live only by the capsule, which the
+            // screen bounds by a disk: less sharp there
+            let sharp = if c.analysis.grid == 3 { 0.5 } else { 0.9 };
             assert!(
-                screened > 0 && screened as f64 >= 0.95 * all_outside as f64,
+                screened as f64 >= sharp * all_outside as f64,
                 "{:?}: screened {screened} of {all_outside}",
                 c.analysis
             );
+        }
+    }
+
+    /// With CoP choices (E1) the cached solve (landing-major codes,
+    /// deduplicated per landing, screened) gives the streaming solve's table,
+    /// and that table is the fixed point of L (the least over landings and
+    /// choices, [`Problem::input_level`]).
+    #[test]
+    fn cop_choices_cached_equals_streaming_and_fixed_point() {
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 6;
+            c.analysis.zero_step = zero_step;
+            c.analysis.cop = crate::config::CopConfig {
+                rings: 2,
+                directions: 4,
+            };
+            let p = Problem::new(&c).unwrap();
+            let cached = Solve::new(&p).run().unwrap();
+            let streaming = Solve::new(&p).cache_budget_bytes(0).run().unwrap();
+            assert_eq!(cached, streaming, "{zero_step:?}");
+            assert!(cached.converged_at() >= 2);
+            let grid = p.grid();
+            for idx in 0..grid.state_count() {
+                let x = grid.state(idx);
+                let best = (0..grid.input_count())
+                    .map(|j| p.input_level(cached.levels(), &x, grid.input(j)))
+                    .min()
+                    .unwrap();
+                assert_eq!(best, cached.levels()[idx], "{zero_step:?} state {idx}");
+            }
         }
     }
 
