@@ -340,6 +340,52 @@ fn read_code(codes: &[u16], at: &mut usize, prev: i32) -> (i32, u16) {
     (j, word & SPANS_MASK)
 }
 
+/// The result of [`Sweeper::dead_screen`].
+#[derive(Debug)]
+struct Screen {
+    /// Per grid state: [`DEAD`] (certainly no step into P0 or the domain)
+    /// or [`PENDING`].
+    table: Vec<u8>,
+    /// Per (theta_cp, swing) line `(b * (M+1) + c) * (M+1) + d`: bit a set
+    /// when state (a, b, c, d) is [`PENDING`] (M < 128).
+    rows: Vec<u128>,
+    side: usize,
+}
+
+impl Screen {
+    fn everything_alive(n: usize, side: usize) -> Self {
+        Screen {
+            table: vec![PENDING; n],
+            rows: Vec::new(),
+            side,
+        }
+    }
+
+    /// Whether a surrounding set holds a state the screen found dead: per
+    /// (theta_cp, swing) line of the set, its r_cp bits must all be set.
+    #[inline]
+    fn touches_dead(&self, cell: &Cell) -> bool {
+        if self.rows.is_empty() {
+            return false;
+        }
+        let [a, b, c, d] = cell.spans;
+        let need = (1u128 | u128::from(a.two) << 1) << a.lo;
+        let s = self.side;
+        for ib in b.indices() {
+            for ic in c.indices() {
+                for id in d.indices() {
+                    let line = (ib as usize * s + ic as usize) * s + id as usize;
+                    debug_assert!(line < self.rows.len(), "line {line} off the grid");
+                    if self.rows.get(line).is_none_or(|&r| r & need != need) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
 /// A code before encoding: landing `j` (of slot `k = q * inputs + j`, the
 /// caller reduces it) above the packed spans of `cell`.
 #[inline]
@@ -721,39 +767,38 @@ impl<'p> Sweeper<'p> {
     /// w for the capsule P0: `dead_r2`), an interval of r_cp; the screen
     /// marks every grid r_cp in it (for every input: one without swing
     /// spans leaves the domain but may reach P0, so its reach is P0's
-    /// `p0_outer_r2`), widened by [`SCREEN_MARGIN`] and
+    /// `p0_outer_r2`; with E1's choices, once per input for the CoP at the
+    /// foot's centre with the reach widened by `|1 - g| w`, which bounds
+    /// every choice), widened by [`SCREEN_MARGIN`] and
     /// [`SCREEN_SLACK_CELLS`], as possibly alive. Costs `(M+1)^3` rows of
     /// the inputs, a (M+1)-th of level 1. With double support (E2) the
     /// domain test is on the lift-off ICP, which is not affine: no state
     /// is screened.
-    fn dead_screen(&self) -> Vec<u8> {
+    fn dead_screen(&self) -> Screen {
         let grid = self.problem.grid();
         let model = self.problem.model();
         let n = grid.state_count();
         let s = self.side;
         if model.double_support_s() > 0.0 || s > 128 {
-            return vec![PENDING; n];
+            return Screen::everything_alive(n, s);
         }
         let w = model.foot_radius_m();
         let ax_r = grid.axes()[0];
-        let (r_min, h, m) = (ax_r.min(), ax_r.spacing(), grid.m());
+        let (r_min, inv_h, m) = (ax_r.min(), 1.0 / ax_r.spacing(), grid.m());
         let all = if s == 128 {
             u128::MAX
         } else {
             (1u128 << s) - 1
         };
-        let ab: Vec<(f64, f64)> = model
-            .cop_choices()
-            .iter()
-            .enumerate()
-            .map(|(q, c)| {
-                if q == 0 {
-                    (w, 0.0)
-                } else {
-                    (c.along_m, c.across_m)
-                }
-            })
-            .collect();
+        // (along, across, spread): the paper's choice (w, 0); with several
+        // choices (E1) every CoP lies in the foot disk, |c| <= w, so every
+        // choice's touchdown ICP lies within |1 - g| w of the CoP-at-centre
+        // one (0, 0): one test with the reach widened by that
+        let ab: [(f64, f64, f64); 1] = if model.cop_choices().len() == 1 {
+            [(w, 0.0, 0.0)]
+        } else {
+            [(0.0, 0.0, w * (1.0 + SCREEN_MARGIN))]
+        };
         // an input without swing spans leaves the domain: only P0 counts
         let reach: Vec<f64> = (0..self.inputs)
             .map(|j| match self.swing_next[j] {
@@ -770,7 +815,7 @@ impl<'p> Sweeper<'p> {
                 let (ct, st) = (self.cos_theta[b], self.sin_theta[b]);
                 let growth = &self.growth[cd * self.inputs..(cd + 1) * self.inputs];
                 let mut alive = 0u128;
-                for &(along, across) in &ab {
+                for &(along, across, spread) in &ab {
                     let (tx, ty) = (along * ct - across * st, along * st + across * ct);
                     // every input, those without swing spans too: they
                     // leave the domain, but may reach P0 first (`reach`)
@@ -779,7 +824,8 @@ impl<'p> Sweeper<'p> {
                         let (px, py) = ((1.0 - g) * tx - self.ux[j], (1.0 - g) * ty - self.uy[j]);
                         // |P + t e|^2 <= reach^2, t = r_cp g
                         let pe = px * ct + py * st;
-                        let disc = pe * pe - (px * px + py * py) + reach[j] * reach[j];
+                        let reach = reach[j] + spread * (1.0 - g).abs();
+                        let disc = pe * pe - (px * px + py * py) + reach * reach;
                         if !(g.is_finite() && g > 0.0 && !disc.is_nan()) {
                             return all;
                         }
@@ -787,8 +833,11 @@ impl<'p> Sweeper<'p> {
                             continue;
                         }
                         let root = disc.sqrt();
-                        let q_lo = ((-pe - root) / g - r_min) / h - SCREEN_SLACK_CELLS;
-                        let q_hi = ((-pe + root) / g - r_min) / h + SCREEN_SLACK_CELLS;
+                        // r_cp = t / g (one division; products elsewhere,
+                        // their rounding far inside the slack)
+                        let inv_g = 1.0 / g;
+                        let q_lo = ((-pe - root) * inv_g - r_min) * inv_h - SCREEN_SLACK_CELLS;
+                        let q_hi = ((-pe + root) * inv_g - r_min) * inv_h + SCREEN_SLACK_CELLS;
                         if !(q_lo.is_finite() && q_hi.is_finite()) {
                             return all;
                         }
@@ -805,6 +854,9 @@ impl<'p> Sweeper<'p> {
                                 (1u128 << width) - 1
                             };
                             alive |= bits << lo;
+                            if alive == all {
+                                return all;
+                            }
                         }
                     }
                     if alive == all {
@@ -815,7 +867,7 @@ impl<'p> Sweeper<'p> {
             })
             .collect();
         let s3 = s * s * s;
-        (0..n)
+        let table = (0..n)
             .into_par_iter()
             .map(|idx| {
                 if rows[idx % s3] >> (idx / s3) & 1 == 1 {
@@ -824,7 +876,12 @@ impl<'p> Sweeper<'p> {
                     DEAD
                 }
             })
-            .collect()
+            .collect();
+        Screen {
+            table,
+            rows,
+            side: s,
+        }
     }
 
     /// Level 1 of one state: 1 when an input reaches P0, [`DEAD`] when no
@@ -835,13 +892,13 @@ impl<'p> Sweeper<'p> {
     fn state_level_one(
         &self,
         idx: usize,
-        screen: &[u8],
+        screen: &Screen,
         keep: bool,
         row: &mut Row,
         scratch: &mut Vec<u32>,
         out: &mut Vec<u16>,
     ) -> u8 {
-        if screen[idx] == DEAD {
+        if screen.table[idx] == DEAD {
             return DEAD;
         }
         let grid = self.problem.grid();
@@ -853,7 +910,7 @@ impl<'p> Sweeper<'p> {
                     Successor::Captured => return 1,
                     Successor::Outside => {}
                     Successor::Cell(c) => {
-                        if keep && grid.first_level_above(&c, screen, PENDING).is_none() {
+                        if keep && !screen.touches_dead(&c) {
                             scratch.push(code_key(k, c));
                         }
                     }
@@ -875,9 +932,7 @@ impl<'p> Sweeper<'p> {
                         Successor::Outside => {}
                         Successor::Cell(c) => {
                             let key = code_key(j, c);
-                            if keep
-                                && !scratch[first..].contains(&key)
-                                && grid.first_level_above(&c, screen, PENDING).is_none()
+                            if keep && !scratch[first..].contains(&key) && !screen.touches_dead(&c)
                             {
                                 scratch.push(key);
                             }
@@ -917,7 +972,7 @@ impl<'p> Sweeper<'p> {
         let screen = if cacheable {
             self.dead_screen()
         } else {
-            vec![PENDING; n]
+            Screen::everything_alive(n, self.side)
         };
         let stored = AtomicUsize::new(0);
         let over = AtomicBool::new(!cacheable);
@@ -1576,8 +1631,26 @@ mod tests {
         for c in configs {
             let p = Problem::new(&c).unwrap();
             let sweeper = Sweeper::new(&p);
-            let screen = sweeper.dead_screen();
+            let full = sweeper.dead_screen();
             let grid = p.grid();
+            // the line bits agree with the table on every surrounding set
+            for idx in 0..grid.state_count() {
+                let lo = grid.state_coords(idx);
+                for twos in 0..16u32 {
+                    let spans: [AxisSpan; 4] = std::array::from_fn(|i| AxisSpan {
+                        lo: lo[i] as u16,
+                        two: twos >> i & 1 == 1 && lo[i] < grid.m(),
+                    });
+                    let cell = Cell { spans };
+                    assert_eq!(
+                        full.touches_dead(&cell),
+                        grid.first_level_above(&cell, &full.table, PENDING)
+                            .is_some(),
+                        "{cell:?}"
+                    );
+                }
+            }
+            let screen = full.table;
             let choices = p.model().cop_choices().len();
             let (mut screened, mut all_outside) = (0, 0);
             for (idx, &mark) in screen.iter().enumerate() {
@@ -1648,7 +1721,9 @@ mod tests {
         c.analysis.zero_step = ZeroStep::Capsule;
         c.robot.double_support_s = 0.05;
         let p = Problem::new(&c).unwrap();
-        assert!(Sweeper::new(&p).dead_screen().iter().all(|&l| l == PENDING));
+        let screen = Sweeper::new(&p).dead_screen();
+        assert!(screen.table.iter().all(|&l| l == PENDING));
+        assert!(screen.rows.is_empty());
     }
 
     /// The builder's settings reach the driver: the observer sees every
