@@ -99,8 +99,13 @@ fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Res
     let base = robot.config()?;
     let threads_used = rayon::current_num_threads();
     let mut rows = Vec::new();
+    let (rings, directions) = (base.analysis.cop.rings, base.analysis.cop.directions);
+    let double_support_s = base.robot.double_support_s;
     if !json {
         outln!("threads: {threads_used}, runs per M: {runs} (median)");
+        outln!(
+            "model: CoP rings {rings} x directions {directions}, double support {double_support_s} s"
+        );
         outln!(
             "{:>4} {:>10} {:>8} {:>10} {:>10} {:>12} {:>12}",
             "M",
@@ -152,7 +157,13 @@ fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Res
         }));
     }
     if json {
-        crate::print_json(&json!({"threads": threads_used, "results": rows}))?;
+        crate::print_json(&json!({
+            "threads": threads_used,
+            "cop_rings": rings,
+            "cop_directions": directions,
+            "double_support_s": double_support_s,
+            "results": rows,
+        }))?;
     }
     Ok(())
 }
@@ -227,8 +238,14 @@ fn bench_query(
     let problem = db.problem()?;
     let situations = random_situations(&problem, samples, seed);
     let mut modes = Vec::new();
+    let model = problem.model();
+    let (rings, directions) = model.cop_grid();
     if !json {
         outln!("{samples} random situations, one thread, candidate refinement {refine}");
+        outln!(
+            "model: CoP rings {rings} x directions {directions}, double support {} s",
+            model.double_support_s()
+        );
         outln!(
             "{:>13} {:>9} {:>9} {:>9} {:>9} {:>12} {:>14}",
             "lookup",
@@ -311,7 +328,14 @@ fn bench_query(
         modes.push(row);
     }
     if json {
-        crate::print_json(&json!({"grid": problem.grid().m(), "refine": refine, "modes": modes}))?;
+        crate::print_json(&json!({
+            "grid": problem.grid().m(),
+            "refine": refine,
+            "cop_rings": rings,
+            "cop_directions": directions,
+            "double_support_s": model.double_support_s(),
+            "modes": modes,
+        }))?;
     }
     Ok(())
 }
