@@ -6,14 +6,19 @@
 //! progress callback and cancellation.
 //!
 //! # Algorithm
-//! Level 1 evaluates every (state, input) pair once through
-//! [`Problem::classify_reset`]. A state with a pair in P0 gets level 1; for the
-//! others the pairs that land inside the domain are kept as packed
-//! surrounding-set codes (4 bytes each) so that every further level is a
-//! table lookup, not a step-map evaluation. Pairs that leave the domain are
-//! dropped for good. If the codes would exceed
-//! [`SolveOptions::cache_budget_bytes`], further levels recompute the step
-//! map instead (same results, slower).
+//! Before level 1 a dead-state screen ([`Sweeper`]'s `dead_screen`) finds
+//! the grid states that certainly have no step into P0 or the domain
+//! (uncapturable from the start). Level 1 skips them and evaluates every
+//! (state, input) pair of the others once through
+//! [`Problem::classify_reset`]. A state with a pair in P0 gets level 1; for
+//! the others the pairs that land inside the domain, in a surrounding set
+//! without a screened state, are kept as surrounding-set codes (16-bit
+//! words delta-coded by landing, about 2.2 bytes a code) so that every
+//! further level is a table lookup, not a step-map evaluation. Pairs that
+//! leave the domain are dropped for good. If the codes would exceed
+//! [`SolveOptions::cache_budget_bytes`], or the grid is above
+//! [`MAX_CACHED_GRID`], further levels recompute the step map instead (same
+//! results, slower).
 //!
 //! Level N >= 2 assigns N to every unassigned state with an input whose
 //! surrounding set lies in P_{N-1}. Each state reads only the previous
