@@ -413,7 +413,7 @@ mod tests {
 
     use crate::{Controller, ControllerOptions, Lookup};
 
-    /// The rule of extended.md E3 by brute force over every (landing, CoP
+    /// The rule of model.md section 10, E3, by brute force over every (landing, CoP
     /// choice): least level, then nearest landing, then lowest input;
     /// without a finite level the least r_cp'^2 from the state, lowest
     /// input on ties. Returns (level, input).

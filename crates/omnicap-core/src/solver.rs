@@ -765,7 +765,7 @@ impl<'p> Sweeper<'p> {
     /// For a grid state (r_cp, theta_cp, swing), CoP choice (along, across)
     /// and landing u with growth g, the touchdown ICP (old support frame)
     /// is affine in r_cp: `T(r_cp) = (1 - g) R(theta_cp) (along, across) +
-    /// r_cp g e(theta_cp)` (extended.md E1; the paper's choice is (w, 0),
+    /// r_cp g e(theta_cp)` (model.md section 10, E1; the paper's choice is (w, 0),
     /// and at r_cp = w, the axis' start, both of its formulas give w), and
     /// the reset ICP's radius is `|T - u|`. The step can avoid L = inf only
     /// where `|T - u|` is at most the candidate's reach (r_cp,max, or r_u +
