@@ -577,7 +577,12 @@ impl<'p> Sweeper<'p> {
     /// goes through [`Problem::classify_reset`].
     #[inline]
     fn successor(&self, row: &Row, k: usize) -> Successor {
-        let j = k % self.inputs;
+        // (no division for the paper's single choice: this is the hot path)
+        let j = if self.choices == 1 {
+            k
+        } else {
+            k % self.inputs
+        };
         let r2 = row.r2[k];
         if r2 > self.dead_r2[j] {
             return Successor::Outside;
@@ -603,12 +608,17 @@ impl<'p> Sweeper<'p> {
     /// order.
     #[inline]
     fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
+        let n = self.inputs;
         row.r2
-            .iter()
-            .zip(self.dead_r2.iter().cycle())
+            .chunks_exact(n)
             .enumerate()
-            .filter(|(_, (r2, dead))| r2 <= dead)
-            .map(|(k, _)| k)
+            .flat_map(move |(q, slab)| {
+                slab.iter()
+                    .zip(&self.dead_r2)
+                    .enumerate()
+                    .filter(|(_, (r2, dead))| r2 <= dead)
+                    .map(move |(j, _)| q * n + j)
+            })
     }
 
     #[inline]
