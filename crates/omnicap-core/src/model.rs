@@ -919,9 +919,20 @@ mod tests {
         let p = m.cop_point(0.05, 0.0, 1.0, 1);
         close(p[0], -0.04, 1e-17);
         close(p[1], 0.0, 1e-17);
+        // ICP direction (0.6, 0.8): choice 1 (90 deg further) at 0.04 (-0.8, 0.6)
+        let p = m.cop_point(0.05, 0.6, 0.8, 1);
+        close(p[0], -0.032, 1e-16);
+        close(p[1], 0.024, 1e-16);
+        // choice 6 (ring 1, 180 deg): 0.02 (-0.6, -0.8)
+        let p = m.cop_point(0.05, 0.6, 0.8, 6);
+        close(p[0], -0.012, 1e-16);
+        close(p[1], -0.016, 1e-16);
         // the paper's CoP is the rim point toward the ICP, or the ICP inside
         assert_eq!(m.cop_point(0.05, 1.0, 0.0, 0), [0.04, 0.0]);
         assert_eq!(m.cop_point(0.03, 1.0, 0.0, 0), [0.03, 0.0]);
+        let p = m.cop_point(0.05, 0.6, 0.8, 0);
+        close(p[0], 0.024, 1e-16);
+        close(p[1], 0.032, 1e-16);
         // and step_with turns the touchdown ICP accordingly
         let x = State::new(0.05, 0.0, 0.1, PI / 2.0);
         let s = m.step_with(&x, Polar::new(0.1, PI / 2.0), 1);
