@@ -385,10 +385,7 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         preset: args.preset.clone(),
         config: args.config.clone(),
         grid: args.grid,
-        zero_step: None,
-        cop_rings: None,
-        cop_directions: None,
-        double_support: None,
+        ..RobotArgs::default()
     }
     .config()?;
     let ext = Extensions {

@@ -8,7 +8,7 @@ use clap::Args;
 use omnicap_core::{Config, Problem, ZeroStep};
 
 /// Which robot and analysis to use.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct RobotArgs {
     /// Built-in preset (default: nao-paper, the paper's Table I).
     #[arg(long, value_name = "NAME", conflicts_with = "config")]

@@ -158,15 +158,7 @@ fn figures_writes_figures_and_reports() {
     let args = FiguresArgs {
         db: DbArgs {
             db: Some(db_path.clone()),
-            robot: RobotArgs {
-                preset: None,
-                config: None,
-                grid: None,
-                zero_step: None,
-                cop_rings: None,
-                cop_directions: None,
-                double_support: None,
-            },
+            robot: RobotArgs::default(),
         },
         out: out.clone(),
         size: Size::new(640, 480),
@@ -363,15 +355,7 @@ fn figures_on_small_grids_skip_what_they_cannot_draw() {
         figures(&FiguresArgs {
             db: DbArgs {
                 db: Some(db_path),
-                robot: RobotArgs {
-                    preset: None,
-                    config: None,
-                    grid: None,
-                    zero_step: None,
-                    cop_rings: None,
-                    cop_directions: None,
-                    double_support: None,
-                },
+                robot: RobotArgs::default(),
             },
             out: out.clone(),
             size: Size::new(640, 480),
