@@ -1,23 +1,23 @@
 //! The solver against a naive, obviously-correct implementation of
 //! model.md sections 3-6, written here from the spec alone (it shares no code
-//! with the crate beyond reading the configuration's numbers).
+//! with the crate beyond reading the configuration's numbers; the grid of
+//! section 5 is `common::NaiveGrid`).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
+use common::{INF, NaiveGrid};
 use omnicap_core::{Config, Problem, Solve, ZeroStep};
 use std::f64::consts::{PI, TAU};
-
-const INF: u8 = 255;
 
 struct Naive {
     w: f64,
     omega0: f64,
     v: f64,
     dt: f64,
-    m: usize,
     capsule: bool,
-    lo: [f64; 4],
-    hi: [f64; 4],
+    grid: NaiveGrid,
 }
 
 impl Naive {
@@ -28,45 +28,8 @@ impl Naive {
             omega0: (r.gravity_mps2 / r.com_height_m).sqrt(),
             v: r.swing_speed_mps,
             dt: r.min_step_duration_s,
-            m: c.analysis.grid as usize,
             capsule: c.analysis.zero_step == ZeroStep::Capsule,
-            lo: [
-                r.foot_radius_m,
-                0.0,
-                r.step_length_min_m,
-                r.theta_f_min_deg.to_radians(),
-            ],
-            hi: [
-                c.analysis.icp_max_m,
-                TAU,
-                r.step_length_max_m,
-                r.theta_f_max_deg.to_radians(),
-            ],
-        }
-    }
-
-    fn value(&self, axis: usize, i: usize) -> f64 {
-        self.lo[axis] + (self.hi[axis] - self.lo[axis]) * i as f64 / self.m as f64
-    }
-
-    fn index(&self, i: [usize; 4]) -> usize {
-        let s = self.m + 1;
-        ((i[0] * s + i[1]) * s + i[2]) * s + i[3]
-    }
-
-    /// Per-axis indices of B(p) per model.md section 5; None outside.
-    fn axis_indices(&self, axis: usize, v: f64) -> Option<Vec<usize>> {
-        let h = (self.hi[axis] - self.lo[axis]) / self.m as f64;
-        let q = (v - self.lo[axis]) / h;
-        let tol = 1e-6;
-        if q < -tol || q > self.m as f64 + tol {
-            return None;
-        }
-        if (q - q.round()).abs() <= tol {
-            Some(vec![(q.round().max(0.0) as usize).min(self.m)])
-        } else {
-            let f = q.floor() as usize;
-            Some(vec![f, f + 1])
+            grid: NaiveGrid::new(c),
         }
     }
 
@@ -110,54 +73,12 @@ impl Naive {
         (in_p0, [r, theta, u[0], PI - u[1]])
     }
 
-    fn surrounding(&self, p: [f64; 4]) -> Option<Vec<usize>> {
-        if p[0] > self.hi[0] || p[0] < self.lo[0] {
-            return None;
-        }
-        let theta = p[1].rem_euclid(TAU);
-        let a = self.axis_indices(0, p[0])?;
-        let b = self.axis_indices(1, theta)?;
-        let c = self.axis_indices(2, p[2])?;
-        let d = self.axis_indices(3, p[3])?;
-        let mut out = vec![];
-        for &i in &a {
-            for &j in &b {
-                for &k in &c {
-                    for &l in &d {
-                        out.push(self.index([i, j, k, l]));
-                    }
-                }
-            }
-        }
-        Some(out)
-    }
-
     /// Algorithm 1, literally: every level re-evaluates every pair.
     fn solve(&self) -> Vec<u8> {
-        let s = self.m + 1;
-        let n = s.pow(4);
+        let n = (self.grid.m + 1).pow(4);
         let mut level = vec![INF; n];
-        let mut states = Vec::with_capacity(n);
-        for i in 0..s {
-            for j in 0..s {
-                for k in 0..s {
-                    for l in 0..s {
-                        states.push([
-                            self.value(0, i),
-                            self.value(1, j),
-                            self.value(2, k),
-                            self.value(3, l),
-                        ]);
-                    }
-                }
-            }
-        }
-        let mut inputs = vec![];
-        for k in 0..s {
-            for l in 0..s {
-                inputs.push([self.value(2, k), self.value(3, l)]);
-            }
-        }
+        let states = self.grid.states();
+        let inputs = self.grid.landings();
         let mut big_n = 1u8;
         loop {
             let prev = level.clone();
@@ -172,6 +93,7 @@ impl Naive {
                         p0
                     } else {
                         !p0 && self
+                            .grid
                             .surrounding(next)
                             .is_some_and(|b| b.iter().all(|&i| prev[i] < big_n))
                     }
