@@ -823,6 +823,15 @@ mod tests {
         assert_eq!(s.icp_next_xy, [lo[0] - u_xy[0], u_xy[1] - lo[1]]);
         assert!(radius(s.icp_next_xy) > radius(s.icp_touchdown_next_xy));
         assert!((radius([q[0], q[1] - 0.05]) - 0.04).abs() < 0.04);
+        // a landing off the y axis: the lift-off ICP is reset to the new
+        // frame as (x - u_x, u_y - y)
+        let u2 = Polar::new(0.12, 1.2);
+        let s = m.step_with(&x, u2, 0);
+        let (_, lo) = m.double_support(s.touchdown(), u2.to_xy());
+        let [ux, uy] = u2.to_xy();
+        assert!(s.double_support_cop_xy.is_some());
+        assert_eq!(s.icp_next_xy, [lo[0] - ux, uy - lo[1]]);
+        close(s.icp_next_xy[0], lo[0] - 0.12 * 1.2f64.cos(), 1e-15);
         // without double support the two coincide and there is no phase
         let paper = model();
         let s = paper.step_with(&x, u, 0);
@@ -943,6 +952,21 @@ mod tests {
             1e-15,
         );
         assert_eq!(s.cop_xy[1], 0.04);
+        // turned clockwise from theta_cp = 0 by atan(0.04 (e - 1) / (0.05 e))
+        close(
+            s.icp_at_touchdown.theta,
+            TAU - (0.04 * (e - 1.0)).atan2(0.05 * e),
+            1e-12,
+        );
+        // the paper's choice keeps theta_cp itself, bit for bit
+        for i in 0..60 {
+            let th = 0.1 + 0.1037 * f64::from(i);
+            let x = State::new(0.05, th, 0.1, PI / 2.0);
+            let s = m.step_with(&x, Polar::new(0.1, PI / 2.0), 0);
+            assert_eq!(s.icp_at_touchdown.theta, th);
+            // out of range means the paper's too
+            assert_eq!(m.step_with(&x, Polar::new(0.1, PI / 2.0), 99), s);
+        }
     }
 
     #[test]
