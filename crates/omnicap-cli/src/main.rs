@@ -692,7 +692,13 @@ mod tests {
         };
         let sweep = SweepOptions::default();
         assert_eq!(
-            (a.directions, a.tolerance, a.max_dv, a.scan_step, a.refine),
+            (
+                a.sweep.directions,
+                a.sweep.tolerance,
+                a.sweep.max_dv,
+                a.sweep.scan_step,
+                a.refine
+            ),
             (
                 sweep.directions,
                 sweep.tolerance_mps,

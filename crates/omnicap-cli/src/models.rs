@@ -236,18 +236,9 @@ pub struct CompareModelsArgs {
         default_value = "paper,capsule,cop,ds,cop+ds"
     )]
     pub models: Vec<ModelKind>,
-    /// Push directions of the sweep (every 360/N degrees from +x).
-    #[arg(long, default_value_t = SweepOptions::default().directions)]
-    pub directions: u32,
-    /// Bisection resolution of the sweep [m/s].
-    #[arg(long, default_value_t = SweepOptions::default().tolerance_mps)]
-    pub tolerance: f64,
-    /// Upper end of the sweep's bisection bracket [m/s].
-    #[arg(long, default_value_t = SweepOptions::default().max_dv_mps)]
-    pub max_dv: f64,
-    /// Step of the sweep's coarse monotonicity scan [m/s] (0: no scan).
-    #[arg(long, default_value_t = SweepOptions::default().scan_step_mps)]
-    pub scan_step: f64,
+    /// The push sweep.
+    #[command(flatten)]
+    pub sweep: crate::sim::SweepFlags,
     /// Random situations for the decision latency.
     #[arg(long, default_value_t = 20_000)]
     pub samples: usize,
@@ -397,13 +388,7 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         lookup: Lookup::Exact,
         refine: args.refine,
     };
-    let sweep = SweepOptions {
-        directions: args.directions,
-        tolerance_mps: args.tolerance,
-        max_dv_mps: args.max_dv,
-        scan_step_mps: args.scan_step,
-        ..SweepOptions::default()
-    };
+    let sweep = args.sweep.options();
     let mut solved = Vec::with_capacity(models.len());
     CountingAlloc::start();
     for &kind in &models {
@@ -461,7 +446,7 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         ProgressBar::hidden()
     } else {
         ProgressBar::with_draw_target(
-            Some(controllers.len() as u64 * u64::from(args.directions)),
+            Some(controllers.len() as u64 * u64::from(sweep.directions)),
             ProgressDrawTarget::stderr(),
         )
     };

@@ -43,11 +43,9 @@ pub struct SimulateArgs {
     pub json: bool,
 }
 
-/// `omnicap sweep` arguments.
+/// The push sweep's flags, shared by `sweep` and `compare-models`.
 #[derive(Debug, Clone, Args)]
-pub struct SweepArgs {
-    #[command(flatten)]
-    pub db: DbArgs,
+pub struct SweepFlags {
     /// Number of push directions (every 360/N degrees from +x).
     #[arg(long, default_value_t = SweepOptions::default().directions)]
     pub directions: u32,
@@ -60,6 +58,28 @@ pub struct SweepArgs {
     /// Step of the coarse monotonicity scan [m/s] (0: no scan).
     #[arg(long, default_value_t = SweepOptions::default().scan_step_mps)]
     pub scan_step: f64,
+}
+
+impl SweepFlags {
+    /// The sweep options these flags give (the rest at their defaults).
+    pub fn options(&self) -> SweepOptions {
+        SweepOptions {
+            directions: self.directions,
+            tolerance_mps: self.tolerance,
+            max_dv_mps: self.max_dv,
+            scan_step_mps: self.scan_step,
+            ..SweepOptions::default()
+        }
+    }
+}
+
+/// `omnicap sweep` arguments.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    #[command(flatten)]
+    pub sweep: SweepFlags,
     /// Assumed step time of the conventional stepper [s].
     #[arg(long, default_value_t = 0.32)]
     pub tau_s: f64,
@@ -266,14 +286,8 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
     let conv = ConventionalStepper::new(model.clone(), args.tau_s)?;
     let one = OneStepStepper::new(model);
     let controllers: [&dyn StepController; 4] = [&exact, &grid, &conv, &one];
-    let opts = SweepOptions {
-        directions: args.directions,
-        tolerance_mps: args.tolerance,
-        max_dv_mps: args.max_dv,
-        scan_step_mps: args.scan_step,
-        ..SweepOptions::default()
-    };
-    let total = controllers.len() as u64 * u64::from(args.directions);
+    let opts = args.sweep.options();
+    let total = controllers.len() as u64 * u64::from(opts.directions);
     let bar = if args.json {
         ProgressBar::hidden()
     } else {
@@ -322,7 +336,7 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         out!(" {:>24}", c.controller);
     }
     outln!();
-    for d in 0..args.directions as usize {
+    for d in 0..opts.directions as usize {
         let deg = rep
             .controllers
             .first()
