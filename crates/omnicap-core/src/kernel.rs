@@ -259,43 +259,26 @@ impl Problem {
     /// that the compiler vectorises. The shortest slice sets the length.
     #[inline]
     pub fn reset_icps(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: ResetSlices<'_>) {
-        let model = self.model();
-        let w = model.foot_radius_m();
-        let (inv_v, dt, omega0) = (
-            model.inv_swing_speed_spm(),
-            model.min_step_duration_s(),
-            model.omega0(),
-        );
-        let [sx, sy] = x.swing_xy;
-        let growth = ux.iter().zip(uy).map(|(&ux, &uy)| {
-            let t = crate::numerics::radius([sx - ux, sy - uy]) * inv_v + dt;
-            crate::numerics::exp(omega0 * t)
-        });
-        reset_row(
-            touchdown_gain_base(x.r_cp, w),
-            (x.cos_theta, x.sin_theta),
-            growth,
+        crate::simd::run(ResetIcps {
+            problem: self,
+            x,
             ux,
             uy,
             out,
-        );
+        });
     }
 
     /// The ICP growth `exp(omega0 tau)` of the step from `x` to each landing
     /// `(ux[i], uy[i])` (eq. 7, 4), as [`Problem::reset_icps`] forms it.
     #[inline]
     pub fn step_growths(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: &mut [f64]) {
-        let model = self.model();
-        let (inv_v, dt, omega0) = (
-            model.inv_swing_speed_spm(),
-            model.min_step_duration_s(),
-            model.omega0(),
-        );
-        let [sx, sy] = x.swing_xy;
-        for ((g, &ux), &uy) in out.iter_mut().zip(ux).zip(uy) {
-            let t = crate::numerics::radius([sx - ux, sy - uy]) * inv_v + dt;
-            *g = crate::numerics::exp(omega0 * t);
-        }
+        crate::simd::run(StepGrowths {
+            problem: self,
+            x,
+            ux,
+            uy,
+            out,
+        });
     }
 
     /// [`Problem::reset_icps`] for CoP choice `cop` (E1; 0 or out of range:
@@ -313,32 +296,124 @@ impl Problem {
         uy: &[f64],
         out: ResetSlices<'_>,
     ) {
-        let model = self.model();
-        match model.cop_choices().get(cop).filter(|_| cop > 0) {
-            Some(&choice) => reset_row_cop(
-                x.r_cp,
-                choice,
-                (x.cos_theta, x.sin_theta),
-                growth.iter().copied(),
-                ux,
-                uy,
-                out,
-            ),
-            None => reset_row(
-                touchdown_gain_base(x.r_cp, model.foot_radius_m()),
-                (x.cos_theta, x.sin_theta),
-                growth.iter().copied(),
-                ux,
-                uy,
-                out,
-            ),
-        }
+        crate::simd::run(ResetIcpsCop {
+            problem: self,
+            x,
+            cop,
+            growth,
+            ux,
+            uy,
+            out,
+        });
     }
 
     /// L(x, u) of one candidate.
     #[inline]
     pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
         self.successor_level(&self.candidate_successor(x, c), table)
+    }
+}
+
+/// The ICP growth of the step from `x` to landing `(ux, uy)` (eqs. 7, 4):
+/// `exp(omega0 (|swing - u| / v + dt))`, the one formula of
+/// [`Problem::reset_icps`] and [`Problem::step_growths`].
+#[inline(always)]
+fn growth_of(problem: &Problem, x: &StateParts) -> impl Fn(f64, f64) -> f64 {
+    let model = problem.model();
+    let (inv_v, dt, omega0) = (
+        model.inv_swing_speed_spm(),
+        model.min_step_duration_s(),
+        model.omega0(),
+    );
+    let [sx, sy] = x.swing_xy;
+    #[inline(always)]
+    move |ux, uy| {
+        let t = crate::numerics::radius([sx - ux, sy - uy]) * inv_v + dt;
+        crate::numerics::exp(omega0 * t)
+    }
+}
+
+/// [`Problem::reset_icps`] as a [`crate::simd::Kernel`].
+struct ResetIcps<'a> {
+    problem: &'a Problem,
+    x: &'a StateParts,
+    ux: &'a [f64],
+    uy: &'a [f64],
+    out: ResetSlices<'a>,
+}
+
+impl crate::simd::Kernel for ResetIcps<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let growth = growth_of(self.problem, self.x);
+        let growths = self.ux.iter().zip(self.uy).map(|(&ux, &uy)| growth(ux, uy));
+        reset_row(
+            touchdown_gain_base(self.x.r_cp, self.problem.model().foot_radius_m()),
+            (self.x.cos_theta, self.x.sin_theta),
+            growths,
+            self.ux,
+            self.uy,
+            self.out,
+        );
+    }
+}
+
+/// [`Problem::step_growths`] as a [`crate::simd::Kernel`].
+struct StepGrowths<'a> {
+    problem: &'a Problem,
+    x: &'a StateParts,
+    ux: &'a [f64],
+    uy: &'a [f64],
+    out: &'a mut [f64],
+}
+
+impl crate::simd::Kernel for StepGrowths<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let growth = growth_of(self.problem, self.x);
+        for ((g, &ux), &uy) in self.out.iter_mut().zip(self.ux).zip(self.uy) {
+            *g = growth(ux, uy);
+        }
+    }
+}
+
+/// [`Problem::reset_icps_cop`] as a [`crate::simd::Kernel`].
+struct ResetIcpsCop<'a> {
+    problem: &'a Problem,
+    x: &'a StateParts,
+    cop: usize,
+    growth: &'a [f64],
+    ux: &'a [f64],
+    uy: &'a [f64],
+    out: ResetSlices<'a>,
+}
+
+impl crate::simd::Kernel for ResetIcpsCop<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let (x, model) = (self.x, self.problem.model());
+        match model.cop_choices().get(self.cop).filter(|_| self.cop > 0) {
+            Some(&choice) => reset_row_cop(
+                x.r_cp,
+                choice,
+                (x.cos_theta, x.sin_theta),
+                self.growth.iter().copied(),
+                self.ux,
+                self.uy,
+                self.out,
+            ),
+            None => reset_row(
+                touchdown_gain_base(x.r_cp, model.foot_radius_m()),
+                (x.cos_theta, x.sin_theta),
+                self.growth.iter().copied(),
+                self.ux,
+                self.uy,
+                self.out,
+            ),
+        }
     }
 }
 
@@ -454,6 +529,97 @@ mod tests {
                         )
                     );
                 }
+            }
+        }
+    }
+
+    /// The row kernels give the baseline's bits on every instruction set
+    /// this CPU has (crate::simd), the paper's CoP and E1's choices.
+    #[test]
+    fn row_kernels_give_the_same_bits_on_every_instruction_set() {
+        use crate::simd::{Isa, run_on};
+        let mut config = Config::nao_paper();
+        config.analysis.cop = crate::config::CopConfig {
+            rings: 2,
+            directions: 4,
+        };
+        let p = Problem::new(&config).unwrap();
+        let cands = candidates(&p, 2);
+        let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
+        let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
+        let n = cands.len();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        // every output of every kernel on one instruction set
+        let outputs = |isa: Isa, x: &StateParts| {
+            let mut growth = vec![0.0; n];
+            run_on(
+                isa,
+                StepGrowths {
+                    problem: &p,
+                    x,
+                    ux: &ux,
+                    uy: &uy,
+                    out: &mut growth,
+                },
+            );
+            let mut all = bits(&growth);
+            for q in 0..=8 {
+                let mut b = [
+                    vec![0.0; n],
+                    vec![0.0; n],
+                    vec![0.0; n],
+                    vec![0.0; n],
+                    vec![0.0; n],
+                ];
+                let [r_hat, across, alpha, beta, r2] = &mut b;
+                let out = ResetSlices {
+                    r_hat,
+                    across,
+                    alpha,
+                    beta,
+                    r2,
+                };
+                if q == 8 {
+                    run_on(
+                        isa,
+                        ResetIcps {
+                            problem: &p,
+                            x,
+                            ux: &ux,
+                            uy: &uy,
+                            out,
+                        },
+                    );
+                } else {
+                    run_on(
+                        isa,
+                        ResetIcpsCop {
+                            problem: &p,
+                            x,
+                            cop: q,
+                            growth: &growth,
+                            ux: &ux,
+                            uy: &uy,
+                            out,
+                        },
+                    );
+                }
+                b.iter().for_each(|v| all.extend(bits(v)));
+            }
+            all
+        };
+        for i in 0..50u32 {
+            let f = f64::from(i);
+            let x = State::new(
+                0.03 + (f * 0.37) % 0.2,
+                f * 0.71,
+                0.09 + (f * 0.13) % 0.13,
+                0.3 + (f * 0.29) % 2.5,
+            );
+            let parts = StateParts::new(&x);
+            let base = outputs(Isa::Baseline, &parts);
+            for isa in [Isa::Avx2, Isa::Avx512] {
+                assert!(outputs(isa, &parts) == base, "{isa:?} state {i}");
             }
         }
     }

@@ -35,6 +35,7 @@ pub mod model;
 pub mod numerics;
 pub mod problem;
 pub mod region;
+mod simd;
 pub mod solver;
 
 pub use candidates::{Candidate, CandidateSet, candidates};

@@ -35,7 +35,7 @@ pub fn reduce_angle(theta: f64) -> f64 {
 /// degree-13 Taylor polynomial of `e^r` (truncation error below 5e-18
 /// relative) and an exact scaling by `2^k`. Arguments are clamped to
 /// `[-708, 709]`, where `e^x` is a normal number; NaN gives NaN.
-#[inline]
+#[inline(always)]
 pub fn exp(x: f64) -> f64 {
     const LOG2_E: f64 = std::f64::consts::LOG2_E;
     // ln 2 split so that k * LN2_HI is exact for |k| < 2^20
@@ -70,7 +70,7 @@ pub fn exp(x: f64) -> f64 {
 /// Length of a 2-D vector, `sqrt(x^2 + y^2)`: the `hypot` of model.md
 /// section 3, evaluated this one way everywhere so that the solver's lookup
 /// tables and the direct step map agree to the bit.
-#[inline]
+#[inline(always)]
 pub fn radius(v: [f64; 2]) -> f64 {
     (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
