@@ -23,6 +23,9 @@ pub struct Controller {
     /// every grid state at the swing coordinates after the step is not
     /// capturable in the level table.
     pub(crate) live_r2: Vec<f64>,
+    /// The larger of `live_r2[k]` and candidate k's `p0_outer_r2`: a step
+    /// with r_cp'^2 at or above it has L = inf (the first, cheap screen).
+    pub(crate) screen_r2: Vec<f64>,
     /// The highest finite level of the table (0 when none is finite).
     pub(crate) top_level: u8,
     /// `reach_r2[(N - 1) * candidates + k]`, N = 1..=`top_level`: a step to
@@ -49,15 +52,22 @@ impl Controller {
         let (top_level, reach_r2) = reach_radii(&problem, &levels, candidates.as_slice());
         let hopeless_r2 = hopeless_of(&problem, candidates.as_slice(), top_level, &reach_r2);
         // live iff r2 <= dead_r2 and r2 < hopeless_r2
-        let live_r2 = candidates
+        let live_r2: Vec<f64> = candidates
             .as_slice()
             .iter()
             .zip(&hopeless_r2)
             .map(|(c, h)| c.dead_r2.next_up().min(*h))
             .collect();
+        let screen_r2 = candidates
+            .as_slice()
+            .iter()
+            .zip(&live_r2)
+            .map(|(c, l)| c.p0_outer_r2.max(*l))
+            .collect();
         Ok(Controller {
             choices: problem.model().cop_choices().len(),
             live_r2,
+            screen_r2,
             top_level,
             reach_r2,
             hopeless_dir: DirectionalHopeless::new(&problem, &levels, candidates.as_slice()),

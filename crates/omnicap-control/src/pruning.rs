@@ -167,25 +167,43 @@ impl DirectionalHopeless {
         }
     }
 
+    /// [`DirectionalHopeless::r2_at`] of the ICP `(alpha, beta)` itself.
+    #[cfg(test)]
+    pub(crate) fn r2(&self, k: usize, alpha: f64, beta: f64) -> f64 {
+        let mut q = [alpha];
+        self.theta_cells_in_place(&mut q, &[beta]);
+        self.r2_at(k, q[0])
+    }
+
+    /// Writes over each `alpha[i]` the approximate theta_cp, in theta_cp
+    /// cells, of the ICP `(alpha[i], beta[i])` after a step (new support
+    /// frame): the `q` of [`DirectionalHopeless::r2_at`], for many ICPs at
+    /// once.
+    #[inline]
+    pub(crate) fn theta_cells_in_place(&self, alpha: &mut [f64], beta: &[f64]) {
+        omnicap_core::kernel::theta_cells_in_place(alpha, beta, self.inv_spacing);
+    }
+
     /// The squared r_cp' from which a step to candidate k whose ICP after
-    /// the step is `(alpha, beta)` (new support frame) surely has L = inf
-    /// unless it reaches P0. With q the approximate angle in theta_cp
-    /// cells: far from every line, the surrounding set holds lines
+    /// the step has the approximate angle `q` in theta_cp cells
+    /// ([`DirectionalHopeless::theta_cells_in_place`]) surely has L = inf unless it
+    /// reaches P0. Far from every line, the surrounding set holds lines
     /// floor(q) and floor(q) + 1; within `margin_cells` of line k it holds
     /// line k (and perhaps a neighbour); near the seam 0 = 2 pi, line 0 or
     /// line M. The radius is that of the least i0 over lines surely in the
     /// set (the larger of lines 0 and M at the seam).
     #[inline]
-    pub(crate) fn r2(&self, k: usize, alpha: f64, beta: f64) -> f64 {
+    pub(crate) fn r2_at(&self, k: usize, q: f64) -> f64 {
         let m = self.side - 1;
-        let q = omnicap_core::wrap_angle(omnicap_core::kernel::atan2_approx(beta, alpha))
-            * self.inv_spacing;
         if !(q.is_finite() && q >= 0.0) {
             return f64::INFINITY;
         }
         let row = &self.i0[k * self.side..(k + 1) * self.side];
         let at = |b: usize| row.get(b).copied().unwrap_or(u8::MAX);
-        let line = q.round();
+        // the nearest line (q >= 0 and finite: truncation is floor; an
+        // exact half goes up, either line then being farther than the
+        // margin)
+        let line = (q + 0.5) as usize as f64;
         let least = if (q - line).abs() > self.margin_cells {
             let b = q as usize;
             at(b).min(at(b + 1))

@@ -8,38 +8,58 @@ use omnicap_core::{State, UNCAPTURABLE};
 use crate::controller::Controller;
 use crate::options::Lookup;
 
-/// Candidates evaluated per block (stack buffers of about 18 KB).
+/// Candidates evaluated per block (stack buffers of about 30 KB).
 const BLOCK: usize = 512;
 /// Distance buckets of the per-block visiting order.
 const BUCKETS: usize = 64;
-// Block offsets and bucket counts are u16, bucket numbers u8.
+// Block offsets and bucket counts are u16, bucket numbers u8, a live slot
+// packs its landing (low 16 bits) and CoP choice (high 16 bits) in a u32.
 const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize + 1);
 
 /// Per-block scratch on the stack. A block holds the pairs (landing i of
-/// the block, CoP choice q) at `q * len + i`, for `len` landings.
+/// the block, CoP choice q) at `q * len + i`, for `len` landings. Two
+/// buffers serve twice, to keep the scratch (zeroed on every decision)
+/// small.
 struct Scratch {
-    growth: [f64; BLOCK],
+    /// E1's ICP growth of the block's landings (read by the reset); then
+    /// the gathered alpha of the live slots, then their theta_cp in cells
+    /// (the directional filter)
+    growth_then_theta: [f64; BLOCK],
     r_hat: [f64; BLOCK],
     across: [f64; BLOCK],
     alpha: [f64; BLOCK],
     beta: [f64; BLOCK],
     r2: [f64; BLOCK],
-    dist2: [f64; BLOCK],
-    /// block pair slots of the inputs whose level may be finite
-    live: [u16; BLOCK],
+    /// the gathered beta of the live slots (the directional filter), then
+    /// their squared distances to the reference
+    beta_then_dist2: [f64; BLOCK],
+    /// the live slots, inputs whose level may be finite: `q << 16 | i`
+    live: [u32; BLOCK],
     order: [u16; BLOCK],
+}
+
+/// The live slot of landing `i` of a block and CoP choice `q`.
+#[inline]
+fn pack_live(i: usize, q: usize) -> u32 {
+    ((q as u32) << 16) | i as u32
+}
+
+/// `(i, q)` of a live slot.
+#[inline]
+fn unpack_live(v: u32) -> (usize, usize) {
+    ((v & 0xffff) as usize, (v >> 16) as usize)
 }
 
 impl Scratch {
     fn new() -> Self {
         Scratch {
-            growth: [0.0; BLOCK],
+            growth_then_theta: [0.0; BLOCK],
             r_hat: [0.0; BLOCK],
             across: [0.0; BLOCK],
             alpha: [0.0; BLOCK],
             beta: [0.0; BLOCK],
             r2: [0.0; BLOCK],
-            dist2: [0.0; BLOCK],
+            beta_then_dist2: [0.0; BLOCK],
             live: [0; BLOCK],
             order: [0; BLOCK],
         }
@@ -69,13 +89,13 @@ impl Scratch {
             return;
         }
         ctl.problem
-            .step_growths(parts, ux, uy, &mut self.growth[..len]);
+            .step_growths(parts, ux, uy, &mut self.growth_then_theta[..len]);
         for q in 0..ctl.choices {
             let slots = q * len..(q + 1) * len;
             ctl.problem.reset_icps_cop(
                 parts,
                 q,
-                &self.growth[..len],
+                &self.growth_then_theta[..len],
                 ux,
                 uy,
                 ResetSlices {
@@ -208,50 +228,96 @@ impl Controller {
             let mut n_live = 0;
             for q in 0..b.choices {
                 let base = q * b.len;
-                for i in 0..b.len {
-                    let (p, k) = (base + i, start + i);
-                    let r2 = sc.r2[p];
-                    // nearest for the best effort: the least r_cp'^2, lowest
-                    // input (input k * choices + q)
-                    if r2 < nearest.0 || (r2 == nearest.0 && k * b.choices + q < nearest.1) {
-                        nearest = (r2, k * b.choices + q);
+                let r2s = &sc.r2[base..base + b.len];
+                // nearest for the best effort: the least r_cp'^2, lowest
+                // input. Within the slab of choice q the inputs `k *
+                // choices + q` grow with i, so the strict `<` keeps the
+                // lowest; across slabs the inputs are compared.
+                let (mut least, mut at) = (f64::INFINITY, usize::MAX);
+                for (i, &r2) in r2s.iter().enumerate() {
+                    if r2 < least {
+                        (least, at) = (r2, i);
                     }
-                    let p0 = r2 < cands[k].p0_outer_r2 && in_p0(&sc, p, k);
-                    if p0 {
-                        let (d2, input) = (dist2_of(k), k * b.choices + q);
-                        if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
-                            best1 = (d2, input);
-                        }
+                }
+                if at < b.len {
+                    let input = (start + at) * b.choices + q;
+                    if least < nearest.0 || (least == nearest.0 && input < nearest.1) {
+                        nearest = (least, input);
                     }
-                    // live: every step into P0, and those whose level may be
-                    // finite by the hopeless radius
-                    let live = p0 | (r2 < self.live_r2[k]);
-                    sc.live[n_live] = p as u16;
-                    n_live += usize::from(live);
+                }
+                // the cheap screen, branch-free: L = inf at or above it
+                let screen = &self.screen_r2[start..start + b.len];
+                for (i, (&r2, &s)) in r2s.iter().zip(screen).enumerate() {
+                    sc.live[n_live] = pack_live(i, q);
+                    n_live += usize::from(r2 < s);
                 }
             }
+            // the screened slots: steps into P0 (level 1; the nearest, lowest
+            // input on ties) and the live ones, every step into P0 and those
+            // whose level may be finite by the hopeless radius
+            let mut kept = 0;
+            for j in 0..n_live {
+                let (i, q) = unpack_live(sc.live[j]);
+                let (p, k) = (q * b.len + i, start + i);
+                let r2 = sc.r2[p];
+                let p0 = r2 < cands[k].p0_outer_r2 && in_p0(&sc, p, k);
+                if p0 {
+                    let (d2, input) = (dist2_of(k), k * b.choices + q);
+                    if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
+                        best1 = (d2, input);
+                    }
+                }
+                sc.live[kept] = sc.live[j];
+                kept += usize::from(p0 | (r2 < self.live_r2[k]));
+            }
+            n_live = kept;
             if !want_region && best1.1 < total {
                 start = end;
                 continue;
             }
-            for (d2, &p) in sc.dist2[..n_live].iter_mut().zip(&sc.live[..n_live]) {
-                *d2 = dist2_of(b.landing(p as usize));
+            if !want_region {
+                // No step into P0 in this block (else the pass moved on):
+                // beyond the directional radius L = inf, whatever the best
+                // so far, so those slots leave the live set here, in one
+                // branch-free pass.
+                for j in 0..n_live {
+                    let (i, q) = unpack_live(sc.live[j]);
+                    let p = q * b.len + i;
+                    sc.growth_then_theta[j] = sc.alpha[p];
+                    sc.beta_then_dist2[j] = sc.beta[p];
+                }
+                self.hopeless_dir.theta_cells_in_place(
+                    &mut sc.growth_then_theta[..n_live],
+                    &sc.beta_then_dist2[..n_live],
+                );
+                let mut kept = 0;
+                for j in 0..n_live {
+                    let (i, q) = unpack_live(sc.live[j]);
+                    let r2 = sc.r2[q * b.len + i];
+                    let keep = r2 < self.hopeless_dir.r2_at(start + i, sc.growth_then_theta[j]);
+                    sc.live[kept] = sc.live[j];
+                    kept += usize::from(keep);
+                }
+                n_live = kept;
             }
-            if !want_region && best1.1 < total {
-                start = end;
-                continue;
+            for (d2, &v) in sc.beta_then_dist2[..n_live]
+                .iter_mut()
+                .zip(&sc.live[..n_live])
+            {
+                *d2 = dist2_of(start + unpack_live(v).0);
             }
-            visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
+            visiting_order(&sc.beta_then_dist2[..n_live], &mut sc.order[..n_live]);
             for &o in &sc.order[..n_live] {
-                let p = sc.live[o as usize] as usize;
-                let k = b.landing(p);
+                let o = o as usize;
+                let (i, q) = unpack_live(sc.live[o]);
+                let (p, k) = (q * b.len + i, start + i);
                 // live slots are pairs of existing candidates
                 debug_assert!(k < n, "live candidate {k} out of range");
                 let Some(c) = cands.get(k) else {
                     continue;
                 };
-                let input = b.input(p);
-                let d2 = sc.dist2[o as usize];
+                let input = k * b.choices + q;
+                let d2 = sc.beta_then_dist2[o];
                 let farther = d2 > best.1 || (d2 == best.1 && input > best.2);
                 // Without a region: the highest level that would still be
                 // chosen over `best`. The block holds no step into P0 here,
@@ -268,15 +334,9 @@ impl Controller {
                     continue;
                 }
                 let bound = limit - 1;
-                if !want_region {
-                    if bound >= 1 && bound <= top {
-                        let reach = self.reach_r2[(bound as usize - 1) * n + k];
-                        if sc.r2[p] >= reach {
-                            continue;
-                        }
-                    }
-                    // no P0 in this block: beyond the directional radius L = inf
-                    if sc.r2[p] >= self.hopeless_dir.r2(k, sc.alpha[p], sc.beta[p]) {
+                if !want_region && bound >= 1 && bound <= top {
+                    let reach = self.reach_r2[(bound as usize - 1) * n + k];
+                    if sc.r2[p] >= reach {
                         continue;
                     }
                 }

@@ -314,6 +314,37 @@ impl Problem {
     }
 }
 
+/// theta_cp of each point `(alpha[i], beta[i])` in units of `1 /
+/// inv_spacing` rad, written over `alpha[i]`: `wrap_angle(atan2_approx(beta,
+/// alpha)) * inv_spacing`, bit for bit the scalar expression, in a
+/// branch-free loop compiled for the widest vector instructions of the CPU
+/// (the grid's theta_cp cell coordinate when `inv_spacing` is its
+/// reciprocal spacing). The shorter slice sets the length.
+pub fn theta_cells_in_place(alpha: &mut [f64], beta: &[f64], inv_spacing: f64) {
+    crate::simd::run(ThetaCells {
+        alpha,
+        beta,
+        inv_spacing,
+    });
+}
+
+/// [`theta_cells_in_place`] as a [`crate::simd::Kernel`].
+struct ThetaCells<'a> {
+    alpha: &'a mut [f64],
+    beta: &'a [f64],
+    inv_spacing: f64,
+}
+
+impl crate::simd::Kernel for ThetaCells<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        for (a, &b) in self.alpha.iter_mut().zip(self.beta) {
+            *a = crate::numerics::wrap_angle(atan2_approx(b, *a)) * self.inv_spacing;
+        }
+    }
+}
+
 /// The ICP growth of the step from `x` to landing `(ux, uy)` (eqs. 7, 4):
 /// `exp(omega0 (|swing - u| / v + dt))`, the one formula of
 /// [`Problem::reset_icps`] and [`Problem::step_growths`].
@@ -622,5 +653,48 @@ mod tests {
                 assert!(outputs(isa, &parts) == base, "{isa:?} state {i}");
             }
         }
+    }
+
+    /// [`theta_cells`] is the scalar expression, bit for bit, on every
+    /// instruction set (quadrants, axes, signed zeros, NaN).
+    #[test]
+    fn theta_cells_equal_the_scalar_expression() {
+        use crate::simd::{Isa, run_on};
+        let mut pts: Vec<(f64, f64)> = (0..997)
+            .map(|i| {
+                let t = f64::from(i) * 0.0131;
+                let r = 0.01 + f64::from(i % 7) * 0.03;
+                (r * t.cos(), r * t.sin())
+            })
+            .collect();
+        for v in [0.0, -0.0, 1.0, -1.0, f64::NAN, 1e-300] {
+            for w in [0.0, -0.0, 2.0, -2.0] {
+                pts.push((v, w));
+                pts.push((w, v));
+            }
+        }
+        let (a, b): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+        let inv = 20.0 / std::f64::consts::TAU;
+        let expect: Vec<u64> = a
+            .iter()
+            .zip(&b)
+            .map(|(&a, &b)| (crate::numerics::wrap_angle(atan2_approx(b, a)) * inv).to_bits())
+            .collect();
+        for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+            let mut out = a.clone();
+            run_on(
+                isa,
+                ThetaCells {
+                    alpha: &mut out,
+                    beta: &b,
+                    inv_spacing: inv,
+                },
+            );
+            let got: Vec<u64> = out.iter().map(|x| x.to_bits()).collect();
+            assert!(got == expect, "{isa:?}");
+        }
+        let mut out = a[..3].to_vec();
+        theta_cells_in_place(&mut out, &b, inv);
+        assert_eq!(out[2].to_bits(), expect[2]);
     }
 }
