@@ -245,6 +245,23 @@ impl Grid {
     /// error margin proves the cell, and with libm's `atan2` elsewhere.
     #[inline]
     pub fn icp_spans_xy(&self, icp: [f64; 2], r: f64) -> Option<[AxisSpan; 2]> {
+        let qt = wrap_angle(atan2_approx(icp[1], icp[0])) * self.inv_spacing[1];
+        self.icp_spans_xy_cells(icp, r, qt)
+    }
+
+    /// 1 / the theta_cp spacing, rad^-1: the factor that turns an angle
+    /// into theta_cp cells ([`crate::kernel::theta_cells_in_place`]).
+    #[inline]
+    pub fn inv_theta_spacing(&self) -> f64 {
+        self.inv_spacing[1]
+    }
+
+    /// [`Grid::icp_spans_xy`] with the approximate angle in theta_cp cells
+    /// given, `qt = wrap_angle(atan2_approx(beta, alpha)) *
+    /// inv_theta_spacing()` (what [`crate::kernel::theta_cells_in_place`]
+    /// computes for many ICPs at once, bit for bit): the same result.
+    #[inline]
+    pub fn icp_spans_xy_cells(&self, icp: [f64; 2], r: f64, qt: f64) -> Option<[AxisSpan; 2]> {
         let [ax_r, ax_t] = [&self.axes[0], &self.axes[1]];
         if !(r >= ax_r.min && r <= ax_r.max) {
             return None;
@@ -262,7 +279,6 @@ impl Grid {
         } else {
             ax_r.span(r)?
         };
-        let qt = wrap_angle(atan2_approx(icp[1], icp[0])) * self.inv_spacing[1];
         let kt = (qt + 0.5) as u32 as f64;
         if (qt - kt).abs() > ON_GRID_TOLERANCE + self.theta_margin_cells && qt < mf {
             let b = AxisSpan {

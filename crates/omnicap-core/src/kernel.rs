@@ -339,9 +339,15 @@ impl crate::simd::Kernel for ThetaCells<'_> {
     type Output = ();
     #[inline(always)]
     fn run(self) {
-        for (a, &b) in self.alpha.iter_mut().zip(self.beta) {
-            *a = crate::numerics::wrap_angle(atan2_approx(b, *a)) * self.inv_spacing;
-        }
+        theta_cells_body(self.alpha, self.beta, self.inv_spacing);
+    }
+}
+
+/// The loop of [`theta_cells_in_place`], for kernels that inline it.
+#[inline(always)]
+pub(crate) fn theta_cells_body(alpha: &mut [f64], beta: &[f64], inv_spacing: f64) {
+    for (a, &b) in alpha.iter_mut().zip(beta) {
+        *a = crate::numerics::wrap_angle(atan2_approx(b, *a)) * inv_spacing;
     }
 }
 

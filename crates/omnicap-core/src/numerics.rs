@@ -8,7 +8,7 @@ use std::f64::consts::{PI, TAU};
 /// Maps an `atan2` result in `[-pi, pi]` to `[0, 2 pi)` (model.md section 3,
 /// step 3): negative angles gain 2 pi, a sum that rounds up to 2 pi itself is
 /// 0, and -0 is +0.
-#[inline]
+#[inline(always)]
 pub fn wrap_angle(theta: f64) -> f64 {
     let t = if theta < 0.0 { theta + TAU } else { theta };
     if t >= TAU { 0.0 } else { t + 0.0 }
@@ -81,7 +81,7 @@ pub const ATAN2_APPROX_MARGIN_RAD: f64 = 1e-4;
 
 /// `atan2(y, x)` within 1e-5 rad, about ten times faster than libm's. Used
 /// only where a margin proves that the exact value falls in the same cell.
-#[inline]
+#[inline(always)]
 pub fn atan2_approx(y: f64, x: f64) -> f64 {
     use std::f64::consts::FRAC_PI_2;
     let (ax, ay) = (x.abs(), y.abs());

@@ -159,6 +159,21 @@ impl Problem {
         u_xy: [f64; 2],
         swing_next: Option<[AxisSpan; 2]>,
     ) -> Successor {
+        self.classify_reset_cells(icp, touchdown, u_xy, swing_next, None)
+    }
+
+    /// [`Problem::classify_reset`] with the reset ICP's approximate angle
+    /// in theta_cp cells given (`Some(qt)`, see
+    /// [`crate::Grid::icp_spans_xy_cells`]): the same result.
+    #[inline]
+    pub(crate) fn classify_reset_cells(
+        &self,
+        icp: [f64; 2],
+        touchdown: TouchdownIcp,
+        u_xy: [f64; 2],
+        swing_next: Option<[AxisSpan; 2]>,
+        qt: Option<f64>,
+    ) -> Successor {
         let r = crate::numerics::radius(icp);
         let captured = match self.model.zero_step {
             crate::ZeroStep::Disk => r < self.model.w,
@@ -169,22 +184,25 @@ impl Problem {
         }
         if self.model.t_ds > 0.0 {
             // E2: both feet stay down for T_ds with the CoP at the capsule
-            // point nearest the ICP; the state is formed at lift-off
+            // point nearest the ICP; the state is formed at lift-off (the
+            // angle given is the reset ICP's, not this one's)
             let (_, lo) = self.model.double_support(touchdown, u_xy);
             let icp = [lo[0] - u_xy[0], u_xy[1] - lo[1]];
-            return self.classify_in_domain(icp, crate::numerics::radius(icp), swing_next);
+            return self.classify_in_domain(icp, crate::numerics::radius(icp), swing_next, None);
         }
-        self.classify_in_domain(icp, r, swing_next)
+        self.classify_in_domain(icp, r, swing_next, qt)
     }
 
     /// The domain part of [`Problem::classify_reset`]: outside, or the
-    /// surrounding set of the reset ICP `icp` (radius `r`).
+    /// surrounding set of the reset ICP `icp` (radius `r`; its angle in
+    /// theta_cp cells `qt` where known).
     #[inline]
     fn classify_in_domain(
         &self,
         icp: [f64; 2],
         r: f64,
         swing_next: Option<[AxisSpan; 2]>,
+        qt: Option<f64>,
     ) -> Successor {
         // NaN is outside too.
         if r > self.model.r_cp_max || r.is_nan() {
@@ -193,7 +211,11 @@ impl Problem {
         let Some([c, d]) = swing_next else {
             return Successor::Outside;
         };
-        match self.grid.icp_spans_xy(icp, r) {
+        let spans = match qt {
+            Some(qt) => self.grid.icp_spans_xy_cells(icp, r, qt),
+            None => self.grid.icp_spans_xy(icp, r),
+        };
+        match spans {
             Some([a, b]) => Successor::Cell(Cell {
                 spans: [a, b, c, d],
             }),

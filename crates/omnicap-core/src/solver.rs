@@ -446,6 +446,27 @@ struct Row {
     alpha: Vec<f64>,
     beta: Vec<f64>,
     r2: Vec<f64>,
+    /// The reset ICP's approximate angle in theta_cp cells
+    /// ([`crate::kernel::theta_cells_in_place`]).
+    theta: Vec<f64>,
+    /// The slots that may not lead outside (`r2 <= dead_r2`), in
+    /// increasing order.
+    slots: Vec<u32>,
+}
+
+/// [`Sweeper::fill_row`] as a [`crate::simd::Kernel`].
+struct FillRow<'s, 'p> {
+    sweeper: &'s Sweeper<'p>,
+    coords: [u32; 4],
+    row: &'s mut Row,
+}
+
+impl crate::simd::Kernel for FillRow<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        self.sweeper.fill_row_body(self.coords, self.row);
+    }
 }
 
 /// The cached surrounding sets of one chunk of [`CHUNK_STATES`] states.
@@ -522,6 +543,18 @@ impl<'p> Sweeper<'p> {
     /// (eqs. 7-15 from the tables; branch-free loops the compiler
     /// vectorises).
     fn fill_row(&self, coords: [u32; 4], row: &mut Row) {
+        crate::simd::run(FillRow {
+            sweeper: self,
+            coords,
+            row,
+        });
+    }
+
+    /// The body of [`Sweeper::fill_row`]: the reset rows, the angles in
+    /// theta_cp cells of their ICPs and the slots that may not lead
+    /// outside.
+    #[inline(always)]
+    fn fill_row_body(&self, coords: [u32; 4], row: &mut Row) {
         let model = self.problem.model();
         let w = model.foot_radius_m();
         let r_cp = self.r_cp[coords[0] as usize];
@@ -569,6 +602,29 @@ impl<'p> Sweeper<'p> {
                 );
             }
         }
+        self.finish_row(row);
+    }
+
+    /// From a row's reset ICPs: their angles in theta_cp cells and the
+    /// slots that may not lead outside (branch-free).
+    #[inline(always)]
+    fn finish_row(&self, row: &mut Row) {
+        row.theta.clear();
+        row.theta.extend_from_slice(&row.alpha);
+        crate::kernel::theta_cells_body(
+            &mut row.theta,
+            &row.beta,
+            self.problem.grid().inv_theta_spacing(),
+        );
+        row.slots.resize(row.r2.len(), 0);
+        let mut kept = 0;
+        for (q, slab) in row.r2.chunks_exact(self.inputs).enumerate() {
+            for (j, (r2, dead)) in slab.iter().zip(&self.dead_r2).enumerate() {
+                row.slots[kept] = (q * self.inputs + j) as u32;
+                kept += usize::from(r2 <= dead);
+            }
+        }
+        row.slots.truncate(kept);
     }
 
     /// [`Problem::successor`] of the row's state for row slot `k = q *
@@ -596,11 +652,12 @@ impl<'p> Sweeper<'p> {
             row.cos_theta,
             row.sin_theta,
         );
-        self.problem.classify_reset(
+        self.problem.classify_reset_cells(
             [row.alpha[k], row.beta[k]],
             touchdown,
             [self.ux[j], self.uy[j]],
             self.swing_next[j],
+            Some(row.theta[k]),
         )
     }
 
@@ -608,17 +665,7 @@ impl<'p> Sweeper<'p> {
     /// order.
     #[inline]
     fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
-        let n = self.inputs;
-        row.r2
-            .chunks_exact(n)
-            .enumerate()
-            .flat_map(move |(q, slab)| {
-                slab.iter()
-                    .zip(&self.dead_r2)
-                    .enumerate()
-                    .filter(|(_, (r2, dead))| r2 <= dead)
-                    .map(move |(j, _)| q * n + j)
-            })
+        row.slots.iter().map(|&k| k as usize)
     }
 
     #[inline]
@@ -1422,7 +1469,7 @@ mod tests {
         let (a, b) = (r * phi.cos(), r * phi.sin());
         let old = [a + sweeper.ux[j], sweeper.uy[j] - b];
         let r_old = old[0].hypot(old[1]);
-        Row {
+        let mut row = Row {
             cos_theta: old[0] / r_old,
             sin_theta: old[1] / r_old,
             r_hat: vec![r_old; sweeper.inputs],
@@ -1430,7 +1477,10 @@ mod tests {
             alpha: vec![a; sweeper.inputs],
             beta: vec![b; sweeper.inputs],
             r2: vec![a * a + b * b; sweeper.inputs],
-        }
+            ..Row::default()
+        };
+        sweeper.finish_row(&mut row);
+        row
     }
 
     /// Radii at and just beyond `r`: the exact value, a few ulps either side,
