@@ -225,26 +225,23 @@ impl Controller {
             // (nested loops: no division per slot). Branch-free collection
             // of the live slots: their threshold tests are data-dependent
             // and would be mispredicted.
+            // nearest for the best effort: the least r_cp'^2, lowest input
+            // (`k * choices + q`; several slots rarely hold the least)
+            let least = least_finite(&sc.r2[..b.pairs()]);
+            if least < f64::INFINITY && least <= nearest.0 {
+                for (p, &r2) in sc.r2[..b.pairs()].iter().enumerate() {
+                    if r2 == least {
+                        let input = b.input(p);
+                        if least < nearest.0 || input < nearest.1 {
+                            nearest = (least, input);
+                        }
+                    }
+                }
+            }
             let mut n_live = 0;
             for q in 0..b.choices {
                 let base = q * b.len;
                 let r2s = &sc.r2[base..base + b.len];
-                // nearest for the best effort: the least r_cp'^2, lowest
-                // input. Within the slab of choice q the inputs `k *
-                // choices + q` grow with i, so the strict `<` keeps the
-                // lowest; across slabs the inputs are compared.
-                let (mut least, mut at) = (f64::INFINITY, usize::MAX);
-                for (i, &r2) in r2s.iter().enumerate() {
-                    if r2 < least {
-                        (least, at) = (r2, i);
-                    }
-                }
-                if at < b.len {
-                    let input = (start + at) * b.choices + q;
-                    if least < nearest.0 || (least == nearest.0 && input < nearest.1) {
-                        nearest = (least, input);
-                    }
-                }
                 // the cheap screen, branch-free: L = inf at or above it
                 let screen = &self.screen_r2[start..start + b.len];
                 for (i, (&r2, &s)) in r2s.iter().zip(screen).enumerate() {
@@ -425,6 +422,25 @@ impl Controller {
     }
 }
 
+/// The least value of `v` below infinity (NaN is never the least;
+/// infinity when there is none), the minimum taken over eight independent
+/// lanes instead of one chain of comparisons.
+fn least_finite(v: &[f64]) -> f64 {
+    const LANES: usize = 8;
+    let mut lanes = [f64::INFINITY; LANES];
+    let mut chunks = v.chunks_exact(LANES);
+    for chunk in &mut chunks {
+        for (m, &x) in lanes.iter_mut().zip(chunk) {
+            *m = if x < *m { x } else { *m };
+        }
+    }
+    let mut least = f64::INFINITY;
+    for &x in lanes.iter().chain(chunks.remainder()) {
+        least = if x < least { x } else { least };
+    }
+    least
+}
+
 /// Writes into `order` the indices `0..dist2.len()` sorted by `dist2` into
 /// [`BUCKETS`] equal-width buckets (a counting sort; index order within a
 /// bucket). Non-finite distances go last.
@@ -508,6 +524,36 @@ mod tests {
             (best.0, best.2)
         } else {
             (UNCAPTURABLE, nearest.1)
+        }
+    }
+
+    /// `least_finite` finds what one chain of comparisons finds: the least
+    /// value below infinity, NaN and infinity never chosen.
+    #[test]
+    fn least_finite_is_the_scan() {
+        use rand::{Rng, SeedableRng};
+        let scan = |v: &[f64]| {
+            let mut least = f64::INFINITY;
+            for &x in v {
+                if x < least {
+                    least = x;
+                }
+            }
+            least
+        };
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
+        for len in 0..40 {
+            for _ in 0..50 {
+                let v: Vec<f64> = (0..len)
+                    .map(|_| match rng.gen_range(0..6) {
+                        0 => f64::NAN,
+                        1 => f64::INFINITY,
+                        2 => 0.5,
+                        _ => f64::from(rng.gen_range(0..4u8)),
+                    })
+                    .collect();
+                assert_eq!(super::least_finite(&v), scan(&v), "{v:?}");
+            }
         }
     }
 
