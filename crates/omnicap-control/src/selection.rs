@@ -68,16 +68,12 @@ impl Scratch {
     /// Fills the reset ICPs of landings `start..end` for every CoP choice
     /// (at most BLOCK pairs).
     fn reset(&mut self, ctl: &Controller, parts: &StateParts, start: usize, end: usize) {
-        let len = end - start;
-        let (ux, uy) = (
-            &ctl.candidates.x_m()[start..end],
-            &ctl.candidates.y_m()[start..end],
-        );
         if ctl.choices == 1 {
+            let len = end - start;
             ctl.problem.reset_icps(
                 parts,
-                ux,
-                uy,
+                &ctl.candidates.x_m()[start..end],
+                &ctl.candidates.y_m()[start..end],
                 ResetSlices {
                     r_hat: &mut self.r_hat[..len],
                     across: &mut self.across[..len],
@@ -88,8 +84,28 @@ impl Scratch {
             );
             return;
         }
-        ctl.problem
-            .step_growths(parts, ux, uy, &mut self.growth_then_theta[..len]);
+        self.growths(ctl, parts, start, end);
+        self.cop_rows(ctl, parts, start, end);
+    }
+
+    /// E1: the ICP growths of landings `start..end`.
+    fn growths(&mut self, ctl: &Controller, parts: &StateParts, start: usize, end: usize) {
+        ctl.problem.step_growths(
+            parts,
+            &ctl.candidates.x_m()[start..end],
+            &ctl.candidates.y_m()[start..end],
+            &mut self.growth_then_theta[..end - start],
+        );
+    }
+
+    /// E1: the reset ICPs of landings `start..end` for every CoP choice,
+    /// from their growths ([`Scratch::growths`]).
+    fn cop_rows(&mut self, ctl: &Controller, parts: &StateParts, start: usize, end: usize) {
+        let len = end - start;
+        let (ux, uy) = (
+            &ctl.candidates.x_m()[start..end],
+            &ctl.candidates.y_m()[start..end],
+        );
         for q in 0..ctl.choices {
             let slots = q * len..(q + 1) * len;
             ctl.problem.reset_icps_cop(
@@ -107,6 +123,50 @@ impl Scratch {
                 },
             );
         }
+    }
+
+    /// E1: whether no CoP choice of landings `start..end` can pass the
+    /// cheap screen or bring r_cp'^2 to `nearest` or below, from their
+    /// growths ([`Scratch::growths`]), without their reset ICPs.
+    ///
+    /// Every CoP choice lies in the support disk, |c| <= w, and the
+    /// touchdown ICP `c + (x - c) g` is within `|c| (g - 1)` of the one
+    /// with the CoP at the foot's centre, `g x`; the reset (a mirror and a
+    /// shift) keeps distances. So each choice's r_cp' is at least `r_c - w
+    /// (g - 1)`, with r_c that of the centre; the bound is widened by far
+    /// more than the rounding of either side.
+    fn cop_block_is_hopeless(
+        &self,
+        ctl: &Controller,
+        parts: &StateParts,
+        start: usize,
+        end: usize,
+        nearest: f64,
+    ) -> bool {
+        let (ux, uy) = (
+            &ctl.candidates.x_m()[start..end],
+            &ctl.candidates.y_m()[start..end],
+        );
+        let w = ctl.problem.model().foot_radius_m();
+        let r_cp = parts.icp_radius_m();
+        let (c, s) = parts.icp_direction();
+        let screen = &ctl.screen_r2[start..end];
+        let mut hopeless = true;
+        for (((&g, &ux), &uy), &screen) in self.growth_then_theta[..end - start]
+            .iter()
+            .zip(ux)
+            .zip(uy)
+            .zip(screen)
+        {
+            let t = g * r_cp;
+            let (a, b) = (t * c - ux, uy - t * s);
+            let r_c = (a * a + b * b).sqrt();
+            let lower = ((r_c - w * (g - 1.0).abs()) * (1.0 - 1e-9) - 1e-12).max(0.0);
+            let lower2 = lower * lower;
+            // NaN fails both tests: not hopeless
+            hopeless &= lower2 >= screen && lower2 > nearest;
+        }
+        hopeless
     }
 }
 
@@ -190,9 +250,9 @@ impl Controller {
             dx * dx + dy * dy
         };
         let in_p0 = |sc: &Scratch, p: usize, k: usize| {
-            model.in_zero_step(
+            model.in_zero_step_with(
                 [sc.alpha[p], sc.beta[p]],
-                parts.touchdown_ab(sc.r_hat[p], sc.across[p]),
+                || parts.touchdown_ab(sc.r_hat[p], sc.across[p]),
                 cands[k].input_xy,
             )
         };
@@ -213,13 +273,24 @@ impl Controller {
         while start < n {
             let b = block_at(start);
             let end = start + b.len;
-            sc.reset(self, parts, start, end);
             if let Some(r) = region.as_deref_mut() {
                 // overwritten below for the candidates that may be finite
                 let stop = end.min(r.len());
                 if let Some(r) = r.get_mut(start.min(stop)..stop) {
                     r.fill(UNCAPTURABLE);
                 }
+            }
+            if b.choices == 1 {
+                sc.reset(self, parts, start, end);
+            } else {
+                // E1: a block whose every input has L = inf and cannot be
+                // the nearest skips its rows (one per CoP choice)
+                sc.growths(self, parts, start, end);
+                if sc.cop_block_is_hopeless(self, parts, start, end, nearest.0) {
+                    start = end;
+                    continue;
+                }
+                sc.cop_rows(self, parts, start, end);
             }
             // Landing i of the block and CoP choice q at slot p = q * len + i
             // (nested loops: no division per slot). Branch-free collection

@@ -568,10 +568,22 @@ impl Model {
         touchdown: TouchdownIcp,
         u_xy: [f64; 2],
     ) -> bool {
+        self.in_zero_step_with(icp_next, || touchdown, u_xy)
+    }
+
+    /// [`Model::in_zero_step`] with the touchdown ICP formed only where the
+    /// capsule test needs it.
+    #[inline]
+    pub fn in_zero_step_with(
+        &self,
+        icp_next: [f64; 2],
+        touchdown: impl FnOnce() -> TouchdownIcp,
+        u_xy: [f64; 2],
+    ) -> bool {
         let in_new_foot = radius(icp_next) < self.w;
         match self.zero_step {
             ZeroStep::Disk => in_new_foot,
-            ZeroStep::Capsule => in_new_foot || self.in_capsule_old_frame(touchdown, u_xy),
+            ZeroStep::Capsule => in_new_foot || self.in_capsule_old_frame(touchdown(), u_xy),
         }
     }
 
