@@ -628,6 +628,63 @@ mod tests {
         }
     }
 
+    /// The E1 block skip is sound: where `cop_block_is_hopeless` holds,
+    /// every (landing, CoP choice) of the block fails the cheap screen and
+    /// lies farther than `nearest`; and it does hold for some blocks.
+    #[test]
+    fn cop_block_skip_is_a_true_bound() {
+        use rand::{Rng, SeedableRng};
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 8;
+        c.analysis.cop = CopConfig {
+            rings: 2,
+            directions: 4,
+        };
+        let p = Problem::new(&c).unwrap();
+        let levels = Solve::new(&p).run().unwrap().into_levels();
+        let ctl = Controller::new(p.clone(), levels, ControllerOptions::default()).unwrap();
+        let m = p.model();
+        let (r_min, r_max) = m.step_length_range_m();
+        let (t_min, t_max) = m.step_angle_range_rad();
+        let (n, per_block) = (ctl.candidates().len(), ctl.block_landings());
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(5);
+        let mut sc = super::Scratch::new();
+        let (mut skipped, mut kept) = (0, 0);
+        for _ in 0..300 {
+            let x = State::new(
+                rng.gen_range(m.foot_radius_m()..m.icp_max_m()),
+                rng.gen_range(0.0..std::f64::consts::TAU),
+                rng.gen_range(r_min..r_max),
+                rng.gen_range(t_min..t_max),
+            );
+            let parts = StateParts::new(&x);
+            let nearest = rng.gen_range(0.0..0.02);
+            let mut start = 0;
+            while start < n {
+                let end = (start + per_block).min(n);
+                sc.growths(&ctl, &parts, start, end);
+                let hopeless = sc.cop_block_is_hopeless(&ctl, &parts, start, end, nearest);
+                sc.cop_rows(&ctl, &parts, start, end);
+                let len = end - start;
+                let all_out = (0..len * ctl.choices).all(|p| {
+                    let k = start + p % len;
+                    sc.r2[p] >= ctl.screen_r2[k] && sc.r2[p] > nearest
+                });
+                assert!(!hopeless || all_out, "state {x:?} block {start}");
+                if hopeless {
+                    skipped += 1;
+                } else {
+                    kept += 1;
+                }
+                start = end;
+            }
+        }
+        assert!(
+            skipped > 100 && kept > 100,
+            "{skipped} skipped, {kept} kept"
+        );
+    }
+
     /// The pruned single pass over blocks decides as the brute force does
     /// with several CoP choices (E1), for both P0s, one block and several
     /// (refine 2), and a reference on the support foot (ties).
