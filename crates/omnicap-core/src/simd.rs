@@ -24,6 +24,10 @@
 /// `#[inline(always)]`, and so must everything it calls in its hot loop,
 /// so that the body is compiled inside each `#[target_feature]` wrapper.
 pub(crate) trait Kernel {
+    /// The widest instruction set worth using: 512-bit vectors pay for
+    /// arithmetic-heavy loops (the exponential) but not for loops bound by
+    /// memory traffic, which keep 256 bits.
+    const WIDEST: Isa = Isa::Avx512;
     /// What the kernel returns.
     type Output;
     /// Runs the kernel.
@@ -32,7 +36,6 @@ pub(crate) trait Kernel {
 
 /// The instruction sets [`run`] chooses among.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(not(test), allow(dead_code))]
 pub(crate) enum Isa {
     /// The target's baseline (SSE2 on x86-64).
     Baseline,
@@ -62,7 +65,12 @@ impl Isa {
 /// Runs `k` compiled for the widest instruction set of this CPU.
 #[inline]
 pub(crate) fn run<K: Kernel>(k: K) -> K::Output {
-    run_on(Isa::detect(), k)
+    let isa = match (Isa::detect(), K::WIDEST) {
+        (Isa::Avx512, Isa::Avx2) => Isa::Avx2,
+        (_, Isa::Baseline) => Isa::Baseline,
+        (isa, _) => isa,
+    };
+    run_on(isa, k)
 }
 
 /// Runs `k` compiled for `isa`, or for the baseline where this CPU (or

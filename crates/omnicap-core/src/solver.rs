@@ -447,10 +447,11 @@ struct Row {
     beta: Vec<f64>,
     r2: Vec<f64>,
     /// The reset ICP's approximate angle in theta_cp cells
-    /// ([`crate::kernel::theta_cells_in_place`]).
+    /// ([`crate::kernel::theta_cells_in_place`]); empty with several CoP
+    /// choices.
     theta: Vec<f64>,
     /// The slots that may not lead outside (`r2 <= dead_r2`), in
-    /// increasing order.
+    /// increasing order; empty with several CoP choices.
     slots: Vec<u32>,
 }
 
@@ -462,6 +463,9 @@ struct FillRow<'s, 'p> {
 }
 
 impl crate::simd::Kernel for FillRow<'_, '_> {
+    // the rows come from the growth table: bound by memory traffic, where
+    // AVX-512 measured slower than AVX2 (E1 at M = 20: 2.17 s against 1.95)
+    const WIDEST: crate::simd::Isa = crate::simd::Isa::Avx2;
     type Output = ();
     #[inline(always)]
     fn run(self) {
@@ -610,12 +614,20 @@ impl<'p> Sweeper<'p> {
     #[inline(always)]
     fn finish_row(&self, row: &mut Row) {
         row.theta.clear();
-        row.theta.extend_from_slice(&row.alpha);
-        crate::kernel::theta_cells_body(
-            &mut row.theta,
-            &row.beta,
-            self.problem.grid().inv_theta_spacing(),
-        );
+        // E1's rows are classified sparsely (landing by landing, the first
+        // capture ends the state): their angles are formed where needed
+        if self.choices == 1 {
+            row.theta.extend_from_slice(&row.alpha);
+            crate::kernel::theta_cells_body(
+                &mut row.theta,
+                &row.beta,
+                self.problem.grid().inv_theta_spacing(),
+            );
+        }
+        row.slots.clear();
+        if self.choices > 1 {
+            return;
+        }
         row.slots.resize(row.r2.len(), 0);
         let mut kept = 0;
         for (q, slab) in row.r2.chunks_exact(self.inputs).enumerate() {
@@ -657,7 +669,7 @@ impl<'p> Sweeper<'p> {
             touchdown,
             [self.ux[j], self.uy[j]],
             self.swing_next[j],
-            Some(row.theta[k]),
+            row.theta.get(k).copied(),
         )
     }
 
@@ -665,7 +677,18 @@ impl<'p> Sweeper<'p> {
     /// order.
     #[inline]
     fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
-        row.slots.iter().map(|&k| k as usize)
+        // E1's rows keep no slot list ([`Sweeper::finish_row`]): filtered here
+        let many = (self.choices > 1).then(|| {
+            row.r2
+                .iter()
+                .enumerate()
+                .filter(|&(k, r2)| *r2 <= self.dead_r2[k % self.inputs])
+                .map(|(k, _)| k)
+        });
+        row.slots
+            .iter()
+            .map(|&k| k as usize)
+            .chain(many.into_iter().flatten())
     }
 
     #[inline]
