@@ -21,9 +21,10 @@
 //! ```
 
 // The modules form a one-way chain (each uses only those above it):
-// numerics -> config -> model -> grid -> problem -> candidates -> kernel
-// -> {region, solver}; conventional uses numerics and model; error is
-// shared by all.
+// numerics -> simd -> config -> model -> grid -> problem -> candidates
+// -> kernel -> {region, solver}; conventional uses numerics and model;
+// error is shared by all. `simd` (private) holds the crate's only
+// `unsafe`: the run-time choice of vector instructions for the row loops.
 pub mod budget;
 pub mod candidates;
 pub mod config;
