@@ -389,6 +389,38 @@ mod tests {
         }
     }
 
+    /// The directional radius takes the lines the surrounding set surely
+    /// holds: both neighbours between lines, the line itself near one, the
+    /// larger of lines 0 and M at the seam; no angle (NaN, negative,
+    /// infinite) gives no bound.
+    #[test]
+    fn directional_radius_reads_the_lines_the_set_holds() {
+        let (p, levels) = solved(8, ZeroStep::Disk);
+        let cands = omnicap_core::candidates(&p, 1);
+        let dir = DirectionalHopeless::new(&p, &levels, &cands);
+        let (side, m) = (dir.side, dir.side - 1);
+        let r2 = |i: u8| dir.r2_of_index[i as usize];
+        let mut finite_seams = 0;
+        for k in 0..cands.len() {
+            let i0 = &dir.i0[k * side..(k + 1) * side];
+            for b in 0..m {
+                let between = dir.r2_at(k, b as f64 + 0.5);
+                assert_eq!(between, r2(i0[b].min(i0[b + 1])), "cand {k} line {b}");
+                if b > 0 {
+                    assert_eq!(dir.r2_at(k, b as f64 + 1e-9), r2(i0[b]), "cand {k} on {b}");
+                }
+            }
+            let seam = r2(i0[0].max(i0[m]));
+            assert_eq!(dir.r2_at(k, 1e-9), seam, "cand {k}");
+            assert_eq!(dir.r2_at(k, m as f64 - 1e-9), seam, "cand {k}");
+            finite_seams += usize::from(seam.is_finite());
+            for q in [f64::NAN, -1.0, f64::INFINITY] {
+                assert_eq!(dir.r2_at(k, q), f64::INFINITY);
+            }
+        }
+        assert!(finite_seams > 10, "{finite_seams} finite radii at the seam");
+    }
+
     /// The threshold sits on the first r_cp line above the capturable
     /// states (with the margin [`omnicap_core::PRUNE_MARGIN`]), no lower:
     /// the line just below it holds a capturable state at some theta_cp.
