@@ -160,14 +160,30 @@ impl Scratch {
         {
             let t = g * r_cp;
             let (a, b) = (t * c - ux, uy - t * s);
-            let r_c = (a * a + b * b).sqrt();
-            let lower = ((r_c - w * (g - 1.0).abs()) * (1.0 - 1e-9) - 1e-12).max(0.0);
-            let lower2 = lower * lower;
-            // NaN fails both tests: not hopeless
-            hopeless &= lower2 >= screen && lower2 > nearest;
+            let lower = cop_radius_lower_bound((a * a + b * b).sqrt(), g, w);
+            hopeless &= cop_landing_is_hopeless(lower * lower, screen, nearest);
         }
         hopeless
     }
+}
+
+/// E1: a lower bound of r_cp' over every CoP choice of a landing
+/// ([`Scratch::cop_block_is_hopeless`]): `r_c - w (g - 1)`, for `r_c` the
+/// reset ICP's radius with the CoP at the foot's centre, `g` the ICP
+/// growth and `w` the foot radius, lowered by a relative 1e-9 and 1e-12 m
+/// (far more than the rounding of either side), at least 0.
+#[inline]
+fn cop_radius_lower_bound(r_c: f64, g: f64, w: f64) -> f64 {
+    ((r_c - w * (g - 1.0).abs()) * (1.0 - 1e-9) - 1e-12).max(0.0)
+}
+
+/// E1: whether a landing whose every choice has r_cp'^2 at least `lower2`
+/// surely fails the screen `r2 < screen` and cannot bring the nearest to
+/// `nearest` or below (a tie could still win on its input). NaN is not
+/// hopeless.
+#[inline]
+fn cop_landing_is_hopeless(lower2: f64, screen: f64, nearest: f64) -> bool {
+    lower2 >= screen && lower2 > nearest
 }
 
 /// A block of landings `start..end` and the pair slots of its scratch.
@@ -626,6 +642,25 @@ mod tests {
                 assert_eq!(super::least_finite(&v), scan(&v), "{v:?}");
             }
         }
+    }
+
+    /// The E1 bound by hand: r_c = 0.1 m, g = 2, w = 0.04 m give 0.06 m
+    /// less the margins; a growth below 1 counts by its distance from 1;
+    /// the bound never goes below 0. A landing is hopeless only strictly
+    /// beyond the nearest and at or beyond the screen.
+    #[test]
+    fn cop_bound_by_hand() {
+        use super::{cop_landing_is_hopeless, cop_radius_lower_bound};
+        let expect = 0.06 * (1.0 - 1e-9) - 1e-12;
+        assert!((cop_radius_lower_bound(0.1, 2.0, 0.04) - expect).abs() < 1e-15);
+        assert!(
+            (cop_radius_lower_bound(0.1, 0.5, 0.04) - (0.08 * (1.0 - 1e-9) - 1e-12)).abs() < 1e-15
+        );
+        assert_eq!(cop_radius_lower_bound(0.01, 2.0, 0.04), 0.0);
+        assert!(cop_landing_is_hopeless(0.02, 0.02, 0.01));
+        assert!(!cop_landing_is_hopeless(0.02, 0.021, 0.01));
+        assert!(!cop_landing_is_hopeless(0.02, 0.01, 0.02));
+        assert!(!cop_landing_is_hopeless(f64::NAN, 0.01, 0.0));
     }
 
     /// The E1 block skip is sound: where `cop_block_is_hopeless` holds,
