@@ -221,7 +221,10 @@ impl Controller {
     ///
     /// One pass over blocks of candidates; per block, one vectorised pass
     /// per CoP choice computes every reset ICP exactly
-    /// ([`Problem::reset_icps`]).
+    /// ([`Problem::reset_icps`]). With several CoP choices (E1) a block
+    /// that one bound over all its choices proves hopeless, and farther
+    /// than the nearest so far, is skipped before those passes
+    /// ([`Scratch::cop_block_is_hopeless`]).
     ///
     /// 1. A step into P0 has level 1, the least there is: once one is known,
     ///    the rest of the pass only looks for nearer ones, without a single

@@ -409,6 +409,7 @@ mod tests {
         assert!((r.value(10) - 0.12).abs() < 1e-15);
         let th = g.axes()[1];
         assert_eq!(th.value(20), TAU);
+        assert!((g.inv_theta_spacing() - 20.0 / TAU).abs() < 1e-14);
         assert_eq!(g.state_count(), 194_481);
         assert_eq!(g.input_count(), 441);
     }

@@ -462,7 +462,17 @@ mod tests {
 
     #[test]
     fn block_resets_equal_single_resets() {
-        let p = Problem::new(&Config::nao_paper()).unwrap();
+        // the preset's swing speed (1 m/s) and another, where multiplying by
+        // 1 / v and dividing by it differ
+        let mut slower = Config::nao_paper();
+        slower.robot.swing_speed_mps = 0.8;
+        for config in [Config::nao_paper(), slower] {
+            block_resets_equal_single_resets_for(&config);
+        }
+    }
+
+    fn block_resets_equal_single_resets_for(config: &Config) {
+        let p = Problem::new(config).unwrap();
         let cands = candidates(&p, 2);
         let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
         let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
