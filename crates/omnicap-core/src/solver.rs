@@ -628,13 +628,12 @@ impl<'p> Sweeper<'p> {
         if self.choices > 1 {
             return;
         }
+        // one CoP choice: slot k is landing k
         row.slots.resize(row.r2.len(), 0);
         let mut kept = 0;
-        for (q, slab) in row.r2.chunks_exact(self.inputs).enumerate() {
-            for (j, (r2, dead)) in slab.iter().zip(&self.dead_r2).enumerate() {
-                row.slots[kept] = (q * self.inputs + j) as u32;
-                kept += usize::from(r2 <= dead);
-            }
+        for (k, (r2, dead)) in row.r2.iter().zip(&self.dead_r2).enumerate() {
+            row.slots[kept] = k as u32;
+            kept += usize::from(r2 <= dead);
         }
         row.slots.truncate(kept);
     }
@@ -1802,6 +1801,47 @@ mod tests {
 
     /// With double support (E2) the screen marks nothing (the domain test
     /// is on the lift-off ICP).
+    /// The slots a row offers are exactly those with `r2 <= dead_r2` of
+    /// their landing, in increasing order, and every other one leads
+    /// outside: the paper's model (the row's slot list) and E1 (filtered
+    /// on the fly), with the capsule P0, whose quick radius varies by
+    /// landing.
+    #[test]
+    fn row_candidates_are_the_slots_that_may_stay_inside() {
+        for cop in [
+            crate::config::CopConfig::default(),
+            crate::config::CopConfig {
+                rings: 2,
+                directions: 2,
+            },
+        ] {
+            let mut config = Config::nao_paper();
+            config.analysis.grid = 6;
+            config.analysis.zero_step = ZeroStep::Capsule;
+            config.analysis.cop = cop;
+            let problem = Problem::new(&config).unwrap();
+            let sweeper = Sweeper::new(&problem);
+            let mut row = Row::default();
+            let (mut kept, mut dropped) = (0, 0);
+            for idx in (0..problem.grid().state_count()).step_by(37) {
+                sweeper.fill_row(problem.grid().state_coords(idx), &mut row);
+                let got: Vec<usize> = sweeper.candidates(&row).collect();
+                let want: Vec<usize> = (0..row.r2.len())
+                    .filter(|&k| row.r2[k] <= sweeper.dead_r2[k % sweeper.inputs])
+                    .collect();
+                assert_eq!(got, want, "state {idx}");
+                for k in (0..row.r2.len()).filter(|k| !got.contains(k)) {
+                    assert_eq!(sweeper.successor(&row, k), Successor::Outside);
+                }
+                (kept, dropped) = (kept + got.len(), dropped + row.r2.len() - got.len());
+            }
+            assert!(
+                kept > 100 && dropped > 100,
+                "{kept} kept, {dropped} dropped"
+            );
+        }
+    }
+
     #[test]
     fn dead_screen_is_off_with_double_support() {
         let mut c = Config::nao_paper();
