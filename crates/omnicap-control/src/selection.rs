@@ -617,6 +617,18 @@ mod tests {
         }
     }
 
+    /// A state drawn uniformly from the analysis domain of `m`.
+    fn random_state(rng: &mut impl rand::Rng, m: &Model) -> State {
+        let (r_min, r_max) = m.step_length_range_m();
+        let (t_min, t_max) = m.step_angle_range_rad();
+        State::new(
+            rng.gen_range(m.foot_radius_m()..m.icp_max_m()),
+            rng.gen_range(0.0..std::f64::consts::TAU),
+            rng.gen_range(r_min..r_max),
+            rng.gen_range(t_min..t_max),
+        )
+    }
+
     /// `least_finite` finds what one chain of comparisons finds: the least
     /// value below infinity, NaN and infinity never chosen.
     #[test]
@@ -682,19 +694,12 @@ mod tests {
         let levels = Solve::new(&p).run().unwrap().into_levels();
         let ctl = Controller::new(p.clone(), levels, ControllerOptions::default()).unwrap();
         let m = p.model();
-        let (r_min, r_max) = m.step_length_range_m();
-        let (t_min, t_max) = m.step_angle_range_rad();
         let (n, per_block) = (ctl.candidates().len(), ctl.block_landings());
         let mut rng = rand::rngs::SmallRng::seed_from_u64(5);
         let mut sc = super::Scratch::new();
         let (mut skipped, mut kept) = (0, 0);
         for _ in 0..300 {
-            let x = State::new(
-                rng.gen_range(m.foot_radius_m()..m.icp_max_m()),
-                rng.gen_range(0.0..std::f64::consts::TAU),
-                rng.gen_range(r_min..r_max),
-                rng.gen_range(t_min..t_max),
-            );
+            let x = random_state(&mut rng, m);
             let parts = StateParts::new(&x);
             let nearest = rng.gen_range(0.0..0.02);
             let mut start = 0;
@@ -752,12 +757,7 @@ mod tests {
                 let mut rng = rand::rngs::SmallRng::seed_from_u64(11);
                 let mut seen = [0usize; 3];
                 for i in 0..400 {
-                    let x = State::new(
-                        rng.gen_range(m.foot_radius_m()..m.icp_max_m()),
-                        rng.gen_range(0.0..std::f64::consts::TAU),
-                        rng.gen_range(r_min..r_max),
-                        rng.gen_range(t_min..t_max),
-                    );
+                    let x = random_state(&mut rng, m);
                     let reference = if i % 4 == 0 {
                         [0.0, 0.0]
                     } else {
