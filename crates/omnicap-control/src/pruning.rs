@@ -99,18 +99,71 @@ pub(crate) fn reach_radii(
     (top, reach)
 }
 
-/// The hopeless radius refined by the direction of the ICP after the step:
-/// per candidate k and theta_cp grid line b, `i0[k * (M+1) + b]` is one
-/// past the largest r_cp index with a capturable state at theta_cp line b
-/// and the candidate's swing coordinates (the least over its swing spans).
-/// A surrounding set whose theta_cp lines include b and whose lower r_cp
-/// line is at or beyond that index holds a state that is not capturable.
+/// Per candidate k and theta_cp grid line b, one past the largest r_cp
+/// index with a capturable state at theta_cp line b and the candidate's
+/// swing coordinates (the least over its swing spans), at `i0[k * (M+1) +
+/// b]`; and `r2_certainly_above(r(i))` for i = 0..=M, then infinity (i >
+/// M). A surrounding set whose theta_cp lines include b and whose lower
+/// r_cp line is at or beyond that index holds a state that is not
+/// capturable.
+pub(crate) fn line_radii(
+    problem: &Problem,
+    levels: &[u8],
+    candidates: &[Candidate],
+) -> (Vec<u8>, Vec<f64>) {
+    let grid = problem.grid();
+    let side = grid.side();
+    // per (theta line, swing c, swing d)
+    let mut per_line = vec![0u8; side * side * side];
+    for (idx, &l) in levels.iter().enumerate() {
+        if l != UNCAPTURABLE {
+            let [a, b, c, d] = grid.state_coords(idx);
+            let slot = &mut per_line[(b as usize * side + c as usize) * side + d as usize];
+            *slot = (*slot).max(a as u8 + 1);
+        }
+    }
+    let mut i0 = Vec::with_capacity(candidates.len() * side);
+    for cand in candidates {
+        for b in 0..side {
+            let v = match cand.swing_next {
+                // no swing spans: L = inf, as with index 0
+                None => 0,
+                Some([c, d]) => c
+                    .indices()
+                    .flat_map(|ic| d.indices().map(move |id| (ic as usize, id as usize)))
+                    .map(|(ic, id)| {
+                        per_line
+                            .get((b * side + ic) * side + id)
+                            .copied()
+                            .unwrap_or(0)
+                    })
+                    .min()
+                    .unwrap_or(0),
+            };
+            i0.push(v);
+        }
+    }
+    let r_axis = grid.axes()[0];
+    let mut r2_of_index: Vec<f64> = (0..side as u32)
+        .map(|i| omnicap_core::problem::r2_certainly_above(r_axis.value(i)))
+        .collect();
+    r2_of_index.push(f64::INFINITY);
+    (i0, r2_of_index)
+}
+
+/// The hopeless radius refined by the direction of the ICP after the step
+/// ([`line_radii`]), tabulated per candidate k and
+/// [`omnicap_core::kernel::theta_region`] of the approximate angle, at
+/// `region_r2[k * regions + region]`, regions = 2 (M + 1): near line b
+/// (region 2b) the surrounding set holds line b (and perhaps a
+/// neighbour), near the seam 0 = 2 pi line 0 or line M, so the radius is
+/// line b's (the larger of lines 0 and M at the seam); strictly between
+/// lines b and b + 1 (region 2b + 1) it holds both, and the radius is the
+/// lesser. The last region, past line M, has none (infinity).
 #[derive(Debug, Clone)]
 pub(crate) struct DirectionalHopeless {
-    side: usize,
-    i0: Vec<u8>,
-    /// `r2_certainly_above(r(i))` for i = 0..=M, then infinity (i > M).
-    r2_of_index: Vec<f64>,
+    regions: usize,
+    region_r2: Vec<f64>,
     /// theta_cp cells the approximate angle may be off by, with the
     /// on-grid tolerance.
     margin_cells: f64,
@@ -119,101 +172,90 @@ pub(crate) struct DirectionalHopeless {
 
 impl DirectionalHopeless {
     pub(crate) fn new(problem: &Problem, levels: &[u8], candidates: &[Candidate]) -> Self {
-        let grid = problem.grid();
-        let side = grid.side();
-        // per (theta line, swing c, swing d)
-        let mut per_line = vec![0u8; side * side * side];
-        for (idx, &l) in levels.iter().enumerate() {
-            if l != UNCAPTURABLE {
-                let [a, b, c, d] = grid.state_coords(idx);
-                let slot = &mut per_line[(b as usize * side + c as usize) * side + d as usize];
-                *slot = (*slot).max(a as u8 + 1);
+        let side = problem.grid().side();
+        let m = side - 1;
+        let (i0, r2_of_index) = line_radii(problem, levels, candidates);
+        let regions = 2 * side;
+        let r2 = |i: u8| {
+            r2_of_index
+                .get(i as usize)
+                .copied()
+                .unwrap_or(f64::INFINITY)
+        };
+        let mut region_r2 = Vec::with_capacity(candidates.len() * regions);
+        for row in i0.chunks_exact(side) {
+            let at = |b: usize| row.get(b).copied().unwrap_or(u8::MAX);
+            for region in 0..regions {
+                let b = region / 2;
+                region_r2.push(match (region % 2, b) {
+                    (0, b) if b == 0 || b == m => r2(at(0).max(at(m))),
+                    (0, b) => r2(at(b)),
+                    (_, b) if b < m => r2(at(b).min(at(b + 1))),
+                    _ => f64::INFINITY,
+                });
             }
         }
-        let mut i0 = Vec::with_capacity(candidates.len() * side);
-        for cand in candidates {
-            for b in 0..side {
-                let v = match cand.swing_next {
-                    // no swing spans: L = inf, as with index 0
-                    None => 0,
-                    Some([c, d]) => c
-                        .indices()
-                        .flat_map(|ic| d.indices().map(move |id| (ic as usize, id as usize)))
-                        .map(|(ic, id)| {
-                            per_line
-                                .get((b * side + ic) * side + id)
-                                .copied()
-                                .unwrap_or(0)
-                        })
-                        .min()
-                        .unwrap_or(0),
-                };
-                i0.push(v);
-            }
-        }
-        let [r_axis, t_axis, _, _] = *grid.axes();
-        let mut r2_of_index: Vec<f64> = (0..side as u32)
-            .map(|i| omnicap_core::problem::r2_certainly_above(r_axis.value(i)))
-            .collect();
-        r2_of_index.push(f64::INFINITY);
+        let t_axis = problem.grid().axes()[1];
+        let margin_cells = (omnicap_core::kernel::ATAN2_APPROX_MARGIN_RAD / t_axis.spacing())
+            + omnicap_core::grid::ON_GRID_TOLERANCE
+            + 1e-6;
+        debug_assert!(margin_cells < 0.25, "theta margin {margin_cells} cells");
         DirectionalHopeless {
-            side,
-            i0,
-            r2_of_index,
-            margin_cells: (omnicap_core::kernel::ATAN2_APPROX_MARGIN_RAD / t_axis.spacing())
-                + omnicap_core::grid::ON_GRID_TOLERANCE
-                + 1e-6,
+            regions,
+            region_r2,
+            margin_cells,
             inv_spacing: 1.0 / t_axis.spacing(),
         }
     }
 
-    /// [`DirectionalHopeless::r2_at`] of the ICP `(alpha, beta)` itself.
+    /// [`DirectionalHopeless::lookup_in_place`] of one ICP `(alpha, beta)`
+    /// after a step to candidate k.
     #[cfg(test)]
     pub(crate) fn r2(&self, k: usize, alpha: f64, beta: f64) -> f64 {
-        let mut q = [alpha];
-        self.theta_cells_in_place(&mut q, &[beta]);
-        self.r2_at(k, q[0])
+        let (mut out, row) = ([alpha], [self.row_of(k)]);
+        self.lookup_in_place(&mut out, &[beta], &row);
+        out[0]
     }
 
-    /// Writes over each `alpha[i]` the approximate theta_cp, in theta_cp
-    /// cells, of the ICP `(alpha[i], beta[i])` after a step (new support
-    /// frame): the `q` of [`DirectionalHopeless::r2_at`], for many ICPs at
-    /// once.
+    /// The row offset of candidate `k` for
+    /// [`DirectionalHopeless::lookup_in_place`].
     #[inline]
-    pub(crate) fn theta_cells_in_place(&self, alpha: &mut [f64], beta: &[f64]) {
-        omnicap_core::kernel::theta_cells_in_place(alpha, beta, self.inv_spacing);
+    pub(crate) fn row_of(&self, k: usize) -> u32 {
+        (k * self.regions) as u32
     }
 
-    /// The squared r_cp' from which a step to candidate k whose ICP after
-    /// the step has the approximate angle `q` in theta_cp cells
-    /// ([`DirectionalHopeless::theta_cells_in_place`]) surely has L = inf unless it
-    /// reaches P0. Far from every line, the surrounding set holds lines
-    /// floor(q) and floor(q) + 1; within `margin_cells` of line k it holds
-    /// line k (and perhaps a neighbour); near the seam 0 = 2 pi, line 0 or
-    /// line M. The radius is that of the least i0 over lines surely in the
-    /// set (the larger of lines 0 and M at the seam).
+    /// Writes over each `alpha[i]` the squared r_cp' from which a step
+    /// whose ICP after it is `(alpha[i], beta[i])` (new support frame),
+    /// to the candidate of row `row[i]` ([`DirectionalHopeless::row_of`]),
+    /// surely has L = inf unless it reaches P0: the table's entry for the
+    /// [`omnicap_core::kernel::theta_region`] of its approximate theta_cp
+    /// in cells, `wrap_angle(atan2_approx(beta, alpha)) / spacing`
+    /// (infinity where that is no angle), for many ICPs at once in one
+    /// vectorised pass.
     #[inline]
+    pub(crate) fn lookup_in_place(&self, alpha: &mut [f64], beta: &[f64], row: &[u32]) {
+        omnicap_core::kernel::theta_region_lookup(
+            alpha,
+            beta,
+            row,
+            &self.region_r2,
+            self.regions as u32,
+            self.inv_spacing,
+            self.margin_cells,
+        );
+    }
+
+    /// The entry of [`DirectionalHopeless::lookup_in_place`] for candidate
+    /// k and an approximate angle `q` in theta_cp cells, written out one
+    /// case at a time (the tests' reference).
+    #[cfg(test)]
     pub(crate) fn r2_at(&self, k: usize, q: f64) -> f64 {
-        let m = self.side - 1;
-        if !(q.is_finite() && q >= 0.0) {
+        if !(q >= 0.0 && q.is_finite()) {
             return f64::INFINITY;
         }
-        let row = &self.i0[k * self.side..(k + 1) * self.side];
-        let at = |b: usize| row.get(b).copied().unwrap_or(u8::MAX);
-        // the nearest line (q >= 0 and finite: truncation is floor; an
-        // exact half goes up, either line then being farther than the
-        // margin)
-        let line = (q + 0.5) as usize as f64;
-        let least = if (q - line).abs() > self.margin_cells {
-            let b = q as usize;
-            at(b).min(at(b + 1))
-        } else if line < 0.5 || line > m as f64 - 0.5 {
-            at(0).max(at(m))
-        } else {
-            at(line as usize)
-        };
-        self.r2_of_index
-            .get(least as usize)
+        let region = omnicap_core::kernel::theta_region(q, self.margin_cells) as usize;
+        self.region_r2
+            .get(k * self.regions + region.min(self.regions - 1))
             .copied()
             .unwrap_or(f64::INFINITY)
     }
@@ -398,11 +440,12 @@ mod tests {
         let (p, levels) = solved(8, ZeroStep::Disk);
         let cands = omnicap_core::candidates(&p, 1);
         let dir = DirectionalHopeless::new(&p, &levels, &cands);
-        let (side, m) = (dir.side, dir.side - 1);
-        let r2 = |i: u8| dir.r2_of_index[i as usize];
+        let (i0, r2_of_index) = line_radii(&p, &levels, &cands);
+        let (side, m) = (p.grid().side(), p.grid().m() as usize);
+        let r2 = |i: u8| r2_of_index[i as usize];
         let mut finite_seams = 0;
         for k in 0..cands.len() {
-            let i0 = &dir.i0[k * side..(k + 1) * side];
+            let i0 = &i0[k * side..(k + 1) * side];
             for b in 0..m {
                 let between = dir.r2_at(k, b as f64 + 0.5);
                 assert_eq!(between, r2(i0[b].min(i0[b + 1])), "cand {k} line {b}");
@@ -419,6 +462,22 @@ mod tests {
             }
         }
         assert!(finite_seams > 10, "{finite_seams} finite radii at the seam");
+        // the vectorised lookup reads what the case-by-case reference reads
+        let inv = 1.0 / p.grid().axes()[1].spacing();
+        for k in (0..cands.len()).step_by(7) {
+            for t in 0..400 {
+                let theta = f64::from(t) * 0.0157 - 0.3;
+                let (a, b) = (0.1 * theta.cos(), 0.1 * theta.sin());
+                let q =
+                    omnicap_core::numerics::wrap_angle(omnicap_core::kernel::atan2_approx(b, a))
+                        * inv;
+                assert_eq!(
+                    dir.r2(k, a, b).to_bits(),
+                    dir.r2_at(k, q).to_bits(),
+                    "cand {k} {theta}"
+                );
+            }
+        }
     }
 
     /// The threshold sits on the first r_cp line above the capturable

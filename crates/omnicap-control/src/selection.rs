@@ -22,8 +22,8 @@ const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize 
 /// small.
 struct Scratch {
     /// E1's ICP growth of the block's landings (read by the reset); then
-    /// the gathered alpha of the live slots, then their theta_cp in cells
-    /// (the directional filter)
+    /// the gathered alpha of the live slots, then their directional
+    /// hopeless radii (the directional filter)
     growth_then_theta: [f64; BLOCK],
     r_hat: [f64; BLOCK],
     across: [f64; BLOCK],
@@ -35,6 +35,8 @@ struct Scratch {
     beta_then_dist2: [f64; BLOCK],
     /// the live slots, inputs whose level may be finite: `q << 16 | i`
     live: [u32; BLOCK],
+    /// the live slots' rows of the directional table
+    row: [u32; BLOCK],
     order: [u16; BLOCK],
 }
 
@@ -61,6 +63,7 @@ impl Scratch {
             r2: [0.0; BLOCK],
             beta_then_dist2: [0.0; BLOCK],
             live: [0; BLOCK],
+            row: [0; BLOCK],
             order: [0; BLOCK],
         }
     }
@@ -372,16 +375,17 @@ impl Controller {
                     let p = q * b.len + i;
                     sc.growth_then_theta[j] = sc.alpha[p];
                     sc.beta_then_dist2[j] = sc.beta[p];
+                    sc.row[j] = self.hopeless_dir.row_of(start + i);
                 }
-                self.hopeless_dir.theta_cells_in_place(
+                self.hopeless_dir.lookup_in_place(
                     &mut sc.growth_then_theta[..n_live],
                     &sc.beta_then_dist2[..n_live],
+                    &sc.row[..n_live],
                 );
                 let mut kept = 0;
                 for j in 0..n_live {
                     let (i, q) = unpack_live(sc.live[j]);
-                    let r2 = sc.r2[q * b.len + i];
-                    let keep = r2 < self.hopeless_dir.r2_at(start + i, sc.growth_then_theta[j]);
+                    let keep = sc.r2[q * b.len + i] < sc.growth_then_theta[j];
                     sc.live[kept] = sc.live[j];
                     kept += usize::from(keep);
                 }

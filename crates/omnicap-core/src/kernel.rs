@@ -316,38 +316,114 @@ impl Problem {
 
 /// theta_cp of each point `(alpha[i], beta[i])` in units of `1 /
 /// inv_spacing` rad, written over `alpha[i]`: `wrap_angle(atan2_approx(beta,
-/// alpha)) * inv_spacing`, bit for bit the scalar expression, in a
-/// branch-free loop compiled for the widest vector instructions of the CPU
+/// alpha)) * inv_spacing`, in a branch-free loop for kernels that inline it
 /// (the grid's theta_cp cell coordinate when `inv_spacing` is its
 /// reciprocal spacing). The shorter slice sets the length.
-pub fn theta_cells_in_place(alpha: &mut [f64], beta: &[f64], inv_spacing: f64) {
-    crate::simd::run(ThetaCells {
-        alpha,
-        beta,
-        inv_spacing,
-    });
-}
-
-/// [`theta_cells_in_place`] as a [`crate::simd::Kernel`].
-struct ThetaCells<'a> {
-    alpha: &'a mut [f64],
-    beta: &'a [f64],
-    inv_spacing: f64,
-}
-
-impl crate::simd::Kernel for ThetaCells<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self) {
-        theta_cells_body(self.alpha, self.beta, self.inv_spacing);
-    }
-}
-
-/// The loop of [`theta_cells_in_place`], for kernels that inline it.
 #[inline(always)]
 pub(crate) fn theta_cells_body(alpha: &mut [f64], beta: &[f64], inv_spacing: f64) {
     for (a, &b) in alpha.iter_mut().zip(beta) {
         *a = crate::numerics::wrap_angle(atan2_approx(b, *a)) * inv_spacing;
+    }
+}
+
+/// The region of an angle `q` given in theta_cp cells (`q >= 0`, grid line
+/// `b` at `q = b`), for lookups that must hold wherever within
+/// `margin_cells` of `q` the exact angle lies (`margin_cells < 0.25`):
+/// `2 b` within the margin of line `b`, `2 b + 1` strictly between lines
+/// `b` and `b + 1` beyond the margin of both, for `b = floor(q)` (and `2 b +
+/// 2` within the margin of line `b + 1`). Both distances to the lines are
+/// exact in floating point (Sterbenz), so the region is that of the nearest
+/// line and the distance to it. NaN and negative `q` give region 0; the
+/// caller tests `q >= 0`. Saturates at `u32::MAX / 2` cells.
+#[inline(always)]
+pub fn theta_region(q: f64, margin_cells: f64) -> u32 {
+    let b = q as u32;
+    let below = q - f64::from(b);
+    let above = f64::from(b) + 1.0 - q;
+    (b.min(u32::MAX / 2 - 1) << 1)
+        + u32::from(below > margin_cells)
+        + u32::from(above <= margin_cells)
+}
+
+/// For each point `(alpha[i], beta[i])` of the new support frame, written
+/// over `alpha[i]`: `table[row[i] + min(region, regions - 1)]`, the entry of
+/// the [`theta_region`] of its approximate theta_cp in cells, `q =
+/// wrap_angle(atan2_approx(beta, alpha)) * inv_spacing` (bit for bit what
+/// [`theta_cells_body`] computes), or infinity where `q` is not `>= 0`.
+/// An index past the table reads its last entry (a table whose last entry
+/// is infinity thus gives infinity there too). One branch-free loop,
+/// compiled for the widest vector instructions of the CPU (the lookups
+/// become gathers). The shortest slice sets the length.
+pub fn theta_region_lookup(
+    alpha: &mut [f64],
+    beta: &[f64],
+    row: &[u32],
+    table: &[f64],
+    regions: u32,
+    inv_spacing: f64,
+    margin_cells: f64,
+) {
+    crate::simd::run(ThetaRegionLookup {
+        alpha,
+        beta,
+        row,
+        table,
+        regions,
+        inv_spacing,
+        margin_cells,
+    });
+}
+
+/// [`theta_region_lookup`] as a [`crate::simd::Kernel`].
+struct ThetaRegionLookup<'a> {
+    alpha: &'a mut [f64],
+    beta: &'a [f64],
+    row: &'a [u32],
+    table: &'a [f64],
+    regions: u32,
+    inv_spacing: f64,
+    margin_cells: f64,
+}
+
+impl crate::simd::Kernel for ThetaRegionLookup<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        theta_region_lookup_body(
+            self.alpha,
+            self.beta,
+            self.row,
+            self.table,
+            self.regions,
+            self.inv_spacing,
+            self.margin_cells,
+        );
+    }
+}
+
+/// The loop of [`theta_region_lookup`]. The slices are arguments, not
+/// fields, so that the compiler knows the table does not alias the
+/// output and gathers from it.
+#[inline(always)]
+fn theta_region_lookup_body(
+    alpha: &mut [f64],
+    beta: &[f64],
+    row: &[u32],
+    table: &[f64],
+    regions: u32,
+    inv_spacing: f64,
+    margin_cells: f64,
+) {
+    let Some(last) = table.len().checked_sub(1) else {
+        alpha.fill(f64::INFINITY);
+        return;
+    };
+    let top = regions.max(1) - 1;
+    for ((a, &b), &row) in alpha.iter_mut().zip(beta).zip(row) {
+        let q = crate::numerics::wrap_angle(atan2_approx(b, *a)) * inv_spacing;
+        let at = row as usize + theta_region(q, margin_cells).min(top) as usize;
+        let v = table[at.min(last)];
+        *a = if q >= 0.0 { v } else { f64::INFINITY };
     }
 }
 
@@ -671,11 +747,38 @@ mod tests {
         }
     }
 
-    /// [`theta_cells`] is the scalar expression, bit for bit, on every
-    /// instruction set (quadrants, axes, signed zeros, NaN).
+    /// The regions of angles in cells by hand: on a line and within the
+    /// margin of it, strictly between two lines, within the margin of the
+    /// next line; NaN and negative angles give region 0.
     #[test]
-    fn theta_cells_equal_the_scalar_expression() {
+    fn theta_region_by_hand() {
+        let m = 1e-3;
+        assert_eq!(theta_region(0.0, m), 0);
+        assert_eq!(theta_region(3.0, m), 6);
+        assert_eq!(theta_region(3.0005, m), 6);
+        assert_eq!(theta_region(3.001, m), 6);
+        assert_eq!(theta_region(3.0011, m), 7);
+        assert_eq!(theta_region(3.5, m), 7);
+        assert_eq!(theta_region(3.9989, m), 7);
+        assert_eq!(theta_region(3.999, m), 8);
+        assert_eq!(theta_region(3.9995, m), 8);
+        assert_eq!(theta_region(0.9995, m), 2);
+        assert_eq!(theta_region(0.5, m), 1);
+        assert_eq!(theta_region(f64::NAN, m), 0);
+        assert_eq!(theta_region(-2.5, m), 0);
+        assert_eq!(theta_region(f64::INFINITY, m), u32::MAX - 1);
+    }
+
+    /// [`theta_region_lookup`] is the scalar expression, bit for bit, on
+    /// every instruction set: angles on, near and between the lines,
+    /// quadrants, axes, signed zeros and NaN; rows that run past the table
+    /// read its last entry; a region past the row reads the row's last.
+    #[test]
+    fn theta_region_lookup_equals_the_scalar_expression() {
         use crate::simd::{Isa, run_on};
+        let (cells, regions) = (20u32, 42u32);
+        let inv = f64::from(cells) / std::f64::consts::TAU;
+        let margin = 1e-3;
         let mut pts: Vec<(f64, f64)> = (0..997)
             .map(|i| {
                 let t = f64::from(i) * 0.0131;
@@ -683,6 +786,12 @@ mod tests {
                 (r * t.cos(), r * t.sin())
             })
             .collect();
+        for line in 0..=cells {
+            for off in [0.0, 5e-4, -5e-4, 2e-3, -2e-3] {
+                let t = (f64::from(line) + off) / inv;
+                pts.push((0.1 * t.cos(), 0.1 * t.sin()));
+            }
+        }
         for v in [0.0, -0.0, 1.0, -1.0, f64::NAN, 1e-300] {
             for w in [0.0, -0.0, 2.0, -2.0] {
                 pts.push((v, w));
@@ -690,27 +799,59 @@ mod tests {
             }
         }
         let (a, b): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
-        let inv = 20.0 / std::f64::consts::TAU;
+        let table: Vec<f64> = (0..3 * regions)
+            .map(|i| f64::from(i) * 0.25 + 1.0)
+            .collect();
+        let rows: Vec<u32> = (0..a.len() as u32).map(|i| (i % 4) * regions).collect();
         let expect: Vec<u64> = a
             .iter()
             .zip(&b)
-            .map(|(&a, &b)| (crate::numerics::wrap_angle(atan2_approx(b, a)) * inv).to_bits())
+            .zip(&rows)
+            .map(|((&a, &b), &row)| {
+                let q = crate::numerics::wrap_angle(atan2_approx(b, a)) * inv;
+                let at = (row + theta_region(q, margin).min(regions - 1)) as usize;
+                let v = if q >= 0.0 {
+                    table[at.min(table.len() - 1)]
+                } else {
+                    f64::INFINITY
+                };
+                v.to_bits()
+            })
             .collect();
+        let mut seen = [0usize; 3];
+        for (&e, &row) in expect.iter().zip(&rows) {
+            let v = f64::from_bits(e);
+            seen[if v.is_infinite() {
+                0
+            } else if row >= 3 * regions {
+                1
+            } else {
+                2
+            }] += 1;
+        }
+        assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
         for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
             let mut out = a.clone();
             run_on(
                 isa,
-                ThetaCells {
+                ThetaRegionLookup {
                     alpha: &mut out,
                     beta: &b,
+                    row: &rows,
+                    table: &table,
+                    regions,
                     inv_spacing: inv,
+                    margin_cells: margin,
                 },
             );
             let got: Vec<u64> = out.iter().map(|x| x.to_bits()).collect();
             assert!(got == expect, "{isa:?}");
         }
         let mut out = a[..3].to_vec();
-        theta_cells_in_place(&mut out, &b, inv);
+        theta_region_lookup(&mut out, &b, &rows, &table, regions, inv, margin);
         assert_eq!(out[2].to_bits(), expect[2]);
+        let mut out = a[..3].to_vec();
+        theta_region_lookup(&mut out, &b, &rows, &[], regions, inv, margin);
+        assert!(out.iter().all(|v| *v == f64::INFINITY));
     }
 }

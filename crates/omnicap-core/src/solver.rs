@@ -447,7 +447,7 @@ struct Row {
     beta: Vec<f64>,
     r2: Vec<f64>,
     /// The reset ICP's approximate angle in theta_cp cells
-    /// ([`crate::kernel::theta_cells_in_place`]); empty with several CoP
+    /// ([`crate::kernel::theta_cells_body`]); empty with several CoP
     /// choices.
     theta: Vec<f64>,
     /// The slots that may not lead outside (`r2 <= dead_r2`), in
