@@ -24,8 +24,11 @@ pub struct Controller {
     /// capturable in the level table.
     pub(crate) live_r2: Vec<f64>,
     /// The larger of `live_r2[k]` and candidate k's `p0_outer_r2`: a step
-    /// with r_cp'^2 at or above it has L = inf (the first, cheap screen).
+    /// with r_cp'^2 at or above it has L = inf (E1's block bound).
     pub(crate) screen_r2: Vec<f64>,
+    /// Candidate k's `p0_outer_r2`: a step with r_cp'^2 at or above it
+    /// misses P0.
+    pub(crate) p0_outer_r2: Vec<f64>,
     /// The highest finite level of the table (0 when none is finite).
     pub(crate) top_level: u8,
     /// `reach_r2[(N - 1) * candidates + k]`, N = 1..=`top_level`: a step to
@@ -64,8 +67,14 @@ impl Controller {
             .zip(&live_r2)
             .map(|(c, l)| c.p0_outer_r2.max(*l))
             .collect();
+        let p0_outer_r2 = candidates
+            .as_slice()
+            .iter()
+            .map(|c| c.p0_outer_r2)
+            .collect();
         Ok(Controller {
             choices: problem.model().cop_choices().len(),
+            p0_outer_r2,
             live_r2,
             screen_r2,
             top_level,

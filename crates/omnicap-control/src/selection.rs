@@ -2,7 +2,7 @@
 //! its exact pruning: block-wise reset ICPs, the P0 shortcut, live
 //! candidates nearest first, and the best effort.
 
-use omnicap_core::kernel::{ResetSlices, StateParts};
+use omnicap_core::kernel::{ResetSlices, StateParts, indices_below};
 use omnicap_core::{State, UNCAPTURABLE};
 
 use crate::controller::Controller;
@@ -35,8 +35,9 @@ struct Scratch {
     beta_then_dist2: [f64; BLOCK],
     /// the live slots, inputs whose level may be finite: `q << 16 | i`
     live: [u32; BLOCK],
-    /// the live slots' rows of the directional table
-    row: [u32; BLOCK],
+    /// the slots that may reach P0 (packed as `live`), then the live
+    /// slots' rows of the directional table
+    p0_then_row: [u32; BLOCK],
     order: [u16; BLOCK],
 }
 
@@ -63,7 +64,7 @@ impl Scratch {
             r2: [0.0; BLOCK],
             beta_then_dist2: [0.0; BLOCK],
             live: [0; BLOCK],
-            row: [0; BLOCK],
+            p0_then_row: [0; BLOCK],
             order: [0; BLOCK],
         }
     }
@@ -331,36 +332,36 @@ impl Controller {
                     }
                 }
             }
-            let mut n_live = 0;
+            // The live slots (r2 < live_r2) and those that may reach P0 (r2 <
+            // p0_outer_r2; few), collected without branches: their
+            // threshold tests are data-dependent and would be mispredicted.
+            let (mut n_live, mut n_p0) = (0, 0);
+            let live_r2 = &self.live_r2[start..end];
+            let p0_outer_r2 = &self.p0_outer_r2[start..end];
             for q in 0..b.choices {
-                let base = q * b.len;
-                let r2s = &sc.r2[base..base + b.len];
-                // the cheap screen, branch-free: L = inf at or above it
-                let screen = &self.screen_r2[start..start + b.len];
-                for (i, (&r2, &s)) in r2s.iter().zip(screen).enumerate() {
-                    sc.live[n_live] = pack_live(i, q);
-                    n_live += usize::from(r2 < s);
-                }
+                let r2s = &sc.r2[q * b.len..(q + 1) * b.len];
+                let tag = pack_live(0, q);
+                n_live += indices_below(r2s, live_r2, tag, &mut sc.live[n_live..]);
+                n_p0 += indices_below(r2s, p0_outer_r2, tag, &mut sc.p0_then_row[n_p0..]);
             }
-            // the screened slots: steps into P0 (level 1; the nearest, lowest
-            // input on ties) and the live ones, every step into P0 and those
-            // whose level may be finite by the hopeless radius
-            let mut kept = 0;
-            for j in 0..n_live {
-                let (i, q) = unpack_live(sc.live[j]);
+            // the steps into P0: level 1, the nearest (lowest input on ties);
+            // with a region requested they join the live slots, so that every
+            // landing's level is found
+            for j in 0..n_p0 {
+                let v = sc.p0_then_row[j];
+                let (i, q) = unpack_live(v);
                 let (p, k) = (q * b.len + i, start + i);
-                let r2 = sc.r2[p];
-                let p0 = r2 < cands[k].p0_outer_r2 && in_p0(&sc, p, k);
-                if p0 {
+                if in_p0(&sc, p, k) {
                     let (d2, input) = (dist2_of(k), k * b.choices + q);
                     if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
                         best1 = (d2, input);
                     }
+                    if want_region && sc.r2[p] >= self.live_r2[k] {
+                        sc.live[n_live] = v;
+                        n_live += 1;
+                    }
                 }
-                sc.live[kept] = sc.live[j];
-                kept += usize::from(p0 | (r2 < self.live_r2[k]));
             }
-            n_live = kept;
             if !want_region && best1.1 < total {
                 start = end;
                 continue;
@@ -375,12 +376,12 @@ impl Controller {
                     let p = q * b.len + i;
                     sc.growth_then_theta[j] = sc.alpha[p];
                     sc.beta_then_dist2[j] = sc.beta[p];
-                    sc.row[j] = self.hopeless_dir.row_of(start + i);
+                    sc.p0_then_row[j] = self.hopeless_dir.row_of(start + i);
                 }
                 self.hopeless_dir.lookup_in_place(
                     &mut sc.growth_then_theta[..n_live],
                     &sc.beta_then_dist2[..n_live],
-                    &sc.row[..n_live],
+                    &sc.p0_then_row[..n_live],
                 );
                 let mut kept = 0;
                 for j in 0..n_live {
@@ -535,16 +536,35 @@ fn least_finite(v: &[f64]) -> f64 {
     least
 }
 
+/// The least and the greatest value of `v`, NaN ignored (infinity and
+/// minus infinity when there is none): as `f64::min` and `f64::max` over
+/// `v`, taken over eight independent lanes instead of one chain.
+fn finite_range(v: &[f64]) -> (f64, f64) {
+    const LANES: usize = 8;
+    let (mut lo, mut hi) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES]);
+    let mut chunks = v.chunks_exact(LANES);
+    for chunk in &mut chunks {
+        for ((lo, hi), &x) in lo.iter_mut().zip(&mut hi).zip(chunk) {
+            *lo = if x < *lo { x } else { *lo };
+            *hi = if x > *hi { x } else { *hi };
+        }
+    }
+    let (mut least, mut greatest) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &x in lo.iter().chain(chunks.remainder()) {
+        least = if x < least { x } else { least };
+    }
+    for &x in hi.iter().chain(chunks.remainder()) {
+        greatest = if x > greatest { x } else { greatest };
+    }
+    (least, greatest)
+}
+
 /// Writes into `order` the indices `0..dist2.len()` sorted by `dist2` into
 /// [`BUCKETS`] equal-width buckets (a counting sort; index order within a
 /// bucket). Non-finite distances go last.
 fn visiting_order(dist2: &[f64], order: &mut [u16]) {
     let len = dist2.len().min(order.len()).min(BLOCK);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &d in &dist2[..len] {
-        lo = lo.min(d);
-        hi = hi.max(d);
-    }
+    let (lo, hi) = finite_range(&dist2[..len]);
     let scale = if hi > lo && (hi - lo).is_finite() {
         (BUCKETS - 1) as f64 / (hi - lo)
     } else {
@@ -659,6 +679,37 @@ mod tests {
                     })
                     .collect();
                 assert_eq!(super::least_finite(&v), scan(&v), "{v:?}");
+            }
+        }
+    }
+
+    /// `finite_range` is the chain of `f64::min` and `f64::max`: NaN
+    /// ignored, infinities kept, nothing gives (inf, -inf).
+    #[test]
+    fn finite_range_is_min_and_max() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(4);
+        for len in 0..40 {
+            for _ in 0..50 {
+                let v: Vec<f64> = (0..len)
+                    .map(|_| match rng.gen_range(0..8) {
+                        0 => f64::NAN,
+                        1 => f64::INFINITY,
+                        2 => f64::NEG_INFINITY,
+                        _ => rng.gen_range(-3.0..3.0),
+                    })
+                    .collect();
+                let chain = v
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                        (lo.min(x), hi.max(x))
+                    });
+                let got = super::finite_range(&v);
+                assert_eq!(
+                    (got.0.to_bits(), got.1.to_bits()),
+                    (chain.0.to_bits(), chain.1.to_bits()),
+                    "{v:?}"
+                );
             }
         }
     }

@@ -427,6 +427,94 @@ fn theta_region_lookup_body(
     }
 }
 
+/// For each mask of eight lanes, the lanes set, in increasing order (the
+/// rest 0): the table of [`indices_below`]'s branch-free compaction.
+const LANES_OF_MASK: [[u8; 8]; 256] = {
+    let mut table = [[0u8; 8]; 256];
+    let mut mask = 0;
+    while mask < 256 {
+        let (mut lane, mut set) = (0, 0);
+        while lane < 8 {
+            if (mask >> lane) & 1 == 1 {
+                table[mask][set] = lane as u8;
+                set += 1;
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+};
+
+/// The number of lanes set in each mask of eight lanes.
+const COUNT_OF_MASK: [u8; 256] = {
+    let mut table = [0u8; 256];
+    let mut mask = 0;
+    while mask < 256 {
+        table[mask] = (mask as u32).count_ones() as u8;
+        mask += 1;
+    }
+    table
+};
+
+/// Writes `tag | i` for every `i` with `x[i] < limit[i]` (NaN never is),
+/// in increasing order, to the front of `out`, and returns how many; the
+/// shortest of the three slices sets the length, and what `out` holds
+/// past the count is unspecified. `tag` must not share bits with the
+/// indices. Eight lanes at a time without branches: a mask of their
+/// comparisons picks the lanes to keep from a table, all eight are
+/// written, and the count advances by the number kept.
+pub fn indices_below(x: &[f64], limit: &[f64], tag: u32, out: &mut [u32]) -> usize {
+    crate::simd::run(IndicesBelow { x, limit, tag, out })
+}
+
+/// [`indices_below`] as a [`crate::simd::Kernel`].
+struct IndicesBelow<'a> {
+    x: &'a [f64],
+    limit: &'a [f64],
+    tag: u32,
+    out: &'a mut [u32],
+}
+
+impl crate::simd::Kernel for IndicesBelow<'_> {
+    type Output = usize;
+    #[inline(always)]
+    fn run(self) -> usize {
+        indices_below_body(self.x, self.limit, self.tag, self.out)
+    }
+}
+
+/// The loop of [`indices_below`].
+#[inline(always)]
+fn indices_below_body(x: &[f64], limit: &[f64], tag: u32, out: &mut [u32]) -> usize {
+    let len = x.len().min(limit.len()).min(out.len());
+    let (x, limit) = (&x[..len], &limit[..len]);
+    let mut n = 0;
+    let mut start = 0;
+    for (xs, ls) in x.chunks_exact(8).zip(limit.chunks_exact(8)) {
+        let mut mask = 0usize;
+        for (lane, (&x, &l)) in xs.iter().zip(ls).enumerate() {
+            mask |= usize::from(x < l) << lane;
+        }
+        let lanes = &LANES_OF_MASK[mask & 0xff];
+        // n <= start, so the eight slots lie within the first len
+        if let Some(dst) = out.get_mut(n..n + 8) {
+            for (d, &lane) in dst.iter_mut().zip(lanes) {
+                *d = tag | (start as u32 + u32::from(lane));
+            }
+        }
+        n += usize::from(COUNT_OF_MASK[mask & 0xff]);
+        start += 8;
+    }
+    for (i, (&x, &l)) in x.iter().zip(limit).enumerate().skip(start) {
+        if let Some(d) = out.get_mut(n) {
+            *d = tag | i as u32;
+        }
+        n += usize::from(x < l);
+    }
+    n
+}
+
 /// The ICP growth of the step from `x` to landing `(ux, uy)` (eqs. 7, 4):
 /// `exp(omega0 (|swing - u| / v + dt))`, the one formula of
 /// [`Problem::reset_icps`] and [`Problem::step_growths`].
@@ -745,6 +833,57 @@ mod tests {
                 assert!(outputs(isa, &parts) == base, "{isa:?} state {i}");
             }
         }
+    }
+
+    /// [`indices_below`] keeps what a filter keeps, on every instruction
+    /// set, for every length around the eight-lane groups, with NaN, ties
+    /// and a tag; an output shorter than the input cuts the length.
+    #[test]
+    fn indices_below_is_the_filter() {
+        use crate::simd::{Isa, run_on};
+        let mut state = 7u64;
+        let mut next = move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (state >> 33) % 5
+        };
+        let mut kept_some = false;
+        for len in 0..70 {
+            let x: Vec<f64> = (0..len)
+                .map(|_| match next() {
+                    0 => f64::NAN,
+                    v => v as f64,
+                })
+                .collect();
+            let limit: Vec<f64> = (0..len).map(|_| next() as f64).collect();
+            let tag = 3 << 16;
+            let expect: Vec<u32> = (0..len)
+                .filter(|&i| x[i] < limit[i])
+                .map(|i| tag | i as u32)
+                .collect();
+            kept_some |= !expect.is_empty() && expect.len() < len;
+            for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                let mut out = vec![u32::MAX; len];
+                let n = run_on(
+                    isa,
+                    IndicesBelow {
+                        x: &x,
+                        limit: &limit,
+                        tag,
+                        out: &mut out,
+                    },
+                );
+                assert_eq!(&out[..n], &expect[..], "{isa:?} len {len}");
+            }
+            let mut short = vec![0; len / 2];
+            let n = indices_below(&x, &limit, tag, &mut short);
+            let cut: Vec<u32> = expect
+                .iter()
+                .copied()
+                .filter(|&v| ((v & 0xffff) as usize) < len / 2)
+                .collect();
+            assert_eq!(&short[..n], &cut[..], "len {len}");
+        }
+        assert!(kept_some);
     }
 
     /// The regions of angles in cells by hand: on a line and within the
