@@ -321,8 +321,14 @@ impl Controller {
             // and would be mispredicted.
             // nearest for the best effort: the least r_cp'^2, lowest input
             // (`k * choices + q`; several slots rarely hold the least)
-            let least = least_finite(&sc.r2[..b.pairs()]);
-            if least < f64::INFINITY && least <= nearest.0 {
+            let (least, first) = least_finite(&sc.r2[..b.pairs()]);
+            if b.choices == 1 && least < f64::INFINITY {
+                // the lowest slot is the lowest input
+                let input = b.input(first);
+                if least < nearest.0 || (least == nearest.0 && input < nearest.1) {
+                    nearest = (least, input);
+                }
+            } else if b.choices > 1 && least < f64::INFINITY && least <= nearest.0 {
                 for (p, &r2) in sc.r2[..b.pairs()].iter().enumerate() {
                     if r2 == least {
                         let input = b.input(p);
@@ -518,22 +524,35 @@ impl Controller {
 }
 
 /// The least value of `v` below infinity (NaN is never the least;
-/// infinity when there is none), the minimum taken over eight independent
-/// lanes instead of one chain of comparisons.
-fn least_finite(v: &[f64]) -> f64 {
+/// infinity when there is none) and the lowest index that holds it (0
+/// when none does), the minimum taken over eight independent lanes
+/// instead of one chain of comparisons.
+fn least_finite(v: &[f64]) -> (f64, usize) {
     const LANES: usize = 8;
     let mut lanes = [f64::INFINITY; LANES];
+    let mut at = [0usize; LANES];
     let mut chunks = v.chunks_exact(LANES);
-    for chunk in &mut chunks {
-        for (m, &x) in lanes.iter_mut().zip(chunk) {
-            *m = if x < *m { x } else { *m };
+    for (c, chunk) in (&mut chunks).enumerate() {
+        for (lane, ((m, a), &x)) in lanes.iter_mut().zip(&mut at).zip(chunk).enumerate() {
+            let lower = x < *m;
+            *m = if lower { x } else { *m };
+            *a = if lower { c * LANES + lane } else { *a };
         }
     }
-    let mut least = f64::INFINITY;
-    for &x in lanes.iter().chain(chunks.remainder()) {
-        least = if x < least { x } else { least };
+    // each lane holds its earliest least; the remainder comes after them
+    let (mut least, mut first) = (f64::INFINITY, 0);
+    for (&m, &a) in lanes.iter().zip(&at) {
+        if m < least || (m == least && m < f64::INFINITY && a < first) {
+            (least, first) = (m, a);
+        }
     }
-    least
+    let tail = v.len() - chunks.remainder().len();
+    for (i, &x) in chunks.remainder().iter().enumerate() {
+        if x < least {
+            (least, first) = (x, tail + i);
+        }
+    }
+    (least, first)
 }
 
 /// The least and the greatest value of `v`, NaN ignored (infinity and
@@ -678,7 +697,13 @@ mod tests {
                         _ => f64::from(rng.gen_range(0..4u8)),
                     })
                     .collect();
-                assert_eq!(super::least_finite(&v), scan(&v), "{v:?}");
+                let (least, first) = super::least_finite(&v);
+                assert_eq!(least, scan(&v), "{v:?}");
+                let lowest = match least < f64::INFINITY {
+                    true => v.iter().position(|&x| x == least).unwrap_or(usize::MAX),
+                    false => 0,
+                };
+                assert_eq!(first, lowest, "{v:?}");
             }
         }
     }

@@ -334,15 +334,27 @@ pub(crate) fn theta_cells_body(alpha: &mut [f64], beta: &[f64], inv_spacing: f64
 /// 2` within the margin of line `b + 1`). Both distances to the lines are
 /// exact in floating point (Sterbenz), so the region is that of the nearest
 /// line and the distance to it. NaN and negative `q` give region 0; the
-/// caller tests `q >= 0`. Saturates at `u32::MAX / 2` cells.
+/// caller tests `q >= 0`. Saturates at `2^30` cells. The floor is taken
+/// with floating-point operations only (adding 2^52 rounds to an integer
+/// held in the low mantissa bits), so the function vectorises: Rust's
+/// saturating float-to-integer casts are compiled one lane at a time.
 #[inline(always)]
 pub fn theta_region(q: f64, margin_cells: f64) -> u32 {
-    let b = q as u32;
-    let below = q - f64::from(b);
-    let above = f64::from(b) + 1.0 - q;
-    (b.min(u32::MAX / 2 - 1) << 1)
-        + u32::from(below > margin_cells)
-        + u32::from(above <= margin_cells)
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    const TOP: f64 = 1_073_741_822.0;
+    // NaN and negative angles to 0, at most TOP
+    let q0 = if q > 0.0 { q } else { 0.0 };
+    let q0 = if q0 < TOP { q0 } else { TOP };
+    let t = q0 + TWO_52;
+    let nearest = t - TWO_52;
+    let (b, floor) = if nearest > q0 {
+        ((t.to_bits() as u32).wrapping_sub(1), nearest - 1.0)
+    } else {
+        (t.to_bits() as u32, nearest)
+    };
+    let below = q - floor;
+    let above = floor + 1.0 - q;
+    (b << 1) + u32::from(below > margin_cells) + u32::from(above <= margin_cells)
 }
 
 /// For each point `(alpha[i], beta[i])` of the new support frame, written
@@ -484,33 +496,66 @@ impl crate::simd::Kernel for IndicesBelow<'_> {
     }
 }
 
-/// The loop of [`indices_below`].
+/// The loop of [`indices_below`]: masks of 64 comparisons (a loop the
+/// compiler turns into vector compares), each compacted eight lanes at a
+/// time; the last partial 64 padded with NaN, which is never below.
 #[inline(always)]
 fn indices_below_body(x: &[f64], limit: &[f64], tag: u32, out: &mut [u32]) -> usize {
+    const WIDE: usize = 64;
     let len = x.len().min(limit.len()).min(out.len());
     let (x, limit) = (&x[..len], &limit[..len]);
     let mut n = 0;
     let mut start = 0;
-    for (xs, ls) in x.chunks_exact(8).zip(limit.chunks_exact(8)) {
-        let mut mask = 0usize;
-        for (lane, (&x, &l)) in xs.iter().zip(ls).enumerate() {
-            mask |= usize::from(x < l) << lane;
+    let mut xs = x.chunks_exact(WIDE);
+    let mut ls = limit.chunks_exact(WIDE);
+    for (xw, lw) in (&mut xs).zip(&mut ls) {
+        if let (Ok(xw), Ok(lw)) = (<&[f64; WIDE]>::try_from(xw), <&[f64; WIDE]>::try_from(lw)) {
+            n = compact_mask(mask_below(xw, lw), start, tag, n, out);
         }
-        let lanes = &LANES_OF_MASK[mask & 0xff];
-        // n <= start, so the eight slots lie within the first len
-        if let Some(dst) = out.get_mut(n..n + 8) {
-            for (d, &lane) in dst.iter_mut().zip(lanes) {
-                *d = tag | (start as u32 + u32::from(lane));
+        start += WIDE;
+    }
+    let (xr, lr) = (xs.remainder(), ls.remainder());
+    if !xr.is_empty() {
+        let (mut xw, mut lw) = ([f64::NAN; WIDE], [0.0; WIDE]);
+        xw[..xr.len()].copy_from_slice(xr);
+        lw[..lr.len()].copy_from_slice(lr);
+        n = compact_mask(mask_below(&xw, &lw), start, tag, n, out);
+    }
+    n
+}
+
+/// Bit `j` set where `x[j] < limit[j]`.
+#[inline(always)]
+fn mask_below(x: &[f64; 64], limit: &[f64; 64]) -> u64 {
+    let mut mask = 0u64;
+    for (j, (&x, &l)) in x.iter().zip(limit).enumerate() {
+        mask |= u64::from(x < l) << j;
+    }
+    mask
+}
+
+/// Writes `tag | (start + j)` for each bit `j` set in `mask`, in
+/// increasing order, to `out` from `n` on, and returns the new count;
+/// eight lanes at a time, all eight written where they fit.
+#[inline(always)]
+fn compact_mask(mask: u64, start: usize, tag: u32, mut n: usize, out: &mut [u32]) -> usize {
+    for group in 0..8 {
+        let bits = ((mask >> (8 * group)) & 0xff) as usize;
+        let (lanes, count) = (&LANES_OF_MASK[bits], usize::from(COUNT_OF_MASK[bits]));
+        let first = (start + 8 * group) as u32;
+        match out.get_mut(n..n + 8) {
+            Some(dst) => {
+                for (d, &lane) in dst.iter_mut().zip(lanes) {
+                    *d = tag | (first + u32::from(lane));
+                }
+            }
+            None => {
+                for (d, &lane) in out.iter_mut().skip(n).zip(&lanes[..count]) {
+                    *d = tag | (first + u32::from(lane));
+                }
             }
         }
-        n += usize::from(COUNT_OF_MASK[mask & 0xff]);
-        start += 8;
-    }
-    for (i, (&x, &l)) in x.iter().zip(limit).enumerate().skip(start) {
-        if let Some(d) = out.get_mut(n) {
-            *d = tag | i as u32;
-        }
-        n += usize::from(x < l);
+        n += count;
     }
     n
 }
@@ -905,7 +950,13 @@ mod tests {
         assert_eq!(theta_region(0.5, m), 1);
         assert_eq!(theta_region(f64::NAN, m), 0);
         assert_eq!(theta_region(-2.5, m), 0);
-        assert_eq!(theta_region(f64::INFINITY, m), u32::MAX - 1);
+        assert_eq!(theta_region(f64::INFINITY, m), (1 << 31) - 2);
+        assert_eq!(theta_region(7.5e9, m), (1 << 31) - 2);
+        for k in 0..100 {
+            assert_eq!(theta_region(f64::from(k) + 0.25, m), 2 * k + 1);
+            assert_eq!(theta_region(f64::from(k).next_down().max(0.0), m), 2 * k);
+        }
+        assert_eq!(theta_region(-0.5, m), 0);
     }
 
     /// [`theta_region_lookup`] is the scalar expression, bit for bit, on
