@@ -1,5 +1,6 @@
 //! Per-candidate pruning radii the controller derives from the level table.
 
+use omnicap_core::compact::RegionTable;
 use omnicap_core::{Candidate, Problem, UNCAPTURABLE};
 
 /// Per candidate, the squared r_cp' from which the surrounding set after the
@@ -153,7 +154,7 @@ pub(crate) fn line_radii(
 
 /// The hopeless radius refined by the direction of the ICP after the step
 /// ([`line_radii`]), tabulated per candidate k and
-/// [`omnicap_core::kernel::theta_region`] of the approximate angle, at
+/// [`omnicap_core::compact::theta_region`] of the approximate angle, at
 /// `region_r2[k * regions + region]`, regions = 2 (M + 1): near line b
 /// (region 2b) the surrounding set holds line b (and perhaps a
 /// neighbour), near the seam 0 = 2 pi line 0 or line M, so the radius is
@@ -208,52 +209,37 @@ impl DirectionalHopeless {
         }
     }
 
-    /// [`DirectionalHopeless::lookup_in_place`] of one ICP `(alpha, beta)`
-    /// after a step to candidate k.
+    /// The table of the radii per candidate and angle region, for
+    /// [`omnicap_core::compact::keep_inside_region_radius`].
+    #[inline]
+    pub(crate) fn table(&self) -> RegionTable<'_> {
+        RegionTable {
+            table: &self.region_r2,
+            regions: self.regions,
+            inv_spacing: self.inv_spacing,
+            margin_cells: self.margin_cells,
+        }
+    }
+
+    /// The squared r_cp' from which a step to candidate k whose ICP after
+    /// it is `(alpha, beta)` (new support frame) surely has L = inf unless
+    /// it reaches P0: [`DirectionalHopeless::r2_at`] of its approximate
+    /// angle in theta_cp cells.
     #[cfg(test)]
     pub(crate) fn r2(&self, k: usize, alpha: f64, beta: f64) -> f64 {
-        let (mut out, row) = ([alpha], [self.row_of(k)]);
-        self.lookup_in_place(&mut out, &[beta], &row);
-        out[0]
+        let q = omnicap_core::wrap_angle(omnicap_core::kernel::atan2_approx(beta, alpha))
+            * self.inv_spacing;
+        self.r2_at(k, q)
     }
 
-    /// The row offset of candidate `k` for
-    /// [`DirectionalHopeless::lookup_in_place`].
-    #[inline]
-    pub(crate) fn row_of(&self, k: usize) -> u32 {
-        (k * self.regions) as u32
-    }
-
-    /// Writes over each `alpha[i]` the squared r_cp' from which a step
-    /// whose ICP after it is `(alpha[i], beta[i])` (new support frame),
-    /// to the candidate of row `row[i]` ([`DirectionalHopeless::row_of`]),
-    /// surely has L = inf unless it reaches P0: the table's entry for the
-    /// [`omnicap_core::kernel::theta_region`] of its approximate theta_cp
-    /// in cells, `wrap_angle(atan2_approx(beta, alpha)) / spacing`
-    /// (infinity where that is no angle), for many ICPs at once in one
-    /// vectorised pass.
-    #[inline]
-    pub(crate) fn lookup_in_place(&self, alpha: &mut [f64], beta: &[f64], row: &[u32]) {
-        omnicap_core::kernel::theta_region_lookup(
-            alpha,
-            beta,
-            row,
-            &self.region_r2,
-            self.regions as u32,
-            self.inv_spacing,
-            self.margin_cells,
-        );
-    }
-
-    /// The entry of [`DirectionalHopeless::lookup_in_place`] for candidate
-    /// k and an approximate angle `q` in theta_cp cells, written out one
-    /// case at a time (the tests' reference).
+    /// The table's entry for candidate k and an approximate angle `q` in
+    /// theta_cp cells (the tests' reference of the vectorised filter).
     #[cfg(test)]
     pub(crate) fn r2_at(&self, k: usize, q: f64) -> f64 {
         if !(q >= 0.0 && q.is_finite()) {
             return f64::INFINITY;
         }
-        let region = omnicap_core::kernel::theta_region(q, self.margin_cells) as usize;
+        let region = omnicap_core::compact::theta_region(q, self.margin_cells) as usize;
         self.region_r2
             .get(k * self.regions + region.min(self.regions - 1))
             .copied()
@@ -462,22 +448,50 @@ mod tests {
             }
         }
         assert!(finite_seams > 10, "{finite_seams} finite radii at the seam");
-        // the vectorised lookup reads what the case-by-case reference reads
+        // the vectorised filter keeps what the reference keeps
         let inv = 1.0 / p.grid().axes()[1].spacing();
-        for k in (0..cands.len()).step_by(7) {
-            for t in 0..400 {
-                let theta = f64::from(t) * 0.0157 - 0.3;
-                let (a, b) = (0.1 * theta.cos(), 0.1 * theta.sin());
-                let q =
-                    omnicap_core::numerics::wrap_angle(omnicap_core::kernel::atan2_approx(b, a))
-                        * inv;
-                assert_eq!(
-                    dir.r2(k, a, b).to_bits(),
-                    dir.r2_at(k, q).to_bits(),
-                    "cand {k} {theta}"
-                );
-            }
+        let (mut alpha, mut beta, mut r2s) = (vec![], vec![], vec![]);
+        for t in 0..400 {
+            let theta = f64::from(t) * 0.0157 - 0.3;
+            let r = 0.04 + 0.16 * f64::from(t % 13) / 12.0;
+            alpha.push(r * theta.cos());
+            beta.push(r * theta.sin());
+            r2s.push(r * r);
         }
+        let len = alpha.len();
+        let (mut kept, mut dropped) = (0, 0);
+        for first in (0..cands.len()).step_by(37) {
+            let mut slots: Vec<u32> = (0..len)
+                .map(|i| omnicap_core::compact::pack_slot(i, 0))
+                .collect();
+            let icps = omnicap_core::compact::SlotIcps {
+                len,
+                alpha: &alpha,
+                beta: &beta,
+                r2: &r2s,
+            };
+            // one landing per slot: slot i is landing first + i (capped)
+            let n = omnicap_core::compact::keep_inside_region_radius(
+                &mut slots,
+                icps,
+                dir.table(),
+                first,
+            );
+            let expect: Vec<u32> = (0..len)
+                .filter(|&i| {
+                    let k = (first + i).min(cands.len() - 1);
+                    let q = omnicap_core::wrap_angle(omnicap_core::kernel::atan2_approx(
+                        beta[i], alpha[i],
+                    )) * inv;
+                    first + i >= cands.len() || r2s[i] < dir.r2_at(k, q)
+                })
+                .map(|i| omnicap_core::compact::pack_slot(i, 0))
+                .collect();
+            assert_eq!(&slots[..n], &expect[..], "first landing {first}");
+            kept += n;
+            dropped += len - n;
+        }
+        assert!(kept > 100 && dropped > 100, "{kept} {dropped}");
     }
 
     /// The threshold sits on the first r_cp line above the capturable

@@ -2,7 +2,10 @@
 //! its exact pruning: block-wise reset ICPs, the P0 shortcut, live
 //! candidates nearest first, and the best effort.
 
-use omnicap_core::kernel::{ResetSlices, StateParts, indices_below};
+use omnicap_core::compact::{
+    SlotIcps, indices_below, keep_inside_region_radius, least_finite, pack_slot, unpack_slot,
+};
+use omnicap_core::kernel::{ResetSlices, StateParts};
 use omnicap_core::{State, UNCAPTURABLE};
 
 use crate::controller::Controller;
@@ -21,50 +24,34 @@ const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize 
 /// buffers serve twice, to keep the scratch (zeroed on every decision)
 /// small.
 struct Scratch {
-    /// E1's ICP growth of the block's landings (read by the reset); then
-    /// the gathered alpha of the live slots, then their directional
-    /// hopeless radii (the directional filter)
-    growth_then_theta: [f64; BLOCK],
+    /// E1's ICP growth of the block's landings (read by the reset)
+    growth: [f64; BLOCK],
     r_hat: [f64; BLOCK],
     across: [f64; BLOCK],
     alpha: [f64; BLOCK],
     beta: [f64; BLOCK],
     r2: [f64; BLOCK],
-    /// the gathered beta of the live slots (the directional filter), then
-    /// their squared distances to the reference
-    beta_then_dist2: [f64; BLOCK],
+    /// the live slots' squared distances to the reference
+    dist2: [f64; BLOCK],
     /// the live slots, inputs whose level may be finite: `q << 16 | i`
     live: [u32; BLOCK],
-    /// the slots that may reach P0 (packed as `live`), then the live
-    /// slots' rows of the directional table
-    p0_then_row: [u32; BLOCK],
+    /// the slots that may reach P0 (packed as `live`)
+    p0: [u32; BLOCK],
     order: [u16; BLOCK],
-}
-
-/// The live slot of landing `i` of a block and CoP choice `q`.
-#[inline]
-fn pack_live(i: usize, q: usize) -> u32 {
-    ((q as u32) << 16) | i as u32
-}
-
-/// `(i, q)` of a live slot.
-#[inline]
-fn unpack_live(v: u32) -> (usize, usize) {
-    ((v & 0xffff) as usize, (v >> 16) as usize)
 }
 
 impl Scratch {
     fn new() -> Self {
         Scratch {
-            growth_then_theta: [0.0; BLOCK],
+            growth: [0.0; BLOCK],
             r_hat: [0.0; BLOCK],
             across: [0.0; BLOCK],
             alpha: [0.0; BLOCK],
             beta: [0.0; BLOCK],
             r2: [0.0; BLOCK],
-            beta_then_dist2: [0.0; BLOCK],
+            dist2: [0.0; BLOCK],
             live: [0; BLOCK],
-            p0_then_row: [0; BLOCK],
+            p0: [0; BLOCK],
             order: [0; BLOCK],
         }
     }
@@ -98,7 +85,7 @@ impl Scratch {
             parts,
             &ctl.candidates.x_m()[start..end],
             &ctl.candidates.y_m()[start..end],
-            &mut self.growth_then_theta[..end - start],
+            &mut self.growth[..end - start],
         );
     }
 
@@ -115,7 +102,7 @@ impl Scratch {
             ctl.problem.reset_icps_cop(
                 parts,
                 q,
-                &self.growth_then_theta[..len],
+                &self.growth[..len],
                 ux,
                 uy,
                 ResetSlices {
@@ -156,7 +143,7 @@ impl Scratch {
         let (c, s) = parts.icp_direction();
         let screen = &ctl.screen_r2[start..end];
         let mut hopeless = true;
-        for (((&g, &ux), &uy), &screen) in self.growth_then_theta[..end - start]
+        for (((&g, &ux), &uy), &screen) in self.growth[..end - start]
             .iter()
             .zip(ux)
             .zip(uy)
@@ -346,16 +333,16 @@ impl Controller {
             let p0_outer_r2 = &self.p0_outer_r2[start..end];
             for q in 0..b.choices {
                 let r2s = &sc.r2[q * b.len..(q + 1) * b.len];
-                let tag = pack_live(0, q);
+                let tag = pack_slot(0, q);
                 n_live += indices_below(r2s, live_r2, tag, &mut sc.live[n_live..]);
-                n_p0 += indices_below(r2s, p0_outer_r2, tag, &mut sc.p0_then_row[n_p0..]);
+                n_p0 += indices_below(r2s, p0_outer_r2, tag, &mut sc.p0[n_p0..]);
             }
             // the steps into P0: level 1, the nearest (lowest input on ties);
             // with a region requested they join the live slots, so that every
             // landing's level is found
             for j in 0..n_p0 {
-                let v = sc.p0_then_row[j];
-                let (i, q) = unpack_live(v);
+                let v = sc.p0[j];
+                let (i, q) = unpack_slot(v);
                 let (p, k) = (q * b.len + i, start + i);
                 if in_p0(&sc, p, k) {
                     let (d2, input) = (dist2_of(k), k * b.choices + q);
@@ -377,37 +364,26 @@ impl Controller {
                 // beyond the directional radius L = inf, whatever the best
                 // so far, so those slots leave the live set here, in one
                 // branch-free pass.
-                for j in 0..n_live {
-                    let (i, q) = unpack_live(sc.live[j]);
-                    let p = q * b.len + i;
-                    sc.growth_then_theta[j] = sc.alpha[p];
-                    sc.beta_then_dist2[j] = sc.beta[p];
-                    sc.p0_then_row[j] = self.hopeless_dir.row_of(start + i);
-                }
-                self.hopeless_dir.lookup_in_place(
-                    &mut sc.growth_then_theta[..n_live],
-                    &sc.beta_then_dist2[..n_live],
-                    &sc.p0_then_row[..n_live],
+                let icps = SlotIcps {
+                    len: b.len,
+                    alpha: &sc.alpha,
+                    beta: &sc.beta,
+                    r2: &sc.r2,
+                };
+                n_live = keep_inside_region_radius(
+                    &mut sc.live[..n_live],
+                    icps,
+                    self.hopeless_dir.table(),
+                    start,
                 );
-                let mut kept = 0;
-                for j in 0..n_live {
-                    let (i, q) = unpack_live(sc.live[j]);
-                    let keep = sc.r2[q * b.len + i] < sc.growth_then_theta[j];
-                    sc.live[kept] = sc.live[j];
-                    kept += usize::from(keep);
-                }
-                n_live = kept;
             }
-            for (d2, &v) in sc.beta_then_dist2[..n_live]
-                .iter_mut()
-                .zip(&sc.live[..n_live])
-            {
-                *d2 = dist2_of(start + unpack_live(v).0);
+            for (d2, &v) in sc.dist2[..n_live].iter_mut().zip(&sc.live[..n_live]) {
+                *d2 = dist2_of(start + unpack_slot(v).0);
             }
-            visiting_order(&sc.beta_then_dist2[..n_live], &mut sc.order[..n_live]);
+            visiting_order(&sc.dist2[..n_live], &mut sc.order[..n_live]);
             for &o in &sc.order[..n_live] {
                 let o = o as usize;
-                let (i, q) = unpack_live(sc.live[o]);
+                let (i, q) = unpack_slot(sc.live[o]);
                 let (p, k) = (q * b.len + i, start + i);
                 // live slots are pairs of existing candidates
                 debug_assert!(k < n, "live candidate {k} out of range");
@@ -415,7 +391,7 @@ impl Controller {
                     continue;
                 };
                 let input = k * b.choices + q;
-                let d2 = sc.beta_then_dist2[o];
+                let d2 = sc.dist2[o];
                 let farther = d2 > best.1 || (d2 == best.1 && input > best.2);
                 // Without a region: the highest level that would still be
                 // chosen over `best`. The block holds no step into P0 here,
@@ -521,38 +497,6 @@ impl Controller {
             arg_far.1
         }
     }
-}
-
-/// The least value of `v` below infinity (NaN is never the least;
-/// infinity when there is none) and the lowest index that holds it (0
-/// when none does), the minimum taken over eight independent lanes
-/// instead of one chain of comparisons.
-fn least_finite(v: &[f64]) -> (f64, usize) {
-    const LANES: usize = 8;
-    let mut lanes = [f64::INFINITY; LANES];
-    let mut at = [0usize; LANES];
-    let mut chunks = v.chunks_exact(LANES);
-    for (c, chunk) in (&mut chunks).enumerate() {
-        for (lane, ((m, a), &x)) in lanes.iter_mut().zip(&mut at).zip(chunk).enumerate() {
-            let lower = x < *m;
-            *m = if lower { x } else { *m };
-            *a = if lower { c * LANES + lane } else { *a };
-        }
-    }
-    // each lane holds its earliest least; the remainder comes after them
-    let (mut least, mut first) = (f64::INFINITY, 0);
-    for (&m, &a) in lanes.iter().zip(&at) {
-        if m < least || (m == least && m < f64::INFINITY && a < first) {
-            (least, first) = (m, a);
-        }
-    }
-    let tail = v.len() - chunks.remainder().len();
-    for (i, &x) in chunks.remainder().iter().enumerate() {
-        if x < least {
-            (least, first) = (x, tail + i);
-        }
-    }
-    (least, first)
 }
 
 /// The least and the greatest value of `v`, NaN ignored (infinity and
@@ -670,42 +614,6 @@ mod tests {
             rng.gen_range(r_min..r_max),
             rng.gen_range(t_min..t_max),
         )
-    }
-
-    /// `least_finite` finds what one chain of comparisons finds: the least
-    /// value below infinity, NaN and infinity never chosen.
-    #[test]
-    fn least_finite_is_the_scan() {
-        use rand::{Rng, SeedableRng};
-        let scan = |v: &[f64]| {
-            let mut least = f64::INFINITY;
-            for &x in v {
-                if x < least {
-                    least = x;
-                }
-            }
-            least
-        };
-        let mut rng = rand::rngs::SmallRng::seed_from_u64(3);
-        for len in 0..40 {
-            for _ in 0..50 {
-                let v: Vec<f64> = (0..len)
-                    .map(|_| match rng.gen_range(0..6) {
-                        0 => f64::NAN,
-                        1 => f64::INFINITY,
-                        2 => 0.5,
-                        _ => f64::from(rng.gen_range(0..4u8)),
-                    })
-                    .collect();
-                let (least, first) = super::least_finite(&v);
-                assert_eq!(least, scan(&v), "{v:?}");
-                let lowest = match least < f64::INFINITY {
-                    true => v.iter().position(|&x| x == least).unwrap_or(usize::MAX),
-                    false => 0,
-                };
-                assert_eq!(first, lowest, "{v:?}");
-            }
-        }
     }
 
     /// `finite_range` is the chain of `f64::min` and `f64::max`: NaN

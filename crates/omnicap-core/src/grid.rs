@@ -250,7 +250,7 @@ impl Grid {
     }
 
     /// 1 / the theta_cp spacing, rad^-1: the factor that turns an angle
-    /// into theta_cp cells ([`crate::kernel::theta_region_lookup`]).
+    /// into theta_cp cells ([`crate::compact::keep_inside_region_radius`]).
     #[inline]
     pub fn inv_theta_spacing(&self) -> f64 {
         self.inv_spacing[1]
@@ -258,9 +258,8 @@ impl Grid {
 
     /// [`Grid::icp_spans_xy`] with the approximate angle in theta_cp cells
     /// given, `qt = wrap_angle(atan2_approx(beta, alpha)) *
-    /// inv_theta_spacing()` (what the solver's rows and
-    /// [`crate::kernel::theta_region_lookup`] compute for many ICPs at once,
-    /// bit for bit): the same result.
+    /// inv_theta_spacing()` (what the solver's rows compute for many ICPs
+    /// at once, bit for bit): the same result.
     #[inline]
     pub fn icp_spans_xy_cells(&self, icp: [f64; 2], r: f64, qt: f64) -> Option<[AxisSpan; 2]> {
         let [ax_r, ax_t] = [&self.axes[0], &self.axes[1]];

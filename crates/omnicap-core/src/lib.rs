@@ -21,12 +21,15 @@
 //! ```
 
 // The modules form a one-way chain (each uses only those above it):
-// numerics -> simd -> config -> model -> grid -> problem -> candidates
-// -> kernel -> {region, solver}; conventional uses numerics and model;
+// numerics -> simd -> {compact, config} -> model -> grid -> problem ->
+// candidates -> kernel -> {region, solver}; conventional uses numerics
+// and model; compact (the controller's slot selection) only numerics and
+// simd;
 // error is shared by all. `simd` (private) holds the crate's only
 // `unsafe`: the run-time choice of vector instructions for the row loops.
 pub mod budget;
 pub mod candidates;
+pub mod compact;
 pub mod config;
 pub mod conventional;
 pub mod error;
