@@ -128,16 +128,19 @@ fn indices_below_body(x: &[f64], limit: &[f64], tag: u32, out: &mut [u32]) -> us
     let mut ls = limit.chunks_exact(WIDE);
     for (xw, lw) in (&mut xs).zip(&mut ls) {
         if let (Ok(xw), Ok(lw)) = (<&[f64; WIDE]>::try_from(xw), <&[f64; WIDE]>::try_from(lw)) {
-            n = compact_groups(mask_below(xw, lw), n, out, |j| tag | (start + j) as u32);
+            n = compact_groups(mask_below(xw, lw), 8, n, out, |j| tag | (start + j) as u32);
         }
         start += WIDE;
     }
     let (xr, lr) = (xs.remainder(), ls.remainder());
     if !xr.is_empty() {
-        let (mut xw, mut lw) = ([f64::NAN; WIDE], [0.0; WIDE]);
-        xw[..xr.len()].copy_from_slice(xr);
-        lw[..lr.len()].copy_from_slice(lr);
-        n = compact_groups(mask_below(&xw, &lw), n, out, |j| tag | (start + j) as u32);
+        let mut mask = 0u64;
+        for (j, (&x, &l)) in xr.iter().zip(lr).enumerate() {
+            mask |= u64::from(x < l) << (j & (WIDE - 1));
+        }
+        n = compact_groups(mask, xr.len().div_ceil(8), n, out, |j| {
+            tag | (start + j) as u32
+        });
     }
     n
 }
@@ -153,11 +156,18 @@ fn mask_below(x: &[f64; 64], limit: &[f64; 64]) -> u64 {
 }
 
 /// Writes, from `n` on, `value(8 g + lane)` for each bit `8 g + lane`
-/// set in `mask`, in increasing order, and returns the new count: eight
-/// lanes at a time, all eight written where they fit in `out`.
+/// set in `mask` (in its first `groups` bytes), in increasing order, and
+/// returns the new count: eight lanes at a time, all eight written where
+/// they fit in `out`.
 #[inline(always)]
-fn compact_groups(mask: u64, mut n: usize, out: &mut [u32], value: impl Fn(usize) -> u32) -> usize {
-    for group in 0..8 {
+fn compact_groups(
+    mask: u64,
+    groups: usize,
+    mut n: usize,
+    out: &mut [u32],
+    value: impl Fn(usize) -> u32,
+) -> usize {
+    for group in 0..groups.min(8) {
         let bits = ((mask >> (8 * group)) & 0xff) as usize;
         let (lanes, count) = (&LANES_OF_MASK[bits], usize::from(COUNT_OF_MASK[bits]));
         match out.get_mut(n..n + 8) {
@@ -301,7 +311,9 @@ fn keep_inside_body(
             (1u64 << width) - 1
         };
         let mask = mask_below(&radius2, &limit) & lanes;
-        kept = compact_groups(mask, kept, slots, |j| chunk[j & (WIDE - 1)]);
+        kept = compact_groups(mask, width.div_ceil(8), kept, slots, |j| {
+            chunk[j & (WIDE - 1)]
+        });
         start += width;
     }
     kept
