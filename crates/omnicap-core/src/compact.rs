@@ -441,6 +441,11 @@ mod tests {
         assert_eq!(theta_region(3.9995, m), 8);
         assert_eq!(theta_region(0.9995, m), 2);
         assert_eq!(theta_region(0.5, m), 1);
+        // exactly at the margin (a power of two: no rounding) counts as
+        // near the line
+        assert_eq!(theta_region(3.125, 0.125), 6);
+        assert_eq!(theta_region(3.875, 0.125), 8);
+        assert_eq!(theta_region(3.5, 0.125), 7);
         assert_eq!(theta_region(f64::NAN, m), 0);
         assert_eq!(theta_region(-2.5, m), 0);
         assert_eq!(theta_region(f64::INFINITY, m), (1 << 31) - 2);
@@ -460,7 +465,9 @@ mod tests {
     #[test]
     fn keep_inside_region_radius_is_the_scalar_filter() {
         use crate::simd::{Isa, run_on};
-        let (cells, regions) = (20u32, 42usize);
+        // fewer regions per row than the 41 of 20 cells: angles past line
+        // 17 read the row's last entry
+        let (cells, regions) = (20u32, 35usize);
         let inv = f64::from(cells) / std::f64::consts::TAU;
         let margin = 1e-3;
         let mut pts: Vec<(f64, f64)> = (0..397)
