@@ -222,7 +222,9 @@ impl Controller {
     ///    level lookup.
     /// 2. Until then, steps certainly outside the domain, or into swing
     ///    coordinates where the table holds no capturable state from that
-    ///    radius on, get L = inf at once (as in the solver). The others are
+    ///    radius on (in any direction, then in the direction of the ICP
+    ///    after the step), get L = inf at once (as in the solver), without
+    ///    a branch per slot ([`omnicap_core::compact`]). The others are
     ///    visited nearest to the reference first (a counting sort on the
     ///    squared distance). A step is looked up only if its level could
     ///    still be chosen: below the best level so far, or equal to it and
