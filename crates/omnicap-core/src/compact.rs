@@ -373,17 +373,23 @@ fn least_finite_body(v: &[f64]) -> (f64, usize) {
 mod tests {
     use super::*;
 
+    /// Pseudo-random numbers below `below` from a seed (a linear
+    /// congruential generator: the tests need many ties).
+    fn small_numbers(seed: u64, below: u64) -> impl FnMut() -> u64 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (state >> 33) % below
+        }
+    }
+
     /// [`indices_below`] keeps what a filter keeps, on every instruction
     /// set, for every length around the eight-lane groups, with NaN, ties
     /// and a tag; an output shorter than the input cuts the length.
     #[test]
     fn indices_below_is_the_filter() {
         use crate::simd::{Isa, run_on};
-        let mut state = 7u64;
-        let mut next = move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
-            (state >> 33) % 5
-        };
+        let mut next = small_numbers(7, 5);
         let mut kept_some = false;
         for len in 0..70 {
             let x: Vec<f64> = (0..len)
@@ -561,11 +567,7 @@ mod tests {
     #[test]
     fn least_finite_is_the_scan() {
         use crate::simd::{Isa, run_on};
-        let mut state = 3u64;
-        let mut next = move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
-            (state >> 33) % 6
-        };
+        let mut next = small_numbers(3, 6);
         for len in 0..40 {
             for _ in 0..50 {
                 let v: Vec<f64> = (0..len)
