@@ -19,10 +19,9 @@ const BUCKETS: usize = 64;
 // packs its landing (low 16 bits) and CoP choice (high 16 bits) in a u32.
 const _: () = assert!(BLOCK <= u16::MAX as usize && BUCKETS <= u8::MAX as usize + 1);
 
-/// Per-block scratch on the stack. A block holds the pairs (landing i of
-/// the block, CoP choice q) at `q * len + i`, for `len` landings. Two
-/// buffers serve twice, to keep the scratch (zeroed on every decision)
-/// small.
+/// Per-block scratch on the stack (zeroed on every decision). A block
+/// holds the pairs (landing i of the block, CoP choice q) at `q * len +
+/// i`, for `len` landings.
 struct Scratch {
     /// E1's ICP growth of the block's landings (read by the reset)
     growth: [f64; BLOCK],
@@ -304,12 +303,9 @@ impl Controller {
                 }
                 sc.cop_rows(self, parts, start, end);
             }
-            // Landing i of the block and CoP choice q at slot p = q * len + i
-            // (nested loops: no division per slot). Branch-free collection
-            // of the live slots: their threshold tests are data-dependent
-            // and would be mispredicted.
-            // nearest for the best effort: the least r_cp'^2, lowest input
-            // (`k * choices + q`; several slots rarely hold the least)
+            // Landing i of the block and CoP choice q at slot p = q * len + i.
+            // The nearest for the best effort: the least r_cp'^2, lowest
+            // input (`k * choices + q`; several slots rarely hold the least)
             let (least, first) = least_finite(&sc.r2[..b.pairs()]);
             if b.choices == 1 && least < f64::INFINITY {
                 // the lowest slot is the lowest input
