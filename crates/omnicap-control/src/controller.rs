@@ -23,9 +23,6 @@ pub struct Controller {
     /// every grid state at the swing coordinates after the step is not
     /// capturable in the level table.
     pub(crate) live_r2: Vec<f64>,
-    /// The larger of `live_r2[k]` and candidate k's `p0_outer_r2`: a step
-    /// with r_cp'^2 at or above it has L = inf (E1's block bound).
-    pub(crate) screen_r2: Vec<f64>,
     /// Candidate k's `p0_outer_r2`: a step with r_cp'^2 at or above it
     /// misses P0.
     pub(crate) p0_outer_r2: Vec<f64>,
@@ -61,12 +58,6 @@ impl Controller {
             .zip(&hopeless_r2)
             .map(|(c, h)| c.dead_r2.next_up().min(*h))
             .collect();
-        let screen_r2 = candidates
-            .as_slice()
-            .iter()
-            .zip(&live_r2)
-            .map(|(c, l)| c.p0_outer_r2.max(*l))
-            .collect();
         let p0_outer_r2 = candidates
             .as_slice()
             .iter()
@@ -76,7 +67,6 @@ impl Controller {
             choices: problem.model().cop_choices().len(),
             p0_outer_r2,
             live_r2,
-            screen_r2,
             top_level,
             reach_r2,
             hopeless_dir: DirectionalHopeless::new(&problem, &levels, candidates.as_slice()),

@@ -116,7 +116,8 @@ impl Scratch {
     }
 
     /// E1: whether no CoP choice of landings `start..end` can pass the
-    /// cheap screen or bring r_cp'^2 to `nearest` or below, from their
+    /// screen `r2 < max(live_r2, p0_outer_r2)` (be live or reach P0) or
+    /// bring r_cp'^2 to `nearest` or below, from their
     /// growths ([`Scratch::growths`]), without their reset ICPs.
     ///
     /// Every CoP choice lies in the support disk, |c| <= w, and the
@@ -140,9 +141,14 @@ impl Scratch {
         let w = ctl.problem.model().foot_radius_m();
         let r_cp = parts.icp_radius_m();
         let (c, s) = parts.icp_direction();
-        let screen = &ctl.screen_r2[start..end];
+        // the screen: a step at or beyond both the live radius and P0's
+        // outer radius has L = inf
+        let screen = ctl.live_r2[start..end]
+            .iter()
+            .zip(&ctl.p0_outer_r2[start..end])
+            .map(|(&live, &p0)| live.max(p0));
         let mut hopeless = true;
-        for (((&g, &ux), &uy), &screen) in self.growth[..end - start]
+        for (((&g, &ux), &uy), screen) in self.growth[..end - start]
             .iter()
             .zip(ux)
             .zip(uy)
@@ -697,7 +703,8 @@ mod tests {
                 let len = end - start;
                 let all_out = (0..len * ctl.choices).all(|p| {
                     let k = start + p % len;
-                    sc.r2[p] >= ctl.screen_r2[k] && sc.r2[p] > nearest
+                    let screen = ctl.live_r2[k].max(ctl.p0_outer_r2[k]);
+                    sc.r2[p] >= screen && sc.r2[p] > nearest
                 });
                 assert!(!hopeless || all_out, "state {x:?} block {start}");
                 if hopeless {

@@ -116,7 +116,8 @@ impl crate::simd::Kernel for IndicesBelow<'_> {
 
 /// The loop of [`indices_below`]: masks of 64 comparisons (a loop the
 /// compiler turns into vector compares), each compacted eight lanes at a
-/// time; the last partial 64 padded with NaN, which is never below.
+/// time; the last partial 64 masked in place and compacted only over the
+/// groups it has.
 #[inline(always)]
 fn indices_below_body(x: &[f64], limit: &[f64], tag: u32, out: &mut [u32]) -> usize {
     const WIDE: usize = 64;
