@@ -35,23 +35,11 @@ pub fn unpack_slot(v: u32) -> (usize, usize) {
 /// exact in floating point (Sterbenz), so the region is that of the nearest
 /// line and the distance to it. NaN and negative `q` give region 0; the
 /// caller tests `q >= 0`. Saturates at `2^30` cells. The floor is taken
-/// with floating-point operations only (adding 2^52 rounds to an integer
-/// held in the low mantissa bits), so the function vectorises: Rust's
-/// saturating float-to-integer casts are compiled one lane at a time.
+/// with floating-point operations only
+/// ([`crate::numerics::clamped_floor`]), so the function vectorises.
 #[inline(always)]
 pub fn theta_region(q: f64, margin_cells: f64) -> u32 {
-    const TWO_52: f64 = 4_503_599_627_370_496.0;
-    const TOP: f64 = 1_073_741_822.0;
-    // NaN and negative angles to 0, at most TOP
-    let q0 = if q > 0.0 { q } else { 0.0 };
-    let q0 = if q0 < TOP { q0 } else { TOP };
-    let t = q0 + TWO_52;
-    let nearest = t - TWO_52;
-    let (b, floor) = if nearest > q0 {
-        ((t.to_bits() as u32).wrapping_sub(1), nearest - 1.0)
-    } else {
-        (t.to_bits() as u32, nearest)
-    };
+    let (b, floor) = crate::numerics::clamped_floor(q);
     let below = q - floor;
     let above = floor + 1.0 - q;
     (b << 1) + u32::from(below > margin_cells) + u32::from(above <= margin_cells)

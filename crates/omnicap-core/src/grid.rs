@@ -291,6 +291,31 @@ impl Grid {
         Some([a, ax_t.span(theta)?])
     }
 
+    /// The branch-free part of [`Grid::icp_spans_xy_cells`], for rows of
+    /// ICPs at once: `(fast, lo_r, lo_theta)`, where `fast` is true exactly
+    /// where [`Grid::icp_spans_xy_cells`] returns two-index spans from its
+    /// quick tests alone (the radius inside the r_cp axis, clear of the grid
+    /// lines on both axes), and those spans then start at `lo_r` and
+    /// `lo_theta`. Elsewhere the indices mean nothing and the caller asks
+    /// [`Grid::icp_spans_xy_cells`].
+    #[inline(always)]
+    pub(crate) fn quick_two_spans(&self, r: f64, qt: f64) -> (bool, u32, u32) {
+        use crate::numerics::clamped_floor;
+        let ax_r = &self.axes[0];
+        let mf = self.m as f64;
+        let inside = (r >= ax_r.min) & (r <= ax_r.max);
+        // as in icp_spans_xy_cells: where the tests pass, q >= 0 and q + 0.5
+        // is far below the clamp, so the floors are its casts' truncations
+        let qr = (r - ax_r.min) * self.inv_spacing[0];
+        let (_, kr) = clamped_floor(qr + 0.5);
+        let (lo_r, _) = clamped_floor(qr);
+        let quick_r = ((qr - kr).abs() > ON_GRID_TOLERANCE + 1e-9) & (qr < mf);
+        let (_, kt) = clamped_floor(qt + 0.5);
+        let (lo_t, _) = clamped_floor(qt);
+        let quick_t = ((qt - kt).abs() > ON_GRID_TOLERANCE + self.theta_margin_cells) & (qt < mf);
+        (inside & quick_r & quick_t, lo_r, lo_t)
+    }
+
     /// The surrounding set B(p) of any point (model.md section 5), `None`
     /// outside the domain.
     pub fn surrounding(&self, p: &State) -> Option<Cell> {
@@ -474,6 +499,54 @@ mod tests {
             assert_eq!(s[1].lo as usize, 20 - j % 21);
             assert_eq!(s[0].lo as usize, j / 21);
         }
+    }
+
+    /// quick_two_spans is true exactly where icp_spans_xy_cells needs
+    /// neither the exact r_cp span nor libm's atan2, with its spans: radii
+    /// and angles on, near (within and beyond the tolerances) and between
+    /// grid lines, and outside the r_cp axis.
+    #[test]
+    fn quick_two_spans_are_the_quick_branches_of_icp_spans_xy_cells() {
+        let g = grid();
+        let (ax_r, ax_t) = (g.axes[0], g.axes[1]);
+        let m = g.m;
+        let offsets = [0.0, 3e-7, 1.2e-6, 5e-6, 0.3, 0.5, 0.999_999];
+        let mut seen = [0usize; 4];
+        for i in 0..=m + 1 {
+            for &dr in offsets.iter().chain(&[-1e-12, -2e-6]) {
+                let qr_want = f64::from(i) + dr - 0.5 * f64::from(u32::from(i > m));
+                let r = ax_r.min + qr_want * ax_r.spacing();
+                for k in 0..=m {
+                    for &dt in offsets.iter().chain(&[-1e-5, -2e-4, 2e-4]) {
+                        let theta = (f64::from(k) + dt) * ax_t.spacing();
+                        let icp = [r * theta.cos(), r * theta.sin()];
+                        let qt = wrap_angle(atan2_approx(icp[1], icp[0])) * g.inv_spacing[1];
+                        let (quick, lo_r, lo_t) = g.quick_two_spans(r, qt);
+                        let spans = g.icp_spans_xy_cells(icp, r, qt);
+                        // the quick branches' own conditions, written out
+                        let qr = (r - ax_r.min) * g.inv_spacing[0];
+                        let clear_r = r >= ax_r.min
+                            && r <= ax_r.max
+                            && (qr - qr.round()).abs() > ON_GRID_TOLERANCE + 1e-9
+                            && qr < f64::from(m);
+                        let clear_t = (qt - qt.round()).abs()
+                            > ON_GRID_TOLERANCE + g.theta_margin_cells
+                            && qt < f64::from(m);
+                        assert_eq!(quick, clear_r && clear_t, "r {r} theta {theta}");
+                        if quick {
+                            let two = |lo: u32| AxisSpan {
+                                lo: lo as u16,
+                                two: true,
+                            };
+                            assert_eq!(lo_r, qr.floor() as u32);
+                            assert_eq!(spans, Some([two(lo_r), two(lo_t)]), "r {r} theta {theta}");
+                        }
+                        seen[usize::from(clear_r) * 2 + usize::from(clear_t)] += 1;
+                    }
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 100), "{seen:?}");
     }
 
     #[test]

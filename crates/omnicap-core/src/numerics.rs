@@ -75,6 +75,26 @@ pub fn radius(v: [f64; 2]) -> f64 {
     (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
+/// `floor(q)` of `q` clamped to `[0, 2^30 - 2]` (NaN to 0), as an integer
+/// and as a float, from floating-point operations only: adding 2^52 rounds
+/// to an integer held in the low mantissa bits, and one comparison corrects
+/// a rounding up. Loops of it vectorise, where Rust's saturating
+/// float-to-integer casts are compiled one lane at a time.
+#[inline(always)]
+pub fn clamped_floor(q: f64) -> (u32, f64) {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    const TOP: f64 = 1_073_741_822.0;
+    let q0 = if q > 0.0 { q } else { 0.0 };
+    let q0 = if q0 < TOP { q0 } else { TOP };
+    let t = q0 + TWO_52;
+    let nearest = t - TWO_52;
+    if nearest > q0 {
+        ((t.to_bits() as u32).wrapping_sub(1), nearest - 1.0)
+    } else {
+        (t.to_bits() as u32, nearest)
+    }
+}
+
 /// Bound used for [`atan2_approx`]: its error is below 1e-5 rad (Hastings'
 /// minimax polynomial; checked by a test), the margin is ten times that.
 pub const ATAN2_APPROX_MARGIN_RAD: f64 = 1e-4;
@@ -103,6 +123,27 @@ pub fn atan2_approx(y: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clamped_floor_by_hand() {
+        for (q, want) in [
+            (0.0, 0),
+            (0.5, 0),
+            (1.0, 1),
+            (1.0f64.next_down(), 0),
+            (2.5, 2),
+            (3.5, 3),
+            (4.0f64.next_up(), 4),
+            (62.999_999, 62),
+            (-0.0, 0),
+            (-3.2, 0),
+            (f64::NAN, 0),
+            (1e300, 1_073_741_822),
+        ] {
+            let (i, f) = clamped_floor(q);
+            assert_eq!((i, f), (want, f64::from(want)), "{q}");
+        }
+    }
 
     #[test]
     fn angles_wrap_into_half_open_range() {

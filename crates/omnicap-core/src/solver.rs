@@ -404,6 +404,105 @@ const SCREEN_MARGIN: f64 = 1e-7;
 /// Slack of the dead-state screen in r_cp cells.
 const SCREEN_SLACK_CELLS: f64 = 1e-6;
 
+/// One (theta_cp, swing) row of [`Sweeper::dead_screen`] as a
+/// [`crate::simd::Kernel`]: the r_cp bits of the row that some input may
+/// keep alive.
+struct ScreenRow<'a> {
+    /// `R(theta_cp) (along, across)`: the CoP part of the touchdown ICP,
+    /// scaled by `1 - g`, m.
+    cop_xy: (f64, f64),
+    /// `e(theta_cp) = (cos, sin)`.
+    e: (f64, f64),
+    /// Reach widening per unit `|1 - g|` (E1's spread of choices), m.
+    spread: f64,
+    /// (r_cp,min, 1 / r_cp spacing, M) of the r_cp axis.
+    cells: (f64, f64, f64),
+    /// The bits of every r_cp index.
+    all: u128,
+    growth: &'a [f64],
+    ux: &'a [f64],
+    uy: &'a [f64],
+    /// Per input: the reach radius, m.
+    reach: &'a [f64],
+}
+
+/// Inputs of a [`ScreenRow`] taken at once: the interval ends of a block
+/// are formed in a loop the compiler vectorises, its bits after.
+const SCREEN_BLOCK: usize = 64;
+
+impl crate::simd::Kernel for ScreenRow<'_> {
+    type Output = u128;
+    #[inline(always)]
+    fn run(self) -> u128 {
+        let ScreenRow {
+            cop_xy: (tx, ty),
+            e: (ct, st),
+            spread,
+            cells: (r_min, inv_h, mf),
+            all,
+            growth,
+            ux,
+            uy,
+            reach,
+        } = self;
+        let n = growth.len().min(ux.len()).min(uy.len()).min(reach.len());
+        let (mut lo, mut hi) = ([0.0f64; SCREEN_BLOCK], [0.0f64; SCREEN_BLOCK]);
+        let mut alive = 0u128;
+        for start in (0..n).step_by(SCREEN_BLOCK) {
+            let end = (start + SCREEN_BLOCK).min(n);
+            let mut bad = false;
+            let block = growth[start..end]
+                .iter()
+                .zip(&ux[start..end])
+                .zip(&uy[start..end])
+                .zip(&reach[start..end])
+                .zip(lo.iter_mut().zip(hi.iter_mut()));
+            for ((((&g, &ux), &uy), &reach), (lo, hi)) in block {
+                let (px, py) = ((1.0 - g) * tx - ux, (1.0 - g) * ty - uy);
+                // |P + t e|^2 <= reach^2, t = r_cp g
+                let pe = px * ct + py * st;
+                let reach = reach + spread * (1.0 - g).abs();
+                let disc = pe * pe - (px * px + py * py) + reach * reach;
+                let root = disc.sqrt();
+                // r_cp = t / g (one division; products elsewhere, their
+                // rounding far inside the slack)
+                let inv_g = 1.0 / g;
+                let q_lo = ((-pe - root) * inv_g - r_min) * inv_h - SCREEN_SLACK_CELLS;
+                let q_hi = ((-pe + root) * inv_g - r_min) * inv_h + SCREEN_SLACK_CELLS;
+                let hits = disc >= 0.0;
+                // a growth or interval that is not a number keeps the whole
+                // row alive
+                bad |= !(g.is_finite() & (g > 0.0) & !disc.is_nan())
+                    | (hits & !(q_lo.is_finite() & q_hi.is_finite()));
+                let empty = !hits | (q_hi < 0.0) | (q_lo > mf);
+                // integers in [0, M] where not empty (an empty interval
+                // has lo > hi)
+                *lo = if empty { 1.0 } else { q_lo.max(0.0).ceil() };
+                *hi = if empty { 0.0 } else { q_hi.min(mf).floor() };
+            }
+            if bad {
+                return all;
+            }
+            for (&lo, &hi) in lo.iter().zip(&hi).take(end - start) {
+                if lo <= hi {
+                    let (lo, hi) = (lo as u32, hi as u32);
+                    let width = hi - lo + 1;
+                    let bits = if width >= 128 {
+                        u128::MAX
+                    } else {
+                        (1u128 << width) - 1
+                    };
+                    alive |= bits << lo;
+                }
+            }
+            if alive == all {
+                return all;
+            }
+        }
+        alive
+    }
+}
+
 /// Lookup tables holding exactly the values [`Problem::successor`] computes
 /// for grid states and grid inputs.
 #[derive(Debug)]
@@ -431,6 +530,12 @@ pub struct Sweeper<'p> {
     /// Per input: squared radius from which the reset ICP certainly misses
     /// P0 ([`crate::Candidate::p0_outer_r2`]).
     p0_outer_r2: Vec<f64>,
+    /// The rows classify their slots at once ([`Row::words`]): the paper's
+    /// model with the disk P0 on a grid whose codes are cached.
+    quick_words: bool,
+    /// Per input: the radius above which a reset ICP outside P0 is outside
+    /// the domain (r_cp,max; `-inf` for an input without swing spans).
+    domain_r: Vec<f64>,
 }
 
 /// Per-thread scratch for one state's row of inputs: for every CoP choice
@@ -450,10 +555,30 @@ struct Row {
     /// ([`crate::kernel::theta_cells_body`]); empty with several CoP
     /// choices.
     theta: Vec<f64>,
-    /// The slots that may not lead outside (`r2 <= dead_r2`), in
-    /// increasing order; empty with several CoP choices.
+    /// The slots that may not lead outside (`r2 <= dead_r2`; with
+    /// [`Sweeper::quick_words`], those whose word is not [`WORD_OUTSIDE`]),
+    /// in increasing order; empty with several CoP choices.
     slots: Vec<u32>,
+    /// With [`Sweeper::quick_words`], per slot: [`WORD_OUTSIDE`],
+    /// [`WORD_CAPTURED`], [`WORD_CELL`] with the packed spans ([`pack_spans`])
+    /// of two-index spans in the low bits, or [`WORD_EXACT`].
+    words: Vec<u32>,
+    /// With [`Sweeper::quick_words`]: some slot's word is [`WORD_CAPTURED`].
+    captured: bool,
 }
+
+/// A slot's word ([`Row::words`]): the successor is outside.
+const WORD_OUTSIDE: u32 = 0;
+/// A slot's word: the successor is captured (in P0).
+const WORD_CAPTURED: u32 = 1 << 16;
+/// A slot's word: the successor is the surrounding set of two-index r_cp
+/// and theta_cp spans packed in the word's low bits (the swing spans
+/// follow from the landing).
+const WORD_CELL: u32 = 2 << 16;
+/// A slot's word: only [`Problem::classify_reset_cells`] decides.
+const WORD_EXACT: u32 = 3 << 16;
+/// The kind bits of a word.
+const WORD_KIND: u32 = 3 << 16;
 
 /// [`Sweeper::fill_row`] as a [`crate::simd::Kernel`].
 struct FillRow<'s, 'p> {
@@ -534,6 +659,17 @@ impl<'p> Sweeper<'p> {
             p0_inner_r2: crate::problem::r2_certainly_below(w),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
             p0_outer_r2: cands.iter().map(|c| c.p0_outer_r2).collect(),
+            quick_words: model.cop_choices().len() == 1
+                && model.zero_step() == crate::ZeroStep::Disk
+                && model.double_support_s() == 0.0
+                && grid.m() <= MAX_CACHED_GRID,
+            domain_r: cands
+                .iter()
+                .map(|c| match c.swing_next {
+                    Some(_) => model.icp_max_m(),
+                    None => f64::NEG_INFINITY,
+                })
+                .collect(),
         }
     }
 
@@ -631,11 +767,62 @@ impl<'p> Sweeper<'p> {
         // one CoP choice: slot k is landing k
         row.slots.resize(row.r2.len(), 0);
         let mut kept = 0;
-        for (k, (r2, dead)) in row.r2.iter().zip(&self.dead_r2).enumerate() {
-            row.slots[kept] = k as u32;
-            kept += usize::from(r2 <= dead);
+        if self.quick_words {
+            self.classify_row(row);
+            for (k, &word) in row.words.iter().enumerate() {
+                row.slots[kept] = k as u32;
+                kept += usize::from(word != WORD_OUTSIDE);
+            }
+        } else {
+            for (k, (r2, dead)) in row.r2.iter().zip(&self.dead_r2).enumerate() {
+                row.slots[kept] = k as u32;
+                kept += usize::from(r2 <= dead);
+            }
         }
         row.slots.truncate(kept);
+    }
+
+    /// [`Row::words`] and [`Row::captured`] of a row of the paper's model
+    /// with the disk P0 ([`Sweeper::quick_words`]): what
+    /// [`Sweeper::successor`] decides for each slot, in one branch-free
+    /// loop, wherever it decides by comparisons alone (the squared radius
+    /// against the input's reach and P0's inner bound, the radius against
+    /// the foot, r_cp,max and the input's swing domain, and
+    /// [`crate::Grid::quick_two_spans`]); [`WORD_EXACT`] elsewhere.
+    #[inline(always)]
+    fn classify_row(&self, row: &mut Row) {
+        let grid = self.problem.grid();
+        let w = self.problem.model().foot_radius_m();
+        let p0_inner_r2 = self.p0_inner_r2;
+        row.words.resize(row.r2.len(), WORD_OUTSIDE);
+        let mut captured = false;
+        let lanes = row
+            .words
+            .iter_mut()
+            .zip(row.r2.iter().zip(&row.theta))
+            .zip(self.dead_r2.iter().zip(&self.domain_r));
+        for ((word, (&r2, &qt)), (&dead_r2, &domain_r)) in lanes {
+            // the order of Sweeper::successor and Problem::classify_reset
+            let r = r2.sqrt();
+            let (quick, lo_r, lo_t) = grid.quick_two_spans(r, qt);
+            let far = r2 > dead_r2;
+            let caught = !far & ((r2 < p0_inner_r2) | (r < w));
+            // NaN is outside too
+            let in_domain = r <= domain_r;
+            let outside = far | (!caught & !in_domain);
+            let spans = lo_r | 1 << SPAN_BITS | lo_t << (SPAN_BITS + 1) | 1 << (2 * SPAN_BITS + 1);
+            *word = if outside {
+                WORD_OUTSIDE
+            } else if caught {
+                WORD_CAPTURED
+            } else if quick {
+                WORD_CELL | spans
+            } else {
+                WORD_EXACT
+            };
+            captured |= caught;
+        }
+        row.captured = captured;
     }
 
     /// [`Problem::successor`] of the row's state for row slot `k = q *
@@ -866,6 +1053,32 @@ impl<'p> Sweeper<'p> {
         if model.double_support_s() > 0.0 || s > 128 {
             return Screen::everything_alive(n, s);
         }
+        let rows = self.screen_rows(None);
+        let s3 = s * s * s;
+        let table = (0..n)
+            .into_par_iter()
+            .map(|idx| {
+                if rows[idx % s3] >> (idx / s3) & 1 == 1 {
+                    PENDING
+                } else {
+                    DEAD
+                }
+            })
+            .collect();
+        Screen {
+            table,
+            rows,
+            side: s,
+        }
+    }
+
+    /// The bits of [`Screen::rows`] ([`Sweeper::dead_screen`], M < 128),
+    /// each row a [`ScreenRow`] run on `isa` (`None`: the widest this CPU
+    /// has).
+    fn screen_rows(&self, isa: Option<crate::simd::Isa>) -> Vec<u128> {
+        let grid = self.problem.grid();
+        let model = self.problem.model();
+        let s = self.side;
         let w = model.foot_radius_m();
         let ax_r = grid.axes()[0];
         let (r_min, inv_h, m) = (ax_r.min(), 1.0 / ax_r.spacing(), grid.m());
@@ -892,80 +1105,30 @@ impl<'p> Sweeper<'p> {
             .map(|r2| r2.sqrt() * (1.0 + SCREEN_MARGIN))
             .collect();
         // per (theta_cp, swing) row, a bit per r_cp index: possibly alive
-        let rows: Vec<u128> = (0..s * s * s)
+        let [(along, across, spread)] = ab;
+        (0..s * s * s)
             .into_par_iter()
             .map(|bcd| {
                 let (b, cd) = (bcd / (s * s), bcd % (s * s));
                 let (ct, st) = (self.cos_theta[b], self.sin_theta[b]);
-                let growth = &self.growth[cd * self.inputs..(cd + 1) * self.inputs];
-                let mut alive = 0u128;
-                for &(along, across, spread) in &ab {
-                    let (tx, ty) = (along * ct - across * st, along * st + across * ct);
-                    // every input, those without swing spans too: they
-                    // leave the domain, but may reach P0 first (`reach`)
-                    for j in 0..self.inputs {
-                        let g = growth[j];
-                        let (px, py) = ((1.0 - g) * tx - self.ux[j], (1.0 - g) * ty - self.uy[j]);
-                        // |P + t e|^2 <= reach^2, t = r_cp g
-                        let pe = px * ct + py * st;
-                        let reach = reach[j] + spread * (1.0 - g).abs();
-                        let disc = pe * pe - (px * px + py * py) + reach * reach;
-                        if !(g.is_finite() && g > 0.0 && !disc.is_nan()) {
-                            return all;
-                        }
-                        if disc < 0.0 {
-                            continue;
-                        }
-                        let root = disc.sqrt();
-                        // r_cp = t / g (one division; products elsewhere,
-                        // their rounding far inside the slack)
-                        let inv_g = 1.0 / g;
-                        let q_lo = ((-pe - root) * inv_g - r_min) * inv_h - SCREEN_SLACK_CELLS;
-                        let q_hi = ((-pe + root) * inv_g - r_min) * inv_h + SCREEN_SLACK_CELLS;
-                        if !(q_lo.is_finite() && q_hi.is_finite()) {
-                            return all;
-                        }
-                        if q_hi < 0.0 || q_lo > f64::from(m) {
-                            continue;
-                        }
-                        let lo = q_lo.max(0.0).ceil() as u32;
-                        let hi = q_hi.min(f64::from(m)).floor() as u32;
-                        if lo <= hi {
-                            let width = hi - lo + 1;
-                            let bits = if width >= 128 {
-                                u128::MAX
-                            } else {
-                                (1u128 << width) - 1
-                            };
-                            alive |= bits << lo;
-                            if alive == all {
-                                return all;
-                            }
-                        }
-                    }
-                    if alive == all {
-                        break;
-                    }
-                }
-                alive
-            })
-            .collect();
-        let s3 = s * s * s;
-        let table = (0..n)
-            .into_par_iter()
-            .map(|idx| {
-                if rows[idx % s3] >> (idx / s3) & 1 == 1 {
-                    PENDING
-                } else {
-                    DEAD
+                let row = ScreenRow {
+                    // the touchdown ICP's CoP part, R(theta_cp) (along, across)
+                    cop_xy: (along * ct - across * st, along * st + across * ct),
+                    e: (ct, st),
+                    spread,
+                    cells: (r_min, inv_h, f64::from(m)),
+                    all,
+                    growth: &self.growth[cd * self.inputs..(cd + 1) * self.inputs],
+                    ux: &self.ux,
+                    uy: &self.uy,
+                    reach: &reach,
+                };
+                match isa {
+                    Some(isa) => crate::simd::run_on(isa, row),
+                    None => crate::simd::run(row),
                 }
             })
-            .collect();
-        Screen {
-            table,
-            rows,
-            side: s,
-        }
+            .collect()
     }
 
     /// Level 1 of one state: 1 when an input reaches P0, [`DEAD`] when no
@@ -988,7 +1151,27 @@ impl<'p> Sweeper<'p> {
         let grid = self.problem.grid();
         self.fill_row(grid.state_coords(idx), row);
         scratch.clear();
-        if self.choices == 1 {
+        if self.quick_words {
+            if row.captured {
+                return 1;
+            }
+            for &k in &row.slots {
+                let k = k as usize;
+                let word = row.words[k];
+                let cell = if word & WORD_KIND == WORD_CELL {
+                    self.decode(k, word as u16 & SPANS_MASK)
+                } else {
+                    match self.successor(row, k) {
+                        Successor::Captured => return 1,
+                        Successor::Outside => continue,
+                        Successor::Cell(c) => c,
+                    }
+                };
+                if keep && !screen.touches_dead(&cell) {
+                    scratch.push(code_key(k, cell));
+                }
+            }
+        } else if self.choices == 1 {
             for k in self.candidates(row) {
                 match self.successor(row, k) {
                     Successor::Captured => return 1,
@@ -1387,6 +1570,7 @@ fn added_last(counts: &[u64], level: u8) -> bool {
 mod tests {
     use super::*;
     use crate::problem::PRUNE_MARGIN;
+    use crate::simd::Isa;
     use crate::{Config, ZeroStep};
 
     fn sweeper_problem(zero_step: ZeroStep) -> Problem {
@@ -1560,6 +1744,10 @@ mod tests {
                         if !kept {
                             assert_eq!(exact, Successor::Outside, "input {j} r {r:e}");
                         }
+                        assert_eq!(sweeper.quick_words, zero_step == ZeroStep::Disk);
+                        if sweeper.quick_words {
+                            assert_word_agrees(&sweeper, &row, j, &exact);
+                        }
                         checked[match exact {
                             Successor::Captured => 0,
                             Successor::Outside => 1,
@@ -1569,6 +1757,80 @@ mod tests {
                 }
             }
             assert!(checked.iter().all(|&n| n > 0), "{zero_step:?} {checked:?}");
+        }
+    }
+
+    /// Slot `k`'s word in a row with [`Sweeper::quick_words`] says what
+    /// `exact` (its successor) is, unless it leaves the slot to the exact
+    /// test; returns the word's kind.
+    fn assert_word_agrees(sweeper: &Sweeper<'_>, row: &Row, k: usize, exact: &Successor) -> u32 {
+        let word = row.words[k];
+        let kind = word & WORD_KIND;
+        match kind {
+            WORD_OUTSIDE => assert_eq!(*exact, Successor::Outside, "slot {k}"),
+            WORD_CAPTURED => assert_eq!(*exact, Successor::Captured, "slot {k}"),
+            WORD_CELL => {
+                let cell = sweeper.decode(k, word as u16 & SPANS_MASK);
+                assert!(cell.spans[0].two && cell.spans[1].two, "slot {k}");
+                assert_eq!(*exact, Successor::Cell(cell), "slot {k}");
+            }
+            _ => assert_eq!(word, WORD_EXACT, "slot {k}"),
+        }
+        assert_eq!(
+            row.slots.contains(&(k as u32)),
+            kind != WORD_OUTSIDE,
+            "slot {k}"
+        );
+        kind
+    }
+
+    /// On whole rows of the paper's model with the disk P0, every slot's
+    /// word agrees with [`Sweeper::successor`], the row's `captured` with
+    /// its slots, and most slots are decided without the exact test; the
+    /// other models keep no words.
+    #[test]
+    fn row_words_agree_with_the_successor() {
+        for m in [8, 21] {
+            let mut config = Config::nao_paper();
+            config.analysis.grid = m;
+            let problem = Problem::new(&config).unwrap();
+            let sweeper = Sweeper::new(&problem);
+            assert!(sweeper.quick_words);
+            let mut row = Row::default();
+            let mut kinds = [0usize; 4];
+            let mut captured_rows = 0;
+            for idx in (0..problem.grid().state_count()).step_by(97) {
+                sweeper.fill_row(problem.grid().state_coords(idx), &mut row);
+                let mut any_captured = false;
+                for k in 0..sweeper.inputs {
+                    let exact = sweeper.successor(&row, k);
+                    any_captured |= exact == Successor::Captured;
+                    kinds[(assert_word_agrees(&sweeper, &row, k, &exact) >> 16) as usize] += 1;
+                }
+                assert_eq!(row.captured, any_captured, "state {idx}");
+                captured_rows += usize::from(any_captured);
+            }
+            let [outside, captured, cell, exact] = kinds;
+            assert!(
+                outside > 0 && captured > 0 && cell > 20 * exact && captured_rows > 0,
+                "M = {m}: {kinds:?}"
+            );
+        }
+        for (zero_step, rings, t_ds) in [
+            (ZeroStep::Capsule, 1, 0.0),
+            (ZeroStep::Disk, 2, 0.0),
+            (ZeroStep::Capsule, 1, 0.05),
+        ] {
+            let mut config = Config::nao_paper();
+            config.analysis.grid = 6;
+            config.analysis.zero_step = zero_step;
+            config.analysis.cop.rings = rings;
+            config.robot.double_support_s = t_ds;
+            let problem = Problem::new(&config).unwrap();
+            assert!(
+                !Sweeper::new(&problem).quick_words,
+                "{zero_step:?} {rings} {t_ds}"
+            );
         }
     }
 
@@ -1840,6 +2102,87 @@ mod tests {
                 "{kept} kept, {dropped} dropped"
             );
         }
+    }
+
+    /// The screen's rows on every instruction set equal a plain loop over
+    /// the inputs, one at a time with the checks in the order of the
+    /// derivation ([`Sweeper::dead_screen`]'s doc), for the paper's CoP, E1
+    /// and a grid where rows stop early with every bit set.
+    #[test]
+    fn screen_rows_equal_a_plain_loop_on_every_instruction_set() {
+        fn plain_rows(sw: &Sweeper<'_>) -> Vec<u128> {
+            let model = sw.problem.model();
+            let grid = sw.problem.grid();
+            let (w, s, m) = (model.foot_radius_m(), sw.side, grid.m());
+            let ax_r = grid.axes()[0];
+            let (r_min, h) = (ax_r.min(), ax_r.spacing());
+            let (along, spread) = if model.cop_choices().len() == 1 {
+                (w, 0.0)
+            } else {
+                (0.0, w * (1.0 + SCREEN_MARGIN))
+            };
+            let all = (1u128 << s) - 1;
+            let mut rows = Vec::new();
+            for b in 0..s {
+                let (ct, st) = (sw.cos_theta[b], sw.sin_theta[b]);
+                'row: for cd in 0..s * s {
+                    let mut alive = 0u128;
+                    for j in 0..sw.inputs {
+                        let g = sw.growth[cd * sw.inputs + j];
+                        let reach2 = if sw.swing_next[j].is_some() {
+                            sw.dead_r2[j]
+                        } else {
+                            sw.p0_outer_r2[j]
+                        };
+                        let reach =
+                            reach2.sqrt() * (1.0 + SCREEN_MARGIN) + spread * (1.0 - g).abs();
+                        let px = (1.0 - g) * (along * ct) - sw.ux[j];
+                        let py = (1.0 - g) * (along * st) - sw.uy[j];
+                        let pe = px * ct + py * st;
+                        let disc = pe * pe - (px * px + py * py) + reach * reach;
+                        assert!(g.is_finite() && g > 0.0 && !disc.is_nan());
+                        if disc < 0.0 {
+                            continue;
+                        }
+                        let inv_g = 1.0 / g;
+                        let lo =
+                            ((-pe - disc.sqrt()) * inv_g - r_min) * (1.0 / h) - SCREEN_SLACK_CELLS;
+                        let hi =
+                            ((-pe + disc.sqrt()) * inv_g - r_min) * (1.0 / h) + SCREEN_SLACK_CELLS;
+                        for i in 0..=m {
+                            if lo <= f64::from(i) && f64::from(i) <= hi {
+                                alive |= 1 << i;
+                            }
+                        }
+                        if alive == all {
+                            rows.push(all);
+                            continue 'row;
+                        }
+                    }
+                    rows.push(alive);
+                }
+            }
+            rows
+        }
+        // rows with every bit set (found early) and with some bits clear
+        let mut counts = [0usize; 2];
+        for (m, rings, fmin) in [(8, 1, 20.0), (8, 2, 20.0), (11, 1, 35.0), (5, 1, 20.0)] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = m;
+            c.analysis.cop.rings = rings;
+            c.robot.theta_f_min_deg = fmin;
+            let p = Problem::new(&c).unwrap();
+            let sweeper = Sweeper::new(&p);
+            let want = plain_rows(&sweeper);
+            for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                assert_eq!(sweeper.screen_rows(Some(isa)), want, "M = {m}, {isa:?}");
+            }
+            let all = (1u128 << sweeper.side) - 1;
+            for r in want {
+                counts[usize::from(r != all)] += 1;
+            }
+        }
+        assert!(counts.iter().all(|&c| c > 10), "{counts:?}");
     }
 
     #[test]
