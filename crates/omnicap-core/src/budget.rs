@@ -31,7 +31,7 @@
 //! configuration at `M = CALIBRATION_GRID` with the same options and
 //! scales it by the ratio of `S I`:
 //! `t(M) = t(m) (M+1)^6 / (m+1)^6`. Measured on two cores for the paper's
-//! robot, `t / (S I)` is 1.5e-8 s at M = 20, 30 and 40 alike; a small grid
+//! robot, `t / (S I)` is about 2.2e-9 s at M = 20, 30 and 40 alike; a small grid
 //! carries more fixed overhead, so the estimate errs long.
 
 use std::time::Instant;

@@ -126,6 +126,43 @@ pub struct Cell {
     pub spans: [AxisSpan; 4],
 }
 
+/// The numbers [`Grid::icp_spans_xy_cells`]'s quick tests take, copied out
+/// of the grid so that a loop over a row keeps them in registers.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct QuickSpans {
+    r_min: f64,
+    r_max: f64,
+    inv_spacing_r: f64,
+    mf: f64,
+    /// The tolerance of the theta_cp test in cells (the grid lines' and
+    /// the fast `atan2`'s).
+    theta_tolerance: f64,
+}
+
+impl QuickSpans {
+    /// `(quick, lo_r, lo_theta)`: `quick` is true exactly where
+    /// [`Grid::icp_spans_xy_cells`] returns two-index spans from its quick
+    /// tests alone (the radius `r` inside the r_cp axis, clear of the grid
+    /// lines on both axes; `qt` the angle in theta_cp cells), and those
+    /// spans then start at `lo_r` and `lo_theta`. Elsewhere the indices mean
+    /// nothing and the caller asks [`Grid::icp_spans_xy_cells`].
+    #[inline(always)]
+    pub(crate) fn two_spans(self, r: f64, qt: f64) -> (bool, u32, u32) {
+        use crate::numerics::clamped_floor;
+        let inside = (r >= self.r_min) & (r <= self.r_max);
+        // as in icp_spans_xy_cells: where the tests pass, q >= 0 and q + 0.5
+        // is far below the clamp, so the floors are its casts' truncations
+        let qr = (r - self.r_min) * self.inv_spacing_r;
+        let (_, kr) = clamped_floor(qr + 0.5);
+        let (lo_r, _) = clamped_floor(qr);
+        let quick_r = ((qr - kr).abs() > ON_GRID_TOLERANCE + 1e-9) & (qr < self.mf);
+        let (_, kt) = clamped_floor(qt + 0.5);
+        let (lo_t, _) = clamped_floor(qt);
+        let quick_t = ((qt - kt).abs() > self.theta_tolerance) & (qt < self.mf);
+        (inside & quick_r & quick_t, lo_r, lo_t)
+    }
+}
+
 /// The 4-D state grid and the 2-D input grid (model.md section 5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -292,28 +329,16 @@ impl Grid {
     }
 
     /// The branch-free part of [`Grid::icp_spans_xy_cells`], for rows of
-    /// ICPs at once: `(fast, lo_r, lo_theta)`, where `fast` is true exactly
-    /// where [`Grid::icp_spans_xy_cells`] returns two-index spans from its
-    /// quick tests alone (the radius inside the r_cp axis, clear of the grid
-    /// lines on both axes), and those spans then start at `lo_r` and
-    /// `lo_theta`. Elsewhere the indices mean nothing and the caller asks
-    /// [`Grid::icp_spans_xy_cells`].
-    #[inline(always)]
-    pub(crate) fn quick_two_spans(&self, r: f64, qt: f64) -> (bool, u32, u32) {
-        use crate::numerics::clamped_floor;
-        let ax_r = &self.axes[0];
-        let mf = self.m as f64;
-        let inside = (r >= ax_r.min) & (r <= ax_r.max);
-        // as in icp_spans_xy_cells: where the tests pass, q >= 0 and q + 0.5
-        // is far below the clamp, so the floors are its casts' truncations
-        let qr = (r - ax_r.min) * self.inv_spacing[0];
-        let (_, kr) = clamped_floor(qr + 0.5);
-        let (lo_r, _) = clamped_floor(qr);
-        let quick_r = ((qr - kr).abs() > ON_GRID_TOLERANCE + 1e-9) & (qr < mf);
-        let (_, kt) = clamped_floor(qt + 0.5);
-        let (lo_t, _) = clamped_floor(qt);
-        let quick_t = ((qt - kt).abs() > ON_GRID_TOLERANCE + self.theta_margin_cells) & (qt < mf);
-        (inside & quick_r & quick_t, lo_r, lo_t)
+    /// ICPs at once ([`QuickSpans::two_spans`]).
+    #[inline]
+    pub(crate) fn quick_spans(&self) -> QuickSpans {
+        QuickSpans {
+            r_min: self.axes[0].min,
+            r_max: self.axes[0].max,
+            inv_spacing_r: self.inv_spacing[0],
+            mf: self.m as f64,
+            theta_tolerance: ON_GRID_TOLERANCE + self.theta_margin_cells,
+        }
     }
 
     /// The surrounding set B(p) of any point (model.md section 5), `None`
@@ -521,7 +546,7 @@ mod tests {
                         let theta = (f64::from(k) + dt) * ax_t.spacing();
                         let icp = [r * theta.cos(), r * theta.sin()];
                         let qt = wrap_angle(atan2_approx(icp[1], icp[0])) * g.inv_spacing[1];
-                        let (quick, lo_r, lo_t) = g.quick_two_spans(r, qt);
+                        let (quick, lo_r, lo_t) = g.quick_spans().two_spans(r, qt);
                         let spans = g.icp_spans_xy_cells(icp, r, qt);
                         // the quick branches' own conditions, written out
                         let qr = (r - ax_r.min) * g.inv_spacing[0];

@@ -44,14 +44,23 @@ pub(crate) fn reset_row(
             .zip(alpha.iter_mut().zip(beta.iter_mut()).zip(r2.iter_mut())),
     );
     for ((g, (&ux, &uy)), (r_hat, ((alpha, beta), r2))) in it {
-        let rh = gain * g + base;
-        let a = rh * c - ux;
-        let b = uy - rh * s;
-        *r_hat = rh;
-        *alpha = a;
-        *beta = b;
-        *r2 = a * a + b * b;
+        [*r_hat, *alpha, *beta, *r2] = reset_lane((gain, base), (c, s), g, [ux, uy]);
     }
+}
+
+/// One lane of [`reset_row`]: `[r_hat, alpha, beta, r2]` for growth `g` and
+/// landing `u`.
+#[inline(always)]
+pub(crate) fn reset_lane(
+    (gain, base): (f64, f64),
+    (c, s): (f64, f64),
+    g: f64,
+    [ux, uy]: [f64; 2],
+) -> [f64; 4] {
+    let rh = gain * g + base;
+    let a = rh * c - ux;
+    let b = uy - rh * s;
+    [rh, a, b, a * a + b * b]
 }
 
 /// [`reset_row`] for an E1 CoP choice `cop` (not the paper's): the
@@ -322,8 +331,15 @@ impl Problem {
 #[inline(always)]
 pub(crate) fn theta_cells_body(alpha: &mut [f64], beta: &[f64], inv_spacing: f64) {
     for (a, &b) in alpha.iter_mut().zip(beta) {
-        *a = crate::numerics::wrap_angle(atan2_approx(b, *a)) * inv_spacing;
+        *a = theta_cells_lane(*a, b, inv_spacing);
     }
+}
+
+/// One lane of [`theta_cells_body`]: the angle of `(alpha, beta)` in units
+/// of `1 / inv_spacing` rad.
+#[inline(always)]
+pub(crate) fn theta_cells_lane(alpha: f64, beta: f64, inv_spacing: f64) -> f64 {
+    crate::numerics::wrap_angle(atan2_approx(beta, alpha)) * inv_spacing
 }
 
 /// The ICP growth of the step from `x` to landing `(ux, uy)` (eqs. 7, 4):

@@ -10,7 +10,11 @@
 //! the grid states that certainly have no step into P0 or the domain
 //! (uncapturable from the start). Level 1 skips them and evaluates every
 //! (state, input) pair of the others once through
-//! [`Problem::classify_reset`]. A state with a pair in P0 gets level 1; for
+//! [`Problem::classify_reset`]. (For the paper's model with the disk P0,
+//! each state's row of pairs is first classified in one branch-free pass
+//! by the same comparisons that function starts with: outside, captured,
+//! or a surrounding set of two-index spans clear of every grid line; only
+//! the few pairs left undecided go through it.) A state with a pair in P0 gets level 1; for
 //! the others the pairs that land inside the domain, in a surrounding set
 //! without a screened state, are kept as surrounding-set codes (16-bit
 //! words delta-coded by landing, about 2.2 bytes a code) so that every
@@ -580,6 +584,47 @@ const WORD_EXACT: u32 = 3 << 16;
 /// The kind bits of a word.
 const WORD_KIND: u32 = 3 << 16;
 
+/// How a slot of [`Sweeper::quick_words`] rows gets its word, with the
+/// numbers copied out of the problem (so that a loop keeps them in
+/// registers).
+#[derive(Debug, Clone, Copy)]
+struct WordRule {
+    /// Foot radius w, m.
+    w: f64,
+    /// [`Sweeper`]'s `p0_inner_r2`.
+    p0_inner_r2: f64,
+    spans: crate::grid::QuickSpans,
+}
+
+impl WordRule {
+    /// One lane of [`Sweeper::classify_row`]: the word of a slot whose reset
+    /// ICP has squared radius `r2` and angle `qt` in theta_cp cells, for an
+    /// input with `dead_r2` and `domain_r` ([`Sweeper`]'s fields); and
+    /// whether it is [`WORD_CAPTURED`].
+    #[inline(always)]
+    fn word(self, r2: f64, qt: f64, dead_r2: f64, domain_r: f64) -> (u32, bool) {
+        // the order of Sweeper::successor and Problem::classify_reset
+        let r = r2.sqrt();
+        let (quick, lo_r, lo_t) = self.spans.two_spans(r, qt);
+        let far = r2 > dead_r2;
+        let caught = !far & ((r2 < self.p0_inner_r2) | (r < self.w));
+        // NaN is outside too
+        let in_domain = r <= domain_r;
+        let outside = far | (!caught & !in_domain);
+        let spans = lo_r | 1 << SPAN_BITS | lo_t << (SPAN_BITS + 1) | 1 << (2 * SPAN_BITS + 1);
+        let word = if outside {
+            WORD_OUTSIDE
+        } else if caught {
+            WORD_CAPTURED
+        } else if quick {
+            WORD_CELL | spans
+        } else {
+            WORD_EXACT
+        };
+        (word, caught)
+    }
+}
+
 /// [`Sweeper::fill_row`] as a [`crate::simd::Kernel`].
 struct FillRow<'s, 'p> {
     sweeper: &'s Sweeper<'p>,
@@ -595,6 +640,20 @@ impl crate::simd::Kernel for FillRow<'_, '_> {
     #[inline(always)]
     fn run(self) {
         self.sweeper.fill_row_body(self.coords, self.row);
+    }
+}
+
+/// [`Sweeper::fill_row`] of [`Sweeper::quick_words`] rows as a
+/// [`crate::simd::Kernel`]: their one pass (the angle's division, the
+/// radius' square root and the words) is bound by arithmetic, where
+/// AVX-512 pays (the paper's model at M = 40: 10.0 s against 12.6 s).
+struct QuickFillRow<'s, 'p>(FillRow<'s, 'p>);
+
+impl crate::simd::Kernel for QuickFillRow<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        self.0.run();
     }
 }
 
@@ -683,11 +742,16 @@ impl<'p> Sweeper<'p> {
     /// (eqs. 7-15 from the tables; branch-free loops the compiler
     /// vectorises).
     fn fill_row(&self, coords: [u32; 4], row: &mut Row) {
-        crate::simd::run(FillRow {
+        let kernel = FillRow {
             sweeper: self,
             coords,
             row,
-        });
+        };
+        if self.quick_words {
+            crate::simd::run(QuickFillRow(kernel));
+        } else {
+            crate::simd::run(kernel);
+        }
     }
 
     /// The body of [`Sweeper::fill_row`]: the reset rows, the angles in
@@ -713,6 +777,17 @@ impl<'p> Sweeper<'p> {
             v.resize(len, 0.0);
         }
         let n = self.inputs;
+        if self.quick_words {
+            // one pass: reset ICPs, their angles and the slots' words
+            self.quick_row(
+                crate::kernel::touchdown_gain_base(r_cp, w),
+                (c, s),
+                growth,
+                row,
+            );
+            self.compact_slots(row);
+            return;
+        }
         for (q, choice) in model.cop_choices().iter().enumerate() {
             let out = crate::kernel::ResetSlices {
                 r_hat: &mut row.r_hat[q * n..(q + 1) * n],
@@ -764,22 +839,66 @@ impl<'p> Sweeper<'p> {
         if self.choices > 1 {
             return;
         }
+        if self.quick_words {
+            self.classify_row(row);
+            self.compact_slots(row);
+            return;
+        }
         // one CoP choice: slot k is landing k
         row.slots.resize(row.r2.len(), 0);
         let mut kept = 0;
-        if self.quick_words {
-            self.classify_row(row);
-            for (k, &word) in row.words.iter().enumerate() {
-                row.slots[kept] = k as u32;
-                kept += usize::from(word != WORD_OUTSIDE);
-            }
-        } else {
-            for (k, (r2, dead)) in row.r2.iter().zip(&self.dead_r2).enumerate() {
-                row.slots[kept] = k as u32;
-                kept += usize::from(r2 <= dead);
-            }
+        for (k, (r2, dead)) in row.r2.iter().zip(&self.dead_r2).enumerate() {
+            row.slots[kept] = k as u32;
+            kept += usize::from(r2 <= dead);
         }
         row.slots.truncate(kept);
+    }
+
+    /// [`Row::slots`] from [`Row::words`]: those not [`WORD_OUTSIDE`].
+    #[inline(always)]
+    fn compact_slots(&self, row: &mut Row) {
+        row.slots.clear();
+        row.slots.resize(row.words.len(), 0);
+        let mut kept = 0;
+        for (k, &word) in row.words.iter().enumerate() {
+            row.slots[kept] = k as u32;
+            kept += usize::from(word != WORD_OUTSIDE);
+        }
+        row.slots.truncate(kept);
+    }
+
+    /// The rows of [`Sweeper::quick_words`] in one pass (the sizes set by
+    /// the caller): what [`crate::kernel::reset_row`], then
+    /// [`crate::kernel::theta_cells_body`] and [`Sweeper::classify_row`]
+    /// write, bit for bit, lane by lane (the touchdown ICP's `across` stays
+    /// 0, as the paper's CoP has it).
+    #[inline(always)]
+    fn quick_row(&self, gain_base: (f64, f64), cs: (f64, f64), growth: &[f64], row: &mut Row) {
+        let inv_spacing = self.problem.grid().inv_theta_spacing();
+        row.theta.resize(row.r2.len(), 0.0);
+        row.words.resize(row.r2.len(), WORD_OUTSIDE);
+        let mut captured = false;
+        let words = self.word_rule();
+        let lanes = growth
+            .iter()
+            .zip(self.ux.iter().zip(&self.uy))
+            .zip(self.dead_r2.iter().zip(&self.domain_r))
+            .zip(row.r_hat.iter_mut().zip(&mut row.alpha))
+            .zip(row.beta.iter_mut().zip(&mut row.r2))
+            .zip(row.theta.iter_mut().zip(&mut row.words));
+        for (
+            ((((&g, (&ux, &uy)), (&dead_r2, &domain_r)), (r_hat, alpha)), (beta, r2)),
+            (theta, word),
+        ) in lanes
+        {
+            let [rh, a, b, rr] = crate::kernel::reset_lane(gain_base, cs, g, [ux, uy]);
+            let qt = crate::kernel::theta_cells_lane(a, b, inv_spacing);
+            let (w, caught) = words.word(rr, qt, dead_r2, domain_r);
+            [*r_hat, *alpha, *beta, *r2, *theta] = [rh, a, b, rr, qt];
+            *word = w;
+            captured |= caught;
+        }
+        row.captured = captured;
     }
 
     /// [`Row::words`] and [`Row::captured`] of a row of the paper's model
@@ -791,38 +910,30 @@ impl<'p> Sweeper<'p> {
     /// [`crate::Grid::quick_two_spans`]); [`WORD_EXACT`] elsewhere.
     #[inline(always)]
     fn classify_row(&self, row: &mut Row) {
-        let grid = self.problem.grid();
-        let w = self.problem.model().foot_radius_m();
-        let p0_inner_r2 = self.p0_inner_r2;
         row.words.resize(row.r2.len(), WORD_OUTSIDE);
         let mut captured = false;
+        let words = self.word_rule();
         let lanes = row
             .words
             .iter_mut()
             .zip(row.r2.iter().zip(&row.theta))
             .zip(self.dead_r2.iter().zip(&self.domain_r));
         for ((word, (&r2, &qt)), (&dead_r2, &domain_r)) in lanes {
-            // the order of Sweeper::successor and Problem::classify_reset
-            let r = r2.sqrt();
-            let (quick, lo_r, lo_t) = grid.quick_two_spans(r, qt);
-            let far = r2 > dead_r2;
-            let caught = !far & ((r2 < p0_inner_r2) | (r < w));
-            // NaN is outside too
-            let in_domain = r <= domain_r;
-            let outside = far | (!caught & !in_domain);
-            let spans = lo_r | 1 << SPAN_BITS | lo_t << (SPAN_BITS + 1) | 1 << (2 * SPAN_BITS + 1);
-            *word = if outside {
-                WORD_OUTSIDE
-            } else if caught {
-                WORD_CAPTURED
-            } else if quick {
-                WORD_CELL | spans
-            } else {
-                WORD_EXACT
-            };
+            let (w, caught) = words.word(r2, qt, dead_r2, domain_r);
+            *word = w;
             captured |= caught;
         }
         row.captured = captured;
+    }
+
+    /// The numbers of [`WordRule::word`] for this sweeper.
+    #[inline]
+    fn word_rule(&self) -> WordRule {
+        WordRule {
+            w: self.problem.model().foot_radius_m(),
+            p0_inner_r2: self.p0_inner_r2,
+            spans: self.problem.grid().quick_spans(),
+        }
     }
 
     /// [`Problem::successor`] of the row's state for row slot `k = q *
@@ -1800,7 +1911,47 @@ mod tests {
             let mut kinds = [0usize; 4];
             let mut captured_rows = 0;
             for idx in (0..problem.grid().state_count()).step_by(97) {
-                sweeper.fill_row(problem.grid().state_coords(idx), &mut row);
+                let coords = problem.grid().state_coords(idx);
+                sweeper.fill_row(coords, &mut row);
+                // every instruction set gives the same row
+                for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                    let mut other = Row::default();
+                    let kernel = FillRow {
+                        sweeper: &sweeper,
+                        coords,
+                        row: &mut other,
+                    };
+                    crate::simd::run_on(isa, QuickFillRow(kernel));
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    for (a, b) in [
+                        (&other.r_hat, &row.r_hat),
+                        (&other.alpha, &row.alpha),
+                        (&other.beta, &row.beta),
+                        (&other.r2, &row.r2),
+                        (&other.theta, &row.theta),
+                    ] {
+                        assert_eq!(bits(a), bits(b), "state {idx} {isa:?}");
+                    }
+                    assert_eq!(other.words, row.words, "state {idx} {isa:?}");
+                    assert_eq!(other.slots, row.slots, "state {idx} {isa:?}");
+                    assert_eq!(other.captured, row.captured, "state {idx} {isa:?}");
+                }
+                // the one pass equals its parts: angles and words from the
+                // reset ICPs
+                let mut parts = Row {
+                    alpha: row.alpha.clone(),
+                    beta: row.beta.clone(),
+                    r2: row.r2.clone(),
+                    ..Row::default()
+                };
+                sweeper.finish_row(&mut parts);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&parts.theta), bits(&row.theta), "state {idx}");
+                assert_eq!(
+                    (&parts.words, &parts.slots, parts.captured),
+                    (&row.words, &row.slots, row.captured),
+                    "state {idx}"
+                );
                 let mut any_captured = false;
                 for k in 0..sweeper.inputs {
                     let exact = sweeper.successor(&row, k);
