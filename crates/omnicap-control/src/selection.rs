@@ -91,28 +91,20 @@ impl Scratch {
     /// E1: the reset ICPs of landings `start..end` for every CoP choice,
     /// from their growths ([`Scratch::growths`]).
     fn cop_rows(&mut self, ctl: &Controller, parts: &StateParts, start: usize, end: usize) {
-        let len = end - start;
-        let (ux, uy) = (
+        let pairs = (end - start) * ctl.choices;
+        ctl.problem.reset_icps_cop_rows(
+            parts,
+            &self.growth[..end - start],
             &ctl.candidates.x_m()[start..end],
             &ctl.candidates.y_m()[start..end],
+            ResetSlices {
+                r_hat: &mut self.r_hat[..pairs],
+                across: &mut self.across[..pairs],
+                alpha: &mut self.alpha[..pairs],
+                beta: &mut self.beta[..pairs],
+                r2: &mut self.r2[..pairs],
+            },
         );
-        for q in 0..ctl.choices {
-            let slots = q * len..(q + 1) * len;
-            ctl.problem.reset_icps_cop(
-                parts,
-                q,
-                &self.growth[..len],
-                ux,
-                uy,
-                ResetSlices {
-                    r_hat: &mut self.r_hat[slots.clone()],
-                    across: &mut self.across[slots.clone()],
-                    alpha: &mut self.alpha[slots.clone()],
-                    beta: &mut self.beta[slots.clone()],
-                    r2: &mut self.r2[slots],
-                },
-            );
-        }
     }
 
     /// E1: whether no CoP choice of landings `start..end` can pass the
@@ -203,6 +195,21 @@ impl Block {
     /// order: ties go to the lowest).
     fn input(self, p: usize) -> usize {
         self.landing(p) * self.choices + p / self.len
+    }
+    /// The lowest input whose slot in `r2` holds `value`, given the lowest
+    /// such slot, `first`: a lower input has a lower landing and a higher
+    /// CoP choice (a lower choice of a landing up to first's has a lower
+    /// slot), so only those slots are searched.
+    fn lowest_input_holding(self, r2: &[f64], value: f64, first: usize) -> usize {
+        let (q_first, i_first) = (first / self.len, first % self.len);
+        let mut lowest = self.input(first);
+        for q in q_first + 1..self.choices {
+            let row = r2.get(q * self.len..q * self.len + i_first).unwrap_or(&[]);
+            if let Some(i) = row.iter().position(|&v| v == value) {
+                lowest = lowest.min((self.start + i) * self.choices + q);
+            }
+        }
+        lowest
     }
 }
 
@@ -320,13 +327,9 @@ impl Controller {
                     nearest = (least, input);
                 }
             } else if b.choices > 1 && least < f64::INFINITY && least <= nearest.0 {
-                for (p, &r2) in sc.r2[..b.pairs()].iter().enumerate() {
-                    if r2 == least {
-                        let input = b.input(p);
-                        if least < nearest.0 || input < nearest.1 {
-                            nearest = (least, input);
-                        }
-                    }
+                let input = b.lowest_input_holding(&sc.r2, least, first);
+                if least < nearest.0 || input < nearest.1 {
+                    nearest = (least, input);
                 }
             }
             // The live slots (r2 < live_r2) and those that may reach P0 (r2 <
@@ -622,6 +625,36 @@ mod tests {
 
     /// `finite_range` is the chain of `f64::min` and `f64::max`: NaN
     /// ignored, infinities kept, nothing gives (inf, -inf).
+    /// The lowest input holding a value, from the lowest slot holding it,
+    /// equals the least input over every slot holding it.
+    #[test]
+    fn lowest_input_holding_is_the_least_over_every_slot() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(7);
+        for (start, len, choices) in [(0, 32, 16), (64, 5, 3), (10, 1, 4), (0, 7, 1)] {
+            let b = super::Block {
+                start,
+                len,
+                choices,
+            };
+            for _ in 0..200 {
+                // few distinct values, so that several slots share the least
+                let r2: Vec<f64> = (0..b.pairs())
+                    .map(|_| f64::from(rng.gen_range(0..4u8)))
+                    .collect();
+                let value = f64::from(rng.gen_range(0..4u8));
+                let Some(first) = r2.iter().position(|&v| v == value) else {
+                    continue;
+                };
+                let want = (0..b.pairs())
+                    .filter(|&p| r2[p] == value)
+                    .map(|p| b.input(p))
+                    .min();
+                assert_eq!(Some(b.lowest_input_holding(&r2, value, first)), want);
+            }
+        }
+    }
+
     #[test]
     fn finite_range_is_min_and_max() {
         use rand::{Rng, SeedableRng};

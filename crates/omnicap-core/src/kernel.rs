@@ -316,6 +316,30 @@ impl Problem {
         });
     }
 
+    /// [`Problem::reset_icps_cop`] for every CoP choice q at once, in one
+    /// call: row q of the outputs, `q * len..(q + 1) * len` for `len`
+    /// landings (the shortest of `growth`, `ux` and `uy`), receives choice
+    /// q's; rows past the outputs' length are not written. The same bits
+    /// as one call per choice.
+    #[inline]
+    pub fn reset_icps_cop_rows(
+        &self,
+        x: &StateParts,
+        growth: &[f64],
+        ux: &[f64],
+        uy: &[f64],
+        out: ResetSlices<'_>,
+    ) {
+        crate::simd::run(ResetIcpsCopRows {
+            problem: self,
+            x,
+            growth,
+            ux,
+            uy,
+            out,
+        });
+    }
+
     /// L(x, u) of one candidate.
     #[inline]
     pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
@@ -422,25 +446,96 @@ impl crate::simd::Kernel for ResetIcpsCop<'_> {
     type Output = ();
     #[inline(always)]
     fn run(self) {
-        let (x, model) = (self.x, self.problem.model());
-        match model.cop_choices().get(self.cop).filter(|_| self.cop > 0) {
-            Some(&choice) => reset_row_cop(
-                x.r_cp,
-                choice,
-                (x.cos_theta, x.sin_theta),
-                self.growth.iter().copied(),
-                self.ux,
-                self.uy,
-                self.out,
-            ),
-            None => reset_row(
-                touchdown_gain_base(x.r_cp, model.foot_radius_m()),
-                (x.cos_theta, x.sin_theta),
-                self.growth.iter().copied(),
-                self.ux,
-                self.uy,
-                self.out,
-            ),
+        reset_row_of_choice(
+            self.problem,
+            self.x,
+            self.cop,
+            self.growth,
+            [self.ux, self.uy],
+            self.out,
+        );
+    }
+}
+
+/// The body of [`Problem::reset_icps_cop`].
+#[inline(always)]
+fn reset_row_of_choice(
+    problem: &Problem,
+    x: &StateParts,
+    cop: usize,
+    growth: &[f64],
+    [ux, uy]: [&[f64]; 2],
+    out: ResetSlices<'_>,
+) {
+    let model = problem.model();
+    match model.cop_choices().get(cop).filter(|_| cop > 0) {
+        Some(&choice) => reset_row_cop(
+            x.r_cp,
+            choice,
+            (x.cos_theta, x.sin_theta),
+            growth.iter().copied(),
+            ux,
+            uy,
+            out,
+        ),
+        None => reset_row(
+            touchdown_gain_base(x.r_cp, model.foot_radius_m()),
+            (x.cos_theta, x.sin_theta),
+            growth.iter().copied(),
+            ux,
+            uy,
+            out,
+        ),
+    }
+}
+
+/// [`Problem::reset_icps_cop_rows`] as a [`crate::simd::Kernel`].
+struct ResetIcpsCopRows<'a> {
+    problem: &'a Problem,
+    x: &'a StateParts,
+    growth: &'a [f64],
+    ux: &'a [f64],
+    uy: &'a [f64],
+    out: ResetSlices<'a>,
+}
+
+impl crate::simd::Kernel for ResetIcpsCopRows<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let len = self.growth.len().min(self.ux.len()).min(self.uy.len());
+        let ResetSlices {
+            r_hat,
+            across,
+            alpha,
+            beta,
+            r2,
+        } = self.out;
+        if len == 0 {
+            return;
+        }
+        let rows = r_hat
+            .chunks_exact_mut(len)
+            .zip(across.chunks_exact_mut(len))
+            .zip(alpha.chunks_exact_mut(len))
+            .zip(beta.chunks_exact_mut(len).zip(r2.chunks_exact_mut(len)));
+        let choices = self.problem.model().cop_choices().len();
+        for (q, (((r_hat, across), alpha), (beta, r2))) in rows.take(choices).enumerate() {
+            let out = ResetSlices {
+                r_hat,
+                across,
+                alpha,
+                beta,
+                r2,
+            };
+            reset_row_of_choice(
+                self.problem,
+                self.x,
+                q,
+                self.growth,
+                [self.ux, self.uy],
+                out,
+            );
         }
     }
 }
@@ -601,6 +696,7 @@ mod tests {
                 },
             );
             let mut all = bits(&growth);
+            let mut per_choice = Vec::new();
             for q in 0..=8 {
                 let mut b = [
                     vec![0.0; n],
@@ -643,6 +739,46 @@ mod tests {
                     );
                 }
                 b.iter().for_each(|v| all.extend(bits(v)));
+                if q < 8 {
+                    per_choice.push(b);
+                }
+            }
+            // every choice at once: row q is choice q's
+            let choices = p.model().cop_choices().len();
+            assert_eq!(choices, per_choice.len());
+            let mut rows = [
+                vec![0.0; n * choices],
+                vec![0.0; n * choices],
+                vec![0.0; n * choices],
+                vec![0.0; n * choices],
+                vec![0.0; n * choices],
+            ];
+            let [r_hat, across, alpha, beta, r2] = &mut rows;
+            run_on(
+                isa,
+                ResetIcpsCopRows {
+                    problem: &p,
+                    x,
+                    growth: &growth,
+                    ux: &ux,
+                    uy: &uy,
+                    out: ResetSlices {
+                        r_hat,
+                        across,
+                        alpha,
+                        beta,
+                        r2,
+                    },
+                },
+            );
+            for (q, one) in per_choice.iter().enumerate() {
+                for (row, single) in rows.iter().zip(one) {
+                    assert_eq!(
+                        bits(&row[q * n..(q + 1) * n]),
+                        bits(single),
+                        "{isa:?} q {q}"
+                    );
+                }
             }
             all
         };
