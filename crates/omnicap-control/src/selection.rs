@@ -3,7 +3,8 @@
 //! candidates nearest first, and the best effort.
 
 use omnicap_core::compact::{
-    SlotIcps, indices_below, keep_inside_region_radius, least_finite, pack_slot, unpack_slot,
+    SlotIcps, count_equal, indices_below, keep_inside_region_radius, least_finite, pack_slot,
+    unpack_slot,
 };
 use omnicap_core::kernel::{ResetSlices, StateParts};
 use omnicap_core::{State, UNCAPTURABLE};
@@ -327,7 +328,11 @@ impl Controller {
                     nearest = (least, input);
                 }
             } else if b.choices > 1 && least < f64::INFINITY && least <= nearest.0 {
-                let input = b.lowest_input_holding(&sc.r2, least, first);
+                // one slot holds the least but for rare ties
+                let input = match count_equal(&sc.r2[..b.pairs()], least) {
+                    1 => b.input(first),
+                    _ => b.lowest_input_holding(&sc.r2, least, first),
+                };
                 if least < nearest.0 || input < nearest.1 {
                     nearest = (least, input);
                 }

@@ -328,6 +328,25 @@ impl crate::simd::Kernel for LeastFinite<'_> {
     }
 }
 
+/// How many entries of `v` equal `value` (none if it is NaN), counted
+/// without branches on the widest vector instructions of the CPU.
+pub fn count_equal(v: &[f64], value: f64) -> usize {
+    crate::simd::run(CountEqual(v, value))
+}
+
+/// [`count_equal`] as a [`crate::simd::Kernel`].
+struct CountEqual<'a>(&'a [f64], f64);
+
+impl crate::simd::Kernel for CountEqual<'_> {
+    type Output = usize;
+    #[inline(always)]
+    fn run(self) -> usize {
+        let CountEqual(v, value) = self;
+        // 64-bit lane counts, so that the loop vectorises to compares and adds
+        v.iter().map(|&x| u64::from(x == value)).sum::<u64>() as usize
+    }
+}
+
 /// The loop of [`least_finite`].
 #[inline(always)]
 fn least_finite_body(v: &[f64]) -> (f64, usize) {
@@ -548,6 +567,29 @@ mod tests {
             assert_eq!(keep_inside_region_radius(&mut got, icps, empty, 0), n);
         }
         assert!(kept_some.iter().all(|&k| k > 100), "{kept_some:?}");
+    }
+
+    /// `count_equal` counts what a filter counts, on every instruction set.
+    #[test]
+    fn count_equal_is_the_filter() {
+        use crate::simd::{Isa, run_on};
+        let mut next = small_numbers(5, 4);
+        for len in [0, 1, 7, 8, 9, 31, 64, 65, 512] {
+            for _ in 0..20 {
+                let v: Vec<f64> = (0..len)
+                    .map(|_| match next() {
+                        0 => f64::NAN,
+                        k => k as f64,
+                    })
+                    .collect();
+                for value in [1.0, 2.0, 3.0, f64::NAN] {
+                    let want = v.iter().filter(|&&x| x == value).count();
+                    for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
+                        assert_eq!(run_on(isa, CountEqual(&v, value)), want, "{isa:?}");
+                    }
+                }
+            }
+        }
     }
 
     /// `least_finite` finds what one chain of comparisons finds, on every
