@@ -584,6 +584,7 @@ mod tests {
                     .collect();
                 for value in [1.0, 2.0, 3.0, f64::NAN] {
                     let want = v.iter().filter(|&&x| x == value).count();
+                    assert_eq!(count_equal(&v, value), want);
                     for isa in [Isa::Baseline, Isa::Avx2, Isa::Avx512] {
                         assert_eq!(run_on(isa, CountEqual(&v, value)), want, "{isa:?}");
                     }

@@ -780,6 +780,26 @@ mod tests {
                     );
                 }
             }
+            // the public call (the widest instruction set) gives the same
+            let mut public = rows.clone();
+            public.iter_mut().for_each(|v| v.fill(0.0));
+            let [r_hat, across, alpha, beta, r2] = &mut public;
+            p.reset_icps_cop_rows(
+                x,
+                &growth,
+                &ux,
+                &uy,
+                ResetSlices {
+                    r_hat,
+                    across,
+                    alpha,
+                    beta,
+                    r2,
+                },
+            );
+            for (a, b) in public.iter().zip(&rows) {
+                assert_eq!(bits(a), bits(b), "{isa:?}");
+            }
             all
         };
         for i in 0..50u32 {

@@ -1877,6 +1877,14 @@ mod tests {
     fn assert_word_agrees(sweeper: &Sweeper<'_>, row: &Row, k: usize, exact: &Successor) -> u32 {
         let word = row.words[k];
         let kind = word & WORD_KIND;
+        // with the disk P0 every capture and every step outside is decided
+        // by the comparisons (the r_cp axis is [w, r_cp,max]); only the
+        // spans may be left to the exact test
+        match exact {
+            Successor::Captured => assert_eq!(kind, WORD_CAPTURED, "slot {k}"),
+            Successor::Outside => assert_eq!(kind, WORD_OUTSIDE, "slot {k}"),
+            Successor::Cell(_) => assert!(kind == WORD_CELL || kind == WORD_EXACT, "slot {k}"),
+        }
         match kind {
             WORD_OUTSIDE => assert_eq!(*exact, Successor::Outside, "slot {k}"),
             WORD_CAPTURED => assert_eq!(*exact, Successor::Captured, "slot {k}"),
@@ -2334,6 +2342,89 @@ mod tests {
             }
         }
         assert!(counts.iter().all(|&c| c > 10), "{counts:?}");
+    }
+
+    /// One input's screen row is the set of grid radii whose touchdown ICP
+    /// is within the input's reach (by distance, away from the boundary),
+    /// on every instruction set; inputs that are not numbers keep the row
+    /// alive, intervals beside the axis keep nothing.
+    #[test]
+    fn screen_row_of_one_input_is_its_reach_interval() {
+        let (r_min, h, m) = (0.05, 0.01, 20u32);
+        let all = (1u128 << (m + 1)) - 1;
+        let row = |g: f64, u: [f64; 2], reach: f64, spread: f64, theta: f64, along: f64| {
+            let (c, s) = (theta.cos(), theta.sin());
+            let bits: Vec<u128> = [Isa::Baseline, Isa::Avx2, Isa::Avx512]
+                .into_iter()
+                .map(|isa| {
+                    crate::simd::run_on(
+                        isa,
+                        ScreenRow {
+                            cop_xy: (along * c, along * s),
+                            e: (c, s),
+                            spread,
+                            cells: (r_min, 1.0 / h, f64::from(m)),
+                            all,
+                            growth: &[g],
+                            ux: &[u[0]],
+                            uy: &[u[1]],
+                            reach: &[reach],
+                        },
+                    )
+                })
+                .collect();
+            assert!(bits.iter().all(|&b| b == bits[0]), "{bits:?}");
+            bits[0]
+        };
+        let mut next = {
+            let mut state = 11u64;
+            move || {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            }
+        };
+        let (mut partial, mut empty) = (0, 0);
+        for _ in 0..3000 {
+            let g = 1.01 + 2.0 * next();
+            let u = [0.6 * next() - 0.3, 0.6 * next() - 0.3];
+            let reach = 0.01 + 0.3 * next();
+            let spread = if next() < 0.5 { 0.0 } else { 0.02 };
+            let theta = 6.2 * next();
+            let along = if next() < 0.5 { 0.0 } else { 0.05 };
+            let bits = row(g, u, reach, spread, theta, along);
+            let (c, s) = (theta.cos(), theta.sin());
+            let limit = reach + spread * (g - 1.0).abs();
+            for i in 0..=m {
+                // P + t e, t = r_cp g
+                let t = (r_min + f64::from(i) * h) * g;
+                let p = [
+                    (1.0 - g) * along * c - u[0] + t * c,
+                    (1.0 - g) * along * s - u[1] + t * s,
+                ];
+                let d = p[0].hypot(p[1]);
+                let set = bits >> i & 1 == 1;
+                if d < limit - 1e-7 {
+                    assert!(set, "bit {i}: {d} within {limit}");
+                } else if d > limit + 1e-7 {
+                    assert!(!set, "bit {i}: {d} beyond {limit}");
+                }
+            }
+            partial += usize::from(bits != 0 && bits != all);
+            empty += usize::from(bits == 0);
+        }
+        assert!(
+            partial > 500 && empty > 500,
+            "{partial} partial, {empty} empty"
+        );
+        // not numbers: the whole row
+        for g in [f64::NAN, 0.0, -1.5, f64::INFINITY, 1e-300] {
+            assert_eq!(row(g, [0.1, 0.0], 0.2, 0.0, 0.3, 0.05), all, "g {g}");
+        }
+        assert_eq!(row(1.5, [0.1, 0.0], f64::NAN, 0.0, 0.3, 0.05), all);
+        // beside the axis, below r_cp,min and beyond r_cp,max: nothing
+        assert_eq!(row(1.0 + 1e-9, [0.0, 0.0], 0.02, 0.0, 0.0, 0.0), 0);
+        assert_eq!(row(1.5, [-1.0, 0.0], 0.1, 0.0, 0.0, 0.0), 0);
+        assert_eq!(row(1.5, [1.0, 0.0], 0.1, 0.0, 0.0, 0.0), 0);
     }
 
     #[test]
