@@ -163,6 +163,65 @@ def test_stop_rule_after_a_touchdown_is_the_configurations_p0(zero_step, plans):
     assert len(calls) == plans
 
 
+def test_fig6_with_double_support_lifts_off_t_ds_after_each_touchdown():
+    # extended model E2 (capsule P0, T_ds = 0.05 s): both soles stay down T_ds after a
+    # touchdown before the next lift-off; recovered in the predicted two steps, as in the LIPM
+    cfg = sim.model_config(omnicap, zero_step="capsule", double_support_s=0.05)
+    r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=1.5, config=cfg)
+    assert r["model"]["double_support_s"] == 0.05 and r["model"]["zero_step"] == "capsule"
+    assert r["captured"] and r["steps"] == r["predicted_steps"] == 2
+    assert r["lipm"]["captured"] and r["lipm"]["steps"] == 2
+    assert len(r["lift_offs_s"]) == 2
+    for touchdown, lift_off in zip(r["support_exchanges_s"], r["lift_offs_s"][1:]):
+        assert 0.05 - 1e-9 <= lift_off - touchdown <= 0.05 + 0.0015  # to the 1 ms control tick
+    # the paper's model lifts off at the touchdown's tick
+    p = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=1.5)
+    assert p["lift_offs_s"][1] - p["support_exchanges_s"][0] < 0.0015
+
+
+def test_cop_push_holds_the_decided_cop_and_recovers():
+    # extended model E1 (R = 2, K = 8): a push whose decisions hold CoPs other than the paper's
+    cfg = sim.model_config(omnicap, cop_rings=2, cop_directions=8)
+    r = sim.push((0.212, 0.212), omnicap, controller="exact", duration_s=1.5, config=cfg)
+    assert r["held_cops"] and r["captured"]
+    # the first step's CoP lies in the right sole's disk, not at the paper's point
+    # (the disk's point nearest the ICP, which is up and to the left of the sole)
+    c = r["held_cops"][0]
+    assert math.hypot(*c) <= cfg.robot.foot_radius_m + 1e-9
+    assert c[0] < 0.0
+    assert r["lipm"]["captured"] and r["lipm"]["steps"] == r["predicted_steps"]
+
+
+def test_held_cop_feeds_back_the_icp_deviation_from_its_prediction():
+    import numpy as np
+
+    from omnicap.mujoco import derive
+    from omnicap.mujoco.control import Swing, Walker
+
+    cfg = sim.load_config(omnicap)
+    w = Walker(Robot(), cfg, None, derive.HIP_HEIGHT_M)
+    w.place([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}, "right", False)
+    cop, icp0 = np.array([-0.01, -0.03]), np.array([-0.05, -0.02])
+    w.swing = Swing(0.0, np.array([0.0, 0.10, 0.02]), np.array([-0.12, 0.05]), 0.15, icp0, cop, held=True)
+    w.t_s = 0.04
+    pred = cop + (icp0 - cop) * math.exp(w.omega * 0.04)
+    assert w._cop(pred) == pytest.approx(cop)  # on its prediction: the decided CoP
+    dev = np.array([0.002, -0.001])
+    assert w._cop(pred + dev) == pytest.approx(cop + (1.0 + w.k_icp / w.omega) * dev)
+    far = w._cop(pred + np.array([0.3, 0.0]))  # clipped to the support disk
+    assert math.hypot(*far) == pytest.approx(cfg.robot.foot_radius_m)
+    # not held (the paper's CoP): the balance layer's own rule
+    w.swing = Swing(0.0, np.array([0.0, 0.10, 0.02]), np.array([-0.12, 0.05]), 0.15, icp0, cop)
+    assert w._cop(pred) == pytest.approx(w._feedback_cop(pred))
+
+
+def test_cli_double_support_needs_the_capsule(capsys):
+    with pytest.raises(SystemExit):
+        main(["fig6", "--double-support", "0.05"])
+    err = capsys.readouterr().err
+    assert "robot.double_support_s" in err and "zero_step" in err
+
+
 def test_fig6_without_stepping_falls():
     r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="none", duration_s=2.0)
     assert not r["captured"] and r["fell_at_s"] is not None and r["steps"] == 0

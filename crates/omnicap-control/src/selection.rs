@@ -168,8 +168,8 @@ fn cop_radius_lower_bound(r_c: f64, g: f64, w: f64) -> f64 {
 
 /// E1: whether a landing whose every choice has r_cp'^2 at least `lower2`
 /// surely fails the screen `r2 < screen` and cannot bring the nearest to
-/// `nearest` or below (a tie could still win on its input). NaN is not
-/// hopeless.
+/// `nearest` or below (below would do, as a tie keeps the earlier block's
+/// input; the bound is kept on the safe side). NaN is not hopeless.
 #[inline]
 fn cop_landing_is_hopeless(lower2: f64, screen: f64, nearest: f64) -> bool {
     lower2 >= screen && lower2 > nearest
@@ -319,23 +319,22 @@ impl Controller {
             }
             // Landing i of the block and CoP choice q at slot p = q * len + i.
             // The nearest for the best effort: the least r_cp'^2, lowest
-            // input (`k * choices + q`; several slots rarely hold the least)
+            // input (`k * choices + q`). Blocks come in increasing landing
+            // order, so every input of this block exceeds the nearest's so
+            // far: only a strictly lower least replaces it.
             let (least, first) = least_finite(&sc.r2[..b.pairs()]);
-            if b.choices == 1 && least < f64::INFINITY {
-                // the lowest slot is the lowest input
-                let input = b.input(first);
-                if least < nearest.0 || (least == nearest.0 && input < nearest.1) {
-                    nearest = (least, input);
-                }
-            } else if b.choices > 1 && least < f64::INFINITY && least <= nearest.0 {
-                // one slot holds the least but for rare ties
-                let input = match count_equal(&sc.r2[..b.pairs()], least) {
-                    1 => b.input(first),
-                    _ => b.lowest_input_holding(&sc.r2, least, first),
+            if least < nearest.0 {
+                let input = if b.choices == 1 {
+                    // the lowest slot is the lowest input
+                    b.input(first)
+                } else {
+                    // one slot holds the least but for rare ties
+                    match count_equal(&sc.r2[..b.pairs()], least) {
+                        1 => b.input(first),
+                        _ => b.lowest_input_holding(&sc.r2, least, first),
+                    }
                 };
-                if least < nearest.0 || input < nearest.1 {
-                    nearest = (least, input);
-                }
+                nearest = (least, input);
             }
             // The live slots (r2 < live_r2) and those that may reach P0 (r2 <
             // p0_outer_r2; few), collected without branches: their
@@ -628,8 +627,6 @@ mod tests {
         )
     }
 
-    /// `finite_range` is the chain of `f64::min` and `f64::max`: NaN
-    /// ignored, infinities kept, nothing gives (inf, -inf).
     /// The lowest input holding a value, from the lowest slot holding it,
     /// equals the least input over every slot holding it.
     #[test]
@@ -660,6 +657,8 @@ mod tests {
         }
     }
 
+    /// `finite_range` is the chain of `f64::min` and `f64::max`: NaN
+    /// ignored, infinities kept, nothing gives (inf, -inf).
     #[test]
     fn finite_range_is_min_and_max() {
         use rand::{Rng, SeedableRng};

@@ -48,6 +48,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         p.add_argument("--reference", choices=REFERENCES, default="capture-point", help="omnicap's reference landing: the one-step capture point, or the nominal foothold (the paper's)")
         p.add_argument("--seconds", type=float, default=3.0, help="simulated time after the push [s]")
         p.add_argument("--render", metavar="DIR", default=None, help="write filmstrip.png and push.mp4 there (MUJOCO_GL=egl headless)")
+        p.add_argument("--zero-step", choices=("disk", "capsule"), default=None, help="the analysis' zero-step set P0 (default: the derived configuration's)")
+        p.add_argument("--cop-rings", type=int, default=1, metavar="R", help="extended model E1: CoP rings (default 1, the paper's)")
+        p.add_argument("--cop-directions", type=int, default=1, metavar="K", help="extended model E1: CoP directions per ring (default 1, the paper's)")
+        p.add_argument("--double-support", type=float, default=0.0, metavar="SECONDS", help="extended model E2: double-support time after each touchdown (default 0, the paper's; needs --zero-step capsule)")
         p.add_argument("--json", action="store_true")
     p = sub.add_parser("sweep", help="largest recoverable push per direction for each controller, and the LIPM's")
     p.add_argument("--directions", type=int, default=24)
@@ -65,9 +69,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if a.cmd == "stand":
         _print(sim.stand(a.seconds, omnicap), a.json)
     elif a.cmd in ("push", "fig6"):
+        try:
+            cfg = sim.model_config(omnicap, a.zero_step, a.cop_rings, a.cop_directions, a.double_support)
+        except (ValueError, TypeError) as e:
+            ap.error(str(e))
         robot_mass = Robot().mass_kg
         dv = a.dv if a.cmd == "push" else sim.fig6_dv(robot_mass)
-        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None, reference=a.reference)
+        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=Path(a.render) if a.render else None, reference=a.reference, config=cfg)
         if a.cmd == "fig6":
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
         _print(r, a.json)

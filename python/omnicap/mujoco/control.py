@@ -66,6 +66,11 @@ class Plan:
     landing: Optional[np.ndarray]  # world xy [m]; None: stand
     tau_s: float
     predicted_steps: Optional[int]
+    # the CoP to hold during the step, world xy [m] (extended model E1); None:
+    # the paper's, the support disk's point nearest the ICP, with ICP feedback
+    cop: Optional[np.ndarray] = None
+    # T_ds: both soles stay down this long after the touchdown (extended model E2) [s]
+    double_support_s: float = 0.0
 
 
 class Planner(Protocol):
@@ -94,6 +99,8 @@ class Swing:
     tau_total_s: Optional[float] = None  # step duration from lift-off; None: tau_s
     z_lift_m: Optional[float] = None  # sole height at lift-off; None: start[2]
     lift_xy_m: Optional[np.ndarray] = None  # sole xy at lift-off; None: start[:2]
+    held: bool = False  # ``cop`` is the decided one (E1), held until the touchdown
+    double_support_s: float = 0.0  # T_ds after this step's touchdown [s]
 
     def __post_init__(self) -> None:
         if self.v0 is None:
@@ -133,6 +140,8 @@ class Record:
     predicted_steps: Optional[int] = None
     first_plan_steps: Optional[int] = None
     captured_at_s: Optional[float] = None
+    lift_offs_s: list = field(default_factory=list)  # each step's lift-off (not its re-plans)
+    held_cops: list = field(default_factory=list)  # per (re)plan with a decided CoP (E1): world xy
 
 
 class Walker:
@@ -159,6 +168,9 @@ class Walker:
         self.planner = planner
         self.zero_step = str(config.analysis.zero_step)
         self.ds_captured = False  # double support: the ICP entered P0 since the touchdown
+        self.ds_until_s: Optional[float] = None  # E2: both soles stay down until then
+        self.ds_hold = False  # E2: in that double-support phase at this tick
+        self.t_s = 0.0  # the time of the tick under way [s]
         self.hip_height_m = hip_height_m
         self.lift_m = lift_m
         self.lead_s = lead_s
@@ -234,8 +246,31 @@ class Walker:
 
     # -- helpers -----------------------------------------------------------
     def _cop(self, icp: np.ndarray) -> np.ndarray:
+        sw = self.swing
+        if sw is not None and sw.held:
+            # E1: the decided CoP c (inside the support disk), held for the step,
+            # with the ICP's deviation from its prediction c + (icp0 - c) e^(omega0 t)
+            # fed back, c + (1 + k_icp / omega0) (icp - pred), so that the deviation
+            # decays as e^(-k_icp t); clipped to the disk
+            pred = sw.cop + (sw.icp0 - sw.cop) * math.exp(self.omega * (self.t_s - sw.t0_s))
+            p = sw.cop - self.support_pos + (1.0 + self.k_icp / self.omega) * (icp - pred)
+            rp = float(np.hypot(*p))
+            if rp > self.w:
+                p *= self.w / rp
+            return self.support_pos + p
+        return self._feedback_cop(icp)
+
+    def _feedback_cop(self, icp: np.ndarray) -> np.ndarray:
+        """The CoP of the balance layer's own rule (no decided CoP held)."""
         rel = icp - self.support_pos
         r = float(np.hypot(*rel))
+        if self.ds_hold and self.other_pos is not None:
+            # E2: the point of the two soles' capsule nearest the ICP
+            a, ab = self.support_pos, self.other_pos - self.support_pos
+            k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            c = a + k * ab
+            dc = float(np.hypot(*(icp - c)))
+            return c + (icp - c) * (self.w / dc) if dc > self.w else icp.copy()
         if self.icp_ref is not None and self.other_pos is not None:
             # double support: ICP feedback towards icp_ref, CoP in the hull of both disks
             p = icp + self.k_icp / self.omega * (icp - self.icp_ref)
@@ -277,7 +312,15 @@ class Walker:
         self.rec.predicted_steps = p.predicted_steps
         if p.landing is None:
             return
-        self.swing = Swing(t, swing_xyz, np.asarray(p.landing, dtype=float), p.tau_s, icp.copy(), self._cop(icp), com[:2].copy(), vel[:2].copy())
+        held = p.cop is not None
+        cop = np.asarray(p.cop, dtype=float) if held else self._cop(icp)
+        if held:
+            self.rec.held_cops.append([float(cop[0]), float(cop[1])])
+        self.rec.lift_offs_s.append(t)
+        self.swing = Swing(
+            t, swing_xyz, np.asarray(p.landing, dtype=float), p.tau_s, icp.copy(), cop, com[:2].copy(), vel[:2].copy(),
+            held=held, double_support_s=p.double_support_s,
+        )
         self.other_pos = None
         self.double = False
         self.hold = None
@@ -305,13 +348,21 @@ class Walker:
             self.hold = np.array([pos[0], pos[1], z])
             return
         remaining = max(p.tau_s - t_e, 0.001)
+        held = p.cop is not None
+        if held:
+            cop = np.asarray(p.cop, dtype=float)
+            self.rec.held_cops.append([float(cop[0]), float(cop[1])])
+        elif sw.held:
+            cop = self._feedback_cop(icp)
         self.swing = Swing(
             t, np.array([pos[0], pos[1], z]), np.asarray(p.landing, dtype=float), remaining, icp.copy(), cop, com[:2].copy(), vel[:2].copy(),
             v0=v, t_lift_s=sw.t_lift_s, tau_total_s=t_e + remaining, z_lift_m=sw.z_lift_m, lift_xy_m=sw.lift_xy_m,
+            held=held, double_support_s=p.double_support_s,
         )
 
     # -- the control tick ----------------------------------------------------
     def tick(self, t: float) -> None:
+        self.t_s = t
         r, d = self.r, self.r.data
         com = r.com()
         vel = r.com_vel()
@@ -332,6 +383,7 @@ class Walker:
                 self.support = sw_side
                 self.ds_captured = False
                 self.support_pos = landed
+                self.ds_until_s = t + sw.double_support_s if sw.double_support_s > 0 else None
                 self.swing = None
                 self.double = True
                 self.torso_hold = None
@@ -369,7 +421,10 @@ class Walker:
                     self.torso_hold = r.torso_pos()[:2]
                     self.com_ref = self.icp_ref.copy()
                     self.icp_ref = None
-        if self.swing is None and r_cp >= self.w and self.torso_hold is None and self.icp_ref is None:
+        # E2: after a touchdown both soles stay down for T_ds, the CoP at the
+        # capsule point nearest the ICP, unless P0 caught the ICP before
+        self.ds_hold = self.swing is None and self.ds_until_s is not None and t < self.ds_until_s and self.icp_ref is None and self.torso_hold is None
+        if self.swing is None and r_cp >= self.w and self.torso_hold is None and self.icp_ref is None and not self.ds_hold:
             self._plan(t, com, vel, icp)
 
         cop = self._cop(icp)
@@ -435,7 +490,7 @@ class Walker:
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
-            if self.icp_ref is not None and self.other_pos is not None:
+            if (self.icp_ref is not None or self.ds_hold) and self.other_pos is not None:
                 # double support: the measured sole loads lambda_i split the force; the
                 # soles' CoPs p_i = s_i + delta with delta = p - sum lambda_i s_i
                 # (clipped to each disk) give sum lambda_i p_i = p

@@ -28,7 +28,8 @@ def _to_world(p, support: str, support_pos) -> np.ndarray:
 
 
 class OmnicapPlanner:
-    """omnicap's ``Controller.decide`` (``lookup`` exact or nearest-grid).
+    """omnicap's ``Controller.decide`` (``lookup`` exact or nearest-grid), with the
+    decision's CoP (extended model E1) and double-support time (E2).
 
     The footstep planner's reference landing is, with ``reference="capture-point"``,
     the ICP the model predicts at the touchdown of a step onto it (u = xi_hat(tau(u)),
@@ -55,7 +56,11 @@ class OmnicapPlanner:
         d = self.ctl.decide(com, com_vel, support=support, support_pos=support_pos, swing=swing, reference=reference)
         if d.outcome in ("balanced", "invalid-input") or d.landing is None:
             return Plan(None, 0.0, d.steps)
-        return Plan(np.array(d.landing), float(d.step_duration_s or 0.0), d.steps)
+        # extended model E1: a CoP choice other than the paper's (choice 0, the
+        # disk's point nearest the ICP, which the balance layer's rule keeps)
+        # is held for the step
+        cop = np.array(d.cop) if d.cop is not None and d.cop_choice else None
+        return Plan(np.array(d.landing), float(d.step_duration_s or 0.0), d.steps, cop=cop, double_support_s=float(d.double_support_s or 0.0))
 
 
 class _ModelPlanner:

@@ -28,6 +28,19 @@ def load_config(omnicap_mod, path: Path = CONFIG_TOML):
     return omnicap_mod.Config.load(path)
 
 
+def model_config(omnicap_mod, zero_step: Optional[str] = None, cop_rings: int = 1, cop_directions: int = 1, double_support_s: float = 0.0):
+    """The derived configuration with the analysis' options: the zero-step set and the
+    extended model's CoP choices (E1) and double-support time (E2, which needs
+    ``zero_step="capsule"``); ``ValueError`` naming the field when invalid."""
+    cfg = load_config(omnicap_mod)
+    if zero_step is not None:
+        cfg.analysis.zero_step = zero_step
+    cfg.analysis.cop.rings = cop_rings
+    cfg.analysis.cop.directions = cop_directions
+    cfg.robot.double_support_s = double_support_s
+    return cfg
+
+
 def _upright(robot: Robot, z_stand: float) -> tuple[bool, float, float]:
     h = float(robot.torso_pos()[2])
     tilt = math.degrees(robot.tilt_rad())
@@ -97,11 +110,12 @@ mass_kg = {mass_kg!r}
     }
 
 
-def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None, reference: str = "capture-point") -> dict:
+def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None, reference: str = "capture-point", config=None) -> dict:
     """Standing on the right foot (left lifted at (0, 0.10)), pushed at the torso so that
-    the CoM velocity changes by ``dv`` [m/s] (force dv m / 1 ms for 1 ms)."""
+    the CoM velocity changes by ``dv`` [m/s] (force dv m / 1 ms for 1 ms). ``config``:
+    the analysis (``model_config``; default the derived configuration, the paper's model)."""
     robot = Robot()
-    cfg = load_config(omnicap_mod)
+    cfg = config if config is not None else load_config(omnicap_mod)
     db = derive.database(cfg, omnicap_mod)
     planner = make_planner(controller, cfg, db, omnicap_mod, tau_s, reference)
     w = Walker(robot, cfg, planner, derive.HIP_HEIGHT_M, lift_m=derive.LIFT_M)
@@ -163,6 +177,8 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
         "predicted_steps": predicted_at_push,
         "support_exchanges_s": [round(x - at_s, 4) for x in w.rec.support_exchanges_s],
         "landings": w.rec.landings,
+        "lift_offs_s": [round(x - at_s, 4) for x in w.rec.lift_offs_s],
+        "held_cops": w.rec.held_cops,
         "plans": w.rec.plans,
         "replans": w.rec.replans,
         "max_tilt_deg": max_tilt,
@@ -170,6 +186,12 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
         "real_time_factor_cpu": sim_s / cpu,  # on this process's CPU time (one core), load-independent
         "lipm": lipm(omnicap_mod, db, dv, at_s, controller, robot.mass_kg, tau_s),
         "config": cfg.name,
+        "model": {
+            "zero_step": str(cfg.analysis.zero_step),
+            "cop_rings": cfg.analysis.cop.rings,
+            "cop_directions": cfg.analysis.cop.directions,
+            "double_support_s": cfg.robot.double_support_s,
+        },
     }
 
 
