@@ -67,7 +67,8 @@ class Plan:
     tau_s: float
     predicted_steps: Optional[int]
     # the CoP to hold during the step, world xy [m] (extended model E1); None:
-    # the paper's, the support disk's point nearest the ICP, with ICP feedback
+    # the balance layer's own rule (the paper's point, the support disk's
+    # nearest the ICP, while the ICP is outside the disk)
     cop: Optional[np.ndarray] = None
     # T_ds: both soles stay down this long after the touchdown (extended model E2) [s]
     double_support_s: float = 0.0
