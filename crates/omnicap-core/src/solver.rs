@@ -478,11 +478,11 @@ impl crate::simd::Kernel for ScreenRow<'_> {
                 // row alive
                 bad |= !(g.is_finite() & (g > 0.0) & !disc.is_nan())
                     | (hits & !(q_lo.is_finite() & q_hi.is_finite()));
-                let empty = !hits | (q_hi < 0.0) | (q_lo > mf);
-                // integers in [0, M] where not empty (an empty interval
-                // has lo > hi)
-                *lo = if empty { 1.0 } else { q_lo.max(0.0).ceil() };
-                *hi = if empty { 0.0 } else { q_hi.min(mf).floor() };
+                // integers in [0, M] where it hits (an empty interval has
+                // lo > hi; so has one wholly below 0 or above M, once
+                // clamped)
+                *lo = if hits { q_lo.max(0.0).ceil() } else { 1.0 };
+                *hi = if hits { q_hi.min(mf).floor() } else { 0.0 };
             }
             if bad {
                 return all;
