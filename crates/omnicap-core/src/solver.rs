@@ -2420,6 +2420,24 @@ mod tests {
         for g in [f64::NAN, 0.0, -1.5, f64::INFINITY, 1e-300] {
             assert_eq!(row(g, [0.1, 0.0], 0.2, 0.0, 0.3, 0.05), all, "g {g}");
         }
+        // a growth that is not a positive number, also where the circle
+        // misses the ray (a landing far off it)
+        for g in [f64::NAN, 0.0, -1.5, f64::INFINITY] {
+            assert_eq!(row(g, [5.0, 0.0], 0.2, 0.0, 0.3, 0.05), all, "g {g}");
+        }
+        // grid radii on the reach circle are kept, at both ends (the slack
+        // covers the rounding of the ends): g = 1, theta = 0 and a landing
+        // (c, 0) give the interval [c - reach, c + reach] of r_cp
+        for (lo, hi) in [(3u32, 13u32), (0, 20), (7, 9), (1, 2), (12, 18)] {
+            let c = r_min + f64::from(lo + hi) / 2.0 * h;
+            let reach = f64::from(hi - lo) / 2.0 * h;
+            let want = ((1u128 << (hi - lo + 1)) - 1) << lo;
+            assert_eq!(
+                row(1.0, [c, 0.0], reach, 0.0, 0.0, 0.0),
+                want,
+                "{lo}..={hi}"
+            );
+        }
         assert_eq!(row(1.5, [0.1, 0.0], f64::NAN, 0.0, 0.3, 0.05), all);
         // beside the axis, below r_cp,min and beyond r_cp,max: nothing
         assert_eq!(row(1.0 + 1e-9, [0.0, 0.0], 0.02, 0.0, 0.0, 0.0), 0);
