@@ -1198,14 +1198,14 @@ impl<'p> Sweeper<'p> {
         } else {
             (1u128 << s) - 1
         };
-        // (along, across, spread): the paper's choice (w, 0); with several
-        // choices (E1) every CoP lies in the foot disk, |c| <= w, so every
-        // choice's touchdown ICP lies within |1 - g| w of the CoP-at-centre
-        // one (0, 0): one test with the reach widened by that
-        let ab: [(f64, f64, f64); 1] = if model.cop_choices().len() == 1 {
-            [(w, 0.0, 0.0)]
+        // (along, spread): the paper's choice, w along theta_cp; with
+        // several choices (E1) every CoP lies in the foot disk, |c| <= w, so
+        // every choice's touchdown ICP lies within |1 - g| w of the
+        // CoP-at-centre one: one test with the reach widened by that
+        let (along, spread) = if model.cop_choices().len() == 1 {
+            (w, 0.0)
         } else {
-            [(0.0, 0.0, w * (1.0 + SCREEN_MARGIN))]
+            (0.0, w * (1.0 + SCREEN_MARGIN))
         };
         // an input without swing spans leaves the domain: only P0 counts
         let reach: Vec<f64> = (0..self.inputs)
@@ -1216,15 +1216,14 @@ impl<'p> Sweeper<'p> {
             .map(|r2| r2.sqrt() * (1.0 + SCREEN_MARGIN))
             .collect();
         // per (theta_cp, swing) row, a bit per r_cp index: possibly alive
-        let [(along, across, spread)] = ab;
         (0..s * s * s)
             .into_par_iter()
             .map(|bcd| {
                 let (b, cd) = (bcd / (s * s), bcd % (s * s));
                 let (ct, st) = (self.cos_theta[b], self.sin_theta[b]);
                 let row = ScreenRow {
-                    // the touchdown ICP's CoP part, R(theta_cp) (along, across)
-                    cop_xy: (along * ct - across * st, along * st + across * ct),
+                    // the touchdown ICP's CoP part, R(theta_cp) (along, 0)
+                    cop_xy: (along * ct, along * st),
                     e: (ct, st),
                     spread,
                     cells: (r_min, inv_h, f64::from(m)),
