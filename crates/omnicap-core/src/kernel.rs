@@ -200,7 +200,8 @@ impl Problem {
 
     /// [`Problem::candidate_successor`] with CoP choice `cop` (E1; 0 is the
     /// paper's): bit for bit what the block kernel
-    /// [`Problem::reset_icps_cop`] and the solver's rows give.
+    /// [`Problem::reset_icps_cop_rows`] (its row `cop`) and the solver's
+    /// rows give.
     #[inline]
     pub fn candidate_successor_cop(&self, x: &StateParts, c: &Candidate, cop: usize) -> Successor {
         let model = self.model();
@@ -290,37 +291,14 @@ impl Problem {
         });
     }
 
-    /// [`Problem::reset_icps`] for CoP choice `cop` (E1; 0 or out of range:
-    /// the paper's) from the growths of [`Problem::step_growths`], so that
-    /// several choices share one evaluation of `exp`: `r_hat` and `across`
-    /// receive the touchdown ICP `(a, b)` in the state's ICP frame. Bit for
-    /// bit [`Problem::candidate_successor_cop`]'s numbers.
-    #[inline]
-    pub fn reset_icps_cop(
-        &self,
-        x: &StateParts,
-        cop: usize,
-        growth: &[f64],
-        ux: &[f64],
-        uy: &[f64],
-        out: ResetSlices<'_>,
-    ) {
-        crate::simd::run(ResetIcpsCop {
-            problem: self,
-            x,
-            cop,
-            growth,
-            ux,
-            uy,
-            out,
-        });
-    }
-
-    /// [`Problem::reset_icps_cop`] for every CoP choice q at once, in one
-    /// call: row q of the outputs, `q * len..(q + 1) * len` for `len`
-    /// landings (the shortest of `growth`, `ux` and `uy`), receives choice
-    /// q's; rows past the outputs' length are not written. The same bits
-    /// as one call per choice.
+    /// [`Problem::reset_icps`] for every CoP choice q (E1; 0 is the
+    /// paper's) at once, from the growths of [`Problem::step_growths`], so
+    /// that the choices share one evaluation of `exp`: row q of the
+    /// outputs, `q * len..(q + 1) * len` for `len` landings (the shortest
+    /// of `growth`, `ux` and `uy`), receives choice q's touchdown ICP `(a,
+    /// b)` in the state's ICP frame in `r_hat` and `across`; rows past the
+    /// outputs' length are not written. Bit for bit
+    /// [`Problem::candidate_successor_cop`]'s numbers.
     #[inline]
     pub fn reset_icps_cop_rows(
         &self,
@@ -431,33 +409,7 @@ impl crate::simd::Kernel for StepGrowths<'_> {
     }
 }
 
-/// [`Problem::reset_icps_cop`] as a [`crate::simd::Kernel`].
-struct ResetIcpsCop<'a> {
-    problem: &'a Problem,
-    x: &'a StateParts,
-    cop: usize,
-    growth: &'a [f64],
-    ux: &'a [f64],
-    uy: &'a [f64],
-    out: ResetSlices<'a>,
-}
-
-impl crate::simd::Kernel for ResetIcpsCop<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self) {
-        reset_row_of_choice(
-            self.problem,
-            self.x,
-            self.cop,
-            self.growth,
-            [self.ux, self.uy],
-            self.out,
-        );
-    }
-}
-
-/// The body of [`Problem::reset_icps_cop`].
+/// One CoP choice's row of [`Problem::reset_icps_cop_rows`].
 #[inline(always)]
 fn reset_row_of_choice(
     problem: &Problem,
@@ -610,12 +562,14 @@ mod tests {
         let ux: Vec<f64> = cands.iter().map(|c| c.input_xy[0]).collect();
         let uy: Vec<f64> = cands.iter().map(|c| c.input_xy[1]).collect();
         let n = cands.len();
+        let choices = p.model().cop_choices().len();
+        assert_eq!(choices, 8);
         let mut bufs = [
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
+            vec![0.0; n * choices],
+            vec![0.0; n * choices],
+            vec![0.0; n * choices],
+            vec![0.0; n * choices],
+            vec![0.0; n * choices],
         ];
         let mut growth = vec![0.0; n];
         for i in 0..60u32 {
@@ -628,30 +582,31 @@ mod tests {
             );
             let parts = StateParts::new(&x);
             p.step_growths(&parts, &ux, &uy, &mut growth);
-            for q in 0..8 {
-                let [rh, across, a, b, r2] = &mut bufs;
-                p.reset_icps_cop(
-                    &parts,
-                    q,
-                    &growth,
-                    &ux,
-                    &uy,
-                    ResetSlices {
-                        r_hat: rh,
-                        across,
-                        alpha: a,
-                        beta: b,
-                        r2,
-                    },
-                );
+            let [rh, across, a, b, r2] = &mut bufs;
+            p.reset_icps_cop_rows(
+                &parts,
+                &growth,
+                &ux,
+                &uy,
+                ResetSlices {
+                    r_hat: rh,
+                    across,
+                    alpha: a,
+                    beta: b,
+                    r2,
+                },
+            );
+            for q in 0..choices {
                 for (k, c) in cands.iter().enumerate() {
+                    // row q, landing k
+                    let j = q * n + k;
                     let s = p.model().step_with(&x, c.input, q);
                     assert_eq!(
-                        [bufs[2][k], bufs[3][k]],
+                        [bufs[2][j], bufs[3][j]],
                         s.icp_touchdown_next_xy,
                         "q {q} k {k}"
                     );
-                    assert_eq!(s.touchdown(), parts.touchdown_ab(bufs[0][k], bufs[1][k]));
+                    assert_eq!(s.touchdown(), parts.touchdown_ab(bufs[0][j], bufs[1][j]));
                     assert_eq!(
                         p.candidate_successor_cop(&parts, c, q),
                         p.classify_reset(
@@ -696,56 +651,35 @@ mod tests {
                 },
             );
             let mut all = bits(&growth);
-            let mut per_choice = Vec::new();
-            for q in 0..=8 {
-                let mut b = [
-                    vec![0.0; n],
-                    vec![0.0; n],
-                    vec![0.0; n],
-                    vec![0.0; n],
-                    vec![0.0; n],
-                ];
-                let [r_hat, across, alpha, beta, r2] = &mut b;
-                let out = ResetSlices {
-                    r_hat,
-                    across,
-                    alpha,
-                    beta,
-                    r2,
-                };
-                if q == 8 {
-                    run_on(
-                        isa,
-                        ResetIcps {
-                            problem: &p,
-                            x,
-                            ux: &ux,
-                            uy: &uy,
-                            out,
-                        },
-                    );
-                } else {
-                    run_on(
-                        isa,
-                        ResetIcpsCop {
-                            problem: &p,
-                            x,
-                            cop: q,
-                            growth: &growth,
-                            ux: &ux,
-                            uy: &uy,
-                            out,
-                        },
-                    );
-                }
-                b.iter().for_each(|v| all.extend(bits(v)));
-                if q < 8 {
-                    per_choice.push(b);
-                }
-            }
-            // every choice at once: row q is choice q's
+            let mut b = [
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n],
+            ];
+            let [r_hat, across, alpha, beta, r2] = &mut b;
+            run_on(
+                isa,
+                ResetIcps {
+                    problem: &p,
+                    x,
+                    ux: &ux,
+                    uy: &uy,
+                    out: ResetSlices {
+                        r_hat,
+                        across,
+                        alpha,
+                        beta,
+                        r2,
+                    },
+                },
+            );
+            b.iter().for_each(|v| all.extend(bits(v)));
+            // every CoP choice at once (their rows are the scalar step map's:
+            // cop_block_resets_equal_the_scalar_step_map)
             let choices = p.model().cop_choices().len();
-            assert_eq!(choices, per_choice.len());
+            assert_eq!(choices, 8);
             let mut rows = [
                 vec![0.0; n * choices],
                 vec![0.0; n * choices],
@@ -771,15 +705,7 @@ mod tests {
                     },
                 },
             );
-            for (q, one) in per_choice.iter().enumerate() {
-                for (row, single) in rows.iter().zip(one) {
-                    assert_eq!(
-                        bits(&row[q * n..(q + 1) * n]),
-                        bits(single),
-                        "{isa:?} q {q}"
-                    );
-                }
-            }
+            rows.iter().for_each(|v| all.extend(bits(v)));
             // the public call (the widest instruction set) gives the same
             let mut public = rows.clone();
             public.iter_mut().for_each(|v| v.fill(0.0));
