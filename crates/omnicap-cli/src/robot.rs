@@ -86,31 +86,8 @@ impl RobotArgs {
 }
 
 /// A short name for file names and reports: `<name>-m<M>-<zero_step>`, and
-/// for the extended model `-cop<R>x<K>` and `-ds<T_ds in ms>` after it.
+/// for the extended model `-cop<R>x<K>` and `-ds<T_ds in ms>` after it
+/// (`omnicap_io::cache::slug`, which also names the cache files).
 pub fn slug(config: &Config) -> String {
-    let name = config.name.as_deref().unwrap_or("robot");
-    let clean: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    let mut out = format!(
-        "{clean}-m{}-{}",
-        config.analysis.grid,
-        config.analysis.zero_step.as_str()
-    );
-    let cop = config.analysis.cop;
-    if !cop.is_paper() {
-        out.push_str(&format!("-cop{}x{}", cop.rings, cop.directions));
-    }
-    let t_ds = config.robot.double_support_s;
-    if t_ds != 0.0 {
-        out.push_str(&format!("-ds{}", t_ds * 1e3));
-    }
-    out
+    omnicap_io::cache::slug(config)
 }

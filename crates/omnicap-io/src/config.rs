@@ -36,12 +36,142 @@ fn value(v: impl Into<toml::Value>) -> String {
     v.into().to_string()
 }
 
+/// One key of the `[robot]` table: its name, the comment above it in the
+/// rendered TOML, and how to read and write it. [`ROBOT_FIELDS`] is the one
+/// list of the robot's keys: the TOML template ([`render_config`]) and the
+/// Python bindings' `config.robot.<key>` attributes are generated from it.
+#[derive(Debug, Clone, Copy)]
+pub struct RobotField {
+    /// The TOML key (and Python attribute), unit in the name.
+    pub key: &'static str,
+    /// The comment lines above the key in [`render_config`] (without `# `;
+    /// empty: none, the previous key's comment covers it).
+    pub comment: &'static [&'static str],
+    /// Written only when not 0 (an optional key of the extended model).
+    pub optional: bool,
+    /// The value.
+    pub get: fn(&omnicap_core::config::RobotConfig) -> f64,
+    /// The value's place, to assign it.
+    pub slot: fn(&mut omnicap_core::config::RobotConfig) -> &mut f64,
+}
+
+macro_rules! robot_fields {
+    ($( $key:ident $(optional $opt:literal)? => [$($line:literal),* $(,)?] ),* $(,)?) => {
+        /// The keys of the `[robot]` table in TOML order (see [`RobotField`]).
+        pub const ROBOT_FIELDS: &[RobotField] = &[$(
+            RobotField {
+                key: stringify!($key),
+                comment: &[$($line),*],
+                optional: false $(|| $opt)?,
+                get: |r| r.$key,
+                slot: |r| &mut r.$key,
+            }
+        ),*];
+    };
+}
+
+robot_fields! {
+    foot_radius_m => ["w: radius of the disk that approximates each foot [m]"],
+    com_height_m => ["z0: constant height of the centre of mass [m]"],
+    gravity_mps2 => ["g: gravitational acceleration [m/s^2]"],
+    swing_speed_mps => ["v_max: swing foot speed; step duration tau = dist / v_max + dt_min (eq. 7) [m/s]"],
+    min_step_duration_s => ["dt_min: minimum step duration (lift-off, acceleration, landing) [s]"],
+    step_length_min_m => ["r_f,min: smallest landing distance from the support foot (self-collision) [m]"],
+    step_length_max_m => ["r_f,max: largest landing distance from the support foot [m]"],
+    theta_f_min_deg => [
+        "theta_f,min / theta_f,max: landing directions, counter-clockwise from +x,",
+        "in the support frame mirrored so that the swing foot is on the +y side [deg]",
+    ],
+    theta_f_max_deg => [],
+    double_support_s optional true => [
+        "T_ds: both feet stay down this long after each touchdown, the CoP at the",
+        "double-support point nearest the ICP (extended model E2; optional, default 0;",
+        "needs analysis.zero_step = \"capsule\") [s]",
+    ],
+}
+
+/// The `[robot]` table's lines, from [`ROBOT_FIELDS`].
+fn robot_text(r: &omnicap_core::config::RobotConfig) -> String {
+    let mut out = String::new();
+    for f in ROBOT_FIELDS {
+        let v = (f.get)(r);
+        if f.optional && v == 0.0 {
+            continue;
+        }
+        for line in f.comment {
+            out.push_str("# ");
+            out.push_str(line);
+            out.push('\n');
+        }
+        out.push_str(&format!("{} = {}\n", f.key, value(v)));
+    }
+    out
+}
+
 /// Renders a configuration as a commented TOML file for users to start
 /// from; [`parse_config`] reads it back to an equal [`Config`] (for every
 /// configuration that validates, whatever characters its `name` holds:
 /// every value is written by the `toml` serializer, only the comments and
-/// the layout are fixed text).
+/// the layout are fixed text). The `[robot]` keys come from [`ROBOT_FIELDS`].
 pub fn render_config(c: &Config) -> String {
+    let a = &c.analysis;
+    let name = match &c.name {
+        Some(n) => format!("name = {}\n\n", value(n.as_str())),
+        None => String::new(),
+    };
+    format!(
+        r#"# omnicap robot and analysis configuration.
+# Symbols refer to the paper "Omni-directional Fall Avoidance of Bipedal
+# Robots with Variable Stride Length and Step Duration" (Table I).
+# Every key is required except `name` and `analysis.zero_step`.
+
+{name}[robot]
+{robot}
+[analysis]
+# r_cp,max: largest ICP distance from the support foot in the state domain
+# (eq. 26); it must contain the whole capture basin [m]
+icp_max_m = {icp}
+# M: grid resolution, intervals per axis (eq. 27); (M+1)^4 states, (M+1)^2 inputs
+grid = {m}
+# zero-step set P0: "disk" (the paper's eq. 21, r_cp' < w) or "capsule"
+# (ICP within w of the segment joining both feet, as the authors' code does)
+zero_step = {zs}
+{cop}"#,
+        robot = robot_text(&c.robot),
+        icp = value(a.icp_max_m),
+        m = value(i64::from(a.grid)),
+        zs = value(a.zero_step.as_str()),
+        cop = cop_text(&a.cop),
+    )
+}
+
+/// The optional `[analysis.cop]` table (extended model E1), empty for the
+/// paper's single CoP.
+fn cop_text(cop: &omnicap_core::config::CopConfig) -> String {
+    if cop.is_paper() {
+        return String::new();
+    }
+    format!(
+        "\n[analysis.cop]\n\
+         # CoP held during each step at w i / R (i = 1..R) from the foot centre, in the\n\
+         # directions theta_cp + 2 pi j / K (j = 0..K-1): R K inputs per landing\n\
+         # (extended model E1; optional, default R = K = 1, the paper's CoP)\n\
+         rings = {}\n\
+         directions = {}\n",
+        value(i64::from(cop.rings)),
+        value(i64::from(cop.directions))
+    )
+}
+
+/// The renderer before [`ROBOT_FIELDS`] generated the `[robot]` table,
+/// kept to check that the generated text is the same byte for byte (it is
+/// the database's CONF section and the cache key). It rendered a
+/// configuration as a commented TOML file for users to start from; [`parse_config`] reads it back to an equal [`Config`] (for every
+/// configuration that validates, whatever characters its `name` holds:
+/// every value is written by the `toml` serializer, only the comments and
+/// the layout are fixed text).
+#[cfg(test)]
+fn old_render_config(c: &Config) -> String {
     let r = &c.robot;
     let a = &c.analysis;
     let name = match &c.name {
@@ -96,14 +226,15 @@ zero_step = {zs}
         icp = value(a.icp_max_m),
         m = value(i64::from(a.grid)),
         zs = value(a.zero_step.as_str()),
-        ds = double_support_text(r.double_support_s),
+        ds = old_double_support_text(r.double_support_s),
         cop = cop_text(&a.cop),
     )
 }
 
 /// The optional `robot.double_support_s` line (extended model E2), empty
 /// for the paper's 0 so that paper configurations render as before.
-fn double_support_text(t_ds: f64) -> String {
+#[cfg(test)]
+fn old_double_support_text(t_ds: f64) -> String {
     if t_ds == 0.0 {
         return String::new();
     }
@@ -116,27 +247,50 @@ fn double_support_text(t_ds: f64) -> String {
     )
 }
 
-/// The optional `[analysis.cop]` table (extended model E1), empty for the
-/// paper's single CoP.
-fn cop_text(cop: &omnicap_core::config::CopConfig) -> String {
-    if cop.is_paper() {
-        return String::new();
-    }
-    format!(
-        "\n[analysis.cop]\n\
-         # CoP held during each step at w i / R (i = 1..R) from the foot centre, in the\n\
-         # directions theta_cp + 2 pi j / K (j = 0..K-1): R K inputs per landing\n\
-         # (extended model E1; optional, default R = K = 1, the paper's CoP)\n\
-         rings = {}\n\
-         directions = {}\n",
-        value(i64::from(cop.rings)),
-        value(i64::from(cop.directions))
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The table-generated TOML is the hand-written one, for the paper's
+    /// model and with every optional key set.
+    #[test]
+    fn the_generated_template_is_the_hand_written_one() {
+        let mut c = Config::nao_paper();
+        assert_eq!(render_config(&c), old_render_config(&c));
+        c.name = None;
+        assert_eq!(render_config(&c), old_render_config(&c));
+        c.robot.double_support_s = 0.05;
+        c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+        c.analysis.cop.rings = 2;
+        c.analysis.cop.directions = 3;
+        c.robot.swing_speed_mps = 0.123456789;
+        assert_eq!(render_config(&c), old_render_config(&c));
+        assert!(render_config(&c).contains("double_support_s = 0.05\n"));
+    }
+
+    /// Every key of the Rust struct is in the table, in the serializer's
+    /// order: a key added to `RobotConfig` and not to `ROBOT_FIELDS` fails.
+    #[test]
+    fn the_field_table_lists_every_robot_key() {
+        let mut c = Config::nao_paper();
+        c.robot.double_support_s = 0.05;
+        let v = toml::Value::try_from(&c.robot).unwrap();
+        let keys: Vec<&str> = v.as_table().unwrap().keys().map(String::as_str).collect();
+        let mut table: Vec<&str> = ROBOT_FIELDS.iter().map(|f| f.key).collect();
+        let mut sorted = keys.clone();
+        sorted.sort_unstable();
+        table.sort_unstable();
+        assert_eq!(table, sorted);
+        // get and slot address the same field
+        for (i, f) in ROBOT_FIELDS.iter().enumerate() {
+            let mut r = c.robot.clone();
+            *(f.slot)(&mut r) = 1000.0 + i as f64;
+            assert_eq!((f.get)(&r), 1000.0 + i as f64, "{}", f.key);
+            for g in ROBOT_FIELDS.iter().filter(|g| g.key != f.key) {
+                assert_eq!((g.get)(&r), (g.get)(&c.robot), "{} moved {}", f.key, g.key);
+            }
+        }
+    }
 
     /// The message with its causes, as the CLI prints it.
     fn chain(e: &IoError) -> String {

@@ -2,12 +2,15 @@
 //!
 //! Everything omnicap reads and writes: robot configurations in TOML
 //! ([`config`]), the versioned binary capture-basin database ([`db`]) and the
-//! NumPy export of the level table ([`npy`]), and the default memory limit
-//! of a solve, read from `/proc/meminfo` ([`memory`]). Every file is
+//! NumPy export of the level table ([`npy`]), the default memory limit
+//! of a solve, read from `/proc/meminfo` ([`memory`]), and the one database
+//! cache of the CLI, the Python package and its MuJoCo module ([`cache`]:
+//! `$OMNICAP_CACHE_DIR`, one file per configuration). Every file is
 //! written through [`write_atomic`], which replaces only regular files, and
 //! user-named text files are read through [`read_text_file`], which reads
 //! only regular files of bounded size.
 
+pub mod cache;
 pub mod config;
 pub mod db;
 mod fsutil;
