@@ -32,9 +32,12 @@ __all__ = [
     "DatabaseTooOldError",
     "DatabaseTruncatedError",
     "Decision",
+    "Model",
     "NotOmnicapFileError",
     "RobotSection",
     "__version__",
+    "cache_dir",
+    "cache_path",
     "conventional_radii",
     "simulate",
     "solve",
@@ -129,6 +132,8 @@ class Config:
         """Reads a TOML file; ``OSError`` when unreadable, ``ValueError`` naming file and key when invalid."""
     def to_toml(self) -> str:
         """A commented TOML document; ``Config.from_toml(c.to_toml()) == c``."""
+    def model(self) -> Model:
+        """The LIPM model of this configuration (a snapshot: later changes do not change it)."""
     def copy(self) -> Config: ...
     def __copy__(self) -> Config: ...
     def __deepcopy__(self, _memo: Any) -> Config: ...
@@ -171,8 +176,13 @@ def solve(
     threads: Optional[int] = None,
     progress: Union[bool, Callable[[_SolveEvent], object], None] = False,
     max_memory_bytes: Optional[int] = None,
+    cache: bool = False,
 ) -> Database:
     """Solves the basin recursion (Algorithm 1) without the GIL, on a copy of ``config``.
+
+    ``cache``: True takes the database from the cache the ``omnicap`` CLI uses (``cache_path(config)``)
+    when it holds an intact one for exactly this configuration, else solves and writes it there
+    (a cache that cannot be written is a ``RuntimeWarning``).
 
     ``threads``: worker threads, 1 to 4 x the cores (None: all cores). ``max_memory_bytes``: refuse
     with ``MemoryError`` (naming the estimate) a solve whose estimated peak memory exceeds it
@@ -181,6 +191,51 @@ def solve(
     draws bars on stderr; a callable gets one event dict per level start, progress (coalesced,
     about every 50 ms) and level end, on the calling thread; an exception it raises stops the
     solve. Ctrl-C (``KeyboardInterrupt``) stops the solve at the end of the current level."""
+
+def cache_dir() -> Optional[os.PathLike[str]]:
+    """The database cache shared with the ``omnicap`` CLI and the MuJoCo module: ``$OMNICAP_CACHE_DIR``,
+    else ``$XDG_CACHE_HOME/omnicap``, else ``~/.cache/omnicap`` (None when none is set)."""
+
+def cache_path(config: Config) -> Optional[os.PathLike[str]]:
+    """The file ``solve(config, cache=True)`` and the CLI read and write for ``config``:
+    ``<robot>-m<M>-<zero_step>-<hash>.ocdb`` in ``cache_dir()``, the hash over the configuration's
+    TOML text, the version and the database format."""
+
+@final
+class Model:
+    """The LIPM model of a configuration (``Config.model()``), support-frame points [m], times [s].
+
+    The support frame: origin at the support foot's centre, x forward, y mirrored for left support
+    so that the swing foot is on +y. A non-finite point or time raises ``ValueError``."""
+
+    @property
+    def omega0(self) -> float:
+        """sqrt(g / z0) [1/s]."""
+    @property
+    def foot_radius_m(self) -> float:
+        """w [m]."""
+    @property
+    def step_length_range_m(self) -> tuple[float, float]:
+        """(r_f,min, r_f,max) [m]."""
+    @property
+    def step_angle_range_rad(self) -> tuple[float, float]:
+        """(theta_f,min, theta_f,max) [rad]."""
+    def icp(self, com: _Point, com_vel: _Point) -> tuple[float, float]:
+        """eq. 2: com + com_vel / omega0 [m] (com [m], com_vel [m/s] relative to the same point)."""
+    def step_duration_s(self, swing: _Point, landing: _Point) -> float:
+        """eq. 7: |landing - swing| / v_max + dt_min [s]."""
+    def touchdown_icp(self, icp: _Point, tau_s: float) -> tuple[float, float]:
+        """eq. 10: the ICP after tau_s [s] with the CoP at the support-disk point nearest it [m]."""
+    def is_admissible(self, p: _Point) -> bool:
+        """Whether p lies in the landing fan (eq. 19)."""
+    def nearest_admissible(self, p: _Point) -> tuple[float, float]:
+        """The exact nearest point of the landing fan (eq. 19) to p [m]; p itself when admissible."""
+    def one_step_landing(self, icp: _Point, swing: _Point) -> tuple[float, float]:
+        """The LIPM simulator's one-step stepper: u = nearest_admissible(touchdown_icp(icp, T(u))) [m],
+        T eq. 7's duration from ``swing``."""
+    def conventional_landing(self, icp: _Point, swing: _Point, tau_s: float) -> tuple[float, float]:
+        """The LIPM simulator's conventional stepper: the same fixed point, sought from the assumed
+        step time tau_s [s] (finite, > 0) [m]."""
 
 @final
 class Decision:

@@ -10,22 +10,24 @@ use std::path::PathBuf;
 use pyo3::exceptions::{PyAttributeError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
+use omnicap_io::config::ROBOT_FIELDS;
+
 use crate::convert;
 use crate::errors::{core_error, io_error};
 
-/// Keys of the `[robot]` table, in TOML order.
-const ROBOT_KEYS: [&str; 10] = [
-    "foot_radius_m",
-    "com_height_m",
-    "gravity_mps2",
-    "swing_speed_mps",
-    "min_step_duration_s",
-    "step_length_min_m",
-    "step_length_max_m",
-    "theta_f_min_deg",
-    "theta_f_max_deg",
-    "double_support_s",
-];
+/// The `[robot]` keys in TOML order, from [`ROBOT_FIELDS`]: `omnicap_io`'s
+/// one field table, which generates the TOML template too.
+fn robot_keys() -> Vec<&'static str> {
+    ROBOT_FIELDS.iter().map(|f| f.key).collect()
+}
+
+/// The [`ROBOT_FIELDS`] entry of `name`.
+fn robot_field(name: &str) -> PyResult<&'static omnicap_io::config::RobotField> {
+    ROBOT_FIELDS
+        .iter()
+        .find(|f| f.key == name)
+        .ok_or_else(|| no_key("robot", name, &robot_keys()))
+}
 /// Keys of the `[analysis]` table, in TOML order (`cop` is the
 /// `[analysis.cop]` table).
 const ANALYSIS_KEYS: [&str; 4] = ["icp_max_m", "grid", "zero_step", "cop"];
@@ -162,6 +164,13 @@ impl Config {
         self.inner.name = name;
     }
 
+    /// The LIPM model of this configuration (`omnicap.Model`: ICP, step
+    /// duration, touchdown ICP, landing fan and the baseline steppers); a
+    /// snapshot, later changes of the configuration do not change it.
+    fn model(slf: &Bound<'_, Self>) -> PyResult<crate::model::Model> {
+        crate::model::Model::of(slf)
+    }
+
     /// The `[robot]` table: a live view, `config.robot.foot_radius_m = 0.05`
     /// changes `config`.
     #[getter]
@@ -226,57 +235,29 @@ pub struct RobotSection {
 #[pymethods]
 impl RobotSection {
     fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<f64> {
+        let field = robot_field(name)?;
         let c = read(&self.parent, py)?;
-        let r = &c.inner.robot;
-        Ok(match name {
-            "foot_radius_m" => r.foot_radius_m,
-            "com_height_m" => r.com_height_m,
-            "gravity_mps2" => r.gravity_mps2,
-            "swing_speed_mps" => r.swing_speed_mps,
-            "min_step_duration_s" => r.min_step_duration_s,
-            "step_length_min_m" => r.step_length_min_m,
-            "step_length_max_m" => r.step_length_max_m,
-            "theta_f_min_deg" => r.theta_f_min_deg,
-            "theta_f_max_deg" => r.theta_f_max_deg,
-            "double_support_s" => r.double_support_s,
-            _ => return Err(no_key("robot", name, &ROBOT_KEYS)),
-        })
+        Ok((field.get)(&c.inner.robot))
     }
 
     fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let field = format!("robot.{name}");
-        if !ROBOT_KEYS.contains(&name) {
-            return Err(no_key("robot", name, &ROBOT_KEYS));
-        }
+        let field = robot_field(name)?;
         // converted before the borrow: `__float__` may read this Config
-        let v = float_field(&field, value)?;
+        let v = float_field(&format!("robot.{name}"), value)?;
         write(&self.parent, py, |c| {
-            let r = &mut c.robot;
-            let slot = match name {
-                "foot_radius_m" => &mut r.foot_radius_m,
-                "com_height_m" => &mut r.com_height_m,
-                "gravity_mps2" => &mut r.gravity_mps2,
-                "swing_speed_mps" => &mut r.swing_speed_mps,
-                "min_step_duration_s" => &mut r.min_step_duration_s,
-                "step_length_min_m" => &mut r.step_length_min_m,
-                "step_length_max_m" => &mut r.step_length_max_m,
-                "theta_f_min_deg" => &mut r.theta_f_min_deg,
-                "theta_f_max_deg" => &mut r.theta_f_max_deg,
-                "double_support_s" => &mut r.double_support_s,
-                _ => return Err(no_key("robot", name, &ROBOT_KEYS)),
-            };
-            *slot = v;
+            *(field.slot)(&mut c.robot) = v;
             Ok(())
         })
     }
 
     fn __dir__(&self) -> Vec<&'static str> {
-        ROBOT_KEYS.to_vec()
+        robot_keys()
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let parts = ROBOT_KEYS
+        let parts = ROBOT_FIELDS
             .iter()
+            .map(|f| f.key)
             .map(|k| Ok(format!("{k}={}", self.__getattr__(py, k)?)))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(format!("RobotSection({})", parts.join(", ")))

@@ -3,10 +3,8 @@
 
 use std::sync::{Arc, OnceLock};
 
-use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2};
 use omnicap_control::{Decision as RustDecision, Lookup, Situation};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -116,17 +114,7 @@ impl Controller {
         let candidates = self.inner.candidates();
         let mut region = vec![omnicap_core::UNCAPTURABLE; candidates.len()];
         self.inner.decide_with_region(&s, &mut region);
-        let frame = s.frame();
-        let flat: Vec<f64> = candidates
-            .iter()
-            .flat_map(|c| frame.world_from_support(c.input_xy))
-            .collect();
-        let landings = Array2::from_shape_vec((candidates.len(), 2), flat)
-            .map_err(|e| PyValueError::new_err(format!("candidates: {e}")))?;
-        Ok((
-            PyArray2::from_owned_array(py, landings),
-            PyArray1::from_vec(py, region),
-        ))
+        convert::region_arrays(py, &s, candidates, region)
     }
 
     /// `decide` for n situations at once, in parallel without the GIL.

@@ -1,7 +1,9 @@
 //! Every conversion between Python values and the Rust library's types:
 //! scalar arguments (counts, numbers, choices), points, sides, controller
-//! options, situations (Python arguments -> `Situation`, one or a batch)
-//! and decisions (`Decision` -> Python, one or a batch). When the Rust
+//! options, situations (Python arguments -> `Situation`, one or a batch),
+//! decisions (`Decision` -> Python, one or a batch), and the arrays and
+//! dicts the other results become (the level table and grid axes, a
+//! capture region's landings, solve events, JSON reports). When the Rust
 //! types change shape, this is the file to adapt.
 //!
 //! Arguments are converted here, by hand, rather than by PyO3's
@@ -11,11 +13,12 @@
 
 use std::ops::RangeInclusive;
 
-use numpy::ndarray::Array2;
-use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use numpy::ndarray::{Array2, Array4};
+use numpy::{PyArray1, PyArray2, PyArray4, PyUntypedArrayMethods};
 use omnicap_control::{
     Controller, ControllerOptions, Decision, Lookup, OutcomeKind, Side, Situation,
 };
+use omnicap_core::{Grid, SolveEvent};
 use pyo3::exceptions::{PyOverflowError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyByteArray, PyBytes, PyDict, PyString, PyTuple};
@@ -195,6 +198,20 @@ pub(crate) fn point(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
     match (coordinate(&items[0]), coordinate(&items[1])) {
         (Some(x), Some(y)) => Ok([x, y]),
         _ => Err(wrong()),
+    }
+}
+
+/// A point whose coordinates are finite (`ValueError` naming the argument
+/// otherwise).
+pub(crate) fn finite_point(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
+    let p = point(name, obj)?;
+    if p.iter().all(|v| v.is_finite()) {
+        Ok(p)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "`{name}` must be a finite point [m], got ({}, {})",
+            p[0], p[1]
+        )))
     }
 }
 
@@ -668,4 +685,87 @@ pub(crate) fn batch_dict<'py>(py: Python<'py>, rows: &[BatchRow]) -> PyResult<Bo
         PyArray1::from_vec(py, rows.iter().map(|r| r.double_support_s).collect()),
     )?;
     Ok(out)
+}
+
+/// The level table as a new `uint8` array of shape `(M+1, M+1, M+1, M+1)`.
+pub(crate) fn level_table<'py>(
+    py: Python<'py>,
+    grid: &Grid,
+    levels: &[u8],
+) -> PyResult<Bound<'py, PyArray4<u8>>> {
+    let side = grid.side();
+    let table = Array4::from_shape_vec((side, side, side, side), levels.to_vec())
+        .map_err(|e| PyValueError::new_err(format!("level table: {e}")))?;
+    Ok(PyArray4::from_owned_array(py, table))
+}
+
+/// The four grid axes as a tuple of `float64` arrays of M+1 values.
+pub(crate) fn grid_axes<'py>(py: Python<'py>, grid: &Grid) -> PyResult<Bound<'py, PyTuple>> {
+    let arrays = grid.axes().iter().map(|axis| {
+        let values: Vec<f64> = (0..=grid.m()).map(|i| axis.value(i)).collect();
+        PyArray1::from_vec(py, values)
+    });
+    PyTuple::new(py, arrays)
+}
+
+/// A capture region for `Controller.capture_region`: the candidates'
+/// landings in world xy as `(k, 2)` `float64`, and their levels as `(k,)`
+/// `uint8`.
+#[allow(clippy::type_complexity)]
+pub(crate) fn region_arrays<'py>(
+    py: Python<'py>,
+    situation: &Situation,
+    candidates: &[omnicap_core::Candidate],
+    region: Vec<u8>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>)> {
+    let frame = situation.frame();
+    let flat: Vec<f64> = candidates
+        .iter()
+        .flat_map(|c| frame.world_from_support(c.input_xy))
+        .collect();
+    let landings = Array2::from_shape_vec((candidates.len(), 2), flat)
+        .map_err(|e| PyValueError::new_err(format!("candidates: {e}")))?;
+    Ok((
+        PyArray2::from_owned_array(py, landings),
+        PyArray1::from_vec(py, region),
+    ))
+}
+
+/// A solve event as the dict the `progress` callback of `solve` receives.
+pub(crate) fn event_dict(py: Python<'_>, e: SolveEvent) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    match e {
+        SolveEvent::LevelStarted { level, pending } => {
+            d.set_item("event", "level-started")?;
+            d.set_item("level", level)?;
+            d.set_item("pending", pending)?;
+        }
+        SolveEvent::Progress { level, done, total } => {
+            d.set_item("event", "progress")?;
+            d.set_item("level", level)?;
+            d.set_item("done", done)?;
+            d.set_item("total", total)?;
+        }
+        SolveEvent::LevelFinished {
+            level,
+            new_states,
+            seconds,
+        } => {
+            d.set_item("event", "level-finished")?;
+            d.set_item("level", level)?;
+            d.set_item("new_states", new_states)?;
+            d.set_item("seconds", seconds)?;
+        }
+    }
+    Ok(d)
+}
+
+/// A JSON value (a CLI report) as the Python object `json.loads` makes of
+/// it.
+pub(crate) fn json_to_python<'py>(
+    py: Python<'py>,
+    v: &serde_json::Value,
+) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
 }

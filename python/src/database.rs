@@ -5,13 +5,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Duration;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use numpy::ndarray::Array4;
-use numpy::{PyArray1, PyArray4};
+use numpy::PyArray4;
 use omnicap_core::{Basin, Problem, Solve, SolveEvent};
-use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
+use omnicap_io::cache;
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyRuntimeWarning, PyTypeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyTuple};
+use pyo3::types::{PyBool, PyTuple};
 
 use crate::config::Config;
 use crate::convert;
@@ -76,22 +75,14 @@ impl Database {
     /// (the support frame of model.md section 1); 255 = not capturable.
     #[getter]
     fn levels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray4<u8>>> {
-        let side = self.problem.grid().side();
-        let table = Array4::from_shape_vec((side, side, side, side), self.inner.levels().to_vec())
-            .map_err(|e| PyValueError::new_err(format!("level table: {e}")))?;
-        Ok(PyArray4::from_owned_array(py, table))
+        convert::level_table(py, self.problem.grid(), self.inner.levels())
     }
 
     /// The four grid axes `(r_cp [m], theta_cp [rad], r_sw [m],
     /// theta_sw [rad])`, each a `float64` array of M+1 values (eq. 27).
     #[getter]
     fn axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let grid = self.problem.grid();
-        let arrays = grid.axes().iter().map(|axis| {
-            let values: Vec<f64> = (0..=grid.m()).map(|i| axis.value(i)).collect();
-            PyArray1::from_vec(py, values)
-        });
-        PyTuple::new(py, arrays)
+        convert::grid_axes(py, self.problem.grid())
     }
 
     /// |P_N| for N = 1, 2, ...: the number of grid states capturable in
@@ -142,14 +133,22 @@ impl Database {
 /// Signals are checked about every 50 ms while the solve runs: Ctrl-C
 /// (`KeyboardInterrupt`, or whatever a signal handler raises) stops the
 /// solve at the end of the level being computed and is re-raised.
+///
+/// `cache`: `True` takes the database from the cache the `omnicap` CLI
+/// uses (`cache_path(config)`: `$OMNICAP_CACHE_DIR`, else
+/// `$XDG_CACHE_HOME/omnicap`, else `~/.cache/omnicap`; one file per
+/// configuration text and version) when it holds an intact one for exactly
+/// this configuration, and otherwise solves and writes it there (a cache
+/// that cannot be written is a `RuntimeWarning`, not an error).
 #[pyfunction]
-#[pyo3(signature = (config, threads=None, progress=None, max_memory_bytes=None))]
+#[pyo3(signature = (config, threads=None, progress=None, max_memory_bytes=None, cache=false))]
 pub(crate) fn solve(
     py: Python<'_>,
     config: &Bound<'_, Config>,
     threads: Option<&Bound<'_, PyAny>>,
     progress: Option<&Bound<'_, PyAny>>,
     max_memory_bytes: Option<&Bound<'_, PyAny>>,
+    cache: bool,
 ) -> PyResult<Database> {
     // a copy, and no borrow held while the GIL is released
     let config = Config::snapshot(config)?;
@@ -178,6 +177,15 @@ pub(crate) fn solve(
         }
     };
     let problem = Problem::new(&config).map_err(core_error)?;
+    let path = match cache {
+        true => cache::path_for(&config),
+        false => None,
+    };
+    if let Some(p) = &path
+        && let Some(db) = py.detach(|| cache::load_at(p, &config))
+    {
+        return Database::from_rust(db);
+    }
     let pool = match threads {
         None => None,
         Some(n) => Some(
@@ -189,7 +197,7 @@ pub(crate) fn solve(
                 })?,
         ),
     };
-    let bars = ProgressBars::new(bars, problem.grid().state_count() as u64);
+    let bars = omnicap_progress::SolveBars::new(bars, problem.grid().state_count() as u64);
     let events = EventQueue::new(callback.is_some());
     let cancel = AtomicBool::new(false);
     let observe = |e: SolveEvent| {
@@ -224,7 +232,7 @@ pub(crate) fn solve(
                 let step = || -> PyResult<()> {
                     if let Some(f) = callback {
                         for e in batch {
-                            f.call1((event_dict(py, e)?,))?;
+                            f.call1((convert::event_dict(py, e)?,))?;
                         }
                     }
                     py.check_signals()
@@ -255,7 +263,35 @@ pub(crate) fn solve(
         Err(_) => return Err(PyRuntimeError::new_err("the solver thread panicked")),
     };
     let db = omnicap_io::Database::new(config, basin).map_err(io_error)?;
+    if let Some(p) = &path
+        && let Err(e) = py.detach(|| cache::save_at(p, &db))
+    {
+        PyErr::warn(
+            py,
+            &py.get_type::<PyRuntimeWarning>(),
+            &std::ffi::CString::new(format!("could not cache the database: {e}"))
+                .unwrap_or_default(),
+            1,
+        )?;
+    }
     Database::from_rust(db)
+}
+
+/// The database cache's directory, shared with the `omnicap` CLI and the
+/// MuJoCo module: `$OMNICAP_CACHE_DIR`, else `$XDG_CACHE_HOME/omnicap`, else
+/// `~/.cache/omnicap` (`None` when none of them is set).
+#[pyfunction]
+pub(crate) fn cache_dir() -> Option<PathBuf> {
+    cache::dir()
+}
+
+/// The file `solve(config, cache=True)` (and the CLI, for the same
+/// configuration) reads and writes: `<robot>-m<M>-<zero_step>-<hash>.ocdb`
+/// in `cache_dir()`, the hash over the configuration's TOML text, the
+/// version and the database format (`None` without a cache directory).
+#[pyfunction]
+pub(crate) fn cache_path(config: &Bound<'_, Config>) -> PyResult<Option<PathBuf>> {
+    Ok(cache::path_for(&Config::snapshot(config)?))
 }
 
 /// Why a solve failed.
@@ -328,87 +364,5 @@ impl EventQueue {
             Err(_) => return (Vec::new(), true),
         };
         (std::mem::take(&mut st.0), st.1)
-    }
-}
-
-/// A solve event as the dict the `progress` callback receives.
-fn event_dict(py: Python<'_>, e: SolveEvent) -> PyResult<Bound<'_, PyDict>> {
-    let d = PyDict::new(py);
-    match e {
-        SolveEvent::LevelStarted { level, pending } => {
-            d.set_item("event", "level-started")?;
-            d.set_item("level", level)?;
-            d.set_item("pending", pending)?;
-        }
-        SolveEvent::Progress { level, done, total } => {
-            d.set_item("event", "progress")?;
-            d.set_item("level", level)?;
-            d.set_item("done", done)?;
-            d.set_item("total", total)?;
-        }
-        SolveEvent::LevelFinished {
-            level,
-            new_states,
-            seconds,
-        } => {
-            d.set_item("event", "level-finished")?;
-            d.set_item("level", level)?;
-            d.set_item("new_states", new_states)?;
-            d.set_item("seconds", seconds)?;
-        }
-    }
-    Ok(d)
-}
-
-/// One progress bar per level on stderr (as `omnicap compute` draws them).
-struct ProgressBars {
-    enabled: bool,
-    states: u64,
-    style: ProgressStyle,
-    current: Mutex<Option<ProgressBar>>,
-}
-
-impl ProgressBars {
-    fn new(enabled: bool, states: u64) -> Self {
-        let style = ProgressStyle::with_template(
-            "{prefix:>9} [{bar:32}] {pos:>9}/{len} states {msg} ({elapsed})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-        ProgressBars {
-            enabled,
-            states,
-            style,
-            current: Mutex::new(None),
-        }
-    }
-
-    fn on_event(&self, e: SolveEvent) {
-        if !self.enabled {
-            return;
-        }
-        let Ok(mut slot) = self.current.lock() else {
-            return;
-        };
-        match e {
-            SolveEvent::LevelStarted { level, pending } => {
-                let pb =
-                    ProgressBar::with_draw_target(Some(self.states), ProgressDrawTarget::stderr());
-                pb.set_style(self.style.clone());
-                pb.set_prefix(format!("level {level}"));
-                pb.set_message(format!("({pending} pending)"));
-                *slot = Some(pb);
-            }
-            SolveEvent::Progress { done, .. } => {
-                if let Some(pb) = slot.as_ref() {
-                    pb.set_position(done as u64);
-                }
-            }
-            SolveEvent::LevelFinished { new_states, .. } => {
-                if let Some(pb) = slot.take() {
-                    pb.finish_with_message(format!("+{new_states} new"));
-                }
-            }
-        }
     }
 }

@@ -6,15 +6,18 @@
 //! type stubs.
 //!
 //! Every conversion between Rust and Python values lives in [`convert`]
-//! (situations from Python arguments, decisions to Python objects,
-//! option parsing, errors), so that a change of the Rust types is adapted
-//! in one place.
+//! (situations from Python arguments, one or a batch; decisions to Python
+//! objects, one or a batch; option parsing; the level table, axes, capture
+//! regions, solve events and JSON reports as arrays and dicts), so that a
+//! change of the Rust types is adapted in one place; errors are in
+//! [`errors`].
 
 mod config;
 mod controller;
 mod convert;
 mod database;
 mod errors;
+mod model;
 mod sim;
 
 use pyo3::prelude::*;
@@ -31,7 +34,10 @@ fn _omnicap(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<database::Database>()?;
     m.add_class::<controller::Controller>()?;
     m.add_class::<controller::Decision>()?;
+    m.add_class::<model::Model>()?;
     m.add_function(wrap_pyfunction!(database::solve, m)?)?;
+    m.add_function(wrap_pyfunction!(database::cache_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(database::cache_path, m)?)?;
     m.add_function(wrap_pyfunction!(sim::conventional_radii, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     errors::register(py, m)?;

@@ -11,15 +11,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::config::Config;
-use crate::convert::{RadiiStepsArg, RefineArg, ScenarioArg, SimControllerArg, TauArg};
+use crate::convert::{self, RadiiStepsArg, RefineArg, ScenarioArg, SimControllerArg, TauArg};
 use crate::database::Database;
 use crate::errors::{control_error, core_error, io_error, sim_error};
-
-/// A JSON value as the Python object `json.loads` makes of it.
-fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (text,))
-}
 
 /// The conventional capturability analysis of eq. 29 for a constant step
 /// duration `tau_s` [s]: a dict with `tau_s`, `omega0` [1/s],
@@ -42,20 +36,24 @@ pub(crate) fn conventional_radii<'py>(
     let conv = Conventional::new(model, tau_s.0).map_err(core_error)?;
     let summary = conv.summary(config.name.as_deref(), steps.0);
     let value = serde_json::to_value(&summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    to_python(py, &value)
+    convert::json_to_python(py, &value)
 }
 
-/// The preset's database, solved once per process.
+/// The preset's database: taken from the database cache shared with the
+/// CLI (`omnicap_io::cache`, `$OMNICAP_CACHE_DIR`) or solved and cached
+/// there, then kept for the rest of the process.
 fn preset_database() -> PyResult<Arc<omnicap_io::Database>> {
     static PRESET: OnceLock<Arc<omnicap_io::Database>> = OnceLock::new();
     if let Some(db) = PRESET.get() {
         return Ok(Arc::clone(db));
     }
     let config = omnicap_core::Config::nao_paper();
-    let problem = Problem::new(&config).map_err(core_error)?;
-    let basin = Solve::new(&problem).run().map_err(core_error)?;
-    let db = Arc::new(omnicap_io::Database::new(config, basin).map_err(io_error)?);
-    Ok(Arc::clone(PRESET.get_or_init(|| db)))
+    let (db, _) = omnicap_io::cache::load_or_solve(&config, || -> PyResult<_> {
+        let problem = Problem::new(&config).map_err(core_error)?;
+        let basin = Solve::new(&problem).run().map_err(core_error)?;
+        omnicap_io::Database::new(config.clone(), basin).map_err(io_error)
+    })?;
+    Ok(Arc::clone(PRESET.get_or_init(|| Arc::new(db))))
 }
 
 /// A built-in scenario name or a scenario TOML document.
@@ -80,8 +78,9 @@ fn scenario(spec: &str) -> PyResult<Scenario> {
 /// `scenario`: a built-in name (`"fig6"`, `"fig6-mirrored"`) or the text of
 /// a scenario TOML file. `controller`: `"exact"` or `"nearest-grid"` (omnicap
 /// with that lookup), `"conventional"` (constant step time `tau_s` [s]) or
-/// `"one-step"`. `db`: the database (default: the `nao-paper` preset,
-/// solved once per process). `refine`: omnicap's candidate refinement.
+/// `"one-step"`. `db`: the database (default: the `nao-paper` preset from
+/// the database cache shared with the CLI, `$OMNICAP_CACHE_DIR`, solved and
+/// cached there the first time). `refine`: omnicap's candidate refinement.
 /// Runs without the GIL.
 #[pyfunction]
 #[pyo3(signature = (
@@ -143,5 +142,5 @@ pub(crate) fn simulate<'py>(
         let report = omnicap_sim::RunReport::new(&scenario, problem.grid().m(), &r, &warnings);
         serde_json::to_value(&report).map_err(|e| PyValueError::new_err(e.to_string()))
     })?;
-    to_python(py, &report)
+    convert::json_to_python(py, &report)
 }

@@ -3,6 +3,8 @@
 import ast
 from pathlib import Path
 
+import pytest
+
 import omnicap
 
 
@@ -44,3 +46,24 @@ def test_stubs_cover_decision_and_config_tables():
                       ("CopSection", c.analysis.cop)]:
         keys = set(dir(view))
         assert keys <= _stub_members(cls), (cls, keys - _stub_members(cls))
+
+
+def _stub_annotated(name: str) -> list:
+    return [n.target.id for n in _stub_class(name).body if isinstance(n, ast.AnnAssign)]
+
+
+def test_robot_keys_are_one_table_in_the_stubs_and_the_toml():
+    # the [robot] keys come from one Rust field table (omnicap_io::config::ROBOT_FIELDS): the
+    # attributes (dir, get, set), the TOML template and the stubs list the same keys, in order
+    tomllib = pytest.importorskip("tomllib")
+    c = omnicap.Config.preset("nao-paper")
+    c.analysis.zero_step = "capsule"
+    c.robot.double_support_s = 0.05  # the optional key is written only when set
+    table = list(c.robot.__dir__())  # in table order (dir() sorts)
+    assert _stub_annotated("RobotSection") == table
+    assert list(tomllib.loads(c.to_toml())["robot"]) == table
+    for key in table:
+        value = getattr(c.robot, key)
+        assert value == tomllib.loads(c.to_toml())["robot"][key]
+        setattr(c.robot, key, value)  # every key of the table is settable
+    assert _stub_members("Model") >= {k for k in dir(omnicap.Model) if not k.startswith("_")}

@@ -157,7 +157,7 @@ pub fn clip_to_fan(model: &Model, p: [f64; 2]) -> [f64; 2] {
 
 /// ICP (support frame) after `tau` with the CoP at the nearest point of the
 /// support disk (eq. 10 in Cartesian form).
-fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
+pub fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
     let w = model.foot_radius_m();
     let cop = cop_in_disk(icp, [0.0, 0.0], w);
     crate::dynamics::icp_after(icp, cop, model.omega0(), tau)

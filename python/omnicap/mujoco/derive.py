@@ -27,9 +27,9 @@
 
 from __future__ import annotations
 
-import hashlib
 import math
 import os
+import warnings
 from pathlib import Path
 
 import mujoco
@@ -186,26 +186,24 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
     return cfg, how
 
 
+def _warn_old_variable() -> None:
+    """The MuJoCo module's own cache variable, before the one cache, is not read: say so."""
+    if os.environ.get("OMNICAP_CACHE") and not os.environ.get("OMNICAP_CACHE_DIR"):
+        warnings.warn("OMNICAP_CACHE is no longer read: the one cache variable is OMNICAP_CACHE_DIR", UserWarning, stacklevel=3)
+
+
 def cache_dir() -> Path:
-    base = os.environ.get("OMNICAP_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "omnicap")
-    return Path(base)
+    """The database cache shared with the ``omnicap`` CLI and ``omnicap.solve(..., cache=True)``:
+    ``$OMNICAP_CACHE_DIR``, else ``$XDG_CACHE_HOME/omnicap``, else ``~/.cache/omnicap``."""
+    import omnicap
+
+    _warn_old_variable()
+    d = omnicap.cache_dir()
+    return Path(d) if d is not None else Path.cwd()
 
 
 def database(config, omnicap_mod):
-    """The database of ``config``: loaded from the cache, else solved and cached (keyed by the TOML's SHA-256)."""
-    key = hashlib.sha256(config.to_toml().encode()).hexdigest()[:16]
-    path = cache_dir() / f"mujoco-{key}.ocdb"
-    if path.exists():
-        try:
-            db = omnicap_mod.Database.load(path)
-            if db.config == config:
-                return db
-        except (OSError, omnicap_mod.DatabaseError):
-            pass
-    db = omnicap_mod.solve(config)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        db.save(path)
-    except OSError:
-        pass  # a read-only cache only costs a re-solve next time
-    return db
+    """The database of ``config`` from the one database cache (``cache_dir()``, the file
+    ``omnicap.cache_path(config)``, the CLI's too), else solved and cached there."""
+    _warn_old_variable()
+    return omnicap_mod.solve(config, cache=True)

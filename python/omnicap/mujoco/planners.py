@@ -64,91 +64,60 @@ class OmnicapPlanner:
 
 
 class _ModelPlanner:
+    """The LIPM model's pieces the baselines plan with, all omnicap's own
+    (``Config.model()``, the Rust ``Model`` and the LIPM simulator's steppers):
+    eq. 2's ICP, eq. 7's step duration, eq. 10's ICP at touchdown and eq. 19's
+    exact nearest admissible landing, so that the multibody baselines step where
+    the LIPM simulator's do."""
+
     def __init__(self, config) -> None:
-        rb = config.robot
-        self.w = rb.foot_radius_m
-        self.omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
-        self.v = rb.swing_speed_mps
-        self.dt_min = rb.min_step_duration_s
-        self.r_min, self.r_max = rb.step_length_min_m, rb.step_length_max_m
-        self.th_min, self.th_max = math.radians(rb.theta_f_min_deg), math.radians(rb.theta_f_max_deg)
+        self.model = config.model()
+        self.w = self.model.foot_radius_m
+        self.omega = self.model.omega0
+        self.r_min, self.r_max = self.model.step_length_range_m
+        self.th_min, self.th_max = self.model.step_angle_range_rad
 
     def icp_predicted(self, icp, tau: float) -> np.ndarray:
         """ICP after tau with the CoP at the nearest support-disk point (eqs. 10-11)."""
-        r = float(np.hypot(*icp))
-        if r <= self.w:
-            return np.array(icp, dtype=float)
-        rh = (r - self.w) * math.exp(self.omega * tau) + self.w
-        return np.asarray(icp) * (rh / r)
+        return np.array(self.model.touchdown_icp(icp, tau))
 
     def clip_to_fan(self, p) -> np.ndarray:
-        """The point of the landing fan (r in [r_min, r_max], theta in [th_min, th_max]) nearest p.
-
-        With p's direction inside the fan, the nearest point lies on that ray, r
-        clipped (any other fan point q has |q - p| >= ||q| - |p||); outside it,
-        on one of the two radial edges (on an arc the distance grows with the
-        angle from p's, so an arc's nearest point is an endpoint, on an edge)."""
-        px, py = float(p[0]), float(p[1])
-        r = math.hypot(px, py)
-        th = math.atan2(py, px)
-        if self.th_min <= th <= self.th_max and r > 0.0:
-            rc = min(max(r, self.r_min), self.r_max)
-            return np.array([px * rc / r, py * rc / r])
-        best, best_d = (0.0, 0.0), math.inf
-        for tt in (self.th_min, self.th_max):
-            ex, ey = math.cos(tt), math.sin(tt)
-            k = min(max(px * ex + py * ey, self.r_min), self.r_max)
-            qx, qy = k * ex, k * ey
-            dd = math.hypot(qx - px, qy - py)
-            if dd < best_d:
-                best, best_d = (qx, qy), dd
-        return np.array(best)
+        """The point of the landing fan (r in [r_min, r_max], theta in [th_min, th_max]) nearest p,
+        exactly (``Model.nearest_admissible``)."""
+        return np.array(self.model.nearest_admissible(p))
 
     def tau(self, swing, u) -> float:
-        return float(np.hypot(*(np.asarray(u) - np.asarray(swing)))) / self.v + self.dt_min
+        """T(u): eq. 7's duration of a step from ``swing`` onto u [s]."""
+        return self.model.step_duration_s(swing, u)
+
+    def support_parts(self, com, com_vel, support, support_pos, swing) -> tuple[np.ndarray, np.ndarray]:
+        """The ICP (eq. 2, formed relative to the support foot) and the swing foot, support frame."""
+        icp = _to_support(np.asarray(self.model.icp(np.asarray(com, dtype=float) - np.asarray(support_pos, dtype=float), com_vel)), support, (0.0, 0.0))
+        return icp, _to_support(swing, support, support_pos)
 
 
 class OneStepPlanner(_ModelPlanner):
-    """Step onto the ICP predicted at touchdown, tau from eq. 7: u = clip(icp(tau(u)))."""
+    """Step onto the ICP predicted at touchdown, tau from eq. 7: u = clip(icp(tau(u)))
+    (the LIPM simulator's ``one-step`` stepper, ``Model.one_step_landing``)."""
 
     name = "one-step"
 
     def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
-        icp = _to_support(np.asarray(com) + np.asarray(com_vel) / self.omega, support, support_pos)
-        sw = _to_support(swing, support, support_pos)
+        icp, sw = self.support_parts(com, com_vel, support, support_pos, swing)
         if float(np.hypot(*icp)) < self.w:
             return Plan(None, 0.0, None)
-
-        def target(t: float) -> np.ndarray:
-            return self.clip_to_fan(self.icp_predicted(icp, t))
-
-        lo = self.dt_min
-        hi = lo + (float(np.hypot(*sw)) + self.r_max) / self.v + 1e-3
-        if self.tau(sw, target(lo)) - lo > 0:
-            for _ in range(40):
-                mid = 0.5 * (lo + hi)
-                if self.tau(sw, target(mid)) - mid > 0:
-                    lo = mid
-                else:
-                    hi = mid
-            u = target(hi)
-        else:
-            u = target(lo)
+        u = self.model.one_step_landing(icp, sw)
         return Plan(_to_world(u, support, support_pos), self.tau(sw, u), None)
 
 
 class ConventionalPlanner(_ModelPlanner):
     """Constant step time tau_s (Koolen et al., model.md section 8), made consistent
-    with the step it actually takes, exactly as omnicap's LIPM simulator's
-    ``ConventionalStepper``: every step lasts eq. 7's time for its landing,
+    with the step it actually takes: the LIPM simulator's ``ConventionalStepper``
+    (``Model.conventional_landing``). Every step lasts eq. 7's time for its landing,
     T(u) = |u - s| / v_max + dt_min, so it aims at the ICP predicted for that
-    touchdown, u* = clip(icp(tau*)) with tau* = T(u(tau*)). (Aiming at the ICP
-    tau_s ahead while the step ran in eq. 7's 0.15-0.3 s overshot or undershot.)
-    tau_s is where the search starts: with g(t) = T(u(t)) - t, a step planned for
-    tau_s that would take longer is sought in [tau_s, t_hi], a quicker one in
-    [dt_min, tau_s], by bisection on the sign of g; g(dt_min) >= 0 and g(t_hi) < 0,
-    so each bracket holds the fixed point next to tau_s. Where g has one root this
-    is the one-step planner's landing, whatever tau_s."""
+    touchdown, u* = clip(icp(tau*)) with tau* = T(u(tau*)), the fixed point sought
+    from tau_s on the side the mismatch points to. Where the fixed point is unique
+    this is the one-step planner's landing, whatever tau_s."""
 
     name = "conventional"
 
@@ -163,39 +132,10 @@ class ConventionalPlanner(_ModelPlanner):
         return self.tau(sw, u)
 
     def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
-        icp = _to_support(np.asarray(com) + np.asarray(com_vel) / self.omega, support, support_pos)
+        icp, sw = self.support_parts(com, com_vel, support, support_pos, swing)
         if float(np.hypot(*icp)) < self.w:
             return Plan(None, 0.0, None)
-        sw = _to_support(swing, support, support_pos)
-
-        def target(t: float) -> np.ndarray:
-            return self.clip_to_fan(self.icp_predicted(icp, t))
-
-        def excess(t: float) -> float:
-            return self.step_time(sw, target(t)) - t
-
-        t_hi = self.dt_min + (float(np.hypot(*sw)) + self.r_max) / self.v + 1e-3
-        t0 = min(max(self.tau_s, self.dt_min), t_hi)
-        g0 = excess(t0)
-        if g0 == 0.0:
-            u = target(t0)
-        else:
-            if g0 > 0.0:
-                lo, hi = t0, t_hi
-            elif excess(self.dt_min) <= 0.0:
-                lo = hi = None
-            else:
-                lo, hi = self.dt_min, t0
-            if lo is None:
-                u = target(self.dt_min)
-            else:
-                for _ in range(80):
-                    mid = 0.5 * (lo + hi)
-                    if excess(mid) > 0.0:
-                        lo = mid
-                    else:
-                        hi = mid
-                u = target(hi)
+        u = self.model.conventional_landing(icp, sw, self.tau_s)
         return Plan(_to_world(u, support, support_pos), self.step_time(sw, u), None)
 
 
