@@ -168,7 +168,7 @@ impl Config {
     /// duration, touchdown ICP, landing fan and the baseline steppers); a
     /// snapshot, later changes of the configuration do not change it.
     fn model(slf: &Bound<'_, Self>) -> PyResult<crate::model::Model> {
-        crate::model::Model::of(slf)
+        crate::model::Model::of(&Config::snapshot(slf)?)
     }
 
     /// The `[robot]` table: a live view, `config.robot.foot_radius_m = 0.05`

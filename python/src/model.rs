@@ -10,7 +10,6 @@ use omnicap_sim::{ConventionalStepper, OneStepStepper};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::config::Config;
 use crate::convert::{TauArg, finite_point};
 use crate::errors::{core_error, sim_error};
 
@@ -28,9 +27,9 @@ pub struct Model {
 }
 
 impl Model {
-    pub(crate) fn of(config: &Bound<'_, Config>) -> PyResult<Self> {
-        let config = Config::snapshot(config)?;
-        let problem = omnicap_core::Problem::new(&config).map_err(core_error)?;
+    /// The model of a (valid) configuration.
+    pub(crate) fn of(config: &omnicap_core::Config) -> PyResult<Self> {
+        let problem = omnicap_core::Problem::new(config).map_err(core_error)?;
         Ok(Model {
             inner: problem.model().clone(),
         })

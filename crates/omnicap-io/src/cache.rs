@@ -256,10 +256,10 @@ mod tests {
         let _ = std::fs::remove_dir_all(&d);
         let c = small();
         let path = d.join("sub").join(file_name(&c));
-        let mut solves = 0;
-        let mut run = |p: Option<&Path>| {
+        let solves = std::cell::Cell::new(0);
+        let run = |p: Option<&Path>| {
             load_or_solve_at::<()>(p, &c, || {
-                solves += 1;
+                solves.set(solves.get() + 1);
                 Ok(solved(&c))
             })
             .unwrap()
@@ -286,8 +286,7 @@ mod tests {
             CacheOutcome::NotCached
         );
         assert_eq!(run(None).1, CacheOutcome::NotCached);
-        drop(run);
-        assert_eq!(solves, 5);
+        assert_eq!(solves.get(), 5);
         let _ = std::fs::remove_dir_all(&d);
     }
 }
