@@ -330,12 +330,7 @@ impl Decision {
     /// `r_sw_m`, `theta_sw_rad`.
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = PyDict::new(py);
-        s.set_item("r_cp_m", self.d.state.icp.r)?;
-        s.set_item("theta_cp_rad", self.d.state.icp.theta)?;
-        s.set_item("r_sw_m", self.d.state.swing.r)?;
-        s.set_item("theta_sw_rad", self.d.state.swing.theta)?;
-        Ok(s)
+        convert::state_dict(py, &self.d.state)
     }
     /// Level L(x, u) of the chosen landing (255 = not capturable).
     #[getter]
@@ -361,14 +356,9 @@ impl Decision {
     /// level N; None when balanced or invalid (no region is evaluated).
     #[getter]
     fn regions<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(r) = self.region() else {
-            return Ok(None);
-        };
-        let out = PyDict::new(py);
-        for (n, count) in convert::region_counts(r) {
-            out.set_item(n, count)?;
-        }
-        Ok(Some(out))
+        self.region()
+            .map(|r| convert::regions_dict(py, r, false))
+            .transpose()
     }
     /// The decision as `json.loads(omnicap query --json)` gives it (lists
     /// for points, string keys in `regions`).

@@ -376,6 +376,37 @@ pub(crate) fn region_counts(region: &[u8]) -> Vec<(u8, u32)> {
         .collect()
 }
 
+/// The state x in the support frame (eq. 5) as a dict: `r_cp_m`,
+/// `theta_cp_rad`, `r_sw_m`, `theta_sw_rad`.
+pub(crate) fn state_dict<'py>(
+    py: Python<'py>,
+    state: &omnicap_core::State,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = PyDict::new(py);
+    s.set_item("r_cp_m", state.icp.r)?;
+    s.set_item("theta_cp_rad", state.icp.theta)?;
+    s.set_item("r_sw_m", state.swing.r)?;
+    s.set_item("theta_sw_rad", state.swing.theta)?;
+    Ok(s)
+}
+
+/// Capture-region sizes as a dict, level N -> candidates of level N (keys
+/// as strings, as in JSON, when `string_keys`).
+pub(crate) fn regions_dict<'py>(
+    py: Python<'py>,
+    region: &[u8],
+    string_keys: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (n, count) in region_counts(region) {
+        match string_keys {
+            true => out.set_item(n.to_string(), count)?,
+            false => out.set_item(n, count)?,
+        }
+    }
+    Ok(out)
+}
+
 /// The decision as the object `json.loads(omnicap query --json)` gives:
 /// the same keys, lists for points, string keys in `regions`.
 pub(crate) fn decision_dict<'py>(
@@ -398,24 +429,13 @@ pub(crate) fn decision_dict<'py>(
     out.set_item("cop_choice", d.landing().map(|l| l.cop_choice))?;
     out.set_item("double_support_s", d.double_support_s())?;
     out.set_item("icp", d.icp_world.unwrap_or([f64::NAN; 2]).to_vec())?;
-    let state = PyDict::new(py);
-    state.set_item("r_cp_m", d.state.icp.r)?;
-    state.set_item("theta_cp_rad", d.state.icp.theta)?;
-    state.set_item("r_sw_m", d.state.swing.r)?;
-    state.set_item("theta_sw_rad", d.state.swing.theta)?;
-    out.set_item("state", state)?;
+    out.set_item("state", state_dict(py, &d.state)?)?;
     out.set_item("input_level", d.input_level())?;
     out.set_item("lookup", ctl.options().lookup.as_str())?;
     out.set_item("refine", ctl.options().refine)?;
     out.set_item("candidates", ctl.candidates().len())?;
     match region {
-        Some(r) => {
-            let regions = PyDict::new(py);
-            for (n, count) in region_counts(r) {
-                regions.set_item(n.to_string(), count)?;
-            }
-            out.set_item("regions", regions)?;
-        }
+        Some(r) => out.set_item("regions", regions_dict(py, r, true)?)?,
         None => out.set_item("regions", py.None())?,
     }
     Ok(out)
