@@ -123,3 +123,28 @@ def test_the_mujoco_baselines_plan_with_the_model():
     for plan in (OneStepPlanner(cfg).plan(*situation), ConventionalPlanner(cfg, 0.32).plan(*situation)):
         assert plan.landing == pytest.approx([want[0], 0.1 - want[1]], abs=1e-12)
         assert plan.tau_s == pytest.approx(m.step_duration_s(swing_support, want), abs=1e-12)
+
+
+def test_the_mujoco_baselines_delegate_to_the_model():
+    # no copy of the step map left in planners.py: the landing is the Model's answer
+    pytest.importorskip("mujoco")
+    from omnicap.mujoco.planners import ConventionalPlanner, OneStepPlanner
+
+    cfg = omnicap.Config.preset("nao-paper")
+
+    class Spy:
+        def __init__(self, model):
+            self.model, self.calls = model, []
+
+        def __getattr__(self, name):
+            self.calls.append(name)
+            return getattr(self.model, name)
+
+    situation = ((0.0, 0.0), (0.2, 0.3), "right", (0.0, 0.0), (0.0, 0.1), (0.0, 0.1))
+    for planner, method in ((OneStepPlanner(cfg), "one_step_landing"), (ConventionalPlanner(cfg, 0.32), "conventional_landing")):
+        spy = Spy(planner.model)
+        planner.model = spy
+        planner.plan(*situation)
+        assert method in spy.calls and "icp" in spy.calls and "step_duration_s" in spy.calls
+        assert "nearest_admissible" in dir(spy.model)
+    assert OneStepPlanner(cfg).clip_to_fan((0.0, 0.5)) == pytest.approx([0.0, 0.22])
