@@ -1,6 +1,9 @@
-//! Kernel plumbing: **internal**, public only so that the controller crate
-//! can share the solver's hot loops. Not part of the stable API: the types
-//! here may change with any release.
+//! Kernel plumbing: **internal**, public (and `#[doc(hidden)]`, as are the
+//! `Problem` methods it adds) only so that the controller crate can share
+//! the solver's hot loops. Not part of the stable API: the types here may
+//! change with any release. Other crates use the public
+//! [`Problem::input_level`], [`Problem::input_levels_cop`] and
+//! [`Problem::capture_regions`].
 //!
 //! Per-state parts of the step map ([`StateParts`]), the one reset-ICP row
 //! kernel behind the solver's rows and [`Problem::reset_icps`], and the
@@ -186,6 +189,7 @@ impl StateParts {
 impl Problem {
     /// [`Problem::successor`] for a precomputed state and candidate: the same
     /// numbers, without recomputing what does not change.
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
         let tau = self.candidate_duration_s(x, c);
@@ -202,6 +206,7 @@ impl Problem {
     /// paper's): bit for bit what the block kernel
     /// [`Problem::reset_icps_cop_rows`] (its row `cop`) and the solver's
     /// rows give.
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_successor_cop(&self, x: &StateParts, c: &Candidate, cop: usize) -> Successor {
         let model = self.model();
@@ -212,6 +217,7 @@ impl Problem {
     }
 
     /// L(x, u, cop) of one candidate and CoP choice.
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_level_cop(
         &self,
@@ -226,6 +232,7 @@ impl Problem {
     /// min over the CoP choices of L(x, u, cop) for one candidate landing,
     /// with the first choice that attains it: the landing's level in the
     /// extended model (the paper's CoP wins ties).
+    #[doc(hidden)]
     pub fn candidate_best_cop(&self, table: &[u8], x: &StateParts, c: &Candidate) -> (u8, usize) {
         let mut best = (crate::UNCAPTURABLE, 0);
         for q in 0..self.model().cop_choices().len() {
@@ -242,6 +249,7 @@ impl Problem {
 
     /// The ICP at touchdown (old support frame, eqs. 10-11) after a step of
     /// `tau` seconds from `x`.
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_touchdown(&self, x: &StateParts, tau: f64) -> TouchdownIcp {
         let model = self.model();
@@ -249,6 +257,7 @@ impl Problem {
     }
 
     /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_duration_s(&self, x: &StateParts, c: &Candidate) -> f64 {
         self.model().step_duration_xy(x.swing_xy, c.input_xy)
@@ -257,6 +266,7 @@ impl Problem {
     /// The ICP after the step to `c` taking `tau` seconds (from
     /// [`Problem::candidate_duration_s`]), `(alpha, beta)` in the new support
     /// frame (eqs. 10-15).
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate, tau: f64) -> [f64; 2] {
         reset_icp(self.candidate_touchdown(x, tau), c.input_xy)
@@ -267,6 +277,7 @@ impl Problem {
     /// for bit [`Problem::candidate_reset_icp`] with the duration of
     /// [`Problem::candidate_duration_s`], in a branch-free loop over slices
     /// that the compiler vectorises. The shortest slice sets the length.
+    #[doc(hidden)]
     #[inline]
     pub fn reset_icps(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: ResetSlices<'_>) {
         crate::simd::run(ResetIcps {
@@ -280,6 +291,7 @@ impl Problem {
 
     /// The ICP growth `exp(omega0 tau)` of the step from `x` to each landing
     /// `(ux[i], uy[i])` (eq. 7, 4), as [`Problem::reset_icps`] forms it.
+    #[doc(hidden)]
     #[inline]
     pub fn step_growths(&self, x: &StateParts, ux: &[f64], uy: &[f64], out: &mut [f64]) {
         crate::simd::run(StepGrowths {
@@ -299,6 +311,7 @@ impl Problem {
     /// b)` in the state's ICP frame in `r_hat` and `across`; rows past the
     /// outputs' length are not written. Bit for bit
     /// [`Problem::candidate_successor_cop`]'s numbers.
+    #[doc(hidden)]
     #[inline]
     pub fn reset_icps_cop_rows(
         &self,
@@ -319,6 +332,7 @@ impl Problem {
     }
 
     /// L(x, u) of one candidate.
+    #[doc(hidden)]
     #[inline]
     pub fn candidate_level(&self, table: &[u8], x: &StateParts, c: &Candidate) -> u8 {
         self.successor_level(&self.candidate_successor(x, c), table)

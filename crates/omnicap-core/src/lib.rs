@@ -30,11 +30,17 @@
 // vector instructions for the row loops.
 pub mod budget;
 pub mod candidates;
+// `compact` and `kernel` are the controller crate's share of the hot loops:
+// public for it only, hidden from the documentation and not stable API
+// (other crates use `Problem::input_level`, `input_levels_cop`,
+// `capture_regions`).
+#[doc(hidden)]
 pub mod compact;
 pub mod config;
 pub mod conventional;
 pub mod error;
 pub mod grid;
+#[doc(hidden)]
 pub mod kernel;
 pub mod level;
 pub mod model;

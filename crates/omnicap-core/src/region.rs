@@ -36,6 +36,27 @@ impl Problem {
         self.successor_level(&self.successor_cop(x, u, cop), table)
     }
 
+    /// L(x, (u, cop)) of every landing of `candidates`, in candidate order:
+    /// the level of each landing with CoP choice `cop` held (0 is the
+    /// paper's CoP; for it, what [`Problem::input_level`] gives for the
+    /// paper's model, bit for bit). `table` must fit the grid.
+    pub fn input_levels_cop<'a>(
+        &'a self,
+        table: &'a [u8],
+        x: &State,
+        candidates: &'a [Candidate],
+        cop: usize,
+    ) -> impl Iterator<Item = u8> + 'a {
+        let parts = StateParts::new(x);
+        candidates.iter().map(move |c| {
+            if cop == 0 {
+                self.candidate_level(table, &parts, c)
+            } else {
+                self.candidate_level_cop(table, &parts, c, cop)
+            }
+        })
+    }
+
     /// The capture regions of `x` over `candidates`: every candidate landing
     /// with its level (the least over the CoP choices), in candidate order.
     /// `table` must fit the grid.
@@ -93,6 +114,39 @@ mod tests {
             for (u, l) in regions {
                 assert_eq!(l, p.input_level(basin.levels(), &x, u));
             }
+        }
+    }
+
+    /// `input_levels_cop` is L(x, (u, cop)) landing by landing, for the
+    /// paper's model and for each CoP choice of E1, and its least over the
+    /// choices is the landing's level.
+    #[test]
+    fn input_levels_cop_are_the_inputs_levels() {
+        for rings in [1, 2] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 6;
+            c.analysis.cop.rings = rings;
+            c.analysis.cop.directions = if rings == 1 { 1 } else { 3 };
+            let p = Problem::new(&c).unwrap();
+            let basin = Solve::new(&p).run().unwrap();
+            let cands = candidates(&p, 1);
+            let choices = p.model().cop_choices().len();
+            let mut finite = 0;
+            for x in [State::new(0.07, 4.0, 0.12, 1.2), p.grid().state(321)] {
+                let per_cop: Vec<Vec<u8>> = (0..choices)
+                    .map(|q| p.input_levels_cop(basin.levels(), &x, &cands, q).collect())
+                    .collect();
+                for (i, cand) in cands.iter().enumerate() {
+                    for (q, levels) in per_cop.iter().enumerate() {
+                        let want = p.input_level_cop(basin.levels(), &x, cand.input, q);
+                        assert_eq!(levels[i], want, "rings {rings} landing {i} cop {q}");
+                    }
+                    let least = per_cop.iter().map(|l| l[i]).min().unwrap();
+                    assert_eq!(least, p.input_level(basin.levels(), &x, cand.input));
+                    finite += usize::from(least != crate::UNCAPTURABLE);
+                }
+            }
+            assert!(finite > 0, "rings {rings}");
         }
     }
 }

@@ -24,7 +24,6 @@
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
-use omnicap_core::kernel::StateParts;
 use omnicap_core::{Candidate, Problem, State, UNCAPTURABLE};
 use rayon::prelude::*;
 
@@ -61,10 +60,8 @@ pub fn region_sizes(
     candidates: &[Candidate],
     x: &State,
 ) -> BTreeMap<u8, u32> {
-    let parts = StateParts::new(x);
     let mut out = BTreeMap::new();
-    for c in candidates {
-        let l = problem.candidate_level(levels, &parts, c);
+    for l in problem.input_levels_cop(levels, x, candidates, 0) {
         if l != UNCAPTURABLE {
             *out.entry(l).or_insert(0) += 1;
         }
