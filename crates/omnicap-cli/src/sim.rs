@@ -220,7 +220,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         let top = plot::top_view(
             &r,
             &scenario.initial,
-            model.foot_radius_m(),
+            model.foot().outer_radius_m(),
             &format!("Top view, {title}"),
         )?;
         plots.extend(write_figure(dir, &format!("{}-top", scenario.name), &top)?);

@@ -170,7 +170,7 @@ impl Controller {
             return invalid(*x, "reference");
         }
         let model = self.problem.model();
-        if x.icp.r < model.foot_radius_m() {
+        if model.foot().contains_polar(x.icp.r, x.icp.theta) {
             return Decision {
                 outcome: Outcome::Balanced,
                 icp_world: None,

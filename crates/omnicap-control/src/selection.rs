@@ -131,7 +131,8 @@ impl Scratch {
             &ctl.candidates.x_m()[start..end],
             &ctl.candidates.y_m()[start..end],
         );
-        let w = ctl.problem.model().foot_radius_m();
+        // every CoP lies within the foot's outer radius
+        let w = ctl.problem.model().foot().outer_radius_m();
         let r_cp = parts.icp_radius_m();
         let (c, s) = parts.icp_direction();
         // the screen: a step at or beyond both the live radius and P0's

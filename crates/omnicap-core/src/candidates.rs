@@ -24,7 +24,8 @@ pub struct Candidate {
     /// [`crate::PRUNE_MARGIN`] ([`crate::problem::r2_certainly_above`]).
     pub dead_r2: f64,
     /// Outer bound of P0: squared r_cp' *from* which the step certainly
-    /// misses P0: w, or `r_u + w` for the capsule, squared with the relative margin
+    /// misses P0: the foot's outer radius w ([`crate::FootShape::outer_radius_m`]),
+    /// or `r_u + w` for the capsule, squared with the relative margin
     /// [`crate::PRUNE_MARGIN`] ([`crate::problem::r2_certainly_above`]).
     pub p0_outer_r2: f64,
 }
@@ -33,7 +34,8 @@ impl Candidate {
     /// Precomputes a candidate.
     pub fn new(problem: &Problem, input: Polar, grid_input: Option<usize>) -> Self {
         let model = problem.model();
-        let w = model.foot_radius_m();
+        // every point of a foot lies within its outer radius
+        let w = model.foot().outer_radius_m();
         let capture_reach_m = match model.zero_step() {
             crate::ZeroStep::Disk => w,
             crate::ZeroStep::Capsule => input.r + w,

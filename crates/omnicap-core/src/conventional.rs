@@ -68,7 +68,8 @@ pub struct RadiiSummary {
     pub tau_s: f64,
     /// omega0 = sqrt(g / z0) (1/s).
     pub omega0: f64,
-    /// Foot radius w (m).
+    /// Foot radius w (m): the foot's inner radius, r_0
+    /// ([`crate::FootShape::inner_radius_m`]).
     pub foot_radius_m: f64,
     /// Largest step length l_max = r_f,max (m).
     pub l_max_m: f64,
@@ -111,7 +112,8 @@ impl Conventional {
                 ),
             ));
         }
-        let w = model.foot_radius_m();
+        // r_0: the largest ICP distance the foot surely holds
+        let w = model.foot().inner_radius_m();
         let l_max = model.step_length_range_m().1;
         let r_inf = ((l_max - w) * decay + w) / (1.0 - decay);
         Ok(Conventional {
@@ -150,10 +152,10 @@ impl Conventional {
     /// Evaluated in the closed form `r_inf - (r_inf - w) e^N`, which equals
     /// the recursion of eq. 29 up to rounding and is nondecreasing in `N`.
     pub fn radius(&self, n: u32) -> f64 {
+        let w = self.model.foot().inner_radius_m();
         if n == 0 {
-            return self.model.foot_radius_m();
+            return w;
         }
-        let w = self.model.foot_radius_m();
         let e_n = self.decay.powf(f64::from(n));
         self.r_inf - (self.r_inf - w) * e_n
     }
@@ -174,7 +176,7 @@ impl Conventional {
             config: config_name.map(str::to_owned),
             tau_s: self.tau_s,
             omega0: self.model.omega0(),
-            foot_radius_m: self.model.foot_radius_m(),
+            foot_radius_m: self.model.foot().inner_radius_m(),
             l_max_m: self.l_max,
             decay: self.decay,
             r_0: self.radius(0),
@@ -241,7 +243,7 @@ impl Conventional {
 
     /// Smallest `N >= 1` with `d <= r_{N-1}`.
     fn level_of_distance(&self, d: f64) -> Option<u32> {
-        let w = self.model.foot_radius_m();
+        let w = self.model.foot().inner_radius_m();
         if d.is_nan() {
             return None;
         }

@@ -178,13 +178,15 @@ impl Grid {
     /// The grid of eq. 26 for a model and resolution `m` (validated by the caller).
     pub(crate) fn new(model: &Model, m: u32) -> Self {
         let theta_cp = Axis::new(0.0, TAU, m);
-        let r_cp = Axis::new(model.w, model.r_cp_max, m);
+        // r_cp from the foot's inner radius: nearer, the ICP is in the foot
+        let w_in = model.foot.inner_radius_m();
+        let r_cp = Axis::new(w_in, model.r_cp_max, m);
         Grid {
             m,
             inv_spacing: [1.0 / r_cp.spacing(), 1.0 / theta_cp.spacing()],
             theta_margin_cells: ATAN2_APPROX_MARGIN_RAD / theta_cp.spacing(),
             axes: [
-                Axis::new(model.w, model.r_cp_max, m),
+                Axis::new(w_in, model.r_cp_max, m),
                 Axis::new(0.0, TAU, m),
                 Axis::new(model.r_f_min, model.r_f_max, m),
                 Axis::new(model.theta_f_min, model.theta_f_max, m),

@@ -12,6 +12,7 @@
 //! [`atan2_approx`].
 
 use crate::candidates::Candidate;
+use crate::foot::FootShape;
 use crate::model::{State, TouchdownIcp};
 use crate::problem::{Problem, Successor};
 
@@ -105,10 +106,13 @@ pub(crate) fn reset_row_cop(
 }
 
 /// [`crate::Model::icp_radius_at_touchdown`] as `gain * growth + base`:
-/// `(r_cp - w, w)` outside the foot, and `(0, r_cp)` inside, where
-/// `0 * growth + r_cp = r_cp` exactly (growth is finite).
+/// `(r_cp - w, w)` outside the disk foot of radius w, and `(0, r_cp)`
+/// inside, where `0 * growth + r_cp = r_cp` exactly (growth is finite).
+/// The radial form of eq. 10, which holds for the disk only (its nearest
+/// CoP lies on the ICP's ray).
 #[inline]
-pub(crate) fn touchdown_gain_base(r_cp: f64, w: f64) -> (f64, f64) {
+pub(crate) fn touchdown_gain_base(r_cp: f64, foot: &FootShape) -> (f64, f64) {
+    let FootShape::Disk { radius_m: w } = *foot;
     if r_cp > w { (r_cp - w, w) } else { (0.0, r_cp) }
 }
 
@@ -393,7 +397,7 @@ impl crate::simd::Kernel for ResetIcps<'_> {
         let growth = growth_of(self.problem, self.x);
         let growths = self.ux.iter().zip(self.uy).map(|(&ux, &uy)| growth(ux, uy));
         reset_row(
-            touchdown_gain_base(self.x.r_cp, self.problem.model().foot_radius_m()),
+            touchdown_gain_base(self.x.r_cp, self.problem.model().foot()),
             (self.x.cos_theta, self.x.sin_theta),
             growths,
             self.ux,
@@ -445,7 +449,7 @@ fn reset_row_of_choice(
             out,
         ),
         None => reset_row(
-            touchdown_gain_base(x.r_cp, model.foot_radius_m()),
+            touchdown_gain_base(x.r_cp, model.foot()),
             (x.cos_theta, x.sin_theta),
             growth.iter().copied(),
             ux,

@@ -22,7 +22,7 @@
 
 // The modules form a one-way chain (each uses only those above it):
 // numerics, simd, level (the level table's values; they use nothing) ->
-// error -> config -> model -> grid -> problem -> candidates -> kernel ->
+// error -> config -> foot (FootShape; uses numerics) -> model -> grid -> problem -> candidates -> kernel ->
 // {region, solver} -> budget; conventional uses numerics, error and model;
 // compact (the controller's slot selection) only numerics and simd.
 // `scripts/module_cycles.py` checks that no module chain has a circle.
@@ -39,6 +39,7 @@ pub mod compact;
 pub mod config;
 pub mod conventional;
 pub mod error;
+pub mod foot;
 pub mod grid;
 #[doc(hidden)]
 pub mod kernel;
@@ -53,8 +54,9 @@ pub mod solver;
 pub use candidates::{Candidate, CandidateSet, candidates};
 pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
 pub use error::{CoreError, Result};
+pub use foot::FootShape;
 pub use grid::{Axis, AxisSpan, Cell, Grid};
-pub use level::{MAX_LEVEL, UNCAPTURABLE};
+pub use level::{Level, MAX_LEVEL, UNCAPTURABLE};
 pub use model::{Model, Polar, State, Step, TouchdownIcp, polar_distance};
 pub use numerics::{exp, reduce_angle, wrap_angle};
 pub use problem::{PRUNE_MARGIN, Problem, Successor, Warning};

@@ -4,6 +4,7 @@
 use std::f64::consts::PI;
 
 use crate::config::{Config, ZeroStep};
+use crate::foot::FootShape;
 use crate::numerics::{exp, radius, wrap_angle};
 
 /// A point in polar coordinates of a support frame: `r` in metres, `theta`
@@ -211,8 +212,8 @@ pub(crate) fn cop_touchdown_ab(r_cp: f64, c: CopChoice, growth: f64) -> (f64, f6
 /// The checked robot model. Build it with [`crate::Problem::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
-    /// w: foot disk radius, m.
-    pub(crate) w: f64,
+    /// S: the support foot's shape (the disk of radius w).
+    pub(crate) foot: FootShape,
     /// z0: CoM height, m.
     pub(crate) z0: f64,
     /// g: gravity, m/s^2.
@@ -249,13 +250,16 @@ pub struct Model {
 }
 
 /// The CoP choices of E1 in input order: the paper's (i = R, j = 0) first,
-/// then i descending from R, j ascending.
-fn cop_choices(w: f64, rings: u32, directions: u32) -> Vec<CopChoice> {
+/// then i descending from R, j ascending; choice (i, j) at `(i / R)
+/// b(phi_j)`, b the point where the ray at phi_j leaves the foot
+/// ([`FootShape::boundary_distance_m`]; the disk's is w in every direction,
+/// so the choices do not depend on theta_cp).
+fn cop_choices(foot: &FootShape, rings: u32, directions: u32) -> Vec<CopChoice> {
     let mut out = Vec::with_capacity(rings as usize * directions as usize);
     for i in (1..=rings).rev() {
         for j in 0..directions {
-            let rho = w * (f64::from(i) / f64::from(rings));
             let phi = std::f64::consts::TAU * f64::from(j) / f64::from(directions);
+            let rho = foot.boundary_distance_m(phi) * (f64::from(i) / f64::from(rings));
             let (along_m, across_m) = if j == 0 {
                 (rho, 0.0)
             } else {
@@ -275,8 +279,9 @@ fn cop_choices(w: f64, rings: u32, directions: u32) -> Vec<CopChoice> {
 impl Model {
     pub(crate) fn new_unchecked(c: &Config) -> Self {
         let r = &c.robot;
+        let foot = FootShape::disk(r.foot_radius_m);
         Model {
-            w: r.foot_radius_m,
+            foot,
             z0: r.com_height_m,
             g: r.gravity_mps2,
             omega0: (r.gravity_mps2 / r.com_height_m).sqrt(),
@@ -289,11 +294,7 @@ impl Model {
             theta_f_min: r.theta_f_min_deg.to_radians(),
             theta_f_max: r.theta_f_max_deg.to_radians(),
             zero_step: c.analysis.zero_step,
-            cop: cop_choices(
-                r.foot_radius_m,
-                c.analysis.cop.rings,
-                c.analysis.cop.directions,
-            ),
+            cop: cop_choices(&foot, c.analysis.cop.rings, c.analysis.cop.directions),
             cop_rings: c.analysis.cop.rings,
             cop_directions: c.analysis.cop.directions,
             t_ds: r.double_support_s,
@@ -365,10 +366,7 @@ impl Model {
                 c.along_m * cos_theta - c.across_m * sin_theta,
                 c.along_m * sin_theta + c.across_m * cos_theta,
             ],
-            _ => {
-                let r = r_cp.min(self.w);
-                [r * cos_theta, r * sin_theta]
-            }
+            _ => self.foot.nearest_cop_along(r_cp, cos_theta, sin_theta),
         }
     }
 
@@ -396,18 +394,28 @@ impl Model {
         };
         let d = [t[0] - p[0], t[1] - p[1]];
         let dist = radius(d);
+        // the capsule is the hull of two disks (a sole's hull is not)
+        let FootShape::Disk { radius_m: w } = self.foot;
         if dist > 0.0 {
-            let q = [p[0] + self.w * d[0] / dist, p[1] + self.w * d[1] / dist];
-            let k = (self.w + (dist - self.w) * self.ds_growth) / dist;
+            let q = [p[0] + w * d[0] / dist, p[1] + w * d[1] / dist];
+            let k = (w + (dist - w) * self.ds_growth) / dist;
             (q, [p[0] + d[0] * k, p[1] + d[1] * k])
         } else {
             (p, t)
         }
     }
 
-    /// w: foot radius, m.
+    /// S: the support foot's shape, through which every use of the
+    /// support region goes (P0, the paper's CoP, the quick radii).
+    pub fn foot(&self) -> &FootShape {
+        &self.foot
+    }
+    /// w: the disk foot's radius (the configuration's
+    /// `robot.foot_radius_m`), m. The support region's math goes through
+    /// [`Model::foot`].
     pub fn foot_radius_m(&self) -> f64 {
-        self.w
+        let FootShape::Disk { radius_m } = self.foot;
+        radius_m
     }
     /// z0: CoM height, m.
     pub fn com_height_m(&self) -> f64 {
@@ -528,8 +536,10 @@ impl Model {
     /// `r_cp > w`; otherwise the CoP sits on the ICP and it stays put.
     #[inline]
     pub fn icp_radius_at_touchdown(&self, r_cp: f64, growth: f64) -> f64 {
-        if r_cp > self.w {
-            (r_cp - self.w) * growth + self.w
+        // the radial form: the disk's nearest CoP lies on the ICP's ray
+        let FootShape::Disk { radius_m: w } = self.foot;
+        if r_cp > w {
+            (r_cp - w) * growth + w
         } else {
             r_cp
         }
@@ -580,7 +590,7 @@ impl Model {
         touchdown: impl FnOnce() -> TouchdownIcp,
         u_xy: [f64; 2],
     ) -> bool {
-        let in_new_foot = radius(icp_next) < self.w;
+        let in_new_foot = self.foot.contains(icp_next);
         match self.zero_step {
             ZeroStep::Disk => in_new_foot,
             ZeroStep::Capsule => in_new_foot || self.in_capsule_old_frame(touchdown(), u_xy),
@@ -593,14 +603,16 @@ impl Model {
         let [ux, uy] = u_xy;
         let uu = ux * ux + uy * uy;
         let along = td.r_m * (td.cos_theta * ux + td.sin_theta * uy);
+        // the capsule of two disks
+        let FootShape::Disk { radius_m: w } = self.foot;
         if along <= 0.0 {
-            td.r_m < self.w
+            td.r_m < w
         } else if along >= uu {
             // nearest point: the new foot's centre, the disk test
             false
         } else {
             let cross = td.r_m * (td.cos_theta * uy - td.sin_theta * ux);
-            cross * cross < self.w * self.w * uu
+            cross * cross < w * w * uu
         }
     }
 

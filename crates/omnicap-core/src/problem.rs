@@ -171,7 +171,7 @@ impl Problem {
     ) -> Successor {
         let r = crate::numerics::radius(icp);
         let captured = match self.model.zero_step {
-            crate::ZeroStep::Disk => r < self.model.w,
+            crate::ZeroStep::Disk => self.model.foot.contains(icp),
             crate::ZeroStep::Capsule => self.model.in_zero_step(icp, touchdown, u_xy),
         };
         if captured {

@@ -132,7 +132,15 @@ mod tests {
             let cands = candidates(&p, 1);
             let choices = p.model().cop_choices().len();
             let mut finite = 0;
-            for x in [State::new(0.07, 4.0, 0.12, 1.2), p.grid().state(321)] {
+            // capturable grid states, and one off the grid
+            let mut states: Vec<State> = (0..p.grid().state_count())
+                .filter(|&i| basin.levels()[i] != crate::UNCAPTURABLE)
+                .step_by(97)
+                .take(4)
+                .map(|i| p.grid().state(i))
+                .collect();
+            states.push(State::new(0.07, 4.0, 0.12, 1.2));
+            for x in states {
                 let per_cop: Vec<Vec<u8>> = (0..choices)
                     .map(|q| p.input_levels_cop(basin.levels(), &x, &cands, q).collect())
                     .collect();

@@ -31,7 +31,8 @@ impl Geometry {
         let (r0, r1) = model.step_length_range_m();
         let (t0, t1) = model.step_angle_range_rad();
         Geometry {
-            foot_radius_m: model.foot_radius_m(),
+            // the drawn foot: the disk holding the model's foot shape
+            foot_radius_m: model.foot().outer_radius_m(),
             step_length_min_m: r0,
             step_length_max_m: r1,
             step_angle_min_rad: t0,

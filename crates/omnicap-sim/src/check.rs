@@ -128,7 +128,8 @@ pub fn prediction_check(ctl: &dyn StepController, opts: &CheckOptions) -> Result
         ));
     }
     let model = ctl.model();
-    let w = model.foot_radius_m();
+    // r_cp from the grid's axis start, the foot's inner radius
+    let w = model.foot().inner_radius_m();
     let (rf_min, rf_max) = model.step_length_range_m();
     let (tf_min, tf_max) = model.step_angle_range_rad();
     let omega0 = model.omega0();

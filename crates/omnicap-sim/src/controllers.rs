@@ -21,7 +21,7 @@ use std::f64::consts::PI;
 use omnicap_control::{Controller, Lookup, Outcome, Situation, WorldVector};
 use omnicap_core::{Model, Polar};
 
-use crate::dynamics::cop_in_disk;
+use crate::dynamics::cop_in_foot;
 
 /// What a controller wants the swing foot to do.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -158,8 +158,7 @@ pub fn clip_to_fan(model: &Model, p: [f64; 2]) -> [f64; 2] {
 /// ICP (support frame) after `tau` with the CoP at the nearest point of the
 /// support disk (eq. 10 in Cartesian form).
 fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
-    let w = model.foot_radius_m();
-    let cop = cop_in_disk(icp, [0.0, 0.0], w);
+    let cop = cop_in_foot(icp, [0.0, 0.0], model.foot());
     crate::dynamics::icp_after(icp, cop, model.omega0(), tau)
 }
 
@@ -245,7 +244,7 @@ impl StepController for ConventionalStepper {
     }
     fn plan(&self, s: &Situation) -> Plan {
         let (icp, swing) = support_frame_parts(&self.model, s);
-        if icp[0].hypot(icp[1]) < self.model.foot_radius_m() {
+        if self.model.foot().contains(icp) {
             return Plan::STAND;
         }
         let u = self.landing_support(icp, swing);
@@ -322,7 +321,7 @@ impl StepController for OneStepStepper {
     }
     fn plan(&self, s: &Situation) -> Plan {
         let (icp, swing) = support_frame_parts(&self.model, s);
-        if icp[0].hypot(icp[1]) < self.model.foot_radius_m() {
+        if self.model.foot().contains(icp) {
             return Plan::STAND;
         }
         let u = self.landing_support(icp, swing);

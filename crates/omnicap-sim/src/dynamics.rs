@@ -8,7 +8,7 @@
 //! `B = (x0 - p - v0 / omega0) / 2`, so the ICP `x + x' / omega0 = p + 2 A e^{omega0 t}`
 //! follows eq. 4 exactly. [`Lipm::advance`] evaluates this per axis.
 
-use omnicap_core::Model;
+use omnicap_core::{FootShape, Model};
 
 /// CoM position and velocity in world xy.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -74,19 +74,35 @@ pub fn cop_in_disk(icp: [f64; 2], centre: [f64; 2], w: f64) -> [f64; 2] {
     }
 }
 
+/// The CoP of a support foot of shape `foot` centred at `centre` (world
+/// xy, the feet do not turn): the point of the foot nearest the ICP
+/// ([`FootShape::nearest_cop`]; the ICP itself when it lies inside). For
+/// the disk, bit for bit [`cop_in_disk`].
+#[inline]
+pub fn cop_in_foot(icp: [f64; 2], centre: [f64; 2], foot: &FootShape) -> [f64; 2] {
+    let d = [icp[0] - centre[0], icp[1] - centre[1]];
+    let c = foot.nearest_cop(d);
+    if c == d {
+        icp
+    } else {
+        [centre[0] + c[0], centre[1] + c[1]]
+    }
+}
+
 /// The CoP in double support (model.md section 10, E2): the point of the capsule
-/// (the convex hull of the two foot disks of radius `w` centred at `a` and
-/// `b`, world xy) nearest the ICP; the ICP itself when it lies inside.
+/// (the convex hull of the two disk feet `foot` centred at `a` and `b`,
+/// world xy) nearest the ICP; the ICP itself when it lies inside.
 ///
 /// With `p` the point of the segment `ab` nearest the ICP and `d = icp - p`,
-/// the CoP is `p + w d / |d|` for `|d| > w`. Held fixed, it keeps the ICP on
+/// the CoP is `p + w d / |d|` for `|d| > w`: the foot's nearest point
+/// about `p` ([`cop_in_foot`]), which is the hull's for the disk. Held fixed, it keeps the ICP on
 /// the ray from `p` through it (eq. 4), whose nearest capsule point is the
 /// same: as for one disk, a CoP held over a control period is exactly the
 /// continuous policy. The same point as [`omnicap_core::Model::double_support`]
 /// computes in the old support frame (the capsule is symmetric, so no
 /// mirror is needed here).
 #[inline]
-pub fn cop_in_capsule(icp: [f64; 2], a: [f64; 2], b: [f64; 2], w: f64) -> [f64; 2] {
+pub fn cop_in_capsule(icp: [f64; 2], a: [f64; 2], b: [f64; 2], foot: &FootShape) -> [f64; 2] {
     let u = [b[0] - a[0], b[1] - a[1]];
     let t = [icp[0] - a[0], icp[1] - a[1]];
     let uu = u[0] * u[0] + u[1] * u[1];
@@ -99,7 +115,7 @@ pub fn cop_in_capsule(icp: [f64; 2], a: [f64; 2], b: [f64; 2], w: f64) -> [f64; 
         let k = along / uu;
         [a[0] + k * u[0], a[1] + k * u[1]]
     };
-    cop_in_disk(icp, p, w)
+    cop_in_foot(icp, p, foot)
 }
 
 /// A cubic (Hermite) swing-foot trajectory in world xy from `from` with
@@ -198,7 +214,6 @@ mod tests {
         c.robot.double_support_s = 0.05;
         let p = Problem::new(&c).unwrap_or_else(|e| panic!("{e}"));
         let m = p.model();
-        let w = m.foot_radius_m();
         for side in [Side::Right, Side::Left] {
             let old = SupportFrame {
                 origin_world: [0.3, -0.2],
@@ -213,7 +228,7 @@ mod tests {
                     old.world_from_support(icp_old),
                     old.origin_world,
                     landing,
-                    w,
+                    m.foot(),
                 );
                 let want = old.world_from_support(q);
                 assert!(
@@ -223,7 +238,10 @@ mod tests {
             }
             // inside the capsule (between the feet): the ICP itself
             let mid = old.world_from_support([-0.015, 0.07]);
-            assert_eq!(cop_in_capsule(mid, old.origin_world, landing, w), mid);
+            assert_eq!(
+                cop_in_capsule(mid, old.origin_world, landing, m.foot()),
+                mid
+            );
         }
     }
 

@@ -32,7 +32,7 @@ pub fn random_situations(problem: &Problem, n: usize, seed: u64) -> Vec<Situatio
             let side = if i % 2 == 0 { Side::Right } else { Side::Left };
             let sgn = if side == Side::Right { 1.0 } else { -1.0 };
             let support = [rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)];
-            let r_cp = rng.gen_range(m.foot_radius_m()..m.icp_max_m());
+            let r_cp = rng.gen_range(m.foot().inner_radius_m()..m.icp_max_m());
             let t_cp: f64 = rng.gen_range(0.0..std::f64::consts::TAU);
             let r_sw = rng.gen_range(r_min..r_max);
             let t_sw: f64 = rng.gen_range(t_min..t_max);

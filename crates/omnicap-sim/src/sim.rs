@@ -110,7 +110,7 @@ use omnicap_control::{Side, Situation, SupportFrame};
 use omnicap_core::{Model, Polar, TouchdownIcp, ZeroStep};
 
 use crate::controllers::{StepController, in_fan};
-use crate::dynamics::{Lipm, SwingCubic, cop_in_capsule, cop_in_disk, icp_after};
+use crate::dynamics::{Lipm, SwingCubic, cop_in_capsule, cop_in_foot, icp_after};
 use crate::{Result, SimError};
 
 pub use crate::outcome::{Failure, PlanReason, PlanRecord, Sample, SimResult};
@@ -298,7 +298,8 @@ impl InitialState {
     /// warning, returned). Errors and warnings name the fields.
     pub fn check(&self, model: &Model) -> Result<Vec<String>> {
         self.validate()?;
-        let w = model.foot_radius_m();
+        // feet nearer than twice the inner radius surely overlap
+        let w = model.foot().inner_radius_m();
         let d = dist(self.support_world, self.swing_world);
         if d < 2.0 * w {
             return Err(SimError::invalid(
@@ -437,7 +438,8 @@ struct Run<'a> {
     init: &'a InitialState,
     opts: &'a SimOptions,
     omega0: f64,
-    w: f64,
+    /// The support foot's shape.
+    foot: omnicap_core::FootShape,
     lipm: Lipm,
     support_side: Side,
     support: [f64; 2],
@@ -479,7 +481,7 @@ impl<'a> Run<'a> {
             init,
             opts,
             omega0: model.omega0(),
-            w: model.foot_radius_m(),
+            foot: *model.foot(),
             lipm,
             support_side: init.support_side,
             support: init.support_world,
@@ -563,7 +565,7 @@ impl<'a> Run<'a> {
         Prediction {
             t0: t,
             icp0: icp,
-            cop: cop_held.unwrap_or_else(|| cop_in_disk(icp, self.support, self.w)),
+            cop: cop_held.unwrap_or_else(|| cop_in_foot(icp, self.support, &self.foot)),
         }
     }
 
@@ -577,8 +579,8 @@ impl<'a> Run<'a> {
                 }),
                 _,
             ) => *c,
-            (None, Some(_)) => cop_in_capsule(icp, self.swing, self.support, self.w),
-            _ => cop_in_disk(icp, self.support, self.w),
+            (None, Some(_)) => cop_in_capsule(icp, self.swing, self.support, &self.foot),
+            _ => cop_in_foot(icp, self.support, &self.foot),
         }
     }
 
@@ -698,7 +700,10 @@ impl<'a> Run<'a> {
     fn control_idle(&mut self, t: f64, icp: [f64; 2], reason: PlanReason) -> bool {
         let plan = self.ctl.plan(&self.situation(icp, self.swing));
         let Some(landing) = plan.landing_world else {
-            if dist(icp, self.support) < self.w {
+            if self
+                .foot
+                .contains([icp[0] - self.support[0], icp[1] - self.support[1]])
+            {
                 if self.res.capture_time_s.is_none() {
                     self.res.capture_time_s = Some(t);
                 }
@@ -759,11 +764,11 @@ impl<'a> Run<'a> {
         let elapsed = t - st.lift_time;
         let icp_virtual = match st.cop_held {
             Some(cop) => icp_after(icp, cop, self.omega0, -elapsed),
-            None if dist(icp, self.support) > self.w => {
-                let cop = cop_in_disk(icp, self.support, self.w);
-                icp_after(icp, cop, self.omega0, -elapsed)
-            }
-            None => icp,
+            // outside the foot: back along the ray from the nearest CoP
+            None => match cop_in_foot(icp, self.support, &self.foot) {
+                cop if cop == icp => icp,
+                cop => icp_after(icp, cop, self.omega0, -elapsed),
+            },
         };
         let plan = self.ctl.plan(&self.situation(icp_virtual, st.lift_pos));
         tracing::debug!(

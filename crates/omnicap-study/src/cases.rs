@@ -173,7 +173,7 @@ pub fn fig4_search(
         .flat_map(|a| (0..=m).map(move |b| [a, b]))
         .filter(|&[a, b]| {
             let t = axes[1].value(b);
-            t > PI && t < 2.0 * PI && axes[0].value(a) > problem.model().foot_radius_m()
+            t > PI && t < 2.0 * PI && axes[0].value(a) > problem.model().foot().inner_radius_m()
         })
         .flat_map(|[a, b]| swing_points.iter().map(move |&[c, d]| [a, b, c, d]))
         .filter(|&idx| levels[grid.state_index(idx)] != UNCAPTURABLE)

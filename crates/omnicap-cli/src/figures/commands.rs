@@ -212,7 +212,7 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
         "conventional analysis (eq. 29), tau_s = {} s, l_max = {} m, w = {} m",
         args.tau_s,
         conv.step_length_max_m(),
-        model.foot_radius_m()
+        summary.foot_radius_m
     );
     for (k, r) in summary.radii.iter().enumerate() {
         outln!("  r_{} = {r:.4} m", k + 1);

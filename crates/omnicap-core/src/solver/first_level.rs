@@ -10,16 +10,27 @@ use rayon::prelude::*;
 use super::codes::{ChunkCache, SPANS_BITS, SPANS_MASK, code_key, push_code, read_code};
 use super::rows::{Row, WORD_CELL, WORD_KIND};
 use super::screen::Screen;
+use super::sweeper::RowKind;
 use super::{CHUNK_STATES, DEAD, MAX_CACHED_GRID, PENDING, Sweeper};
 use crate::level::UNCAPTURABLE;
 use crate::problem::{Problem, Successor};
+
+/// Where level 1 of one state puts its codes: the screen's dead states
+/// (codes touching one are dropped), whether codes are kept at all, and the
+/// state's codes so far.
+struct Codes<'a> {
+    screen: &'a Screen,
+    keep: bool,
+    scratch: &'a mut Vec<u32>,
+}
 
 impl<'p> Sweeper<'p> {
     /// Level 1 of one state: 1 when an input reaches P0, [`DEAD`] when no
     /// code is left, else [`PENDING`] with the state's codes appended to
     /// `out` (the in-domain (landing, surrounding set) pairs, deduplicated
     /// over the CoP choices, without those touching a state of `screen`
-    /// that is [`DEAD`]; none when `keep` is false).
+    /// that is [`DEAD`]; none when `keep` is false). The row's kind says
+    /// how its slots are read.
     fn state_level_one(
         &self,
         idx: usize,
@@ -35,62 +46,18 @@ impl<'p> Sweeper<'p> {
         let grid = self.problem.grid();
         self.fill_row(grid.state_coords(idx), row);
         scratch.clear();
-        if self.quick_words {
-            if row.captured {
-                return 1;
-            }
-            for &k in &row.slots {
-                let k = k as usize;
-                let word = row.words[k];
-                let cell = if word & WORD_KIND == WORD_CELL {
-                    self.decode(k, word as u16 & SPANS_MASK)
-                } else {
-                    match self.successor(row, k) {
-                        Successor::Captured => return 1,
-                        Successor::Outside => continue,
-                        Successor::Cell(c) => c,
-                    }
-                };
-                if keep && !screen.touches_dead(&cell) {
-                    scratch.push(code_key(k, cell));
-                }
-            }
-        } else if self.choices == 1 {
-            for k in self.candidates(row) {
-                match self.successor(row, k) {
-                    Successor::Captured => return 1,
-                    Successor::Outside => {}
-                    Successor::Cell(c) => {
-                        if keep && !screen.touches_dead(&c) {
-                            scratch.push(code_key(k, c));
-                        }
-                    }
-                }
-            }
-        } else {
-            // landing-major, so that codes come in increasing landing order
-            // and several CoP choices leading to one surrounding set are
-            // deduplicated among the landing's own (no sort)
-            for j in 0..self.inputs {
-                let first = scratch.len();
-                for q in 0..self.choices {
-                    let k = q * self.inputs + j;
-                    if row.r2[k] > self.dead_r2[j] {
-                        continue;
-                    }
-                    match self.successor(row, k) {
-                        Successor::Captured => return 1,
-                        Successor::Outside => {}
-                        Successor::Cell(c) => {
-                            let key = code_key(j, c);
-                            if keep && !scratch[first..].contains(&key) && !screen.touches_dead(&c)
-                            {
-                                scratch.push(key);
-                            }
-                        }
-                    }
-                }
-            }
+        let codes = Codes {
+            screen,
+            keep,
+            scratch: &mut *scratch,
+        };
+        let captured = match self.kind {
+            RowKind::Words { .. } => self.level_one_words(row, codes),
+            RowKind::Paper => self.level_one_slots(row, codes),
+            RowKind::Choices { count } => self.level_one_by_landing(row, count, codes),
+        };
+        if captured {
+            return 1;
         }
         if !keep {
             return PENDING;
@@ -105,6 +72,82 @@ impl<'p> Sweeper<'p> {
             prev = j;
         }
         PENDING
+    }
+
+    /// [`RowKind::Words`]: whether a slot reaches P0, the codes of the
+    /// others from their words (the exact test where the word leaves it).
+    #[inline]
+    fn level_one_words(&self, row: &Row, codes: Codes<'_>) -> bool {
+        if row.captured {
+            return true;
+        }
+        for &k in &row.slots {
+            let k = k as usize;
+            let word = row.words[k];
+            let cell = if word & WORD_KIND == WORD_CELL {
+                self.decode(k, word as u16 & SPANS_MASK)
+            } else {
+                match self.successor(row, k) {
+                    Successor::Captured => return true,
+                    Successor::Outside => continue,
+                    Successor::Cell(c) => c,
+                }
+            };
+            if codes.keep && !codes.screen.touches_dead(&cell) {
+                codes.scratch.push(code_key(k, cell));
+            }
+        }
+        false
+    }
+
+    /// [`RowKind::Paper`]: whether a slot of the row's list reaches P0, the
+    /// codes of the others.
+    #[inline]
+    fn level_one_slots(&self, row: &Row, codes: Codes<'_>) -> bool {
+        for k in self.candidates(row) {
+            match self.successor(row, k) {
+                Successor::Captured => return true,
+                Successor::Outside => {}
+                Successor::Cell(c) => {
+                    if codes.keep && !codes.screen.touches_dead(&c) {
+                        codes.scratch.push(code_key(k, c));
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// [`RowKind::Choices`] with `choices` CoP choices: whether a slot
+    /// reaches P0, the codes of the others landing by landing.
+    #[inline]
+    fn level_one_by_landing(&self, row: &Row, choices: usize, codes: Codes<'_>) -> bool {
+        // landing-major, so that codes come in increasing landing order
+        // and several CoP choices leading to one surrounding set are
+        // deduplicated among the landing's own (no sort)
+        for j in 0..self.inputs {
+            let first = codes.scratch.len();
+            for q in 0..choices {
+                let k = q * self.inputs + j;
+                if row.r2[k] > self.dead_r2[j] {
+                    continue;
+                }
+                match self.successor(row, k) {
+                    Successor::Captured => return true,
+                    Successor::Outside => {}
+                    Successor::Cell(c) => {
+                        let key = code_key(j, c);
+                        if codes.keep
+                            && !codes.scratch[first..].contains(&key)
+                            && !codes.screen.touches_dead(&c)
+                        {
+                            codes.scratch.push(key);
+                        }
+                    }
+                }
+            }
+        }
+        false
     }
 
     /// Level 1 with the code cache built on the way. Returns the table

@@ -75,12 +75,14 @@ pub use driver::{Solve, SolveEvent, SolveOptions};
 pub(crate) use first_level::sampled_cache;
 pub use sweeper::Sweeper;
 
-use crate::level::UNCAPTURABLE;
+use crate::level::Level;
 
 /// States per parallel work item.
 const CHUNK_STATES: usize = 512;
 
-/// Table value of a state still without a level during a cached solve.
-const PENDING: u8 = UNCAPTURABLE - 1;
-/// Table value of a state proven uncapturable during a cached solve.
-const DEAD: u8 = UNCAPTURABLE;
+/// Table value of a state still without a level during a cached solve
+/// ([`Level`]'s `PENDING`).
+const PENDING: u8 = Level::PENDING.get();
+/// Table value of a state proven uncapturable during a cached solve
+/// ([`Level`]'s `DEAD`, the byte of `UNCAPTURABLE`).
+const DEAD: u8 = Level::DEAD.get();

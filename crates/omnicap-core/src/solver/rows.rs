@@ -4,8 +4,8 @@
 //! ([`WordRule`]: outside, captured, a surrounding set, or the exact
 //! test) and [`Sweeper::successor`], the step's L-class.
 
-use super::Sweeper;
 use super::codes::{SPAN_BITS, unpack_spans};
+use super::sweeper::{RowKind, Sweeper};
 use crate::grid::{AxisSpan, Cell};
 use crate::problem::Successor;
 
@@ -23,18 +23,18 @@ pub(super) struct Row {
     pub(super) beta: Vec<f64>,
     pub(super) r2: Vec<f64>,
     /// The reset ICP's approximate angle in theta_cp cells
-    /// ([`crate::kernel::theta_cells_body`]); empty with several CoP
-    /// choices.
+    /// ([`crate::kernel::theta_cells_body`]); empty in
+    /// [`RowKind::Choices`] rows.
     pub(super) theta: Vec<f64>,
-    /// The slots that may not lead outside (`r2 <= dead_r2`; with
-    /// [`Sweeper::quick_words`], those whose word is not [`WORD_OUTSIDE`]),
-    /// in increasing order; empty with several CoP choices.
+    /// The slots that may not lead outside (`r2 <= dead_r2`; in
+    /// [`RowKind::Words`] rows, those whose word is not [`WORD_OUTSIDE`]),
+    /// in increasing order; empty in [`RowKind::Choices`] rows.
     pub(super) slots: Vec<u32>,
-    /// With [`Sweeper::quick_words`], per slot: [`WORD_OUTSIDE`],
+    /// In [`RowKind::Words`] rows, per slot: [`WORD_OUTSIDE`],
     /// [`WORD_CAPTURED`], [`WORD_CELL`] with the packed spans ([`pack_spans`](super::codes::pack_spans))
     /// of two-index spans in the low bits, or [`WORD_EXACT`].
     pub(super) words: Vec<u32>,
-    /// With [`Sweeper::quick_words`]: some slot's word is [`WORD_CAPTURED`].
+    /// In [`RowKind::Words`] rows: some slot's word is [`WORD_CAPTURED`].
     pub(super) captured: bool,
 }
 
@@ -51,12 +51,13 @@ pub(super) const WORD_EXACT: u32 = 3 << 16;
 /// The kind bits of a word.
 pub(super) const WORD_KIND: u32 = 3 << 16;
 
-/// How a slot of [`Sweeper::quick_words`] rows gets its word, with the
+/// How a slot of [`RowKind::Words`] rows gets its word, with the
 /// numbers copied out of the problem (so that a loop keeps them in
 /// registers).
 #[derive(Debug, Clone, Copy)]
 struct WordRule {
-    /// Foot radius w, m.
+    /// The disk foot's radius w, m ([`RowKind::Words`]): P0's test
+    /// `|icp| < w` on the radius the row forms.
     w: f64,
     /// [`Sweeper`]'s `p0_inner_r2`.
     p0_inner_r2: f64,
@@ -110,7 +111,7 @@ impl crate::simd::Kernel for FillRow<'_, '_> {
     }
 }
 
-/// [`Sweeper::fill_row`] of [`Sweeper::quick_words`] rows as a
+/// [`Sweeper::fill_row`] of [`RowKind::Words`] rows as a
 /// [`crate::simd::Kernel`]: their one pass (the angle's division, the
 /// radius' square root and the words) is bound by arithmetic, where
 /// AVX-512 pays (the paper's model at M = 40: 10.0 s against 12.6 s).
@@ -135,10 +136,9 @@ impl<'p> Sweeper<'p> {
             coords,
             row,
         };
-        if self.quick_words {
-            crate::simd::run(QuickFillRow(kernel));
-        } else {
-            crate::simd::run(kernel);
+        match self.kind {
+            RowKind::Words { .. } => crate::simd::run(QuickFillRow(kernel)),
+            RowKind::Paper | RowKind::Choices { .. } => crate::simd::run(kernel),
         }
     }
 
@@ -148,13 +148,12 @@ impl<'p> Sweeper<'p> {
     #[inline(always)]
     fn fill_row_body(&self, coords: [u32; 4], row: &mut Row) {
         let model = self.problem.model();
-        let w = model.foot_radius_m();
         let r_cp = self.r_cp[coords[0] as usize];
         let c = self.cos_theta[coords[1] as usize];
         let s = self.sin_theta[coords[1] as usize];
         let growth = self.growth_row(coords);
         (row.cos_theta, row.sin_theta) = (c, s);
-        let len = self.inputs * self.choices;
+        let len = self.inputs * self.kind.choices();
         for v in [
             &mut row.r_hat,
             &mut row.across,
@@ -165,12 +164,13 @@ impl<'p> Sweeper<'p> {
             v.resize(len, 0.0);
         }
         let n = self.inputs;
-        if self.quick_words {
+        if let RowKind::Words { foot_m } = self.kind {
             // one pass: reset ICPs, their angles and the slots' words
             self.quick_row(
-                crate::kernel::touchdown_gain_base(r_cp, w),
+                crate::kernel::touchdown_gain_base(r_cp, model.foot()),
                 (c, s),
                 growth,
+                foot_m,
                 row,
             );
             self.compact_slots(row);
@@ -186,7 +186,7 @@ impl<'p> Sweeper<'p> {
             };
             if q == 0 {
                 crate::kernel::reset_row(
-                    crate::kernel::touchdown_gain_base(r_cp, w),
+                    crate::kernel::touchdown_gain_base(r_cp, model.foot()),
                     (c, s),
                     growth.iter().copied(),
                     &self.ux,
@@ -213,22 +213,23 @@ impl<'p> Sweeper<'p> {
     #[inline(always)]
     fn finish_row(&self, row: &mut Row) {
         row.theta.clear();
-        // E1's rows are classified sparsely (landing by landing, the first
-        // capture ends the state): their angles are formed where needed
-        if self.choices == 1 {
-            row.theta.extend_from_slice(&row.alpha);
-            crate::kernel::theta_cells_body(
-                &mut row.theta,
-                &row.beta,
-                self.problem.grid().inv_theta_spacing(),
-            );
-        }
         row.slots.clear();
-        if self.choices > 1 {
-            return;
-        }
-        if self.quick_words {
-            self.classify_row(row);
+        let words_foot_m = match self.kind {
+            // E1's rows are classified sparsely (landing by landing, the
+            // first capture ends the state): their angles are formed where
+            // needed, and they keep no slot list
+            RowKind::Choices { .. } => return,
+            RowKind::Words { foot_m } => Some(foot_m),
+            RowKind::Paper => None,
+        };
+        row.theta.extend_from_slice(&row.alpha);
+        crate::kernel::theta_cells_body(
+            &mut row.theta,
+            &row.beta,
+            self.problem.grid().inv_theta_spacing(),
+        );
+        if let Some(foot_m) = words_foot_m {
+            self.classify_row(row, foot_m);
             self.compact_slots(row);
             return;
         }
@@ -255,18 +256,25 @@ impl<'p> Sweeper<'p> {
         row.slots.truncate(kept);
     }
 
-    /// The rows of [`Sweeper::quick_words`] in one pass (the sizes set by
+    /// The rows of [`RowKind::Words`] in one pass (the sizes set by
     /// the caller): what [`crate::kernel::reset_row`], then
     /// [`crate::kernel::theta_cells_body`] and [`Sweeper::classify_row`]
     /// write, bit for bit, lane by lane (the touchdown ICP's `across` stays
     /// 0, as the paper's CoP has it).
     #[inline(always)]
-    fn quick_row(&self, gain_base: (f64, f64), cs: (f64, f64), growth: &[f64], row: &mut Row) {
+    fn quick_row(
+        &self,
+        gain_base: (f64, f64),
+        cs: (f64, f64),
+        growth: &[f64],
+        foot_m: f64,
+        row: &mut Row,
+    ) {
         let inv_spacing = self.problem.grid().inv_theta_spacing();
         row.theta.resize(row.r2.len(), 0.0);
         row.words.resize(row.r2.len(), WORD_OUTSIDE);
         let mut captured = false;
-        let words = self.word_rule();
+        let words = self.word_rule(foot_m);
         let lanes = growth
             .iter()
             .zip(self.ux.iter().zip(&self.uy))
@@ -290,17 +298,17 @@ impl<'p> Sweeper<'p> {
     }
 
     /// [`Row::words`] and [`Row::captured`] of a row of the paper's model
-    /// with the disk P0 ([`Sweeper::quick_words`]): what
+    /// with the disk P0 ([`RowKind::Words`], disk radius `foot_m`): what
     /// [`Sweeper::successor`] decides for each slot, in one branch-free
     /// loop, wherever it decides by comparisons alone (the squared radius
     /// against the input's reach and P0's inner bound, the radius against
     /// the foot, r_cp,max and the input's swing domain, and
     /// [`crate::Grid::quick_two_spans`]); [`WORD_EXACT`] elsewhere.
     #[inline(always)]
-    fn classify_row(&self, row: &mut Row) {
+    fn classify_row(&self, row: &mut Row, foot_m: f64) {
         row.words.resize(row.r2.len(), WORD_OUTSIDE);
         let mut captured = false;
-        let words = self.word_rule();
+        let words = self.word_rule(foot_m);
         let lanes = row
             .words
             .iter_mut()
@@ -314,11 +322,12 @@ impl<'p> Sweeper<'p> {
         row.captured = captured;
     }
 
-    /// The numbers of [`WordRule::word`] for this sweeper.
+    /// The numbers of [`WordRule::word`] for this sweeper's
+    /// [`RowKind::Words`] rows (disk radius `foot_m`).
     #[inline]
-    fn word_rule(&self) -> WordRule {
+    fn word_rule(&self, foot_m: f64) -> WordRule {
         WordRule {
-            w: self.problem.model().foot_radius_m(),
+            w: foot_m,
             p0_inner_r2: self.p0_inner_r2,
             spans: self.problem.grid().quick_spans(),
         }
@@ -331,10 +340,9 @@ impl<'p> Sweeper<'p> {
     #[inline]
     pub(super) fn successor(&self, row: &Row, k: usize) -> Successor {
         // (no division for the paper's single choice: this is the hot path)
-        let j = if self.choices == 1 {
-            k
-        } else {
-            k % self.inputs
+        let j = match self.kind {
+            RowKind::Choices { .. } => k % self.inputs,
+            RowKind::Words { .. } | RowKind::Paper => k,
         };
         let r2 = row.r2[k];
         if r2 > self.dead_r2[j] {
@@ -363,7 +371,7 @@ impl<'p> Sweeper<'p> {
     #[inline]
     pub(super) fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
         // E1's rows keep no slot list ([`Sweeper::finish_row`]): filtered here
-        let many = (self.choices > 1).then(|| {
+        let many = matches!(self.kind, RowKind::Choices { .. }).then(|| {
             row.r2
                 .iter()
                 .enumerate()
@@ -492,8 +500,9 @@ mod tests {
                         if !kept {
                             assert_eq!(exact, Successor::Outside, "input {j} r {r:e}");
                         }
-                        assert_eq!(sweeper.quick_words, zero_step == ZeroStep::Disk);
-                        if sweeper.quick_words {
+                        let words = matches!(sweeper.kind, RowKind::Words { .. });
+                        assert_eq!(words, zero_step == ZeroStep::Disk);
+                        if words {
                             assert_word_agrees(&sweeper, &row, j, &exact);
                         }
                         checked[match exact {
@@ -508,7 +517,7 @@ mod tests {
         }
     }
 
-    /// Slot `k`'s word in a row with [`Sweeper::quick_words`] says what
+    /// Slot `k`'s word in a [`RowKind::Words`] row says what
     /// `exact` (its successor) is, unless it leaves the slot to the exact
     /// test; returns the word's kind.
     fn assert_word_agrees(sweeper: &Sweeper<'_>, row: &Row, k: usize, exact: &Successor) -> u32 {
@@ -551,7 +560,12 @@ mod tests {
             config.analysis.grid = m;
             let problem = Problem::new(&config).unwrap();
             let sweeper = Sweeper::new(&problem);
-            assert!(sweeper.quick_words);
+            assert_eq!(
+                sweeper.kind,
+                RowKind::Words {
+                    foot_m: problem.model().foot_radius_m()
+                }
+            );
             let mut row = Row::default();
             let mut kinds = [0usize; 4];
             let mut captured_rows = 0;
@@ -623,8 +637,14 @@ mod tests {
             config.analysis.cop.rings = rings;
             config.robot.double_support_s = t_ds;
             let problem = Problem::new(&config).unwrap();
-            assert!(
-                !Sweeper::new(&problem).quick_words,
+            let want = if rings == 1 {
+                RowKind::Paper
+            } else {
+                RowKind::Choices { count: 2 }
+            };
+            assert_eq!(
+                Sweeper::new(&problem).kind,
+                want,
                 "{zero_step:?} {rings} {t_ds}"
             );
         }

@@ -5,6 +5,7 @@
 use rayon::prelude::*;
 
 use super::{DEAD, PENDING, Sweeper};
+use crate::foot::FootShape;
 use crate::grid::Cell;
 
 /// The result of [`Sweeper::dead_screen`].
@@ -215,7 +216,6 @@ impl<'p> Sweeper<'p> {
         let grid = self.problem.grid();
         let model = self.problem.model();
         let s = self.side;
-        let w = model.foot_radius_m();
         let ax_r = grid.axes()[0];
         let (r_min, inv_h, m) = (ax_r.min(), 1.0 / ax_r.spacing(), grid.m());
         let all = if s == 128 {
@@ -223,14 +223,15 @@ impl<'p> Sweeper<'p> {
         } else {
             (1u128 << s) - 1
         };
-        // (along, spread): the paper's choice, w along theta_cp; with
-        // several choices (E1) every CoP lies in the foot disk, |c| <= w, so
-        // every choice's touchdown ICP lies within |1 - g| w of the
-        // CoP-at-centre one: one test with the reach widened by that
-        let (along, spread) = if model.cop_choices().len() == 1 {
-            (w, 0.0)
-        } else {
-            (0.0, w * (1.0 + SCREEN_MARGIN))
+        // (along, spread): the paper's choice on a disk, w along theta_cp
+        // (the CoP on the ICP's ray, T affine in r_cp); otherwise (E1's
+        // choices, a shape whose nearest CoP leaves the ray) every CoP lies
+        // within the foot's outer radius w_out, |c| <= w_out, so every
+        // touchdown ICP lies within |1 - g| w_out of the CoP-at-centre one:
+        // one test with the reach widened by that
+        let (along, spread) = match *model.foot() {
+            FootShape::Disk { radius_m } if self.kind.choices() == 1 => (radius_m, 0.0),
+            ref foot => (0.0, foot.outer_radius_m() * (1.0 + SCREEN_MARGIN)),
         };
         // an input without swing spans leaves the domain: only P0 counts
         let reach: Vec<f64> = (0..self.inputs)

@@ -1,9 +1,67 @@
 //! [`Sweeper`]: the lookup tables of one problem (growths, the state axes'
-//! values, the landings and their quick radii) that every pass reads.
+//! values, the landings and their quick radii) that every pass reads, and
+//! the [`RowKind`] of its rows, chosen once.
 
 use super::MAX_CACHED_GRID;
+use crate::foot::FootShape;
 use crate::grid::AxisSpan;
 use crate::problem::Problem;
+
+/// How a sweeper fills and reads a state's row of slots, chosen once in
+/// [`Sweeper::new`] from the model and the grid; every pass dispatches on
+/// it (`rows.rs`, `first_level.rs`). A foot shape with its own row (a
+/// sole) is a kind of its own, not a flag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum RowKind {
+    /// The paper's model (one CoP choice, no double support) with a disk
+    /// foot and the disk P0, on a grid whose codes are cached: every slot's
+    /// word ([`super::rows`]' `WordRule`) in the pass that fills the row,
+    /// on the widest vector instructions; the slot list from the words.
+    Words {
+        /// The disk's radius w, m.
+        foot_m: f64,
+    },
+    /// One CoP choice (the paper's), any P0 and double support: the row's
+    /// slot list, the slots with `r2 <= dead_r2`, and each slot's angle
+    /// in theta_cp cells.
+    Paper,
+    /// E1: `count` (> 1) CoP choices per landing, slot `q * inputs + j`;
+    /// no slot list or angles (classified sparsely, landing by landing).
+    Choices {
+        /// CoP choices per landing.
+        count: usize,
+    },
+}
+
+impl RowKind {
+    /// The kind for `problem`.
+    fn of(problem: &Problem) -> Self {
+        let model = problem.model();
+        let count = model.cop_choices().len();
+        if count > 1 {
+            return RowKind::Choices { count };
+        }
+        match *model.foot() {
+            FootShape::Disk { radius_m }
+                if model.zero_step() == crate::ZeroStep::Disk
+                    && model.double_support_s() == 0.0
+                    && problem.grid().m() <= MAX_CACHED_GRID =>
+            {
+                RowKind::Words { foot_m: radius_m }
+            }
+            _ => RowKind::Paper,
+        }
+    }
+
+    /// CoP choices per landing: slots per row = choices x landings.
+    #[inline]
+    pub(super) fn choices(self) -> usize {
+        match self {
+            RowKind::Words { .. } | RowKind::Paper => 1,
+            RowKind::Choices { count } => count,
+        }
+    }
+}
 
 /// Lookup tables holding exactly the values [`Problem::successor`] computes
 /// for grid states and grid inputs.
@@ -20,11 +78,12 @@ pub struct Sweeper<'p> {
     pub(super) ux: Vec<f64>,
     pub(super) uy: Vec<f64>,
     pub(super) swing_next: Vec<Option<[AxisSpan; 2]>>,
-    /// CoP choices per landing (E1; 1 for the paper's model).
-    pub(super) choices: usize,
+    /// How the rows are filled and read, chosen once.
+    pub(super) kind: RowKind,
     /// Inner bound of P0: squared r_cp' *below* which the step certainly
-    /// lands in P0 (inside the new foot, `(w (1 - PRUNE_MARGIN))^2`). The
-    /// opposite side from [`crate::Candidate::p0_outer_r2`].
+    /// lands in P0 (inside the new foot, `(w_in (1 - PRUNE_MARGIN))^2`
+    /// with w_in the foot's inner radius). The opposite side from
+    /// [`crate::Candidate::p0_outer_r2`].
     pub(super) p0_inner_r2: f64,
     /// Per input: squared radius above which the reset ICP is certainly
     /// outside r_cp,max and outside P0 (disk, or capsule of length r_u).
@@ -32,9 +91,6 @@ pub struct Sweeper<'p> {
     /// Per input: squared radius from which the reset ICP certainly misses
     /// P0 ([`crate::Candidate::p0_outer_r2`]).
     pub(super) p0_outer_r2: Vec<f64>,
-    /// The rows classify their slots at once ([`Row::words`]): the paper's
-    /// model with the disk P0 on a grid whose codes are cached.
-    pub(super) quick_words: bool,
     /// Per input: the radius above which a reset ICP outside P0 is outside
     /// the domain (r_cp,max; `-inf` for an input without swing spans).
     pub(super) domain_r: Vec<f64>,
@@ -62,7 +118,6 @@ impl<'p> Sweeper<'p> {
                 );
             }
         }
-        let w = model.foot_radius_m();
         Sweeper {
             problem,
             side,
@@ -74,14 +129,10 @@ impl<'p> Sweeper<'p> {
             ux: set.x_m().to_vec(),
             uy: set.y_m().to_vec(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
-            choices: model.cop_choices().len(),
-            p0_inner_r2: crate::problem::r2_certainly_below(w),
+            kind: RowKind::of(problem),
+            p0_inner_r2: crate::problem::r2_certainly_below(model.foot().inner_radius_m()),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
             p0_outer_r2: cands.iter().map(|c| c.p0_outer_r2).collect(),
-            quick_words: model.cop_choices().len() == 1
-                && model.zero_step() == crate::ZeroStep::Disk
-                && model.double_support_s() == 0.0
-                && grid.m() <= MAX_CACHED_GRID,
             domain_r: cands
                 .iter()
                 .map(|c| match c.swing_next {

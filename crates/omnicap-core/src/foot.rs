@@ -1,0 +1,194 @@
+//! The support foot's shape S (model.md section 1: the paper's disk of
+//! radius w, Fig. 1), centred at the foot position in the support frame.
+//!
+//! Every use of the support region goes through [`FootShape`]: the paper's
+//! CoP (the point of S nearest the ICP, [`FootShape::nearest_cop`]), the
+//! zero-step test P0 ([`FootShape::contains`], strict), the quick radii of
+//! the solver and controller (inside [`FootShape::inner_radius_m`] an ICP
+//! is certainly in S, beyond [`FootShape::outer_radius_m`] certainly not),
+//! the dead-state screen's and E1's bounds (every CoP lies within the outer
+//! radius) and E1's CoP choices ([`FootShape::boundary_distance_m`]).
+//! Formulas that hold only for a disk (eq. 10's radial form, the capsule of
+//! two disks, the solver's word rule) match on [`FootShape::Disk`], so that
+//! a new shape makes the compiler list them.
+//!
+//! Depends only on `numerics`.
+
+use crate::numerics::radius;
+
+/// The shape of a support foot, centred at the foot position, in the
+/// support frame (m). The disk is the only shape so far.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum FootShape {
+    /// The paper's disk `{ p : |p| <= radius_m }` (Fig. 1; the configuration's
+    /// `robot.foot_radius_m`).
+    Disk {
+        /// w, m (> 0).
+        radius_m: f64,
+    },
+}
+
+impl FootShape {
+    /// The disk of radius `radius_m`.
+    pub const fn disk(radius_m: f64) -> Self {
+        FootShape::Disk { radius_m }
+    }
+
+    /// The point of S nearest `icp` (both support frame, m): the paper's
+    /// CoP, held at the ICP itself when the ICP is in S. Disk: `icp` when
+    /// `|icp| <= w`, else `icp s` with `s = w / |icp|`.
+    #[inline]
+    pub fn nearest_cop(&self, icp: [f64; 2]) -> [f64; 2] {
+        match *self {
+            FootShape::Disk { radius_m: w } => {
+                let r = radius(icp);
+                if r <= w {
+                    icp
+                } else {
+                    let s = w / r;
+                    [icp[0] * s, icp[1] * s]
+                }
+            }
+        }
+    }
+
+    /// [`FootShape::nearest_cop`] of the ICP at distance `r_m` in direction
+    /// `(cos_theta, sin_theta)`: the form the step map evaluates. Disk:
+    /// `min(r_m, w) (cos_theta, sin_theta)`.
+    #[inline]
+    pub fn nearest_cop_along(&self, r_m: f64, cos_theta: f64, sin_theta: f64) -> [f64; 2] {
+        match *self {
+            FootShape::Disk { radius_m: w } => {
+                let r = r_m.min(w);
+                [r * cos_theta, r * sin_theta]
+            }
+        }
+    }
+
+    /// Whether `icp` (support frame, m) lies strictly inside S: the test of
+    /// P0 (eq. 21 is open). Disk: `|icp| < w`, with `|icp|` as
+    /// [`crate::numerics::radius`] forms it.
+    #[inline]
+    pub fn contains(&self, icp: [f64; 2]) -> bool {
+        match *self {
+            FootShape::Disk { radius_m: w } => radius(icp) < w,
+        }
+    }
+
+    /// [`FootShape::contains`] of the ICP at distance `r_m` from the foot
+    /// position in direction `theta_rad` (polar, as a state holds it).
+    /// Disk: `r_m < w`, exact (no trigonometry).
+    #[inline]
+    pub fn contains_polar(&self, r_m: f64, theta_rad: f64) -> bool {
+        let _ = theta_rad;
+        match *self {
+            FootShape::Disk { radius_m: w } => r_m < w,
+        }
+    }
+
+    /// The radius of the largest disk about the foot position inside S, m:
+    /// an ICP nearer than this is in S. Disk: w.
+    #[inline]
+    pub fn inner_radius_m(&self) -> f64 {
+        match *self {
+            FootShape::Disk { radius_m } => radius_m,
+        }
+    }
+
+    /// The radius of the smallest disk about the foot position holding S,
+    /// m: every CoP lies within it, and an ICP beyond it is outside S.
+    /// Disk: w.
+    #[inline]
+    pub fn outer_radius_m(&self) -> f64 {
+        match *self {
+            FootShape::Disk { radius_m } => radius_m,
+        }
+    }
+
+    /// The distance from the foot position to where the ray at angle
+    /// `direction_rad` (from +x of the support frame) leaves S, m: E1's CoP
+    /// choices sit at fractions of it. Disk: w in every direction.
+    #[inline]
+    pub fn boundary_distance_m(&self, direction_rad: f64) -> f64 {
+        let _ = direction_rad;
+        match *self {
+            FootShape::Disk { radius_m } => radius_m,
+        }
+    }
+
+    /// The point where the ray at angle `direction_rad` leaves S, m:
+    /// [`FootShape::boundary_distance_m`] times `(cos, sin)`.
+    #[inline]
+    pub fn boundary_point(&self, direction_rad: f64) -> [f64; 2] {
+        let d = self.boundary_distance_m(direction_rad);
+        [d * direction_rad.cos(), d * direction_rad.sin()]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DISK: FootShape = FootShape::disk(0.04);
+
+    #[test]
+    fn disk_nearest_cop_is_the_icp_inside_and_the_rim_point_outside() {
+        // inside and on the rim: the ICP itself
+        assert_eq!(DISK.nearest_cop([0.01, -0.02]), [0.01, -0.02]);
+        assert_eq!(DISK.nearest_cop([0.0, 0.0]), [0.0, 0.0]);
+        assert_eq!(DISK.nearest_cop([0.04, 0.0]), [0.04, 0.0]);
+        // outside: (0.3, 0.4) has |p| = 0.5, the rim point is 0.04 (0.6, 0.8)
+        let [x, y] = DISK.nearest_cop([0.3, 0.4]);
+        assert!(
+            (x - 0.024).abs() < 1e-17 && (y - 0.032).abs() < 1e-17,
+            "{x} {y}"
+        );
+        let [x, y] = DISK.nearest_cop([0.0, -0.1]);
+        assert_eq!((x, y), (0.0, -0.04));
+        // along a ray: min(r, w) times the direction
+        assert_eq!(
+            DISK.nearest_cop_along(0.03, 0.6, 0.8),
+            [0.03 * 0.6, 0.03 * 0.8]
+        );
+        assert_eq!(
+            DISK.nearest_cop_along(0.5, 0.6, 0.8),
+            [0.04 * 0.6, 0.04 * 0.8]
+        );
+        assert_eq!(DISK.nearest_cop_along(0.5, -1.0, 0.0), [-0.04, 0.0]);
+    }
+
+    #[test]
+    fn disk_contains_is_strict_at_the_rim() {
+        assert!(DISK.contains([0.0, 0.0]));
+        assert!(DISK.contains([0.039, 0.0]));
+        assert!(DISK.contains([0.0, 0.04f64.next_down()]));
+        // on the rim: outside (P0 is open)
+        assert!(!DISK.contains([0.04, 0.0]));
+        assert!(!DISK.contains([0.0, -0.04]));
+        assert!(!DISK.contains([0.04f64.next_up(), 0.0]));
+        // off the axes: just inside the rim point 0.04 (0.6, 0.8), and
+        // just outside it
+        assert!(DISK.contains([0.024 * (1.0 - 1e-12), 0.032 * (1.0 - 1e-12)]));
+        assert!(!DISK.contains([0.024 * (1.0 + 1e-12), 0.032 * (1.0 + 1e-12)]));
+        assert!(!DISK.contains([f64::NAN, 0.0]));
+        // polar: the radius as given
+        assert!(DISK.contains_polar(0.04f64.next_down(), 2.0));
+        assert!(!DISK.contains_polar(0.04, 2.0));
+        assert!(!DISK.contains_polar(0.05, 0.0));
+        assert!(DISK.contains_polar(0.0, 5.0));
+    }
+
+    #[test]
+    fn disk_radii_and_boundary_are_its_radius() {
+        assert_eq!(DISK.inner_radius_m(), 0.04);
+        assert_eq!(DISK.outer_radius_m(), 0.04);
+        for phi in [0.0, 1.0, 2.5, -3.0] {
+            assert_eq!(DISK.boundary_distance_m(phi), 0.04);
+            let [x, y] = DISK.boundary_point(phi);
+            assert!((x.hypot(y) - 0.04).abs() < 1e-17, "{phi}");
+            assert!((y.atan2(x) - phi).abs() < 1e-12, "{phi}");
+        }
+        assert_eq!(DISK.boundary_point(0.0), [0.04, 0.0]);
+    }
+}
