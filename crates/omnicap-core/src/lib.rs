@@ -22,7 +22,8 @@
 
 // The modules form a one-way chain (each uses only those above it):
 // numerics, simd, level (the level table's values; they use nothing) ->
-// error -> config -> foot (FootShape; uses numerics) -> model -> grid -> problem -> candidates -> kernel ->
+// error -> config -> foot (FootShape; uses numerics) -> model -> grid ->
+// problem -> candidates -> kernel ->
 // {region, solver} -> budget; conventional uses numerics, error and model;
 // compact (the controller's slot selection) only numerics and simd.
 // `scripts/module_cycles.py` checks that no module chain has a circle.
