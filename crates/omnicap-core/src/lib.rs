@@ -22,7 +22,8 @@
 
 // The modules form a one-way chain (each uses only those above it):
 // numerics, simd, level (the level table's values; they use nothing) ->
-// error -> config -> model -> grid -> problem -> candidates -> kernel ->
+// error -> config -> foot (FootShape; uses numerics) -> model -> grid ->
+// problem -> candidates -> kernel ->
 // {region, solver} -> budget; conventional uses numerics, error and model;
 // compact (the controller's slot selection) only numerics and simd.
 // `scripts/module_cycles.py` checks that no module chain has a circle.
@@ -30,11 +31,18 @@
 // vector instructions for the row loops.
 pub mod budget;
 pub mod candidates;
+// `compact` and `kernel` are the controller crate's share of the hot loops:
+// public for it only, hidden from the documentation and not stable API
+// (other crates use `Problem::input_level`, `input_levels_cop`,
+// `capture_regions`).
+#[doc(hidden)]
 pub mod compact;
 pub mod config;
 pub mod conventional;
 pub mod error;
+pub mod foot;
 pub mod grid;
+#[doc(hidden)]
 pub mod kernel;
 pub mod level;
 pub mod model;
@@ -47,8 +55,9 @@ pub mod solver;
 pub use candidates::{Candidate, CandidateSet, candidates};
 pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
 pub use error::{CoreError, Result};
+pub use foot::FootShape;
 pub use grid::{Axis, AxisSpan, Cell, Grid};
-pub use level::{MAX_LEVEL, UNCAPTURABLE};
+pub use level::{Level, MAX_LEVEL, UNCAPTURABLE};
 pub use model::{Model, Polar, State, Step, TouchdownIcp, polar_distance};
 pub use numerics::{exp, reduce_angle, wrap_angle};
 pub use problem::{PRUNE_MARGIN, Problem, Successor, Warning};
