@@ -1,5 +1,7 @@
 //! `omnicap bench`: performance figures as medians of repeated runs.
 
+use std::io::Write;
+
 use anyhow::Result;
 use clap::Subcommand;
 use omnicap_io::Database;
@@ -51,7 +53,7 @@ pub enum BenchCommand {
     },
 }
 
-pub fn run(cmd: BenchCommand) -> Result<()> {
+pub fn run(w: &mut dyn Write, cmd: BenchCommand) -> Result<()> {
     match cmd {
         BenchCommand::Solve {
             robot,
@@ -59,7 +61,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             runs,
             threads: _,
             json,
-        } => bench_solve(&robot, &grids, runs, json),
+        } => bench_solve(w, &robot, &grids, runs, json),
         BenchCommand::Query {
             db,
             samples,
@@ -67,7 +69,7 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
             seed,
             repeats,
             json,
-        } => bench_query(&db, samples, refine, seed, repeats, json),
+        } => bench_query(w, &db, samples, refine, seed, repeats, json),
     }
 }
 
@@ -95,18 +97,26 @@ fn peak_rss_bytes() -> Option<u64> {
 
 /// Times the solver on the current rayon pool (`--threads` is the pool
 /// [`crate::in_pool`] installed around the command).
-fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Result<()> {
+fn bench_solve(
+    w: &mut dyn Write,
+    robot: &RobotArgs,
+    grids: &[u32],
+    runs: usize,
+    json: bool,
+) -> Result<()> {
     let base = robot.config()?;
     let threads_used = rayon::current_num_threads();
     let mut rows = Vec::new();
     let (rings, directions) = (base.analysis.cop.rings, base.analysis.cop.directions);
     let double_support_s = base.robot.double_support_s;
     if !json {
-        outln!("threads: {threads_used}, runs per M: {runs} (median)");
+        outln!(w, "threads: {threads_used}, runs per M: {runs} (median)");
         outln!(
+            w,
             "model: CoP rings {rings} x directions {directions}, double support {double_support_s} s"
         );
         outln!(
+            w,
             "{:>4} {:>10} {:>8} {:>10} {:>10} {:>12} {:>12}",
             "M",
             "states",
@@ -117,15 +127,26 @@ fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Res
             "file bytes"
         );
     }
+    // the runs of all grids; each grid says how long its runs will take
+    let progress =
+        crate::progress::Progress::new(json, (grids.len() * runs) as u64, "bench solve", "runs");
     for &m in grids {
         let mut config = base.clone();
         config.analysis.grid = m;
+        let problem = omnicap_core::Problem::new(&config)?;
+        let (_, est) = crate::solve::plan_solve(&problem, &crate::solve::BudgetArgs::default())?;
+        progress.note(&format!(
+            "bench solve: {runs} run(s) at {}",
+            crate::solve::estimate_text(&problem, &est)
+        ));
         let mut times = Vec::with_capacity(runs);
         let mut last = None;
-        for _ in 0..runs {
-            let (basin, s) = crate::solve::solve_with_progress(&config, true)?;
+        for run in 0..runs {
+            progress.set_message(format!("M = {m}, run {}/{runs}", run + 1));
+            let (basin, s) = crate::solve::solve_silently(&config)?;
             times.push(s);
             last = Some(basin);
+            progress.inc();
         }
         let Some(basin) = last else { continue };
         let states = (m as u64 + 1).pow(4);
@@ -137,10 +158,14 @@ fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Res
         let med = median(&mut times);
         let rss = peak_rss_bytes();
         if !json {
-            outln!(
-                "{m:>4} {states:>10} {inputs:>8} {med:>10.4} {min:>10.4} {:>12.1} {file_bytes:>12}",
-                rss.map_or(f64::NAN, |b| b as f64 / 1e6)
-            );
+            progress.suspend(|| -> Result<()> {
+                outln!(
+                    w,
+                    "{m:>4} {states:>10} {inputs:>8} {med:>10.4} {min:>10.4} {:>12.1} {file_bytes:>12}",
+                    rss.map_or(f64::NAN, |b| b as f64 / 1e6)
+                );
+                Ok(())
+            })?;
         }
         rows.push(json!({
             "m": m,
@@ -156,19 +181,24 @@ fn bench_solve(robot: &RobotArgs, grids: &[u32], runs: usize, json: bool) -> Res
             "converged_at": basin.converged_at(),
         }));
     }
+    progress.finish();
     if json {
-        crate::print_json(&json!({
-            "threads": threads_used,
-            "cop_rings": rings,
-            "cop_directions": directions,
-            "double_support_s": double_support_s,
-            "results": rows,
-        }))?;
+        crate::print_json(
+            w,
+            &json!({
+                "threads": threads_used,
+                "cop_rings": rings,
+                "cop_directions": directions,
+                "double_support_s": double_support_s,
+                "results": rows,
+            }),
+        )?;
     }
     Ok(())
 }
 
 fn bench_query(
+    w: &mut dyn Write,
     db: &crate::query::DbArgs,
     samples: usize,
     refine: u32,
@@ -184,12 +214,17 @@ fn bench_query(
     let model = problem.model();
     let (rings, directions) = model.cop_grid();
     if !json {
-        outln!("{samples} random situations, one thread, candidate refinement {refine}");
         outln!(
+            w,
+            "{samples} random situations, one thread, candidate refinement {refine}"
+        );
+        outln!(
+            w,
             "model: CoP rings {rings} x directions {directions}, double support {} s",
             model.double_support_s()
         );
         outln!(
+            w,
             "{:>13} {:>9} {:>9} {:>9} {:>9} {:>12} {:>14}",
             "lookup",
             "p50 us",
@@ -200,6 +235,7 @@ fn bench_query(
             "best p99 us"
         );
         outln!(
+            w,
             "  (best p99 us: p99 of the fastest of {repeats} calls per situation, without operating-system interruptions)"
         );
     }
@@ -229,6 +265,7 @@ fn bench_query(
         });
         if !json {
             outln!(
+                w,
                 "{:>13} {:>9.2} {:>9.2} {:>9.2} {:>9.2} {:>11.1}% {:>14.2}",
                 lookup.as_str(),
                 row["p50_us"].as_f64().unwrap_or(f64::NAN),
@@ -244,14 +281,17 @@ fn bench_query(
         modes.push(row);
     }
     if json {
-        crate::print_json(&json!({
-            "grid": problem.grid().m(),
-            "refine": refine,
-            "cop_rings": rings,
-            "cop_directions": directions,
-            "double_support_s": model.double_support_s(),
-            "modes": modes,
-        }))?;
+        crate::print_json(
+            w,
+            &json!({
+                "grid": problem.grid().m(),
+                "refine": refine,
+                "cop_rings": rings,
+                "cop_directions": directions,
+                "double_support_s": model.double_support_s(),
+                "modes": modes,
+            }),
+        )?;
     }
     Ok(())
 }

@@ -5,26 +5,29 @@
 // `<name>` are meant literally there, not as rustdoc links or HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
-/// `println!` that fails with an error, instead of panicking, when
-/// standard output cannot be written (`omnicap info F > /dev/full`).
+/// `writeln!` into a command's output (`&mut dyn Write`: standard output
+/// in `main`, a buffer in tests) that fails with an error, instead of
+/// panicking, when it cannot be written (`omnicap info F > /dev/full`).
 macro_rules! outln {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        writeln!(std::io::stdout().lock(), $($arg)*).map_err($crate::stdout_error)?
+    ($w:expr) => {{
+        writeln!($w).map_err($crate::stdout_error)?
+    }};
+    ($w:expr, $($arg:tt)*) => {{
+        writeln!($w, $($arg)*).map_err($crate::stdout_error)?
     }};
 }
 
-/// `print!` that fails with an error when standard output cannot be written.
+/// `write!` into a command's output, failing with an error as [`outln!`].
 macro_rules! out {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        write!(std::io::stdout().lock(), $($arg)*).map_err($crate::stdout_error)?
+    ($w:expr, $($arg:tt)*) => {{
+        write!($w, $($arg)*).map_err($crate::stdout_error)?
     }};
 }
 
 mod bench;
 mod figures;
 mod models;
+mod progress;
 mod query;
 #[cfg(test)]
 mod readme;
@@ -32,6 +35,7 @@ mod robot;
 mod sim;
 mod solve;
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
@@ -156,10 +160,7 @@ fn main() {
         Err(e) => e.exit(),
     };
     init_tracing(cli.verbose);
-    let result = run(cli.command).and_then(|()| {
-        use std::io::Write as _;
-        std::io::stdout().flush().map_err(stdout_error)
-    });
+    let result = run(cli.command).and_then(|()| std::io::stdout().flush().map_err(stdout_error));
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
@@ -292,11 +293,67 @@ fn init_tracing(verbose: u8) {
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
     // colour codes only for a terminal, never into a pipe or a file
     use std::io::IsTerminal as _;
+    tracing::subscriber::set_global_default(log_subscriber(
+        filter,
+        std::io::stderr,
+        std::io::stderr().is_terminal(),
+    ))
+    .ok();
+}
+
+/// The subscriber of the CLI's log: lines into `writer` in [`LogFormat`].
+fn log_subscriber<W>(
+    filter: tracing_subscriber::EnvFilter,
+    writer: W,
+    ansi: bool,
+) -> impl tracing::Subscriber + Send + Sync
+where
+    W: for<'a> tracing_subscriber::fmt::MakeWriter<'a> + Send + Sync + 'static,
+{
     tracing_subscriber::fmt()
         .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_ansi(std::io::stderr().is_terminal())
-        .init();
+        .with_writer(writer)
+        .with_ansi(ansi)
+        .event_format(LogFormat)
+        .finish()
+}
+
+/// The CLI's log lines, in the form of its own messages: a warning reads
+/// `warning: <message> key=value ...` (as the basin warnings do), an error
+/// `error: ...`, and with `-v` `info: ...`, `debug [module]: ...`; no
+/// timestamps (a user reads them beside the command's output, not in a
+/// log file).
+struct LogFormat;
+
+impl<S, N> tracing_subscriber::fmt::FormatEvent<S, N> for LogFormat
+where
+    S: tracing::Subscriber + for<'a> tracing_subscriber::registry::LookupSpan<'a>,
+    N: for<'a> tracing_subscriber::fmt::FormatFields<'a> + 'static,
+{
+    fn format_event(
+        &self,
+        ctx: &tracing_subscriber::fmt::FmtContext<'_, S, N>,
+        mut writer: tracing_subscriber::fmt::format::Writer<'_>,
+        event: &tracing::Event<'_>,
+    ) -> std::fmt::Result {
+        use tracing::Level;
+        let meta = event.metadata();
+        let level = *meta.level();
+        let label = match level {
+            Level::ERROR => "error",
+            Level::WARN => "warning",
+            Level::INFO => "info",
+            Level::DEBUG => "debug",
+            Level::TRACE => "trace",
+        };
+        if level >= Level::DEBUG {
+            write!(writer, "{label} [{}]: ", meta.target())?;
+        } else {
+            write!(writer, "{label}: ")?;
+        }
+        ctx.field_format().format_fields(writer.by_ref(), event)?;
+        writeln!(writer)
+    }
 }
 
 /// Loads a database; errors name the file once (errors about the file
@@ -309,13 +366,11 @@ pub(crate) fn load_database(path: &std::path::Path) -> Result<Database> {
     })
 }
 
-/// Prints a JSON value on stdout.
+/// Prints a JSON value into the command's output `w` (standard output).
 /// A closed pipe (`omnicap ... --json | head`) ends the output quietly.
-pub(crate) fn print_json(v: &serde_json::Value) -> Result<()> {
-    use std::io::Write;
+pub(crate) fn print_json(w: &mut dyn Write, v: &serde_json::Value) -> Result<()> {
     let text = serde_json::to_string_pretty(v)?;
-    let mut out = std::io::stdout().lock();
-    match writeln!(out, "{text}").and_then(|_| out.flush()) {
+    match writeln!(w, "{text}").and_then(|_| w.flush()) {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(stdout_error(e)),
         Ok(()) => Ok(()),
@@ -378,12 +433,19 @@ pub(crate) fn in_pool<T: Send>(
     }
 }
 
-/// Runs a command, inside the pool of its `--threads`.
+/// Runs a command, inside the pool of its `--threads`, with its output
+/// into standard output (locked once for the command: the libraries never
+/// print, progress and warnings go to stderr).
 fn run(command: Command) -> Result<()> {
-    in_pool(command.threads(), || dispatch(command))
+    in_pool(command.threads(), || {
+        let mut stdout = std::io::stdout().lock();
+        dispatch(command, &mut stdout)
+    })
 }
 
-fn dispatch(command: Command) -> Result<()> {
+/// Runs a command, writing what it prints into `w` (stdout in [`main`], a
+/// buffer in the tests).
+fn dispatch(command: Command, w: &mut dyn Write) -> Result<()> {
     match command {
         Command::Compute {
             robot,
@@ -392,38 +454,39 @@ fn dispatch(command: Command) -> Result<()> {
             force,
             budget,
             json,
-        } => compute(&robot, out, force, &budget, json),
-        Command::Info { file, verify, json } => info(&file, verify, json),
+        } => compute(w, &robot, out, force, &budget, json),
+        Command::Info { file, verify, json } => info(w, &file, verify, json),
         Command::Export {
             file,
             npy,
             npz,
             force,
             json,
-        } => export(&file, npy.as_deref(), npz.as_deref(), force, json),
+        } => export(w, &file, npy.as_deref(), npz.as_deref(), force, json),
         Command::Config { robot, json } => {
             let config = robot.config()?;
             if json {
-                print_json(&serde_json::to_value(&config)?)
+                print_json(w, &serde_json::to_value(&config)?)
             } else {
-                out!("{}", omnicap_io::render_config(&config));
+                out!(w, "{}", omnicap_io::render_config(&config));
                 Ok(())
             }
         }
-        Command::Query(args) => query::run(&args),
-        Command::Conventional(args) => figures::conventional(&args),
-        Command::Plot { what } => figures::plot(&what),
-        Command::Figures(args) => figures::figures(&args),
-        Command::Compare(args) => figures::compare(&args),
-        Command::Simulate(args) => sim::run_simulate(&args),
-        Command::Sweep(args) => sim::run_sweep(&args),
-        Command::PredictCheck(args) => sim::run_check(&args),
-        Command::CompareModels(args) => models::run(&args),
-        Command::Bench { what } => bench::run(what),
+        Command::Query(args) => query::run(w, &args),
+        Command::Conventional(args) => figures::conventional(w, &args),
+        Command::Plot { what } => figures::plot(w, &what),
+        Command::Figures(args) => figures::figures(w, &args),
+        Command::Compare(args) => figures::compare(w, &args),
+        Command::Simulate(args) => sim::run_simulate(w, &args),
+        Command::Sweep(args) => sim::run_sweep(w, &args),
+        Command::PredictCheck(args) => sim::run_check(w, &args),
+        Command::CompareModels(args) => models::run(w, &args),
+        Command::Bench { what } => bench::run(w, what),
     }
 }
 
 fn compute(
+    w: &mut dyn Write,
     robot: &RobotArgs,
     out: Option<PathBuf>,
     force: bool,
@@ -446,25 +509,29 @@ fn compute(
     let on_face = b.capturable_on_outer_face(problem.grid());
     let warnings = basin_warnings(&problem, b);
     if json {
-        print_json(&json!({
-            "capturable_on_outer_face": on_face,
-            "config": config.name,
-            "grid": config.analysis.grid,
-            "zero_step": config.analysis.zero_step.as_str(),
-            "states": problem.grid().state_count(),
-            "inputs": problem.grid().input_count(),
-            "new_states_per_level": b.new_states_per_level(),
-            "basin_sizes": b.basin_sizes(),
-            "capturable": b.capturable(),
-            "converged_at": b.converged_at(),
-            "seconds": seconds,
-            "out": out,
-            "file_bytes": file_bytes,
-            "warnings": warnings,
-        }))
+        print_json(
+            w,
+            &json!({
+                "capturable_on_outer_face": on_face,
+                "config": config.name,
+                "grid": config.analysis.grid,
+                "zero_step": config.analysis.zero_step.as_str(),
+                "states": problem.grid().state_count(),
+                "inputs": problem.grid().input_count(),
+                "new_states_per_level": b.new_states_per_level(),
+                "basin_sizes": b.basin_sizes(),
+                "capturable": b.capturable(),
+                "converged_at": b.converged_at(),
+                "seconds": seconds,
+                "out": out,
+                "file_bytes": file_bytes,
+                "warnings": warnings,
+            }),
+        )
     } else {
         print_warnings(&warnings);
         outln!(
+            w,
             "{}: M = {}, {} states x {} inputs, zero step {}",
             config.name.as_deref().unwrap_or("robot"),
             config.analysis.grid,
@@ -472,8 +539,9 @@ fn compute(
             problem.grid().input_count(),
             config.analysis.zero_step.as_str()
         );
-        print_levels(b)?;
+        print_levels(w, b)?;
         outln!(
+            w,
             "solved in {seconds:.3} s; wrote {} ({file_bytes} bytes)",
             out.display()
         );
@@ -541,21 +609,22 @@ fn config_diff(old: &omnicap_core::Config, new: &omnicap_core::Config) -> String
     }
 }
 
-fn print_levels(b: &omnicap_core::Basin) -> Result<()> {
+fn print_levels(w: &mut dyn Write, b: &omnicap_core::Basin) -> Result<()> {
     if b.new_states_per_level().is_empty() {
-        outln!("  no capturable states (every level is empty)");
+        outln!(w, "  no capturable states (every level is empty)");
         return Ok(());
     }
-    outln!("  N   new states   |P_N|");
+    outln!(w, "  N   new states   |P_N|");
     for (i, (n, size)) in b
         .new_states_per_level()
         .iter()
         .zip(b.basin_sizes())
         .enumerate()
     {
-        outln!("{:>3} {:>12} {:>9}", i + 1, n, size);
+        outln!(w, "{:>3} {:>12} {:>9}", i + 1, n, size);
     }
     outln!(
+        w,
         "converged at N = {} (P_inf = P_{})",
         b.converged_at(),
         b.converged_at()
@@ -563,7 +632,7 @@ fn print_levels(b: &omnicap_core::Basin) -> Result<()> {
     Ok(())
 }
 
-fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
+fn info(w: &mut dyn Write, file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
     let db = load_database(file)?;
     let verified = if verify {
         Some(
@@ -585,32 +654,40 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
     let file_bytes = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
     let warnings = basin_warnings(&problem, db.basin());
     if json {
-        print_json(&json!({
-            "file": file,
-            "file_bytes": file_bytes,
-            "format_version": omnicap_io::format_version_for(db.config()),
-            "config": db.config(),
-            "grid": {"m": grid.m(), "axes": axes},
-            "states": grid.state_count(),
-            "inputs": grid.input_count(),
-            "new_states_per_level": db.basin().new_states_per_level(),
-            "basin_sizes": db.basin().basin_sizes(),
-            "capturable": db.basin().capturable(),
-            "converged_at": db.basin().converged_at(),
-            "verified_states": verified,
-            "warnings": warnings,
-        }))
+        print_json(
+            w,
+            &json!({
+                "file": file,
+                "file_bytes": file_bytes,
+                "format_version": omnicap_io::format_version_for(db.config()),
+                "config": db.config(),
+                "grid": {"m": grid.m(), "axes": axes},
+                "states": grid.state_count(),
+                "inputs": grid.input_count(),
+                "new_states_per_level": db.basin().new_states_per_level(),
+                "basin_sizes": db.basin().basin_sizes(),
+                "capturable": db.basin().capturable(),
+                "converged_at": db.basin().converged_at(),
+                "verified_states": verified,
+                "warnings": warnings,
+            }),
+        )
     } else {
         print_warnings(&warnings);
         outln!(
+            w,
             "{} ({file_bytes} bytes, format {})",
             file.display(),
             omnicap_io::format_version_for(db.config())
         );
         if let Some(n) = verified {
-            outln!("verified: all {n} levels equal a fresh solve of the stored configuration");
+            outln!(
+                w,
+                "verified: all {n} levels equal a fresh solve of the stored configuration"
+            );
         }
         outln!(
+            w,
             "grid: M = {}, {} states, {} inputs",
             grid.m(),
             grid.state_count(),
@@ -620,16 +697,18 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
         for (a, name) in grid.axes().iter().zip(names) {
             match name.strip_suffix("_rad") {
                 Some(angle) => outln!(
+                    w,
                     "  {:<13} [{:.4}, {:.4}] deg",
                     format!("{angle}_deg"),
                     a.min().to_degrees(),
                     a.max().to_degrees()
                 ),
-                None => outln!("  {name:<13} [{}, {}] m", a.min(), a.max()),
+                None => outln!(w, "  {name:<13} [{}, {}] m", a.min(), a.max()),
             }
         }
-        print_levels(db.basin())?;
+        print_levels(w, db.basin())?;
         outln!(
+            w,
             "\nconfiguration:\n{}",
             omnicap_io::render_config(db.config())
         );
@@ -707,6 +786,7 @@ fn check_export_targets(
 }
 
 fn export(
+    w: &mut dyn Write,
     file: &std::path::Path,
     npy: Option<&std::path::Path>,
     npz: Option<&std::path::Path>,
@@ -733,24 +813,29 @@ fn export(
         omnicap_io::npy::write_npz(npz, problem.grid(), db.levels())?;
     }
     if json {
-        print_json(&json!({
-            "npy": npy,
-            "npz": npz,
-            "npz_arrays": npz.map(|_| omnicap_io::npy::NPZ_ARRAYS),
-            "shape": shape,
-            "dtype": "uint8",
-            "axes": ["r_cp", "theta_cp", "r_sw", "theta_sw"],
-            "not_capturable": 255,
-        }))
+        print_json(
+            w,
+            &json!({
+                "npy": npy,
+                "npz": npz,
+                "npz_arrays": npz.map(|_| omnicap_io::npy::NPZ_ARRAYS),
+                "shape": shape,
+                "dtype": "uint8",
+                "axes": ["r_cp", "theta_cp", "r_sw", "theta_sw"],
+                "not_capturable": 255,
+            }),
+        )
     } else {
         for p in [npy, npz].into_iter().flatten() {
             outln!(
+                w,
                 "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable)",
                 p.display()
             );
         }
         if npz.is_some() {
             outln!(
+                w,
                 "  {} hold the axis values (m, rad); theta_cp = 0 and 2 pi are the same direction (both kept, as in the paper's eq. 27)",
                 omnicap_io::npy::NPZ_ARRAYS[1..].join(", ")
             );
@@ -939,6 +1024,80 @@ mod tests {
         };
         assert!(title(&"é".repeat(200)).is_ok());
         assert!(title(&"é".repeat(201)).is_err());
+    }
+
+    /// A command's output goes into the writer it is given (stdout in
+    /// `main`), not around it: the tests' buffers get every byte, and
+    /// `cargo test` prints none of it.
+    #[test]
+    fn commands_write_into_the_writer_given() {
+        let config = omnicap_core::Config::nao_paper();
+        let mut w = Vec::new();
+        dispatch(parse(&["config", "--json"]), &mut w).unwrap();
+        let want = serde_json::to_string_pretty(&serde_json::to_value(&config).unwrap()).unwrap();
+        assert_eq!(String::from_utf8(w).unwrap(), format!("{want}\n"));
+        let mut w = Vec::new();
+        dispatch(parse(&["config"]), &mut w).unwrap();
+        assert_eq!(
+            String::from_utf8(w).unwrap(),
+            omnicap_io::render_config(&config)
+        );
+        let mut w = Vec::new();
+        dispatch(
+            parse(&["conventional", "--tau-s", "0.1", "--steps", "2"]),
+            &mut w,
+        )
+        .unwrap();
+        let text = String::from_utf8(w).unwrap();
+        assert!(text.starts_with("conventional analysis (eq. 29)"), "{text}");
+        assert!(
+            text.contains("  r_2 = ") && text.contains("  r_inf = "),
+            "{text}"
+        );
+    }
+
+    /// A writer into a shared buffer, for the log's subscriber.
+    #[derive(Clone, Default)]
+    struct Shared(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
+    impl std::io::Write for Shared {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    impl<'a> tracing_subscriber::fmt::MakeWriter<'a> for Shared {
+        type Writer = Shared;
+        fn make_writer(&'a self) -> Shared {
+            self.clone()
+        }
+    }
+
+    /// Log warnings read as the CLI's own warnings, `warning: ...`,
+    /// without timestamp or level column; `-v` lines say their level.
+    #[test]
+    fn log_lines_read_as_the_cli_warnings() {
+        let buf = Shared::default();
+        let sub = log_subscriber(
+            tracing_subscriber::EnvFilter::new("info"),
+            buf.clone(),
+            false,
+        );
+        tracing::subscriber::with_default(sub, || {
+            tracing::warn!("long solve: M = 40: about 95 s");
+            tracing::warn!(path = %"/c/x.ocdb", "cached database unusable; recomputing");
+            tracing::info!(seconds = 1.5, "sweep done");
+            tracing::debug!("not shown at info");
+        });
+        let text = String::from_utf8(buf.0.lock().unwrap().clone()).unwrap();
+        assert_eq!(
+            text,
+            "warning: long solve: M = 40: about 95 s\n\
+             warning: cached database unusable; recomputing path=/c/x.ocdb\n\
+             info: sweep done seconds=1.5\n"
+        );
     }
 
     /// `in_pool` runs the command on a pool of the asked size (the

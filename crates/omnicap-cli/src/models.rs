@@ -24,7 +24,6 @@ use std::sync::atomic::{AtomicBool, AtomicIsize, Ordering};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_control::{Controller, ControllerOptions, Lookup};
 use omnicap_core::{Config, Problem, ZeroStep};
 use omnicap_sim::{
@@ -366,7 +365,7 @@ struct Solved {
 }
 
 /// `omnicap compare-models`.
-pub fn run(args: &CompareModelsArgs) -> Result<()> {
+pub fn run(w: &mut dyn std::io::Write, args: &CompareModelsArgs) -> Result<()> {
     let start = std::time::Instant::now();
     anyhow::ensure!(!args.models.is_empty(), "--models: give at least one model");
     let mut models: Vec<ModelKind> = Vec::with_capacity(args.models.len());
@@ -416,6 +415,15 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         let warnings = crate::basin_warnings(&problem, &basin);
         let levels = basin.levels().to_vec();
         let ctl = Controller::new(problem.clone(), levels.clone(), options)?;
+        crate::progress::note(
+            args.json,
+            &format!(
+                "{}: timing {} decisions x {} calls (one thread)",
+                kind.name(),
+                args.samples,
+                args.repeats
+            ),
+        );
         let situations = omnicap_sim::random_situations(&problem, args.samples, args.seed);
         let latency = omnicap_sim::decision_latency(&ctl, &situations, args.repeats);
         let cop = config.analysis.cop;
@@ -455,26 +463,17 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         .collect::<std::result::Result<_, _>>()?;
     let controllers: Vec<&dyn StepController> =
         steppers.iter().map(|s| s as &dyn StepController).collect();
-    let bar = if args.json {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(
-            Some(controllers.len() as u64 * u64::from(sweep.directions)),
-            ProgressDrawTarget::stderr(),
-        )
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "push sweep [{bar:32}] {pos}/{len} directions x models ({elapsed})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
+    let bar = crate::progress::Progress::new(
+        args.json,
+        controllers.len() as u64 * u64::from(sweep.directions),
+        "push sweep",
+        "directions x models",
     );
     let initial = InitialState::fig6();
     let rep = push_sweep(&initial, &controllers, &sweep, &|done, _| {
         bar.set_position(done as u64)
     })?;
-    bar.finish_and_clear();
+    bar.finish();
     for (s, c) in solved.iter_mut().zip(&rep.controllers) {
         s.row.push_mean_dv_mps = c.mean_dv_mps;
         s.row.push_min_dv_mps = c.min_dv_mps;
@@ -513,7 +512,7 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
     });
     write(&json_path, serde_json::to_string_pretty(&value)?.as_bytes())?;
     if args.json {
-        return crate::print_json(&value);
+        return crate::print_json(w, &value);
     }
     for r in &rows {
         crate::print_warnings(
@@ -523,10 +522,14 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
                 .collect::<Vec<_>>(),
         );
     }
-    out!("{md}");
-    outln!("\n{} simulations; {seconds:.1} s in all", rep.simulations);
+    out!(w, "{md}");
+    outln!(
+        w,
+        "\n{} simulations; {seconds:.1} s in all",
+        rep.simulations
+    );
     for f in &files {
-        outln!("wrote {}", f.display());
+        outln!(w, "wrote {}", f.display());
     }
     Ok(())
 }

@@ -51,7 +51,7 @@ impl DbArgs {
                 );
                 crate::load_database(path)
             }
-            None => crate::solve::cached_database(&self.robot.config()?, quiet),
+            None => crate::solve::cached_database_noted(&self.robot.config()?, quiet),
         }
     }
 }
@@ -169,7 +169,7 @@ pub fn decision_json(ctl: &Controller, d: &Decision, region: Option<&[u8]>) -> s
     })
 }
 
-pub fn run(args: &QueryArgs) -> Result<()> {
+pub fn run(w: &mut dyn std::io::Write, args: &QueryArgs) -> Result<()> {
     let db = args.db.database(args.json)?;
     let ctl = Controller::new(db.problem()?, db.levels().to_vec(), args.omnicap.options())?;
     let situation = args.situation.situation()?;
@@ -178,11 +178,12 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     // balanced and invalid input evaluate no region: "regions": null
     let report = decision_json(&ctl, &d, d.evaluates_region().then_some(region.as_slice()));
     if args.json {
-        return crate::print_json(&report);
+        return crate::print_json(w, &report);
     }
     // decide always reports the world ICP
     let icp_world = d.icp_world.unwrap_or([f64::NAN; 2]);
     outln!(
+        w,
         "ICP ({:.4}, {:.4}) m; support frame: r_cp {:.4} m, theta_cp {:.1} deg, swing ({:.4} m, {:.1} deg)",
         icp_world[0],
         icp_world[1],
@@ -194,9 +195,12 @@ pub fn run(args: &QueryArgs) -> Result<()> {
     let nan2 = [f64::NAN; 2];
     match d.outcome {
         Outcome::Balanced => {
-            outln!("balanced: the ICP is inside the support foot, no step needed (N = 0)")
+            outln!(
+                w,
+                "balanced: the ICP is inside the support foot, no step needed (N = 0)"
+            )
         }
-        Outcome::InvalidInput { .. } => outln!("invalid input"),
+        Outcome::InvalidInput { .. } => outln!(w, "invalid input"),
         Outcome::Step { landing, .. }
         | Outcome::NotCapturable {
             best_effort: landing,
@@ -205,12 +209,14 @@ pub fn run(args: &QueryArgs) -> Result<()> {
             let tau = landing.step_duration_s;
             if let Outcome::Step { steps, .. } = d.outcome {
                 outln!(
+                    w,
                     "capturable in N = {steps} steps: land the swing foot at ({:.4}, {:.4}) m, step duration {tau:.3} s",
                     land[0],
                     land[1]
                 );
             } else {
                 outln!(
+                    w,
                     "NOT capturable; best effort: land at ({:.4}, {:.4}) m, step duration {tau:.3} s",
                     land[0],
                     land[1]
@@ -218,6 +224,7 @@ pub fn run(args: &QueryArgs) -> Result<()> {
             }
             let cop = landing.cop_world.unwrap_or(nan2);
             outln!(
+                w,
                 "hold the CoP at ({:.4}, {:.4}) m during the step (choice {}){}",
                 cop[0],
                 cop[1],
@@ -238,6 +245,7 @@ pub fn run(args: &QueryArgs) -> Result<()> {
                     txt.push("none (no candidate landing is in a capture region)".into());
                 }
                 outln!(
+                    w,
                     "capture regions ({} candidates): {}",
                     ctl.candidates().len(),
                     txt.join(", ")

@@ -1,11 +1,11 @@
 //! `omnicap simulate`, `omnicap sweep` and `omnicap predict-check`: the
 //! push-recovery simulator of omnicap-sim from the command line.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_control::{Controller, ControllerOptions, Lookup};
 use omnicap_io::Database;
 use omnicap_sim::{
@@ -190,7 +190,7 @@ fn fmt_times(t: &[f64]) -> String {
 }
 
 /// `omnicap simulate`.
-pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
+pub fn run_simulate(w: &mut dyn Write, args: &SimulateArgs) -> Result<()> {
     let mut scenario = load_scenario(&args.scenario)?;
     scenario.sim.record = true;
     let db = args.db.database(args.json)?;
@@ -228,10 +228,11 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
     if args.json {
         let mut report = omnicap_sim::RunReport::new(&scenario, problem.grid().m(), &r, &warnings);
         report.plots = Some(plots.iter().map(|p| p.display().to_string()).collect());
-        return crate::print_json(&serde_json::to_value(&report)?);
+        return crate::print_json(w, &serde_json::to_value(&report)?);
     }
     crate::print_warnings(&warnings);
     outln!(
+        w,
         "{} ({}), controller {}, M = {}",
         scenario.name,
         scenario.description,
@@ -240,6 +241,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
     );
     for imp in &scenario.impulses {
         outln!(
+            w,
             "  push at {:.3} s: dv = ({:.4}, {:.4}) m/s",
             imp.time_s,
             imp.delta_velocity_mps[0],
@@ -247,10 +249,11 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         );
     }
     match r.predicted_steps {
-        Some(n) => outln!("  predicted at the push: {n} steps"),
-        None => outln!("  predicted at the push: (no prediction)"),
+        Some(n) => outln!(w, "  predicted at the push: {n} steps"),
+        None => outln!(w, "  predicted at the push: (no prediction)"),
     }
     outln!(
+        w,
         "  {}: {} steps, support exchanges at: {} (s), step durations: {} (s)",
         if r.captured {
             "captured".to_string()
@@ -265,6 +268,7 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
         fmt_times(&r.step_durations_s)
     );
     outln!(
+        w,
         "  at rest at the end: {} (CoM speed {:.4} m/s at {:.3} s; at rest: slower than {:.4} m/s over the last {} s, the ICP in P0)",
         if r.at_rest { "yes" } else { "no" },
         r.final_com_speed_mps,
@@ -273,12 +277,13 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
             * (model.gravity_mps2() * model.com_height_m()).sqrt(),
         omnicap_sim::sim::REST_WINDOW_S
     );
-    outln!("  landings: {}", fmt_points(&r.landings));
+    outln!(w, "  landings: {}", fmt_points(&r.landings));
     if r.replans > 0 {
-        outln!("  re-plans after unforeseen disturbances: {}", r.replans);
+        outln!(w, "  re-plans after unforeseen disturbances: {}", r.replans);
     }
     if scenario.name == "fig6" {
         outln!(
+            w,
             "  paper (Choreonoid): exchanges at [{}] s, step durations [{}] s",
             fmt_times(&PAPER_EXCHANGES_S),
             fmt_times(&PAPER_STEP_DURATIONS_S)
@@ -286,19 +291,20 @@ pub fn run_simulate(args: &SimulateArgs) -> Result<()> {
     }
     if r.trace_every > 1 && !plots.is_empty() {
         outln!(
+            w,
             "  the plots show every {}-th control instant (the recorded trace is capped at {} samples)",
             r.trace_every,
             omnicap_sim::sim::MAX_TRACE_SAMPLES
         );
     }
     for p in &plots {
-        outln!("  wrote {}", p.display());
+        outln!(w, "  wrote {}", p.display());
     }
     Ok(())
 }
 
 /// `omnicap sweep`.
-pub fn run_sweep(args: &SweepArgs) -> Result<()> {
+pub fn run_sweep(w: &mut dyn Write, args: &SweepArgs) -> Result<()> {
     // the plot directory is checked before the sweep, not after it
     if let Some(dir) = &args.plot {
         crate::create_out_dir("--plot", dir)?;
@@ -317,24 +323,13 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
     let one = OneStepStepper::new(model);
     let controllers: [&dyn StepController; 4] = [&exact, &grid, &conv, &one];
     let total = controllers.len() as u64 * u64::from(opts.directions);
-    let bar = if args.json {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "sweep [{bar:32}] {pos}/{len} directions x controllers ({elapsed})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
+    let bar = crate::progress::Progress::new(args.json, total, "sweep", "directions x controllers");
     let start = std::time::Instant::now();
     let initial = omnicap_sim::InitialState::fig6();
     let rep = push_sweep(&initial, &controllers, &opts, &|done, _| {
         bar.set_position(done as u64)
     })?;
-    bar.finish_and_clear();
+    bar.finish();
     let seconds = start.elapsed().as_secs_f64();
     tracing::info!(seconds, simulations = rep.simulations, "sweep done");
     let mut plots = Vec::new();
@@ -349,28 +344,32 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         plots.extend(write_figure(dir, "sweep-polar", &fig)?);
     }
     if args.json {
-        return crate::print_json(&json!({
-            "grid": problem.grid().m(),
-            "initial": initial,
-            "report": rep,
-            "plots": plots,
-        }));
+        return crate::print_json(
+            w,
+            &json!({
+                "grid": problem.grid().m(),
+                "initial": initial,
+                "report": rep,
+                "plots": plots,
+            }),
+        );
     }
     outln!(
+        w,
         "push sweep from the Fig. 6 posture, M = {}: largest recoverable CoM velocity change [m/s] (dv / sqrt(g z0)); recovered = at rest at the end (ICP in P0, CoM slower than 0.05 sqrt(g z0) over the last 0.5 s)",
         problem.grid().m()
     );
-    out!("{:>7}", "dir");
+    out!(w, "{:>7}", "dir");
     for c in &rep.controllers {
-        out!(" {:>24}", c.controller);
+        out!(w, " {:>24}", c.controller);
     }
-    outln!();
+    outln!(w);
     for d in 0..opts.directions as usize {
         let deg = rep
             .controllers
             .first()
             .map_or(0.0, |c| c.rows[d].direction_deg);
-        out!("{deg:>6.0}°");
+        out!(w, "{deg:>6.0}°");
         for c in &rep.controllers {
             let r = &c.rows[d];
             let flag = match r.scan {
@@ -378,47 +377,51 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
                 _ => " ",
             };
             out!(
+                w,
                 " {:>15.3} ({:.3}){flag}",
                 r.max_dv_mps,
                 r.max_dv_dimensionless
             );
         }
-        outln!();
+        outln!(w);
     }
-    out!("{:>7}", "mean");
+    out!(w, "{:>7}", "mean");
     for c in &rep.controllers {
         out!(
+            w,
             " {:>15.3} ({:.3}) ",
             c.mean_dv_mps,
             c.mean_dv_mps / rep.sqrt_g_z0_mps
         );
     }
-    outln!();
-    out!("{:>7}", "min");
+    outln!(w);
+    out!(w, "{:>7}", "min");
     for c in &rep.controllers {
         out!(
+            w,
             " {:>15.3} ({:.3}) ",
             c.min_dv_mps,
             c.min_dv_mps / rep.sqrt_g_z0_mps
         );
     }
-    outln!();
+    outln!(w);
     if opts.scan_step_mps > 0.0 {
         outln!(
+            w,
             "scan every {} m/s before the bisection: {} direction(s) not monotone (marked *: a larger scanned push succeeded after a failure; the bisection refines the highest recoverable band the scan found)",
             opts.scan_step_mps,
             rep.non_monotonic
         );
     }
-    outln!("{} simulations in {seconds:.1} s", rep.simulations);
+    outln!(w, "{} simulations in {seconds:.1} s", rep.simulations);
     for p in &plots {
-        outln!("wrote {}", p.display());
+        outln!(w, "wrote {}", p.display());
     }
     Ok(())
 }
 
 /// `omnicap predict-check`.
-pub fn run_check(args: &CheckArgs) -> Result<()> {
+pub fn run_check(w: &mut dyn Write, args: &CheckArgs) -> Result<()> {
     let db = args.db.database(args.json)?;
     let ctl = omnicap(&db, args.omnicap.options())?;
     let opts = CheckOptions {
@@ -435,16 +438,18 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
         if let Some(o) = v.as_object_mut() {
             o.insert("grid".into(), json!(db.config().analysis.grid));
         }
-        return crate::print_json(&v);
+        return crate::print_json(w, &v);
     }
     let t = &rep.total;
     outln!(
+        w,
         "{}: {} capturable random states ({} drawn), undisturbed runs:",
         rep.controller,
         t.states,
         rep.drawn
     );
     outln!(
+        w,
         "  agree {} ({:.2} %), fewer steps {}, more steps {}, fell {}, too many steps {}, other {}",
         t.agree,
         100.0 * rep.agreement,
@@ -454,9 +459,13 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
         t.too_many_steps,
         t.other_failure
     );
-    outln!("  predicted  states   agree  fewer   more   fell  >max  other");
+    outln!(
+        w,
+        "  predicted  states   agree  fewer   more   fell  >max  other"
+    );
     for (n, s) in &rep.by_predicted {
         outln!(
+            w,
             "  {n:>9} {:>7} {:>7} {:>6} {:>6} {:>6} {:>5} {:>6}",
             s.states,
             s.agree,
@@ -467,6 +476,6 @@ pub fn run_check(args: &CheckArgs) -> Result<()> {
             s.other_failure
         );
     }
-    outln!("  ({seconds:.1} s)");
+    outln!(w, "  ({seconds:.1} s)");
     Ok(())
 }

@@ -46,11 +46,21 @@ fn parse_bytes(s: &str) -> Result<u64, String> {
     Ok(bytes.min(u64::MAX as f64) as u64)
 }
 
+/// Solves estimated to take at least this long say so first (with the
+/// estimate), unless quiet.
+pub const NOTE_SOLVE_S: f64 = 2.0;
+
+/// Solves estimated to take longer than this warn, also under `--json`.
+pub const WARN_SOLVE_S: f64 = 30.0;
+
 /// Estimates the solve and refuses it above the memory limit
 /// (`omnicap_core::budget::plan`: the fixed tables first, then the sampled
 /// cache; the cache budget is lowered to fit the limit where that
 /// suffices, and later levels then recompute: slower, same table).
-fn plan_solve(problem: &Problem, budget: &BudgetArgs) -> Result<SolveOptions> {
+pub fn plan_solve(
+    problem: &Problem,
+    budget: &BudgetArgs,
+) -> Result<(SolveOptions, omnicap_core::budget::SolveEstimate)> {
     let limit = match budget.max_memory {
         Some(bytes) => omnicap_io::MemoryLimit {
             bytes,
@@ -71,15 +81,38 @@ fn plan_solve(problem: &Problem, budget: &BudgetArgs) -> Result<SolveOptions> {
         cache_fits = est.cache_fits,
         "solve estimate"
     );
-    if est.seconds > 30.0 {
-        tracing::warn!(
-            "M = {}: estimated {:.0} s and {} of memory for this solve",
-            problem.grid().m(),
-            est.seconds,
-            omnicap_core::budget::bytes_text(est.peak_bytes)
-        );
+    Ok((options, est))
+}
+
+/// What a solve of `problem` is and about how long it takes:
+/// `M = 20 (194481 states x 441 inputs): about 3 s and 12.0 MiB`.
+pub fn estimate_text(problem: &Problem, est: &omnicap_core::budget::SolveEstimate) -> String {
+    let grid = problem.grid();
+    let choices = problem.model().cop_choices().len();
+    format!(
+        "M = {} ({} states x {} inputs{}): about {:.0} s and {} of memory",
+        grid.m(),
+        grid.state_count(),
+        grid.input_count(),
+        if choices > 1 {
+            format!(" x {choices} CoP choices")
+        } else {
+            String::new()
+        },
+        est.seconds,
+        omnicap_core::budget::bytes_text(est.peak_bytes)
+    )
+}
+
+/// Says a solve is long before it starts: a warning above
+/// [`WARN_SOLVE_S`] (also under `--json`), a line above [`NOTE_SOLVE_S`]
+/// unless `quiet`.
+fn announce_solve(problem: &Problem, est: &omnicap_core::budget::SolveEstimate, quiet: bool) {
+    if est.seconds > WARN_SOLVE_S {
+        tracing::warn!("long solve: {}", estimate_text(problem, est));
+    } else if est.seconds >= NOTE_SOLVE_S {
+        crate::progress::note(quiet, &format!("solving {}", estimate_text(problem, est)));
     }
-    Ok(options)
 }
 
 /// Solves `config`, showing one progress bar per level on stderr unless
@@ -97,8 +130,26 @@ pub fn solve_with_budget(
     budget: &BudgetArgs,
     quiet: bool,
 ) -> Result<(Basin, f64)> {
+    solve_planned(config, budget, quiet, true)
+}
+
+/// [`solve_with_progress`] with neither bars nor the long-solve line and
+/// warning (for callers that report the solves themselves: `bench solve`).
+pub fn solve_silently(config: &Config) -> Result<(Basin, f64)> {
+    solve_planned(config, &BudgetArgs::default(), true, false)
+}
+
+fn solve_planned(
+    config: &Config,
+    budget: &BudgetArgs,
+    quiet: bool,
+    announce: bool,
+) -> Result<(Basin, f64)> {
     let problem = Problem::new(config)?;
-    let options = plan_solve(&problem, budget)?;
+    let (options, est) = plan_solve(&problem, budget)?;
+    if announce {
+        announce_solve(&problem, &est, quiet);
+    }
     let bar: Mutex<Option<ProgressBar>> = Mutex::new(None);
     let style = ProgressStyle::with_template(
         "{prefix:>9} [{bar:32}] {pos:>9}/{len} states {msg} ({elapsed})",
@@ -193,6 +244,33 @@ pub fn cached_database(config: &Config, quiet: bool) -> Result<Database> {
         }
     }
     Ok(db)
+}
+
+/// [`cached_database`], saying first (unless `quiet`) when the database
+/// is not in the cache yet and is solved now: the first `query` on a
+/// configuration solves it before it answers.
+pub fn cached_database_noted(config: &Config, quiet: bool) -> Result<Database> {
+    crate::progress::note(quiet || cached(config), &cache_miss_text(config));
+    cached_database(config, quiet)
+}
+
+/// Whether the cache holds a file for `config` (not checked further).
+fn cached(config: &Config) -> bool {
+    cache_path(config).is_some_and(|p| p.exists())
+}
+
+/// The line [`cached_database_noted`] prints on a cache miss.
+fn cache_miss_text(config: &Config) -> String {
+    let name = crate::robot::slug(config);
+    match cache_path(config) {
+        Some(p) => format!(
+            "{name}: not cached yet; solving it once (saved as {} for the next runs)",
+            p.display()
+        ),
+        None => format!(
+            "{name}: solving it (no cache directory: set OMNICAP_CACHE_DIR to keep it between runs)"
+        ),
+    }
 }
 
 #[cfg(test)]

@@ -160,7 +160,9 @@ fn logs_into_a_pipe_carry_no_colour_codes() {
     let o = omnicap(&["-v", "compute", "--grid", "4", "--out", s(&db)]);
     assert!(o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("INFO"), "{e}");
+    // the CLI's form of log lines: `info: ...`, no timestamp
+    assert!(e.lines().any(|l| l.starts_with("info: ")), "{e}");
+    assert!(!e.contains("INFO"), "{e}");
     assert!(!e.contains('\u{1b}'), "{e:?}");
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -3,11 +3,11 @@
 //! to [`super::report`]).
 
 use std::collections::BTreeMap;
+use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Result, bail};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_control::{Controller, ControllerOptions, Outcome};
 use omnicap_core::conventional::Conventional;
 use omnicap_core::{Polar, Problem, State, UNCAPTURABLE};
@@ -143,24 +143,6 @@ fn state_label(x: &State) -> String {
     )
 }
 
-fn progress_bar(total: u64, quiet: bool, prefix: &str) -> ProgressBar {
-    let pb = ProgressBar::with_draw_target(
-        Some(total),
-        if quiet {
-            ProgressDrawTarget::hidden()
-        } else {
-            ProgressDrawTarget::stderr()
-        },
-    );
-    pb.set_style(
-        ProgressStyle::with_template("{prefix:>9} [{bar:32}] {pos:>7}/{len} states ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    pb.set_prefix(prefix.to_string());
-    pb
-}
-
 fn run_compare(
     problem: &Problem,
     levels: &[u8],
@@ -169,10 +151,10 @@ fn run_compare(
 ) -> Result<(Comparison, f64)> {
     let options = study.options();
     let total = omnicap_study::population_states(problem, levels, options.population).len() as u64;
-    let pb = progress_bar(total, quiet, "compare");
+    let pb = crate::progress::Progress::new(quiet, total, "compare", "states");
     let start = Instant::now();
     let c = omnicap_study::compare(problem, levels, &options, &|done, _| pb.set_position(done))?;
-    pb.finish_and_clear();
+    pb.finish();
     Ok((c, start.elapsed().as_secs_f64()))
 }
 
@@ -180,7 +162,7 @@ fn run_compare(
 // commands
 
 /// `omnicap conventional`.
-pub fn conventional(args: &ConventionalArgs) -> Result<()> {
+pub fn conventional(w: &mut dyn Write, args: &ConventionalArgs) -> Result<()> {
     let config = args.robot.config()?;
     let problem = Problem::new(&config)?;
     let model = problem.model();
@@ -206,21 +188,23 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
         report["region_inputs"] = json!(problem.grid().input_count());
     }
     if args.json {
-        return crate::print_json(&report);
+        return crate::print_json(w, &report);
     }
     outln!(
+        w,
         "conventional analysis (eq. 29), tau_s = {} s, l_max = {} m, w = {} m",
         args.tau_s,
         conv.step_length_max_m(),
         model.foot_radius_m()
     );
     for (k, r) in summary.radii.iter().enumerate() {
-        outln!("  r_{} = {r:.4} m", k + 1);
+        outln!(w, "  r_{} = {r:.4} m", k + 1);
     }
-    outln!("  r_inf = {:.4} m", conv.r_inf());
+    outln!(w, "  r_inf = {:.4} m", conv.r_inf());
     if let Some((plan, sizes, icp)) = icp_part {
         let [x, y] = plan.icp_at_touchdown.to_xy();
         outln!(
+            w,
             "ICP ({:.4} m, {:.1} deg) -> at touchdown ({:.4} m, {:.1} deg) = ({x:.4}, {y:.4}) m",
             icp.r,
             icp.theta.to_degrees(),
@@ -230,10 +214,12 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
         let [lx, ly] = plan.landing.to_xy();
         match plan.claim {
             Some(n) => outln!(
+                w,
                 "claims {n} step(s) suffice: nearest admissible landing ({lx:.4}, {ly:.4}) m, {:.4} m from it",
                 plan.distance_m
             ),
             None => outln!(
+                w,
                 "no claim: the nearest admissible landing ({lx:.4}, {ly:.4}) m is {:.4} m >= r_inf away",
                 plan.distance_m
             ),
@@ -243,6 +229,7 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
             .map(|(n, c)| format!("{n}-step: {c}"))
             .collect();
         outln!(
+            w,
             "regions over the {} grid inputs: {}",
             problem.grid().input_count(),
             if txt.is_empty() {
@@ -256,12 +243,12 @@ pub fn conventional(args: &ConventionalArgs) -> Result<()> {
 }
 
 /// `omnicap plot ...`.
-pub fn plot(cmd: &PlotCommand) -> Result<()> {
+pub fn plot(w: &mut dyn Write, cmd: &PlotCommand) -> Result<()> {
     match cmd {
-        PlotCommand::Region(a) => plot_region(a),
-        PlotCommand::Conventional(a) => plot_conventional(a),
-        PlotCommand::Basin(a) => plot_basin(a),
-        PlotCommand::BasinGrowth(a) => plot_basin_growth(a),
+        PlotCommand::Region(a) => plot_region(w, a),
+        PlotCommand::Conventional(a) => plot_conventional(w, a),
+        PlotCommand::Basin(a) => plot_basin(w, a),
+        PlotCommand::BasinGrowth(a) => plot_basin_growth(w, a),
     }
 }
 
@@ -334,7 +321,7 @@ fn region_panel(
     Ok((fig, json))
 }
 
-fn plot_region(a: &PlotRegionArgs) -> Result<()> {
+fn plot_region(w: &mut dyn Write, a: &PlotRegionArgs) -> Result<()> {
     let db = a.db.database(a.out.json)?;
     let problem = db.problem()?;
     let x = match (a.state, a.world.any()) {
@@ -370,7 +357,7 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
         }];
         for spec in &a.compare {
             let config = spec.apply(db.config())?;
-            let other = crate::solve::cached_database(&config, a.out.json)?;
+            let other = crate::solve::cached_database_noted(&config, a.out.json)?;
             let p = other.problem()?;
             let (f, j) = region_panel(&p, other.levels(), &x, a, String::new())?;
             panels.push(RegionPanel {
@@ -384,27 +371,31 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
     let counts = region_counts(&fig);
     let level = counts.keys().next().copied();
     if a.out.json {
-        return crate::print_json(&json!({
-            "out": a.out.out,
-            "figure": if a.compare.is_empty() { "region" } else { "region-comparison" },
-            "state": state_json(&x),
-            "grid": problem.grid().m(),
-            "refine": a.refine,
-            "size": size.to_string(),
-            "candidates": fig.inputs.len(),
-            "region_sizes": counts_json(&counts),
-            "state_level": level,
-            "chosen": first["chosen"],
-            "panels": panels_json,
-        }));
+        return crate::print_json(
+            w,
+            &json!({
+                "out": a.out.out,
+                "figure": if a.compare.is_empty() { "region" } else { "region-comparison" },
+                "state": state_json(&x),
+                "grid": problem.grid().m(),
+                "refine": a.refine,
+                "size": size.to_string(),
+                "candidates": fig.inputs.len(),
+                "region_sizes": counts_json(&counts),
+                "state_level": level,
+                "chosen": first["chosen"],
+                "panels": panels_json,
+            }),
+        );
     }
-    outln!("wrote {}: {}", a.out.out.display(), state_label(&x));
+    outln!(w, "wrote {}: {}", a.out.out.display(), state_label(&x));
     for p in &panels_json {
         let txt: Vec<String> = p["region_sizes"]
             .as_object()
             .map(|m| m.iter().map(|(n, c)| format!("{n}-step: {c}")).collect())
             .unwrap_or_default();
         outln!(
+            w,
             "  {}: regions over {} candidates: {}{}",
             p["label"].as_str().unwrap_or("?"),
             p["candidates"],
@@ -430,7 +421,7 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
 
 /// `omnicap plot basin-growth`: each model solved (cached) at the base
 /// robot's grid, |P_N| over N.
-fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
+fn plot_basin_growth(w: &mut dyn Write, a: &PlotBasinGrowthArgs) -> Result<()> {
     let set: Vec<&str> = [
         ("--zero-step", a.robot.zero_step.is_some()),
         ("--cop-rings", a.robot.cop_rings.is_some()),
@@ -460,7 +451,7 @@ fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
     for spec in &a.models {
         let config = spec.apply(&base)?;
         let start = Instant::now();
-        let db = crate::solve::cached_database(&config, a.out.json)?;
+        let db = crate::solve::cached_database_noted(&config, a.out.json)?;
         let basin = db.basin();
         series.push(GrowthSeries {
             label: spec.label(),
@@ -488,19 +479,23 @@ fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
     let size = a.out.size();
     Drawing::Growth(fig).write(&a.out.out, size)?;
     if a.out.json {
-        return crate::print_json(&json!({
-            "out": a.out.out,
-            "figure": "basin-growth",
-            "grid": m,
-            "states": (u64::from(m) + 1).pow(4),
-            "size": size.to_string(),
-            "models": rows,
-        }));
+        return crate::print_json(
+            w,
+            &json!({
+                "out": a.out.out,
+                "figure": "basin-growth",
+                "grid": m,
+                "states": (u64::from(m) + 1).pow(4),
+                "size": size.to_string(),
+                "models": rows,
+            }),
+        );
     }
-    outln!("wrote {}: M = {m}", a.out.out.display());
+    outln!(w, "wrote {}: M = {m}", a.out.out.display());
     for r in &rows {
         let sizes = r["basin_sizes"].as_array().map_or(0, Vec::len);
         outln!(
+            w,
             "  {:<32} |P_1| = {:>7}, |P_inf| = {:>7}, converged at N = {sizes}",
             r["label"].as_str().unwrap_or("?"),
             r["basin_sizes"][0].as_u64().unwrap_or(0),
@@ -510,7 +505,7 @@ fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
     Ok(())
 }
 
-fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
+fn plot_conventional(w: &mut dyn Write, a: &PlotConventionalArgs) -> Result<()> {
     let config = a.robot.config()?;
     let problem = Problem::new(&config)?;
     let conv = Conventional::new(problem.model(), a.tau_s)?;
@@ -528,21 +523,25 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
     let plan = conventional_plan(&conv, &x);
     let sizes = conventional_region_sizes(&problem, &conv, a.icp);
     if a.out.json {
-        return crate::print_json(&json!({
-            "out": a.out.out,
-            "figure": "conventional",
-            "tau_s": a.tau_s,
-            "radii_drawn": fig.radii,
-            "r_inf": conv.r_inf(),
-            "icp": polar_json(a.icp),
-            "swing": polar_json(a.swing),
-            "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
-            "claimed_steps": plan.claim,
-            "region_sizes": counts_json(&sizes),
-            "region_inputs": problem.grid().input_count(),
-        }));
+        return crate::print_json(
+            w,
+            &json!({
+                "out": a.out.out,
+                "figure": "conventional",
+                "tau_s": a.tau_s,
+                "radii_drawn": fig.radii,
+                "r_inf": conv.r_inf(),
+                "icp": polar_json(a.icp),
+                "swing": polar_json(a.swing),
+                "icp_at_touchdown": polar_json(plan.icp_at_touchdown),
+                "claimed_steps": plan.claim,
+                "region_sizes": counts_json(&sizes),
+                "region_inputs": problem.grid().input_count(),
+            }),
+        );
     }
     outln!(
+        w,
         "wrote {}: tau_s = {} s, ICP at touchdown ({:.4} m, {:.1} deg), {} nested regions",
         a.out.out.display(),
         a.tau_s,
@@ -553,7 +552,7 @@ fn plot_conventional(a: &PlotConventionalArgs) -> Result<()> {
     Ok(())
 }
 
-fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
+fn plot_basin(w: &mut dyn Write, a: &PlotBasinArgs) -> Result<()> {
     let db = a.db.database(a.out.json)?;
     let problem = db.problem()?;
     let idx = swing_index(&problem, a.swing)?;
@@ -570,22 +569,26 @@ fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
     Drawing::Basin(fig.clone()).write(&a.out.out, a.out.size())?;
     let (counts, dead) = basin_counts(&fig.levels);
     if a.out.json {
-        return crate::print_json(&json!({
-            "out": a.out.out,
-            "figure": "basin",
-            "grid": problem.grid().m(),
-            "swing_index": idx,
-            "swing": polar_json(swing),
-            "icp_points": fig.levels.len(),
-            "states_per_level": counts_json(&counts),
-            "not_capturable": dead,
-        }));
+        return crate::print_json(
+            w,
+            &json!({
+                "out": a.out.out,
+                "figure": "basin",
+                "grid": problem.grid().m(),
+                "swing_index": idx,
+                "swing": polar_json(swing),
+                "icp_points": fig.levels.len(),
+                "states_per_level": counts_json(&counts),
+                "not_capturable": dead,
+            }),
+        );
     }
     let txt: Vec<String> = counts
         .iter()
         .map(|(n, c)| format!("N = {n}: {c}"))
         .collect();
     outln!(
+        w,
         "wrote {}: swing grid point {idx:?}; {} ICP points: {}, not capturable: {dead}",
         a.out.out.display(),
         fig.levels.len(),
@@ -595,16 +598,17 @@ fn plot_basin(a: &PlotBasinArgs) -> Result<()> {
 }
 
 /// `omnicap compare`.
-pub fn compare(a: &CompareArgs) -> Result<()> {
+pub fn compare(w: &mut dyn Write, a: &CompareArgs) -> Result<()> {
     let db = a.db.database(a.json)?;
     let problem = db.problem()?;
     let (c, seconds) = run_compare(&problem, db.levels(), &a.study, a.json)?;
     if a.json {
         let mut v = serde_json::to_value(&c)?;
         v["seconds"] = json!(seconds);
-        return crate::print_json(&v);
+        return crate::print_json(w, &v);
     }
     outln!(
+        w,
         "M = {}, zero step {}, {} start states ({}), reference {}; {seconds:.2} s",
         c.grid,
         c.zero_step,
@@ -612,12 +616,12 @@ pub fn compare(a: &CompareArgs) -> Result<()> {
         c.population.as_str(),
         c.reference.as_str()
     );
-    out!("{}", c.markdown_table(6));
+    out!(w, "{}", c.markdown_table(6));
     Ok(())
 }
 
 /// `omnicap figures`.
-pub fn figures(a: &FiguresArgs) -> Result<()> {
+pub fn figures(w: &mut dyn Write, a: &FiguresArgs) -> Result<()> {
     let start = Instant::now();
     let db = a.db.database(a.json)?;
     let problem = db.problem()?;
@@ -737,9 +741,10 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     };
     let json = report::write(dir, &report)?;
     if a.json {
-        return crate::print_json(&json);
+        return crate::print_json(w, &json);
     }
     outln!(
+        w,
         "wrote {} figures, report.md and report.json to {} in {:.2} s",
         report.files.len(),
         dir.display(),
@@ -747,12 +752,13 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     );
     if !report.skipped.is_empty() {
         outln!(
+            w,
             "skipped {} of the 7 figures, which this basin cannot show (M = {}; the paper's cases need a finer grid):",
             report.skipped.len(),
             report.grid
         );
         for s in &report.skipped {
-            outln!("  {}: {}", s.figure, s.reason);
+            outln!(w, "  {}: {}", s.figure, s.reason);
         }
     }
     Ok(())

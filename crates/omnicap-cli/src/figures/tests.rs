@@ -140,7 +140,14 @@ fn figures_writes_figures_and_reports() {
         },
         json: true,
     };
-    figures(&args).unwrap();
+    let mut printed = Vec::new();
+    figures(&mut printed, &args).unwrap();
+    // `--json` prints the report it writes, into the command's output
+    let report_file = std::fs::read_to_string(out.join("report.json")).unwrap();
+    assert_eq!(
+        serde_json::from_slice::<Value>(&printed).unwrap(),
+        serde_json::from_str::<Value>(&report_file).unwrap()
+    );
     let stems = [
         "fig4a_case1",
         "fig4b_case2",
@@ -248,10 +255,13 @@ fn figures_writes_figures_and_reports() {
     )));
     // the same inputs give the same bytes
     let again = dir.join("again");
-    figures(&FiguresArgs {
-        out: again.clone(),
-        ..args
-    })
+    figures(
+        &mut Vec::new(),
+        &FiguresArgs {
+            out: again.clone(),
+            ..args
+        },
+    )
     .unwrap();
     for stem in stems {
         for ext in ["png", "svg"] {
@@ -321,23 +331,29 @@ fn figures_on_small_grids_skip_what_they_cannot_draw() {
             .save(&db_path)
             .unwrap();
         let out = dir.join(format!("figs{m}"));
-        figures(&FiguresArgs {
-            db: DbArgs {
-                db: Some(db_path),
-                robot: RobotArgs::default(),
+        let mut printed = Vec::new();
+        figures(
+            &mut printed,
+            &FiguresArgs {
+                db: DbArgs {
+                    db: Some(db_path),
+                    robot: RobotArgs::default(),
+                },
+                out: out.clone(),
+                size: Size::new(640, 480),
+                study: StudyArgs {
+                    tau_s: PAPER_TAU_S.to_vec(),
+                    population: Population::Basin,
+                    reference: Reference::Icp,
+                    refine: 1,
+                    threads: None,
+                },
+                json: true,
             },
-            out: out.clone(),
-            size: Size::new(640, 480),
-            study: StudyArgs {
-                tau_s: PAPER_TAU_S.to_vec(),
-                population: Population::Basin,
-                reference: Reference::Icp,
-                refine: 1,
-                threads: None,
-            },
-            json: true,
-        })
+        )
         .unwrap();
+        let printed: Value = serde_json::from_slice(&printed).unwrap();
+        assert_eq!(printed["skipped"].as_array().unwrap().len(), missing.len());
         for stem in drawn {
             assert!(out.join(format!("{stem}.png")).is_file(), "M = {m}: {stem}");
         }
@@ -373,8 +389,8 @@ fn db_problem(path: &Path) -> Problem {
     omnicap_io::Database::load(path).unwrap().problem().unwrap()
 }
 
-/// `omnicap plot ...` as the command line gives it.
-fn run_plot(args: &[&str]) -> anyhow::Result<()> {
+/// `omnicap plot ...` as the command line gives it; what it prints.
+fn run_plot(args: &[&str]) -> anyhow::Result<String> {
     use clap::Parser;
     #[derive(Parser)]
     struct Plot {
@@ -384,7 +400,9 @@ fn run_plot(args: &[&str]) -> anyhow::Result<()> {
     let mut argv = vec!["plot"];
     argv.extend(args);
     let p = Plot::try_parse_from(argv).map_err(|e| anyhow::anyhow!("{e}"))?;
-    super::plot(&p.what)
+    let mut printed = Vec::new();
+    super::plot(&mut printed, &p.what)?;
+    Ok(String::from_utf8(printed)?)
 }
 
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -423,7 +441,9 @@ fn plot_region_compare_draws_a_panel_per_model() {
     for out in [&png, &svg] {
         let mut args = common.to_vec();
         args.extend(["--out", out.to_str().unwrap()]);
-        run_plot(&args).unwrap();
+        let printed: Value = serde_json::from_str(&run_plot(&args).unwrap()).unwrap();
+        assert_eq!(printed["figure"], "region-comparison");
+        assert_eq!(printed["panels"].as_array().unwrap().len(), 3);
     }
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(png_size(&bytes), (560 * 3 + 400, 640));
@@ -489,7 +509,7 @@ fn plot_basin_growth_draws_each_model() {
     let dir = std::env::temp_dir().join(format!("omnicap-plot-growth-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("growth.svg");
-    run_plot(&[
+    let printed = run_plot(&[
         "basin-growth",
         "--grid",
         "5",
@@ -500,6 +520,8 @@ fn plot_basin_growth_draws_each_model() {
         "--json",
     ])
     .unwrap();
+    let printed: Value = serde_json::from_str(&printed).unwrap();
+    assert_eq!(printed["models"].as_array().unwrap().len(), 5);
     let text = std::fs::read_to_string(&svg).unwrap();
     for (spec, label) in [
         ("paper", "paper"),
