@@ -79,7 +79,7 @@ impl Progress {
     }
 
     /// The line form into `out`, a line at most every `every`; prints the
-    /// first line now.
+    /// first line (`label: 0/total unit`) now.
     fn lines(
         total: u64,
         label: &str,
@@ -90,7 +90,7 @@ impl Progress {
         let bar = ProgressBar::hidden();
         bar.set_length(total);
         // a failed write to stderr leaves nothing to report it to
-        let _ = writeln!(out, "{label}: {total} {unit} ...");
+        let _ = writeln!(out, "{label}: 0/{total} {unit}");
         let now = Instant::now();
         Self {
             bar,
@@ -218,7 +218,7 @@ mod tests {
         p.finish();
         let text = buf.text();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "push sweep: 8 directions ...");
+        assert_eq!(lines[0], "push sweep: 0/8 directions");
         assert!(
             lines[1].starts_with("push sweep: 2/8 directions, ") && lines[1].ends_with(" s left"),
             "{text}"
@@ -239,7 +239,7 @@ mod tests {
             Box::new(buf.clone()),
         );
         p.set_position(7);
-        assert_eq!(buf.text(), "x: 8 u ...\n");
+        assert_eq!(buf.text(), "x: 0/8 u\n");
     }
 
     /// `--json` (quiet): nothing at all.
