@@ -142,7 +142,7 @@ fn bench_solve(
         let mut times = Vec::with_capacity(runs);
         let mut last = None;
         for run in 0..runs {
-            progress.set_message(format!("M = {m}, run {}/{runs}", run + 1));
+            progress.set_message(format!(", M = {m}, run {}/{runs}", run + 1));
             let (basin, s) = crate::solve::solve_silently(&config)?;
             times.push(s);
             last = Some(basin);

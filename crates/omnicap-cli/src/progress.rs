@@ -2,9 +2,10 @@
 //! than a few seconds in silence.
 //!
 //! On a terminal a step shows an indicatif bar (with the time left); into
-//! a pipe or a file, where indicatif draws nothing, it prints a line when
-//! it starts and then at most one line every [`PLAIN_EVERY_S`] seconds
-//! with what is done and about how long is left. `--json` hides both, as
+//! a pipe or a file, where indicatif draws nothing, a step that lasts more
+//! than [`PLAIN_FIRST_S`] seconds prints a line then and one every
+//! [`PLAIN_EVERY_S`] seconds after, with what is done and about how long
+//! is left (shorter steps print nothing). `--json` hides both, as
 //! it hides the solver's bars. [`note`] prints one line saying what is
 //! happening (the same on a terminal and in a pipe).
 
@@ -14,8 +15,26 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+/// Seconds into a step before its first progress line where stderr is not
+/// a terminal.
+pub const PLAIN_FIRST_S: f64 = 2.0;
+
 /// Seconds between two progress lines where stderr is not a terminal.
 pub const PLAIN_EVERY_S: f64 = 10.0;
+
+/// A duration for a person: `under a second`, `about 40 s`, `about 6 min`
+/// (estimates are rough; their digits would promise more).
+pub fn about(seconds: f64) -> String {
+    if !seconds.is_finite() {
+        "an unknown time".into()
+    } else if seconds < 1.0 {
+        "under a second".into()
+    } else if seconds < 120.0 {
+        format!("about {seconds:.0} s")
+    } else {
+        format!("about {:.0} min", seconds / 60.0)
+    }
+}
 
 /// Prints one line about what is happening on stderr, unless `quiet`.
 pub fn note(quiet: bool, line: &str) {
@@ -38,8 +57,8 @@ struct Plain {
     total: u64,
     start: Instant,
     every: Duration,
-    /// When the last line was printed.
-    last: Mutex<Instant>,
+    /// Time into the step when the next line is due.
+    next: Mutex<Duration>,
     out: Mutex<Box<dyn Write + Send>>,
 }
 
@@ -52,7 +71,7 @@ impl Progress {
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
             bar.set_style(
                 ProgressStyle::with_template(&format!(
-                    "{{prefix}} [{{bar:32}}] {{pos}}/{{len}} {unit} {{msg}} ({{elapsed}}, about {{eta}} left)"
+                    "{{prefix}} [{{bar:32}}] {{pos}}/{{len}} {unit}{{msg}} ({{elapsed}}, about {{eta}} left)"
                 ))
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> "),
@@ -64,7 +83,7 @@ impl Progress {
                 total,
                 label,
                 unit,
-                Duration::from_secs_f64(PLAIN_EVERY_S),
+                [PLAIN_FIRST_S, PLAIN_EVERY_S].map(Duration::from_secs_f64),
                 Box::new(std::io::stderr()),
             )
         }
@@ -78,19 +97,17 @@ impl Progress {
         }
     }
 
-    /// The line form into `out`, a line at most every `every`; prints the
-    /// first line (`label: 0/total unit`) now.
+    /// The line form into `out`: the first line `first` into the step,
+    /// then one at most every `every`.
     fn lines(
         total: u64,
         label: &str,
         unit: &str,
-        every: Duration,
-        mut out: Box<dyn Write + Send>,
+        [first, every]: [Duration; 2],
+        out: Box<dyn Write + Send>,
     ) -> Self {
         let bar = ProgressBar::hidden();
         bar.set_length(total);
-        // a failed write to stderr leaves nothing to report it to
-        let _ = writeln!(out, "{label}: 0/{total} {unit}");
         let now = Instant::now();
         Self {
             bar,
@@ -100,7 +117,7 @@ impl Progress {
                 total,
                 start: now,
                 every,
-                last: Mutex::new(now),
+                next: Mutex::new(first),
                 out: Mutex::new(out),
             }),
         }
@@ -122,7 +139,8 @@ impl Progress {
         }
     }
 
-    /// What the bar is at now (shown beside it on a terminal).
+    /// What the bar is at now, shown after its count on a terminal
+    /// (`, M = 20, run 2/5`).
     pub fn set_message(&self, msg: String) {
         self.bar.set_message(msg);
     }
@@ -132,6 +150,7 @@ impl Progress {
         match &self.plain {
             Some(p) => {
                 if let Ok(mut out) = p.out.lock() {
+                    // a failed write to stderr leaves nothing to report it to
                     let _ = writeln!(out, "{line}");
                 }
             }
@@ -152,25 +171,28 @@ impl Progress {
 }
 
 impl Plain {
-    /// A line `label: done/total unit, T s, about L s left` when the last
-    /// one is `every` old.
+    /// A line `label: done/total unit, T s, about L s left` when one is
+    /// due.
     fn report(&self, done: u64) {
-        let now = Instant::now();
-        let Ok(mut last) = self.last.lock() else {
+        let into = self.start.elapsed();
+        let Ok(mut next) = self.next.lock() else {
             return;
         };
-        if now.duration_since(*last) < self.every || done == 0 {
+        if into < *next || done == 0 {
             return;
         }
-        *last = now;
-        drop(last);
-        let elapsed = now.duration_since(self.start).as_secs_f64();
+        *next = into + self.every;
+        drop(next);
+        let elapsed = into.as_secs_f64();
         let left = elapsed * (self.total.saturating_sub(done)) as f64 / done as f64;
         if let Ok(mut out) = self.out.lock() {
             let _ = writeln!(
                 out,
-                "{}: {done}/{} {}, {elapsed:.0} s, about {left:.0} s left",
-                self.label, self.total, self.unit
+                "{}: {done}/{} {}, {elapsed:.0} s, {} left",
+                self.label,
+                self.total,
+                self.unit,
+                about(left)
             );
         }
     }
@@ -200,8 +222,8 @@ mod tests {
         }
     }
 
-    /// Into a pipe a step says what it is when it starts, then how far it
-    /// is and about how long is left, at most once per period.
+    /// Into a pipe a step says how far it is and about how long is left,
+    /// once it has run `first`, then at most once per `every`.
     #[test]
     fn lines_say_what_and_how_long() {
         let buf = Shared::default();
@@ -209,7 +231,7 @@ mod tests {
             8,
             "push sweep",
             "directions",
-            Duration::ZERO,
+            [Duration::ZERO; 2],
             Box::new(buf.clone()),
         );
         p.set_position(2);
@@ -218,28 +240,34 @@ mod tests {
         p.finish();
         let text = buf.text();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "push sweep: 0/8 directions");
         assert!(
-            lines[1].starts_with("push sweep: 2/8 directions, ") && lines[1].ends_with(" s left"),
+            lines[0].starts_with("push sweep: 2/8 directions, ") && lines[0].ends_with(" left"),
             "{text}"
         );
-        assert_eq!(lines[2], "a note");
+        assert_eq!(lines[1], "a note");
         assert!(
-            lines[3].starts_with("push sweep: 3/8 directions, "),
+            lines[2].starts_with("push sweep: 3/8 directions, "),
             "{text}"
         );
-        assert_eq!(lines.len(), 4, "{text}");
-        // a long period: only the first line
-        let buf = Shared::default();
-        let p = Progress::lines(
-            8,
-            "x",
-            "u",
-            Duration::from_secs(3600),
-            Box::new(buf.clone()),
-        );
-        p.set_position(7);
-        assert_eq!(buf.text(), "x: 0/8 u\n");
+        assert_eq!(lines.len(), 3, "{text}");
+        // a short step prints nothing; after the first line, one per period
+        let hour = Duration::from_secs(3600);
+        for (first, every, want) in [(hour, hour, 0), (Duration::ZERO, hour, 1)] {
+            let buf = Shared::default();
+            let p = Progress::lines(8, "x", "u", [first, every], Box::new(buf.clone()));
+            for done in 1..=8 {
+                p.set_position(done);
+            }
+            assert_eq!(buf.text().lines().count(), want, "{}", buf.text());
+        }
+    }
+
+    #[test]
+    fn durations_read_as_estimates() {
+        assert_eq!(about(0.2), "under a second");
+        assert_eq!(about(3.4), "about 3 s");
+        assert_eq!(about(400.0), "about 7 min");
+        assert_eq!(about(f64::NAN), "an unknown time");
     }
 
     /// `--json` (quiet): nothing at all.

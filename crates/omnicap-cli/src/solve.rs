@@ -90,7 +90,7 @@ pub fn estimate_text(problem: &Problem, est: &omnicap_core::budget::SolveEstimat
     let grid = problem.grid();
     let choices = problem.model().cop_choices().len();
     format!(
-        "M = {} ({} states x {} inputs{}): about {:.0} s and {} of memory",
+        "M = {} ({} states x {} inputs{}): {} and {} of memory (estimated)",
         grid.m(),
         grid.state_count(),
         grid.input_count(),
@@ -99,7 +99,7 @@ pub fn estimate_text(problem: &Problem, est: &omnicap_core::budget::SolveEstimat
         } else {
             String::new()
         },
-        est.seconds,
+        crate::progress::about(est.seconds),
         omnicap_core::budget::bytes_text(est.peak_bytes)
     )
 }
