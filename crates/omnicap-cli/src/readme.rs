@@ -2,6 +2,8 @@
 //! `cargo run --release -- ...`) line of its shell blocks parses with the
 //! CLI's own argument parser, so a copy-paste never meets "unexpected
 //! argument" (optional flags belong in comments or prose, not in `[...]`).
+//! `scripts/run-readme.sh` runs the same lines (extracted by the same
+//! rules) on a small grid; `tests/readme_rust.rs` runs the Rust snippet.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
