@@ -408,3 +408,64 @@ fn simulate_reports_at_rest_and_the_final_com_speed() {
         }
     }
 }
+
+/// A database not cached yet is announced before it is solved (the first
+/// `query` used to solve in silence), and a cache file it cannot use is a
+/// `warning: ...` line, not a timestamped `WARN` log line; `--json` hides
+/// the announcement.
+#[test]
+fn cache_misses_are_announced_and_cache_warnings_read_as_warnings() {
+    let d = dir("cache-notes");
+    let cache = d.join("cache");
+    let query = |json: bool| {
+        let mut args = vec![
+            "query",
+            "--grid",
+            "4",
+            "--com",
+            "0,0",
+            "--com-vel",
+            "-0.26,-0.14",
+            "--support",
+            "right",
+            "--support-pos",
+            "0,0",
+            "--swing",
+            "0,0.1",
+            "--reference",
+            "0,0.1",
+        ];
+        if json {
+            args.push("--json");
+        }
+        let o = command(&args)
+            .env("OMNICAP_CACHE_DIR", &cache)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o)
+    };
+    let e = query(false);
+    assert!(
+        e.lines()
+            .any(|l| l.starts_with("nao-paper-m4-disk: not cached yet; solving it once")),
+        "{e}"
+    );
+    // cached now: nothing to announce
+    assert_eq!(query(false), "");
+    let file = std::fs::read_dir(&cache)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    std::fs::write(&file, b"not a database").unwrap();
+    let e = query(true);
+    let warning = e
+        .lines()
+        .find(|l| l.contains("cached database unusable"))
+        .unwrap_or_else(|| panic!("{e}"));
+    assert!(warning.starts_with("warning: "), "{e}");
+    assert!(!e.contains("WARN") && !e.contains("not cached yet"), "{e}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
