@@ -127,22 +127,39 @@ fn bench_solve(
             "file bytes"
         );
     }
-    // the runs of all grids; each grid says how long its runs will take
-    let progress =
-        crate::progress::Progress::new(json, (grids.len() * runs) as u64, "bench solve", "runs");
+    // every grid's solve estimated first: the progress weighs each run by
+    // its estimate (a run at M = 40 takes 50 times one at M = 20)
+    let mut planned = Vec::with_capacity(grids.len());
     for &m in grids {
         let mut config = base.clone();
         config.analysis.grid = m;
         let problem = omnicap_core::Problem::new(&config)?;
         let (_, est) = crate::solve::plan_solve(&problem, &crate::solve::BudgetArgs::default())?;
-        progress.note(&format!(
-            "bench solve: {runs} run(s) at {}",
-            crate::solve::estimate_text(&problem, &est)
+        planned.push((
+            m,
+            config,
+            crate::solve::estimate_text(&problem, &est),
+            est.seconds,
         ));
+    }
+    let weights: Vec<f64> = planned
+        .iter()
+        .flat_map(|p| std::iter::repeat_n(p.3, runs))
+        .collect();
+    let progress = crate::progress::Progress::weighted(json, &weights, "bench solve", "runs");
+    progress.note(&format!(
+        "bench solve: {} runs, {} in all (estimated)",
+        weights.len(),
+        crate::progress::about(weights.iter().sum::<f64>())
+    ));
+    let mut done = 0;
+    for (m, config, estimate, _) in planned {
+        progress.note(&format!("bench solve: {runs} run(s) at {estimate}"));
         let mut times = Vec::with_capacity(runs);
         let mut last = None;
-        for run in 0..runs {
-            progress.set_message(format!(", M = {m}, run {}/{runs}", run + 1));
+        for _ in 0..runs {
+            done += 1;
+            progress.set_message(format!("run {done}/{} at M = {m}", weights.len()));
             let (basin, s) = crate::solve::solve_silently(&config)?;
             times.push(s);
             last = Some(basin);

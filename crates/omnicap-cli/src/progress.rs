@@ -11,6 +11,7 @@
 
 use std::io::{IsTerminal as _, Write};
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -44,17 +45,26 @@ pub fn note(quiet: bool, line: &str) {
 }
 
 /// The progress of one step: `total` units of work, shown as
-/// `label [bar] done/total unit`.
+/// `label [bar] done/total unit`. Units may weigh differently
+/// ([`Progress::weighted`]); the time left counts their weights.
 pub struct Progress {
     bar: ProgressBar,
     plain: Option<Plain>,
+    /// Cumulative weights `cum[k]`: the work of the first k units (the
+    /// last is the whole); `None`: every unit weighs the same.
+    cum: Option<Vec<f64>>,
+    total: u64,
+    /// Units done.
+    done: AtomicU64,
 }
+
+/// The weighted bar's length: its position is the done fraction of it.
+const BAR_SCALE: f64 = 10_000.0;
 
 /// The line form, for a stderr that is not a terminal.
 struct Plain {
     label: String,
     unit: String,
-    total: u64,
     start: Instant,
     every: Duration,
     /// Time into the step when the next line is due.
@@ -65,19 +75,54 @@ struct Plain {
 impl Progress {
     /// A bar on a terminal, lines otherwise, nothing when `quiet`.
     pub fn new(quiet: bool, total: u64, label: &str, unit: &str) -> Self {
-        if quiet {
+        Self::build(quiet, total, None, label, unit)
+    }
+
+    /// [`Progress::new`] for units of unequal work: unit k weighs
+    /// `weights[k]` (estimated seconds, say); the bar and the time left
+    /// follow the weights, the count the units (on a terminal the count is
+    /// in the message: `run 3/20 at M = 30`).
+    pub fn weighted(quiet: bool, weights: &[f64], label: &str, unit: &str) -> Self {
+        let mut cum = vec![0.0];
+        for w in weights {
+            let w = if w.is_finite() && *w > 0.0 { *w } else { 0.0 };
+            cum.push(cum[cum.len() - 1] + w);
+        }
+        let cum = (cum[cum.len() - 1] > 0.0).then_some(cum);
+        Self::build(quiet, weights.len() as u64, cum, label, unit)
+    }
+
+    fn build(quiet: bool, total: u64, cum: Option<Vec<f64>>, label: &str, unit: &str) -> Self {
+        let mut p = if quiet {
             Self::hidden()
         } else if std::io::stderr().is_terminal() {
-            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            let (len, template) = if cum.is_some() {
+                (
+                    BAR_SCALE as u64,
+                    "{prefix} [{bar:32}] {msg} ({elapsed}, about {eta} left)".to_string(),
+                )
+            } else {
+                (
+                    total,
+                    format!(
+                        "{{prefix}} [{{bar:32}}] {{pos}}/{{len}} {unit}{{msg}} ({{elapsed}}, about {{eta}} left)"
+                    ),
+                )
+            };
+            let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
             bar.set_style(
-                ProgressStyle::with_template(&format!(
-                    "{{prefix}} [{{bar:32}}] {{pos}}/{{len}} {unit}{{msg}} ({{elapsed}}, about {{eta}} left)"
-                ))
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
+                ProgressStyle::with_template(&template)
+                    .unwrap_or_else(|_| ProgressStyle::default_bar())
+                    .progress_chars("=> "),
             );
             bar.set_prefix(label.to_string());
-            Self { bar, plain: None }
+            Self {
+                bar,
+                plain: None,
+                cum: None,
+                total,
+                done: AtomicU64::new(0),
+            }
         } else {
             Self::lines(
                 total,
@@ -86,7 +131,10 @@ impl Progress {
                 [PLAIN_FIRST_S, PLAIN_EVERY_S].map(Duration::from_secs_f64),
                 Box::new(std::io::stderr()),
             )
-        }
+        };
+        p.total = total;
+        p.cum = cum;
+        p
     }
 
     /// Shows nothing.
@@ -94,6 +142,9 @@ impl Progress {
         Self {
             bar: ProgressBar::hidden(),
             plain: None,
+            cum: None,
+            total: 0,
+            done: AtomicU64::new(0),
         }
     }
 
@@ -106,41 +157,55 @@ impl Progress {
         [first, every]: [Duration; 2],
         out: Box<dyn Write + Send>,
     ) -> Self {
-        let bar = ProgressBar::hidden();
-        bar.set_length(total);
-        let now = Instant::now();
         Self {
-            bar,
+            bar: ProgressBar::hidden(),
             plain: Some(Plain {
                 label: label.to_string(),
                 unit: unit.to_string(),
-                total,
-                start: now,
+                start: Instant::now(),
                 every,
                 next: Mutex::new(first),
                 out: Mutex::new(out),
             }),
+            cum: None,
+            total,
+            done: AtomicU64::new(0),
+        }
+    }
+
+    /// The fraction of the work that `done` units are.
+    fn fraction(&self, done: u64) -> f64 {
+        match &self.cum {
+            Some(cum) => {
+                let k = (done as usize).min(cum.len() - 1);
+                cum[k] / cum[cum.len() - 1]
+            }
+            None => done as f64 / self.total.max(1) as f64,
         }
     }
 
     /// `done` units are done (any thread).
     pub fn set_position(&self, done: u64) {
-        self.bar.set_position(done);
+        self.done.store(done, Ordering::Relaxed);
+        if self.cum.is_some() {
+            self.bar
+                .set_position((BAR_SCALE * self.fraction(done)).round() as u64);
+        } else {
+            self.bar.set_position(done);
+        }
         if let Some(p) = &self.plain {
-            p.report(done);
+            p.report(done, self.total, self.fraction(done));
         }
     }
 
     /// One more unit is done.
     pub fn inc(&self) {
-        self.bar.inc(1);
-        if let Some(p) = &self.plain {
-            p.report(self.bar.position());
-        }
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        self.set_position(done);
     }
 
     /// What the bar is at now, shown after its count on a terminal
-    /// (`, M = 20, run 2/5`).
+    /// (`, M = 20`), or instead of it for a weighted one.
     pub fn set_message(&self, msg: String) {
         self.bar.set_message(msg);
     }
@@ -171,26 +236,25 @@ impl Progress {
 }
 
 impl Plain {
-    /// A line `label: done/total unit, T s, about L s left` when one is
-    /// due.
-    fn report(&self, done: u64) {
+    /// A line `label: done/total unit, T s, about L left` when one is due
+    /// (`fraction`: the part of the work done, for the time left).
+    fn report(&self, done: u64, total: u64, fraction: f64) {
         let into = self.start.elapsed();
         let Ok(mut next) = self.next.lock() else {
             return;
         };
-        if into < *next || done == 0 {
+        if into < *next || done == 0 || fraction <= 0.0 {
             return;
         }
         *next = into + self.every;
         drop(next);
         let elapsed = into.as_secs_f64();
-        let left = elapsed * (self.total.saturating_sub(done)) as f64 / done as f64;
+        let left = elapsed * (1.0 - fraction).max(0.0) / fraction;
         if let Ok(mut out) = self.out.lock() {
             let _ = writeln!(
                 out,
-                "{}: {done}/{} {}, {elapsed:.0} s, {} left",
+                "{}: {done}/{total} {}, {elapsed:.0} s, {} left",
                 self.label,
-                self.total,
                 self.unit,
                 about(left)
             );
@@ -260,6 +324,42 @@ mod tests {
             }
             assert_eq!(buf.text().lines().count(), want, "{}", buf.text());
         }
+    }
+
+    /// Weighted units: the time left follows the weights (a run at
+    /// M = 40 weighs more than one at M = 10).
+    #[test]
+    fn the_time_left_follows_the_weights() {
+        let buf = Shared::default();
+        let mut p = Progress::lines(
+            4,
+            "bench",
+            "runs",
+            [Duration::ZERO; 2],
+            Box::new(buf.clone()),
+        );
+        p.cum = Progress::weighted(true, &[1.0, 1.0, 1.0, 297.0], "", "").cum;
+        assert_eq!(p.fraction(3), 0.01);
+        assert_eq!(p.fraction(4), 1.0);
+        std::thread::sleep(Duration::from_millis(30));
+        p.inc();
+        p.inc();
+        p.inc();
+        let text = buf.text();
+        let last = text.lines().last().unwrap();
+        // 1 % of the work in >= 30 ms: at least 99 x 30 ms = 3 s left (by
+        // the count, 3 of 4 runs, it would be a third of the time spent)
+        let left: f64 = last
+            .strip_prefix("bench: 3/4 runs, ")
+            .and_then(|r| r.split_once(" s, about "))
+            .and_then(|(_, r)| r.strip_suffix(" s left").or(r.strip_suffix(" min left")))
+            .unwrap_or_else(|| panic!("{text}"))
+            .parse()
+            .unwrap();
+        assert!(left >= 3.0, "{text}");
+        // weights that are all zero or not finite: units count alike
+        let q = Progress::weighted(true, &[0.0, f64::NAN], "", "");
+        assert!(q.cum.is_none());
     }
 
     #[test]
