@@ -6,10 +6,10 @@ use omnicap_core::conventional::Conventional;
 use plotters::prelude::*;
 
 use crate::error::{PlotError, Result};
-use crate::geometry::{Geometry, draw_swing_and_icp, include_swing_icp, swing_icp_legend, xy};
+use crate::geometry::{Geometry, draw_icp, include_swing_icp, swing_icp_legend, xy};
 use crate::render::{
-    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, circle, dots, finite, halos,
-    include,
+    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, circle, cross, dots, finite,
+    halos, include,
 };
 use crate::style::{Size, TAU_S, TOUCHDOWN_RGB, level_rgb, rgb};
 
@@ -162,14 +162,10 @@ impl Figure for ConventionalFigure {
                 circle(chart, c, r, color.stroke_width(2 * m.stroke))?;
             }
         }
-        draw_swing_and_icp(
-            chart,
-            m,
-            self.geometry.foot_radius_m,
-            xy("swing", self.swing)?,
-            xy("icp", self.icp)?,
-        )?;
-        // the touchdown ICP above the swing cross (they are often close)
+        draw_icp(chart, m, self.geometry.foot_radius_m, xy("icp", self.icp)?)?;
+        // the swing cross above the rings, the touchdown ICP above the
+        // cross (they are often close: Fig. 5(a))
+        cross(chart, xy("swing", self.swing)?, m)?;
         halos(chart, &centres, m)?;
         dots(chart, &centres, rgb(TOUCHDOWN_RGB), m)
     }

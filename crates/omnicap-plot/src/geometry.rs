@@ -5,7 +5,7 @@ use plotters::prelude::*;
 
 use crate::error::{PlotError, Result};
 use crate::render::{
-    Chart, LegendEntry, Mark, Metrics, arc, cross, dashed_circle, disk, fill, finite, include,
+    Chart, LegendEntry, Mark, Metrics, arc, dashed_circle, disk, fill, finite, icp_dot_px, include,
     outline, sector,
 };
 use crate::style::{FAN_FILL_RGB, SUPPORT_FOOT_RGB, rgb};
@@ -157,23 +157,23 @@ pub(crate) fn xy(field: &'static str, p: Polar) -> Result<(f64, f64)> {
     Ok((x, y))
 }
 
-/// The swing foot cross and the ICP dashed circle of radius `w`.
-pub(crate) fn draw_swing_and_icp<DB: DrawingBackend>(
+/// The ICP: a dot in a dashed circle of radius `w`. The swing-foot cross
+/// ([`crate::render::cross`]) is drawn after the data, on top.
+pub(crate) fn draw_icp<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     m: &Metrics,
     w: f64,
-    swing: (f64, f64),
     icp: (f64, f64),
 ) -> Result<()> {
     dashed_circle(chart, icp, w, BLACK.stroke_width(m.stroke))?;
     chart
         .draw_series(std::iter::once(Circle::new(
             icp,
-            (m.marker / 2).max(1),
+            icp_dot_px(m),
             BLACK.filled(),
         )))
         .map_err(|e| PlotError::Drawing(e.to_string()))?;
-    cross(chart, swing, m)
+    Ok(())
 }
 
 /// Legend rows of the swing foot and the ICP.

@@ -5,6 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{DrawResult, PlotError, Result};
+use crate::overlap::Stripes;
 use crate::render::{Chart, LegendEntry, Mark, Metrics, Scene, draw_legend, svg_to_png};
 use crate::style::{FONT_FAMILY, SERIES_PALETTE, Size, ensure_font, rgb};
 
@@ -28,8 +29,13 @@ impl GrowthSeries {
 /// |P_N| over N for several models at one grid: a line and markers per
 /// model up to its convergence, then a dashed line at |P_inf| to the
 /// largest N any model needs (P_N = P_inf from there on). The legend gives
-/// each model's |P_1| and |P_inf|. The |P_N| axis starts at 0 unless every
-/// |P_1| exceeds half the largest |P_inf| (then it spans the data).
+/// each model's |P_1| and |P_inf|. The |P_N| axis always starts at 0, so
+/// that the heights of the curves compare as the sizes do.
+///
+/// Where models have equal |P_N| ([`crate::same_value`]) their lines are
+/// drawn as complementary dashes ([`crate::Stripes`]) and their markers as
+/// a disk split into one sector per model, so no model hides under
+/// another; the legend lists which models coincide at which N.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BasinGrowthFigure {
     /// Title at the top of the figure (may be empty).
@@ -110,7 +116,7 @@ impl BasinGrowthFigure {
 
     fn scene(&self) -> Result<Scene> {
         self.check()?;
-        let legend = self
+        let mut legend: Vec<LegendEntry> = self
             .series
             .iter()
             .zip(SERIES_PALETTE)
@@ -127,26 +133,71 @@ impl BasinGrowthFigure {
                 )
             })
             .collect();
+        let n_max = self.n_max();
+        if self
+            .series
+            .iter()
+            .any(|s| !s.basin_sizes.is_empty() && s.basin_sizes.len() < n_max)
+        {
+            legend.push(LegendEntry::new(
+                "dashed: converged, |P\u{2099}| = |P\u{221e}|",
+                Mark::Dashes(BLACK),
+            ));
+        }
+        for c in self.coincidences() {
+            let names: Vec<&str> = c
+                .series
+                .iter()
+                .map(|&i| self.series[i].label.as_str())
+                .collect();
+            let colors = c.series.iter().map(|&i| rgb(SERIES_PALETTE[i])).collect();
+            legend.push(LegendEntry::new(
+                format!(
+                    "equal |P\u{2099}| at N = {}: {}",
+                    crate::overlap::ranges(&c.points, 1),
+                    names.join(" = ")
+                ),
+                Mark::Stripes(colors),
+            ));
+        }
         let y_max = self
             .series
             .iter()
             .map(GrowthSeries::capturable)
             .max()
             .unwrap_or(0);
-        let y_min = self
-            .series
-            .iter()
-            .filter_map(|s| s.basin_sizes.first().copied())
-            .min()
-            .unwrap_or(0);
         Ok(Scene {
             title: self.title.clone(),
-            bbox: [1.0, self.n_max() as f64, y_min as f64, y_max.max(1) as f64],
+            bbox: [1.0, n_max as f64, 0.0, y_max.max(1) as f64],
             x_desc: "N [steps]".into(),
             y_desc: "|P\u{2099}| [grid states]".into(),
             legend_title: Some("model".into()),
             legend,
         })
+    }
+
+    /// Each series' |P_N| for N = 1..=[`Self::n_max`]: its sizes, then
+    /// |P_inf| after its convergence (none for an empty basin).
+    fn extended(&self) -> Vec<Vec<f64>> {
+        let n_max = self.n_max();
+        self.series
+            .iter()
+            .map(|s| {
+                let mut v: Vec<f64> = s.basin_sizes.iter().map(|&x| x as f64).collect();
+                if let Some(&last) = v.last() {
+                    v.resize(n_max, last);
+                }
+                v
+            })
+            .collect()
+    }
+
+    /// Which models have equal |P_N| at which N (index N - 1), over the
+    /// drawn range (after convergence too: P_N = P_inf there).
+    fn coincidences(&self) -> Vec<crate::overlap::Coincidence> {
+        let ext = self.extended();
+        let refs: Vec<&[f64]> = ext.iter().map(Vec::as_slice).collect();
+        crate::overlap::coincidences(&refs)
     }
 
     fn layout<'a, DB: DrawingBackend + 'a>(
@@ -182,8 +233,8 @@ impl BasinGrowthFigure {
         let (plot_area, below) = body.split_vertically(ah - legend_h);
         let (_, right) = below.split_horizontally(y_label_area + m.margin);
         let (legend_area, _) = right.split_horizontally(legend_w);
-        let [x0, x1, y0, y1] = scene.bbox;
-        let (y_lo, y_hi) = y_range(y0, y1);
+        let [x0, x1, _, y1] = scene.bbox;
+        let (y_lo, y_hi) = y_range(y1);
         let chart = ChartBuilder::on(&plot_area)
             .margin(m.margin)
             .x_label_area_size(3 * m.font)
@@ -217,80 +268,92 @@ impl BasinGrowthFigure {
             .axis_style(BLACK.stroke_width(1))
             .draw()
             .drawing()?;
-        // Earlier series are drawn wider, so that a later one on top of it
-        // (two models with equal |P_N|) leaves it visible at the edges.
-        let n = self.series.len() as u32;
-        for (i, (s, c)) in self.series.iter().zip(SERIES_PALETTE).enumerate() {
-            let color = rgb(c);
-            let wider = n - 1 - i as u32;
-            let width = m.stroke + wider * m.stroke * 3 / 4;
-            let pts: Vec<(f64, f64)> = s
-                .basin_sizes
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| ((i + 1) as f64, v as f64))
-                .collect();
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    pts.clone(),
-                    color.stroke_width(width),
-                )))
-                .drawing()?;
-            // P_N = P_inf once converged: dashes at |P_inf| to n_max
-            if let Some(&(n_last, v)) = pts.last() {
-                let dashes = dash_segments(n_last, n_max as f64, v, 0.15);
-                chart
-                    .draw_series(
-                        dashes
-                            .into_iter()
-                            .map(|seg| PathElement::new(seg, color.stroke_width(m.stroke))),
-                    )
-                    .drawing()?;
+        // One segment N -> N + 1 at a time: the series equal at both ends
+        // share it, each drawing its turn of the dashes (a series alone
+        // draws it solid); after a series' convergence its segments are
+        // dashed (gaps between the dashes).
+        let ext = self.extended();
+        let dash_px = f64::from(3 * m.font / 2);
+        let width = 2 * m.stroke;
+        for k in 0..n_max.saturating_sub(1) {
+            let keys: Vec<Option<&[f64]>> = ext.iter().map(|v| v.get(k..=k + 1)).collect();
+            for group in crate::overlap::coinciding_groups(&keys) {
+                let converged = group
+                    .iter()
+                    .all(|&i| k + 1 >= self.series[i].basin_sizes.len());
+                let gap = if converged { dash_px } else { 0.0 };
+                let (x0, x1) = ((k + 1) as f64, (k + 2) as f64);
+                let (y0, y1) = (ext[group[0]][k], ext[group[0]][k + 1]);
+                let (a, b) = (
+                    chart.backend_coord(&(x0, y0)),
+                    chart.backend_coord(&(x1, y1)),
+                );
+                let length = f64::from(b.0 - a.0).hypot(f64::from(b.1 - a.1));
+                for (j, &i) in group.iter().enumerate() {
+                    let stripes = Stripes {
+                        members: group.len(),
+                        member: j,
+                        dash_px,
+                        gap_px: gap,
+                    };
+                    let color = rgb(SERIES_PALETTE[i]);
+                    let pieces = stripes.segment((x0, y0), (x1, y1), length);
+                    chart
+                        .draw_series(
+                            pieces.into_iter().map(|[p, q]| {
+                                PathElement::new(vec![p, q], color.stroke_width(width))
+                            }),
+                        )
+                        .drawing()?;
+                }
             }
         }
-        // the markers on top of every line, each on a white halo
+        // the markers on top of every line, each on a white halo; equal
+        // ones split into a sector per series
         let r = 2 * m.marker;
         let halo = r + m.stroke as i32 + 1;
-        for (s, c) in self.series.iter().zip(SERIES_PALETTE) {
-            let pts = s
-                .basin_sizes
+        for k in 0..n_max {
+            let keys: Vec<Option<&[f64]>> = self
+                .series
                 .iter()
-                .enumerate()
-                .map(|(i, &v)| ((i + 1) as f64, v as f64));
-            chart
-                .draw_series(pts.clone().map(|p| Circle::new(p, halo, WHITE.filled())))
-                .drawing()?;
-            chart
-                .draw_series(pts.map(|p| Circle::new(p, r, rgb(c).filled())))
-                .drawing()?;
+                .zip(&ext)
+                .map(|(s, v)| {
+                    if k < s.basin_sizes.len() {
+                        v.get(k..=k)
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            for group in crate::overlap::coinciding_groups(&keys) {
+                let p = ((k + 1) as f64, ext[group[0]][k]);
+                chart
+                    .draw_series(std::iter::once(Circle::new(p, halo, WHITE.filled())))
+                    .drawing()?;
+                let n = group.len();
+                for (j, &i) in group.iter().enumerate() {
+                    let color = rgb(SERIES_PALETTE[i]);
+                    if n == 1 {
+                        chart
+                            .draw_series(std::iter::once(Circle::new(p, r, color.filled())))
+                            .drawing()?;
+                    } else {
+                        let wedge = crate::overlap::sector_offsets(r, j, n);
+                        chart
+                            .draw_series(std::iter::once(
+                                EmptyElement::at(p) + Polygon::new(wedge, color.filled()),
+                            ))
+                            .drawing()?;
+                    }
+                }
+            }
         }
         Ok(())
     }
 }
 
-/// The |P_N| axis range for data from `y0` to `y1`: from 0 when the
-/// smallest value is under half the largest, otherwise from 8 % of the
-/// data's span below it (the curves of nearby models would be a band at
-/// the top of an axis from 0), and 8 % above the largest.
-fn y_range(y0: f64, y1: f64) -> (f64, f64) {
-    let span = (y1 - y0).max(1.0);
-    let lo = if y0 < 0.5 * y1 {
-        0.0
-    } else {
-        (y0 - 0.08 * span).max(0.0)
-    };
-    (lo, y1 + 0.08 * span.max(0.1 * y1))
-}
-
-/// Horizontal dashes at height `y` from `x0` to `x1`, each `len` long with
-/// gaps as long.
-fn dash_segments(x0: f64, x1: f64, y: f64, len: f64) -> Vec<Vec<(f64, f64)>> {
-    let mut out = Vec::new();
-    let mut x = x0;
-    while x < x1 {
-        let end = (x + len).min(x1);
-        out.push(vec![(x, y), (end, y)]);
-        x += 2.0 * len;
-    }
-    out
+/// The |P_N| axis range for data up to `y1`: from 0 (so that the heights
+/// of the curves compare as the basin sizes do) to 8 % above the largest.
+fn y_range(y1: f64) -> (f64, f64) {
+    (0.0, y1.max(1.0) * 1.08)
 }

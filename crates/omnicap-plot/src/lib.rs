@@ -15,6 +15,13 @@
 //! * [`BasinGrowthFigure`]: how the basin grows with each extension, |P_N|
 //!   over N, one curve per model.
 //!
+//! Curves of equal values (two models with the same |P_N|, two controllers
+//! recovering the same pushes) are found from the data ([`coincidences`])
+//! and drawn as complementary dashes ([`Stripes`]), so that none hides
+//! another; the legends say which coincide. The swing-foot cross is drawn
+//! above every other mark, on a white rim, with a hollow centre that keeps a
+//! marker at the swing foot itself visible.
+//!
 //! Every figure is plain data: build it by hand or from a solved level
 //! table, then call `to_svg` or `to_png`. The same data always gives the same
 //! bytes. All drawing is in the support frame, metres on both axes, with
@@ -39,6 +46,7 @@ mod conventional;
 mod error;
 mod geometry;
 mod growth;
+mod overlap;
 mod region;
 mod render;
 mod style;
@@ -49,6 +57,10 @@ pub use conventional::ConventionalFigure;
 pub use error::{PlotError, Result};
 pub use geometry::Geometry;
 pub use growth::{BasinGrowthFigure, GrowthSeries};
+pub use overlap::{
+    Coincidence, SAME_VALUE_REL, Stripes, coincidences, coinciding_groups, ranges, same_value,
+    sector_offsets,
+};
 pub use region::{ChosenStep, RegionFigure};
 pub use render::{encode_png_rgb, svg_to_png};
 pub use style::{

@@ -6,9 +6,9 @@ use omnicap_core::{Polar, Problem, State, UNCAPTURABLE};
 use plotters::prelude::*;
 
 use crate::error::{PlotError, Result};
-use crate::geometry::{Geometry, draw_swing_and_icp, include_swing_icp, swing_icp_legend, xy};
+use crate::geometry::{Geometry, draw_icp, include_swing_icp, swing_icp_legend, xy};
 use crate::render::{
-    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, dots, halos, include,
+    Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, cross, dots, halos, include,
 };
 use crate::style::{CHOSEN_COP_RGB, COP_CHOICE_RGB, Size, TOUCHDOWN_RGB, level_rgb, rgb};
 
@@ -34,7 +34,8 @@ pub struct RegionFigure {
     pub geometry: Geometry,
     /// The ICP `(r_cp, theta_cp)`, drawn as a dashed circle of radius w.
     pub icp: Polar,
-    /// The swing foot `(r_sw, theta_sw)`, drawn as a black cross.
+    /// The swing foot `(r_sw, theta_sw)`, drawn as a black cross above the
+    /// other marks.
     pub swing: Polar,
     /// Landing points and their level L(x, u): `1..=254` are drawn as
     /// markers coloured by N; [`UNCAPTURABLE`] (255) is not drawn; 0 is
@@ -200,21 +201,17 @@ impl Figure for RegionFigure {
     fn draw_data<DB: DrawingBackend>(&self, chart: &mut Chart<'_, DB>, m: &Metrics) -> Result<()> {
         let by_level = self.checked_inputs()?;
         self.geometry.draw(chart, m, true)?;
-        // The swing cross and the ICP circle first: the inputs go on top, each
-        // with a white halo, so that a small region next to the swing foot
-        // (paper Fig. 4, Case 3) is not hidden under the cross.
-        draw_swing_and_icp(
-            chart,
-            m,
-            self.geometry.foot_radius_m,
-            xy("swing", self.swing)?,
-            xy("icp", self.icp)?,
-        )?;
+        // The ICP circle first, the inputs on top, each with a white halo;
+        // the swing cross above them (its hollow centre keeps an input at
+        // the swing foot itself visible: paper Fig. 4, Case 3), then the
+        // touchdown ICPs and the chosen step.
+        draw_icp(chart, m, self.geometry.foot_radius_m, xy("icp", self.icp)?)?;
         let all: Vec<(f64, f64)> = by_level.values().flatten().copied().collect();
         halos(chart, &all, m)?;
         for (&level, pts) in &by_level {
             dots(chart, pts, rgb(level_rgb(u32::from(level))), m)?;
         }
+        cross(chart, xy("swing", self.swing)?, m)?;
         let td: Vec<(f64, f64)> = self
             .touchdown_icps
             .iter()

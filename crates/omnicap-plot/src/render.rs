@@ -56,6 +56,10 @@ pub(crate) enum Mark {
     Patch(RGBColor),
     /// A small white disk with a thin outline of this colour.
     OpenDot(RGBColor),
+    /// A dashed line.
+    Dashes(RGBColor),
+    /// A line of dashes cycling through these colours (coinciding curves).
+    Stripes(Vec<RGBColor>),
 }
 
 /// One legend row.
@@ -529,6 +533,8 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                     area.draw(&PathElement::new(pts, c.stroke_width(m.stroke)))
                         .drawing()?;
                 }
+                area.draw(&Circle::new((cx, y), icp_dot_px(m), c.filled()))
+                    .drawing()?;
             }
             Mark::OpenDot(c) => {
                 let r = m.marker.max(half / 2);
@@ -537,9 +543,49 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                 area.draw(&Circle::new((cx, y), r, c.stroke_width(1)))
                     .drawing()?;
             }
-            Mark::Cross(c) => area
-                .draw(&Cross::new((cx, y), half, c.stroke_width(2 * m.stroke)))
-                .drawing()?,
+            Mark::Cross(c) => {
+                let (gap, reach) = cross_offsets(m);
+                let scale = f64::from(half) / f64::from(reach);
+                let gap = (f64::from(gap) * scale).round() as i32;
+                for arm in cross_arms(gap, half) {
+                    area.draw(
+                        &(EmptyElement::at((cx, y))
+                            + PathElement::new(arm, c.stroke_width(2 * m.stroke))),
+                    )
+                    .drawing()?;
+                }
+            }
+            Mark::Dashes(c) => {
+                let dash = (mark_w / 5).max(2);
+                let mut x = cx - mark_w / 2;
+                while x < cx + mark_w / 2 {
+                    let end = (x + dash).min(cx + mark_w / 2);
+                    area.draw(&PathElement::new(
+                        [(x, y), (end, y)],
+                        c.stroke_width(m.stroke),
+                    ))
+                    .drawing()?;
+                    x += 2 * dash;
+                }
+            }
+            Mark::Stripes(colors) => {
+                let k = colors.len().max(1) as i32;
+                let dash = (mark_w / (2 * k)).max(2);
+                let (x0, x1) = (cx - mark_w / 2, cx + mark_w / 2);
+                let mut x = x0;
+                let mut j = 0usize;
+                while x < x1 && !colors.is_empty() {
+                    let end = (x + dash).min(x1);
+                    let c = colors[j % colors.len()];
+                    area.draw(&PathElement::new(
+                        [(x, y), (end, y)],
+                        c.stroke_width(2 * m.stroke),
+                    ))
+                    .drawing()?;
+                    x = end;
+                    j += 1;
+                }
+            }
             Mark::Patch(c) => {
                 let rect = [(cx - half, y - half), (cx + half, y + half)];
                 area.draw(&Rectangle::new(rect, c.filled())).drawing()?;
@@ -681,20 +727,50 @@ pub(crate) fn halos<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A cross marker.
+/// Radius of the dot at the ICP (in the figures and the legend), px.
+pub(crate) fn icp_dot_px(m: &Metrics) -> i32 {
+    (m.marker * 2 / 3).max(2)
+}
+
+/// Where the arms of the swing-foot cross start and end, as x and y
+/// offsets from its centre, px: they start outside a marker at the centre
+/// (its radius and halo), so the cross can be drawn above the landing
+/// markers without hiding the one at the swing foot itself (paper Fig. 4,
+/// Case 3: a small region next to the swing foot).
+pub(crate) fn cross_offsets(m: &Metrics) -> (i32, i32) {
+    let gap = m.marker + 1;
+    (gap, gap + m.marker * 2 + 2)
+}
+
+/// The four diagonal arms of a cross with a hollow centre, from `gap` to
+/// `reach` px (x and y offsets) from its centre.
+fn cross_arms(gap: i32, reach: i32) -> [Vec<(i32, i32)>; 4] {
+    [(1, 1), (1, -1), (-1, 1), (-1, -1)]
+        .map(|(sx, sy)| vec![(sx * gap, sy * gap), (sx * reach, sy * reach)])
+}
+
+/// The swing-foot cross: four black arms about a hollow centre (see
+/// [`cross_offsets`]), each on a white rim so that it shows over the
+/// markers, lines and fills under it. Drawn last, above the data.
 pub(crate) fn cross<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     p: (f64, f64),
     m: &Metrics,
 ) -> Result<()> {
-    let size = m.marker * 2 + 2;
-    chart
-        .draw_series(std::iter::once(Cross::new(
-            p,
-            size,
-            BLACK.stroke_width(2 * m.stroke),
-        )))
-        .drawing()?;
+    let (gap, reach) = cross_offsets(m);
+    let width = 2 * m.stroke;
+    for (color, w, g, r) in [
+        (WHITE, width + 2, gap - 1, reach + 1),
+        (BLACK, width, gap, reach),
+    ] {
+        chart
+            .draw_series(
+                cross_arms(g, r)
+                    .into_iter()
+                    .map(|arm| EmptyElement::at(p) + PathElement::new(arm, color.stroke_width(w))),
+            )
+            .drawing()?;
+    }
     Ok(())
 }
 

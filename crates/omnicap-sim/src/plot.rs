@@ -96,8 +96,12 @@ fn legend<'a, DB: DrawingBackend + 'a>(
 const PANEL_W: u32 = 330;
 
 /// How a legend row of the side panel is drawn.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 enum Glyph {
+    /// No mark: the row continues the one above.
+    Blank,
+    /// A line of dashes cycling through these colours (coinciding curves).
+    Stripes(Vec<RGBColor>),
     /// A line segment of this colour and width.
     Line(RGBColor, u32),
     /// A filled disk.
@@ -133,6 +137,23 @@ fn legend_panel<DB: DrawingBackend>(
     for (label, glyph) in entries {
         let cx = x0 + 16;
         match *glyph {
+            Glyph::Blank => {}
+            Glyph::Stripes(ref colors) => {
+                let n = colors.len().max(1) as i32;
+                let dash = (28 / (2 * n)).max(2);
+                let mut x = x0 + 2;
+                let mut j = 0usize;
+                while x < x0 + 30 && !colors.is_empty() {
+                    let end = (x + dash).min(x0 + 30);
+                    area.draw(&PathElement::new(
+                        [(x, y), (end, y)],
+                        colors[j % colors.len()].stroke_width(CURVE_W),
+                    ))
+                    .plot()?;
+                    x = end;
+                    j += 1;
+                }
+            }
             Glyph::Line(c, w) => area
                 .draw(&PathElement::new(
                     [(x0 + 2, y), (x0 + 30, y)],
@@ -268,8 +289,11 @@ impl Draw for Feet<'_> {
                     ))
                     .plot()?;
                 if i == 0 && k == 0 {
+                    // the legend's sample dashed like the lines (6 on, 4 off)
                     s.label("support exchange").legend(|(x, y)| {
-                        PathElement::new([(x, y), (x + 20, y)], GRAY.stroke_width(1))
+                        EmptyElement::at((x, y))
+                            + PathElement::new([(0, 0), (6, 0)], GRAY.stroke_width(1))
+                            + PathElement::new([(10, 0), (16, 0)], GRAY.stroke_width(1))
                     });
                 }
             }
@@ -447,10 +471,7 @@ impl Draw for TopView<'_> {
                     "actual footprint".into(),
                     Glyph::Disk(RGBColor(195, 195, 195)),
                 ),
-                (
-                    "  number: step (0 = initial support)".into(),
-                    Glyph::Line(WHITE, 1),
-                ),
+                ("  number: step (0 = initial support)".into(), Glyph::Blank),
                 (
                     "nominal (reference) footprint".into(),
                     Glyph::Ring(BLACK, 1),
@@ -509,6 +530,189 @@ struct Polar<'a> {
     title: String,
 }
 
+/// Width of the sweep curves, px.
+const CURVE_W: u32 = 3;
+/// Length of one dash of coinciding curves, px.
+const STRIPE_PX: f64 = 12.0;
+/// Font size of the ring labels, px.
+const RING_FONT: u32 = 14;
+
+/// An axis-aligned pixel box `[x0, y0, x1, y1]`.
+type PxBox = [f64; 4];
+
+/// True when the segment `a -> b` (px) meets the box (Liang-Barsky clip).
+fn segment_hits_box(a: (f64, f64), b: (f64, f64), bx: &PxBox) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - bx[0]),
+        (dx, bx[2] - a.0),
+        (-dy, a.1 - bx[1]),
+        (dy, bx[3] - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+fn boxes_overlap(a: &PxBox, b: &PxBox) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// One ring label to place: the ring's centre and radius on the page and
+/// the label's size, px.
+#[derive(Debug, Clone, Copy)]
+struct RingLabel {
+    centre: (f64, f64),
+    radius_px: f64,
+    size: (f64, f64),
+}
+
+/// Clearances a ring label may keep from the curves, px, widest first:
+/// [`place_ring_labels`] takes the widest that some place allows.
+const LABEL_CLEARANCES_PX: [f64; 4] = [24.0, 12.0, 6.0, 3.0];
+
+/// Where the ring labels go (their boxes, px): centred on their ring, or
+/// just outside or inside it, at an angle (a few preferred diagonals
+/// first, then every 5 degrees) where the box stays inside `bounds`, meets
+/// no box of `avoid` nor an earlier label, and keeps from every curve
+/// segment (`curves`, polylines in px) the widest clearance of
+/// [`LABEL_CLEARANCES_PX`] that any such place allows. One angle for every
+/// ring when one keeps 12 px or more from the curves; otherwise each ring
+/// its own place (the previous ring's angle first, so the labels line up
+/// where they can). A ring with no free place anywhere takes the place
+/// meeting the fewest curve segments.
+fn place_ring_labels(
+    labels: &[RingLabel],
+    curves: &[Vec<(f64, f64)>],
+    avoid: &[PxBox],
+    bounds: PxBox,
+) -> Vec<PxBox> {
+    let preferred = [45.0, 135.0, 315.0, 225.0];
+    let mut angles: Vec<f64> = preferred.to_vec();
+    angles.extend(
+        (0..72)
+            .map(|k| f64::from(k) * 5.0)
+            .filter(|a| !preferred.contains(a)),
+    );
+    let shifts = [0.0, 1.0, -1.0];
+    let candidates: Vec<(f64, f64)> = angles
+        .iter()
+        .flat_map(|&deg| shifts.iter().map(move |&sh| (deg, sh)))
+        .collect();
+    let spot = |l: &RingLabel, (deg, shift): (f64, f64)| -> PxBox {
+        let (s, c) = deg.to_radians().sin_cos();
+        let r = l.radius_px + shift * (0.5 * l.size.1 + 4.0);
+        let (x, y) = (l.centre.0 + r * c, l.centre.1 - r * s);
+        [
+            x - 0.5 * l.size.0,
+            y - 0.5 * l.size.1,
+            x + 0.5 * l.size.0,
+            y + 0.5 * l.size.1,
+        ]
+    };
+    let hits = |b: &PxBox, pad: f64| -> usize {
+        let padded = [b[0] - pad, b[1] - pad, b[2] + pad, b[3] + pad];
+        curves
+            .iter()
+            .flat_map(|c| c.windows(2))
+            .filter(|w| segment_hits_box(w[0], w[1], &padded))
+            .count()
+    };
+    let free = |b: &PxBox, placed: &[PxBox], pad: f64| {
+        b[0] >= bounds[0]
+            && b[1] >= bounds[1]
+            && b[2] <= bounds[2]
+            && b[3] <= bounds[3]
+            && !avoid.iter().chain(placed).any(|o| boxes_overlap(b, o))
+            && hits(b, pad) == 0
+    };
+    // one angle and shift for all rings, when it keeps a wide clearance
+    for pad in LABEL_CLEARANCES_PX.into_iter().take(2) {
+        for &cand in &candidates {
+            let mut placed: Vec<PxBox> = Vec::with_capacity(labels.len());
+            for l in labels {
+                let b = spot(l, cand);
+                if !free(&b, &placed, pad) {
+                    break;
+                }
+                placed.push(b);
+            }
+            if placed.len() == labels.len() {
+                return placed;
+            }
+        }
+    }
+    // each ring its own place, the previous ring's first
+    let mut placed: Vec<PxBox> = Vec::with_capacity(labels.len());
+    let mut previous: Option<(f64, f64)> = None;
+    for l in labels {
+        let order: Vec<(f64, f64)> = previous
+            .into_iter()
+            .chain(candidates.iter().copied())
+            .collect();
+        let chosen = LABEL_CLEARANCES_PX
+            .iter()
+            .find_map(|&pad| {
+                order
+                    .iter()
+                    .find(|&&c| free(&spot(l, c), &placed, pad))
+                    .copied()
+            })
+            .map(|c| {
+                previous = Some(c);
+                spot(l, c)
+            })
+            .unwrap_or_else(|| {
+                candidates
+                    .iter()
+                    .map(|&c| spot(l, c))
+                    .min_by_key(|b| hits(b, 0.0))
+                    .unwrap_or_else(|| spot(l, (45.0, 0.0)))
+            });
+        placed.push(chosen);
+    }
+    placed
+}
+
+/// `names` joined by " = " in lines of at most `width` characters.
+fn wrap_names(names: &[&str], width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for (k, name) in names.iter().enumerate() {
+        let piece = if k + 1 < names.len() {
+            format!("{name} =")
+        } else {
+            (*name).to_string()
+        };
+        if !line.is_empty() && line.chars().count() + 1 + piece.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&piece);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 impl Draw for Polar<'_> {
     fn size(&self) -> (u32, u32) {
         (1000 + PANEL_W, 1000)
@@ -525,13 +729,20 @@ impl Draw for Polar<'_> {
         let lim = (r_max / ring).ceil() * ring * 1.12;
         let body = root.titled(&self.title, (FONT, 26)).plot()?;
         let (plot_area, panel) = body.split_horizontally(self.size().0 - PANEL_W);
+        // equal aspect: a ring is a circle on the page
+        let (x_lab, y_lab, margin) = (50u32, 70u32, 15u32);
+        let (aw, ah) = plot_area.dim_in_pixel();
+        let pw = f64::from(aw.saturating_sub(y_lab + 2 * margin).max(1));
+        let ph = f64::from(ah.saturating_sub(x_lab + 2 * margin).max(1));
+        let scale = (2.0 * lim / pw).max(2.0 * lim / ph);
+        let (hx, hy) = (0.5 * scale * pw, 0.5 * scale * ph);
         let mut chart = ChartBuilder::on(&plot_area)
-            .margin(15)
-            .x_label_area_size(50)
-            .y_label_area_size(70)
-            .build_cartesian_2d(-lim..lim, -lim..lim)
+            .margin(margin)
+            .x_label_area_size(x_lab)
+            .y_label_area_size(y_lab)
+            .build_cartesian_2d(-hx..hx, -hy..hy)
             .plot()?;
-        let span = 2.0 * lim;
+        let span = 2.0 * hx.max(hy);
         let f = move |v: &f64| tick(*v, span);
         chart
             .configure_mesh()
@@ -544,30 +755,44 @@ impl Draw for Polar<'_> {
             .axis_desc_style((FONT, 18))
             .draw()
             .plot()?;
+        // data -> page, px (affine; from the chart's corners, so that it
+        // does not hold the chart borrowed)
+        let (c0, c1) = (
+            chart.backend_coord(&(-hx, hy)),
+            chart.backend_coord(&(hx, -hy)),
+        );
+        let (kx, ky) = (
+            f64::from(c1.0 - c0.0) / (2.0 * hx),
+            f64::from(c1.1 - c0.1) / (2.0 * hy),
+        );
+        let px = move |p: (f64, f64)| {
+            (
+                f64::from(c0.0) + (p.0 + hx) * kx,
+                f64::from(c0.1) + (hy - p.1) * ky,
+            )
+        };
         let light = RGBColor(215, 215, 215);
+        let mut rings: Vec<f64> = Vec::new();
         let mut k = 1;
         while f64::from(k) * ring < lim {
             let rr = f64::from(k) * ring;
             chart
                 .draw_series(LineSeries::new(circle_points([0.0, 0.0], rr), light))
                 .plot()?;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    format!("{rr:.2} m/s ({:.3})", rr / rep.sqrt_g_z0_mps),
-                    (rr * 0.2588, rr * 0.9659), // at 75 deg
-                    (FONT, 14).into_font().color(&RGBColor(110, 110, 110)),
-                )))
-                .plot()?;
+            rings.push(rr);
             k += 1;
         }
+        let note = format!(
+            "rings: dv [m/s] (dv / sqrt(g z0), sqrt(g z0) = {:.3} m/s)",
+            rep.sqrt_g_z0_mps
+        );
+        let note_at = (-hx + 0.03 * lim, -hy + 0.07 * lim);
+        let note_style = (FONT, 15).into_font().color(&RGBColor(90, 90, 90));
         chart
             .draw_series(std::iter::once(Text::new(
-                format!(
-                    "rings: dv [m/s] (dv / sqrt(g z0), sqrt(g z0) = {:.3} m/s)",
-                    rep.sqrt_g_z0_mps
-                ),
-                (-lim * 0.97, -lim * 0.93),
-                (FONT, 15).into_font().color(&RGBColor(90, 90, 90)),
+                note.clone(),
+                note_at,
+                note_style.clone(),
             )))
             .plot()?;
         for a in (0..360).step_by(30) {
@@ -576,35 +801,109 @@ impl Draw for Polar<'_> {
                 .draw_series(LineSeries::new([(0.0, 0.0), (lim * c, lim * s)], light))
                 .plot()?;
         }
+        let at = |dv: f64, deg: f64| {
+            let (s, co) = deg.to_radians().sin_cos();
+            (dv * co, dv * s)
+        };
+        // Each controller's closed curve, and for each of its segments the
+        // controllers equal at both ends (omnicap_plot::coinciding_groups):
+        // those draw the segment as complementary dashes, a controller
+        // alone draws it solid.
+        let curves: Vec<Vec<(f64, f64)>> = rep
+            .controllers
+            .iter()
+            .map(|c| {
+                let mut pts: Vec<(f64, f64)> = c
+                    .rows
+                    .iter()
+                    .map(|r| at(r.max_dv_mps, r.direction_deg))
+                    .collect();
+                if let Some(&p) = pts.first() {
+                    pts.push(p);
+                }
+                pts
+            })
+            .collect();
+        let ends: Vec<Vec<[f64; 2]>> = rep
+            .controllers
+            .iter()
+            .map(|c| {
+                c.rows
+                    .iter()
+                    .map(|r| [r.direction_deg, r.max_dv_mps])
+                    .collect()
+            })
+            .collect();
+        let n_seg = curves
+            .iter()
+            .map(|c| c.len().saturating_sub(1))
+            .max()
+            .unwrap_or(0);
+        for seg in 0..n_seg {
+            let keys: Vec<Vec<f64>> = ends
+                .iter()
+                .map(|e| {
+                    if seg < e.len() {
+                        let (a, b) = (e[seg], e[(seg + 1) % e.len()]);
+                        vec![a[0], a[1], b[0], b[1]]
+                    } else {
+                        Vec::new()
+                    }
+                })
+                .collect();
+            let keys: Vec<Option<&[f64]>> = keys
+                .iter()
+                .map(|k| {
+                    if k.is_empty() {
+                        None
+                    } else {
+                        Some(k.as_slice())
+                    }
+                })
+                .collect();
+            for group in omnicap_plot::coinciding_groups(&keys) {
+                let (a, b) = (curves[group[0]][seg], curves[group[0]][seg + 1]);
+                let (pa, pb) = (px(a), px(b));
+                let length = (pb.0 - pa.0).hypot(pb.1 - pa.1);
+                for (j, &i) in group.iter().enumerate() {
+                    let color = PALETTE[i % PALETTE.len()];
+                    let stripes = omnicap_plot::Stripes::member(j, group.len(), STRIPE_PX);
+                    chart
+                        .draw_series(stripes.segment(a, b, length).into_iter().map(|[p, q]| {
+                            PathElement::new(vec![p, q], color.stroke_width(CURVE_W))
+                        }))
+                        .plot()?;
+                }
+            }
+        }
+        // the sampled directions: a dot per controller, split into one
+        // sector per controller where they are equal
+        let n_dirs = ends.iter().map(Vec::len).max().unwrap_or(0);
+        for d in 0..n_dirs {
+            let keys: Vec<Option<&[f64]>> = ends.iter().map(|e| e.get(d).map(|p| &p[..])).collect();
+            for group in omnicap_plot::coinciding_groups(&keys) {
+                let Some(&p) = curves[group[0]].get(d) else {
+                    continue;
+                };
+                for (j, &i) in group.iter().enumerate() {
+                    let color = PALETTE[i % PALETTE.len()];
+                    let wedge = omnicap_plot::sector_offsets(4, j, group.len());
+                    chart
+                        .draw_series(std::iter::once(
+                            EmptyElement::at(p) + Polygon::new(wedge, color.filled()),
+                        ))
+                        .plot()?;
+                }
+            }
+        }
         let mut entries: Vec<(String, Glyph)> = Vec::new();
         let mut any_non_monotone = false;
-        // Earlier curves are drawn wider, so that a curve that coincides
-        // with a later one still shows as a band around it.
-        let n = rep.controllers.len();
+        let mut marks_px: Vec<PxBox> = Vec::new();
         for (i, c) in rep.controllers.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
-            let width = 2 + 2 * (n - 1 - i).min(4) as u32;
-            let at = |dv: f64, deg: f64| {
-                let (s, co) = deg.to_radians().sin_cos();
-                (dv * co, dv * s)
-            };
-            let mut pts: Vec<(f64, f64)> = c
-                .rows
-                .iter()
-                .map(|r| at(r.max_dv_mps, r.direction_deg))
-                .collect();
-            if let Some(&p) = pts.first() {
-                pts.push(p);
-            }
-            chart
-                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(width)))
-                .plot()?;
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                .plot()?;
             entries.push((
                 format!("{} (mean {:.3} m/s)", c.controller, c.mean_dv_mps),
-                Glyph::Line(color, width),
+                Glyph::Line(color, CURVE_W),
             ));
             // Directions where the coarse scan found a success above the
             // first failure: a ring on the result (the top of the highest
@@ -627,7 +926,56 @@ impl Draw for Polar<'_> {
                 chart
                     .draw_series(std::iter::once(Cross::new(b, 6, color.stroke_width(2))))
                     .plot()?;
+                for q in [px(a), px(b)] {
+                    marks_px.push([q.0 - 10.0, q.1 - 10.0, q.0 + 10.0, q.1 + 10.0]);
+                }
             }
+        }
+        // The ring labels, each on a white box, where no curve runs.
+        let label_style = (FONT, RING_FONT)
+            .into_font()
+            .color(&RGBColor(110, 110, 110))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let centre = px((0.0, 0.0));
+        let mut labels = Vec::with_capacity(rings.len());
+        let mut texts = Vec::with_capacity(rings.len());
+        for &rr in &rings {
+            let text = format!("{rr:.2} m/s ({:.3})", rr / rep.sqrt_g_z0_mps);
+            let (w, h) = root.estimate_text_size(&text, &label_style).plot()?;
+            labels.push(RingLabel {
+                centre,
+                radius_px: px((rr, 0.0)).0 - centre.0,
+                size: (f64::from(w) + 4.0, f64::from(h) + 2.0),
+            });
+            texts.push(text);
+        }
+        let (nw, nh) = root.estimate_text_size(&note, &note_style).plot()?;
+        let note_px = px(note_at);
+        marks_px.push([
+            note_px.0,
+            note_px.1,
+            note_px.0 + f64::from(nw),
+            note_px.1 + f64::from(nh),
+        ]);
+        let (lo, hi) = (px((-hx, hy)), px((hx, -hy)));
+        let curves_px: Vec<Vec<(f64, f64)>> = curves
+            .iter()
+            .map(|c| c.iter().map(|&p| px(p)).collect())
+            .collect();
+        let boxes = place_ring_labels(&labels, &curves_px, &marks_px, [lo.0, lo.1, hi.0, hi.1]);
+        for (b, text) in boxes.iter().zip(texts) {
+            let corner = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
+            root.draw(&Rectangle::new(
+                [corner(b[0], b[1]), corner(b[2], b[3])],
+                WHITE.filled(),
+            ))
+            .plot()?;
+            root.draw(&Text::new(
+                text,
+                corner(0.5 * (b[0] + b[2]), 0.5 * (b[1] + b[3])),
+                label_style.clone(),
+            ))
+            .plot()?;
         }
         if any_non_monotone {
             entries.push((
@@ -635,6 +983,42 @@ impl Draw for Polar<'_> {
                 Glyph::Ring(BLACK, 2),
             ));
             entries.push(("  a smaller push failed (scan)".into(), Glyph::Cross(BLACK)));
+        }
+        // Which controllers gave equal results, in how many directions.
+        let values: Vec<Vec<f64>> = rep
+            .controllers
+            .iter()
+            .map(|c| c.rows.iter().map(|r| r.max_dv_mps).collect())
+            .collect();
+        let refs: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
+        let equal = omnicap_plot::coincidences(&refs);
+        if !equal.is_empty() {
+            entries.push(("equal results: dashes in turn".into(), Glyph::Blank));
+            for c in equal.iter().take(4) {
+                let names: Vec<&str> = c
+                    .series
+                    .iter()
+                    .map(|&i| rep.controllers[i].controller.as_str())
+                    .collect();
+                let colors: Vec<RGBColor> = c
+                    .series
+                    .iter()
+                    .map(|&i| PALETTE[i % PALETTE.len()])
+                    .collect();
+                let mut lines = wrap_names(&names, 32);
+                lines.push(format!("in {} of {} directions", c.points.len(), n_dirs));
+                for (k, line) in lines.into_iter().enumerate() {
+                    let glyph = if k == 0 {
+                        Glyph::Stripes(colors.clone())
+                    } else {
+                        Glyph::Blank
+                    };
+                    entries.push((line, glyph));
+                }
+            }
+            if equal.len() > 4 {
+                entries.push((format!("and {} more groups", equal.len() - 4), Glyph::Blank));
+            }
         }
         legend_panel(&panel, &entries)
     }
@@ -647,4 +1031,87 @@ pub fn sweep_polar(rep: &SweepReport, title: &str) -> Result<Rendered> {
         rep,
         title: title.to_string(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_box_intersection() {
+        let b = [0.0, 0.0, 10.0, 10.0];
+        assert!(segment_hits_box((-5.0, 5.0), (15.0, 5.0), &b));
+        assert!(segment_hits_box((5.0, 5.0), (6.0, 6.0), &b));
+        assert!(!segment_hits_box((-5.0, -5.0), (-1.0, 20.0), &b));
+        assert!(!segment_hits_box((11.0, 0.0), (20.0, 10.0), &b));
+        assert!(segment_hits_box((-5.0, 0.0), (5.0, 10.0), &b));
+        // passes the corner outside, and through it
+        assert!(!segment_hits_box((-5.0, 4.0), (4.0, -5.0), &b));
+        assert!(segment_hits_box((-5.0, 6.0), (6.0, -5.0), &b));
+    }
+
+    /// A closed polyline of a circle of radius `r` px about `c`.
+    fn ring_px(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
+        (0..=96)
+            .map(|k| {
+                let t = std::f64::consts::TAU * f64::from(k) / 96.0;
+                (c.0 + r * t.cos(), c.1 - r * t.sin())
+            })
+            .collect()
+    }
+
+    /// Curves on some rings and across others: every label box is clear of
+    /// every curve segment, inside the bounds and apart from the others.
+    #[test]
+    fn ring_labels_are_placed_off_the_curves() {
+        let c = (500.0, 500.0);
+        let labels: Vec<RingLabel> = [70.0, 140.0, 210.0, 280.0, 350.0]
+            .iter()
+            .map(|&r| RingLabel {
+                centre: c,
+                radius_px: r,
+                size: (110.0, 16.0),
+            })
+            .collect();
+        // one curve on ring 3, one on ring 5, one lopsided across rings 2-4
+        let lopsided: Vec<(f64, f64)> = (0..=48)
+            .map(|k| {
+                let t = std::f64::consts::TAU * f64::from(k) / 48.0;
+                let r = 210.0 + 80.0 * t.sin();
+                (c.0 + r * t.cos(), c.1 - r * t.sin())
+            })
+            .collect();
+        let curves = vec![ring_px(c, 210.0), ring_px(c, 350.0), lopsided];
+        let bounds = [50.0, 50.0, 950.0, 950.0];
+        let boxes = place_ring_labels(&labels, &curves, &[], bounds);
+        assert_eq!(boxes.len(), labels.len());
+        for (i, b) in boxes.iter().enumerate() {
+            for curve in &curves {
+                for w in curve.windows(2) {
+                    assert!(
+                        !segment_hits_box(w[0], w[1], b),
+                        "label {i} at {b:?} on {w:?}"
+                    );
+                }
+            }
+            assert!(
+                b[0] >= bounds[0] && b[2] <= bounds[2] && b[1] >= bounds[1] && b[3] <= bounds[3]
+            );
+            for o in &boxes[..i] {
+                assert!(!boxes_overlap(b, o), "labels overlap: {b:?} {o:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn names_wrap_at_the_width() {
+        let names = ["paper", "capsule", "cop", "ds", "cop+ds"];
+        assert_eq!(
+            wrap_names(&names, 80),
+            vec!["paper = capsule = cop = ds = cop+ds"]
+        );
+        let lines = wrap_names(&names, 20);
+        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{lines:?}");
+        assert_eq!(lines.join(" "), "paper = capsule = cop = ds = cop+ds");
+    }
 }
