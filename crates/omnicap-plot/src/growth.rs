@@ -9,6 +9,10 @@ use crate::overlap::Stripes;
 use crate::render::{Chart, LegendEntry, Mark, Metrics, Scene, draw_legend, svg_to_png};
 use crate::style::{FONT_FAMILY, SERIES_PALETTE, Size, ensure_font, rgb};
 
+/// Most legend rows naming models with equal |P_N| (the groups at most
+/// points first); a last row counts the others.
+const MAX_EQUAL_ROWS: usize = 3;
+
 /// One model's basin: |P_N| for N = 1, 2, ... up to the level where it
 /// converged (what `Basin::basin_sizes` returns).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -144,7 +148,8 @@ impl BasinGrowthFigure {
                 Mark::Dashes(BLACK),
             ));
         }
-        for c in self.coincidences() {
+        let equal = self.coincidences();
+        for c in equal.iter().take(MAX_EQUAL_ROWS) {
             let names: Vec<&str> = c
                 .series
                 .iter()
@@ -158,6 +163,15 @@ impl BasinGrowthFigure {
                     names.join(" = ")
                 ),
                 Mark::Stripes(colors),
+            ));
+        }
+        if equal.len() > MAX_EQUAL_ROWS {
+            legend.push(LegendEntry::new(
+                format!(
+                    "and {} more groups of models with equal |P\u{2099}|",
+                    equal.len() - MAX_EQUAL_ROWS
+                ),
+                Mark::Blank,
             ));
         }
         let y_max = self

@@ -58,7 +58,7 @@ pub use error::{PlotError, Result};
 pub use geometry::Geometry;
 pub use growth::{BasinGrowthFigure, GrowthSeries};
 pub use overlap::{
-    Coincidence, SAME_VALUE_REL, Stripes, coincidences, coinciding_groups, ranges, same_value,
+    Coincidence, SAME_VALUE_REL, Stripes, coincidences, coinciding_groups, same_value,
     sector_offsets,
 };
 pub use region::{ChosenStep, RegionFigure};

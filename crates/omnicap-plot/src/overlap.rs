@@ -205,7 +205,7 @@ pub fn sector_offsets(r_px: i32, j: usize, n: usize) -> Vec<(i32, i32)> {
 
 /// `1, 2, 3, 5, 6` as `"1-3, 5, 6"` (the indices plus `offset`): the
 /// points of a [`Coincidence`] in a legend.
-pub fn ranges(points: &[usize], offset: usize) -> String {
+pub(crate) fn ranges(points: &[usize], offset: usize) -> String {
     let mut parts: Vec<String> = Vec::new();
     let mut i = 0;
     while i < points.len() {

@@ -60,6 +60,8 @@ pub(crate) enum Mark {
     Dashes(RGBColor),
     /// A line of dashes cycling through these colours (coinciding curves).
     Stripes(Vec<RGBColor>),
+    /// No mark (a row of text only).
+    Blank,
 }
 
 /// One legend row.
@@ -568,6 +570,7 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                     x += 2 * dash;
                 }
             }
+            Mark::Blank => {}
             Mark::Stripes(colors) => {
                 let k = colors.len().max(1) as i32;
                 let dash = (mark_w / (2 * k)).max(2);

@@ -192,3 +192,20 @@ fn coinciding_growth_curves_stay_visible() {
     // c coincides with nothing: no such row for it
     assert!(!svg.contains("= c"));
 }
+
+/// Many models, many of them equal at some N (a coarse grid): the legend
+/// names the groups at most points and counts the others, and the figure
+/// still fits its default size.
+#[test]
+fn many_coinciding_growth_curves_fit_the_legend() {
+    let fig = BasinGrowthFigure {
+        title: "M = 5".into(),
+        series: (0..8u64)
+            .map(|i| series(&format!("model {i}"), &[10 + i % 2, 20 + i % 3, 30 + i % 4]))
+            .collect(),
+    };
+    let svg = fig.to_svg(Size::default()).unwrap();
+    let rows = svg.matches(">\nequal |P\u{2099}| at N = ").count();
+    assert_eq!(rows, 3, "{rows} rows of equal models");
+    assert!(svg.contains("more groups of models with equal |P\u{2099}|"));
+}

@@ -783,7 +783,7 @@ impl Draw for Polar<'_> {
             k += 1;
         }
         let note = format!(
-            "rings: dv [m/s] (dv / sqrt(g z0), sqrt(g z0) = {:.3} m/s)",
+            "rings: dv [m/s] (in brackets dv / \u{221a}(g z\u{2080}), \u{221a}(g z\u{2080}) = {:.3} m/s)",
             rep.sqrt_g_z0_mps
         );
         let note_at = (-hx + 0.03 * lim, -hy + 0.07 * lim);
