@@ -13,6 +13,10 @@ use crate::style::{FONT_FAMILY, SERIES_PALETTE, Size, ensure_font, rgb};
 /// points first); a last row counts the others.
 const MAX_EQUAL_ROWS: usize = 3;
 
+/// Characters of a legend row naming equal models before it wraps (the
+/// legend fits the default 960 px width).
+const EQUAL_ROW_CHARS: usize = 60;
+
 /// One model's basin: |P_N| for N = 1, 2, ... up to the level where it
 /// converged (what `Basin::basin_sizes` returns).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -156,14 +160,17 @@ impl BasinGrowthFigure {
                 .map(|&i| self.series[i].label.as_str())
                 .collect();
             let colors = c.series.iter().map(|&i| rgb(SERIES_PALETTE[i])).collect();
-            legend.push(LegendEntry::new(
-                format!(
-                    "equal |P\u{2099}| at N = {}: {}",
-                    crate::overlap::ranges(&c.points, 1),
-                    names.join(" = ")
-                ),
-                Mark::Stripes(colors),
-            ));
+            let head = format!(
+                "equal |P\u{2099}| at N = {}:",
+                crate::overlap::ranges(&c.points, 1)
+            );
+            let mut mark = Mark::Stripes(colors);
+            for line in crate::overlap::join_wrapped(&head, &names, EQUAL_ROW_CHARS) {
+                legend.push(LegendEntry::new(
+                    line,
+                    std::mem::replace(&mut mark, Mark::Blank),
+                ));
+            }
         }
         if equal.len() > MAX_EQUAL_ROWS {
             legend.push(LegendEntry::new(

@@ -58,8 +58,8 @@ pub use error::{PlotError, Result};
 pub use geometry::Geometry;
 pub use growth::{BasinGrowthFigure, GrowthSeries};
 pub use overlap::{
-    Coincidence, SAME_VALUE_REL, Stripes, coincidences, coinciding_groups, same_value,
-    sector_offsets,
+    Coincidence, SAME_VALUE_REL, Stripes, coincidences, coinciding_groups, join_wrapped,
+    same_value, sector_offsets,
 };
 pub use region::{ChosenStep, RegionFigure};
 pub use render::{encode_png_rgb, svg_to_png};

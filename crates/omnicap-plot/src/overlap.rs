@@ -203,6 +203,34 @@ pub fn sector_offsets(r_px: i32, j: usize, n: usize) -> Vec<(i32, i32)> {
     pts
 }
 
+/// `head` followed by `names` joined by `" = "`, in lines of at most
+/// `width` characters where the names allow (a line breaks after an `=`;
+/// a name longer than the width gets a line of its own): the legend rows
+/// of a [`Coincidence`].
+pub fn join_wrapped(head: &str, names: &[&str], width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = head.to_string();
+    for (k, name) in names.iter().enumerate() {
+        let piece = if k + 1 < names.len() {
+            format!("{name} =")
+        } else {
+            (*name).to_string()
+        };
+        let sep = usize::from(!line.is_empty());
+        if !line.is_empty() && line.chars().count() + sep + piece.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&piece);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 /// `1, 2, 3, 5, 6` as `"1-3, 5, 6"` (the indices plus `offset`): the
 /// points of a [`Coincidence`] in a legend.
 pub(crate) fn ranges(points: &[usize], offset: usize) -> String {
@@ -309,6 +337,21 @@ mod tests {
             seg,
             vec![[(0.6, 0.0), (1.0, 0.0)], [(1.8, 0.0), (2.0, 0.0)]]
         );
+    }
+
+    #[test]
+    fn names_wrap_at_the_width() {
+        let names = ["paper", "capsule", "cop", "ds", "cop+ds"];
+        assert_eq!(
+            join_wrapped("", &names, 80),
+            vec!["paper = capsule = cop = ds = cop+ds"]
+        );
+        let lines = join_wrapped("", &names, 20);
+        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{lines:?}");
+        assert_eq!(lines.join(" "), "paper = capsule = cop = ds = cop+ds");
+        let lines = join_wrapped("equal at N = 1:", &names, 24);
+        assert_eq!(lines[0], "equal at N = 1: paper =");
+        assert!(lines.iter().all(|l| l.chars().count() <= 24), "{lines:?}");
     }
 
     #[test]

@@ -689,30 +689,6 @@ fn place_ring_labels(
     placed
 }
 
-/// `names` joined by " = " in lines of at most `width` characters.
-fn wrap_names(names: &[&str], width: usize) -> Vec<String> {
-    let mut lines: Vec<String> = Vec::new();
-    let mut line = String::new();
-    for (k, name) in names.iter().enumerate() {
-        let piece = if k + 1 < names.len() {
-            format!("{name} =")
-        } else {
-            (*name).to_string()
-        };
-        if !line.is_empty() && line.chars().count() + 1 + piece.chars().count() > width {
-            lines.push(std::mem::take(&mut line));
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(&piece);
-    }
-    if !line.is_empty() {
-        lines.push(line);
-    }
-    lines
-}
-
 impl Draw for Polar<'_> {
     fn size(&self) -> (u32, u32) {
         (1000 + PANEL_W, 1000)
@@ -1005,7 +981,7 @@ impl Draw for Polar<'_> {
                     .iter()
                     .map(|&i| PALETTE[i % PALETTE.len()])
                     .collect();
-                let mut lines = wrap_names(&names, 32);
+                let mut lines = omnicap_plot::join_wrapped("", &names, 32);
                 lines.push(format!("in {} of {} directions", c.points.len(), n_dirs));
                 for (k, line) in lines.into_iter().enumerate() {
                     let glyph = if k == 0 {
@@ -1101,17 +1077,5 @@ mod tests {
                 assert!(!boxes_overlap(b, o), "labels overlap: {b:?} {o:?}");
             }
         }
-    }
-
-    #[test]
-    fn names_wrap_at_the_width() {
-        let names = ["paper", "capsule", "cop", "ds", "cop+ds"];
-        assert_eq!(
-            wrap_names(&names, 80),
-            vec!["paper = capsule = cop = ds = cop+ds"]
-        );
-        let lines = wrap_names(&names, 20);
-        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{lines:?}");
-        assert_eq!(lines.join(" "), "paper = capsule = cop = ds = cop+ds");
     }
 }
