@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Mutation testing of the pruning and decision code (issue 12). Not run in CI:
+# Mutation testing of the pruning and decision code. Not run in CI:
 # it is CPU-heavy (one build and test run per mutant, about 30-40 s each on
 # two cores). Install once with: cargo install cargo-mutants --locked
 #
@@ -11,8 +11,8 @@
 # default). Results go to mutants.out/ (caught.txt, missed.txt,
 # unviable.txt, timeout.txt). Missed mutants in the pruning paths that are
 # equivalent (a `<` that becomes `<=` where equality cannot occur or decides
-# alike, a performance-only branch) are explained in the issue 12 notes;
-# any other missed mutant is a missing test.
+# alike, a performance-only branch) are explained beside the code they
+# mutate; any other missed mutant is a missing test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FUNCTIONS='hopeless_radii|Controller::choose|Sweeper.*::successor|Sweeper.*::candidates|Sweeper.*::new|Candidate::new|classify_reset|r2_certainly'

@@ -1,4 +1,4 @@
-"""Speed targets of the Python package (issue 8), medians of 5 runs.
+"""Speed targets of the Python package, medians of 5 runs.
 
 1. ``Controller.decide`` from Python costs at most 3 us more than the Rust
    ``Controller::decide`` call: both decide the same random situations on

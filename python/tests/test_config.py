@@ -183,7 +183,7 @@ def test_cop_table_has_only_its_keys():
         c.analysis.cop = 2
 
 
-# --- issue 20 item 5: no PanicException ("Already borrowed") ---
+# --- no PanicException ("Already borrowed") when a section is shared ---
 
 
 class _ReadsConfig:

@@ -203,7 +203,7 @@ def test_decide_batch_releases_the_gil(preset_db, preset_db_path):
     assert len(ticks) >= 3
 
 
-# --- issue 20: invalid decisions report no region; argument types ---
+# --- invalid decisions report no region; argument types ---
 
 
 @pytest.mark.parametrize("field, value", [("reference", (2e6, 0.1)), ("reference", (0.0, 1e6 + 0.5)),

@@ -182,7 +182,7 @@ def test_file_errors_are_os_errors(tmp_path):
         omnicap.Database.load(tmp_path)  # a directory
 
 
-# --- issue 20: memory budget, threads cap, interruption, progress callback ---
+# --- memory budget, threads cap, interruption, progress callback ---
 
 
 def test_solve_over_the_memory_budget_raises_memory_error_at_once():

@@ -355,7 +355,7 @@ fn non_finite_input_is_invalid_and_names_the_field() {
 /// A finite position farther than 1e6 m from the world origin (the
 /// controller's `MAX_WORLD_COORD_M`) has its own status, appended to the
 /// enumeration, and a message naming the C field; velocities may be any
-/// finite value (issue 20).
+/// finite value.
 #[test]
 fn positions_beyond_1e6_m_have_their_own_status_and_name_the_field() {
     // the values C code already knows keep their numbers

@@ -883,7 +883,7 @@ mod tests {
         Cli::from_arg_matches(&m).unwrap().command
     }
 
-    /// The CLI's defaults are the libraries' (issue 12): no command re-types
+    /// The CLI's defaults are the libraries': no command re-types
     /// a library default as a literal, so changing one changes both.
     #[test]
     fn defaults_are_the_libraries_defaults() {
@@ -964,7 +964,7 @@ mod tests {
         }
     }
 
-    /// Issue 20 item 8: `--threads` is capped at 4 x the cores, and the
+    /// `--threads` is capped at 4 x the cores, and the
     /// error says the cap (3000 threads took 116 s on a grid-4 problem).
     #[test]
     fn threads_are_capped_with_the_cap_in_the_error() {
@@ -994,7 +994,7 @@ mod tests {
         assert!(parse_repeats("1001").unwrap_err().contains("1..=1000"));
     }
 
-    /// Issue 20, low items: titles are capped (100,000 characters took more
+    /// Titles are capped (100,000 characters took more
     /// than 90 s to lay out), with the cap in the error, in every plot.
     #[test]
     fn titles_are_capped() {

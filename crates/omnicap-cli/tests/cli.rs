@@ -1,5 +1,5 @@
 //! The `omnicap` binary from the outside: error messages, refusals and
-//! warnings a user sees (issue 11).
+//! warnings a user sees.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 mod common;
@@ -299,7 +299,7 @@ fn npz_loads_in_numpy_when_available() {
 }
 
 /// `--refine` is range-checked by `ControllerOptions::validate` alone, the
-/// same for every command and every value (issue 12): `plot region` used
+/// same for every command and every value: `plot region` used
 /// to skip the check for `--refine 0` and draw the unrefined grid.
 #[test]
 fn refine_is_refused_by_the_controllers_validation_everywhere() {
@@ -347,7 +347,7 @@ fn refine_is_refused_by_the_controllers_validation_everywhere() {
     assert!(!png.exists());
 }
 
-/// Issue 20 item 6: `while hi - lo > tol` never ended for a tolerance no
+/// `while hi - lo > tol` never ended for a tolerance no
 /// float reaches; the tolerance is bounded (the bound in the error) before
 /// anything is loaded or solved, for `sweep` and `compare-models` alike.
 #[test]
@@ -383,7 +383,7 @@ fn a_sweep_tolerance_below_the_bound_is_refused_at_once() {
     );
 }
 
-/// Issue 19 item 2: `simulate --json` says whether the run ended at rest
+/// `simulate --json` says whether the run ended at rest
 /// and how fast the CoM still moved; captured implies at rest.
 #[test]
 fn simulate_reports_at_rest_and_the_final_com_speed() {

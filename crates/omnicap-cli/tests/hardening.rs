@@ -1,4 +1,4 @@
-//! The `omnicap` binary under bad input (issue 20): writes that must not
+//! The `omnicap` binary under bad input: writes that must not
 //! replace what is at the path, files that must not be read, bounds on
 //! counts, and the messages a user sees.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]

@@ -1,4 +1,4 @@
-//! Issue 20 item 11: `omnicap query` on refused input (a position beyond
+//! `omnicap query` on refused input (a position beyond
 //! 1e6 m) reports `"invalid-input"` and no region sizes (`"regions":
 //! null`), as for a balanced state; it used to print `{1: 9, 2: 1, 3: 1}`.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]

@@ -100,7 +100,7 @@ impl Controller {
     /// Everything is formed relative to the support foot first, then the
     /// ICP (eq. 2) from the CoM's offset: `icp - p_support = (com -
     /// p_support) + vel / omega0`, so that the state keeps its precision
-    /// wherever the robot stands (issue 11 item 8).
+    /// wherever the robot stands (at 1e6 m from the origin too).
     #[inline]
     pub fn state_of(&self, s: &Situation) -> (State, [f64; 2], [f64; 2]) {
         let frame = s.frame();

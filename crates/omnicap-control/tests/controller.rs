@@ -365,7 +365,7 @@ fn shifted(s: &Situation, by: [f64; 2]) -> Situation {
     }
 }
 
-/// Issue 11 item 8: far from the origin the state is formed relative to
+/// Far from the origin the state is formed relative to
 /// the support foot first, so the decision is the one at the origin; so
 /// far out that the state cannot be represented, the input is refused by
 /// name (it used to answer "balanced": the ICP offset was rounded away).
@@ -458,7 +458,7 @@ fn decide_state_names_refused_inputs_and_lands_on_the_candidate() {
 
 /// The state is formed relative to the support foot first: at 5e5 m (ulp
 /// 5.8e-11 m) the ICP's offset from the foot is exact to rounding of the
-/// offset itself, not of the world coordinate (issue 11 item 8).
+/// offset itself, not of the world coordinate.
 #[test]
 fn state_keeps_its_precision_far_from_the_origin() {
     let ctl = controller(10, Lookup::Exact, 1);

@@ -1,4 +1,4 @@
-//! Issue 20 item 11: a refused situation decides nothing, so it evaluates
+//! A refused situation decides nothing, so it evaluates
 //! no capture region. With `reference` (or another position) finite but
 //! beyond `MAX_WORLD_COORD_M`, the state is still finite, and
 //! `decide_with_region` used to evaluate and write the region (11 finite

@@ -1,7 +1,7 @@
 //! Pins of the M = 20 preset's level tables and of a set of controller
 //! decisions: a refactoring that changes a single table byte or a single
 //! decision fails here. The hashes were recorded from the code before the
-//! refactoring of issue 12; change them only with a change of behaviour that
+//! solver's and controller's refactorings; change them only with a change of behaviour that
 //! is meant (and say so in the commit).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -88,7 +88,7 @@ fn m20_decisions_are_pinned() {
 }
 
 const DISK_TABLE: u64 = 3_187_363_852_079_230_827;
-/// Changed on purpose by issue 11 item 9 (the capsule zero-step test is
+/// Changed on purpose once (the capsule zero-step test is
 /// evaluated in the old support frame, where r_cp = w is exact); before it:
 /// 9_243_984_729_758_007_360.
 const CAPSULE_TABLE: u64 = 4_384_071_115_612_293_258;

@@ -297,7 +297,7 @@ impl Config {
         }
         // (every field is finite here) The fan must be resolvable in radians, the unit the model uses:
         // distinct degree values may round to the same (or nearly the same)
-        // radian value (issue 11 item 10).
+        // radian value, which would make a zero-width fan.
         let fan_width_rad = r.theta_f_max_deg.to_radians() - r.theta_f_min_deg.to_radians();
         let cells = f64::from(a.grid);
         if fan_width_rad / cells < MIN_GRID_SPACING {
@@ -441,7 +441,7 @@ mod tests {
             (|c| c.analysis.icp_max_m = 0.04, "analysis.icp_max_m"),
             (|c| c.analysis.grid = 1, "analysis.grid"),
             (|c| c.analysis.grid = 1000, "analysis.grid"),
-            // issue 11 item 10: distinct in degrees, equal in radians
+            // distinct in degrees, equal in radians
             (
                 |c| {
                     c.robot.theta_f_min_deg = 90.0;
@@ -449,7 +449,7 @@ mod tests {
                 },
                 "robot.theta_f_max_deg",
             ),
-            // issue 11 item 10: every step lasts "forever"
+            // every step lasts "forever"
             (|c| c.robot.swing_speed_mps = 1e-4, "robot.swing_speed_mps"),
             (
                 |c| c.robot.step_length_max_m = c.robot.step_length_min_m.next_up(),
@@ -497,7 +497,7 @@ mod tests {
         }
     }
 
-    /// Issue 20 item 12: the grid's range is checked first, so an
+    /// The grid's range is checked first, so an
     /// out-of-range M is blamed on `analysis.grid` (2^31 used to blame
     /// `robot.step_length_max_m`; at 2^32 - 1, `M + 1` wrapped to 0), and
     /// a CoP count that alone exceeds the cap names its own field.
@@ -531,7 +531,7 @@ mod tests {
         }
     }
 
-    /// Issue 20, low items: extreme values print compactly (1e300 used to
+    /// Extreme values print compactly (1e300 used to
     /// print as a 301-digit decimal, 5e-324 as 324 digits).
     #[test]
     fn extreme_values_print_compactly() {

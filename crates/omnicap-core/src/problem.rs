@@ -99,7 +99,7 @@ impl Problem {
     }
 
     /// What about this configuration makes results suspect, before any
-    /// solve (issue 11 item 10): a zero minimum step duration, steps so
+    /// solve: a zero minimum step duration, steps so
     /// slow that the ICP grows beyond `e^30` during the longest one.
     pub fn warnings(&self) -> Vec<Warning> {
         let m = &self.model;
@@ -242,7 +242,7 @@ mod tests {
     use crate::ZeroStep;
     use crate::model::State;
 
-    /// Issue 11 item 9: with r_cp = w the ICP does not move during the step,
+    /// With r_cp = w the ICP does not move during the step,
     /// so at touchdown it lies exactly on the old foot's boundary. Behind the
     /// old foot (seen from the landing point) its distance to the capsule's
     /// segment is exactly w, and P0 is open: not captured. The test is exact

@@ -312,7 +312,7 @@ mod tests {
         d
     }
 
-    /// Issue 20 item 7: `load_config` reads regular files only, as
+    /// `load_config` reads regular files only, as
     /// `Database::load` does: a FIFO used to block the reader forever,
     /// /dev/zero to read until memory ran out. The check runs on another
     /// thread so that a regression fails instead of hanging.
@@ -371,7 +371,7 @@ mod tests {
         std::fs::remove_dir_all(&d).unwrap();
     }
 
-    /// Issue 20 item 7: a configuration larger than a database can store
+    /// A configuration larger than a database can store
     /// (`MAX_CONF_BYTES`) is refused before it is read, naming the file.
     #[test]
     fn an_oversized_configuration_is_refused_unread() {

@@ -751,7 +751,7 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
-    /// Issue 20 item 1, the path Python's `Database.save` takes: a FIFO, a
+    /// The path Python's `Database.save` takes: a FIFO, a
     /// symbolic link and a character device of our own at the target are
     /// refused and kept (as root, `save("/dev/null")` used to turn the
     /// machine's /dev/null into a regular file; the test never touches it).

@@ -270,7 +270,7 @@ mod tests {
             .is_ok_and(|s| s.success())
     }
 
-    /// Issue 20 item 1: a FIFO, a device or a symbolic link at the target
+    /// A FIFO, a device or a symbolic link at the target
     /// is refused with an error naming it, and left as it was (the rename
     /// used to replace it: as root, `save("/dev/null")` turned the
     /// machine's /dev/null into a regular file).
@@ -354,7 +354,7 @@ mod tests {
         std::fs::remove_dir_all(&d).unwrap();
     }
 
-    /// Issue 20 item 1: the temporary file's name is not predictable and it
+    /// The temporary file's name is not predictable and it
     /// is created exclusively, so a link planted at the name the writer
     /// used to use (`.<name>.<pid>.tmp-omnicap`) redirects nothing.
     #[cfg(unix)]

@@ -1,6 +1,7 @@
 //! The solver's memory estimate (`omnicap_core::budget`) against the heap
 //! the solver really allocates, measured with a counting allocator: within
-//! a factor of 2 either way at small grids (issue 11 item 5).
+//! a factor of 2 either way at small grids, so that `--max-memory` refusals
+//! are honest.
 #![allow(unsafe_code, clippy::unwrap_used, missing_docs)]
 
 use std::alloc::{GlobalAlloc, Layout, System};

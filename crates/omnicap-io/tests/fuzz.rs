@@ -1,5 +1,5 @@
 //! Mutation fuzzing of the database loader and the configuration parser
-//! (issue 11 item 21), on stable Rust with proptest.
+//! (never a panic, only an error), on stable Rust with proptest.
 //!
 //! * database: byte mutations of a valid file (bit flips, overwrites,
 //!   insertions, deletions, truncation, appended bytes), each tried raw and

@@ -1,5 +1,5 @@
 //! The paper's model is written byte for byte as before the extended model
-//! (issue 10): the database of the M = 20 preset, for both zero-step sets,
+//! (E1-E5): the database of the M = 20 preset, for both zero-step sets,
 //! hashes to the value of a file written by the build before the extension
 //! (FNV-1a 64 of `omnicap compute --grid 20 [--zero-step capsule]`).
 

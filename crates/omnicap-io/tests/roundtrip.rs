@@ -1,6 +1,6 @@
 //! Every configuration that validates round-trips through
 //! `render_config -> parse_config` and through `Database::save -> load`,
-//! whatever characters its name holds (issue 11 item 1).
+//! whatever characters its name holds (quotes, newlines, non-ASCII).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use omnicap_core::{Config, Problem, Solve, ZeroStep};

@@ -171,8 +171,8 @@ fn same_input_same_bytes() {
     );
 }
 
-/// The PNG is the SVG rasterized (issue 11, item 17): one picture, not two
-/// renderers' idea of it.
+/// The PNG is the SVG rasterized: one picture, not two renderers' idea of
+/// it (a PNG drawn by its own backend once differed from its SVG).
 #[test]
 fn png_is_the_svg_rasterized() {
     let size = Size::new(640, 480);
@@ -239,7 +239,7 @@ fn svg_to_png_rejects_bad_svg() {
 
 /// An input under the swing-foot cross (paper Fig. 4, Case 3: a tiny
 /// 2-step region next to the swing foot) is drawn above the cross, not
-/// hidden by it (issue 11, item 18).
+/// hidden by it.
 #[test]
 fn inputs_are_drawn_above_the_swing_cross() {
     let (problem, _) = solved();

@@ -164,7 +164,8 @@ pub fn icp_predicted(model: &Model, icp: [f64; 2], tau: f64) -> [f64; 2] {
 
 fn support_frame_parts(model: &Model, s: &Situation) -> ([f64; 2], [f64; 2]) {
     let f = s.frame();
-    // relative to the support foot first, then the ICP (issue 11 item 8)
+    // relative to the support foot first, then the ICP: world values far
+    // from the origin would round the offset away
     let com_offset = s.com_world.offset_from(s.support_world);
     let icp_offset = WorldVector(model.icp_xy(com_offset.0, s.com_vel_world.0));
     (
@@ -476,7 +477,7 @@ mod tests {
 
     /// Far from the origin the ICP offset from the support foot keeps its
     /// precision: it is formed from the CoM's offset, not from world values
-    /// whose ulp (1.2e-4 m at 1e12 m) would swallow it (issue 11 item 8).
+    /// whose ulp (1.2e-4 m at 1e12 m) would swallow it.
     #[test]
     fn icp_offset_is_formed_relative_to_the_support_foot() {
         let m = model();

@@ -360,7 +360,7 @@ mod tests {
     use super::*;
 
     /// The bisection ends even with a resolution no float can reach
-    /// (issue 20 item 6: `while hi - lo > tol` never ended for 1e-17), and
+    /// (a loop `while hi - lo > tol` would never end for 1e-17), and
     /// after at most `MAX_BISECTION_STEPS` halvings.
     #[test]
     fn bisection_is_capped() {

@@ -1,4 +1,4 @@
-//! "Captured" means at rest (issue 19 item 2): hand-built runs whose end
+//! "Captured" means at rest, not only upright: hand-built runs whose end
 //! state is known in closed form. A push that leaves the ICP `xi` inside the
 //! support disk needs no step; the CoP sits on the ICP, so the CoM speed
 //! decays as `|v(t)| = |v0| e^{-omega0 t}` and the robot is at rest

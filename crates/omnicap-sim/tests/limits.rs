@@ -1,5 +1,5 @@
-//! Resource limits and checked postures of the simulator (issue 11 items 4
-//! and 11).
+//! Resource limits and checked postures of the simulator: runs, samples
+//! and scenario sizes bounded, impossible postures refused.
 #![allow(clippy::unwrap_used, missing_docs)]
 
 mod common;

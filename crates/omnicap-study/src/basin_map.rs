@@ -67,8 +67,7 @@ pub fn basin_counts(levels: &[u8]) -> (BTreeMap<u32, u32>, u32) {
 mod tests {
     use super::*;
 
-    /// `plot basin --swing 0.155,400` is the swing foot at 40 deg (issue 11,
-    /// item 12): the angle is reduced before snapping, as
+    /// `plot basin --swing 0.155,400` is the swing foot at 40 deg: the angle is reduced before snapping, as
     /// `Grid::nearest_state` does, never clamped to the fan's far end.
     #[test]
     fn swing_index_reduces_the_angle() {

@@ -238,8 +238,7 @@ fn fig4_cases_meet_their_criteria() {
 }
 
 /// On small grids some Fig. 4 cases exist and others do not: the search
-/// says which, case by case, instead of failing as a whole (issue 11,
-/// item 10), and agrees with `fig4_cases` where all exist.
+/// says which, case by case, instead of failing as a whole, and agrees with `fig4_cases` where all exist.
 #[test]
 fn fig4_search_reports_each_case() {
     let (p, levels) = solved(6, ZeroStep::Disk);

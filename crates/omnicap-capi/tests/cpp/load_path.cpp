@@ -1,5 +1,5 @@
 // omnicap::Database::load(std::string) refuses a path with an embedded NUL
-// byte (issue 20): passing c_str() would end the path at the NUL and load
+// byte: passing c_str() would end the path at the NUL and load
 // another file without a word. Built and run by tests/cpp_wrapper.rs with
 // the path of a valid database as its argument.
 #include <cstdio>

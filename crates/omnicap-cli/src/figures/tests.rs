@@ -290,7 +290,7 @@ fn figures_writes_figures_and_reports() {
 }
 
 /// `omnicap figures` on small grids draws what the basin has and lists
-/// the rest with the reason (issue 11, item 10), instead of aborting.
+/// the rest with the reason, instead of aborting.
 #[test]
 fn figures_on_small_grids_skip_what_they_cannot_draw() {
     let dir = std::env::temp_dir().join(format!("omnicap-figures-small-{}", std::process::id()));

@@ -118,7 +118,7 @@ impl Basin {
     pub fn capturable(&self) -> u64 {
         self.new_states_per_level.iter().sum()
     }
-    /// What about this basin makes it suspect (issue 11 item 10): no
+    /// What about this basin makes it suspect: no
     /// capturable state at all (the grid may be too coarse), or capturable
     /// states on the outer face r_cp = r_cp,max (the domain may cut the
     /// basin off).
@@ -279,7 +279,7 @@ mod tests {
         c.analysis.grid = 6;
         let (b, fields) = solve_default(&c);
         assert!(b.capturable() > 0 && fields.is_empty(), "{fields:?}");
-        // M = 2: the basin is empty (issue 11 item 10)
+        // M = 2: the basin is empty, which is reported, not silently returned
         c.analysis.grid = 2;
         let (b, fields) = solve_default(&c);
         assert_eq!((b.capturable(), fields), (0, vec!["analysis.grid"]));
