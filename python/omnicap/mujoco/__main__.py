@@ -1,4 +1,5 @@
-"""Command line: ``python -m omnicap.mujoco {stand,push,fig6,sweep,derive} [--json]``.
+"""Command line: ``python -m omnicap.mujoco {check,stand,push,fig6,sweep,derive} [--model PATH.xml]
+[--robot PATH.toml] [--config PATH.toml] [--json]``.
 
 Every argument is checked before anything runs (a bad one exits with status 2
 and a message naming it); values may be negative (``push --dv -0.2,0.1``).
@@ -20,8 +21,25 @@ import omnicap
 
 from . import derive as derive_mod
 from . import sim
+from .description import RobotModelError
 from .planners import CONTROLLERS, REFERENCES
 from .robot import Robot
+
+COMMANDS = ("check", "stand", "push", "fig6", "sweep", "derive")
+HELP_TEXT = """omnicap on a multibody biped in MuJoCo.
+
+commands:
+  check    print the robot description read from the model and every warning
+  stand    stand in double support, no push
+  push     push the robot standing on its right foot
+  fig6     the paper's Fig. 6 push, scaled to the mass
+  sweep    largest recoverable push per direction, per controller, and the LIPM's
+  derive   derive the omnicap configuration from the model and write the TOML
+
+every command takes --model PATH.xml (default: the in-house humanoid),
+--robot PATH.toml (the robot description's overrides, see docs/mujoco/README.md)
+and, except check and derive, --config PATH.toml (default: derived from the
+model and cached per model file in the omnicap cache directory)."""
 
 # the longest run accepted (``--seconds``, ``--at``), as omnicap's LIPM simulator [s]
 MAX_SECONDS = sim.MAX_RUN_S
@@ -91,12 +109,12 @@ def writable_dir(path: Path) -> Optional[str]:
     return None
 
 
-def render_check() -> Optional[str]:
+def render_check(model=None, robot=None) -> Optional[str]:
     """Why offscreen rendering cannot work in this process, or None."""
     import mujoco
 
     try:
-        r = mujoco.Renderer(Robot().model, 8, 8)
+        r = mujoco.Renderer(sim.make_robot(model, robot).model, 8, 8)
         r.close()
     except Exception as e:  # mujoco.FatalError without an OpenGL context, among others
         return f"offscreen rendering is not available ({e}); set MUJOCO_GL=egl (headless) or MUJOCO_GL=glfw"
@@ -160,13 +178,25 @@ def sweep_text(r: dict) -> str:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     argv = _join_values(list(sys.argv[1:] if argv is None else argv))
-    ap = argparse.ArgumentParser(prog="omnicap-mujoco", description="omnicap on a multibody humanoid in MuJoCo: stand, push, fig6, sweep, derive.")
-    sub = ap.add_subparsers(dest="cmd", required=True)
+    ap = argparse.ArgumentParser(prog="omnicap-mujoco", description=HELP_TEXT, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True, metavar="{" + ",".join(COMMANDS) + "}")
+
+    def model_args(p: argparse.ArgumentParser, config: bool = True) -> None:
+        p.add_argument("--model", metavar="PATH.xml", default=None, help="the biped's MJCF (default: the in-house humanoid)")
+        p.add_argument("--robot", metavar="PATH.toml", default=None, help="the robot description's overrides (docs/mujoco/README.md)")
+        if config:
+            p.add_argument("--config", metavar="PATH.toml", default=None, help="the omnicap configuration (default: derived from the model, cached per model file)")
+
+    p = sub.add_parser("check", help="print the robot description read from the model and every warning")
+    model_args(p, config=False)
+    p.add_argument("--json", action="store_true")
     p = sub.add_parser("stand", help="stand in double support, no push")
+    model_args(p)
     p.add_argument("--seconds", type=_seconds(True), default=5.0, help=f"simulated time [s], at most {MAX_SECONDS:g}")
     p.add_argument("--json", action="store_true")
     for name in ("push", "fig6"):
         p = sub.add_parser(name, help="push on the right foot" if name == "push" else "the paper's Fig. 6 push, scaled to the mass")
+        model_args(p)
         if name == "push":
             p.add_argument("--dv", type=_dv, required=True, help=f"CoM velocity change VX,VY [m/s], |dv| at most {sim.DV_MAX_MPS}")
         p.add_argument("--at", type=_seconds(False), default=0.0, help=f"push time [s], 0..{MAX_SECONDS:g}")
@@ -182,6 +212,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         p.add_argument("--double-support", type=_seconds(False, hi=10.0), default=0.0, metavar="SECONDS", help="extended model E2: double-support time after each touchdown (default 0, the paper's; needs --zero-step capsule)")
         p.add_argument("--json", action="store_true")
     p = sub.add_parser("sweep", help="largest recoverable push per direction for each controller and push point, and the LIPM's")
+    model_args(p)
     p.add_argument("--directions", type=_int_in(1, MAX_DIRECTIONS), default=24)
     p.add_argument("--iterations", type=_int_in(0, MAX_ITERATIONS), default=3, help="bisection steps per direction after the 0.05 m/s scan")
     p.add_argument("--controllers", default=",".join(CONTROLLERS), help="comma-separated subset")
@@ -191,26 +222,62 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--out", default="mujoco-sweep", help="directory for sweep.json and sweep.svg (checked before the sweep)")
     p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
+    model_args(p, config=False)
     p.add_argument("--out", default="humanoid.toml", help="where to write the TOML (default ./humanoid.toml; the package's own is model/humanoid.toml)")
     p.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
+    for opt in ("model", "robot", "config"):
+        path = getattr(a, opt, None)
+        if path is not None and not Path(path).is_file():
+            ap.error(f"`--{opt}`: {path} is not a file")
+    try:
+        return _run(ap, a)
+    except RobotModelError as e:
+        print(f"omnicap-mujoco: error: {e}", file=sys.stderr)
+        return 2
+
+
+def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
+    model, robot = a.model, a.robot
+    config = getattr(a, "config", None)
+    if a.cmd == "check":
+        from .description import load
+
+        desc = load(model if model is not None else sim.HUMANOID_XML, robot)
+        summary = desc.summary()
+        if a.json:
+            print(json.dumps(summary, indent=2))
+        else:
+            for k, v in summary.items():
+                if k == "legs":
+                    for side, leg in v.items():
+                        print(f"{side} leg:")
+                        for kk, vv in leg.items():
+                            print(f"  {kk}: {_fmt(vv)}")
+                elif k == "warnings":
+                    print(f"warnings ({len(v)}):" if v else "warnings: none")
+                    for w in v:
+                        print(f"  - {w}")
+                else:
+                    print(f"{k}: {_fmt(v)}")
+        return 0
     if a.cmd == "stand":
-        _print(sim.stand(a.seconds, omnicap), a.json)
+        _print(sim.stand(a.seconds, omnicap, model=model, robot=robot, config=config), a.json)
     elif a.cmd in ("push", "fig6"):
         try:
-            cfg = sim.model_config(omnicap, a.zero_step, a.cop_rings, a.cop_directions, a.double_support)
+            cfg = sim.model_config(omnicap, a.zero_step, a.cop_rings, a.cop_directions, a.double_support, model=model, robot=robot, config=config)
         except (ValueError, TypeError) as e:
             ap.error(str(e))
         render = None
         if a.render is not None:
             why = writable_dir(Path(a.render)) if a.render else "the path is empty"
-            why = why or render_check()
+            why = why or render_check(model, robot)
             if why is not None:
                 ap.error(f"`--render`: {why}")
             render = Path(a.render)
-        robot_mass = Robot().mass_kg
+        robot_mass = sim.make_robot(model, robot).mass_kg
         dv = a.dv if a.cmd == "push" else sim.fig6_dv(robot_mass)
-        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=render, reference=a.reference, config=cfg, push_at=a.push_at)
+        r = sim.push(dv, omnicap, controller=a.controller, at_s=a.at, duration_s=a.seconds, tau_s=a.tau, render_dir=render, reference=a.reference, config=cfg, push_at=a.push_at, model=model, robot=robot)
         if a.cmd == "fig6":
             r["paper"] = {"support_exchanges_s": sim.PAPER_EXCHANGES_S, "predicted_steps": 2, "force_n": sim.PAPER_FORCE_N, "mass_kg": sim.PAPER_MASS_KG}
         _print(r, a.json)
@@ -240,7 +307,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             left = el / done * (total - done)
             print(f"  direction {row['direction_deg']:.0f} deg done ({done}/{total}), {el / 60:.1f} min elapsed, about {left / 60:.1f} min left", file=sys.stderr, flush=True)
 
-        r = sim.sweep(a.directions, omnicap, controllers=tuple(ctls), iters=a.iterations, jobs=jobs, duration_s=a.seconds, push_points=tuple(pts), progress=progress)
+        r = sim.sweep(a.directions, omnicap, controllers=tuple(ctls), iters=a.iterations, jobs=jobs, duration_s=a.seconds, push_points=tuple(pts), progress=progress, model=model, robot=robot, config=config)
         (out / "sweep.json").write_text(json.dumps(r, indent=2), encoding="utf-8")
         (out / "sweep.svg").write_text(sim.polar_svg(r), encoding="utf-8")
         (out / "sweep.partial.json").unlink(missing_ok=True)
@@ -260,7 +327,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 why = f"cannot write {out}: {e.strerror or e}"
         if why is not None:
             ap.error(f"`--out`: {why}")
-        cfg, how = derive_mod.derive(Robot(), omnicap)
+        cfg, how = derive_mod.derive(sim.make_robot(model, robot), omnicap)
         with open(out, "w", encoding="utf-8") as f:
             f.write(cfg.to_toml())
         print(f"wrote {out.resolve()}", file=sys.stderr)

@@ -190,9 +190,12 @@ class Walker:
         self.lead_s = lead_s
         self.replan_tol_m = replan_tol_m
         self.k_icp = k_icp
-        self.nominal = nominal or {"left": np.array([0.0, 0.10]), "right": np.array([0.0, 0.0])}
+        self.nominal = nominal or {"left": np.array([0.0, robot.desc.stance_width_m]), "right": np.array([0.0, 0.0])}
+        # the control period [s]: the integrators below step by it
+        self.dt_s = robot.control_dt_s
         self.max_steps = max_steps
-        self.q = {s: np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0]) for s in robot.legs}
+        # the IK's seed: the standing pose's legs (or the crouch, with the axis signs)
+        self.q = {s: np.array(robot.desc.ik_seed[s], dtype=float) for s in robot.legs}
         self.support = "right"
         self.support_pos = np.zeros(2)
         self.double = False  # both feet on the floor, held by position
@@ -225,6 +228,14 @@ class Walker:
         self.fdc_leak_s = 1.0  # [s]
         self.fdc_max_m = 0.02  # |dz| at most [m]
         self.fdc_active = False  # this tick's double support controls the load split
+        # the grounded legs' hip and knee servos: integral action against their sag
+        # under the load (the description's k_i; 0 for stiff servos), the target
+        # q* + e, e_dot = k_i (q* - q), |e| <= servo_int_max_rad; a swing leg's e
+        # decays over servo_int_release_s
+        self.k_servo_i = float(robot.desc.servo_integral_per_s)
+        self.servo_int = {s: np.zeros(6) for s in robot.legs}
+        self.servo_int_max_rad = 0.5
+        self.servo_int_release_s = 0.1
         # single support: integral feedback of the measured CoP
         self.cop_int = np.zeros(2)  # [m]
         self.k_cop = 20.0  # [1/s]
@@ -256,7 +267,7 @@ class Walker:
         tp, qs = self.balanced_pose(com_xy, feet)
         self.q.update(qs)
         d = self.r.data
-        d.qpos[:] = 0.0
+        d.qpos[:] = self.r.standing_qpos
         d.qvel[:] = 0.0
         d.qpos[self.r.root_qpos : self.r.root_qpos + 3] = tp
         d.qpos[self.r.root_qpos + 3 : self.r.root_qpos + 7] = UPRIGHT
@@ -468,14 +479,14 @@ class Walker:
         self.last_cop = cop  # the CoP commanded this tick (world xy) [m]
         rm = r.torso_mat()
         if self.torso_hold is None:
-            self.lean += 0.001 * self.k_lean * np.array([math.atan2(rm[2, 1], rm[2, 2]), -math.atan2(rm[2, 0], rm[2, 2])])
+            self.lean += self.dt_s * self.k_lean * np.array([math.atan2(rm[2, 1], rm[2, 2]), -math.atan2(rm[2, 0], rm[2, 2])])
         self.lean = np.clip(self.lean, -0.2, 0.2)
         tquat = np.zeros(4)
         mujoco.mju_euler2Quat(tquat, np.array([-self.lean[0], -self.lean[1], 0.0]), "xyz")
         if self.torso_hold is not None and self.com_ref is not None:
-            self.torso_hold = self.torso_hold + 0.001 * self.k_com * (self.com_ref - com[:2])
+            self.torso_hold = self.torso_hold + self.dt_s * self.k_com * (self.com_ref - com[:2])
         ctrl = d.ctrl
-        ctrl[:] = 0.0
+        ctrl[:] = r.standing_ctrl  # the non-leg joints hold the standing pose
         tpos_meas = r.torso_pos()
         txy = self.torso_hold if self.torso_hold is not None else tpos_meas[:2]
         # hip height held, with a virtual damper on the CoM's vertical velocity
@@ -489,11 +500,12 @@ class Walker:
             other_xy = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[sup])[:2]
             grounded.append((OTHER[sup], other_xy))
         for side, xy in grounded:
-            hip = d.xanchor[int(r.model.body_jntadr[r.legs[side].hip_body])]
+            hip = d.xanchor[r.hip_joint[side]]
             horiz = float(np.hypot(*(hip[:2] - xy)))
             reach = 0.97 * r.legs[side].length_m
             if horiz < reach:
-                z_reach = math.sqrt(reach * reach - horiz * horiz)
+                # (the root body sits root_to_hip_z_m above the hip joints)
+                z_reach = math.sqrt(reach * reach - horiz * horiz) + r.desc.root_to_hip_z_m
                 if side != sup:
                     # the other sole is not lowered for below min_hip_frac of the
                     # standing height: beyond, it is left to lift (the support
@@ -511,10 +523,10 @@ class Walker:
             f_sup, f_oth = r.sole_normal_force_n(sup), r.sole_normal_force_n(OTHER[sup])
             total = f_sup + f_oth
             d_ref = (1.0 - 2.0 * lam_o) * total
-            self.fdc_dz_m += 0.001 * (self.k_fdc * (d_ref - (f_sup - f_oth)) - self.fdc_dz_m / self.fdc_leak_s)
+            self.fdc_dz_m += self.dt_s * (self.k_fdc * (d_ref - (f_sup - f_oth)) - self.fdc_dz_m / self.fdc_leak_s)
             self.fdc_dz_m = float(np.clip(self.fdc_dz_m, -self.fdc_max_m, self.fdc_max_m))
         else:
-            self.fdc_dz_m *= 1.0 - 0.001 / 0.05  # released over ~50 ms
+            self.fdc_dz_m *= 1.0 - self.dt_s / 0.05  # released over ~50 ms
         dz = self.fdc_dz_m
         sup_target = np.array([self.support_pos[0], self.support_pos[1], -0.5 * dz])
         self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
@@ -542,8 +554,19 @@ class Walker:
         else:
             fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]
             self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other])
-        for s in (sup, other):
-            ctrl[r.legs[s].act] = self.q[s]
+        if self.k_servo_i > 0.0:
+            swinging = self.swing is not None or self.hold is not None
+            for s in (sup, other):
+                e = self.servo_int[s]
+                if s == other and swinging:
+                    e *= 1.0 - self.dt_s / self.servo_int_release_s
+                else:
+                    err = self.q[s][:4] - d.qpos[r.legs[s].qpos[:4]]
+                    e[:4] = np.clip(e[:4] + self.dt_s * self.k_servo_i * err, -self.servo_int_max_rad, self.servo_int_max_rad)
+                ctrl[r.legs[s].act] = self.q[s] + e
+        else:
+            for s in (sup, other):
+                ctrl[r.legs[s].act] = self.q[s]
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
@@ -567,7 +590,7 @@ class Walker:
                 # force and of the servos
                 fz, p_meas = r.sole_cop(sup)
                 if p_meas is not None and fz > 0.3 * r.mass_kg * self.g:
-                    self.cop_int += 0.001 * self.k_cop * (cop - p_meas)
+                    self.cop_int += self.dt_s * self.k_cop * (cop - p_meas)
                     self.cop_int = np.clip(self.cop_int, -self.cop_int_max_m, self.cop_int_max_m)
                 target = cop + self.cop_int
                 hx, hy = r.sole_half_size_m(sup)
@@ -577,18 +600,20 @@ class Walker:
 
     def _ankle(self, side: str, cop: np.ndarray, force: np.ndarray) -> None:
         """Ankle servo targets of ``side`` that exert the torques putting its CoP at
-        ``cop`` under the ground force ``force`` (world)."""
+        ``cop`` under the ground force ``force`` (world): each axis' torque about
+        that axis' own line, tau_j = -((p - a_j) x F) . e_j with a_j its anchor
+        and e_j its axis (the two ankle axes need not meet)."""
         r, d = self.r, self.r.data
         leg = r.legs[side]
         m = r.model
         ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
-        a = d.xanchor[ja[0]]
-        moment = cross3(np.array([cop[0], cop[1], 0.0]) - a, force)
-        # the ankle angles that would make the sole flat (pitch, roll), from its tilt
+        p = np.array([cop[0], cop[1], 0.0])
+        # the ankle angles that would make the sole flat (pitch about +y, roll about
+        # +x), from its tilt, times each axis' sign
         fm = r.sole_mat(side)
-        flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
+        flat = (-math.atan2(fm[0, 2], fm[2, 2]) * leg.axis_signs[4], math.atan2(fm[1, 2], fm[2, 2]) * leg.axis_signs[5])
         for k, j, dq in zip((4, 5), ja, flat):
-            tau = -float(moment @ d.xaxis[j])
+            tau = -float(cross3(p - d.xanchor[j], force) @ d.xaxis[j])
             ai = leg.act[k]
             q = d.qpos[leg.qpos[k]]
             tau = max(-r.force_max[ai], min(r.force_max[ai], tau))

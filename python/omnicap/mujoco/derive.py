@@ -31,14 +31,19 @@ import hashlib
 import math
 import os
 from pathlib import Path
+from typing import Optional
 
 import mujoco
 import numpy as np
 
-from .robot import UPRIGHT, Robot
+from .robot import UPRIGHT, Robot, RobotModelError
 
-HIP_HEIGHT_M = 0.235  # standing hip height of the humanoid (knees bent ~50 deg)
-LIFT_M = 0.025
+from .description import REF_LEG_LENGTH_M, REF_LIFT_M, REF_ROOT_HEIGHT_M
+
+# the in-house humanoid's sizes; another robot's come from its description
+# (``Robot.desc``: scaled by leg length, or its standing keyframe)
+HIP_HEIGHT_M = REF_ROOT_HEIGHT_M  # standing hip height of the humanoid (knees bent ~50 deg)
+LIFT_M = REF_LIFT_M
 
 
 def sole_collision_r_min(a: float, b: float, th_min: float, th_max: float, clearance: float = 0.005) -> float:
@@ -48,8 +53,8 @@ def sole_collision_r_min(a: float, b: float, th_min: float, th_max: float, clear
 
 
 def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) -> float:
-    """Largest r such that support (right) at 0 and swing (left) at r(cos, sin) theta are both reachable."""
-    q0 = np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0])
+    """Largest r such that support (right) at 0 and swing (left) at r(cos, sin) theta are both
+    reachable (the IK seeded by the description's standing legs)."""
 
     def ok(r: float) -> bool:
         feet = {"right": np.zeros(3), "left": np.array([r * math.cos(theta), r * math.sin(theta), 0.0])}
@@ -57,7 +62,7 @@ def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) 
         tp = np.array([mid[0], mid[1], hip_height_m])
         for s, f in feet.items():
             leg = robot.legs[s]
-            q, err = robot.leg_ik(s, tp, UPRIGHT, f, 0.0, q0, iters=40, residual=True)
+            q, err = robot.leg_ik(s, tp, UPRIGHT, f, 0.0, robot.desc.ik_seed[s], iters=40, residual=True)
             if err > 1e-3 or np.any(q <= leg.lower + 1e-3) or np.any(q >= leg.upper - 1e-3):
                 return False
         return True
@@ -70,10 +75,16 @@ def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) 
 
 
 def leg_no_load_speed_radps(robot: Robot) -> float:
-    """The leg servos' no-load speed omega_n = tau_stall / b (forcerange over the
-    joint's back-EMF damping), the slowest of the 12 [rad/s]."""
+    """The leg servos' no-load speed omega_n = tau_stall / b (the torque limit over the
+    joint's back-EMF damping), the slowest of the 12 [rad/s]; infinite where the
+    model gives its joints no damping (no torque-speed line to respect)."""
     m = robot.model
-    return min(float(m.actuator_forcerange[a][1] / m.dof_damping[robot.act_dof[a]]) for leg in robot.legs.values() for a in leg.act)
+    speeds = []
+    for leg in robot.legs.values():
+        for a in leg.act:
+            b = float(m.dof_damping[robot.act_dof[a]])
+            speeds.append(float(robot.force_max[a]) / b if b > 0 else math.inf)
+    return min(speeds)
 
 
 def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float = 0.3, max_tilt_deg: float = 5.0) -> bool:
@@ -83,23 +94,26 @@ def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float
     the decided time, the torso tilted less than ``max_tilt_deg``."""
     from .control import Swing, Walker
 
-    w = Walker(robot, provisional, None, HIP_HEIGHT_M, lift_m=LIFT_M)
-    start = np.array([-dist / 2, 0.10, 0.02])
+    desc = robot.desc
+    w = Walker(robot, provisional, None, desc.root_height_m, lift_m=desc.lift_m)
+    y = desc.stance_width_m
+    start = np.array([-dist / 2, y, desc.start_lift_m])
     w.place([0.0, 0.0], {"right": np.zeros(3), "left": start}, "right", False)
-    landing = np.array([dist / 2, 0.10])
+    landing = np.array([dist / 2, y])
     m, d = robot.model, robot.data
-    for i in range(int(round(settle_s / 0.001))):
-        w.tick(i * 0.001 - settle_s)
-        mujoco.mj_step(m, d, 2)
+    dt, n_sub = robot.control_dt_s, robot.substeps
+    for i in range(int(round(settle_s / dt))):
+        w.tick(i * dt - settle_s)
+        mujoco.mj_step(m, d, n_sub)
     w.swing = Swing(0.0, robot.sole_pos("left"), landing, tau, np.zeros(2), np.zeros(2))
     w.hold = None
     good = False
     touchdown_s = None
     max_tilt = 0.0
-    for i in range(int((tau + 0.2) / 0.001)):
-        t = i * 0.001
+    for i in range(int((tau + 0.2) / dt)):
+        t = i * dt
         w.tick(t)
-        mujoco.mj_step(m, d, 2)
+        mujoco.mj_step(m, d, n_sub)
         max_tilt = max(max_tilt, math.degrees(robot.tilt_rad()))
         if touchdown_s is None and w.rec.support_exchanges_s:
             touchdown_s = w.rec.support_exchanges_s[0]
@@ -110,7 +124,7 @@ def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float
     return good and max_tilt < max_tilt_deg
 
 
-def measure_swing(robot: Robot, provisional, distances=(0.0, 0.07, 0.14), tau_max_s: float = 0.4, coarse_s: float = 0.02, fine_s: float = 0.005) -> tuple[float, float, list]:
+def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional[float] = None, coarse_s: float = 0.02, fine_s: float = 0.005) -> tuple[float, float, list]:
     """Shortest swing duration, per distance, such that it and every longer one tried
     succeed (``swing_ok``): a scan down from ``tau_max_s`` by ``coarse_s`` to the
     first failure, then by ``fine_s`` below the last success (success is not
@@ -118,7 +132,13 @@ def measure_swing(robot: Robot, provisional, distances=(0.0, 0.07, 0.14), tau_ma
     tau = d / v + dt_min (eq. 7): 1 / v the least-squares slope, v at most
     L omega_n (``leg_no_load_speed_radps``, L the leg's hip-to-sole length),
     dt_min the smallest value with every measured duration at most the line's.
-    A distance that fails even at ``tau_max_s`` counts as ``tau_max_s``."""
+    A distance that fails even at ``tau_max_s`` counts as ``tau_max_s``. Defaults: the
+    description's test swings (0, 0.07, 0.14 m scaled by leg length) and
+    0.4 s scaled by sqrt(leg length) (the pendulum's time scale)."""
+    if distances is None:
+        distances = robot.desc.test_swings_m
+    if tau_max_s is None:
+        tau_max_s = round(0.4 * math.sqrt(robot.desc.leg_length_m / REF_LEG_LENGTH_M), 2)
     rows = []
     for dist in distances:
         best = tau_max_s
@@ -131,7 +151,12 @@ def measure_swing(robot: Robot, provisional, distances=(0.0, 0.07, 0.14), tau_ma
             best = tau
             tau = round(tau - fine_s, 6)
         rows.append((dist, best))
-    v_cap = min(leg.length_m for leg in robot.legs.values()) * leg_no_load_speed_radps(robot)
+    leg_m = min(leg.length_m for leg in robot.legs.values())
+    # without back-EMF damping in the model no torque-speed line bounds the sole's
+    # speed: 10 leg lengths per second then caps the fit (a flat fit)
+    v_cap = leg_m * leg_no_load_speed_radps(robot)
+    if not math.isfinite(v_cap):
+        v_cap = 10.0 * leg_m
     ds = np.array([r[0] for r in rows])
     ts = np.array([r[1] for r in rows])
     slope = float(np.sum((ds - ds.mean()) * (ts - ts.mean())) / np.sum((ds - ds.mean()) ** 2))
@@ -150,8 +175,9 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
     a, b = robot.sole_half_size_m("right")
     w = min(a, b)
     provisional = omnicap_mod.Config.preset("nao-paper")
-    walker = Walker(robot, provisional, None, HIP_HEIGHT_M)
-    tp, qs = walker.balanced_pose([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])})
+    desc = robot.desc
+    walker = Walker(robot, provisional, None, desc.root_height_m)
+    tp, qs = walker.balanced_pose([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, desc.stance_width_m, desc.start_lift_m])})
     z0 = float(robot.com_of_pose(tp, UPRIGHT, qs)[2])
     th_min = math.radians(20.0)
     r_min = sole_collision_r_min(a, b, th_min, math.pi - th_min)
@@ -161,15 +187,25 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
             break
     r_min = sole_collision_r_min(a, b, th_min, math.pi - th_min)
     thetas = np.linspace(th_min, math.pi - th_min, 15)
-    reach = [reach_m(robot, float(t), HIP_HEIGHT_M) for t in thetas]
+    reach = [reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m) for t in thetas]
     r_max = float(math.floor(min(reach) * 1000) / 1000)
+    if not r_max > r_min:
+        raise RobotModelError(
+            f"{desc.model_path}: the landing fan is empty: the legs reach {r_max:.4f} m at most (standing root height {desc.root_height_m} m) "
+            f"but the soles need {r_min:.4f} m apart not to collide; check the joint ranges (they limit the reach) and the sole geoms"
+        )
     cfg = provisional.copy()
-    cfg.name = robot.model.names[: robot.model.names.index(b"\0")].decode() if robot.model.names else "biped"
+    cfg.name = desc.name
     rb = cfg.robot
     rb.foot_radius_m = round(w, 6)
     rb.com_height_m = round(z0, 4)
-    rb.step_length_min_m = round(r_min, 4)
-    rb.step_length_max_m = r_max
+    # set in the order that keeps min < max at every assignment (each setter checks it)
+    if round(r_min, 4) >= rb.step_length_max_m:
+        rb.step_length_max_m = r_max
+        rb.step_length_min_m = round(r_min, 4)
+    else:
+        rb.step_length_min_m = round(r_min, 4)
+        rb.step_length_max_m = r_max
     rb.theta_f_min_deg = round(math.degrees(th_min), 3)
     rb.theta_f_max_deg = round(180.0 - math.degrees(th_min), 3)
     v, dt_min, rows = measure_swing(robot, cfg)
@@ -178,6 +214,11 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
     cfg.analysis.icp_max_m = round(max(0.2, r_max + 0.02), 3)
     cfg.analysis.grid = grid
     how = {
+        "model": desc.model_path,
+        "leg_length_m": desc.leg_length_m,
+        "root_height_m": desc.root_height_m,
+        "physics_substeps": desc.substeps,
+        "control_period_s": desc.control_period_s,
         "sole_half_size_m": [a, b],
         "standing_com_height_m": z0,
         "reach_m_by_theta_deg": {f"{math.degrees(t):.1f}": r for t, r in zip(thetas, reach)},

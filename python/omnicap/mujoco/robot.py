@@ -1,11 +1,11 @@
-"""The multibody robot: model conventions, state measurement and leg IK.
+"""The multibody robot: its description, state measurement and leg IK.
 
-Conventions a biped MJCF must follow (see ``model/humanoid.xml``): one free
-joint on the root body; sites ``{side}_sole`` at the centre of each sole's
-bottom face (x forward, z up); box geoms ``{side}_sole_geom``; six leg
-joints per side named ``{side}_hip_yaw``, ``_hip_roll``, ``_hip_pitch``,
-``_knee``, ``_ankle_pitch``, ``_ankle_roll``, each driven by a position
-actuator of the same name. All other actuated joints are held at 0.
+Any biped MJCF with one free joint and position-servoed legs: what the
+controller needs (the root body, the six leg joints per side, the sole
+geoms, axis signs, ranges, torque limits, the standing pose, sizes) is read
+from the model by ``description.describe``, with the overrides of a robot
+TOML (``docs/mujoco/README.md``). The in-house humanoid (``model/humanoid.xml``)
+needs none. Actuated non-leg joints hold the standing pose.
 
 Frames: world x forward, y left, z up; units SI (m, s, rad, N, N m).
 """
@@ -16,6 +16,7 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Optional
 
 import mujoco
 import numpy as np
@@ -37,23 +38,33 @@ _IK_WEIGHTS = np.array([1.0, 1.0, 3.0, 0.3, 0.3, 0.3])
 _IK_DAMPING = 1e-6 * np.eye(6)
 
 
-class RobotModelError(ValueError):
-    """The MJCF does not follow the conventions (names the missing element)."""
+from .description import RobotDescription, RobotModelError, build_model, describe, load_overrides  # noqa: E402
 
 
 @dataclass
 class Leg:
     side: str
     site: int
-    geom: int
-    body: int  # the foot body (the sole geom's body)
+    geom: int  # the first sole geom
+    body: int  # the foot body (the sole geoms' body)
     qpos: np.ndarray  # qpos addresses of the 6 leg joints
     dof: np.ndarray  # dof addresses
     act: np.ndarray  # actuator ids
     lower: np.ndarray  # joint limits [rad]
     upper: np.ndarray
     hip_body: int = 0  # body of the hip yaw joint
-    length_m: float = 0.0  # hip joint to sole site, leg straight [m]
+    length_m: float = 0.0  # topmost leg joint to sole site, leg straight [m]
+    geoms: tuple = ()  # every sole geom: contact and load are summed over them
+    axis_signs: np.ndarray = None  # +1 / -1 per joint (description.ROLES)
+    anchors_body: tuple = ()  # joint ids, per role
+
+
+def _depth(m: mujoco.MjModel, b: int) -> int:
+    n = 0
+    while b > 0:
+        b = int(m.body_parentid[b])
+        n += 1
+    return n
 
 
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
@@ -66,56 +77,84 @@ def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
 class Robot:
     """A biped MJCF with its simulation data and a scratch copy for IK."""
 
-    def __init__(self, xml_path: "str | os.PathLike[str]" = HUMANOID_XML) -> None:
+    def __init__(self, xml_path: "str | os.PathLike[str]" = HUMANOID_XML, robot: "dict | str | os.PathLike[str] | None" = None, description: Optional[RobotDescription] = None) -> None:
+        """``robot``: the robot TOML's overrides (a path or a dict; ``description``)."""
+        if description is None:
+            overrides = robot if isinstance(robot, dict) else load_overrides(robot)
+            description = describe(xml_path, overrides)
+        self.desc = description
         try:
-            self.model = mujoco.MjModel.from_xml_path(str(xml_path))
+            self.model = build_model(xml_path, description)
         except ValueError as e:  # mujoco raises ValueError for unreadable/invalid XML
             raise RobotModelError(f"{xml_path}: {e}") from e
         m = self.model
         self.xml_path = Path(xml_path)
         self.data = mujoco.MjData(m)
         self.ik = mujoco.MjData(m)
-        free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
-        if len(free) != 1:
-            raise RobotModelError(f"{xml_path}: expected one free joint, found {len(free)}")
-        self.root = int(m.jnt_bodyid[free[0]])
+        root = _id(m, mujoco.mjtObj.mjOBJ_BODY, description.root_body)
+        free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE and int(m.jnt_bodyid[j]) == root]
+        self.root = root
         self.root_qpos = int(m.jnt_qposadr[free[0]])
         self.root_dof = int(m.jnt_dofadr[free[0]])  # qvel[root_dof:+3]: linear velocity (world) [m/s]
         self.mass_kg = float(m.body_subtreemass[self.root])
+        # the control period and the physics steps per control tick (never 0)
+        self.control_dt_s = description.control_period_s
+        self.substeps = description.substeps
+        self.standing_qpos = description.standing_qpos.copy()
         self.legs: dict[str, Leg] = {}
         for side in SIDES:
-            site = _id(m, mujoco.mjtObj.mjOBJ_SITE, f"{side}_sole")
-            geom = _id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{side}_sole_geom")
-            if m.geom_type[geom] != mujoco.mjtGeom.mjGEOM_BOX:
-                raise RobotModelError(f"{xml_path}: {side}_sole_geom must be a box")
-            joints = [_id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{side}_{j}") for j in LEG_JOINTS]
-            acts = [_id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{side}_{j}") for j in LEG_JOINTS]
+            ld = description.legs[side]
+            site = _id(m, mujoco.mjtObj.mjOBJ_SITE, ld.sole_site)
+            geoms = tuple(_id(m, mujoco.mjtObj.mjOBJ_GEOM, g) if not g.startswith("#") else int(g[1:]) for g in ld.sole_geoms)
+            joints = [_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ld.joints]
+            acts = [next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j) for j in joints]
+            top = min(joints, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j))
             self.legs[side] = Leg(
                 side=side,
                 site=site,
-                geom=geom,
-                body=int(m.geom_bodyid[geom]),
+                geom=geoms[0],
+                body=_id(m, mujoco.mjtObj.mjOBJ_BODY, ld.foot_body),
                 qpos=np.array([m.jnt_qposadr[j] for j in joints]),
                 dof=np.array([m.jnt_dofadr[j] for j in joints]),
                 act=np.array(acts),
-                lower=np.array([m.jnt_range[j][0] for j in joints]),
-                upper=np.array([m.jnt_range[j][1] for j in joints]),
-                hip_body=int(m.jnt_bodyid[joints[0]]),
+                lower=np.array([r[0] for r in ld.ranges_rad]),
+                upper=np.array([r[1] for r in ld.ranges_rad]),
+                hip_body=int(m.jnt_bodyid[top]),
+                geoms=geoms,
+                axis_signs=np.array(ld.axis_signs, dtype=float),
+                anchors_body=tuple(joints),
             )
+        self.hip_joint = {s: min(leg.anchors_body, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j)) for s, leg in self.legs.items()}
         d0 = mujoco.MjData(m)
         mujoco.mj_kinematics(m, d0)
-        for leg in self.legs.values():
-            hip = d0.xanchor[int(m.body_jntadr[leg.hip_body])]
+        for side, leg in self.legs.items():
+            hip = d0.xanchor[self.hip_joint[side]]
             leg.length_m = float(np.linalg.norm(d0.site_xpos[leg.site] - hip))
         self.floor_geoms = {
             g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE
         }
+        self.sole_geoms = {s: frozenset(leg.geoms) for s, leg in self.legs.items()}
         # actuator -> joint qpos address, for holding the other joints
         self.act_qpos = np.array([m.jnt_qposadr[m.actuator_trnid[a][0]] for a in range(m.nu)])
         self.act_dof = np.array([m.jnt_dofadr[m.actuator_trnid[a][0]] for a in range(m.nu)])
+        # the standing pose's servo targets: the actuated non-leg joints hold them
+        self.standing_ctrl = self.standing_qpos[self.act_qpos].copy()
         self.kp = np.array([m.actuator_gainprm[a][0] for a in range(m.nu)])
         self.kv = np.array([-m.actuator_biasprm[a][2] for a in range(m.nu)])
-        self.force_max = np.array([m.actuator_forcerange[a][1] for a in range(m.nu)])
+        # torque limits: the description's for the legs; the others' forcerange,
+        # joint actuatorfrcrange, else unlimited
+        fm = []
+        for a in range(m.nu):
+            j = int(m.actuator_trnid[a][0])
+            if m.actuator_forcelimited[a]:
+                fm.append(float(m.actuator_forcerange[a][1]))
+            elif m.jnt_actfrclimited[j]:
+                fm.append(float(m.jnt_actfrcrange[j][1]))
+            else:
+                fm.append(math.inf)
+        self.force_max = np.array(fm)
+        for ld, leg in ((description.legs[s], self.legs[s]) for s in SIDES):
+            self.force_max[leg.act] = ld.torque_max_nm
         self._f6 = np.zeros(6)  # contact force scratch
         self._jp = np.zeros((3, m.nv))  # IK scratch: site Jacobians
         self._jr = np.zeros((3, m.nv))
@@ -124,8 +163,9 @@ class Robot:
 
     # -- geometry -------------------------------------------------------------
     def sole_half_size_m(self, side: str) -> tuple[float, float]:
-        s = self.model.geom_size[self.legs[side].geom]
-        return float(s[0]), float(s[1])
+        """Half length and half width of the sole rectangle (the description's) [m]."""
+        a, b = self.desc.legs[side].sole_half_size_m
+        return float(a), float(b)
 
     # -- measurement ----------------------------------------------------------
     def com(self, data: "mujoco.MjData | None" = None) -> np.ndarray:
@@ -155,23 +195,23 @@ class Robot:
         return float(np.arccos(np.clip(self.torso_mat()[2, 2], -1.0, 1.0)))
 
     def foot_on_floor(self, side: str) -> bool:
-        g = self.legs[side].geom
+        gs = self.sole_geoms[side]
         d = self.data
         for i in range(d.ncon):
             c = d.contact[i]
-            if (c.geom1 == g and c.geom2 in self.floor_geoms) or (c.geom2 == g and c.geom1 in self.floor_geoms):
+            if (c.geom1 in gs and c.geom2 in self.floor_geoms) or (c.geom2 in gs and c.geom1 in self.floor_geoms):
                 return True
         return False
 
     def sole_normal_force_n(self, side: str) -> float:
-        """Total normal contact force on a sole [N] (a foot force sensor)."""
-        g = self.legs[side].geom
+        """Total normal contact force on a sole [N] (a foot force sensor), summed over its geoms."""
+        gs = self.sole_geoms[side]
         d = self.data
         total = 0.0
         f6 = np.zeros(6)
         for i in range(d.ncon):
             c = d.contact[i]
-            if c.geom1 == g or c.geom2 == g:
+            if c.geom1 in gs or c.geom2 in gs:
                 mujoco.mj_contactForce(self.model, d, i, f6)
                 total += float(f6[0])
         return total
@@ -179,15 +219,15 @@ class Robot:
     def sole_cop(self, side: str) -> tuple[float, "np.ndarray | None"]:
         """The sole's measured normal load [N] and centre of pressure (world xy [m];
         None without contact): the contact points weighted by their normal forces
-        (a force-sensing sole)."""
-        g = self.legs[side].geom
+        (a force-sensing sole), over all its geoms."""
+        gs = self.sole_geoms[side]
         d = self.data
         f6 = self._f6
         total = 0.0
         mx = my = 0.0
         for i in range(d.ncon):
             c = d.contact[i]
-            if c.geom1 == g or c.geom2 == g:
+            if c.geom1 in gs or c.geom2 in gs:
                 mujoco.mj_contactForce(self.model, d, i, f6)
                 fz = float(f6[0]) * abs(float(c.frame[2]))  # the normal force's vertical part
                 total += fz
@@ -248,9 +288,9 @@ class Robot:
         return q, err
 
     def com_of_pose(self, torso_pos: np.ndarray, torso_quat: np.ndarray, legs_q: dict[str, np.ndarray]) -> np.ndarray:
-        """Whole-body CoM of a pose (other joints at 0) [m, world]."""
+        """Whole-body CoM of a pose (the other joints at the standing pose) [m, world]."""
         d = self.ik
-        d.qpos[:] = 0.0
+        d.qpos[:] = self.standing_qpos
         d.qpos[self.root_qpos : self.root_qpos + 3] = torso_pos
         d.qpos[self.root_qpos + 3 : self.root_qpos + 7] = torso_quat
         for side, q in legs_q.items():

@@ -21,19 +21,65 @@ PAPER_FORCE_N = (-650.0, -350.0)
 PAPER_DURATION_S = 0.001
 PAPER_MASS_KG = 2.498
 PAPER_EXCHANGES_S = [0.16, 0.37]
-CONTROL_DT_S = 0.001
+CONTROL_DT_S = 0.001  # the in-house humanoid's control period (others: the description's)
 
 
-def load_config(omnicap_mod, path: Path = CONFIG_TOML):
-    """The derived configuration stored next to the model (``derive`` writes it)."""
-    return omnicap_mod.Config.load(path)
+def make_robot(model=None, robot=None) -> Robot:
+    """The ``Robot`` of the MJCF ``model`` (default: the in-house humanoid) with the
+    robot TOML ``robot`` (a path, a dict of overrides, or None)."""
+    return Robot(HUMANOID_XML if model is None else model, robot)
 
 
-def model_config(omnicap_mod, zero_step: Optional[str] = None, cop_rings: int = 1, cop_directions: int = 1, double_support_s: float = 0.0):
-    """The derived configuration with the analysis' options: the zero-step set and the
-    extended model's CoP choices (E1) and double-support time (E2, which needs
-    ``zero_step="capsule"``); ``ValueError`` naming the field when invalid."""
-    cfg = load_config(omnicap_mod)
+def _is_default_model(model) -> bool:
+    return model is None or Path(model).resolve() == HUMANOID_XML.resolve()
+
+
+def config_cache_path(model, robot=None) -> Path:
+    """Where the derived configuration of ``model`` is cached: the omnicap cache
+    directory, keyed by the hash of the MJCF, its assets and the robot TOML."""
+    extra = ""
+    if isinstance(robot, dict):
+        extra = repr(sorted(robot.items()))
+    elif robot is not None:
+        try:
+            extra = Path(robot).read_text(encoding="utf-8")
+        except OSError:
+            extra = str(robot)
+    from .description import model_hash
+
+    return derive.cache_dir() / f"mujoco-config-{model_hash(model, extra)}.toml"
+
+
+def load_config(omnicap_mod, path: Optional[Path] = None, model=None, robot=None, robot_obj: Optional[Robot] = None):
+    """The configuration: the TOML at ``path`` when given; else the in-house
+    humanoid's stored one (``model/humanoid.toml``, ``derive`` writes it) for the
+    default model; else the one derived from ``model`` (``derive.derive``), cached
+    per model file in the omnicap cache directory (``config_cache_path``)."""
+    if path is not None:
+        return omnicap_mod.Config.load(path)
+    if _is_default_model(model) and robot is None:
+        return omnicap_mod.Config.load(CONFIG_TOML)
+    cache = config_cache_path(model, robot)
+    if cache.exists():
+        try:
+            return omnicap_mod.Config.load(cache)
+        except (OSError, ValueError):
+            pass
+    cfg, _ = derive.derive(robot_obj if robot_obj is not None else make_robot(model, robot), omnicap_mod)
+    try:
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        cache.write_text(cfg.to_toml(), encoding="utf-8")
+    except OSError:
+        pass  # a read-only cache only costs a re-derivation next time
+    return cfg
+
+
+def model_config(omnicap_mod, zero_step: Optional[str] = None, cop_rings: int = 1, cop_directions: int = 1, double_support_s: float = 0.0, model=None, robot=None, config: Optional[Path] = None):
+    """The derived configuration (``load_config``) with the analysis' options: the
+    zero-step set and the extended model's CoP choices (E1) and double-support
+    time (E2, which needs ``zero_step="capsule"``); ``ValueError`` naming the field
+    when invalid."""
+    cfg = load_config(omnicap_mod, config, model, robot)
     if zero_step is not None:
         cfg.analysis.zero_step = zero_step
     cfg.analysis.cop.rings = cop_rings
@@ -42,48 +88,71 @@ def model_config(omnicap_mod, zero_step: Optional[str] = None, cop_rings: int = 
     return cfg
 
 
+# "captured": upright over this last window of the run (torso height and tilt) [s]
+SETTLE_WINDOW_S = 0.5
+
+
 def _upright(robot: Robot, z_stand: float) -> tuple[bool, float, float]:
     h = float(robot.torso_pos()[2])
     tilt = math.degrees(robot.tilt_rad())
     return (h > 0.8 * z_stand and tilt < 30.0), h, tilt
 
 
-def stand(seconds: float, omnicap_mod) -> dict:
-    """Double support, no push: CoM drift from the start and whether it stayed upright."""
+def stand(seconds: float, omnicap_mod, model=None, robot=None, config=None) -> dict:
+    """Double support, no push: CoM drift from the start and whether it stayed upright
+    (``captured``: upright at every tick of the last ``SETTLE_WINDOW_S``; ``fell_at_s``:
+    the first tick it was not). ``model``/``robot``/``config``: the MJCF, the robot
+    TOML and the configuration TOML (``load_config``)."""
     if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_RUN_S):
         raise ValueError(f"`seconds`: must be finite, > 0 and at most {MAX_RUN_S:g} s, got {seconds}")
-    robot = Robot()
-    cfg = load_config(omnicap_mod)
-    w = Walker(robot, cfg, None, derive.HIP_HEIGHT_M)
-    feet = {"left": np.array([0.0, 0.05, 0.0]), "right": np.array([0.0, -0.05, 0.0])}
+    robot_obj = make_robot(model, robot)
+    cfg = config if (config is not None and not isinstance(config, (str, os.PathLike))) else load_config(omnicap_mod, config, model, robot, robot_obj)
+    robot = robot_obj
+    w = Walker(robot, cfg, None, robot.desc.root_height_m)
+    half = 0.5 * robot.desc.stance_width_m
+    feet = {"left": np.array([0.0, half, 0.0]), "right": np.array([0.0, -half, 0.0])}
     w.place([0.0, 0.0], feet, "right", True)
     m, d = robot.model, robot.data
     c0 = robot.com()
     z_stand = float(robot.torso_pos()[2])
     wall = time.perf_counter()
     cpu = time.process_time()
-    n = int(round(seconds / CONTROL_DT_S))
-    substeps = int(round(CONTROL_DT_S / m.opt.timestep))
+    dt = robot.control_dt_s
+    n = max(1, int(round(seconds / dt)))
+    substeps = robot.substeps  # never 0 (description.physics_substeps)
+    t0 = float(d.time)
+    window_from = n - int(round(SETTLE_WINDOW_S / dt))
     max_drift = 0.0
+    fell_at = None
+    up_in_window = True
     for i in range(n):
-        w.tick(i * CONTROL_DT_S)
+        w.tick(i * dt)
         mujoco.mj_step(m, d, substeps)
         max_drift = max(max_drift, float(np.hypot(*(robot.com()[:2] - c0[:2]))))
+        up, _, _ = _upright(robot, z_stand)
+        if not up:
+            if fell_at is None:
+                fell_at = (i + 1) * dt
+            if i >= window_from:
+                up_in_window = False
     wall = time.perf_counter() - wall
     cpu = time.process_time() - cpu
-    up, h, tilt = _upright(robot, z_stand)
     return {
-        "captured": up,
+        "captured": bool(up_in_window and mujoco_warning(d) is None),
+        "fell_at_s": fell_at,
+        "simulated_s": round(float(d.time) - t0, 6),
         "steps": w.steps,
         "com_drift_m": float(np.hypot(*(robot.com()[:2] - c0[:2]))),
         "max_com_drift_m": max_drift,
         "seconds": seconds,
         "real_time_factor": seconds / wall,
         "real_time_factor_cpu": seconds / cpu,  # on this process's CPU time (one core), load-independent
+        "leg_length_m": robot.desc.leg_length_m,
+        "model": robot.desc.name,
     }
 
 
-def lipm(omnicap_mod, db, dv, at_s: float, controller: str, mass_kg: float, tau_s: float) -> Optional[dict]:
+def lipm(omnicap_mod, db, dv, at_s: float, controller: str, mass_kg: float, tau_s: float, stance_m: float = 0.10) -> Optional[dict]:
     """omnicap's LIPM simulator on the same configuration and push."""
     if controller == "none":
         return None
@@ -93,9 +162,9 @@ description = "the MuJoCo humanoid's push on its derived configuration"
 [initial]
 support = "right"
 support_foot_m = [0.0, 0.0]
-swing_foot_m = [0.0, 0.10]
+swing_foot_m = [0.0, {stance_m!r}]
 [nominal]
-left_m = [0.0, 0.10]
+left_m = [0.0, {stance_m!r}]
 right_m = [0.0, 0.0]
 [[impulse]]
 time_s = {at_s!r}
@@ -171,7 +240,7 @@ def in_p0(walker: Walker, robot: Robot, icp) -> bool:
     return min(float(np.hypot(*(icp - a))), float(np.hypot(*(icp - b)))) < w
 
 
-def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None, reference: str = "capture-point", config=None, push_at: str = "torso", rest_cap_s: float = REST_CAP_S, max_steps: int = MAX_STEPS) -> dict:
+def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None, reference: str = "capture-point", config=None, push_at: str = "torso", rest_cap_s: float = REST_CAP_S, max_steps: int = MAX_STEPS, model=None, robot=None) -> dict:
     """Standing on the right foot (left lifted at (0, 0.10)), pushed so that the CoM
     velocity changes by ``dv`` [m/s] (force dv m / 1 ms for 1 ms), at the torso
     (``push_at="torso"``: the force through the torso body's CoM, as real pushes
@@ -191,27 +260,33 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
     for name, x, lo_ok in (("at_s", at_s, True), ("duration_s", duration_s, False), ("tau_s", tau_s, False), ("settle_s", settle_s, True), ("rest_cap_s", rest_cap_s, True)):
         if not (math.isfinite(x) and (x >= 0.0 if lo_ok else x > 0.0) and x <= MAX_RUN_S):
             raise ValueError(f"`{name}`: must be finite, {'>=' if lo_ok else '>'} 0 and at most {MAX_RUN_S:g} s, got {x}")
-    robot = Robot()
-    cfg = config if config is not None else load_config(omnicap_mod)
+    robot_obj = make_robot(model, robot)
+    cfg = config if (config is not None and not isinstance(config, (str, os.PathLike))) else load_config(omnicap_mod, config, model, robot, robot_obj)
+    robot = robot_obj
     db = derive.database(cfg, omnicap_mod)
     planner = make_planner(controller, cfg, db, omnicap_mod, tau_s, reference)
-    w = Walker(robot, cfg, planner, derive.HIP_HEIGHT_M, lift_m=derive.LIFT_M, max_steps=max_steps)
-    feet = {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}
+    desc = robot.desc
+    w = Walker(robot, cfg, planner, desc.root_height_m, lift_m=desc.lift_m, max_steps=max_steps)
+    feet = {"right": np.zeros(3), "left": np.array([0.0, desc.stance_width_m, desc.start_lift_m])}
     w.place([0.0, 0.0], feet, "right", False)
     m, d = robot.model, robot.data
-    substeps = int(round(CONTROL_DT_S / m.opt.timestep))
+    substeps = robot.substeps  # never 0 (description.physics_substeps)
+    dt = robot.control_dt_s  # the control period [s]
     z_stand = float(robot.torso_pos()[2])
     rest_speed = REST_SPEED_FRAC * math.sqrt(cfg.robot.gravity_mps2 * cfg.robot.com_height_m)
     # settle on one foot (no planner), then t = 0
     planner_saved, w.planner = w.planner, None
-    for i in range(int(round(settle_s / CONTROL_DT_S))):
-        w.tick(i * CONTROL_DT_S - settle_s)
+    for i in range(int(round(settle_s / dt))):
+        w.tick(i * dt - settle_s)
         mujoco.mj_step(m, d, substeps)
     w.planner = planner_saved
-    force = np.array([dv[0], dv[1], 0.0]) * robot.mass_kg / PAPER_DURATION_S
-    n_min = int(round((at_s + duration_s) / CONTROL_DT_S))
-    n_max = n_min + int(round(rest_cap_s / CONTROL_DT_S))
-    n_window = int(round(REST_WINDOW_S / CONTROL_DT_S))
+    # the push lasts 1 ms, or one control tick where that is longer (the force is
+    # applied per tick): the impulse is m dv either way
+    push_s = max(PAPER_DURATION_S, dt)
+    force = np.array([dv[0], dv[1], 0.0]) * robot.mass_kg / push_s
+    n_min = int(round((at_s + duration_s) / dt))
+    n_max = n_min + int(round(rest_cap_s / dt))
+    n_window = int(round(REST_WINDOW_S / dt))
     leg_dofs = np.concatenate([robot.legs[s].dof for s in ("left", "right")])
     omega_n = derive.leg_no_load_speed_radps(robot)
     overspeed = 0
@@ -231,12 +306,12 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
     cpu = time.process_time()
     i = -1
     for i in range(n_max if failure is None else 0):
-        t = i * CONTROL_DT_S
+        t = i * dt
         w.tick(t)
         vel = w.last_vel
         if rec is not None:
             rec.frame(t, w.last_icp, w.rec.landings)
-        if at_s <= t < at_s + PAPER_DURATION_S - 1e-9:
+        if at_s <= t < at_s + push_s - 1e-9:
             apply_push(robot, force, push_at, w.last_com)
         else:
             d.xfrc_applied[robot.root, :] = 0.0
@@ -250,14 +325,14 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
         max_leg_speed = max(max_leg_speed, float(qd.max()))
         warn = mujoco_warning(d)
         if warn is not None:
-            failure = f"MuJoCo: {warn} at {t + CONTROL_DT_S:.3f} s"
+            failure = f"MuJoCo: {warn} at {t + dt:.3f} s"
             break
         if predicted_at_push is None and t > at_s and w.rec.plans:
             predicted_at_push = w.rec.first_plan_steps
         up, h, tilt = _upright(robot, z_stand)
         max_tilt = max(max_tilt, tilt)
         if not up and fell_at is None:
-            fell_at = t + CONTROL_DT_S
+            fell_at = t + dt
             failure = "fell"
             break
         if w.rec.step_limit:
@@ -270,7 +345,7 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
     if w.planner is not None and w.rec.plans == 0:
         # the ICP never left the support disk: omnicap's N is 0 (P0)
         predicted_at_push = 0
-    sim_s = (i + 1) * CONTROL_DT_S
+    sim_s = (i + 1) * dt
     up, _, _ = _upright(robot, z_stand)
     at_rest = failure is None and rest_ticks >= n_window
     if failure is None and not at_rest:
@@ -304,7 +379,7 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
         "leg_overspeed_fraction": overspeed / max(1, (i + 1) * len(leg_dofs)),
         "real_time_factor": sim_s / wall,
         "real_time_factor_cpu": sim_s / cpu,  # on this process's CPU time (one core), load-independent
-        "lipm": lipm(omnicap_mod, db, dv, at_s, controller, robot.mass_kg, tau_s),
+        "lipm": lipm(omnicap_mod, db, dv, at_s, controller, robot.mass_kg, tau_s, desc.stance_width_m),
         "config": cfg.name,
         "model": {
             "zero_step": str(cfg.analysis.zero_step),
@@ -360,13 +435,16 @@ def scan_bisect(ok, dv_max_mps: float, scan_step_mps: float, iters: int) -> dict
 def _sweep_direction(args) -> dict:
     """One direction of ``sweep``: per push point and controller the scan and
     bisection with every humanoid run's outcome, and the LIPM's."""
-    k, directions, controllers, push_points, iters, dv_max_mps, duration_s, tau_s = args
+    k, directions, controllers, push_points, iters, dv_max_mps, duration_s, tau_s, *rest = args
+    model, robot, config = rest if rest else (None, None, None)
     import omnicap as omnicap_mod
 
     cpu0 = time.process_time()
-    cfg = load_config(omnicap_mod)
+    cfg = load_config(omnicap_mod, config, model, robot)
     db = derive.database(cfg, omnicap_mod)
-    mass = Robot().mass_kg
+    robot_obj = make_robot(model, robot)
+    mass = robot_obj.mass_kg
+    stance = robot_obj.desc.stance_width_m
     th = 2 * math.pi * k / directions
     u = (math.cos(th), math.sin(th))
     row: dict = {"direction_deg": math.degrees(th), "humanoid": {}, "lipm": {}, "runs": {}}
@@ -376,7 +454,7 @@ def _sweep_direction(args) -> dict:
             runs: list = []
 
             def ok(mag: float, c=c, at=at, runs=runs) -> bool:
-                r = push((mag * u[0], mag * u[1]), omnicap_mod, controller=c, duration_s=duration_s, tau_s=tau_s, push_at=at)
+                r = push((mag * u[0], mag * u[1]), omnicap_mod, controller=c, duration_s=duration_s, tau_s=tau_s, push_at=at, model=model, robot=robot, config=cfg)
                 runs.append({"dv_mps": mag, "captured": r["captured"], "steps": r["steps"], "predicted_steps": r["predicted_steps"], "failure": r["failure"]})
                 return bool(r["captured"])
 
@@ -384,7 +462,7 @@ def _sweep_direction(args) -> dict:
             row["runs"][at][c] = runs
     for c in controllers:
         if c != "none":
-            row["lipm"][c] = scan_bisect(lambda mag, c=c: bool(lipm(omnicap_mod, db, (mag * u[0], mag * u[1]), 0.0, c, mass, tau_s)["captured"]), dv_max_mps, SCAN_STEP_MPS, iters + 4)
+            row["lipm"][c] = scan_bisect(lambda mag, c=c: bool(lipm(omnicap_mod, db, (mag * u[0], mag * u[1]), 0.0, c, mass, tau_s, stance)["captured"]), dv_max_mps, SCAN_STEP_MPS, iters + 4)
     row["cpu_s"] = time.process_time() - cpu0
     return row
 
@@ -440,7 +518,7 @@ def sweep_jobs(jobs: int, directions: int) -> int:
     return max(1, min(jobs, directions, os.cpu_count() or 1))
 
 
-def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 3, dv_max_mps: float = 0.8, duration_s: float = 1.0, tau_s: float = 0.32, jobs: int = 1, push_points=PUSH_POINTS, progress=None) -> dict:
+def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 3, dv_max_mps: float = 0.8, duration_s: float = 1.0, tau_s: float = 0.32, jobs: int = 1, push_points=PUSH_POINTS, progress=None, model=None, robot=None, config=None) -> dict:
     """Per push direction (CoM velocity change at angle 2 pi k / directions from +x),
     the largest recoverable |dv| [m/s] for each controller on the humanoid, for
     each push point, and omnicap's LIPM simulator's for the same configuration
@@ -448,15 +526,17 @@ def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "o
     Every run lasts ``duration_s`` after the push, extended until at rest (up to
     ``REST_CAP_S``). Deterministic: every run is, and the worker processes
     (``sweep_jobs``) only split the directions. ``progress(done, total, row)``
-    is called as each direction finishes."""
+    is called as each direction finishes. ``model``/``robot``/``config``: paths of the
+    MJCF, the robot TOML and the configuration TOML (they reach the workers)."""
     wall = time.perf_counter()
-    cfg = load_config(omnicap_mod)
+    cfg = load_config(omnicap_mod, config, model, robot)  # derived and cached once, before the workers
     derive.database(cfg, omnicap_mod)  # solved and cached once, before the workers load it
     # the eight directions at multiples of 45 degrees first (where the count allows),
     # so that a sweep cut short still covers the compass
     stride = directions // 8 if directions % 8 == 0 and directions >= 8 else 1
     order = sorted(range(directions), key=lambda k: (k % stride != 0, k))
-    work = [(k, directions, tuple(controllers), tuple(push_points), iters, dv_max_mps, duration_s, tau_s) for k in order]
+    paths = tuple(None if x is None else (x if isinstance(x, dict) else str(x)) for x in (model, robot, config))
+    work = [(k, directions, tuple(controllers), tuple(push_points), iters, dv_max_mps, duration_s, tau_s, *paths) for k in order]
     n_jobs = sweep_jobs(jobs, directions)
     rows: list = [None] * directions
     done = 0
