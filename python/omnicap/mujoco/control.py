@@ -228,14 +228,6 @@ class Walker:
         self.fdc_leak_s = 1.0  # [s]
         self.fdc_max_m = 0.02  # |dz| at most [m]
         self.fdc_active = False  # this tick's double support controls the load split
-        # the grounded legs' hip and knee servos: integral action against their sag
-        # under the load (the description's k_i; 0 for stiff servos), the target
-        # q* + e, e_dot = k_i (q* - q), |e| <= servo_int_max_rad; a swing leg's e
-        # decays over servo_int_release_s
-        self.k_servo_i = float(robot.desc.servo_integral_per_s)
-        self.servo_int = {s: np.zeros(6) for s in robot.legs}
-        self.servo_int_max_rad = 0.5
-        self.servo_int_release_s = 0.1
         # single support: integral feedback of the measured CoP
         self.cop_int = np.zeros(2)  # [m]
         self.k_cop = 20.0  # [1/s]
@@ -263,7 +255,10 @@ class Walker:
         return self.pose(txy, feet)
 
     def place(self, com_xy, feet, support: str, double: bool) -> None:
-        """Puts the robot at rest in a balanced pose; the support sole on the floor."""
+        """Puts the robot at rest in a balanced pose; the support sole on the floor.
+        ``double``: both soles down, held by position (``stand``), or, for a robot
+        whose ankle servos cannot hold it alone (``desc.passive_stand_ok`` false),
+        by the balance layer driving the ICP to the soles' midpoint."""
         tp, qs = self.balanced_pose(com_xy, feet)
         self.q.update(qs)
         d = self.r.data
@@ -282,6 +277,11 @@ class Walker:
         self.other_pos = np.array(feet[OTHER[support]][:2], dtype=float) if double else None
         self.com_ref = np.array(com_xy, dtype=float) if double else None
         self.hold = None if double else np.array(feet[OTHER[support]], dtype=float)
+        if double and not self.r.desc.passive_stand_ok:
+            self.torso_hold = None
+            self.com_ref = None
+            self.ds_captured = True
+            self.ds_ref = 0.5 * (self.support_pos + self.other_pos)
 
     # -- helpers -----------------------------------------------------------
     def _cop(self, icp: np.ndarray) -> np.ndarray:
@@ -463,7 +463,7 @@ class Walker:
                     self.icp_ref = np.array(self.ds_ref, dtype=float)
                 if self.rec.captured_at_s is None:
                     self.rec.captured_at_s = t
-                if float(np.hypot(*vel[:2])) < self.settle_speed_mps:
+                if self.r.desc.passive_stand_ok and float(np.hypot(*vel[:2])) < self.settle_speed_mps:
                     # come to rest: stand on both soles as `stand` does, the torso
                     # servoed where it is and the CoM moved slowly to the midpoint
                     self.torso_hold = r.torso_pos()[:2]
@@ -554,19 +554,8 @@ class Walker:
         else:
             fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]
             self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other])
-        if self.k_servo_i > 0.0:
-            swinging = self.swing is not None or self.hold is not None
-            for s in (sup, other):
-                e = self.servo_int[s]
-                if s == other and swinging:
-                    e *= 1.0 - self.dt_s / self.servo_int_release_s
-                else:
-                    err = self.q[s][:4] - d.qpos[r.legs[s].qpos[:4]]
-                    e[:4] = np.clip(e[:4] + self.dt_s * self.k_servo_i * err, -self.servo_int_max_rad, self.servo_int_max_rad)
-                ctrl[r.legs[s].act] = self.q[s] + e
-        else:
-            for s in (sup, other):
-                ctrl[r.legs[s].act] = self.q[s]
+        for s in (sup, other):
+            ctrl[r.legs[s].act] = self.q[s]
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])

@@ -70,10 +70,9 @@ CROUCH_HEIGHT_FRAC = REF_ROOT_HEIGHT_M / REF_LEG_LENGTH_M
 REF_IK_SEED = (0.0, 0.0, -0.4, 0.8, -0.4, 0.0)  # the in-house humanoid's crouch (axes +)
 SOLE_BOTTOM_TOL_M = 0.003
 DEFAULT_CONTROL_PERIOD_S = 0.001
-# the servos' static sag below which no integral action is added [rad]
+# the servos' static sag above which a warning is given [rad]
 SAG_TOLERANCE_RAD = 0.05
-SERVO_INTEGRAL_PER_S = 10.0
-KNOWN_KEYS = {"root_body", "legs", "default_range_rad", "torque_limits_nm", "standing_keyframe", "control_period_s", "ranges_rad", "servo_integral_per_s"}
+KNOWN_KEYS = {"root_body", "legs", "default_range_rad", "torque_limits_nm", "standing_keyframe", "control_period_s", "ranges_rad"}
 KNOWN_LEG_KEYS = {"patterns", "side_names", "left", "right"}
 KNOWN_SIDE_KEYS = {"joints", "foot_body", "sole_geoms"}
 
@@ -144,9 +143,11 @@ class RobotDescription:
     # the servos' static sag in the standing pose (half the weight on each sole):
     # per side and role, |J^T F| / kp [rad]
     servo_sag_rad: dict = field(default_factory=dict)
-    # integral action on the grounded legs' hip and knee servos against that sag
-    # (``Walker``): k_i [1/s], 0 where the largest sag is below SAG_TOLERANCE_RAD
-    servo_integral_per_s: float = 0.0
+    # whether the ankle servos alone hold the standing robot: their stiffness
+    # (both ankles' kp, pitch and roll each) above gravity's toppling stiffness
+    # m g z_com; where not, the balance layer stays on while standing
+    passive_stand_ok: bool = True
+    standing_com_height_m: float = 0.0
     held_joints: list = field(default_factory=list)  # actuated non-leg joints, held at the standing pose
     warnings: list = field(default_factory=list)
 
@@ -181,7 +182,8 @@ class RobotDescription:
             "test_swings_m": list(self.test_swings_m),
             "held_joints": self.held_joints,
             "servo_sag_rad": {s: {r: round(x, 4) for r, x in v.items()} for s, v in self.servo_sag_rad.items()},
-            "servo_integral_per_s": self.servo_integral_per_s,
+            "standing_com_height_m": round(self.standing_com_height_m, 4),
+            "passive_stand_ok": self.passive_stand_ok,
             "legs": legs,
             "warnings": self.warnings,
         }
@@ -561,11 +563,21 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
             a = next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j)
             desc.servo_sag_rad[s][r] = abs(float(jacp[2, m.jnt_dofadr[j]]) * weight) / float(m.actuator_gainprm[a][0])
     sag = max(desc.servo_sag_rad[s][r] for s in SIDES for r in ("hip_roll", "hip_pitch", "knee"))
-    if "servo_integral_per_s" in ov:
-        desc.servo_integral_per_s = float(ov["servo_integral_per_s"])
-    elif sag > SAG_TOLERANCE_RAD:
-        desc.servo_integral_per_s = SERVO_INTEGRAL_PER_S
-        warnings.append(f"the leg servos sag up to {sag:.3f} rad under the standing weight (kp too soft for the load): the grounded legs' hip and knee servo targets get integral action, k_i = {SERVO_INTEGRAL_PER_S:g}/s (set `servo_integral_per_s` to choose)")
+    if sag > SAG_TOLERANCE_RAD:
+        warnings.append(f"the leg servos sag up to {sag:.3f} rad under the standing weight (kp soft for the load): the IK's targets are not met by that much")
+    # passive standing: the ankle servos' stiffness against gravity's m g z_com
+    mujoco.mj_comPos(m, d)
+    desc.standing_com_height_m = float(d.subtree_com[root][2] - 0.5 * (sole_w["left"][2] + sole_w["right"][2]))
+    topple = desc.mass_kg * float(-m.opt.gravity[2]) * desc.standing_com_height_m
+    for r in ("ankle_pitch", "ankle_roll"):
+        kp_sum = 0.0
+        for leg in legs.values():
+            j = mujoco.mj_name2id(m, J, leg.joints[ROLES.index(r)])
+            a = next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j)
+            kp_sum += float(m.actuator_gainprm[a][0])
+        if kp_sum <= topple:
+            desc.passive_stand_ok = False
+            warnings.append(f"the {r} servos' stiffness ({kp_sum:.4g} N m/rad, both legs) is below gravity's toppling stiffness m g z_com = {topple:.4g} N m/rad: the robot cannot stand on position servos alone; the balance layer (ICP feedback through the ankle torques) stays on while standing")
     for s, leg in legs.items():
         for r, jn, (lo, hi) in zip(ROLES, leg.joints, leg.ranges_rad):
             j = mujoco.mj_name2id(m, J, jn)
