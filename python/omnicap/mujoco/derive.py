@@ -52,26 +52,33 @@ def sole_collision_r_min(a: float, b: float, th_min: float, th_max: float, clear
     return float(d.max()) + clearance
 
 
-def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4) -> float:
+def reach_m(robot: Robot, theta: float, hip_height_m: float, r_hi: float = 0.4, r_lo: float = 0.0) -> float:
     """Largest r such that support (right) at 0 and swing (left) at r(cos, sin) theta are both
-    reachable (the IK seeded by the description's standing legs)."""
+    reachable (the IK seeded by the description's standing legs): a bisection on
+    [``r_lo``, ``r_hi``] (it assumes ``r_lo`` reachable; ``reach_ok``)."""
 
     def ok(r: float) -> bool:
-        feet = {"right": np.zeros(3), "left": np.array([r * math.cos(theta), r * math.sin(theta), 0.0])}
-        mid = 0.5 * (feet["right"] + feet["left"])
-        tp = np.array([mid[0], mid[1], hip_height_m])
-        for s, f in feet.items():
-            leg = robot.legs[s]
-            q, err = robot.leg_ik(s, tp, UPRIGHT, f, 0.0, robot.desc.ik_seed[s], iters=40, residual=True)
-            if err > 1e-3 or np.any(q <= leg.lower + 1e-3) or np.any(q >= leg.upper - 1e-3):
-                return False
-        return True
+        return reach_ok(robot, theta, hip_height_m, r)
 
-    lo, hi = 0.0, r_hi
+    lo, hi = r_lo, r_hi
     for _ in range(14):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if ok(mid) else (lo, mid)
     return lo
+
+
+def reach_ok(robot: Robot, theta: float, hip_height_m: float, r: float) -> bool:
+    """Whether support (right) at 0 and swing (left) at r (cos, sin) theta are both reached
+    (position residual < 1 mm, joints off their limits) with the torso upright midway."""
+    feet = {"right": np.zeros(3), "left": np.array([r * math.cos(theta), r * math.sin(theta), 0.0])}
+    mid = 0.5 * (feet["right"] + feet["left"])
+    tp = np.array([mid[0], mid[1], hip_height_m])
+    for s, f in feet.items():
+        leg = robot.legs[s]
+        q, err = robot.leg_ik(s, tp, UPRIGHT, f, 0.0, robot.desc.ik_seed[s], iters=40, residual=True)
+        if err > 1e-3 or np.any(q <= leg.lower + 1e-3) or np.any(q >= leg.upper - 1e-3):
+            return False
+    return True
 
 
 def leg_no_load_speed_radps(robot: Robot) -> float:
@@ -187,7 +194,14 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
             break
     r_min = sole_collision_r_min(a, b, th_min, math.pi - th_min)
     thetas = np.linspace(th_min, math.pi - th_min, 15)
-    reach = [reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m) for t in thetas]
+    reach = []
+    for t in thetas:
+        r = reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m)
+        if r < r_min and reach_ok(robot, float(t), desc.root_height_m, r_min):
+            # unreachable near the support sole (a hip range that keeps the feet
+            # apart) but reachable at r_f,min: the bisection starts there
+            r = reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m, r_lo=r_min)
+        reach.append(r)
     r_max = float(math.floor(min(reach) * 1000) / 1000)
     if not r_max > r_min:
         raise RobotModelError(

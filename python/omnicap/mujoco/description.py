@@ -30,8 +30,10 @@ What is read (``describe``), and the override that replaces it:
   ``actuatorfrcrange``; else, for a motor, ``gear`` x |ctrlrange|; else
   ``[torque_limits_nm] joint = value``; else an error;
 - the standing pose: the keyframe ``standing_keyframe`` (default: the one
-  named ``home``/``stand``, else the first), else the model's ``qpos0`` with
-  the legs bent to a crouch of ``CROUCH_HEIGHT_FRAC`` of the leg length;
+  named ``home``/``stand``, else the first), else the model's ``qpos0``; the
+  non-leg joints hold it, the legs seed the IK; the root height is the root's
+  above the hips plus ``CROUCH_HEIGHT_FRAC`` (0.92) of the leg length (the
+  in-house humanoid's crouch), or the keyframe's where that is lower;
 - the control period: ``control_period_s`` (default 1 ms, or the smallest
   multiple of the timestep above it, a warning) must be a whole multiple of
   the model's timestep; the physics takes that many substeps per tick.
@@ -529,10 +531,12 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
         top_anchor[s] = d.xanchor[top].copy()
     root_to_hip = round(float(root_pos[2] - 0.5 * (top_anchor["left"][2] + top_anchor["right"][2])), 4)
     stance = round(float(abs((root_mat.T @ (sole_w["left"] - sole_w["right"]))[1])), 4)
+    # the root height: the in-house humanoid's crouch (knees bent ~50 deg) scaled
+    # by leg length, or the standing keyframe's where that is lower (a nearly
+    # straight leg has no reach left for a step)
+    root_height = round(root_to_hip + CROUCH_HEIGHT_FRAC * L, 4)
     if key is not None:
-        root_height = round(float(root_pos[2] - 0.5 * (sole_w["left"][2] + sole_w["right"][2])), 4)
-    else:
-        root_height = round(root_to_hip + CROUCH_HEIGHT_FRAC * L, 4)
+        root_height = min(root_height, round(float(root_pos[2] - 0.5 * (sole_w["left"][2] + sole_w["right"][2])), 4))
     seeds = {}
     for s, leg in legs.items():
         if key is not None:
