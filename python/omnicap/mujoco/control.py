@@ -193,6 +193,8 @@ class Walker:
         self.nominal = nominal or {"left": np.array([0.0, robot.desc.stance_width_m]), "right": np.array([0.0, 0.0])}
         # the control period [s]: the integrators below step by it
         self.dt_s = robot.control_dt_s
+        # IK iterations per tick: one per millisecond of the control period
+        self.ik_iters = max(1, int(round(self.dt_s / 0.001)))
         self.max_steps = max_steps
         # the IK's seed: the standing pose's legs (or the crouch, with the axis signs)
         self.q = {s: np.array(robot.desc.ik_seed[s], dtype=float) for s in robot.legs}
@@ -228,6 +230,11 @@ class Walker:
         self.fdc_leak_s = 1.0  # [s]
         self.fdc_max_m = 0.02  # |dz| at most [m]
         self.fdc_active = False  # this tick's double support controls the load split
+        # static torque feedforward on the leg servos where the model's
+        # servos sag under the load (``desc.gravity_feedforward``)
+        self.gravity_ff = bool(robot.desc.gravity_feedforward)
+        self._jff = np.zeros((3, robot.model.nv))
+        self._q_prev: dict = {}  # the previous tick's IK targets (the velocity feedforward)
         # single support: integral feedback of the measured CoP
         self.cop_int = np.zeros(2)  # [m]
         self.k_cop = 20.0  # [1/s]
@@ -529,7 +536,7 @@ class Walker:
             self.fdc_dz_m *= 1.0 - self.dt_s / 0.05  # released over ~50 ms
         dz = self.fdc_dz_m
         sup_target = np.array([self.support_pos[0], self.support_pos[1], -0.5 * dz])
-        self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
+        self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup], iters=self.ik_iters)
         other = OTHER[sup]
         if self.swing is not None or self.hold is not None:
             # the swing target is previewed by lead_s: a lead against the servos' lag
@@ -550,12 +557,14 @@ class Walker:
                 tpos_pred = np.array([(1 - bl) * tpos_pred[0] + bl * t_des[0], (1 - bl) * tpos_pred[1] + bl * t_des[1], tpos_pred[2]])
                 tq = (1 - bl) * tq + bl * tquat * (1.0 if float(tq @ tquat) >= 0 else -1.0)
                 tq /= float(np.linalg.norm(tq))
-            self.q[other], _ = r.leg_ik(other, tpos_pred, tq, target, 0.0, self.q[other])
+            self.q[other], _ = r.leg_ik(other, tpos_pred, tq, target, 0.0, self.q[other], iters=self.ik_iters)
         else:
             fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]
-            self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other])
+            self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other], iters=self.ik_iters)
         for s in (sup, other):
             ctrl[r.legs[s].act] = self.q[s]
+        if self.gravity_ff:
+            self._feedforward(com, cop, sup, other)
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
@@ -586,6 +595,43 @@ class Walker:
                 rel = target - self.support_pos
                 target = self.support_pos + np.array([min(max(rel[0], -hx), hx), min(max(rel[1], -hy), hy)])
                 self._ankle(sup, target, f)
+
+    def _feedforward(self, com, cop, sup: str, other: str) -> None:
+        """Leg servo targets offset by tau_ff / kp (the stance ankles' are then set by
+        the ankle law), tau_ff the static torques
+        that carry the ground force: tau_ff = g_leg(q) - J(p)^T F (MuJoCo's qfrc_bias
+        of the leg's dofs; J the sole point's Jacobian), with F = (m omega0^2 (c - p),
+        m g) at the commanded CoP p on the support sole, split between the soles by
+        their measured loads when both are down; plus kv q_dot* (q_dot* the targets'
+        speed), the servo damping's share."""
+        r, m, d = self.r, self.r.model, self.r.data
+        f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
+        loads = {}
+        if self.swing is not None or self.hold is not None:
+            loads[sup] = (np.array([cop[0], cop[1], 0.0]), f)
+        else:
+            fz = np.array([r.sole_normal_force_n(sup), r.sole_normal_force_n(other)])
+            lam = fz / fz.sum() if fz.sum() > 1e-6 else np.array([0.5, 0.5])
+            for side, l in zip((sup, other), lam):
+                p = r.sole_pos(side)
+                loads[side] = (np.array([p[0], p[1], 0.0]), l * np.array([0.0, 0.0, r.mass_kg * self.g]))
+        for side in (sup, other):
+            leg = r.legs[side]
+            dofs = leg.dof
+            tau = d.qfrc_bias[dofs].copy()
+            # the servo's damping acts on the joint speed, kv q_dot: its share at the
+            # targets' speed (finite difference of the IK targets) is fed forward
+            qp = self._q_prev.get(side)
+            self._q_prev[side] = self.q[side].copy()
+            if qp is not None:
+                qd_des = (self.q[side] - qp) / self.dt_s
+                tau += r.kv[leg.act] * qd_des
+            if side in loads:
+                p, fs = loads[side]
+                mujoco.mj_jac(m, d, self._jff, None, p, leg.body)
+                tau -= self._jff[:, dofs].T @ fs
+            tau = np.clip(tau, -r.force_max[leg.act], r.force_max[leg.act])
+            d.ctrl[leg.act] += tau / r.kp[leg.act]
 
     def _ankle(self, side: str, cop: np.ndarray, force: np.ndarray) -> None:
         """Ankle servo targets of ``side`` that exert the torques putting its CoP at

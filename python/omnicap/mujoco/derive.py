@@ -97,7 +97,7 @@ def leg_no_load_speed_radps(robot: Robot) -> float:
 def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float = 0.3, max_tilt_deg: float = 5.0) -> bool:
     """Whether a swing of ``dist`` [m] decided to last ``tau`` [s], from the posture the
     pushes start from (on the right sole, the left one held 2 cm up, settled for
-    ``settle_s``), lands within 1 cm of the target and within max(15 ms, 10 %) of
+    ``settle_s``; sizes scaled by leg length), lands within 1 cm (scaled) of the target and within max(15 ms, 10 %) of
     the decided time, the torso tilted less than ``max_tilt_deg``."""
     from .control import Swing, Walker
 
@@ -109,6 +109,8 @@ def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float
     landing = np.array([dist / 2, y])
     m, d = robot.model, robot.data
     dt, n_sub = robot.control_dt_s, robot.substeps
+    # 1 cm on the in-house humanoid, scaled by leg length
+    landing_tol_m = 0.01 * desc.leg_length_m / REF_LEG_LENGTH_M
     for i in range(int(round(settle_s / dt))):
         w.tick(i * dt - settle_s)
         mujoco.mj_step(m, d, n_sub)
@@ -125,7 +127,7 @@ def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float
         if touchdown_s is None and w.rec.support_exchanges_s:
             touchdown_s = w.rec.support_exchanges_s[0]
             err = float(np.hypot(*(np.array(w.rec.landings[0]) - landing)))
-            good = err < 0.01 and abs(touchdown_s - tau) <= max(0.015, 0.1 * tau)
+            good = err < landing_tol_m and abs(touchdown_s - tau) <= max(0.015, 0.1 * tau)
         if touchdown_s is not None and t >= touchdown_s + 0.1:
             break
     return good and max_tilt < max_tilt_deg

@@ -74,7 +74,7 @@ SOLE_BOTTOM_TOL_M = 0.003
 DEFAULT_CONTROL_PERIOD_S = 0.001
 # the servos' static sag above which a warning is given [rad]
 SAG_TOLERANCE_RAD = 0.05
-KNOWN_KEYS = {"root_body", "legs", "default_range_rad", "torque_limits_nm", "standing_keyframe", "control_period_s", "ranges_rad"}
+KNOWN_KEYS = {"root_body", "legs", "default_range_rad", "torque_limits_nm", "standing_keyframe", "control_period_s", "ranges_rad", "gravity_feedforward"}
 KNOWN_LEG_KEYS = {"patterns", "side_names", "left", "right"}
 KNOWN_SIDE_KEYS = {"joints", "foot_body", "sole_geoms"}
 
@@ -145,6 +145,9 @@ class RobotDescription:
     # the servos' static sag in the standing pose (half the weight on each sole):
     # per side and role, |J^T F| / kp [rad]
     servo_sag_rad: dict = field(default_factory=dict)
+    # where that sag exceeds SAG_TOLERANCE_RAD the hip and knee servo targets get
+    # the static torques as a feedforward (``Walker._feedforward``)
+    gravity_feedforward: bool = False
     # whether the ankle servos alone hold the standing robot: their stiffness
     # (both ankles' kp, pitch and roll each) above gravity's toppling stiffness
     # m g z_com; where not, the balance layer stays on while standing
@@ -185,6 +188,7 @@ class RobotDescription:
             "held_joints": self.held_joints,
             "servo_sag_rad": {s: {r: round(x, 4) for r, x in v.items()} for s, v in self.servo_sag_rad.items()},
             "standing_com_height_m": round(self.standing_com_height_m, 4),
+            "gravity_feedforward": self.gravity_feedforward,
             "passive_stand_ok": self.passive_stand_ok,
             "legs": legs,
             "warnings": self.warnings,
@@ -331,8 +335,6 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
     warnings: list = []
     J, B, G, A = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM, mujoco.mjtObj.mjOBJ_ACTUATOR
     free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
-    if not any(m.geom_bodyid[g] == 0 and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE for g in range(m.ngeom)):
-        raise RobotModelError(f"{xml_path}: the model has no floor (a plane geom on the world body); load the scene file that includes the robot (Menagerie's scene.xml)")
     if "root_body" in ov:
         root = mujoco.mj_name2id(m, B, ov["root_body"])
         if root < 0:
@@ -343,6 +345,8 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
         if len(free) != 1:
             raise RobotModelError(f"{xml_path}: expected one free joint, found {len(free)}; the root body must float (give `root_body` when there are several)")
         root = int(m.jnt_bodyid[free[0]])
+    if not any(m.geom_bodyid[g] == 0 and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE for g in range(m.ngeom)):
+        raise RobotModelError(f"{xml_path}: the model has no floor (a plane geom on the world body); load the scene file that includes the robot (Menagerie's scene.xml)")
     # standing pose
     key = _standing_key(m, ov.get("standing_keyframe"))
     d = mujoco.MjData(m)
@@ -567,8 +571,11 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
             a = next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j)
             desc.servo_sag_rad[s][r] = abs(float(jacp[2, m.jnt_dofadr[j]]) * weight) / float(m.actuator_gainprm[a][0])
     sag = max(desc.servo_sag_rad[s][r] for s in SIDES for r in ("hip_roll", "hip_pitch", "knee"))
-    if sag > SAG_TOLERANCE_RAD:
-        warnings.append(f"the leg servos sag up to {sag:.3f} rad under the standing weight (kp soft for the load): the IK's targets are not met by that much")
+    if "gravity_feedforward" in ov:
+        desc.gravity_feedforward = bool(ov["gravity_feedforward"])
+    elif sag > SAG_TOLERANCE_RAD:
+        desc.gravity_feedforward = True
+        warnings.append(f"the leg servos sag up to {sag:.3f} rad under the standing weight (kp soft for the load): the hip and knee servo targets get the static torques as a feedforward (set `gravity_feedforward` to choose)")
     # passive standing: the ankle servos' stiffness against gravity's m g z_com
     mujoco.mj_comPos(m, d)
     desc.standing_com_height_m = float(d.subtree_com[root][2] - 0.5 * (sole_w["left"][2] + sole_w["right"][2]))

@@ -390,6 +390,57 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
     }
 
 
+def push_table(omnicap_mod, model=None, robot=None, config=None, fractions=(0.1, 0.2, 0.3), directions: int = 8, controllers=("exact", "none", "one-step"), duration_s: float = 2.0, push_at: str = "torso") -> dict:
+    """The push sequence of a robot: ``directions`` directions x |dv| = f sqrt(g z0)
+    for f in ``fractions``, each controller: per push whether it was recovered,
+    the steps taken against omnicap's predicted N, and the LIPM's prediction (the
+    push's ``lipm``); and the pushes the ankles alone (``none``) hold that a
+    stepping controller lets fall."""
+    robot_obj = make_robot(model, robot)
+    cfg = config if (config is not None and not isinstance(config, (str, os.PathLike))) else load_config(omnicap_mod, config, model, robot, robot_obj)
+    scale = math.sqrt(cfg.robot.gravity_mps2 * cfg.robot.com_height_m)
+    rows = []
+    for k in range(directions):
+        th = 2 * math.pi * k / directions
+        for f in fractions:
+            mag = f * scale
+            dv = (mag * math.cos(th), mag * math.sin(th))
+            row = {"direction_deg": round(math.degrees(th), 3), "fraction": f, "dv_mps": [dv[0], dv[1]], "runs": {}}
+            for c in controllers:
+                r = push(dv, omnicap_mod, controller=c, duration_s=duration_s, config=cfg, push_at=push_at, model=model, robot=robot)
+                lp = r["lipm"]
+                row["runs"][c] = {
+                    "captured": r["captured"], "failure": r["failure"], "fell_at_s": r["fell_at_s"], "steps": r["steps"], "predicted_steps": r["predicted_steps"],
+                    "lipm_captured": None if lp is None else lp["captured"], "lipm_steps": None if lp is None else lp["steps"], "lipm_predicted_steps": None if lp is None else lp["predicted_steps"],
+                }
+            rows.append(row)
+    summary = {c: {"recovered": sum(1 for r in rows if r["runs"][c]["captured"]), "pushes": len(rows)} for c in controllers}
+    for c in controllers:
+        if c != "none":
+            rec = [r["runs"][c] for r in rows if r["runs"][c]["captured"]]
+            summary[c]["steps_equal_predicted"] = sum(1 for x in rec if x["predicted_steps"] == x["steps"] or (x["predicted_steps"] is None and x["steps"] == 0))
+            summary[c]["lipm_recovered"] = sum(1 for r in rows if r["runs"][c]["lipm_captured"])
+            if "none" in controllers:
+                summary[c]["none_holds_it_falls"] = [[r["direction_deg"], r["fraction"]] for r in rows if r["runs"]["none"]["captured"] and not r["runs"][c]["captured"]]
+    return {"model": robot_obj.desc.name, "scale_mps": scale, "fractions": list(fractions), "directions": directions, "controllers": list(controllers), "rows": rows, "summary": summary, "config": cfg.to_toml()}
+
+
+def push_table_text(t: dict) -> str:
+    """``push_table`` as a markdown table: per push, each controller's outcome as
+    R (recovered) or F, steps taken / predicted, and the LIPM's outcome."""
+    cs = t["controllers"]
+    head = "| dir (deg) | dv/sqrt(g z0) | |dv| (m/s) | " + " | ".join(f"{c}: recovered, steps/predicted, LIPM" for c in cs) + " |"
+    lines = [head, "|" + "---|" * (3 + len(cs))]
+    for r in t["rows"]:
+        cells = []
+        for c in cs:
+            x = r["runs"][c]
+            lip = "" if x["lipm_captured"] is None else f", LIPM {'R' if x['lipm_captured'] else 'F'} {x['lipm_steps']}"
+            cells.append(f"{'R' if x['captured'] else 'F'}, {x['steps']}/{x['predicted_steps']}{lip}")
+        lines.append(f"| {r['direction_deg']:.0f} | {r['fraction']:.1f} | {math.hypot(*r['dv_mps']):.3f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def fig6_dv(mass_kg: float) -> tuple[float, float]:
     """The paper's push (-650, -350) N for 1 ms on a 2.498 kg robot, scaled to ``mass_kg``:
     the same force per mass, hence the same dv = F dt / m_paper = (-0.260, -0.140) m/s."""
