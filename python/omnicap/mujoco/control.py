@@ -219,6 +219,10 @@ class Walker:
         self.torso_lead_s = 0.03  # swing IK: torso pose predicted this far ahead [s]
         self.land_depth_m = 0.002  # the lift profile ends this far below the floor [m]
         self.blend_from = 0.6  # swing IK torso pose blends into the stance one from this phase
+        # the attitude too, unless the servos are soft (``desc.gravity_feedforward``):
+        # there the torso tilts under the swing by more than the blend may assume away
+        # (a degree is a centimetre at the sole of a 0.6 m leg)
+        self.blend_attitude = not robot.desc.gravity_feedforward
         self.min_hip_frac = 0.95  # the other sole lowers the hip at most to this fraction
         # double support, weight distribution (foot-force difference control):
         # dz_dot = k_fdc (dF_ref - dF) - dz / fdc_leak_s, dF = F_support - F_other
@@ -555,8 +559,9 @@ class Walker:
                 # the stance leg's sag under the robot's weight does not lower the
                 # swing sole and land it early)
                 tpos_pred = np.array([(1 - bl) * tpos_pred[0] + bl * t_des[0], (1 - bl) * tpos_pred[1] + bl * t_des[1], tpos_pred[2]])
-                tq = (1 - bl) * tq + bl * tquat * (1.0 if float(tq @ tquat) >= 0 else -1.0)
-                tq /= float(np.linalg.norm(tq))
+                if self.blend_attitude:
+                    tq = (1 - bl) * tq + bl * tquat * (1.0 if float(tq @ tquat) >= 0 else -1.0)
+                    tq /= float(np.linalg.norm(tq))
             self.q[other], _ = r.leg_ik(other, tpos_pred, tq, target, 0.0, self.q[other], iters=self.ik_iters)
         else:
             fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]

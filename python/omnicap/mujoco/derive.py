@@ -194,16 +194,38 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         if r_min * math.sin(math.radians(deg)) >= b:
             th_min = math.radians(deg)
             break
-    r_min = sole_collision_r_min(a, b, th_min, math.pi - th_min)
-    thetas = np.linspace(th_min, math.pi - th_min, 15)
-    reach = []
-    for t in thetas:
-        r = reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m)
-        if r < r_min and reach_ok(robot, float(t), desc.root_height_m, r_min):
-            # unreachable near the support sole (a hip range that keeps the feet
-            # apart) but reachable at r_f,min: the bisection starts there
-            r = reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m, r_lo=r_min)
-        reach.append(r)
+    def fan(th: float) -> tuple[float, np.ndarray, list]:
+        """r_f,min, the directions and the reach in each for a fan [th, 180 - th]."""
+        rmin = sole_collision_r_min(a, b, th, math.pi - th)
+        ths = np.linspace(th, math.pi - th, 15)
+        out = []
+        for t in ths:
+            r = reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m)
+            if r < rmin and reach_ok(robot, float(t), desc.root_height_m, rmin):
+                # unreachable near the support sole (a hip range that keeps the feet
+                # apart) but reachable at r_f,min: the bisection starts there
+                r = reach_m(robot, float(t), desc.root_height_m, desc.reach_search_m, r_lo=rmin)
+            out.append(r)
+        return rmin, ths, out
+
+    r_min, thetas, reach = fan(th_min)
+    # a narrow fan (r_f,max - r_f,min below a quarter of r_f,min: long feet, or
+    # legs that reach little at the fan's ends) is narrowed in direction instead,
+    # 5 degrees at a time up to 60, to the largest area (pi - 2 theta_min)
+    # (r_max^2 - r_min^2) / 2 (the in-house humanoid's fan is not narrow)
+    fan_search = None
+    if math.floor(min(reach) * 1000) / 1000 - r_min < 0.25 * r_min:
+        best = None
+        fan_search = {}
+        for deg in range(int(round(math.degrees(th_min))), 61, 5):
+            th = math.radians(deg)
+            rmin, ths, rs = fan(th)
+            rmax = math.floor(min(rs) * 1000) / 1000
+            area = (math.pi - 2 * th) * max(rmax * rmax - rmin * rmin, 0.0) / 2
+            fan_search[str(deg)] = {"r_min_m": rmin, "r_max_m": rmax, "area_m2": area}
+            if best is None or area > best[0] + 1e-12:
+                best = (area, th, rmin, ths, rs)
+        _, th_min, r_min, thetas, reach = best
     r_max = float(math.floor(min(reach) * 1000) / 1000)
     if not r_max > r_min:
         raise RobotModelError(
@@ -239,6 +261,8 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         "standing_com_height_m": z0,
         "reach_m_by_theta_deg": {f"{math.degrees(t):.1f}": r for t, r in zip(thetas, reach)},
         "swing_fastest_s_by_distance_m": {f"{d:.3f}": t for d, t in rows},
+        "swing_failed_at_longest_m": [d for d, t in rows if t >= (round(0.4 * math.sqrt(desc.leg_length_m / REF_LEG_LENGTH_M), 2)) - 1e-9 and not swing_ok(robot, cfg, d, t)],
+        "fan_search_by_theta_min_deg": fan_search,
     }
     return cfg, how
 
