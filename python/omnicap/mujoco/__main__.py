@@ -23,7 +23,6 @@ from . import derive as derive_mod
 from . import sim
 from .description import RobotModelError
 from .planners import CONTROLLERS, REFERENCES
-from .robot import Robot
 
 COMMANDS = ("check", "stand", "push", "fig6", "sweep", "derive")
 HELP_TEXT = """omnicap on a multibody biped in MuJoCo.

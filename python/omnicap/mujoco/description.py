@@ -622,7 +622,7 @@ def build_model(xml_path: "str | os.PathLike[str]", desc: RobotDescription) -> m
     spec = mujoco.MjSpec.from_file(str(xml_path))
     for side, leg in desc.legs.items():
         if leg.sole_site is None:
-            body = spec.body(leg.foot_body)
+            body = spec.body(leg.foot_body) if hasattr(spec, "body") else spec.find_body(leg.foot_body)
             body.add_site(name=f"omnicap_{side}_sole", pos=leg.sole_site_pos.tolist(), quat=leg.sole_site_quat.tolist(), size=[0.005, 0.005, 0.005], group=5)
             leg.sole_site = f"omnicap_{side}_sole"
     return spec.compile()

@@ -40,7 +40,10 @@ class Recorder:
         self.out.mkdir(parents=True, exist_ok=True)
         self.renderer = mujoco.Renderer(robot.model, height, width)
         self.cam = mujoco.MjvCamera()
-        self.cam.distance = 1.1
+        # framed for the in-house humanoid, scaled by leg length for another robot
+        desc = getattr(robot, "desc", None)
+        self.scale = 1.0 if desc is None else desc.leg_length_m / 0.255
+        self.cam.distance = 1.1 * self.scale
         self.cam.azimuth = 150.0
         self.cam.elevation = -25.0
         self.strip: list[np.ndarray] = []
@@ -60,10 +63,10 @@ class Recorder:
         if t + 1e-9 < min(self.next_strip, self.next_video):
             return
         com = self.robot.com()
-        self.cam.lookat[:] = [com[0], com[1], 0.2]
+        self.cam.lookat[:] = [com[0], com[1], 0.2 * self.scale]
         self.renderer.update_scene(self.robot.data, self.cam)
         for lx, ly in landings:
-            self._marker([lx, ly, 0.001], [0.04, 0.04, 0.001], [0.1, 0.6, 1.0, 0.6])
+            self._marker([lx, ly, 0.001], [0.04 * self.scale, 0.04 * self.scale, 0.001], [0.1, 0.6, 1.0, 0.6])
         self._marker([icp_xy[0], icp_xy[1], 0.003], [0.012, 0.012, 0.002], [1.0, 0.1, 0.1, 1.0])
         img = self.renderer.render()
         if t + 1e-9 >= self.next_strip:
