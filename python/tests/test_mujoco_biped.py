@@ -319,3 +319,36 @@ def test_booster_t1_geometry_and_fan():
     r_min = derive.sole_collision_r_min(a, b, math.radians(20), math.radians(160))
     th = math.radians(90)
     assert derive.reach_ok(robot, th, robot.desc.root_height_m, r_min)
+
+
+def test_booster_t1_stands_with_its_arms_in_the_keyframe_pose():
+    p = _shared("booster_t1")
+    robot = sim.make_robot(p)
+    r = sim.stand(5.0, omnicap, model=p, config=_preset_for(robot))
+    assert r["captured"] and r["steps"] == 0 and r["fell_at_s"] is None
+    assert r["com_drift_m"] < 0.01 * robot.desc.leg_length_m
+    # a second robot built the same way: the held joints' targets are the keyframe's
+    m = robot.model
+    key = m.key_qpos[0]
+    for name in ("Left_Shoulder_Roll", "Right_Shoulder_Roll", "Left_Elbow_Pitch"):
+        j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+        a = next(a for a in range(m.nu) if int(m.actuator_trnid[a][0]) == j)
+        assert robot.standing_ctrl[a] == pytest.approx(key[m.jnt_qposadr[j]])
+    assert abs(robot.standing_ctrl[[a for a in range(m.nu) if int(m.actuator_trnid[a][0]) == mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "Left_Shoulder_Roll")][0]]) > 1.0  # arms down, not a T-pose
+
+
+def test_shared_robots_derive():
+    t1 = sim.make_robot(_shared("booster_t1"))
+    cfg, how = derive.derive(t1, omnicap)
+    rb = cfg.robot
+    assert rb.foot_radius_m == pytest.approx(0.05, abs=1e-4)
+    # z0 at the crouch: within 5 % of the keyframe's standing CoM height
+    assert rb.com_height_m == pytest.approx(t1.desc.standing_com_height_m, rel=0.05)
+    assert rb.step_length_min_m < rb.step_length_max_m  # long feet: set in a valid order
+    assert rb.theta_f_min_deg < 90 < rb.theta_f_max_deg
+    assert how["leg_length_m"] > 0.5 and how["physics_substeps"] == 1
+    assert 0.0 not in how["swing_failed_m"]  # the in-place swing lands
+    berkeley = sim.make_robot(_shared("berkeley_humanoid"))
+    # its knee and ankle servos (kp 1 N m/rad) cannot carry it: no swing lands
+    with pytest.raises(RobotModelError, match="no test swing"):
+        derive.derive(berkeley, omnicap)

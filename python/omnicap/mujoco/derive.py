@@ -133,7 +133,7 @@ def swing_ok(robot: Robot, provisional, dist: float, tau: float, settle_s: float
     return good and max_tilt < max_tilt_deg
 
 
-def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional[float] = None, coarse_s: float = 0.02, fine_s: float = 0.005) -> tuple[float, float, list]:
+def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional[float] = None, coarse_s: float = 0.02, fine_s: float = 0.005, failed: Optional[list] = None) -> tuple[float, float, list]:
     """Shortest swing duration, per distance, such that it and every longer one tried
     succeed (``swing_ok``): a scan down from ``tau_max_s`` by ``coarse_s`` to the
     first failure, then by ``fine_s`` below the last success (success is not
@@ -141,7 +141,8 @@ def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional
     tau = d / v + dt_min (eq. 7): 1 / v the least-squares slope, v at most
     L omega_n (``leg_no_load_speed_radps``, L the leg's hip-to-sole length),
     dt_min the smallest value with every measured duration at most the line's.
-    A distance that fails even at ``tau_max_s`` counts as ``tau_max_s``. Defaults: the
+    A distance that fails even at ``tau_max_s`` counts as ``tau_max_s`` (and is
+    appended to ``failed`` when given). Defaults: the
     description's test swings (0, 0.07, 0.14 m scaled by leg length) and
     0.4 s scaled by sqrt(leg length) (the pendulum's time scale)."""
     if distances is None:
@@ -152,14 +153,19 @@ def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional
     for dist in distances:
         best = tau_max_s
         tau = tau_max_s
+        landed = False
         while tau > coarse_s and swing_ok(robot, provisional, dist, tau):
             best = tau
+            landed = True
             tau = round(tau - coarse_s, 6)
         tau = round(best - fine_s, 6)
         while tau > best - coarse_s + 1e-9 and tau > 0 and swing_ok(robot, provisional, dist, tau):
             best = tau
+            landed = True
             tau = round(tau - fine_s, 6)
         rows.append((dist, best))
+        if not landed and failed is not None:
+            failed.append(dist)
     leg_m = min(leg.length_m for leg in robot.legs.values())
     # without back-EMF damping in the model no torque-speed line bounds the sole's
     # speed: 10 leg lengths per second then caps the fit (a flat fit)
@@ -246,7 +252,14 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         rb.step_length_max_m = r_max
     rb.theta_f_min_deg = round(math.degrees(th_min), 3)
     rb.theta_f_max_deg = round(180.0 - math.degrees(th_min), 3)
-    v, dt_min, rows = measure_swing(robot, cfg)
+    failed: list = []
+    v, dt_min, rows = measure_swing(robot, cfg, failed=failed)
+    if len(failed) == len(rows):
+        raise RobotModelError(
+            f"{desc.model_path}: no test swing ({', '.join(f'{d:.3f}' for d in failed)} m) landed within tolerance at any duration up to "
+            f"{rows[0][1]:.2f} s: the swing controller cannot step this robot, so no step timing can be derived "
+            "(check the leg servos' gains and torque limits: `check` names soft ones)"
+        )
     rb.swing_speed_mps = round(v, 3)
     rb.min_step_duration_s = round(max(dt_min, 0.0), 3)
     cfg.analysis.icp_max_m = round(max(0.2, r_max + 0.02), 3)
@@ -261,7 +274,8 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         "standing_com_height_m": z0,
         "reach_m_by_theta_deg": {f"{math.degrees(t):.1f}": r for t, r in zip(thetas, reach)},
         "swing_fastest_s_by_distance_m": {f"{d:.3f}": t for d, t in rows},
-        "swing_failed_at_longest_m": [d for d, t in rows if t >= (round(0.4 * math.sqrt(desc.leg_length_m / REF_LEG_LENGTH_M), 2)) - 1e-9 and not swing_ok(robot, cfg, d, t)],
+        # swings that did not land at any duration tried (counted as the longest)
+        "swing_failed_m": failed,
         "fan_search_by_theta_min_deg": fan_search,
     }
     return cfg, how
