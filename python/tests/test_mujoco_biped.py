@@ -352,3 +352,14 @@ def test_shared_robots_derive():
     # its knee and ankle servos (kp 1 N m/rad) cannot carry it: no swing lands
     with pytest.raises(RobotModelError, match="no test swing"):
         derive.derive(berkeley, omnicap)
+
+
+def test_sweep_workers_get_the_model(tmp_path):
+    # the work item carries the model, robot TOML and config paths to a worker
+    # process (a monkeypatch does not reach spawned workers): a missing model is
+    # named by the worker's error
+    missing = tmp_path / "missing.xml"
+    cfg = tmp_path / "cfg.toml"
+    cfg.write_text(omnicap.Config.preset("nao-paper").to_toml())
+    with pytest.raises(RobotModelError, match="missing.xml"):
+        sim._sweep_direction((0, 8, ("none",), ("torso",), 0, 0.1, 0.5, 0.32, str(missing), None, str(cfg)))

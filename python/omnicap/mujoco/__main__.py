@@ -222,7 +222,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
     model_args(p, config=False)
-    p.add_argument("--out", default="humanoid.toml", help="where to write the TOML (default ./humanoid.toml; the package's own is model/humanoid.toml)")
+    p.add_argument("--out", default=None, help="where to write the TOML (default ./humanoid.toml for the in-house humanoid, else ./<model file's stem>.toml; the package's own is model/humanoid.toml)")
     p.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     for opt in ("model", "robot", "config"):
@@ -316,6 +316,8 @@ def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
         else:
             print(sweep_text(r))
     else:
+        if a.out is None:
+            a.out = "humanoid.toml" if model is None else f"{Path(model).stem}.toml"
         out = Path(a.out)
         why = "the path is empty" if not a.out else (f"{out} is a directory" if out.is_dir() else writable_dir(out.parent))
         if why is None:
