@@ -230,7 +230,9 @@ class Walker:
         # (the new support's centre for "disk", the soles' midpoint for "capsule")
         self.ds_ref: Optional[np.ndarray] = None
         self.fdc_dz_m = 0.0  # support leg lengthened by dz/2, the other shortened by dz/2 [m]
-        self.k_fdc = 0.01  # [m / (N s)]
+        # [m / (N s)]: 0.01 for the 2.5 kg in-house humanoid, scaled by 2.5 kg / m so
+        # that the loop's gain on the load fraction is the same on any robot
+        self.k_fdc = 0.01 * round(2.5 / robot.mass_kg, 6)
         self.fdc_leak_s = 1.0  # [s]
         self.fdc_max_m = 0.02  # |dz| at most [m]
         self.fdc_active = False  # this tick's double support controls the load split
