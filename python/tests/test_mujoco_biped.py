@@ -363,3 +363,23 @@ def test_sweep_workers_get_the_model(tmp_path):
     cfg.write_text(omnicap.Config.preset("nao-paper").to_toml())
     with pytest.raises(RobotModelError, match="missing.xml"):
         sim._sweep_direction((0, 8, ("none",), ("torso",), 0, 0.1, 0.5, 0.32, str(missing), None, str(cfg)))
+
+
+@pytest.mark.parametrize(
+    "text, names",
+    [
+        ("ranges_rad = { l_kn = [1, 0] }", "ranges_rad.l_kn"),
+        ("torque_limits_nm = { l_kn = -3 }", "torque_limits_nm.l_kn"),
+        ("control_period_s = 0", "control_period_s"),
+        ("[legs.left]\nsole_geoms = []", "legs.left.sole_geoms"),
+        ("root_body = 3", "root_body"),
+        ("default_range_rad = [1]", "default_range_rad"),
+        ("not toml = = 1", "not valid TOML"),
+    ],
+)
+def test_bad_robot_toml_is_an_error_naming_the_field(biped, tmp_path, capsys, text, names):
+    toml = tmp_path / "robot.toml"
+    toml.write_text(text + "\n")
+    assert main(["check", "--model", str(biped), "--robot", str(toml)]) == 2
+    err = capsys.readouterr().err
+    assert names in err and "Traceback" not in err

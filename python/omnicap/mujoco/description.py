@@ -223,6 +223,8 @@ def check_overrides(data: dict, where: str = "robot description") -> None:
     if bad:
         raise RobotModelError(f"{where}: unknown key(s) legs.{', legs.'.join(sorted(bad))}")
     for s in SIDES:
+        if not isinstance(legs.get(s, {}), dict):
+            raise RobotModelError(f"{where}: `legs.{s}` must be a table")
         bad = set(legs.get(s, {})) - KNOWN_SIDE_KEYS
         if bad:
             raise RobotModelError(f"{where}: unknown key(s) legs.{s}.{', '.join(sorted(bad))}; expected among {', '.join(sorted(KNOWN_SIDE_KEYS))}")
@@ -232,6 +234,23 @@ def check_overrides(data: dict, where: str = "robot description") -> None:
     cp = data.get("control_period_s")
     if cp is not None and not (isinstance(cp, (int, float)) and cp > 0):
         raise RobotModelError(f"{where}: `control_period_s` must be a number > 0, got {cp!r}")
+    for k, v in (data.get("ranges_rad") or {}).items():
+        if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) for x in v) and v[0] < v[1]):
+            raise RobotModelError(f"{where}: `ranges_rad.{k}` must be [lo, hi] with lo < hi, got {v!r}")
+    for k, v in (data.get("torque_limits_nm") or {}).items():
+        if not (isinstance(v, (int, float)) and v > 0):
+            raise RobotModelError(f"{where}: `torque_limits_nm.{k}` must be a number > 0, got {v!r}")
+    for s in SIDES:
+        side = legs.get(s, {})
+        if not isinstance(side, dict):
+            raise RobotModelError(f"{where}: `legs.{s}` must be a table")
+        if "joints" in side and not (isinstance(side["joints"], dict) and all(isinstance(x, str) for x in side["joints"].values())):
+            raise RobotModelError(f"{where}: `legs.{s}.joints` must map roles to joint names")
+        if "sole_geoms" in side and not (isinstance(side["sole_geoms"], list) and side["sole_geoms"] and all(isinstance(x, str) for x in side["sole_geoms"])):
+            raise RobotModelError(f"{where}: `legs.{s}.sole_geoms` must be a non-empty list of geom names")
+    for key in ("root_body", "standing_keyframe"):
+        if key in data and not isinstance(data[key], str):
+            raise RobotModelError(f"{where}: `{key}` must be a name (a string), got {data[key]!r}")
 
 
 def _name(m: mujoco.MjModel, kind: mujoco.mjtObj, i: int) -> str:
