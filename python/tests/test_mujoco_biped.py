@@ -383,3 +383,22 @@ def test_bad_robot_toml_is_an_error_naming_the_field(biped, tmp_path, capsys, te
     assert main(["check", "--model", str(biped), "--robot", str(toml)]) == 2
     err = capsys.readouterr().err
     assert names in err and "Traceback" not in err
+
+
+def test_swing_path_is_checked_not_only_the_landing():
+    # a cross-over step (landing 0.2 m to the right of the right support sole): the
+    # landing pose is clear of the support sole (the landing-only rule), but the
+    # swinging foot passes through the support leg's shank on the way
+    from omnicap.mujoco.robot import Robot
+
+    robot = Robot()
+    theta = math.radians(-90.0)
+    assert 0.2 > derive.sole_collision_r_min(0.05, 0.04, theta, theta, clearance=0.0)
+    c = derive.swing_path_contacts(robot, theta, 0.2)
+    assert c and max(s for s, *_ in c) < 1.0
+    assert {(b1, b2) for _, b1, b2, _ in c} == {("right_shank", "left_foot")}
+    # the derived fan's swings are clear at r_f,min and r_f,max (reported by derive)
+    cfg = sim.load_config(omnicap)
+    for deg in np.linspace(cfg.robot.theta_f_min_deg, cfg.robot.theta_f_max_deg, 8):
+        for r in (cfg.robot.step_length_min_m, cfg.robot.step_length_max_m):
+            assert not derive.swing_path_contacts(robot, math.radians(deg), r), (deg, r)

@@ -6,7 +6,10 @@
 - r_f,min: the smallest centre distance at which the two sole boxes cannot
   collide for any landing direction in the fan,
   max over theta of min(2 a / |cos theta|, 2 b / |sin theta|) plus a 5 mm
-  clearance (a, b: the sole half sizes).
+  clearance (a, b: the sole half sizes); then raised by 5 mm steps where the
+  swing's path from the start pose to such a landing touches the other leg
+  with any geom the model lets collide (``swing_path_contacts``: ankle
+  housings, shanks, knees; both shipped robots' fans are clear).
 - theta_f,min: the smallest direction (5 degree grid) at which the swing
   sole centre at r_f,min stays outside the support sole's half width
   (r_f,min sin theta >= b, the legs never cross); theta_f,max = 180 - theta_f,min.
@@ -79,6 +82,62 @@ def reach_ok(robot: Robot, theta: float, hip_height_m: float, r: float) -> bool:
         if err > 1e-3 or np.any(q <= leg.lower + 1e-3) or np.any(q >= leg.upper - 1e-3):
             return False
     return True
+
+
+def _leg_bodies(robot: Robot, side: str) -> set:
+    """The bodies of a leg: the topmost leg joint's body and its subtree."""
+    m = robot.model
+    top = int(m.jnt_bodyid[robot.hip_joint[side]])
+    out = set()
+    for body in range(m.nbody):
+        x = body
+        while x > 0 and x != top:
+            x = int(m.body_parentid[x])
+        if x == top:
+            out.add(body)
+    return out
+
+
+def swing_path_contacts(robot: Robot, theta: float, r: float, samples: int = 12) -> list:
+    """Contacts between the two legs (the model's own collision filters: soles,
+    ankle housings, knees, whatever collides) along the swing from the start pose
+    (left sole at (0, stance width), lifted) to a landing at r (cos, sin) theta
+    from the right (support) sole: the walker's profile, xy by 3 S^2 - 2 S^3 and
+    the lift z(S) = z_0 (1 - 3 S^2 + 2 S^3) + h 16 S^2 (1 - S)^2, at ``samples`` + 1
+    phases, both legs by the IK with the torso upright at the root height,
+    moving with the same blend from above the support sole to midway between
+    the soles at the landing (``reach_m``'s pose). Each contact: (phase S, body, body, distance [m] (< 0:
+    penetration)). The landing pose alone (S = 1) is what ``sole_collision_r_min``
+    checks; the path can collide where the landing does not."""
+    desc, m, d = robot.desc, robot.model, robot.ik
+    left, right = _leg_bodies(robot, "left"), _leg_bodies(robot, "right")
+    start = np.array([0.0, desc.stance_width_m, desc.start_lift_m])
+    land = np.array([r * math.cos(theta), r * math.sin(theta)])
+    q = {s: np.array(desc.ik_seed[s], dtype=float) for s in ("left", "right")}
+    out = []
+    for k in range(samples + 1):
+        S = k / samples
+        blend = 3 * S * S - 2 * S**3
+        xy = start[:2] * (1 - blend) + land * blend
+        z = start[2] * (1 - blend) + desc.lift_m * 16 * S * S * (1 - S) ** 2
+        # the torso from above the support sole to midway between the soles at the
+        # landing (as ``reach_m`` poses it)
+        tp = np.array([0.5 * blend * land[0], 0.5 * blend * land[1], desc.root_height_m])
+        for side, f in (("right", np.zeros(3)), ("left", np.array([xy[0], xy[1], z]))):
+            q[side], _ = robot.leg_ik(side, tp, UPRIGHT, f, 0.0, q[side], iters=30)
+        d.qpos[:] = robot.standing_qpos
+        d.qpos[robot.root_qpos : robot.root_qpos + 3] = tp
+        d.qpos[robot.root_qpos + 3 : robot.root_qpos + 7] = UPRIGHT
+        for side, qs in q.items():
+            d.qpos[robot.legs[side].qpos] = qs
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if (b1 in left and b2 in right) or (b1 in right and b2 in left):
+                out.append((round(S, 4), mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b1), mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b2), float(c.dist)))
+    return out
 
 
 def leg_no_load_speed_radps(robot: Robot) -> float:
@@ -233,6 +292,19 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
                 best = (area, th, rmin, ths, rs)
         _, th_min, r_min, thetas, reach = best
     r_max = float(math.floor(min(reach) * 1000) / 1000)
+    # the swing path, not only the landing: r_f,min raised by 5 mm steps (up to
+    # r_f,max) in any fan direction whose swing from the start pose touches the
+    # other leg (``swing_path_contacts``)
+    r_min_landing = r_min
+    path_raised = {}
+    for t in thetas:
+        r = r_min
+        while r < r_max and swing_path_contacts(robot, float(t), r):
+            r = round(r + 0.005, 4)
+        if r > r_min:
+            path_raised[f"{math.degrees(t):.1f}"] = r
+    if path_raised:
+        r_min = max(path_raised.values())
     if not r_max > r_min:
         raise RobotModelError(
             f"{desc.model_path}: the landing fan is empty: the legs reach {r_max:.4f} m at most (standing root height {desc.root_height_m} m) "
@@ -277,6 +349,8 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         # swings that did not land at any duration tried (counted as the longest)
         "swing_failed_m": failed,
         "fan_search_by_theta_min_deg": fan_search,
+        "r_min_landing_m": r_min_landing,
+        "r_min_raised_for_swing_path_by_theta_deg": path_raised,
     }
     return cfg, how
 
