@@ -638,12 +638,21 @@ def build_model(xml_path: "str | os.PathLike[str]", desc: RobotDescription) -> m
     physics is the author's); the model itself when it has them."""
     if all(leg.sole_site is not None for leg in desc.legs.values()):
         return mujoco.MjModel.from_xml_path(str(xml_path))
-    spec = mujoco.MjSpec.from_file(str(xml_path))
+    if hasattr(mujoco.MjSpec, "from_file"):
+        spec = mujoco.MjSpec.from_file(str(xml_path))
+    else:  # mujoco 3.2.0-3.2.1
+        spec = mujoco.MjSpec()
+        spec.from_file(str(xml_path))
     for side, leg in desc.legs.items():
         if leg.sole_site is None:
             body = spec.body(leg.foot_body) if hasattr(spec, "body") else spec.find_body(leg.foot_body)
-            body.add_site(name=f"omnicap_{side}_sole", pos=leg.sole_site_pos.tolist(), quat=leg.sole_site_quat.tolist(), size=[0.005, 0.005, 0.005], group=5)
-            leg.sole_site = f"omnicap_{side}_sole"
+            site = body.add_site()
+            site.name = f"omnicap_{side}_sole"
+            site.pos = leg.sole_site_pos.tolist()
+            site.quat = leg.sole_site_quat.tolist()
+            site.size = [0.005, 0.005, 0.005]
+            site.group = 5
+            leg.sole_site = site.name
     return spec.compile()
 
 
