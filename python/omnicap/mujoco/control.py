@@ -241,6 +241,8 @@ class Walker:
         self.gravity_ff = bool(robot.desc.gravity_feedforward)
         self._jff = np.zeros((3, robot.model.nv))
         self._q_prev: dict = {}  # the previous tick's IK targets (the velocity feedforward)
+        self._mvec = np.zeros(robot.model.nv)
+        self._mres = np.zeros(robot.model.nv)
         # single support: integral feedback of the measured CoP
         self.cop_int = np.zeros(2)  # [m]
         self.k_cop = 20.0  # [1/s]
@@ -610,7 +612,9 @@ class Walker:
         of the leg's dofs; J the sole point's Jacobian), with F = (m omega0^2 (c - p),
         m g) at the commanded CoP p on the support sole, split between the soles by
         their measured loads when both are down; plus kv q_dot* (q_dot* the targets'
-        speed), the servo damping's share."""
+        speed), the servo damping's share; for the swing leg M q_ddot*, q_ddot* =
+        J^+ a* from the planned sole acceleration a* (the swing profile's second
+        difference: planned, not measured, so that it does not feed back)."""
         r, m, d = self.r, self.r.model, self.r.data
         f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
         loads = {}
@@ -637,6 +641,18 @@ class Walker:
                 p, fs = loads[side]
                 mujoco.mj_jac(m, d, self._jff, None, p, leg.body)
                 tau -= self._jff[:, dofs].T @ fs
+            elif self.swing is not None:
+                # the swing leg's inertia at the planned sole acceleration (the swing
+                # profile's second difference), q_ddot* = J^+ a*, M q_ddot*
+                h = self.dt_s
+                acc = (self._swing_target(self.t_s + h) - 2 * self._swing_target(self.t_s) + self._swing_target(self.t_s - h)) / (h * h)
+                mujoco.mj_jacSite(m, d, self._jff, None, leg.site)
+                jl = self._jff[:, dofs]
+                qdd = jl.T @ np.linalg.solve(jl @ jl.T + 1e-6 * np.eye(3), acc)
+                self._mvec[:] = 0.0
+                self._mvec[dofs] = qdd
+                mujoco.mj_mulM(m, d, self._mres, self._mvec)
+                tau += self._mres[dofs]
             tau = np.clip(tau, -r.force_max[leg.act], r.force_max[leg.act])
             d.ctrl[leg.act] += tau / r.kp[leg.act]
 
