@@ -36,7 +36,8 @@ def _is_default_model(model) -> bool:
 
 def config_cache_path(model, robot=None) -> Path:
     """Where the derived configuration of ``model`` is cached: the omnicap cache
-    directory, keyed by the hash of the MJCF, its assets and the robot TOML."""
+    directory, keyed by the hash of the MJCF, its assets, the robot TOML and the
+    deriving code."""
     extra = ""
     if isinstance(robot, dict):
         extra = repr(sorted(robot.items()))
@@ -47,6 +48,14 @@ def config_cache_path(model, robot=None) -> Path:
             extra = str(robot)
     from .description import model_hash
 
+    # and the code that derives it (the description, the walker, derive): a
+    # changed derivation derives anew
+    here = Path(__file__).resolve().parent
+    for name in ("description.py", "control.py", "derive.py", "robot.py"):
+        try:
+            extra += (here / name).read_text(encoding="utf-8")
+        except OSError:
+            pass
     return derive.cache_dir() / f"mujoco-config-{model_hash(model, extra)}.toml"
 
 
