@@ -145,8 +145,9 @@ class RobotDescription:
     # the servos' static sag in the standing pose (half the weight on each sole):
     # per side and role, |J^T F| / kp [rad]
     servo_sag_rad: dict = field(default_factory=dict)
-    # where that sag exceeds SAG_TOLERANCE_RAD the hip and knee servo targets get
-    # the static torques as a feedforward (``Walker._feedforward``)
+    # where that sag exceeds SAG_TOLERANCE_RAD the leg servo targets get the static
+    # torques, the damping's and the swing leg's inertia as a feedforward
+    # (``Walker._feedforward``)
     gravity_feedforward: bool = False
     # whether the ankle servos alone hold the standing robot: their stiffness
     # (both ankles' kp, pitch and roll each) above gravity's toppling stiffness
@@ -594,7 +595,7 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
         desc.gravity_feedforward = bool(ov["gravity_feedforward"])
     elif sag > SAG_TOLERANCE_RAD:
         desc.gravity_feedforward = True
-        warnings.append(f"the leg servos sag up to {sag:.3f} rad under the standing weight (kp soft for the load): the hip and knee servo targets get the static torques as a feedforward (set `gravity_feedforward` to choose)")
+        warnings.append(f"the leg servos sag up to {sag:.3f} rad under the standing weight (kp soft for the load): the leg servo targets get the static torques, the damping's and the swing leg's inertia as a feedforward (set `gravity_feedforward` to choose)")
     # passive standing: the ankle servos' stiffness against gravity's m g z_com
     mujoco.mj_comPos(m, d)
     desc.standing_com_height_m = float(d.subtree_com[root][2] - 0.5 * (sole_w["left"][2] + sole_w["right"][2]))
