@@ -21,7 +21,7 @@ import omnicap  # noqa: E402
 from omnicap.mujoco import derive, sim  # noqa: E402
 from omnicap.mujoco.__main__ import main  # noqa: E402
 from omnicap.mujoco.control import Walker  # noqa: E402
-from omnicap.mujoco.description import describe, model_hash, physics_substeps  # noqa: E402
+from omnicap.mujoco.description import ROLES, describe, model_hash, physics_substeps, servo_gain_variant  # noqa: E402
 from omnicap.mujoco.robot import RobotModelError  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -402,3 +402,63 @@ def test_swing_path_is_checked_not_only_the_landing():
     for deg in np.linspace(cfg.robot.theta_f_min_deg, cfg.robot.theta_f_max_deg, 8):
         for r in (cfg.robot.step_length_min_m, cfg.robot.step_length_max_m):
             assert not derive.swing_path_contacts(robot, math.radians(deg), r), (deg, r)
+
+
+def test_servo_variant_refuses_unknown_roles_bad_gains_and_its_own_input(biped, tmp_path):
+    with pytest.raises(RobotModelError, match="unknown joint role.*'kneee'"):
+        servo_gain_variant(biped, tmp_path / "v.xml", {"kneee": 10.0}, robot=RANGES)
+    with pytest.raises(RobotModelError, match="kp for 'knee' must be"):
+        servo_gain_variant(biped, tmp_path / "v.xml", {"knee": -1.0}, robot=RANGES)
+    with pytest.raises(RobotModelError, match="is the input model"):
+        servo_gain_variant(biped, biped, {"knee": 10.0}, robot=RANGES)
+    with pytest.raises(RobotModelError, match="unknown joint role.*in widen_ctrlrange"):
+        servo_gain_variant(biped, tmp_path / "v.xml", {}, robot=RANGES, widen_ctrlrange=("elbow",))
+
+
+# the Berkeley Humanoid's documented variant (docs/mujoco/README.md): the knee and
+# ankle servos' kp raised to the hips' (hip pitch 15, hip roll/yaw 10 N m/rad) and
+# every leg servo's control range widened by tau_max / kp
+BERKELEY_KP = {"knee": 15.0, "ankle_pitch": 10.0, "ankle_roll": 10.0}
+
+
+def test_berkeley_humanoid_falls_as_authored_and_its_servo_variant_stands(tmp_path):
+    # the unmodified model: its knee servo (kp 1 N m/rad, the control range the
+    # joint range, `inheritrange`) can exert 2.1 of its 30 N m, and it falls
+    p = _shared("berkeley_humanoid")
+    before = model_hash(p)
+    robot = sim.make_robot(p)
+    assert any(w.startswith("LL_KFE (left knee): kp 1 N m/rad over its ctrlrange can exert at most 2.09 N m of its 30 N m") for w in robot.desc.warnings)
+    r = sim.stand(1.0, omnicap, model=p, config=_preset_for(robot))
+    assert not r["captured"] and r["fell_at_s"] < 0.5
+    # the variant, written beside (never over) the author's file; masses,
+    # torque limits, kv, contacts, timestep the author's
+    v = servo_gain_variant(p, tmp_path / "berkeley_servo_variant.xml", BERKELEY_KP, widen_ctrlrange=ROLES)
+    assert model_hash(p) == before
+    m0, m1 = mujoco.MjModel.from_xml_path(str(p)), mujoco.MjModel.from_xml_path(str(v))
+    for f in ("body_mass", "body_inertia", "jnt_actfrcrange", "jnt_range", "dof_armature", "dof_frictionloss", "geom_friction", "geom_size"):
+        assert np.array_equal(getattr(m0, f), getattr(m1, f)), f
+    assert m1.opt.timestep == m0.opt.timestep
+    assert np.array_equal(m0.actuator_biasprm[:, 2], m1.actuator_biasprm[:, 2])  # kv
+    for name, kp0, kp1, ctrl0, ctrl1 in (("LL_KFE", 1.0, 15.0, (0.0, 2.0944), (-2.0, 4.0944)), ("LL_HAA", 10.0, 10.0, (-0.610865, 0.610865), (-2.610865, 2.610865))):
+        a = mujoco.mj_name2id(m1, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        assert (m0.actuator_gainprm[a][0], m1.actuator_gainprm[a][0]) == (kp0, kp1)
+        assert m1.actuator_biasprm[a][1] == -kp1
+        assert m0.actuator_ctrlrange[a] == pytest.approx(ctrl0, abs=1e-5) and m1.actuator_ctrlrange[a] == pytest.approx(ctrl1, abs=1e-5)
+    vr = sim.make_robot(v)
+    assert not any("can exert at most" in w for w in vr.desc.warnings)
+    r = sim.stand(5.0, omnicap, model=v, config=_preset_for(vr))
+    assert r["captured"] and r["steps"] == 0 and r["fell_at_s"] is None
+    assert r["max_com_drift_m"] < 0.01 * vr.desc.leg_length_m
+
+
+def test_soft_servo_feedforward_splits_double_support_by_the_com_not_the_measured_loads(tmp_path):
+    # on soft servos a feedforward split by the measured sole loads feeds back
+    # positively at touchdown (more load, more push, more load): the Berkeley
+    # variant's in-place swing landed, then rolled the torso 9.9 degrees and
+    # lifted the new support sole; split by the CoM's place between the soles it
+    # lands level (derive's test: within 1 cm scaled, on time, tilt < 5 degrees)
+    p = _shared("berkeley_humanoid")
+    v = servo_gain_variant(p, tmp_path / "berkeley_servo_variant.xml", BERKELEY_KP, widen_ctrlrange=ROLES)
+    robot = sim.make_robot(v)
+    provisional = omnicap.Config.preset("nao-paper")
+    assert derive.swing_ok(robot, provisional, 0.0, 0.4)

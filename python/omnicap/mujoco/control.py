@@ -233,6 +233,7 @@ class Walker:
         # [m / (N s)]: 0.01 for the 2.5 kg in-house humanoid, scaled by 2.5 kg / m so
         # that the loop's gain on the load fraction is the same on any robot
         self.k_fdc = 0.01 * round(2.5 / robot.mass_kg, 6)
+        self.ff_lam_o = 0.5  # the commanded load fraction on the other sole (feedforward)
         self.fdc_leak_s = 1.0  # [s]
         self.fdc_max_m = 0.02  # |dz| at most [m]
         self.fdc_active = False  # this tick's double support controls the load split
@@ -535,6 +536,7 @@ class Walker:
         if self.fdc_active:
             ab = self.other_pos - self.support_pos
             lam_o = float(np.clip(np.dot(cop - self.support_pos, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            self.ff_lam_o = lam_o
             f_sup, f_oth = r.sole_normal_force_n(sup), r.sole_normal_force_n(OTHER[sup])
             total = f_sup + f_oth
             d_ref = (1.0 - 2.0 * lam_o) * total
@@ -621,8 +623,18 @@ class Walker:
         if self.swing is not None or self.hold is not None:
             loads[sup] = (np.array([cop[0], cop[1], 0.0]), f)
         else:
-            fz = np.array([r.sole_normal_force_n(sup), r.sole_normal_force_n(other)])
-            lam = fz / fz.sum() if fz.sum() > 1e-6 else np.array([0.5, 0.5])
+            # not the measured split: on soft servos it feeds back positively (more
+            # load on a leg, more push from its feedforward, more load); the
+            # weight-distribution layer's commanded lambda_o where it runs, else the
+            # static split of the measured CoM (its position along the segment
+            # between the soles)
+            if self.fdc_active:
+                lam_o = self.ff_lam_o
+            else:
+                a, b = r.sole_pos(sup)[:2], r.sole_pos(other)[:2]
+                ab = b - a
+                lam_o = float(np.clip(np.dot(com[:2] - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            lam = np.array([1.0 - lam_o, lam_o])
             for side, l in zip((sup, other), lam):
                 p = r.sole_pos(side)
                 loads[side] = (np.array([p[0], p[1], 0.0]), l * np.array([0.0, 0.0, r.mass_kg * self.g]))

@@ -614,8 +614,11 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
             j = mujoco.mj_name2id(m, J, jn)
             a = next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j)
             kp = float(m.actuator_gainprm[a][0])
-            if m.actuator_ctrllimited[a] and leg.torque_max_nm[ROLES.index(r)] > kp * (hi - lo):
-                warnings.append(f"{jn} ({s} {r}): kp {kp:g} N m/rad over its ctrlrange can exert at most {kp * (hi - lo):.3g} N m of its {leg.torque_max_nm[ROLES.index(r)]:g} N m (the servo cannot reach its torque limit)")
+            # the most kp (q* - q) can be with q* clamped to the ctrlrange and q in the joint range
+            clo, chi = (float(x) for x in m.actuator_ctrlrange[a])
+            reach = kp * max(chi - lo, hi - clo)
+            if m.actuator_ctrllimited[a] and leg.torque_max_nm[ROLES.index(r)] > reach:
+                warnings.append(f"{jn} ({s} {r}): kp {kp:g} N m/rad over its ctrlrange can exert at most {reach:.3g} N m of its {leg.torque_max_nm[ROLES.index(r)]:g} N m (the servo cannot reach its torque limit)")
     if stance < 2 * max(legs["left"].sole_half_size_m[1], legs["right"].sole_half_size_m[1]):
         warnings.append(f"the standing pose's soles are {stance:.3f} m apart laterally, less than the sole width: they may overlap")
     return desc
@@ -713,3 +716,65 @@ def load(xml_path, robot_toml=None) -> RobotDescription:
     """``describe`` with the overrides read from ``robot_toml`` (a path, a dict or None)."""
     ov: Any = robot_toml if isinstance(robot_toml, dict) else load_overrides(robot_toml)
     return describe(xml_path, ov)
+
+
+def servo_gain_variant(xml_path: "str | os.PathLike[str]", out_path: "str | os.PathLike[str]", kp_nm_per_rad: dict, robot: Optional[dict] = None, widen_ctrlrange: tuple = ()) -> Path:
+    """A physics change kept apart from the author's model: a copy of the MJCF at
+    ``xml_path`` (includes flattened, mesh/texture paths made absolute) written to
+    ``out_path``, where the position servos of the leg joints of each role in
+    ``kp_nm_per_rad`` (``{"knee": 15.0, "ankle_pitch": 10.0, ...}``, both legs)
+    have that stiffness kp [N m/rad] (gain and bias, kp (q* - q)), and the servos of
+    the roles in ``widen_ctrlrange`` a control range of the joint range widened by
+    tau_max / kp on each side (the servo can then exert its torque limit anywhere
+    in the joint's range, not only the part kp times the range allows); everything else,
+    kv, ctrlrange, force ranges, masses, contacts, timestep, is the author's.
+    The input file is never written. ``robot``: the robot TOML's overrides (how
+    the leg joints are found). Returns ``out_path``."""
+    bad = sorted(set(kp_nm_per_rad) - set(ROLES))
+    if bad:
+        raise RobotModelError(f"servo_gain_variant: unknown joint role(s) {bad}; the roles are {list(ROLES)}")
+    for role, kp in kp_nm_per_rad.items():
+        if not (isinstance(kp, (int, float)) and math.isfinite(kp) and kp > 0):
+            raise RobotModelError(f"servo_gain_variant: kp for {role!r} must be a finite number > 0, got {kp!r}")
+    src = Path(xml_path).resolve()
+    out = Path(out_path).resolve()
+    if out == src:
+        raise RobotModelError(f"servo_gain_variant: {out} is the input model; the variant is written beside it, never over it")
+    desc = describe(src, robot)
+    spec = mujoco.MjSpec.from_file(str(src))
+    for attr in ("meshdir", "texturedir"):
+        v = getattr(spec, attr, "")
+        if not Path(v).is_absolute():
+            setattr(spec, attr, str((src.parent / v).resolve()))
+    bad = sorted(set(widen_ctrlrange) - set(ROLES))
+    if bad:
+        raise RobotModelError(f"servo_gain_variant: unknown joint role(s) {bad} in widen_ctrlrange; the roles are {list(ROLES)}")
+    targets = {}
+    widen = {}
+    for leg in desc.legs.values():
+        for role, joint, rng, tau in zip(ROLES, leg.joints, leg.ranges_rad, leg.torque_max_nm):
+            if role in kp_nm_per_rad or role in widen_ctrlrange:
+                targets[joint] = float(kp_nm_per_rad[role]) if role in kp_nm_per_rad else None
+            if role in widen_ctrlrange:
+                widen[joint] = (rng, tau)
+    found = set()
+    for act in spec.actuators:
+        if act.target in targets and act.biastype == mujoco.mjtBias.mjBIAS_AFFINE and act.gaintype == mujoco.mjtGain.mjGAIN_FIXED:
+            kp = targets[act.target]
+            if kp is not None:
+                act.gainprm[0] = kp
+                act.biasprm[1] = -kp
+            if act.target in widen:
+                (lo, hi), tau = widen[act.target]
+                k = float(act.gainprm[0])
+                act.inheritrange = 0
+                act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                act.ctrlrange = [lo - tau / k, hi + tau / k]
+            found.add(act.target)
+    missing = sorted(set(targets) - found)
+    if missing:
+        raise RobotModelError(f"servo_gain_variant: no position servo (fixed gain, affine bias) drives {missing}")
+    spec.compile()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(spec.to_xml())
+    return out
