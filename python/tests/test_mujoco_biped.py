@@ -462,3 +462,36 @@ def test_soft_servo_feedforward_splits_double_support_by_the_com_not_the_measure
     robot = sim.make_robot(v)
     provisional = omnicap.Config.preset("nao-paper")
     assert derive.swing_ok(robot, provisional, 0.0, 0.4)
+
+
+def test_r_max_is_what_the_legs_hold_in_double_support():
+    # the static torques of derive's landing pose (torso midway, the weight split
+    # by the CoM between the soles): within the in-house humanoid's limits at its
+    # fan's r_f,max; the hip roll carries the lateral lever of half the weight, so
+    # with its limit cut between the narrow and the wide pose's need, the wide
+    # pose no longer holds and the narrow one does
+    from omnicap.mujoco.robot import Robot
+
+    robot = Robot()
+    cfg = sim.load_config(omnicap)
+    th, h = math.radians(90.0), robot.desc.root_height_m
+    r_max, r_min = cfg.robot.step_length_max_m, cfg.robot.step_length_min_m
+    wide = derive.double_support_torques(robot, th, h, r_max)
+    narrow = derive.double_support_torques(robot, th, h, r_min)
+    assert derive.double_support_holds(robot, th, h, r_max)
+    assert 0.05 < max(float(f.max()) for _, f in wide.values()) < 1.0
+    roll = 1  # ROLES.index("hip_roll")
+    # symmetric, opposite senses on the two legs; larger for the wider stance
+    assert wide["left"][0][roll] == pytest.approx(-wide["right"][0][roll], rel=1e-3)
+    assert abs(wide["left"][0][roll]) > 2 * abs(narrow["left"][0][roll]) > 0.1
+    cut = 0.5 * (abs(wide["left"][0][roll]) + abs(narrow["left"][0][roll]))
+    for leg in robot.legs.values():
+        robot.force_max[leg.act[roll]] = cut
+    assert not derive.double_support_holds(robot, th, h, r_max)
+    assert derive.double_support_holds(robot, th, h, r_min)
+    # derive's cut: that direction's reach bisected down to the held stance,
+    # within 1 mm of where the hip roll's need crosses the cut limit
+    reach, cut_by = derive.reach_held_in_double_support(robot, [th], [r_max], r_min, h)
+    assert list(cut_by) == ["90.0"] and r_min < reach[0] < r_max
+    tau = derive.double_support_torques(robot, th, h, reach[0])["left"][0][roll]
+    assert abs(tau) <= cut and abs(derive.double_support_torques(robot, th, h, reach[0] + 0.001)["left"][0][roll]) > cut

@@ -15,7 +15,10 @@
   (r_f,min sin theta >= b, the legs never cross); theta_f,max = 180 - theta_f,min.
 - r_f,max: the largest landing distance that the leg IK reaches in every fan
   direction with the torso upright at the standing hip height, midway
-  between the feet (position residual < 1 mm, joints inside their limits).
+  between the feet (position residual < 1 mm, joints inside their limits),
+  and that both legs hold there statically within their torque limits, the
+  weight split by the CoM's place between the soles
+  (``double_support_holds``: tau = g_leg(q) - J^T F per leg).
 - v_max, dt_min: from what the swing controller achieves (``measure_swing``):
   the shortest step duration at which the swing sole, starting from the
   one-foot posture the pushes start from, lands within 1 cm of the target
@@ -82,6 +85,77 @@ def reach_ok(robot: Robot, theta: float, hip_height_m: float, r: float) -> bool:
         if err > 1e-3 or np.any(q <= leg.lower + 1e-3) or np.any(q >= leg.upper - 1e-3):
             return False
     return True
+
+
+def double_support_torques(robot: Robot, theta: float, hip_height_m: float, r: float) -> Optional[dict]:
+    """The static leg joint torques of the double-support pose ``reach_ok`` checks
+    (support (right) sole at 0, the other at r (cos, sin) theta, the torso upright
+    midway at ``hip_height_m``), the CoM's weight split by its place between the
+    soles (midway: half each, vertical): per side tau = g_leg(q) - J^T F (MuJoCo's
+    qfrc_bias of the leg's dofs; J the sole site's Jacobian), and each as a
+    fraction of its servo's torque limit, ``{"left": (tau, frac), "right": ...}``;
+    None where the pose is not reached."""
+    feet = {"right": np.zeros(3), "left": np.array([r * math.cos(theta), r * math.sin(theta), 0.0])}
+    mid = 0.5 * (feet["right"] + feet["left"])
+    tp = np.array([mid[0], mid[1], hip_height_m])
+    m, d = robot.model, robot.ik
+    d.qpos[:] = robot.standing_qpos  # the non-leg joints as held, before the IK too
+    qs = {}
+    for s, f in feet.items():
+        q, err = robot.leg_ik(s, tp, UPRIGHT, f, 0.0, robot.desc.ik_seed[s], iters=40, residual=True)
+        if err > 1e-3:
+            return None
+        qs[s] = q
+    d.qpos[:] = robot.standing_qpos
+    d.qpos[robot.root_qpos : robot.root_qpos + 3] = tp
+    d.qpos[robot.root_qpos + 3 : robot.root_qpos + 7] = UPRIGHT
+    for s, q in qs.items():
+        d.qpos[robot.legs[s].qpos] = q
+    d.qvel[:] = 0.0
+    mujoco.mj_forward(m, d)
+    com = d.subtree_com[robot.root].copy()
+    ab = feet["left"][:2] - feet["right"][:2]
+    lam_left = float(np.clip(np.dot(com[:2] - feet["right"][:2], ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+    weight = robot.mass_kg * float(-m.opt.gravity[2])
+    jac = np.zeros((3, m.nv))
+    out = {}
+    for s, lam in (("left", lam_left), ("right", 1.0 - lam_left)):
+        leg = robot.legs[s]
+        mujoco.mj_jacSite(m, d, jac, None, leg.site)
+        tau = d.qfrc_bias[leg.dof] - jac[:, leg.dof].T @ np.array([0.0, 0.0, lam * weight])
+        # the servos' torque limits (not kp times the ctrlrange: a joint near its
+        # stop carries the torque in the stop's sense; ``check`` names clamped servos)
+        lim = robot.force_max[leg.act]
+        frac = np.abs(tau) / np.maximum(lim, 1e-12)
+        out[s] = (tau, frac)
+    return out
+
+
+def double_support_holds(robot: Robot, theta: float, hip_height_m: float, r: float) -> bool:
+    """Whether both legs hold the double-support landing pose statically within
+    their torque limits (``double_support_torques``)."""
+    t = double_support_torques(robot, theta, hip_height_m, r)
+    return t is not None and all(float(np.max(frac)) <= 1.0 for _, frac in t.values())
+
+
+def reach_held_in_double_support(robot: Robot, thetas, reach: list, r_min: float, hip_height_m: float) -> tuple[list, dict]:
+    """The reach per direction cut to what the legs hold in double support: where
+    the landing pose at ``reach[k]`` is not held (``double_support_holds``), r is
+    bisected on [``r_min``, reach] (14 steps) to the largest held. Returns the new
+    reach list and {direction in degrees: the cut reach}."""
+    out = list(reach)
+    cut = {}
+    for k, t in enumerate(thetas):
+        at_reach = double_support_torques(robot, float(t), hip_height_m, out[k])
+        # (a pose the IK does not reach is ``reach_ok``'s to judge, not this)
+        if out[k] > r_min and at_reach is not None and any(float(np.max(f)) > 1.0 for _, f in at_reach.values()):
+            lo, hi = r_min, out[k]
+            for _ in range(14):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if double_support_holds(robot, float(t), hip_height_m, mid) else (lo, mid)
+            cut[f"{math.degrees(t):.1f}"] = lo
+            out[k] = lo
+    return out, cut
 
 
 def _leg_bodies(robot: Robot, side: str) -> set:
@@ -291,6 +365,10 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
             if best is None or area > best[0] + 1e-12:
                 best = (area, th, rmin, ths, rs)
         _, th_min, r_min, thetas, reach = best
+    # r_f,max: also what the legs hold in double support. Where the static torques
+    # of the landing pose at the reach exceed a joint's limit
+    # (``double_support_holds``), that direction's r is bisected down to what they hold
+    reach, held_by_torque = reach_held_in_double_support(robot, thetas, reach, r_min, desc.root_height_m)
     r_max = float(math.floor(min(reach) * 1000) / 1000)
     # the swing path, not only the landing: r_f,min raised by 5 mm steps (up to
     # r_f,max) in any fan direction whose swing from the start pose touches the
@@ -351,6 +429,13 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         "fan_search_by_theta_min_deg": fan_search,
         "r_min_landing_m": r_min_landing,
         "r_min_raised_for_swing_path_by_theta_deg": path_raised,
+        # directions whose reach the legs' static double-support torques cut down
+        "reach_cut_by_double_support_torque_by_theta_deg": held_by_torque,
+        # the largest joint torque of the double-support landing pose at r_f,max,
+        # as a fraction of its limit, over the fan directions
+        "double_support_torque_frac_at_r_max": max(
+            (float(np.max(f)) for t in thetas for x in [double_support_torques(robot, float(t), desc.root_height_m, r_max)] if x is not None for _, f in x.values()), default=None
+        ),
     }
     return cfg, how
 
