@@ -767,7 +767,8 @@ def servo_gain_variant(xml_path: "str | os.PathLike[str]", out_path: "str | os.P
             if act.target in widen:
                 (lo, hi), tau = widen[act.target]
                 k = float(act.gainprm[0])
-                act.inheritrange = 0
+                if hasattr(act, "inheritrange"):
+                    act.inheritrange = 0
                 act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
                 act.ctrlrange = [lo - tau / k, hi + tau / k]
             found.add(act.target)
