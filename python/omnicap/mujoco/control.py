@@ -190,9 +190,14 @@ class Walker:
         self.lead_s = lead_s
         self.replan_tol_m = replan_tol_m
         self.k_icp = k_icp
-        self.nominal = nominal or {"left": np.array([0.0, 0.10]), "right": np.array([0.0, 0.0])}
+        self.nominal = nominal or {"left": np.array([0.0, robot.desc.stance_width_m]), "right": np.array([0.0, 0.0])}
+        # the control period [s]: the integrators below step by it
+        self.dt_s = robot.control_dt_s
+        # IK iterations per tick: one per millisecond of the control period
+        self.ik_iters = max(1, int(round(self.dt_s / 0.001)))
         self.max_steps = max_steps
-        self.q = {s: np.array([0.0, 0.0, -0.4, 0.8, -0.4, 0.0]) for s in robot.legs}
+        # the IK's seed: the standing pose's legs (or the crouch, with the axis signs)
+        self.q = {s: np.array(robot.desc.ik_seed[s], dtype=float) for s in robot.legs}
         self.support = "right"
         self.support_pos = np.zeros(2)
         self.double = False  # both feet on the floor, held by position
@@ -214,6 +219,10 @@ class Walker:
         self.torso_lead_s = 0.03  # swing IK: torso pose predicted this far ahead [s]
         self.land_depth_m = 0.002  # the lift profile ends this far below the floor [m]
         self.blend_from = 0.6  # swing IK torso pose blends into the stance one from this phase
+        # the attitude too, unless the servos are soft (``desc.gravity_feedforward``):
+        # there the torso tilts under the swing by more than the blend may assume away
+        # (a degree is a centimetre at the sole of a 0.6 m leg)
+        self.blend_attitude = not robot.desc.gravity_feedforward
         self.min_hip_frac = 0.95  # the other sole lowers the hip at most to this fraction
         # double support, weight distribution (foot-force difference control):
         # dz_dot = k_fdc (dF_ref - dF) - dz / fdc_leak_s, dF = F_support - F_other
@@ -221,10 +230,20 @@ class Walker:
         # (the new support's centre for "disk", the soles' midpoint for "capsule")
         self.ds_ref: Optional[np.ndarray] = None
         self.fdc_dz_m = 0.0  # support leg lengthened by dz/2, the other shortened by dz/2 [m]
-        self.k_fdc = 0.01  # [m / (N s)]
+        # [m / (N s)]: 0.01 for the 2.5 kg in-house humanoid, scaled by 2.5 kg / m so
+        # that the loop's gain on the load fraction is the same on any robot
+        self.k_fdc = 0.01 * round(2.5 / robot.mass_kg, 6)
+        self.ff_lam_o = 0.5  # the commanded load fraction on the other sole (feedforward)
         self.fdc_leak_s = 1.0  # [s]
         self.fdc_max_m = 0.02  # |dz| at most [m]
         self.fdc_active = False  # this tick's double support controls the load split
+        # static torque feedforward on the leg servos where the model's
+        # servos sag under the load (``desc.gravity_feedforward``)
+        self.gravity_ff = bool(robot.desc.gravity_feedforward)
+        self._jff = np.zeros((3, robot.model.nv))
+        self._q_prev: dict = {}  # the previous tick's IK targets (the velocity feedforward)
+        self._mvec = np.zeros(robot.model.nv)
+        self._mres = np.zeros(robot.model.nv)
         # single support: integral feedback of the measured CoP
         self.cop_int = np.zeros(2)  # [m]
         self.k_cop = 20.0  # [1/s]
@@ -252,11 +271,14 @@ class Walker:
         return self.pose(txy, feet)
 
     def place(self, com_xy, feet, support: str, double: bool) -> None:
-        """Puts the robot at rest in a balanced pose; the support sole on the floor."""
+        """Puts the robot at rest in a balanced pose; the support sole on the floor.
+        ``double``: both soles down, held by position (``stand``), or, for a robot
+        whose ankle servos cannot hold it alone (``desc.passive_stand_ok`` false),
+        by the balance layer driving the ICP to the soles' midpoint."""
         tp, qs = self.balanced_pose(com_xy, feet)
         self.q.update(qs)
         d = self.r.data
-        d.qpos[:] = 0.0
+        d.qpos[:] = self.r.standing_qpos
         d.qvel[:] = 0.0
         d.qpos[self.r.root_qpos : self.r.root_qpos + 3] = tp
         d.qpos[self.r.root_qpos + 3 : self.r.root_qpos + 7] = UPRIGHT
@@ -271,6 +293,11 @@ class Walker:
         self.other_pos = np.array(feet[OTHER[support]][:2], dtype=float) if double else None
         self.com_ref = np.array(com_xy, dtype=float) if double else None
         self.hold = None if double else np.array(feet[OTHER[support]], dtype=float)
+        if double and not self.r.desc.passive_stand_ok:
+            self.torso_hold = None
+            self.com_ref = None
+            self.ds_captured = True
+            self.ds_ref = 0.5 * (self.support_pos + self.other_pos)
 
     # -- helpers -----------------------------------------------------------
     def _cop(self, icp: np.ndarray) -> np.ndarray:
@@ -452,7 +479,7 @@ class Walker:
                     self.icp_ref = np.array(self.ds_ref, dtype=float)
                 if self.rec.captured_at_s is None:
                     self.rec.captured_at_s = t
-                if float(np.hypot(*vel[:2])) < self.settle_speed_mps:
+                if self.r.desc.passive_stand_ok and float(np.hypot(*vel[:2])) < self.settle_speed_mps:
                     # come to rest: stand on both soles as `stand` does, the torso
                     # servoed where it is and the CoM moved slowly to the midpoint
                     self.torso_hold = r.torso_pos()[:2]
@@ -468,14 +495,14 @@ class Walker:
         self.last_cop = cop  # the CoP commanded this tick (world xy) [m]
         rm = r.torso_mat()
         if self.torso_hold is None:
-            self.lean += 0.001 * self.k_lean * np.array([math.atan2(rm[2, 1], rm[2, 2]), -math.atan2(rm[2, 0], rm[2, 2])])
+            self.lean += self.dt_s * self.k_lean * np.array([math.atan2(rm[2, 1], rm[2, 2]), -math.atan2(rm[2, 0], rm[2, 2])])
         self.lean = np.clip(self.lean, -0.2, 0.2)
         tquat = np.zeros(4)
         mujoco.mju_euler2Quat(tquat, np.array([-self.lean[0], -self.lean[1], 0.0]), "xyz")
         if self.torso_hold is not None and self.com_ref is not None:
-            self.torso_hold = self.torso_hold + 0.001 * self.k_com * (self.com_ref - com[:2])
+            self.torso_hold = self.torso_hold + self.dt_s * self.k_com * (self.com_ref - com[:2])
         ctrl = d.ctrl
-        ctrl[:] = 0.0
+        ctrl[:] = r.standing_ctrl  # the non-leg joints hold the standing pose
         tpos_meas = r.torso_pos()
         txy = self.torso_hold if self.torso_hold is not None else tpos_meas[:2]
         # hip height held, with a virtual damper on the CoM's vertical velocity
@@ -489,11 +516,12 @@ class Walker:
             other_xy = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[sup])[:2]
             grounded.append((OTHER[sup], other_xy))
         for side, xy in grounded:
-            hip = d.xanchor[int(r.model.body_jntadr[r.legs[side].hip_body])]
+            hip = d.xanchor[r.hip_joint[side]]
             horiz = float(np.hypot(*(hip[:2] - xy)))
             reach = 0.97 * r.legs[side].length_m
             if horiz < reach:
-                z_reach = math.sqrt(reach * reach - horiz * horiz)
+                # (the root body sits root_to_hip_z_m above the hip joints)
+                z_reach = math.sqrt(reach * reach - horiz * horiz) + r.desc.root_to_hip_z_m
                 if side != sup:
                     # the other sole is not lowered for below min_hip_frac of the
                     # standing height: beyond, it is left to lift (the support
@@ -508,16 +536,17 @@ class Walker:
         if self.fdc_active:
             ab = self.other_pos - self.support_pos
             lam_o = float(np.clip(np.dot(cop - self.support_pos, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            self.ff_lam_o = lam_o
             f_sup, f_oth = r.sole_normal_force_n(sup), r.sole_normal_force_n(OTHER[sup])
             total = f_sup + f_oth
             d_ref = (1.0 - 2.0 * lam_o) * total
-            self.fdc_dz_m += 0.001 * (self.k_fdc * (d_ref - (f_sup - f_oth)) - self.fdc_dz_m / self.fdc_leak_s)
+            self.fdc_dz_m += self.dt_s * (self.k_fdc * (d_ref - (f_sup - f_oth)) - self.fdc_dz_m / self.fdc_leak_s)
             self.fdc_dz_m = float(np.clip(self.fdc_dz_m, -self.fdc_max_m, self.fdc_max_m))
         else:
-            self.fdc_dz_m *= 1.0 - 0.001 / 0.05  # released over ~50 ms
+            self.fdc_dz_m *= 1.0 - self.dt_s / 0.05  # released over ~50 ms
         dz = self.fdc_dz_m
         sup_target = np.array([self.support_pos[0], self.support_pos[1], -0.5 * dz])
-        self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup])
+        self.q[sup], _ = r.leg_ik(sup, t_des, tquat, sup_target, 0.0, self.q[sup], iters=self.ik_iters)
         other = OTHER[sup]
         if self.swing is not None or self.hold is not None:
             # the swing target is previewed by lead_s: a lead against the servos' lag
@@ -536,14 +565,17 @@ class Walker:
                 # the stance leg's sag under the robot's weight does not lower the
                 # swing sole and land it early)
                 tpos_pred = np.array([(1 - bl) * tpos_pred[0] + bl * t_des[0], (1 - bl) * tpos_pred[1] + bl * t_des[1], tpos_pred[2]])
-                tq = (1 - bl) * tq + bl * tquat * (1.0 if float(tq @ tquat) >= 0 else -1.0)
-                tq /= float(np.linalg.norm(tq))
-            self.q[other], _ = r.leg_ik(other, tpos_pred, tq, target, 0.0, self.q[other])
+                if self.blend_attitude:
+                    tq = (1 - bl) * tq + bl * tquat * (1.0 if float(tq @ tquat) >= 0 else -1.0)
+                    tq /= float(np.linalg.norm(tq))
+            self.q[other], _ = r.leg_ik(other, tpos_pred, tq, target, 0.0, self.q[other], iters=self.ik_iters)
         else:
             fo = self.other_pos if self.other_pos is not None else r.sole_pos(other)[:2]
-            self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other])
+            self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other], iters=self.ik_iters)
         for s in (sup, other):
             ctrl[r.legs[s].act] = self.q[s]
+        if self.gravity_ff:
+            self._feedforward(com, cop, sup, other)
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
             f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
@@ -567,7 +599,7 @@ class Walker:
                 # force and of the servos
                 fz, p_meas = r.sole_cop(sup)
                 if p_meas is not None and fz > 0.3 * r.mass_kg * self.g:
-                    self.cop_int += 0.001 * self.k_cop * (cop - p_meas)
+                    self.cop_int += self.dt_s * self.k_cop * (cop - p_meas)
                     self.cop_int = np.clip(self.cop_int, -self.cop_int_max_m, self.cop_int_max_m)
                 target = cop + self.cop_int
                 hx, hy = r.sole_half_size_m(sup)
@@ -575,20 +607,83 @@ class Walker:
                 target = self.support_pos + np.array([min(max(rel[0], -hx), hx), min(max(rel[1], -hy), hy)])
                 self._ankle(sup, target, f)
 
+    def _feedforward(self, com, cop, sup: str, other: str) -> None:
+        """Leg servo targets offset by tau_ff / kp (the stance ankles' are then set by
+        the ankle law), tau_ff the static torques
+        that carry the ground force: tau_ff = g_leg(q) - J(p)^T F (MuJoCo's qfrc_bias
+        of the leg's dofs; J the sole point's Jacobian), with F = (m omega0^2 (c - p),
+        m g) at the commanded CoP p on the support sole, split between the soles by
+        their measured loads when both are down; plus kv q_dot* (q_dot* the targets'
+        speed), the servo damping's share; for the swing leg M q_ddot*, q_ddot* =
+        J^+ a* from the planned sole acceleration a* (the swing profile's second
+        difference: planned, not measured, so that it does not feed back)."""
+        r, m, d = self.r, self.r.model, self.r.data
+        f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
+        loads = {}
+        if self.swing is not None or self.hold is not None:
+            loads[sup] = (np.array([cop[0], cop[1], 0.0]), f)
+        else:
+            # not the measured split: on soft servos it feeds back positively (more
+            # load on a leg, more push from its feedforward, more load); the
+            # weight-distribution layer's commanded lambda_o where it runs, else the
+            # static split of the measured CoM (its position along the segment
+            # between the soles)
+            if self.fdc_active:
+                lam_o = self.ff_lam_o
+            else:
+                a, b = r.sole_pos(sup)[:2], r.sole_pos(other)[:2]
+                ab = b - a
+                lam_o = float(np.clip(np.dot(com[:2] - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            lam = np.array([1.0 - lam_o, lam_o])
+            for side, l in zip((sup, other), lam):
+                p = r.sole_pos(side)
+                loads[side] = (np.array([p[0], p[1], 0.0]), l * np.array([0.0, 0.0, r.mass_kg * self.g]))
+        for side in (sup, other):
+            leg = r.legs[side]
+            dofs = leg.dof
+            tau = d.qfrc_bias[dofs].copy()
+            # the servo's damping acts on the joint speed, kv q_dot: its share at the
+            # targets' speed (finite difference of the IK targets) is fed forward
+            qp = self._q_prev.get(side)
+            self._q_prev[side] = self.q[side].copy()
+            if qp is not None:
+                qd_des = (self.q[side] - qp) / self.dt_s
+                tau += r.kv[leg.act] * qd_des
+            if side in loads:
+                p, fs = loads[side]
+                mujoco.mj_jac(m, d, self._jff, None, p, leg.body)
+                tau -= self._jff[:, dofs].T @ fs
+            elif self.swing is not None:
+                # the swing leg's inertia at the planned sole acceleration (the swing
+                # profile's second difference), q_ddot* = J^+ a*, M q_ddot*
+                h = self.dt_s
+                acc = (self._swing_target(self.t_s + h) - 2 * self._swing_target(self.t_s) + self._swing_target(self.t_s - h)) / (h * h)
+                mujoco.mj_jacSite(m, d, self._jff, None, leg.site)
+                jl = self._jff[:, dofs]
+                qdd = jl.T @ np.linalg.solve(jl @ jl.T + 1e-6 * np.eye(3), acc)
+                self._mvec[:] = 0.0
+                self._mvec[dofs] = qdd
+                mujoco.mj_mulM(m, d, self._mres, self._mvec)
+                tau += self._mres[dofs]
+            tau = np.clip(tau, -r.force_max[leg.act], r.force_max[leg.act])
+            d.ctrl[leg.act] += tau / r.kp[leg.act]
+
     def _ankle(self, side: str, cop: np.ndarray, force: np.ndarray) -> None:
         """Ankle servo targets of ``side`` that exert the torques putting its CoP at
-        ``cop`` under the ground force ``force`` (world)."""
+        ``cop`` under the ground force ``force`` (world): each axis' torque about
+        that axis' own line, tau_j = -((p - a_j) x F) . e_j with a_j its anchor
+        and e_j its axis (the two ankle axes need not meet)."""
         r, d = self.r, self.r.data
         leg = r.legs[side]
         m = r.model
         ja = [int(m.actuator_trnid[leg.act[4]][0]), int(m.actuator_trnid[leg.act[5]][0])]
-        a = d.xanchor[ja[0]]
-        moment = cross3(np.array([cop[0], cop[1], 0.0]) - a, force)
-        # the ankle angles that would make the sole flat (pitch, roll), from its tilt
+        p = np.array([cop[0], cop[1], 0.0])
+        # the ankle angles that would make the sole flat (pitch about +y, roll about
+        # +x), from its tilt, times each axis' sign
         fm = r.sole_mat(side)
-        flat = (-math.atan2(fm[0, 2], fm[2, 2]), math.atan2(fm[1, 2], fm[2, 2]))
+        flat = (-math.atan2(fm[0, 2], fm[2, 2]) * leg.axis_signs[4], math.atan2(fm[1, 2], fm[2, 2]) * leg.axis_signs[5])
         for k, j, dq in zip((4, 5), ja, flat):
-            tau = -float(moment @ d.xaxis[j])
+            tau = -float(cross3(p - d.xanchor[j], force) @ d.xaxis[j])
             ai = leg.act[k]
             q = d.qpos[leg.qpos[k]]
             tau = max(-r.force_max[ai], min(r.force_max[ai], tau))
