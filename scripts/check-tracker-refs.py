@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fails when a tracked file cites a tracker item ("issue 11 item 8").
+"""Fails when a tracked file cites an item of a tracker (the word issue and a number).
 
 A reader of the repository has no such tracker: a comment says what the
 code guards instead. Scans every tracked source, script and document.

@@ -1,4 +1,4 @@
-"""Any biped, not just ours: the robot description read from an MJCF (issue 21).
+"""Any biped, not just ours: the robot description read from an MJCF.
 
 A small synthetic biped the tests write themselves (2 ms timestep, no joint
 ranges, a flipped knee axis, a two-box sole, optionally an ankle roll axis
