@@ -66,7 +66,10 @@ impl std::str::FromStr for ZeroStep {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
-    /// w: radius of the disk that approximates each foot, in metres.
+    /// w: radius of the disk that approximates each foot, in metres. Give
+    /// it or [`RobotConfig::sole`], not both (absent from a file: 0, not
+    /// given).
+    #[serde(default)]
     pub foot_radius_m: f64,
     /// z0: constant height of the centre of mass, in metres.
     pub com_height_m: f64,
@@ -90,6 +93,32 @@ pub struct RobotConfig {
     /// at touchdown). Needs `analysis.zero_step = "capsule"` when > 0.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub double_support_s: f64,
+    /// `[robot.sole]`: each foot the rectangle `length_m` x `width_m`
+    /// (feet.md F1) instead of the disk of `foot_radius_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sole: Option<SoleConfig>,
+}
+
+/// The sole rectangle of each foot (feet.md F1), centred at the foot
+/// position, along the support frame's axes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SoleConfig {
+    /// L: along the foot (x of the support frame), in metres.
+    pub length_m: f64,
+    /// W: across the foot (y), in metres.
+    pub width_m: f64,
+}
+
+impl RobotConfig {
+    /// The support foot's shape: the sole when `[robot.sole]` is set, else
+    /// the disk of `foot_radius_m`.
+    pub fn foot_shape(&self) -> crate::FootShape {
+        match self.sole {
+            Some(s) => crate::FootShape::sole(s.length_m, s.width_m),
+            None => crate::FootShape::disk(self.foot_radius_m),
+        }
+    }
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -184,6 +213,7 @@ impl Config {
                 theta_f_min_deg: 20.0,
                 theta_f_max_deg: 160.0,
                 double_support_s: 0.0,
+                sole: None,
             },
             analysis: AnalysisConfig {
                 icp_max_m: 0.2,
@@ -249,7 +279,28 @@ impl Config {
                 ),
             ));
         }
-        positive("robot.foot_radius_m", r.foot_radius_m)?;
+        match r.sole {
+            None if r.foot_radius_m == 0.0 => {
+                return Err(CoreError::invalid(
+                    "robot.foot_radius_m",
+                    "give robot.foot_radius_m (a disk foot) or [robot.sole] (length_m, width_m), got neither",
+                ));
+            }
+            None => positive("robot.foot_radius_m", r.foot_radius_m)?,
+            Some(_) if r.foot_radius_m != 0.0 => {
+                return Err(CoreError::invalid(
+                    "robot.sole",
+                    format!(
+                        "give robot.foot_radius_m or [robot.sole], not both (robot.foot_radius_m = {})",
+                        num(r.foot_radius_m)
+                    ),
+                ));
+            }
+            Some(s) => {
+                positive("robot.sole.length_m", s.length_m)?;
+                positive("robot.sole.width_m", s.width_m)?;
+            }
+        }
         positive("robot.com_height_m", r.com_height_m)?;
         positive("robot.gravity_mps2", r.gravity_mps2)?;
         positive("robot.swing_speed_mps", r.swing_speed_mps)?;
@@ -339,12 +390,18 @@ impl Config {
             ));
         }
         finite("analysis.icp_max_m", a.icp_max_m)?;
-        if a.icp_max_m <= r.foot_radius_m {
+        // the r_cp axis runs over [w_in, r_cp,max]
+        let w_in = r.foot_shape().inner_radius_m();
+        if a.icp_max_m <= w_in {
+            let bound = match r.sole {
+                None => "robot.foot_radius_m",
+                Some(_) => "the sole's half width min(length_m, width_m) / 2",
+            };
             return Err(CoreError::invalid(
                 "analysis.icp_max_m",
                 format!(
-                    "must be > robot.foot_radius_m ({}), got {}",
-                    num(r.foot_radius_m),
+                    "must be > {bound} ({}), got {}",
+                    num(w_in),
                     num(a.icp_max_m)
                 ),
             ));
@@ -596,6 +653,62 @@ mod tests {
         assert!(c.check().is_ok());
         assert!(!c.is_paper_model());
         assert!(Config::nao_paper().is_paper_model());
+    }
+
+    fn with_sole(length_m: f64, width_m: f64) -> Config {
+        let mut c = Config::nao_paper();
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(SoleConfig { length_m, width_m });
+        c
+    }
+
+    /// `[robot.sole]` or `robot.foot_radius_m`: one of them; the errors
+    /// name both, and each sole field its own.
+    #[test]
+    fn sole_or_foot_radius_one_of_them() {
+        let c = with_sole(0.10, 0.08);
+        c.check().unwrap();
+        assert_eq!(c.robot.foot_shape(), crate::FootShape::sole(0.10, 0.08));
+        assert_eq!(
+            Config::nao_paper().robot.foot_shape(),
+            crate::FootShape::disk(0.04)
+        );
+        // both
+        let mut both = with_sole(0.10, 0.08);
+        both.robot.foot_radius_m = 0.04;
+        let e = both.check().unwrap_err();
+        let text = e.to_string();
+        assert_eq!(field_of(e), "robot.sole");
+        assert!(text.contains("robot.foot_radius_m"), "{text}");
+        // neither
+        let mut neither = Config::nao_paper();
+        neither.robot.foot_radius_m = 0.0;
+        let e = neither.check().unwrap_err();
+        let text = e.to_string();
+        assert_eq!(field_of(e), "robot.foot_radius_m");
+        assert!(text.contains("robot.sole"), "{text}");
+        // the sole's own fields
+        for (c, field) in [
+            (with_sole(0.0, 0.08), "robot.sole.length_m"),
+            (with_sole(-0.1, 0.08), "robot.sole.length_m"),
+            (with_sole(f64::NAN, 0.08), "robot.sole.length_m"),
+            (with_sole(0.10, 0.0), "robot.sole.width_m"),
+            (with_sole(0.10, f64::INFINITY), "robot.sole.width_m"),
+        ] {
+            assert_eq!(field_of(c.check().unwrap_err()), field);
+        }
+        // the r_cp axis starts at w_in = min(L, W) / 2
+        let mut narrow = with_sole(0.5, 0.38);
+        narrow.analysis.icp_max_m = 0.19;
+        let e = narrow.check().unwrap_err();
+        let text = e.to_string();
+        assert_eq!(field_of(e), "analysis.icp_max_m");
+        assert!(text.contains("0.19") && text.contains("sole"), "{text}");
+        narrow.analysis.icp_max_m = 0.2;
+        narrow.check().unwrap();
+        // until the solver models soles, the problem refuses one
+        let e = crate::Problem::new(&c).unwrap_err();
+        assert_eq!(field_of(e), "robot.sole");
     }
 
     #[test]

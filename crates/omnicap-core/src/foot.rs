@@ -17,7 +17,9 @@
 use crate::numerics::radius;
 
 /// The shape of a support foot, centred at the foot position, in the
-/// support frame (m). The disk is the only shape so far.
+/// support frame (m): the paper's disk, or the sole rectangle of feet.md
+/// F1 (whose solver, controller and simulator are still to come:
+/// [`crate::Problem::new`] refuses a sole for now).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum FootShape {
@@ -27,12 +29,27 @@ pub enum FootShape {
         /// w, m (> 0).
         radius_m: f64,
     },
+    /// The sole rectangle `{ (x, y) : |x| <= length_m / 2, |y| <= width_m / 2 }`
+    /// (feet.md F1; `[robot.sole]`), along the support frame's axes (the
+    /// feet do not turn; the rectangle is symmetric under the left foot's
+    /// mirror).
+    Sole {
+        /// L: along the foot (support frame x), m (> 0).
+        length_m: f64,
+        /// W: across the foot (y), m (> 0).
+        width_m: f64,
+    },
 }
 
 impl FootShape {
     /// The disk of radius `radius_m`.
     pub const fn disk(radius_m: f64) -> Self {
         FootShape::Disk { radius_m }
+    }
+
+    /// The sole rectangle `length_m` x `width_m`.
+    pub const fn sole(length_m: f64, width_m: f64) -> Self {
+        FootShape::Sole { length_m, width_m }
     }
 
     /// The point of S nearest `icp` (both support frame, m): the paper's
@@ -50,6 +67,11 @@ impl FootShape {
                     [icp[0] * s, icp[1] * s]
                 }
             }
+            // F2: (clamp(x, -L/2, L/2), clamp(y, -W/2, W/2))
+            FootShape::Sole { length_m, width_m } => {
+                let (hx, hy) = (0.5 * length_m, 0.5 * width_m);
+                [icp[0].clamp(-hx, hx), icp[1].clamp(-hy, hy)]
+            }
         }
     }
 
@@ -63,6 +85,7 @@ impl FootShape {
                 let r = r_m.min(w);
                 [r * cos_theta, r * sin_theta]
             }
+            FootShape::Sole { .. } => self.nearest_cop([r_m * cos_theta, r_m * sin_theta]),
         }
     }
 
@@ -73,6 +96,10 @@ impl FootShape {
     pub fn contains(&self, icp: [f64; 2]) -> bool {
         match *self {
             FootShape::Disk { radius_m: w } => radius(icp) < w,
+            // F3: |x| < L/2 and |y| < W/2
+            FootShape::Sole { length_m, width_m } => {
+                icp[0].abs() < 0.5 * length_m && icp[1].abs() < 0.5 * width_m
+            }
         }
     }
 
@@ -84,6 +111,7 @@ impl FootShape {
         let _ = theta_rad;
         match *self {
             FootShape::Disk { radius_m: w } => r_m < w,
+            FootShape::Sole { .. } => self.contains([r_m * theta_rad.cos(), r_m * theta_rad.sin()]),
         }
     }
 
@@ -93,6 +121,8 @@ impl FootShape {
     pub fn inner_radius_m(&self) -> f64 {
         match *self {
             FootShape::Disk { radius_m } => radius_m,
+            // F1: w_in = min(L, W) / 2
+            FootShape::Sole { length_m, width_m } => 0.5 * length_m.min(width_m),
         }
     }
 
@@ -103,17 +133,47 @@ impl FootShape {
     pub fn outer_radius_m(&self) -> f64 {
         match *self {
             FootShape::Disk { radius_m } => radius_m,
+            // the corner
+            FootShape::Sole { length_m, width_m } => radius([0.5 * length_m, 0.5 * width_m]),
         }
     }
 
     /// The distance from the foot position to where the ray at angle
     /// `direction_rad` (from +x of the support frame) leaves S, m: E1's CoP
-    /// choices sit at fractions of it. Disk: w in every direction.
+    /// choices sit at fractions of it. Disk: w in every direction. Sole:
+    /// `min(L / (2 |cos phi|), W / (2 |sin phi|))` (a zero component
+    /// bounds nothing).
     #[inline]
     pub fn boundary_distance_m(&self, direction_rad: f64) -> f64 {
-        let _ = direction_rad;
         match *self {
             FootShape::Disk { radius_m } => radius_m,
+            FootShape::Sole { length_m, width_m } => {
+                let (c, s) = (direction_rad.cos().abs(), direction_rad.sin().abs());
+                let along = if c > 0.0 {
+                    0.5 * length_m / c
+                } else {
+                    f64::INFINITY
+                };
+                let across = if s > 0.0 {
+                    0.5 * width_m / s
+                } else {
+                    f64::INFINITY
+                };
+                along.min(across)
+            }
+        }
+    }
+
+    /// w of the formulas that hold for a disk only (eq. 10's radial form,
+    /// the capsule of two disks, the solver's word rule): the disk's
+    /// radius. A sole never reaches them ([`crate::Problem::new`] refuses
+    /// soles until the 2-D step map of feet.md F2 lands); for it this is
+    /// its inner radius.
+    #[inline]
+    pub(crate) fn radial_radius_m(&self) -> f64 {
+        match *self {
+            FootShape::Disk { radius_m } => radius_m,
+            FootShape::Sole { .. } => self.inner_radius_m(),
         }
     }
 
@@ -131,6 +191,78 @@ mod tests {
     use super::*;
 
     const DISK: FootShape = FootShape::disk(0.04);
+    /// The MuJoCo humanoid's sole, 0.10 x 0.08 m.
+    const SOLE: FootShape = FootShape::sole(0.10, 0.08);
+
+    #[test]
+    fn sole_nearest_cop_clamps_each_axis() {
+        // inside: the ICP itself
+        assert_eq!(SOLE.nearest_cop([0.01, -0.03]), [0.01, -0.03]);
+        // beyond the front edge, within the width: onto the edge
+        assert_eq!(SOLE.nearest_cop([0.2, 0.01]), [0.05, 0.01]);
+        // beyond a corner: the corner
+        assert_eq!(SOLE.nearest_cop([-0.3, 0.5]), [-0.05, 0.04]);
+        assert_eq!(SOLE.nearest_cop([0.07, -0.06]), [0.05, -0.04]);
+        // beside: onto the side, x kept
+        assert_eq!(SOLE.nearest_cop([0.02, -0.1]), [0.02, -0.04]);
+        // along a ray: the Cartesian point clamped
+        assert_eq!(SOLE.nearest_cop_along(0.2, 1.0, 0.0), [0.05, 0.0]);
+        assert_eq!(SOLE.nearest_cop_along(0.2, 0.0, -1.0), [0.0, -0.04]);
+    }
+
+    #[test]
+    fn sole_contains_is_strict_on_each_edge() {
+        assert!(SOLE.contains([0.0, 0.0]));
+        assert!(SOLE.contains([0.049, 0.039]));
+        assert!(SOLE.contains([-0.049, -0.039]));
+        // on the edges and corners: outside
+        assert!(!SOLE.contains([0.05, 0.0]));
+        assert!(!SOLE.contains([-0.05, 0.0]));
+        assert!(!SOLE.contains([0.0, 0.04]));
+        assert!(!SOLE.contains([0.0, -0.04]));
+        assert!(!SOLE.contains([0.05, 0.04]));
+        assert!(SOLE.contains([0.05f64.next_down(), 0.04f64.next_down()]));
+        // outside the inscribed disk but inside the sole (the fore-aft
+        // support the disk throws away)
+        assert!(SOLE.contains([0.045, 0.0]));
+        assert!(!DISK.contains([0.045, 0.0]));
+        assert!(!SOLE.contains([f64::NAN, 0.0]));
+        assert!(SOLE.contains_polar(0.045, 0.0));
+        assert!(!SOLE.contains_polar(0.045, std::f64::consts::FRAC_PI_2));
+    }
+
+    #[test]
+    fn sole_radii_and_boundary() {
+        // w_in = min(L, W) / 2, w_out = |(L/2, W/2)| = sqrt(0.0041)
+        assert_eq!(SOLE.inner_radius_m(), 0.04);
+        assert!((SOLE.outer_radius_m() - 0.0041f64.sqrt()).abs() < 1e-17);
+        assert_eq!(FootShape::sole(0.06, 0.127).inner_radius_m(), 0.03);
+        // along the axes: the half extents
+        assert_eq!(SOLE.boundary_distance_m(0.0), 0.05);
+        assert!((SOLE.boundary_distance_m(std::f64::consts::FRAC_PI_2) - 0.04).abs() < 1e-17);
+        assert!((SOLE.boundary_distance_m(std::f64::consts::PI) - 0.05).abs() < 1e-17);
+        // 45 degrees: the side y = 0.04 is met first, at 0.04 sqrt 2
+        let d = SOLE.boundary_distance_m(std::f64::consts::FRAC_PI_4);
+        assert!((d - 0.04 * 2f64.sqrt()).abs() < 1e-16, "{d}");
+        // towards the corner: the corner
+        let corner = 0.04f64.atan2(0.05);
+        assert!((SOLE.boundary_distance_m(corner) - SOLE.outer_radius_m()).abs() < 1e-16);
+        let [x, y] = SOLE.boundary_point(0.3);
+        assert!((x - 0.05).abs() < 1e-16 && y.abs() < 0.04, "{x} {y}");
+        // every boundary point is on the rim: not inside, inside just nearer
+        for k in 0..64 {
+            let phi = std::f64::consts::TAU * f64::from(k) / 64.0;
+            let [x, y] = SOLE.boundary_point(phi);
+            assert!(
+                !SOLE.contains([x * (1.0 + 1e-12), y * (1.0 + 1e-12)]),
+                "{phi}"
+            );
+            assert!(
+                SOLE.contains([x * (1.0 - 1e-12), y * (1.0 - 1e-12)]),
+                "{phi}"
+            );
+        }
+    }
 
     #[test]
     fn disk_nearest_cop_is_the_icp_inside_and_the_rim_point_outside() {

@@ -112,7 +112,7 @@ pub(crate) fn reset_row_cop(
 /// CoP lies on the ICP's ray).
 #[inline]
 pub(crate) fn touchdown_gain_base(r_cp: f64, foot: &FootShape) -> (f64, f64) {
-    let FootShape::Disk { radius_m: w } = *foot;
+    let w = foot.radial_radius_m();
     if r_cp > w { (r_cp - w, w) } else { (0.0, r_cp) }
 }
 

@@ -22,7 +22,7 @@
 
 // The modules form a one-way chain (each uses only those above it):
 // numerics, simd, level (the level table's values; they use nothing) ->
-// error -> config -> foot (FootShape; uses numerics) -> model -> grid ->
+// error -> foot (FootShape; uses numerics) -> config -> model -> grid ->
 // problem -> candidates -> kernel ->
 // {region, solver} -> budget; conventional uses numerics, error and model;
 // compact (the controller's slot selection) only numerics and simd.
@@ -53,7 +53,7 @@ mod simd;
 pub mod solver;
 
 pub use candidates::{Candidate, CandidateSet, candidates};
-pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, ZeroStep};
+pub use config::{AnalysisConfig, Config, PRESET_NAMES, RobotConfig, SoleConfig, ZeroStep};
 pub use error::{CoreError, Result};
 pub use foot::FootShape;
 pub use grid::{Axis, AxisSpan, Cell, Grid};

@@ -279,7 +279,7 @@ fn cop_choices(foot: &FootShape, rings: u32, directions: u32) -> Vec<CopChoice> 
 impl Model {
     pub(crate) fn new_unchecked(c: &Config) -> Self {
         let r = &c.robot;
-        let foot = FootShape::disk(r.foot_radius_m);
+        let foot = r.foot_shape();
         Model {
             foot,
             z0: r.com_height_m,
@@ -395,7 +395,7 @@ impl Model {
         let d = [t[0] - p[0], t[1] - p[1]];
         let dist = radius(d);
         // the capsule is the hull of two disks (a sole's hull is not)
-        let FootShape::Disk { radius_m: w } = self.foot;
+        let w = self.foot.radial_radius_m();
         if dist > 0.0 {
             let q = [p[0] + w * d[0] / dist, p[1] + w * d[1] / dist];
             let k = (w + (dist - w) * self.ds_growth) / dist;
@@ -411,11 +411,10 @@ impl Model {
         &self.foot
     }
     /// w: the disk foot's radius (the configuration's
-    /// `robot.foot_radius_m`), m. The support region's math goes through
+    /// `robot.foot_radius_m`; a sole's inner radius w_in), m. The support region's math goes through
     /// [`Model::foot`].
     pub fn foot_radius_m(&self) -> f64 {
-        let FootShape::Disk { radius_m } = self.foot;
-        radius_m
+        self.foot.radial_radius_m()
     }
     /// z0: CoM height, m.
     pub fn com_height_m(&self) -> f64 {
@@ -537,7 +536,7 @@ impl Model {
     #[inline]
     pub fn icp_radius_at_touchdown(&self, r_cp: f64, growth: f64) -> f64 {
         // the radial form: the disk's nearest CoP lies on the ICP's ray
-        let FootShape::Disk { radius_m: w } = self.foot;
+        let w = self.foot.radial_radius_m();
         if r_cp > w {
             (r_cp - w) * growth + w
         } else {
@@ -604,7 +603,7 @@ impl Model {
         let uu = ux * ux + uy * uy;
         let along = td.r_m * (td.cos_theta * ux + td.sin_theta * uy);
         // the capsule of two disks
-        let FootShape::Disk { radius_m: w } = self.foot;
+        let w = self.foot.radial_radius_m();
         if along <= 0.0 {
             td.r_m < w
         } else if along >= uu {

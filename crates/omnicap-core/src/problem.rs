@@ -76,6 +76,15 @@ impl Problem {
     /// field), then builds the model and the grid.
     pub fn new(config: &Config) -> Result<Self> {
         config.check()?;
+        if config.robot.sole.is_some() {
+            // feet.md F2-F4 (the 2-D step map, the balanced level 0, the
+            // controller's and simulator's sole) are not in yet: refuse
+            // rather than solve the disk's formulas for a rectangle
+            return Err(CoreError::invalid(
+                "robot.sole",
+                "the solver does not model soles yet; give robot.foot_radius_m instead",
+            ));
+        }
         let model = Model::new_unchecked(config);
         let grid = Grid::new(&model, config.analysis.grid);
         Ok(Problem {
