@@ -706,9 +706,26 @@ mod tests {
         assert!(text.contains("0.19") && text.contains("sole"), "{text}");
         narrow.analysis.icp_max_m = 0.2;
         narrow.check().unwrap();
-        // until the solver models soles, the problem refuses one
-        let e = crate::Problem::new(&c).unwrap_err();
-        assert_eq!(field_of(e), "robot.sole");
+        // the problem takes a sole, but not with E1's choices or E2's
+        // double support yet (model.md section 11)
+        crate::Problem::new(&c).unwrap();
+        let mut cop = c.clone();
+        cop.analysis.cop = CopConfig {
+            rings: 2,
+            directions: 8,
+        };
+        assert_eq!(
+            field_of(crate::Problem::new(&cop).unwrap_err()),
+            "analysis.cop"
+        );
+        let mut ds = c.clone();
+        ds.analysis.zero_step = ZeroStep::Capsule;
+        ds.robot.double_support_s = 0.05;
+        ds.check().unwrap();
+        let e = crate::Problem::new(&ds).unwrap_err();
+        let text = e.to_string();
+        assert_eq!(field_of(e), "robot.double_support_s");
+        assert!(text.contains("robot.sole"), "{text}");
     }
 
     #[test]

@@ -40,6 +40,21 @@ pub enum CoreError {
         /// The value found.
         level: u8,
     },
+    /// A sole's level table (feet.md F3) holds level 0 exactly at the
+    /// balanced grid states (the ICP inside the support sole): an entry
+    /// breaks that.
+    #[error(
+        "level table entry {index} holds {level}, but the state {} balanced (level 0 is for exactly the grid states whose ICP lies inside the sole)",
+        if *.balanced { "is" } else { "is not" }
+    )]
+    BalancedLevel {
+        /// Index of the entry in state order.
+        index: usize,
+        /// The value found.
+        level: u8,
+        /// Whether the state is balanced.
+        balanced: bool,
+    },
     /// Stored per-level counts disagree with the level table.
     #[error(
         "per-level counts disagree with the level table at level {level}: stored {}, the table gives {}",

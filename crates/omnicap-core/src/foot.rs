@@ -18,8 +18,7 @@ use crate::numerics::radius;
 
 /// The shape of a support foot, centred at the foot position, in the
 /// support frame (m): the paper's disk, or the sole rectangle of feet.md
-/// F1 (whose solver, controller and simulator are still to come:
-/// [`crate::Problem::new`] refuses a sole for now).
+/// F1 (model.md section 11).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum FootShape {
@@ -166,14 +165,68 @@ impl FootShape {
 
     /// w of the formulas that hold for a disk only (eq. 10's radial form,
     /// the capsule of two disks, the solver's word rule): the disk's
-    /// radius. A sole never reaches them ([`crate::Problem::new`] refuses
-    /// soles until the 2-D step map of feet.md F2 lands); for it this is
-    /// its inner radius.
+    /// radius. A sole's paths take its own formulas (the 2-D touchdown
+    /// [`crate::Model::sole_touchdown_xy`], [`FootShape::hull_contains`]);
+    /// for it this is its inner radius w_in, the grid's length scale (F1).
     #[inline]
     pub(crate) fn radial_radius_m(&self) -> f64 {
         match *self {
             FootShape::Disk { radius_m } => radius_m,
             FootShape::Sole { .. } => self.inner_radius_m(),
+        }
+    }
+
+    /// Whether `p` lies strictly inside the convex hull of this shape
+    /// centred at the origin and a copy centred at `u` (both in one
+    /// frame, m): the capsule P0 of two feet (model.md section 4 for the
+    /// disk, feet.md F3 for the sole). Sole: the hull of two translated
+    /// rectangles is the segment `[0, u]` plus the rectangle, whose interior
+    /// is `{ p : exists t in [0, 1], |p_x - t u_x| < L/2, |p_y - t u_y| <
+    /// W/2 }`; each axis bounds `t` to an open interval, and the test is
+    /// that their intersection meets `[0, 1]` (at `t = 0` the test is
+    /// exact: the signs of the divisions decide). Disk: within w of the
+    /// segment.
+    pub fn hull_contains(&self, p: [f64; 2], u: [f64; 2]) -> bool {
+        self.hull_part_contains(p, u, 1.0)
+    }
+
+    /// [`FootShape::hull_contains`] for the part of the hull swept by the
+    /// shape's centre over `t in [0, t_max]` of the segment `[0, u]`: the
+    /// test is exact at the shape at the origin. The open hull is the union
+    /// of its two halves (`t_max = 1/2`) seen from either end (an interior
+    /// point has an open interval of admissible `t`), which is how the
+    /// sole's capsule P0 is tested: each half in the frame of the foot it
+    /// starts from ([`crate::Model::in_zero_step`]).
+    pub fn hull_part_contains(&self, p: [f64; 2], u: [f64; 2], t_max: f64) -> bool {
+        match *self {
+            FootShape::Disk { radius_m: w } => {
+                let uu = u[0] * u[0] + u[1] * u[1];
+                let t = if uu > 0.0 {
+                    ((p[0] * u[0] + p[1] * u[1]) / uu).clamp(0.0, t_max)
+                } else {
+                    0.0
+                };
+                radius([p[0] - t * u[0], p[1] - t * u[1]]) < w
+            }
+            FootShape::Sole { length_m, width_m } => {
+                if p[0].is_nan() || p[1].is_nan() {
+                    return false;
+                }
+                let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+                for (k, h) in [(0, 0.5 * length_m), (1, 0.5 * width_m)] {
+                    if u[k] == 0.0 {
+                        if p[k].abs() >= h {
+                            return false;
+                        }
+                        continue;
+                    }
+                    let (a, b) = ((p[k] - h) / u[k], (p[k] + h) / u[k]);
+                    let (a, b) = if u[k] > 0.0 { (a, b) } else { (b, a) };
+                    lo = lo.max(a);
+                    hi = hi.min(b);
+                }
+                lo < hi && lo < t_max && hi > 0.0
+            }
         }
     }
 
@@ -262,6 +315,33 @@ mod tests {
                 "{phi}"
             );
         }
+    }
+
+    /// The hull of two soles: strict, the corridor between them included,
+    /// the corners' cut-off triangles of a diagonal pair excluded.
+    #[test]
+    fn sole_hull_of_two_soles() {
+        let u = [0.0, 0.1];
+        // inside the first, the second and between them
+        assert!(SOLE.hull_contains([0.0, 0.0], u));
+        assert!(SOLE.hull_contains([0.049, 0.1], u));
+        assert!(SOLE.hull_contains([-0.049, 0.05], u));
+        // the sides: open
+        assert!(!SOLE.hull_contains([0.05, 0.05], u));
+        assert!(!SOLE.hull_contains([0.0, -0.04], u));
+        assert!(!SOLE.hull_contains([0.0, 0.14], u));
+        assert!(SOLE.hull_contains([0.0, 0.14f64.next_down()], u));
+        // a diagonal pair: (0.1, 0.1); the hull's edge from the first's
+        // corner (0.05, -0.04) to the second's (0.15, 0.06) is the line
+        // y = x - 0.09: below it outside, above inside
+        let d = [0.1, 0.1];
+        assert!(SOLE.hull_contains([0.1, 0.0205], d));
+        assert!(!SOLE.hull_contains([0.1, 0.0095], d));
+        assert!(!SOLE.hull_contains([0.1, 0.2], d));
+        assert!(!SOLE.hull_contains([f64::NAN, 0.0], d));
+        // the disk's capsule
+        assert!(DISK.hull_contains([0.03, 0.05], u));
+        assert!(!DISK.hull_contains([0.045, 0.05], u));
     }
 
     #[test]

@@ -172,6 +172,10 @@ pub struct Grid {
     theta_margin_cells: f64,
     /// `1 / h` of the r_cp and theta_cp axes.
     inv_spacing: [f64; 2],
+    /// The sole whose grid states with the ICP inside are balanced
+    /// (feet.md F3, level 0); `None` for the disk, whose grid starts at
+    /// r_cp = w and so holds no balanced state.
+    sole: Option<crate::FootShape>,
 }
 
 impl Grid {
@@ -181,8 +185,13 @@ impl Grid {
         // r_cp from the foot's inner radius: nearer, the ICP is in the foot
         let w_in = model.foot.inner_radius_m();
         let r_cp = Axis::new(w_in, model.r_cp_max, m);
+        let sole = match model.foot {
+            crate::FootShape::Sole { .. } => Some(model.foot),
+            _ => None,
+        };
         Grid {
             m,
+            sole,
             inv_spacing: [1.0 / r_cp.spacing(), 1.0 / theta_cp.spacing()],
             theta_margin_cells: ATAN2_APPROX_MARGIN_RAD / theta_cp.spacing(),
             axes: [
@@ -192,6 +201,33 @@ impl Grid {
                 Axis::new(model.theta_f_min, model.theta_f_max, m),
             ],
         }
+    }
+
+    /// Whether grid state `idx` is balanced: its ICP strictly inside the
+    /// support sole (feet.md F3), level 0 in the table. Never for the disk.
+    #[inline]
+    pub fn is_balanced(&self, idx: usize) -> bool {
+        match self.sole {
+            Some(foot) => {
+                let [a, b, _, _] = self.state_coords(idx);
+                self.icp_is_balanced(a, b, &foot)
+            }
+            None => false,
+        }
+    }
+
+    /// Whether the grid has balanced states at all (a sole's grid).
+    #[inline]
+    pub fn has_balanced_states(&self) -> bool {
+        self.sole.is_some()
+    }
+
+    /// The ICP of grid indices `(a, b)` inside `foot`: `(r cos, r sin)`
+    /// as [`crate::Polar::to_xy`] forms it.
+    #[inline]
+    fn icp_is_balanced(&self, a: u32, b: u32, foot: &crate::FootShape) -> bool {
+        let icp = crate::Polar::new(self.axes[0].value(a), self.axes[1].value(b));
+        foot.contains(icp.to_xy())
     }
 
     /// M, intervals per axis.

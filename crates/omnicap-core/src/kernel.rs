@@ -196,6 +196,11 @@ impl Problem {
     #[doc(hidden)]
     #[inline]
     pub fn candidate_successor(&self, x: &StateParts, c: &Candidate) -> Successor {
+        if self.model().has_sole() {
+            let td = self.candidate_touchdown_xy(x, self.candidate_duration_s(x, c));
+            let icp = [td[0] - c.input_xy[0], c.input_xy[1] - td[1]];
+            return self.classify_reset(icp, TouchdownIcp::from_xy(td), c.input_xy, c.swing_next);
+        }
         let tau = self.candidate_duration_s(x, c);
         let touchdown = self.candidate_touchdown(x, tau);
         self.classify_reset(
@@ -214,6 +219,10 @@ impl Problem {
     #[inline]
     pub fn candidate_successor_cop(&self, x: &StateParts, c: &Candidate, cop: usize) -> Successor {
         let model = self.model();
+        if model.has_sole() {
+            // a sole has the one CoP choice (Problem::new)
+            return self.candidate_successor(x, c);
+        }
         let tau = self.candidate_duration_s(x, c);
         let (a, b) = model.touchdown_ab(x.r_cp, model.growth(tau), cop);
         let icp = crate::Model::reset_icp_ab(a, b, x.cos_theta, x.sin_theta, c.input_xy);
@@ -258,6 +267,18 @@ impl Problem {
     pub fn candidate_touchdown(&self, x: &StateParts, tau: f64) -> TouchdownIcp {
         let model = self.model();
         x.touchdown(model.icp_radius_at_touchdown(x.r_cp, model.growth(tau)))
+    }
+
+    /// The touchdown ICP of a sole after `tau` seconds from `x`, old
+    /// support frame, Cartesian (feet.md F2, [`crate::Model::sole_touchdown_xy`]
+    /// of the ICP `(r_cp cos, r_cp sin)`): what the solver's sole rows
+    /// hold, bit for bit.
+    #[doc(hidden)]
+    #[inline]
+    pub fn candidate_touchdown_xy(&self, x: &StateParts, tau: f64) -> [f64; 2] {
+        let model = self.model();
+        let icp = [x.r_cp * x.cos_theta, x.r_cp * x.sin_theta];
+        model.sole_touchdown_xy(icp, model.growth(tau))
     }
 
     /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.

@@ -133,6 +133,27 @@ impl TouchdownIcp {
         }
     }
 
+    /// From Cartesian `(x, y)` in the old support frame (a sole's 2-D
+    /// touchdown, feet.md F2): `r = |(x, y)|` and the direction `(x, y) /
+    /// r` (`(1, 0)` at the origin).
+    #[inline]
+    pub fn from_xy(xy: [f64; 2]) -> Self {
+        let r_m = radius(xy);
+        if r_m > 0.0 {
+            TouchdownIcp {
+                r_m,
+                cos_theta: xy[0] / r_m,
+                sin_theta: xy[1] / r_m,
+            }
+        } else {
+            TouchdownIcp {
+                r_m: 0.0,
+                cos_theta: 1.0,
+                sin_theta: 0.0,
+            }
+        }
+    }
+
     /// Cartesian `(r_hat cos, r_hat sin)`, old support frame, m.
     #[inline]
     pub fn xy(&self) -> [f64; 2] {
@@ -405,6 +426,29 @@ impl Model {
         }
     }
 
+    /// The touchdown ICP of a sole (feet.md F2), old support frame,
+    /// Cartesian, m: with `c` the sole point nearest the start ICP
+    /// `icp_xy` ([`FootShape::nearest_cop`]) and `growth = exp(omega0
+    /// tau)`, `c + (icp - c) growth`, evaluated in this order per axis
+    /// (an ICP in the closed sole has `c = icp` and stays put exactly).
+    /// For a disk it is the same point as eq. 10 up to rounding; the disk's
+    /// paths keep eq. 10.
+    #[inline(always)]
+    pub fn sole_touchdown_xy(&self, icp_xy: [f64; 2], growth: f64) -> [f64; 2] {
+        let c = self.foot.nearest_cop(icp_xy);
+        [
+            c[0] + (icp_xy[0] - c[0]) * growth,
+            c[1] + (icp_xy[1] - c[1]) * growth,
+        ]
+    }
+
+    /// Whether the paths of this model take a sole's 2-D touchdown
+    /// ([`Model::sole_touchdown_xy`]) rather than eq. 10's radial form.
+    #[inline]
+    pub fn has_sole(&self) -> bool {
+        matches!(self.foot, FootShape::Sole { .. })
+    }
+
     /// S: the support foot's shape, through which every use of the
     /// support region goes (P0, the paper's CoP, the quick radii).
     pub fn foot(&self) -> &FootShape {
@@ -590,6 +634,17 @@ impl Model {
         u_xy: [f64; 2],
     ) -> bool {
         let in_new_foot = self.foot.contains(icp_next);
+        if let (FootShape::Sole { .. }, ZeroStep::Capsule) = (self.foot, self.zero_step) {
+            // feet.md F3: the hull of both soles, its half at the new sole
+            // in the new frame (where the old sole sits at (-ux, uy)) and
+            // its half at the old sole in the old frame, each exact at its
+            // own sole
+            return in_new_foot
+                || self
+                    .foot
+                    .hull_part_contains(icp_next, [-u_xy[0], u_xy[1]], 0.5)
+                || self.foot.hull_part_contains(touchdown().xy(), u_xy, 0.5);
+        }
         match self.zero_step {
             ZeroStep::Disk => in_new_foot,
             ZeroStep::Capsule => in_new_foot || self.in_capsule_old_frame(touchdown(), u_xy),
@@ -599,6 +654,7 @@ impl Model {
     /// The capsule part of [`Model::in_zero_step`] in the old support frame.
     #[inline]
     fn in_capsule_old_frame(&self, td: TouchdownIcp, u_xy: [f64; 2]) -> bool {
+        // the capsule of two disks (a sole's hull: Model::in_zero_step_with)
         let [ux, uy] = u_xy;
         let uu = ux * ux + uy * uy;
         let along = td.r_m * (td.cos_theta * ux + td.sin_theta * uy);
@@ -625,6 +681,9 @@ impl Model {
     /// [`Model::cop_choices`]; out of range means the paper's) and, when
     /// T_ds > 0, the double support after touchdown (E2).
     pub fn step_with(&self, x: &State, u: Polar, cop: usize) -> Step {
+        if self.has_sole() {
+            return self.step_sole(x, u);
+        }
         let duration_s = self.step_duration_s(x.swing, u);
         let (c, s) = (x.icp.theta.cos(), x.icp.theta.sin());
         let (a, b) = self.touchdown_ab(x.icp.r, self.growth(duration_s), cop);
@@ -659,6 +718,35 @@ impl Model {
             double_support_cop_xy,
             icp_next_xy,
             next,
+            touchdown,
+        }
+    }
+
+    /// [`Model::step_with`] for a sole (feet.md F2; one CoP choice and no
+    /// double support, as [`crate::Problem::new`] requires): the CoP at the
+    /// sole point nearest the ICP, the 2-D touchdown
+    /// [`Model::sole_touchdown_xy`], the reset of model.md section 3.3.
+    fn step_sole(&self, x: &State, u: Polar) -> Step {
+        let duration_s = self.step_duration_s(x.swing, u);
+        let icp_xy = x.icp.to_xy();
+        let td = self.sole_touchdown_xy(icp_xy, self.growth(duration_s));
+        let u_xy = u.to_xy();
+        let icp_next_xy = [td[0] - u_xy[0], u_xy[1] - td[1]];
+        let touchdown = TouchdownIcp::from_xy(td);
+        Step {
+            duration_s,
+            cop_xy: self.foot.nearest_cop(icp_xy),
+            icp_at_touchdown: touchdown.polar(),
+            icp_touchdown_next_xy: icp_next_xy,
+            double_support_cop_xy: None,
+            icp_next_xy,
+            next: State {
+                icp: Polar::new(
+                    radius(icp_next_xy),
+                    wrap_angle(icp_next_xy[1].atan2(icp_next_xy[0])),
+                ),
+                swing: Polar::new(u.r, PI - u.theta),
+            },
             touchdown,
         }
     }

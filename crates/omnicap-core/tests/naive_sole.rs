@@ -10,7 +10,7 @@
 mod common;
 
 use common::{INF, NaiveGrid};
-use omnicap_core::{Config, FootShape, Problem, Solve, level_counts};
+use omnicap_core::{Config, FootShape, Problem, SoleConfig, Solve, ZeroStep, level_counts};
 use std::f64::consts::{PI, TAU};
 
 /// The two feet of F5 (and the disk for the comparison row).
@@ -62,8 +62,37 @@ impl Foot {
     }
 }
 
+/// Strictly inside the convex hull of `pts` (monotone chain, then every
+/// edge turning left of the point).
+fn strictly_inside_hull(mut pts: Vec<[f64; 2]>, p: [f64; 2]) -> bool {
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    pts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let mut hull: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &q in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    (0..hull.len()).all(|i| cross(hull[i], hull[(i + 1) % hull.len()], p) > 0.0)
+}
+
 struct Naive {
     foot: Foot,
+    capsule: bool,
     shape: FootShape,
     omega0: f64,
     v: f64,
@@ -78,6 +107,7 @@ impl Naive {
         grid.lo[0] = foot.inner_radius();
         Naive {
             foot,
+            capsule: c.analysis.zero_step == ZeroStep::Capsule,
             shape: foot.shape(),
             omega0: (r.gravity_mps2 / r.com_height_m).sqrt(),
             v: r.swing_speed_mps,
@@ -107,9 +137,24 @@ impl Naive {
         let td = [c[0] + (icp[0] - c[0]) * e, c[1] + (icp[1] - c[1]) * e];
         // translate to the landing and mirror
         let next = [td[0] - land[0], land[1] - td[1]];
-        let in_p0 = self.foot.inside(next);
+        let in_p0 = self.foot.inside(next) || (self.capsule && self.in_hull(td, land));
         let theta = next[1].atan2(next[0]).rem_euclid(TAU);
         (in_p0, [next[0].hypot(next[1]), theta, u[0], PI - u[1]])
+    }
+
+    /// F3's capsule: `p` (old support frame) strictly inside the hull of
+    /// both soles, the old one at the origin and the new one at `land`.
+    fn in_hull(&self, p: [f64; 2], land: [f64; 2]) -> bool {
+        let Foot::Sole(l, w) = self.foot else {
+            unreachable!("the naive capsule is for soles")
+        };
+        let mut corners = Vec::new();
+        for centre in [[0.0, 0.0], land] {
+            for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                corners.push([centre[0] + sx * l / 2.0, centre[1] + sy * w / 2.0]);
+            }
+        }
+        strictly_inside_hull(corners, p)
     }
 
     /// Level 0 for the balanced states (the ICP inside the support foot),
@@ -193,5 +238,64 @@ fn f5_sole_rows() {
     ] {
         let naive = Naive::new(&c, Foot::Sole(l, w)).solve();
         assert_eq!(table(&naive), want, "sole {l} x {w}");
+    }
+}
+
+fn sole_config(m: u32, l: f64, w: f64, zero_step: ZeroStep) -> Config {
+    let mut c = config();
+    c.analysis.grid = m;
+    c.analysis.zero_step = zero_step;
+    c.robot.foot_radius_m = 0.0;
+    c.robot.sole = Some(SoleConfig {
+        length_m: l,
+        width_m: w,
+    });
+    c
+}
+
+/// The solver's sole row kind gives the naive tables entry by entry, at
+/// M = 6..10, for both soles of F5 and both P0s (F3), and F5's reference
+/// sizes at M = 10; its streaming path (no code cache) too.
+#[test]
+fn solver_equals_naive_sole_level_by_level() {
+    for (l, w) in [(0.10, 0.08), (0.127, 0.078)] {
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            for m in 6..=10 {
+                let c = sole_config(m, l, w, zero_step);
+                let naive = Naive::new(&c, Foot::Sole(l, w)).solve();
+                let problem = Problem::new(&c).unwrap();
+                let basin = Solve::new(&problem).run().unwrap();
+                let diff = naive
+                    .iter()
+                    .zip(basin.levels())
+                    .filter(|(a, b)| a != b)
+                    .count();
+                assert_eq!(
+                    diff, 0,
+                    "sole {l} x {w}, {zero_step:?}, M = {m}: states differ"
+                );
+                // the basin's counts: balanced separately, |P_N| with them
+                let t = table(&naive);
+                assert_eq!(basin.balanced(), t[0] as u64);
+                let sizes = basin.basin_sizes();
+                for (n, &want) in t.iter().enumerate().skip(1) {
+                    let want = want as u64;
+                    let got = sizes.get(n - 1).copied().unwrap_or(basin.capturable());
+                    assert_eq!(got, want, "{l} x {w} {zero_step:?} M = {m} |P_{n}|");
+                }
+                if m == 8 {
+                    let streaming = Solve::new(&problem).cache_budget_bytes(0).run().unwrap();
+                    assert_eq!(streaming, basin, "{l} x {w} {zero_step:?} streaming");
+                }
+                if m == 10 && zero_step == ZeroStep::Disk {
+                    let want = if l == 0.10 {
+                        [1815, 4084, 4292, 4292, 4292]
+                    } else {
+                        [2178, 4565, 4741, 4741, 4741]
+                    };
+                    assert_eq!(t, want, "F5 {l} x {w}");
+                }
+            }
+        }
     }
 }

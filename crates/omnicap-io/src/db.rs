@@ -105,6 +105,16 @@ impl Database {
     /// [`IoError::ConfigInvalid`] when the configuration does not validate
     /// and [`IoError::Mismatch`] when the table does not fit its grid.
     pub fn new(config: Config, basin: Basin) -> Result<Self> {
+        if config.robot.sole.is_some() {
+            // the file format does not hold [robot.sole] yet
+            return Err(IoError::ConfigInvalid {
+                origin: "<database>".into(),
+                source: omnicap_core::CoreError::InvalidConfig {
+                    field: "robot.sole",
+                    reason: "databases do not hold soles yet; give robot.foot_radius_m".into(),
+                },
+            });
+        }
         let problem = Problem::new(&config).map_err(|source| IoError::ConfigInvalid {
             origin: "<database>".into(),
             source,

@@ -24,6 +24,9 @@ use crate::level::{MAX_LEVEL, UNCAPTURABLE, is_valid_level};
 pub struct Basin {
     pub(super) levels: Vec<u8>,
     pub(super) new_states_per_level: Vec<u64>,
+    /// Entries equal to 0: the balanced grid states of a sole (feet.md F3;
+    /// none for the disk).
+    pub(super) balanced: u64,
 }
 
 impl Basin {
@@ -43,14 +46,31 @@ impl Basin {
         if let Some((index, &level)) = levels
             .iter()
             .enumerate()
-            .find(|&(_, &l)| !is_valid_level(l))
+            .find(|&(_, &l)| l != 0 && !is_valid_level(l))
         {
             return Err(CoreError::InvalidLevel { index, level });
         }
-        let new_states_per_level = count_levels(&levels);
+        // level 0 at exactly the balanced states (a sole's grid); a disk's
+        // grid has none, so 0 is invalid there as before
+        if let Some((index, &level)) = levels
+            .iter()
+            .enumerate()
+            .find(|&(i, &l)| (l == 0) != grid.is_balanced(i))
+        {
+            if !grid.has_balanced_states() {
+                return Err(CoreError::InvalidLevel { index, level });
+            }
+            return Err(CoreError::BalancedLevel {
+                index,
+                level,
+                balanced: level != 0,
+            });
+        }
+        let (balanced, new_states_per_level) = count_levels(&levels);
         Ok(Basin {
             levels,
             new_states_per_level,
+            balanced,
         })
     }
 
@@ -65,6 +85,7 @@ impl Basin {
     ) -> Result<Self> {
         let basin = Basin::from_levels(grid, levels)?;
         let counted = &basin.new_states_per_level;
+        // (the balanced count is the table's own: checked against the grid)
         if new_states_per_level != *counted {
             // the first N where the lists differ (one may be longer: a
             // stored trailing zero disagrees too, the list ends at the last
@@ -100,23 +121,30 @@ impl Basin {
         self.levels
     }
 
+    /// The balanced grid states (level 0: the ICP inside the support sole,
+    /// feet.md F3); 0 for the disk.
+    pub fn balanced(&self) -> u64 {
+        self.balanced
+    }
+
     /// The last level that added states (0 when P_1 is empty).
     pub fn converged_at(&self) -> usize {
         self.new_states_per_level.len()
     }
-    /// Cumulative |P_N| for N = 1, 2, ....
+    /// Cumulative |P_N| for N = 1, 2, ... (with the balanced states, as
+    /// feet.md F5 counts them).
     pub fn basin_sizes(&self) -> Vec<u64> {
         self.new_states_per_level
             .iter()
-            .scan(0u64, |acc, &n| {
+            .scan(self.balanced, |acc, &n| {
                 *acc += n;
                 Some(*acc)
             })
             .collect()
     }
-    /// |P_inf|.
+    /// |P_inf| (with the balanced states).
     pub fn capturable(&self) -> u64 {
-        self.new_states_per_level.iter().sum()
+        self.balanced + self.new_states_per_level.iter().sum::<u64>()
     }
     /// What about this basin makes it suspect (issue 11 item 10): no
     /// capturable state at all (the grid may be too coarse), or capturable
@@ -161,16 +189,21 @@ impl Basin {
     }
 }
 
-/// |P_N \ P_{N-1}| for N = 1 up to the highest level in a valid table.
-pub(super) fn count_levels(levels: &[u8]) -> Vec<u64> {
+/// The entries equal to 0 (the balanced states), and |P_N \ P_{N-1}| for
+/// N = 1 up to the highest level in a valid table.
+pub(super) fn count_levels(levels: &[u8]) -> (u64, Vec<u64>) {
     let mut counts = vec![0u64; MAX_LEVEL as usize + 1];
     for &l in levels {
         if l != UNCAPTURABLE {
             counts[l as usize] += 1;
         }
     }
-    let last = counts.iter().rposition(|&c| c > 0).unwrap_or(0);
-    counts[1..=last].to_vec()
+    let last = counts
+        .iter()
+        .skip(1)
+        .rposition(|&c| c > 0)
+        .map_or(0, |k| k + 1);
+    (counts[0], counts[1..=last].to_vec())
 }
 
 #[cfg(test)]

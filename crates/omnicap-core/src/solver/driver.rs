@@ -199,6 +199,8 @@ fn solve(
     };
     let (mut table, mut cache) = sweeper.first_level(options.cache_budget_bytes / 2, &report(1, n));
     let added = table.iter().filter(|&&l| l == 1).count();
+    // a sole's balanced grid states hold level 0 from the start (feet.md F3)
+    let balanced = table.iter().filter(|&&l| l == 0).count();
     tracing::debug!(
         level = 1,
         added,
@@ -217,7 +219,7 @@ fn solve(
             "surrounding-set cache exceeds its budget; recomputing the step map per level"
         );
     }
-    let mut pending = n - added;
+    let mut pending = n - added - balanced;
     if added > 0 {
         counts.push(added as u64);
     }
@@ -255,11 +257,12 @@ fn solve(
             *l = UNCAPTURABLE;
         }
     }
-    debug_assert!(table.iter().all(|&l| is_valid_level(l)));
-    debug_assert_eq!(count_levels(&table), counts);
+    debug_assert!(table.iter().all(|&l| l == 0 || is_valid_level(l)));
+    debug_assert_eq!(count_levels(&table), (balanced as u64, counts.clone()));
     let basin = Basin {
         levels: table,
         new_states_per_level: counts,
+        balanced: balanced as u64,
     };
     let on_face = basin.capturable_on_outer_face(problem.grid());
     if on_face > 0 {

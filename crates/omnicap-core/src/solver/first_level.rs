@@ -40,6 +40,12 @@ impl<'p> Sweeper<'p> {
         scratch: &mut Vec<u32>,
         out: &mut Vec<u16>,
     ) -> u8 {
+        if let RowKind::Sole { .. } = self.kind
+            && self.balanced[idx] == 0
+        {
+            // feet.md F3: the ICP inside the support sole, level 0
+            return 0;
+        }
         if screen.table[idx] == DEAD {
             return DEAD;
         }
@@ -54,6 +60,7 @@ impl<'p> Sweeper<'p> {
         let captured = match self.kind {
             RowKind::Words { .. } => self.level_one_words(row, codes),
             RowKind::Paper => self.level_one_slots(row, codes),
+            RowKind::Sole { .. } => self.level_one_sole(row, codes),
             RowKind::Choices { count } => self.level_one_by_landing(row, count, codes),
         };
         if captured {
@@ -109,6 +116,29 @@ impl<'p> Sweeper<'p> {
                 Successor::Captured => return true,
                 Successor::Outside => {}
                 Successor::Cell(c) => {
+                    if codes.keep && !codes.screen.touches_dead(&c) {
+                        codes.scratch.push(code_key(k, c));
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// [`RowKind::Sole`]: whether a slot of the row's list reaches P0 or a
+    /// surrounding set of balanced states only (L = 1 + 0, feet.md F3), the
+    /// codes of the others.
+    #[inline]
+    fn level_one_sole(&self, row: &Row, codes: Codes<'_>) -> bool {
+        let grid = self.problem.grid();
+        for k in self.candidates(row) {
+            match self.successor(row, k) {
+                Successor::Captured => return true,
+                Successor::Outside => {}
+                Successor::Cell(c) => {
+                    if grid.first_level_above(&c, &self.balanced, 0).is_none() {
+                        return true;
+                    }
                     if codes.keep && !codes.screen.touches_dead(&c) {
                         codes.scratch.push(code_key(k, c));
                     }
@@ -221,7 +251,8 @@ impl<'p> Sweeper<'p> {
         }
         if over {
             for l in &mut table {
-                if *l != 1 {
+                // (a sole's balanced states keep level 0)
+                if *l != 1 && *l != 0 {
                     *l = UNCAPTURABLE;
                 }
             }

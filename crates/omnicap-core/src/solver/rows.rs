@@ -138,7 +138,9 @@ impl<'p> Sweeper<'p> {
         };
         match self.kind {
             RowKind::Words { .. } => crate::simd::run(QuickFillRow(kernel)),
-            RowKind::Paper | RowKind::Choices { .. } => crate::simd::run(kernel),
+            RowKind::Paper | RowKind::Choices { .. } | RowKind::Sole { .. } => {
+                crate::simd::run(kernel)
+            }
         }
     }
 
@@ -164,6 +166,11 @@ impl<'p> Sweeper<'p> {
             v.resize(len, 0.0);
         }
         let n = self.inputs;
+        if let RowKind::Sole { foot } = self.kind {
+            self.sole_row(&foot, [r_cp * c, r_cp * s], growth, row);
+            self.finish_row(row);
+            return;
+        }
         if let RowKind::Words { foot_m } = self.kind {
             // one pass: reset ICPs, their angles and the slots' words
             self.quick_row(
@@ -208,6 +215,30 @@ impl<'p> Sweeper<'p> {
         self.finish_row(row);
     }
 
+    /// [`RowKind::Sole`] rows (the sizes set by the caller): the touchdown
+    /// ICP `c + (icp - c) g` of [`crate::Model::sole_touchdown_xy`] in
+    /// `r_hat` (x) and `across` (y), bit for bit, and its reset (model.md
+    /// section 3.3), in a branch-free loop.
+    #[inline(always)]
+    fn sole_row(&self, foot: &crate::FootShape, icp: [f64; 2], growth: &[f64], row: &mut Row) {
+        let cop = foot.nearest_cop(icp);
+        let lanes = growth
+            .iter()
+            .zip(self.ux.iter().zip(&self.uy))
+            .zip(row.r_hat.iter_mut().zip(&mut row.across))
+            .zip(
+                row.alpha
+                    .iter_mut()
+                    .zip(row.beta.iter_mut().zip(&mut row.r2)),
+            );
+        for (((&g, (&ux, &uy)), (tx, ty)), (alpha, (beta, r2))) in lanes {
+            let x = cop[0] + (icp[0] - cop[0]) * g;
+            let y = cop[1] + (icp[1] - cop[1]) * g;
+            let (a, b) = (x - ux, uy - y);
+            [*tx, *ty, *alpha, *beta, *r2] = [x, y, a, b, a * a + b * b];
+        }
+    }
+
     /// From a row's reset ICPs: their angles in theta_cp cells and the
     /// slots that may not lead outside (branch-free).
     #[inline(always)]
@@ -220,7 +251,7 @@ impl<'p> Sweeper<'p> {
             // needed, and they keep no slot list
             RowKind::Choices { .. } => return,
             RowKind::Words { foot_m } => Some(foot_m),
-            RowKind::Paper => None,
+            RowKind::Paper | RowKind::Sole { .. } => None,
         };
         row.theta.extend_from_slice(&row.alpha);
         crate::kernel::theta_cells_body(
@@ -342,7 +373,7 @@ impl<'p> Sweeper<'p> {
         // (no division for the paper's single choice: this is the hot path)
         let j = match self.kind {
             RowKind::Choices { .. } => k % self.inputs,
-            RowKind::Words { .. } | RowKind::Paper => k,
+            RowKind::Words { .. } | RowKind::Paper | RowKind::Sole { .. } => k,
         };
         let r2 = row.r2[k];
         if r2 > self.dead_r2[j] {
@@ -351,12 +382,18 @@ impl<'p> Sweeper<'p> {
         if r2 < self.p0_inner_r2 {
             return Successor::Captured;
         }
-        let touchdown = crate::model::TouchdownIcp::from_rotated(
-            row.r_hat[k],
-            row.across[k],
-            row.cos_theta,
-            row.sin_theta,
-        );
+        let touchdown = match self.kind {
+            // a sole's row holds the touchdown ICP's (x, y)
+            RowKind::Sole { .. } => {
+                crate::model::TouchdownIcp::from_xy([row.r_hat[k], row.across[k]])
+            }
+            _ => crate::model::TouchdownIcp::from_rotated(
+                row.r_hat[k],
+                row.across[k],
+                row.cos_theta,
+                row.sin_theta,
+            ),
+        };
         self.problem.classify_reset_cells(
             [row.alpha[k], row.beta[k]],
             touchdown,

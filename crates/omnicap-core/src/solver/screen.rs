@@ -190,8 +190,15 @@ impl<'p> Sweeper<'p> {
         if model.double_support_s() > 0.0 || s > 128 {
             return Screen::everything_alive(n, s);
         }
-        let rows = self.screen_rows(None);
+        let mut rows = self.screen_rows(None);
         let s3 = s * s * s;
+        if let super::sweeper::RowKind::Sole { .. } = self.kind {
+            // a sole's balanced states are level 0, never dead: a surrounding
+            // set may hold them
+            for idx in (0..n).filter(|&i| self.balanced[i] == 0) {
+                rows[idx % s3] |= 1u128 << (idx / s3);
+            }
+        }
         let table = (0..n)
             .into_par_iter()
             .map(|idx| {

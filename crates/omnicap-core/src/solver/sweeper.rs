@@ -25,6 +25,16 @@ pub(super) enum RowKind {
     /// slot list, the slots with `r2 <= dead_r2`, and each slot's angle
     /// in theta_cp cells.
     Paper,
+    /// A sole (feet.md F2-F3): one CoP choice (the sole point nearest the
+    /// ICP), the 2-D touchdown [`crate::Model::sole_touchdown_xy`] held as
+    /// Cartesian `(x, y)` in the row's `r_hat` and `across`, any P0; read
+    /// like [`RowKind::Paper`] rows (a slot list and angles), with the
+    /// balanced states at level 0 and a surrounding set of balanced states
+    /// counting as level 1.
+    Sole {
+        /// The sole.
+        foot: FootShape,
+    },
     /// E1: `count` (> 1) CoP choices per landing, slot `q * inputs + j`;
     /// no slot list or angles (classified sparsely, landing by landing).
     Choices {
@@ -38,6 +48,11 @@ impl RowKind {
     fn of(problem: &Problem) -> Self {
         let model = problem.model();
         let count = model.cop_choices().len();
+        if let sole @ FootShape::Sole { .. } = *model.foot() {
+            // Problem::new: one CoP choice, no double support
+            debug_assert_eq!(count, 1);
+            return RowKind::Sole { foot: sole };
+        }
         if count > 1 {
             return RowKind::Choices { count };
         }
@@ -57,7 +72,7 @@ impl RowKind {
     #[inline]
     pub(super) fn choices(self) -> usize {
         match self {
-            RowKind::Words { .. } | RowKind::Paper => 1,
+            RowKind::Words { .. } | RowKind::Paper | RowKind::Sole { .. } => 1,
             RowKind::Choices { count } => count,
         }
     }
@@ -94,6 +109,9 @@ pub struct Sweeper<'p> {
     /// Per input: the radius above which a reset ICP outside P0 is outside
     /// the domain (r_cp,max; `-inf` for an input without swing spans).
     pub(super) domain_r: Vec<f64>,
+    /// [`RowKind::Sole`]: per grid state, 0 when balanced (the ICP inside
+    /// the sole, feet.md F3), else [`super::PENDING`]; empty otherwise.
+    pub(super) balanced: Vec<u8>,
 }
 
 impl<'p> Sweeper<'p> {
@@ -130,6 +148,18 @@ impl<'p> Sweeper<'p> {
             uy: set.y_m().to_vec(),
             swing_next: cands.iter().map(|c| c.swing_next).collect(),
             kind: RowKind::of(problem),
+            balanced: match RowKind::of(problem) {
+                RowKind::Sole { .. } => (0..grid.state_count())
+                    .map(|i| {
+                        if grid.is_balanced(i) {
+                            0
+                        } else {
+                            super::PENDING
+                        }
+                    })
+                    .collect(),
+                _ => Vec::new(),
+            },
             p0_inner_r2: crate::problem::r2_certainly_below(model.foot().inner_radius_m()),
             dead_r2: cands.iter().map(|c| c.dead_r2).collect(),
             p0_outer_r2: cands.iter().map(|c| c.p0_outer_r2).collect(),
