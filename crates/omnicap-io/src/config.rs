@@ -47,7 +47,8 @@ pub struct RobotField {
     /// The comment lines above the key in [`render_config`] (without `# `;
     /// empty: none, the previous key's comment covers it).
     pub comment: &'static [&'static str],
-    /// Written only when not 0 (an optional key of the extended model).
+    /// Written only when not 0 (an optional key of the extended model, or
+    /// `foot_radius_m`, absent when `[robot.sole]` gives the foot).
     pub optional: bool,
     /// The value.
     pub get: fn(&omnicap_core::config::RobotConfig) -> f64,
@@ -71,7 +72,7 @@ macro_rules! robot_fields {
 }
 
 robot_fields! {
-    foot_radius_m => ["w: radius of the disk that approximates each foot [m]"],
+    foot_radius_m optional true => ["w: radius of the disk that approximates each foot [m]"],
     com_height_m => ["z0: constant height of the centre of mass [m]"],
     gravity_mps2 => ["g: gravitational acceleration [m/s^2]"],
     swing_speed_mps => ["v_max: swing foot speed; step duration tau = dist / v_max + dt_min (eq. 7) [m/s]"],
@@ -88,6 +89,55 @@ robot_fields! {
         "double-support point nearest the ICP (extended model E2; optional, default 0;",
         "needs analysis.zero_step = \"capsule\") [s]",
     ],
+}
+
+/// One key of the `[robot.sole]` table (feet.md F1): its name and comment
+/// in the rendered TOML, and how to read it; the table is written after
+/// the `[robot]` keys of [`ROBOT_FIELDS`] when the configuration has a sole.
+#[derive(Debug, Clone, Copy)]
+pub struct SoleField {
+    /// The TOML key under `[robot.sole]`, unit in the name.
+    pub key: &'static str,
+    /// The comment line above it.
+    pub comment: &'static str,
+    /// The value.
+    pub get: fn(&omnicap_core::SoleConfig) -> f64,
+}
+
+/// The keys of the `[robot.sole]` table in TOML order.
+pub const SOLE_FIELDS: &[SoleField] = &[
+    SoleField {
+        key: "length_m",
+        comment: "L: along the foot, x of the support frame [m]",
+        get: |s| s.length_m,
+    },
+    SoleField {
+        key: "width_m",
+        comment: "W: across the foot, y of the support frame [m]",
+        get: |s| s.width_m,
+    },
+];
+
+/// The optional `[robot.sole]` table (feet.md F1), from [`SOLE_FIELDS`];
+/// empty for the disk foot, so that its files keep their bytes.
+fn sole_text(sole: Option<&omnicap_core::SoleConfig>) -> String {
+    let Some(s) = sole else {
+        return String::new();
+    };
+    let mut out = String::from(
+        "\n[robot.sole]\n\
+         # each foot the rectangle length_m x width_m centred at the foot, its sides\n\
+         # along the support frame's axes (instead of robot.foot_radius_m)\n",
+    );
+    for f in SOLE_FIELDS {
+        out.push_str(&format!(
+            "# {}\n{} = {}\n",
+            f.comment,
+            f.key,
+            value((f.get)(s))
+        ));
+    }
+    out
 }
 
 /// The `[robot]` table's lines, from [`ROBOT_FIELDS`].
@@ -126,7 +176,7 @@ pub fn render_config(c: &Config) -> String {
 # Every key is required except `name` and `analysis.zero_step`.
 
 {name}[robot]
-{robot}
+{robot}{sole}
 [analysis]
 # r_cp,max: largest ICP distance from the support foot in the state domain
 # (eq. 26); it must contain the whole capture basin [m]
@@ -138,6 +188,7 @@ grid = {m}
 zero_step = {zs}
 {cop}"#,
         robot = robot_text(&c.robot),
+        sole = sole_text(c.robot.sole.as_ref()),
         icp = value(a.icp_max_m),
         m = value(i64::from(a.grid)),
         zs = value(a.zero_step.as_str()),
@@ -421,6 +472,56 @@ mod tests {
         let bad = text.replace("directions = 8", "directions = 8\nspokes = 3");
         let msg = chain(&parse_config(&bad, "t").unwrap_err());
         assert!(msg.contains("spokes"), "{msg}");
+    }
+
+    /// `[robot.sole]` renders (without `foot_radius_m`) and parses back;
+    /// the disk renders without it; the errors name the table's fields, an
+    /// unknown key in it, and both ways to give the foot.
+    #[test]
+    fn sole_renders_and_parses_back() {
+        let mut c = Config::nao_paper();
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(omnicap_core::SoleConfig {
+            length_m: 0.127,
+            width_m: 0.078,
+        });
+        let text = render_config(&c);
+        assert!(
+            text.contains("\n[robot.sole]\n") && text.contains("length_m = 0.127\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("width_m = 0.078\n[analysis]")
+                || text.contains("width_m = 0.078\n\n[analysis]"),
+            "{text}"
+        );
+        assert!(!text.contains("foot_radius_m ="), "{text}");
+        assert_eq!(parse_config(&text, "t").unwrap(), c);
+        let disk = render_config(&Config::nao_paper());
+        assert!(
+            !disk.contains("sole") && disk.contains("foot_radius_m = 0.04"),
+            "{disk}"
+        );
+        // the table's own fields and keys
+        let bad = text.replace("width_m = 0.078", "width_m = -0.078");
+        let msg = chain(&parse_config(&bad, "s.toml").unwrap_err());
+        assert!(
+            msg.contains("s.toml") && msg.contains("robot.sole.width_m"),
+            "{msg}"
+        );
+        let bad = text.replace("width_m = 0.078", "width_m = 0.078\nheight_m = 0.01");
+        let msg = chain(&parse_config(&bad, "s.toml").unwrap_err());
+        assert!(msg.contains("height_m"), "{msg}");
+        let bad = text.replace("width_m = 0.078\n", "");
+        let msg = chain(&parse_config(&bad, "s.toml").unwrap_err());
+        assert!(msg.contains("width_m"), "{msg}");
+        // the sole and the disk radius both: both named
+        let both = text.replace("[robot]\n", "[robot]\nfoot_radius_m = 0.04\n");
+        let msg = chain(&parse_config(&both, "s.toml").unwrap_err());
+        assert!(
+            msg.contains("robot.sole") && msg.contains("robot.foot_radius_m"),
+            "{msg}"
+        );
     }
 
     #[test]

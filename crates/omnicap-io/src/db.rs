@@ -30,6 +30,13 @@
 //! newer than they read instead of misreading it. A version 1 file whose
 //! configuration has extension keys is corrupt.
 //!
+//! Version 3 adds `[robot.sole]` (feet.md F1) to the configuration and
+//! level 0 to `LEVL`, held by exactly the balanced grid states (the ICP
+//! inside the support sole, F3); `STAT` still counts N = 1..=L, the
+//! balanced count being the table's. Only configurations with a sole are
+//! written as version 3 (a disk file keeps version 1 or 2, byte for
+//! byte); a version 1 or 2 file holding a sole is corrupt.
+//!
 //! The file ends right after the last section. A reader checks, in this
 //! order: magic ([`IoError::NotOurs`]), version ([`IoError::TooOld`],
 //! [`IoError::TooNew`]), lengths ([`IoError::Truncated`]), checksums
@@ -50,9 +57,15 @@ pub const MAGIC: [u8; 8] = *b"OMNICAP\x1a";
 /// Newest format version this build writes and reads (for configurations
 /// of the extended model; the paper's model is written as
 /// [`PAPER_FORMAT_VERSION`]).
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = SOLE_FORMAT_VERSION;
 /// The format version of files holding the paper's model.
 pub const PAPER_FORMAT_VERSION: u32 = 1;
+/// The format version of files holding the extended model (E1, E2) with
+/// the disk foot.
+pub const EXTENDED_FORMAT_VERSION: u32 = 2;
+/// The format version of files holding a sole (`[robot.sole]`, level 0 in
+/// the table).
+pub const SOLE_FORMAT_VERSION: u32 = 3;
 /// Oldest format version this build reads.
 pub const MIN_FORMAT_VERSION: u32 = 1;
 
@@ -79,12 +92,16 @@ pub const MAX_FILE_BYTES: u64 = (FILE_HEADER
     + 8 * MAX_LEVEL as usize) as u64;
 
 /// The format version a database of `config` is written with: the oldest
-/// that holds it ([`PAPER_FORMAT_VERSION`] for the paper's model).
+/// that holds it ([`PAPER_FORMAT_VERSION`] for the paper's model,
+/// [`EXTENDED_FORMAT_VERSION`] for E1/E2 with the disk foot,
+/// [`SOLE_FORMAT_VERSION`] for a sole).
 pub fn format_version_for(config: &Config) -> u32 {
-    if config.is_paper_model() {
+    if config.robot.sole.is_some() {
+        SOLE_FORMAT_VERSION
+    } else if config.is_paper_model() {
         PAPER_FORMAT_VERSION
     } else {
-        FORMAT_VERSION
+        EXTENDED_FORMAT_VERSION
     }
 }
 
@@ -105,16 +122,6 @@ impl Database {
     /// [`IoError::ConfigInvalid`] when the configuration does not validate
     /// and [`IoError::Mismatch`] when the table does not fit its grid.
     pub fn new(config: Config, basin: Basin) -> Result<Self> {
-        if config.robot.sole.is_some() {
-            // the file format does not hold [robot.sole] yet
-            return Err(IoError::ConfigInvalid {
-                origin: "<database>".into(),
-                source: omnicap_core::CoreError::InvalidConfig {
-                    field: "robot.sole",
-                    reason: "databases do not hold soles yet; give robot.foot_radius_m".into(),
-                },
-            });
-        }
         let problem = Problem::new(&config).map_err(|source| IoError::ConfigInvalid {
             origin: "<database>".into(),
             source,
@@ -329,11 +336,15 @@ impl Database {
         let text = std::str::from_utf8(conf)
             .map_err(|_| IoError::Corrupt("configuration is not UTF-8".into()))?;
         let config = parse_config(text, "<database>")?;
-        if version < format_version_for(&config) {
+        let needed = format_version_for(&config);
+        if version < needed {
+            let what = if needed == SOLE_FORMAT_VERSION {
+                "a sole ([robot.sole])"
+            } else {
+                "an extended-model configuration (CoP choices or double support)"
+            };
             return Err(IoError::Corrupt(format!(
-                "a format version {version} file holds an extended-model configuration (CoP \
-                 choices or double support need version {})",
-                format_version_for(&config)
+                "a format version {version} file holds {what}, which needs version {needed}"
             )));
         }
         if grid != grid_payload(&config).as_slice() {
@@ -360,7 +371,9 @@ impl Database {
         // and the counts against it
         let basin =
             Basin::with_counts(problem.grid(), levl.to_vec(), counts).map_err(|e| match e {
-                CoreError::InvalidLevel { .. } => IoError::Corrupt(e.to_string()),
+                CoreError::InvalidLevel { .. } | CoreError::BalancedLevel { .. } => {
+                    IoError::Corrupt(e.to_string())
+                }
                 _ => IoError::Mismatch(e.to_string()),
             })?;
         Ok(Database { config, basin })
@@ -581,6 +594,76 @@ mod tests {
         );
     }
 
+    fn sole_db(zero_step: omnicap_core::ZeroStep) -> Database {
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 6;
+        c.analysis.zero_step = zero_step;
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(omnicap_core::SoleConfig {
+            length_m: 0.127,
+            width_m: 0.078,
+        });
+        let p = Problem::new(&c).unwrap();
+        let basin = Solve::new(&p).run().unwrap();
+        Database::new(c, basin).unwrap()
+    }
+
+    /// A sole is written as version 3 (disk files keep 1 and 2), its level
+    /// table with the balanced level 0, and round-trips through bytes and
+    /// a file; a version 1 or 2 header on it is refused as corrupt, naming
+    /// the sole; a level 0 off the balanced states, or a balanced state
+    /// with a level, is corrupt.
+    #[test]
+    fn sole_files_are_version_3_and_round_trip() {
+        for zero_step in [
+            omnicap_core::ZeroStep::Disk,
+            omnicap_core::ZeroStep::Capsule,
+        ] {
+            let db = sole_db(zero_step);
+            assert!(db.basin().balanced() > 0);
+            let bytes = db.to_bytes();
+            assert_eq!(u32_at(&bytes, 8), SOLE_FORMAT_VERSION);
+            assert_eq!(Database::from_bytes(&bytes).unwrap(), db);
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("sole.ocdb");
+            db.save(&path).unwrap();
+            assert_eq!(Database::load(&path).unwrap(), db);
+            for v in [1u32, 2] {
+                let mut old = bytes.clone();
+                old[8..12].copy_from_slice(&v.to_le_bytes());
+                match Database::from_bytes(&with_header_crc(old)) {
+                    Err(IoError::Corrupt(m)) => {
+                        assert!(m.contains("robot.sole") && m.contains("version 3"), "{m}")
+                    }
+                    other => panic!("version {v}: {other:?}"),
+                }
+            }
+        }
+        let db = sole_db(omnicap_core::ZeroStep::Disk);
+        let levels = db.levels();
+        let balanced = levels.iter().position(|&l| l == 0).unwrap();
+        let level_one = levels.iter().position(|&l| l == 1).unwrap();
+        for (idx, value) in [(balanced, 1u8), (level_one, 0)] {
+            let mut l = levels.to_vec();
+            l[idx] = value;
+            let (c, _) = db.clone().into_parts();
+            let p = Problem::new(&c).unwrap();
+            assert!(Basin::from_levels(p.grid(), l.clone()).is_err());
+            // the same table in a file: the LEVL payload replaced, its
+            // checksum renewed
+            let mut bad = db.to_bytes();
+            let tag = bad.windows(4).position(|w| w == b"LEVL").unwrap();
+            let at = tag + SECTION_HEADER;
+            bad[at..at + l.len()].copy_from_slice(&l);
+            let crc = crc32fast::hash(&bad[at..at + l.len()]);
+            bad[tag + 12..tag + 16].copy_from_slice(&crc.to_le_bytes());
+            match Database::from_bytes(&bad) {
+                Err(IoError::Corrupt(m)) => assert!(m.contains("balanced"), "{m}"),
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+
     /// A file written by the build before the extended model (committed
     /// fixture, M = 4, disk) still loads, as the paper's model.
     #[test]
@@ -601,11 +684,11 @@ mod tests {
     #[test]
     fn future_and_old_versions() {
         let mut b = small().to_bytes();
-        b[8..12].copy_from_slice(&3u32.to_le_bytes());
+        b[8..12].copy_from_slice(&4u32.to_le_bytes());
         let b = with_header_crc(b);
         assert!(matches!(
             Database::from_bytes(&b),
-            Err(IoError::TooNew { found: 3, max: 2 })
+            Err(IoError::TooNew { found: 4, max: 3 })
         ));
         let mut b = small().to_bytes();
         b[8..12].copy_from_slice(&0u32.to_le_bytes());

@@ -18,7 +18,10 @@ pub mod memory;
 pub mod npy;
 
 pub use config::{load_config, parse_config, render_config};
-pub use db::{Database, FORMAT_VERSION, MAGIC, PAPER_FORMAT_VERSION, format_version_for};
+pub use db::{
+    Database, EXTENDED_FORMAT_VERSION, FORMAT_VERSION, MAGIC, PAPER_FORMAT_VERSION,
+    SOLE_FORMAT_VERSION, format_version_for,
+};
 pub use fsutil::{MAX_TEXT_FILE_BYTES, check_write_target, read_text_file, write_atomic};
 pub use memory::{MemoryLimit, default_memory_limit};
 

@@ -1,0 +1,41 @@
+//! The sole solve against the disk solve in one run (issue 22's target: a
+//! sole solve at M = 20 within 3x the disk's), medians of `runs` solves
+//! each, interleaved:
+//! `cargo run --release -p omnicap-core --example sole_timing -- [M] [runs] [length_m width_m]`.
+use omnicap_core::{Config, Problem, SoleConfig, Solve};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let arg = |i: usize| args.get(i).and_then(|s| s.parse::<f64>().ok());
+    let m = arg(1).map_or(20, |v| v as u32);
+    let runs = arg(2).map_or(5, |v| v as usize);
+    let (length_m, width_m) = (arg(3).unwrap_or(0.10), arg(4).unwrap_or(0.08));
+    let mut disk = Config::nao_paper();
+    disk.analysis.grid = m;
+    let mut sole = disk.clone();
+    sole.robot.foot_radius_m = 0.0;
+    sole.robot.sole = Some(SoleConfig { length_m, width_m });
+    let problems = [Problem::new(&disk)?, Problem::new(&sole)?];
+    let mut seconds = [Vec::new(), Vec::new()];
+    for _ in 0..runs {
+        for (p, s) in problems.iter().zip(&mut seconds) {
+            let start = std::time::Instant::now();
+            let basin = Solve::new(p).run()?;
+            s.push(start.elapsed().as_secs_f64());
+            std::hint::black_box(basin.capturable());
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (d, s) = (median(&mut seconds[0]), median(&mut seconds[1]));
+    let sizes = Solve::new(&problems[1]).run()?;
+    println!(
+        "M={m} runs={runs} disk {d:.3} s, sole {length_m} x {width_m} {s:.3} s (median), ratio {:.2}; sole balanced={} |P_N|={:?}",
+        s / d,
+        sizes.balanced(),
+        sizes.basin_sizes()
+    );
+    Ok(())
+}
