@@ -48,15 +48,6 @@ impl Controller {
     ) -> Result<Self, ControlError> {
         problem.check_table(&levels)?;
         options.validate()?;
-        if problem.model().has_sole() {
-            // feet.md F4's controller (balanced = the ICP in the sole, the
-            // 2-D touchdown in the candidate blocks) is not in yet
-            return Err(omnicap_core::CoreError::InvalidConfig {
-                field: "robot.sole",
-                reason: "the controller does not model soles yet; give robot.foot_radius_m".into(),
-            }
-            .into());
-        }
         let candidates = CandidateSet::new(&problem, options.refine);
         let (top_level, reach_r2) = reach_radii(&problem, &levels, candidates.as_slice());
         let hopeless_r2 = hopeless_of(&problem, candidates.as_slice(), top_level, &reach_r2);

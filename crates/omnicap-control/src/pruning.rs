@@ -52,10 +52,13 @@ pub(crate) fn reach_radii(
 ) -> (u8, Vec<f64>) {
     let grid = problem.grid();
     let side = grid.side();
+    // a sole's balanced states (level 0, feet.md F3) are in every P_N: they
+    // count with level 1's, and make level 1 reachable
     let top = levels
         .iter()
         .copied()
         .filter(|&l| l != UNCAPTURABLE)
+        .map(|l| l.max(1))
         .max()
         .unwrap_or(0);
     // i0 per level N and swing grid point (c, d): states of level exactly N
@@ -63,7 +66,8 @@ pub(crate) fn reach_radii(
     let slots = side * side;
     let mut i0 = vec![0u32; top as usize * slots];
     for (idx, &l) in levels.iter().enumerate() {
-        if l != UNCAPTURABLE && l >= 1 {
+        if l != UNCAPTURABLE {
+            let l = l.max(1);
             let [a, _, c, d] = grid.state_coords(idx);
             let slot = &mut i0[(l as usize - 1) * slots + c as usize * side + d as usize];
             *slot = (*slot).max(a + 1);
@@ -534,7 +538,8 @@ mod tests {
     /// The reach radius written from its definition, independently of
     /// [`reach_radii`]: for level bound `n`, the first r_cp index `i` such
     /// that at some swing grid point the candidate may reach, no state at
-    /// r_cp index `i` or above (any theta_cp) has a level in `1..=n`; its
+    /// r_cp index `i` or above (any theta_cp) has a level in `0..=n` (0: a
+    /// sole's balanced state, in every P_N, feet.md F3); its
     /// squared radius with the margin, or infinity where every index up to
     /// M has such a state.
     fn naive_reach(p: &Problem, levels: &[u8], n: u8, cand: &Candidate) -> (u32, f64) {
@@ -552,7 +557,7 @@ mod tests {
                 (i..=m).all(|a| {
                     (0..=m).all(|b| {
                         let l = levels[grid.state_index([a, b, c, d])];
-                        !(1..=n).contains(&l)
+                        !(0..=n).contains(&l)
                     })
                 })
             });
@@ -573,6 +578,7 @@ mod tests {
             .iter()
             .copied()
             .filter(|&l| l != UNCAPTURABLE)
+            .map(|l| l.max(1))
             .max()
             .unwrap_or(0);
         assert_eq!(top, want_top);
@@ -603,8 +609,8 @@ mod tests {
     /// symmetric in (c, d) and not monotone in N (a higher level's top often
     /// lies below a lower one's, so the bound for N needs the running
     /// maximum over all levels below, not only the one before), with "none"
-    /// as one of its values; states of level 0 (in P0, not counted) sit on
-    /// line 4 at the top index. Candidates take every swing span, one index
+    /// as one of its values; states of level 0 (a sole's balanced states,
+    /// in every P_N) sit on line 4 at the top index. Candidates take every swing span, one index
     /// or two on each axis, and one has none. Some radii sit exactly on
     /// index M (the last line still has a bound), some past it (none).
     #[test]

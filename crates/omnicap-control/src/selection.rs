@@ -258,6 +258,10 @@ impl Controller {
         mut region: Option<&mut [u8]>,
     ) -> (u8, f64, usize) {
         let want_region = region.is_some();
+        // every live candidate's level, no shortcut on level 1 = P0: with a
+        // region, and with a sole, whose balanced grid states (level 0) give
+        // a step level 1 without reaching P0 (feet.md F3)
+        let exhaustive = want_region || self.problem.grid().has_balanced_states();
         let mut sc = Scratch::new();
         let model = self.problem.model();
         let n = self.candidates.len();
@@ -278,7 +282,7 @@ impl Controller {
         let in_p0 = |sc: &Scratch, p: usize, k: usize| {
             model.in_zero_step_with(
                 [sc.alpha[p], sc.beta[p]],
-                || parts.touchdown_ab(sc.r_hat[p], sc.across[p]),
+                || self.problem.touchdown_of(parts, sc.r_hat[p], sc.across[p]),
                 cands[k].input_xy,
             )
         };
@@ -361,17 +365,17 @@ impl Controller {
                     if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
                         best1 = (d2, input);
                     }
-                    if want_region && sc.r2[p] >= self.live_r2[k] {
+                    if exhaustive && sc.r2[p] >= self.live_r2[k] {
                         sc.live[n_live] = v;
                         n_live += 1;
                     }
                 }
             }
-            if !want_region && best1.1 < total {
+            if !exhaustive && best1.1 < total {
                 start = end;
                 continue;
             }
-            if !want_region {
+            if !exhaustive {
                 // No step into P0 in this block (else the pass moved on):
                 // beyond the directional radius L = inf, whatever the best
                 // so far, so those slots leave the live set here, in one
@@ -409,7 +413,7 @@ impl Controller {
                 // chosen over `best`. The block holds no step into P0 here,
                 // so a level is at least 2, and at most N + 1 only below the
                 // radius of level N.
-                let limit = if want_region {
+                let limit = if exhaustive {
                     UNCAPTURABLE
                 } else if best.0 == UNCAPTURABLE {
                     omnicap_core::MAX_LEVEL
@@ -420,18 +424,18 @@ impl Controller {
                     continue;
                 }
                 let bound = limit - 1;
-                if !want_region && bound >= 1 && bound <= top {
+                if !exhaustive && bound >= 1 && bound <= top {
                     let reach = self.reach_r2[(bound as usize - 1) * n + k];
                     if sc.r2[p] >= reach {
                         continue;
                     }
                 }
                 let icp = [sc.alpha[p], sc.beta[p]];
-                let touchdown = parts.touchdown_ab(sc.r_hat[p], sc.across[p]);
+                let touchdown = self.problem.touchdown_of(parts, sc.r_hat[p], sc.across[p]);
                 let successor =
                     self.problem
                         .classify_reset(icp, touchdown, c.input_xy, c.swing_next);
-                let level = if want_region {
+                let level = if exhaustive {
                     self.problem.successor_level(&successor, levels)
                 } else {
                     match successor {
@@ -453,7 +457,7 @@ impl Controller {
             }
             start = end;
         }
-        if !want_region && best1.1 < total {
+        if !exhaustive && best1.1 < total {
             return (1, best1.0, best1.1);
         }
         if best.0 != UNCAPTURABLE {
@@ -583,26 +587,43 @@ mod tests {
     /// without a finite level the least r_cp'^2 from the state, lowest
     /// input on ties. Returns (level, input).
     fn brute_force(ctl: &Controller, x: &State, reference: [f64; 2]) -> (u8, usize) {
+        brute_force_lookup(ctl, x, x, reference)
+    }
+
+    /// [`brute_force`] with the levels from the state `lookup` and the
+    /// best effort (no finite level) from the true state `x` (nearest-grid
+    /// lookup, model.md section 7.3).
+    fn brute_force_lookup(
+        ctl: &Controller,
+        lookup: &State,
+        x: &State,
+        reference: [f64; 2],
+    ) -> (u8, usize) {
         let p = ctl.problem();
         let choices = p.model().cop_choices().len();
-        let parts = StateParts::new(x);
+        let parts = StateParts::new(lookup);
+        let true_parts = StateParts::new(x);
         let mut best = (UNCAPTURABLE, f64::INFINITY, usize::MAX);
         let mut nearest = (f64::INFINITY, usize::MAX);
         for (k, c) in ctl.candidates().iter().enumerate() {
             let d2 =
                 (c.input_xy[0] - reference[0]).powi(2) + (c.input_xy[1] - reference[1]).powi(2);
-            let tau = p.candidate_duration_s(&parts, c);
             for q in 0..choices {
                 let input = k * choices + q;
                 let l = p.candidate_level_cop(ctl.levels(), &parts, c, q);
                 if l != UNCAPTURABLE && (l, d2) < (best.0, best.1) {
                     best = (l, d2, input);
                 }
-                let (a, b) = p
-                    .model()
-                    .touchdown_ab(parts.icp_radius_m(), p.model().growth(tau), q);
-                let (cos, sin) = parts.icp_direction();
-                let icp = Model::reset_icp_ab(a, b, cos, sin, c.input_xy);
+                let tau = p.candidate_duration_s(&true_parts, c);
+                let icp = if p.model().has_sole() {
+                    p.candidate_reset_icp(&true_parts, c, tau)
+                } else {
+                    let (a, b) =
+                        p.model()
+                            .touchdown_ab(true_parts.icp_radius_m(), p.model().growth(tau), q);
+                    let (cos, sin) = true_parts.icp_direction();
+                    Model::reset_icp_ab(a, b, cos, sin, c.input_xy)
+                };
                 let r2 = icp[0] * icp[0] + icp[1] * icp[1];
                 if r2 < nearest.0 {
                     nearest = (r2, input);
@@ -814,5 +835,138 @@ mod tests {
                 assert!(seen.iter().all(|&s| s > 0), "{seen:?}");
             }
         }
+    }
+
+    /// With a sole (feet.md F3-F4): an ICP inside the sole is balanced (and
+    /// only then), the decision is the brute force's rule (exact and
+    /// nearest-grid lookups, both P0s, refine 1 and 2, references on the
+    /// foot for ties), the level-1 steps through balanced grid states
+    /// included, and the reported CoP is the sole point nearest the ICP.
+    #[test]
+    fn sole_decides_as_the_brute_force() {
+        use crate::decision::Outcome;
+        use rand::{Rng, SeedableRng};
+        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 8;
+            c.analysis.zero_step = zero_step;
+            c.robot.foot_radius_m = 0.0;
+            c.robot.sole = Some(omnicap_core::SoleConfig {
+                length_m: 0.10,
+                width_m: 0.08,
+            });
+            let p = Problem::new(&c).unwrap();
+            let levels = Solve::new(&p).run().unwrap().into_levels();
+            let m = p.model();
+            let (r_min, r_max) = m.step_length_range_m();
+            let (t_min, t_max) = m.step_angle_range_rad();
+            for lookup in [Lookup::Exact, Lookup::NearestGrid] {
+                for refine in [1, 2] {
+                    let options = ControllerOptions { lookup, refine };
+                    let ctl = Controller::new(p.clone(), levels.clone(), options).unwrap();
+                    let mut rng = rand::rngs::SmallRng::seed_from_u64(13);
+                    let mut seen = [0usize; 4];
+                    for i in 0..400 {
+                        let mut x = random_state(&mut rng, m);
+                        // from the sole's centre: some inside the sole
+                        x.icp.r = rng.gen_range(0.0..m.icp_max_m());
+                        let reference = if i % 4 == 0 {
+                            [0.0, 0.0]
+                        } else {
+                            omnicap_core::Polar::new(
+                                rng.gen_range(r_min..r_max),
+                                rng.gen_range(t_min..t_max),
+                            )
+                            .to_xy()
+                        };
+                        let d = ctl.decide_state(&x, reference, None);
+                        let inside = m.foot().contains(x.icp.to_xy());
+                        assert_eq!(matches!(d.outcome, Outcome::Balanced), inside, "{x:?}");
+                        if inside {
+                            seen[3] += 1;
+                            continue;
+                        }
+                        let look = match lookup {
+                            Lookup::Exact => x,
+                            Lookup::NearestGrid => {
+                                let g = p.grid();
+                                g.state(g.state_index(g.nearest_state(&x).unwrap()))
+                            }
+                        };
+                        let (level, input) = brute_force_lookup(&ctl, &look, &x, reference);
+                        let (got_level, landing) = match d.outcome {
+                            Outcome::Step { steps, landing } => (steps, landing),
+                            Outcome::NotCapturable { best_effort } => (UNCAPTURABLE, best_effort),
+                            other => panic!("{other:?}"),
+                        };
+                        assert_eq!(
+                            (got_level, landing.candidate),
+                            (level, input),
+                            "{zero_step:?} {lookup:?} refine {refine} state {x:?}"
+                        );
+                        let want_cop = m.foot().nearest_cop(x.icp.to_xy());
+                        assert!(
+                            (landing.cop_support[0] - want_cop[0]).abs() < 1e-15
+                                && (landing.cop_support[1] - want_cop[1]).abs() < 1e-15,
+                            "{:?} vs {want_cop:?}",
+                            landing.cop_support
+                        );
+                        seen[match level {
+                            1 => 0,
+                            UNCAPTURABLE => 2,
+                            _ => 1,
+                        }] += 1;
+                    }
+                    assert!(seen.iter().all(|&s| s > 0), "{lookup:?} {seen:?}");
+                }
+            }
+        }
+    }
+
+    /// A step whose image lies outside the sole but in a surrounding set of
+    /// balanced grid states has level 1 (1 + 0, feet.md F3) without
+    /// reaching P0: with the reference on its landing the controller takes
+    /// it, as the rule says (a shortcut "level 1 = P0" would take the
+    /// nearest step into P0 instead). The grid: r_cp from 0.04 in steps of
+    /// 2 mm, theta_cp lines at 72 and 108 deg, so that the corners at
+    /// r = 0.042 m (y = 0.03994 m) are inside the 0.08 m wide sole while
+    /// the image at (0, 0.0415) m between them is not.
+    #[test]
+    fn sole_level_one_through_balanced_states() {
+        use crate::decision::Outcome;
+        let mut c = Config::nao_paper();
+        c.analysis.grid = 10;
+        c.analysis.icp_max_m = 0.06;
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(omnicap_core::SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
+        let p = Problem::new(&c).unwrap();
+        let levels = Solve::new(&p).run().unwrap().into_levels();
+        let ctl = Controller::new(p.clone(), levels.clone(), ControllerOptions::default()).unwrap();
+        let g = p.grid();
+        let j = g.input_index(0, 5);
+        let u = g.input(j);
+        assert!((u.theta.to_degrees() - 90.0).abs() < 1e-12 && u.r == 0.09);
+        let [ux, uy] = u.to_xy();
+        // a step of dt_min (the swing foot on the landing): the ICP beside
+        // the +y side runs straight along +y to (ux, uy - 0.0415)
+        let e = p.model().growth(0.1);
+        let y0 = 0.04 + (uy - 0.0415 - 0.04) / e;
+        let x = State {
+            icp: omnicap_core::Polar::from_xy(ux, y0),
+            swing: u,
+        };
+        let s = p.model().step(&x, u);
+        assert!((s.icp_next_xy[0]).abs() < 1e-15 && (s.icp_next_xy[1] - 0.0415).abs() < 1e-12);
+        assert!(!p.model().captures(&x, u));
+        assert_eq!(p.input_level(&levels, &x, u), 1);
+        let d = ctl.decide_state(&x, [ux, uy], None);
+        match d.outcome {
+            Outcome::Step { steps, landing } => assert_eq!((steps, landing.candidate), (1, j)),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(brute_force(&ctl, &x, [ux, uy]), (1, j));
     }
 }

@@ -269,6 +269,20 @@ impl Problem {
         x.touchdown(model.icp_radius_at_touchdown(x.r_cp, model.growth(tau)))
     }
 
+    /// The touchdown ICP that a row of [`Problem::reset_icps`] holds in
+    /// `r_hat` and `across`: `(a, b)` in the state's ICP frame
+    /// ([`StateParts::touchdown_ab`]), or for a sole its Cartesian `(x,
+    /// y)` in the old support frame ([`TouchdownIcp::from_xy`]).
+    #[doc(hidden)]
+    #[inline]
+    pub fn touchdown_of(&self, x: &StateParts, a: f64, b: f64) -> TouchdownIcp {
+        if self.model().has_sole() {
+            TouchdownIcp::from_xy([a, b])
+        } else {
+            x.touchdown_ab(a, b)
+        }
+    }
+
     /// The touchdown ICP of a sole after `tau` seconds from `x`, old
     /// support frame, Cartesian (feet.md F2, [`crate::Model::sole_touchdown_xy`]
     /// of the ICP `(r_cp cos, r_cp sin)`): what the solver's sole rows
@@ -294,6 +308,10 @@ impl Problem {
     #[doc(hidden)]
     #[inline]
     pub fn candidate_reset_icp(&self, x: &StateParts, c: &Candidate, tau: f64) -> [f64; 2] {
+        if self.model().has_sole() {
+            let td = self.candidate_touchdown_xy(x, tau);
+            return [td[0] - c.input_xy[0], c.input_xy[1] - td[1]];
+        }
         reset_icp(self.candidate_touchdown(x, tau), c.input_xy)
     }
 
@@ -417,6 +435,30 @@ impl crate::simd::Kernel for ResetIcps<'_> {
     fn run(self) {
         let growth = growth_of(self.problem, self.x);
         let growths = self.ux.iter().zip(self.uy).map(|(&ux, &uy)| growth(ux, uy));
+        if let sole @ FootShape::Sole { .. } = *self.problem.model().foot() {
+            // feet.md F2: the touchdown ICP (x, y) in r_hat and across
+            let x = self.x;
+            let icp = [x.r_cp * x.cos_theta, x.r_cp * x.sin_theta];
+            let cop = sole.nearest_cop(icp);
+            let ResetSlices {
+                r_hat,
+                across,
+                alpha,
+                beta,
+                r2,
+            } = self.out;
+            let lanes = growths
+                .zip(self.ux.iter().zip(self.uy))
+                .zip(r_hat.iter_mut().zip(across.iter_mut()))
+                .zip(alpha.iter_mut().zip(beta.iter_mut().zip(r2.iter_mut())));
+            for (((g, (&ux, &uy)), (tx, ty)), (a, (b, rr))) in lanes {
+                let px = cop[0] + (icp[0] - cop[0]) * g;
+                let py = cop[1] + (icp[1] - cop[1]) * g;
+                let (al, be) = (px - ux, uy - py);
+                [*tx, *ty, *a, *b, *rr] = [px, py, al, be, al * al + be * be];
+            }
+            return;
+        }
         reset_row(
             touchdown_gain_base(self.x.r_cp, self.problem.model().foot()),
             (self.x.cos_theta, self.x.sin_theta),

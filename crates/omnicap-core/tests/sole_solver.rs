@@ -285,3 +285,28 @@ fn sole_bit_identical_for_1_2_4_threads_and_without_cache() {
     assert_eq!(run(2, 0), reference);
     assert!(reference.converged_at() >= 2 && reference.balanced() > 0);
 }
+
+/// A fine r_cp axis (2 mm from w_in = 0.04 m, theta_cp lines at 72 and
+/// 108 deg) has surrounding sets of balanced grid states that reach
+/// outside the sole, where a step has level 1 = 1 + 0 without reaching P0
+/// (feet.md F3; the controller's test `sole_level_one_through_balanced_states`
+/// takes such a step from a state off the grid). The solver's table is
+/// the fixed point of L there too.
+#[test]
+fn fixed_point_on_a_fine_radius_axis() {
+    let mut c = sole(10, 0.10, 0.08, ZeroStep::Disk);
+    c.analysis.icp_max_m = 0.06;
+    let (p, b) = solve(&c);
+    let grid = p.grid();
+    for idx in 0..grid.state_count() {
+        if b.levels()[idx] == 0 {
+            continue;
+        }
+        let x = grid.state(idx);
+        let best = (0..grid.input_count())
+            .map(|j| p.input_level(b.levels(), &x, grid.input(j)))
+            .min();
+        assert_eq!(best, Some(b.levels()[idx]), "{idx}");
+    }
+    assert!(b.capturable() > b.balanced());
+}
