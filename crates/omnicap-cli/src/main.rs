@@ -446,22 +446,26 @@ fn compute(
     let on_face = b.capturable_on_outer_face(problem.grid());
     let warnings = basin_warnings(&problem, b);
     if json {
-        print_json(&json!({
-            "capturable_on_outer_face": on_face,
-            "config": config.name,
-            "grid": config.analysis.grid,
-            "zero_step": config.analysis.zero_step.as_str(),
-            "states": problem.grid().state_count(),
-            "inputs": problem.grid().input_count(),
-            "new_states_per_level": b.new_states_per_level(),
-            "basin_sizes": b.basin_sizes(),
-            "capturable": b.capturable(),
-            "converged_at": b.converged_at(),
-            "seconds": seconds,
-            "out": out,
-            "file_bytes": file_bytes,
-            "warnings": warnings,
-        }))
+        print_json(&with_balanced(
+            json!({
+                "capturable_on_outer_face": on_face,
+                "config": config.name,
+                "grid": config.analysis.grid,
+                "zero_step": config.analysis.zero_step.as_str(),
+                "states": problem.grid().state_count(),
+                "inputs": problem.grid().input_count(),
+                "new_states_per_level": b.new_states_per_level(),
+                "basin_sizes": b.basin_sizes(),
+                "capturable": b.capturable(),
+                "converged_at": b.converged_at(),
+                "seconds": seconds,
+                "out": out,
+                "file_bytes": file_bytes,
+                "warnings": warnings,
+            }),
+            problem.grid(),
+            b,
+        ))
     } else {
         print_warnings(&warnings);
         outln!(
@@ -541,7 +545,27 @@ fn config_diff(old: &omnicap_core::Config, new: &omnicap_core::Config) -> String
     }
 }
 
+/// `value` with `"balanced"`, the balanced grid states' count (level 0, the
+/// ICP inside the sole, feet.md F3), added for a sole's grid (a disk's
+/// output keeps its keys).
+fn with_balanced(
+    mut value: serde_json::Value,
+    grid: &omnicap_core::Grid,
+    b: &omnicap_core::Basin,
+) -> serde_json::Value {
+    if grid.has_balanced_states() {
+        value["balanced"] = json!(b.balanced());
+    }
+    value
+}
+
 fn print_levels(b: &omnicap_core::Basin) -> Result<()> {
+    if b.balanced() > 0 {
+        outln!(
+            "  balanced (N = 0, the ICP inside the sole): {}",
+            b.balanced()
+        );
+    }
     if b.new_states_per_level().is_empty() {
         outln!("  no capturable states (every level is empty)");
         return Ok(());
@@ -585,21 +609,25 @@ fn info(file: &std::path::Path, verify: bool, json: bool) -> Result<()> {
     let file_bytes = std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
     let warnings = basin_warnings(&problem, db.basin());
     if json {
-        print_json(&json!({
-            "file": file,
-            "file_bytes": file_bytes,
-            "format_version": omnicap_io::format_version_for(db.config()),
-            "config": db.config(),
-            "grid": {"m": grid.m(), "axes": axes},
-            "states": grid.state_count(),
-            "inputs": grid.input_count(),
-            "new_states_per_level": db.basin().new_states_per_level(),
-            "basin_sizes": db.basin().basin_sizes(),
-            "capturable": db.basin().capturable(),
-            "converged_at": db.basin().converged_at(),
-            "verified_states": verified,
-            "warnings": warnings,
-        }))
+        print_json(&with_balanced(
+            json!({
+                "file": file,
+                "file_bytes": file_bytes,
+                "format_version": omnicap_io::format_version_for(db.config()),
+                "config": db.config(),
+                "grid": {"m": grid.m(), "axes": axes},
+                "states": grid.state_count(),
+                "inputs": grid.input_count(),
+                "new_states_per_level": db.basin().new_states_per_level(),
+                "basin_sizes": db.basin().basin_sizes(),
+                "capturable": db.basin().capturable(),
+                "converged_at": db.basin().converged_at(),
+                "verified_states": verified,
+                "warnings": warnings,
+            }),
+            grid,
+            db.basin(),
+        ))
     } else {
         print_warnings(&warnings);
         outln!(
@@ -732,8 +760,9 @@ fn export(
         let problem = db.problem()?;
         omnicap_io::npy::write_npz(npz, problem.grid(), db.levels())?;
     }
+    let balanced = db.problem()?.grid().has_balanced_states();
     if json {
-        print_json(&json!({
+        let mut v = json!({
             "npy": npy,
             "npz": npz,
             "npz_arrays": npz.map(|_| omnicap_io::npy::NPZ_ARRAYS),
@@ -741,12 +770,25 @@ fn export(
             "dtype": "uint8",
             "axes": ["r_cp", "theta_cp", "r_sw", "theta_sw"],
             "not_capturable": 255,
-        }))
+        });
+        if balanced {
+            v["balanced_level"] = json!(0);
+            v["balanced"] = json!(db.basin().balanced());
+        }
+        print_json(&v)
     } else {
         for p in [npy, npz].into_iter().flatten() {
             outln!(
-                "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable)",
-                p.display()
+                "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable{})",
+                p.display(),
+                if balanced {
+                    format!(
+                        "; 0 = balanced, the ICP inside the sole ({} states)",
+                        db.basin().balanced()
+                    )
+                } else {
+                    String::new()
+                }
             );
         }
         if npz.is_some() {

@@ -91,8 +91,20 @@ impl Conventional {
     ///
     /// [`CoreError::InvalidConfig`] with field `tau_s` when `tau_s` is not
     /// finite, not positive, or so small that `exp(-omega0 tau_s)` rounds
-    /// to 1 (eq. 29 would then have no finite limit).
+    /// to 1 (eq. 29 would then have no finite limit); with field
+    /// `robot.sole` for a sole (model.md section 11: eq. 29's nested radii
+    /// are a disk's, the ICP running radially away from the rim; with a
+    /// rectangle the CoP's range is the rectangle and no radius bounds the
+    /// capture regions).
     pub fn new(model: &Model, tau_s: f64) -> Result<Self> {
+        if model.has_sole() {
+            return Err(CoreError::invalid(
+                "robot.sole",
+                "the conventional analysis (eq. 29's radii r_N) holds for a disk foot; with a sole \
+                 its CoP range is the rectangle and no radius r_N bounds the regions: give \
+                 robot.foot_radius_m (the simulator's conventional stepper takes soles)",
+            ));
+        }
         if !tau_s.is_finite() || tau_s <= 0.0 {
             return Err(CoreError::invalid(
                 "tau_s",
@@ -297,6 +309,31 @@ mod tests {
 
     fn close(a: f64, b: f64, tol: f64) {
         assert!((a - b).abs() <= tol, "{a} vs {b}");
+    }
+
+    /// A sole is refused, naming robot.sole (eq. 29's radii are a disk's).
+    #[test]
+    fn sole_is_refused_by_name() {
+        let mut c = crate::Config::nao_paper();
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(crate::SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
+        let p = crate::Problem::new(&c).unwrap();
+        let e = Conventional::new(p.model(), 0.32).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            matches!(
+                e,
+                CoreError::InvalidConfig {
+                    field: "robot.sole",
+                    ..
+                }
+            ),
+            "{text}"
+        );
+        assert!(text.contains("disk"), "{text}");
     }
 
     #[test]

@@ -230,6 +230,60 @@ impl FootShape {
         }
     }
 
+    /// The point nearest `p` of the closed convex hull of this shape at the
+    /// origin and a copy at `u` (one frame, m): `p` itself when it lies in
+    /// it. The double-support CoP (feet.md F3, E2's rule). Disk: about the
+    /// segment point nearest `p`, `w` towards `p`. Sole: the hull is a
+    /// convex polygon whose edges lie on the two rectangles' edges and on
+    /// the four segments joining their corresponding corners; all twelve
+    /// lie in the hull, so the nearest of their nearest points is the
+    /// hull's.
+    pub fn hull_nearest(&self, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
+        match *self {
+            FootShape::Disk { radius_m: w } => {
+                let uu = u[0] * u[0] + u[1] * u[1];
+                let along = p[0] * u[0] + p[1] * u[1];
+                let c = if along <= 0.0 || uu == 0.0 {
+                    [0.0, 0.0]
+                } else if along >= uu {
+                    u
+                } else {
+                    let k = along / uu;
+                    [k * u[0], k * u[1]]
+                };
+                let d = [p[0] - c[0], p[1] - c[1]];
+                let r = radius(d);
+                if r <= w {
+                    p
+                } else {
+                    [c[0] + d[0] * (w / r), c[1] + d[1] * (w / r)]
+                }
+            }
+            FootShape::Sole { length_m, width_m } => {
+                let (hx, hy) = (0.5 * length_m, 0.5 * width_m);
+                if closed_sweep_contains(p, u, hx, hy) {
+                    return p;
+                }
+                let corners = [[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]];
+                let mut best = (f64::INFINITY, p);
+                let mut visit = |a: [f64; 2], b: [f64; 2]| {
+                    let q = nearest_on_segment(p, a, b);
+                    let d = radius([p[0] - q[0], p[1] - q[1]]);
+                    if d < best.0 {
+                        best = (d, q);
+                    }
+                };
+                for k in 0..4 {
+                    let (a, b) = (corners[k], corners[(k + 1) % 4]);
+                    visit(a, b);
+                    visit([a[0] + u[0], a[1] + u[1]], [b[0] + u[0], b[1] + u[1]]);
+                    visit(a, [a[0] + u[0], a[1] + u[1]]);
+                }
+                best.1
+            }
+        }
+    }
+
     /// The point where the ray at angle `direction_rad` leaves S, m:
     /// [`FootShape::boundary_distance_m`] times `(cos, sin)`.
     #[inline]
@@ -237,6 +291,36 @@ impl FootShape {
         let d = self.boundary_distance_m(direction_rad);
         [d * direction_rad.cos(), d * direction_rad.sin()]
     }
+}
+
+/// Whether `p` lies in the closed rectangle of half extents `(hx, hy)`
+/// swept along `[0, u]`: some `t in [0, 1]` with `|p - t u| <= (hx, hy)`.
+fn closed_sweep_contains(p: [f64; 2], u: [f64; 2], hx: f64, hy: f64) -> bool {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for (k, h) in [(0, hx), (1, hy)] {
+        if u[k] == 0.0 {
+            if p[k].abs() > h || p[k].is_nan() {
+                return false;
+            }
+            continue;
+        }
+        let (a, b) = ((p[k] - h) / u[k], (p[k] + h) / u[k]);
+        let (a, b) = if u[k] > 0.0 { (a, b) } else { (b, a) };
+        lo = lo.max(a);
+        hi = hi.min(b);
+    }
+    lo <= hi
+}
+
+/// The point of the segment `[a, b]` nearest `p`.
+fn nearest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let dd = d[0] * d[0] + d[1] * d[1];
+    if dd == 0.0 {
+        return a;
+    }
+    let t = (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / dd).clamp(0.0, 1.0);
+    [a[0] + t * d[0], a[1] + t * d[1]]
 }
 
 #[cfg(test)]
@@ -342,6 +426,61 @@ mod tests {
         // the disk's capsule
         assert!(DISK.hull_contains([0.03, 0.05], u));
         assert!(!DISK.hull_contains([0.045, 0.05], u));
+    }
+
+    /// The hull's nearest point: inside (closed) the point itself; beside a
+    /// sole's side onto it; in the corridor's side onto the bridging edge;
+    /// beyond the diagonal pair's bridging edge onto it, perpendicularly.
+    #[test]
+    fn sole_hull_nearest_point() {
+        let u = [0.0, 0.1];
+        assert_eq!(SOLE.hull_nearest([0.01, 0.07], u), [0.01, 0.07]);
+        assert_eq!(SOLE.hull_nearest([0.05, 0.05], u), [0.05, 0.05]);
+        let q = SOLE.hull_nearest([0.08, 0.05], u);
+        assert!(
+            (q[0] - 0.05).abs() < 1e-17 && (q[1] - 0.05).abs() < 1e-17,
+            "{q:?}"
+        );
+        let q = SOLE.hull_nearest([0.0, -0.1], u);
+        assert!(q[0].abs() < 1e-17 && (q[1] + 0.04).abs() < 1e-17, "{q:?}");
+        let q = SOLE.hull_nearest([0.2, 0.3], u);
+        assert!(
+            (q[0] - 0.05).abs() < 1e-17 && (q[1] - 0.14).abs() < 1e-17,
+            "{q:?}"
+        );
+        // the diagonal pair (0.1, 0.1): the edge y = x - 0.09 from (0.05,
+        // -0.04) to (0.15, 0.06); (0.12, -0.01) lies 0.04 / sqrt 2 from it,
+        // its foot (0.10, 0.01)
+        let q = SOLE.hull_nearest([0.12, -0.01], [0.1, 0.1]);
+        assert!(
+            (q[0] - 0.1).abs() < 1e-15 && (q[1] - 0.01).abs() < 1e-15,
+            "{q:?}"
+        );
+        // the disk: w towards the point from the segment
+        let q = DISK.hull_nearest([0.1, 0.05], u);
+        assert!(
+            (q[0] - 0.04).abs() < 1e-17 && (q[1] - 0.05).abs() < 1e-17,
+            "{q:?}"
+        );
+        // every nearest point lies in the closed hull, and no sampled hull
+        // point is nearer
+        for k in 0..40 {
+            let phi = std::f64::consts::TAU * f64::from(k) / 40.0;
+            let p = [0.05 + 0.2 * phi.cos(), 0.05 + 0.2 * phi.sin()];
+            let d = [0.08, 0.1];
+            let q = SOLE.hull_nearest(p, d);
+            let dq = radius([p[0] - q[0], p[1] - q[1]]);
+            for i in 0..=20 {
+                for j in 0..=20 {
+                    let t = f64::from(i) / 20.0;
+                    let s = [
+                        t * d[0] + 0.05 * (f64::from(j) / 10.0 - 1.0),
+                        t * d[1] + 0.04 * (f64::from((j * 7) % 21) / 10.0 - 1.0),
+                    ];
+                    assert!(radius([p[0] - s[0], p[1] - s[1]]) >= dq - 1e-15, "{p:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -103,6 +103,16 @@ pub fn cop_in_foot(icp: [f64; 2], centre: [f64; 2], foot: &FootShape) -> [f64; 2
 /// mirror is needed here).
 #[inline]
 pub fn cop_in_capsule(icp: [f64; 2], a: [f64; 2], b: [f64; 2], foot: &FootShape) -> [f64; 2] {
+    if let FootShape::Sole { .. } = foot {
+        // the hull of two soles (feet.md F3): its nearest point
+        let d = [icp[0] - a[0], icp[1] - a[1]];
+        let q = foot.hull_nearest(d, [b[0] - a[0], b[1] - a[1]]);
+        return if q == d {
+            icp
+        } else {
+            [a[0] + q[0], a[1] + q[1]]
+        };
+    }
     let u = [b[0] - a[0], b[1] - a[1]];
     let t = [icp[0] - a[0], icp[1] - a[1]];
     let uu = u[0] * u[0] + u[1] * u[1];
