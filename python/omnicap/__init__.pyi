@@ -35,6 +35,7 @@ __all__ = [
     "Model",
     "NotOmnicapFileError",
     "RobotSection",
+    "SoleSection",
     "__version__",
     "cache_dir",
     "cache_path",
@@ -78,6 +79,14 @@ class RobotSection:
     """T_ds: time both feet stay down after each touchdown, the CoP held at the point of the
     double-support hull nearest the ICP (extended model E2) [s]; 0 (the paper's model) or > 0,
     which needs ``analysis.zero_step == "capsule"``; at most 10."""
+    @property
+    def sole(self) -> Optional[SoleSection]:
+        """The ``[robot.sole]`` table (each foot the rectangle length_m x width_m [m], instead
+        of the disk of ``foot_radius_m``), or None for the disk foot. Assign ``(length_m,
+        width_m)`` or a dict with those keys to give the foot a sole (``foot_radius_m`` becomes
+        0, not given); None cannot be assigned."""
+    @sole.setter
+    def sole(self, value: Union[tuple[float, float], Sequence[float], dict[str, float]]) -> None: ...
 
 @final
 class AnalysisSection:
@@ -92,6 +101,17 @@ class AnalysisSection:
     @property
     def cop(self) -> CopSection:
         """The ``[analysis.cop]`` table (extended model E1): a live view; set its keys."""
+
+@final
+class SoleSection:
+    """The ``[robot.sole]`` table of a Config: a live, validated view. Each foot is the
+    rectangle ``|x| <= length_m / 2``, ``|y| <= width_m / 2`` about the foot position, its sides
+    along the support frame's axes."""
+
+    length_m: float
+    """L: along the foot, x of the support frame [m], > 0."""
+    width_m: float
+    """W: across the foot, y of the support frame [m], > 0."""
 
 @final
 class CopSection:
@@ -155,8 +175,12 @@ class Database:
     def grid(self) -> int:
         """M, intervals per axis."""
     @property
+    def balanced(self) -> int:
+        """The balanced grid states (level 0: the ICP inside the support sole, ``[robot.sole]``);
+        0 for the disk foot."""
+    @property
     def levels(self) -> npt.NDArray[np.uint8]:
-        """N(x) as a new uint8 array of shape (M+1,)*4, axes (r_cp, theta_cp, r_sw, theta_sw); 255 = not capturable."""
+        """N(x) as a new uint8 array of shape (M+1,)*4, axes (r_cp, theta_cp, r_sw, theta_sw); 255 = not capturable, 0 = balanced (a sole's ICP inside it)."""
     @property
     def axes(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """The grid axes (r_cp [m], theta_cp [rad], r_sw [m], theta_sw [rad]), M+1 values each."""

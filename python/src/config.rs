@@ -10,15 +10,28 @@ use std::path::PathBuf;
 use pyo3::exceptions::{PyAttributeError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-use omnicap_io::config::ROBOT_FIELDS;
+use omnicap_io::config::{ROBOT_FIELDS, SOLE_FIELDS};
 
 use crate::convert;
 use crate::errors::{core_error, io_error};
 
 /// The `[robot]` keys in TOML order, from [`ROBOT_FIELDS`]: `omnicap_io`'s
-/// one field table, which generates the TOML template too.
+/// one field table, which generates the TOML template too; then `sole`,
+/// the `[robot.sole]` table.
 fn robot_keys() -> Vec<&'static str> {
-    ROBOT_FIELDS.iter().map(|f| f.key).collect()
+    ROBOT_FIELDS
+        .iter()
+        .map(|f| f.key)
+        .chain(std::iter::once(SOLE_KEY))
+        .collect()
+}
+
+/// The `[robot.sole]` table's attribute of `RobotSection`.
+const SOLE_KEY: &str = "sole";
+
+/// The `[robot.sole]` keys in TOML order, from [`SOLE_FIELDS`].
+fn sole_keys() -> Vec<&'static str> {
+    SOLE_FIELDS.iter().map(|f| f.key).collect()
 }
 
 /// The [`ROBOT_FIELDS`] entry of `name`.
@@ -223,6 +236,9 @@ fn extended_repr(c: &omnicap_core::Config) -> String {
     if c.robot.double_support_s != 0.0 {
         out.push_str(&format!(", double_support_s={}", c.robot.double_support_s));
     }
+    if let Some(s) = c.robot.sole {
+        out.push_str(&format!(", sole_m=({}, {})", s.length_m, s.width_m));
+    }
     out
 }
 
@@ -234,13 +250,30 @@ pub struct RobotSection {
 
 #[pymethods]
 impl RobotSection {
-    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<f64> {
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        if name == SOLE_KEY {
+            // None for the disk foot, else a live view of [robot.sole]
+            let has_sole = read(&self.parent, py)?.inner.robot.sole.is_some();
+            return Ok(match has_sole {
+                true => Bound::new(
+                    py,
+                    SoleSection {
+                        parent: self.parent.clone_ref(py),
+                    },
+                )?
+                .into_any(),
+                false => py.None().into_bound(py),
+            });
+        }
         let field = robot_field(name)?;
         let c = read(&self.parent, py)?;
-        Ok((field.get)(&c.inner.robot))
+        Ok((field.get)(&c.inner.robot).into_pyobject(py)?.into_any())
     }
 
     fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        if name == SOLE_KEY {
+            return set_sole(&self.parent, py, value);
+        }
         let field = robot_field(name)?;
         // converted before the borrow: `__float__` may read this Config
         let v = float_field(&format!("robot.{name}"), value)?;
@@ -255,12 +288,126 @@ impl RobotSection {
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let parts = ROBOT_FIELDS
-            .iter()
-            .map(|f| f.key)
-            .map(|k| Ok(format!("{k}={}", self.__getattr__(py, k)?)))
+        let parts = robot_keys()
+            .into_iter()
+            .map(|k| Ok(format!("{k}={}", self.__getattr__(py, k)?.repr()?)))
             .collect::<PyResult<Vec<_>>>()?;
         Ok(format!("RobotSection({})", parts.join(", ")))
+    }
+}
+
+/// `config.robot.sole = (length_m, width_m)` (or a mapping with those
+/// keys): the sole replaces the disk (`foot_radius_m` becomes 0, not
+/// given), validated as a whole. `None` is refused: a disk needs its
+/// radius, which the sole does not know.
+fn set_sole(parent: &Py<Config>, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    if value.is_none() {
+        return Err(PyValueError::new_err(
+            "invalid configuration: `robot.sole` cannot be unset to None (a disk foot needs its \
+             radius): build the disk's Config from a preset or TOML with robot.foot_radius_m",
+        ));
+    }
+    let pair = |v: &Bound<'_, PyAny>, key: &str| -> PyResult<f64> {
+        float_field(&format!("robot.sole.{key}"), v)
+    };
+    // converted before the borrow: `__float__` may read this Config
+    let (length_m, width_m) = if let Ok(d) = value.cast::<pyo3::types::PyDict>() {
+        let get = |key: &str| -> PyResult<f64> {
+            let v = d.get_item(key)?.ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "invalid configuration: `robot.sole.{key}` is missing (keys: {})",
+                    sole_keys().join(", ")
+                ))
+            })?;
+            pair(&v, key)
+        };
+        if let Some(k) = d
+            .keys()
+            .iter()
+            .map(|k| k.extract::<String>().unwrap_or_default())
+            .find(|k| !sole_keys().contains(&k.as_str()))
+        {
+            return Err(no_key("robot.sole", &k, &sole_keys()));
+        }
+        (get("length_m")?, get("width_m")?)
+    } else {
+        let items: Vec<Bound<'_, PyAny>> = value
+            .try_iter()
+            .and_then(|it| it.collect::<PyResult<Vec<_>>>())
+            .map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "`robot.sole` must be (length_m, width_m) or a dict with those keys, got {}",
+                    convert::repr(value)
+                ))
+            })?;
+        let [l, w] = items.as_slice() else {
+            return Err(PyTypeError::new_err(format!(
+                "`robot.sole` must be two numbers (length_m, width_m), got {}",
+                convert::repr(value)
+            )));
+        };
+        (pair(l, "length_m")?, pair(w, "width_m")?)
+    };
+    write(parent, py, |c| {
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(omnicap_core::SoleConfig { length_m, width_m });
+        Ok(())
+    })
+}
+
+/// The `[robot.sole]` table of a `Config` (feet.md F1: each foot the
+/// rectangle `length_m` x `width_m`; a live view, see `Config`).
+#[pyclass(module = "omnicap")]
+pub struct SoleSection {
+    parent: Py<Config>,
+}
+
+#[pymethods]
+impl SoleSection {
+    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<f64> {
+        let field = SOLE_FIELDS
+            .iter()
+            .find(|f| f.key == name)
+            .ok_or_else(|| no_key("robot.sole", name, &sole_keys()))?;
+        let c = read(&self.parent, py)?;
+        match &c.inner.robot.sole {
+            Some(s) => Ok((field.get)(s)),
+            None => Err(PyAttributeError::new_err(
+                "the configuration no longer has [robot.sole]",
+            )),
+        }
+    }
+
+    fn __setattr__(&self, py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        if !sole_keys().contains(&name) {
+            return Err(no_key("robot.sole", name, &sole_keys()));
+        }
+        // converted before the borrow: `__float__` may read this Config
+        let v = float_field(&format!("robot.sole.{name}"), value)?;
+        write(&self.parent, py, |c| {
+            let Some(s) = c.robot.sole.as_mut() else {
+                return Err(PyAttributeError::new_err(
+                    "the configuration no longer has [robot.sole]",
+                ));
+            };
+            match name {
+                "length_m" => s.length_m = v,
+                _ => s.width_m = v,
+            }
+            Ok(())
+        })
+    }
+
+    fn __dir__(&self) -> Vec<&'static str> {
+        sole_keys()
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "SoleSection(length_m={}, width_m={})",
+            self.__getattr__(py, "length_m")?,
+            self.__getattr__(py, "width_m")?
+        ))
     }
 }
 

@@ -86,10 +86,18 @@ impl Database {
     }
 
     /// |P_N| for N = 1, 2, ...: the number of grid states capturable in
-    /// at most N steps, up to the level where the recursion converged.
+    /// at most N steps, up to the level where the recursion converged
+    /// (with a sole's balanced states, level 0).
     #[getter]
     fn basin_sizes(&self) -> Vec<u64> {
         self.inner.basin().basin_sizes()
+    }
+
+    /// The balanced grid states (level 0: the ICP inside the support sole,
+    /// `[robot.sole]`); 0 for the disk foot.
+    #[getter]
+    fn balanced(&self) -> u64 {
+        self.inner.basin().balanced()
     }
 
     /// |P_N \ P_{N-1}| for N = 1, 2, ...: the grid states of level exactly N.

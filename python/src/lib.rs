@@ -31,6 +31,7 @@ fn _omnicap(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<config::RobotSection>()?;
     m.add_class::<config::AnalysisSection>()?;
     m.add_class::<config::CopSection>()?;
+    m.add_class::<config::SoleSection>()?;
     m.add_class::<database::Database>()?;
     m.add_class::<controller::Controller>()?;
     m.add_class::<controller::Decision>()?;

@@ -59,7 +59,9 @@ def test_robot_keys_are_one_table_in_the_stubs_and_the_toml():
     c = omnicap.Config.preset("nao-paper")
     c.analysis.zero_step = "capsule"
     c.robot.double_support_s = 0.05  # the optional key is written only when set
-    table = list(c.robot.__dir__())  # in table order (dir() sorts)
+    # in table order (dir() sorts); `sole` is the [robot.sole] table, written only when set
+    table = [k for k in c.robot.__dir__() if k != "sole"]
+    assert list(c.robot.__dir__())[-1] == "sole"
     assert _stub_annotated("RobotSection") == table
     assert list(tomllib.loads(c.to_toml())["robot"]) == table
     for key in table:

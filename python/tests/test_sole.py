@@ -1,0 +1,77 @@
+"""Config.robot.sole (issue 22): the [robot.sole] table as a live, validated view, its TOML
+round trip, and a sole solve with feet.md F5's reference counts at M = 10."""
+
+import numpy as np
+import pytest
+
+import omnicap
+
+
+def _sole_config(length_m=0.10, width_m=0.08, grid=10):
+    c = omnicap.Config.preset("nao-paper")
+    c.analysis.grid = grid
+    c.robot.sole = (length_m, width_m)
+    return c
+
+
+def test_sole_is_none_for_the_disk_and_a_view_once_set():
+    c = omnicap.Config.preset("nao-paper")
+    assert c.robot.sole is None
+    assert "sole" in dir(c.robot)
+    c.robot.sole = (0.10, 0.08)
+    assert c.robot.foot_radius_m == 0.0
+    assert isinstance(c.robot.sole, omnicap.SoleSection)
+    assert (c.robot.sole.length_m, c.robot.sole.width_m) == (0.10, 0.08)
+    c.robot.sole.length_m = 0.127
+    assert c.robot.sole.length_m == 0.127
+    assert sorted(dir(c.robot.sole)) == ["length_m", "width_m"]
+    c.robot.sole = {"length_m": 0.2, "width_m": 0.1}
+    assert (c.robot.sole.length_m, c.robot.sole.width_m) == (0.2, 0.1)
+    assert "sole_m=(0.2, 0.1)" in repr(c)
+
+
+def test_bad_soles_are_refused_by_name_and_leave_the_config():
+    c = _sole_config()
+    with pytest.raises(ValueError, match="robot.sole.width_m"):
+        c.robot.sole.width_m = -0.1
+    with pytest.raises(ValueError, match="robot.sole.length_m"):
+        c.robot.sole = (0.0, 0.08)
+    assert (c.robot.sole.length_m, c.robot.sole.width_m) == (0.10, 0.08)
+    with pytest.raises(AttributeError, match="height_m"):
+        c.robot.sole.height_m = 0.1
+    with pytest.raises(AttributeError, match="height_m"):
+        c.robot.sole = {"length_m": 0.1, "width_m": 0.08, "height_m": 0.1}
+    with pytest.raises(TypeError):
+        c.robot.sole = 0.1
+    with pytest.raises(TypeError):
+        c.robot.sole = (0.1, 0.08, 0.05)
+    with pytest.raises(ValueError, match="robot.sole"):
+        c.robot.sole = None
+    # the sole and the disk radius both: both named
+    with pytest.raises(ValueError, match="robot.foot_radius_m"):
+        c.robot.foot_radius_m = 0.04
+    # E1's choices are not modelled with a sole yet
+    with pytest.raises(ValueError, match="analysis.cop"):
+        c.analysis.cop.rings = 2
+
+
+def test_sole_toml_round_trip():
+    c = _sole_config(0.127, 0.078)
+    text = c.to_toml()
+    assert "[robot.sole]" in text and "foot_radius_m =" not in text
+    back = omnicap.Config.from_toml(text)
+    assert back == c
+    assert (back.robot.sole.length_m, back.robot.sole.width_m) == (0.127, 0.078)
+
+
+def test_sole_solve_gives_the_reference_counts():
+    db = omnicap.solve(_sole_config())
+    levels = np.asarray(db.levels)
+    balanced = int((levels == 0).sum())
+    sizes = [int((levels <= n).sum()) for n in range(1, 5)]
+    assert [balanced, *sizes] == [1815, 4084, 4292, 4292, 4292]
+    assert db.balanced == 1815
+    assert db.basin_sizes == [4084, 4292]
+    disk = omnicap.Config.preset("nao-paper")
+    disk.analysis.grid = 6
+    assert omnicap.solve(disk).balanced == 0
