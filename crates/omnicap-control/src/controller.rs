@@ -58,10 +58,22 @@ impl Controller {
             .zip(&hopeless_r2)
             .map(|(c, h)| c.dead_r2.next_up().min(*h))
             .collect();
+        // a sole's surrounding sets of balanced states (level 0) lie within
+        // the sole's outer radius, and an image in one within the on-grid
+        // tolerance of its lines: those steps are looked for among the
+        // slots below this bound too (feet.md F3)
+        let balanced_r2 = if problem.grid().has_balanced_states() {
+            let h = problem.grid().axes()[0].spacing();
+            omnicap_core::problem::r2_certainly_above(
+                problem.model().foot().outer_radius_m() + 1e-5 * h,
+            )
+        } else {
+            0.0
+        };
         let p0_outer_r2 = candidates
             .as_slice()
             .iter()
-            .map(|c| c.p0_outer_r2)
+            .map(|c| c.p0_outer_r2.max(balanced_r2))
             .collect();
         Ok(Controller {
             choices: problem.model().cop_choices().len(),

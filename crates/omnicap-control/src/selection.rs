@@ -258,10 +258,10 @@ impl Controller {
         mut region: Option<&mut [u8]>,
     ) -> (u8, f64, usize) {
         let want_region = region.is_some();
-        // every live candidate's level, no shortcut on level 1 = P0: with a
-        // region, and with a sole, whose balanced grid states (level 0) give
-        // a step level 1 without reaching P0 (feet.md F3)
-        let exhaustive = want_region || self.problem.grid().has_balanced_states();
+        // a sole's balanced grid states (level 0) give a step level 1 without
+        // reaching P0 (feet.md F3): such steps are found among the slots that
+        // may reach P0 (`p0_outer_r2` covers them) and count as level 1 there
+        let sole = self.problem.grid().has_balanced_states();
         let mut sc = Scratch::new();
         let model = self.problem.model();
         let n = self.candidates.len();
@@ -353,29 +353,30 @@ impl Controller {
                 n_live += indices_below(r2s, live_r2, tag, &mut sc.live[n_live..]);
                 n_p0 += indices_below(r2s, p0_outer_r2, tag, &mut sc.p0[n_p0..]);
             }
-            // the steps into P0: level 1, the nearest (lowest input on ties);
+            // the steps into P0 (and, with a sole, into a surrounding set of
+            // balanced states): level 1, the nearest (lowest input on ties);
             // with a region requested they join the live slots, so that every
             // landing's level is found
             for j in 0..n_p0 {
                 let v = sc.p0[j];
                 let (i, q) = unpack_slot(v);
                 let (p, k) = (q * b.len + i, start + i);
-                if in_p0(&sc, p, k) {
+                if in_p0(&sc, p, k) || (sole && self.balanced_set(parts, &sc, p, k)) {
                     let (d2, input) = (dist2_of(k), k * b.choices + q);
                     if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
                         best1 = (d2, input);
                     }
-                    if exhaustive && sc.r2[p] >= self.live_r2[k] {
+                    if want_region && sc.r2[p] >= self.live_r2[k] {
                         sc.live[n_live] = v;
                         n_live += 1;
                     }
                 }
             }
-            if !exhaustive && best1.1 < total {
+            if !want_region && best1.1 < total {
                 start = end;
                 continue;
             }
-            if !exhaustive {
+            if !want_region {
                 // No step into P0 in this block (else the pass moved on):
                 // beyond the directional radius L = inf, whatever the best
                 // so far, so those slots leave the live set here, in one
@@ -413,7 +414,7 @@ impl Controller {
                 // chosen over `best`. The block holds no step into P0 here,
                 // so a level is at least 2, and at most N + 1 only below the
                 // radius of level N.
-                let limit = if exhaustive {
+                let limit = if want_region {
                     UNCAPTURABLE
                 } else if best.0 == UNCAPTURABLE {
                     omnicap_core::MAX_LEVEL
@@ -424,7 +425,7 @@ impl Controller {
                     continue;
                 }
                 let bound = limit - 1;
-                if !exhaustive && bound >= 1 && bound <= top {
+                if !want_region && bound >= 1 && bound <= top {
                     let reach = self.reach_r2[(bound as usize - 1) * n + k];
                     if sc.r2[p] >= reach {
                         continue;
@@ -435,7 +436,7 @@ impl Controller {
                 let successor =
                     self.problem
                         .classify_reset(icp, touchdown, c.input_xy, c.swing_next);
-                let level = if exhaustive {
+                let level = if want_region {
                     self.problem.successor_level(&successor, levels)
                 } else {
                     match successor {
@@ -457,7 +458,7 @@ impl Controller {
             }
             start = end;
         }
-        if !exhaustive && best1.1 < total {
+        if !want_region && best1.1 < total {
             return (1, best1.0, best1.1);
         }
         if best.0 != UNCAPTURABLE {
@@ -468,6 +469,29 @@ impl Controller {
             _ => self.best_effort(x, &mut sc),
         };
         (UNCAPTURABLE, f64::INFINITY, k)
+    }
+
+    /// Whether slot `p` (landing `k`) of a sole's block leads into a
+    /// surrounding set of balanced grid states only (level 0): L = 1
+    /// without P0 (feet.md F3).
+    fn balanced_set(&self, parts: &StateParts, sc: &Scratch, p: usize, k: usize) -> bool {
+        let Some(c) = self.candidates.as_slice().get(k) else {
+            return false;
+        };
+        let touchdown = self.problem.touchdown_of(parts, sc.r_hat[p], sc.across[p]);
+        match self.problem.classify_reset(
+            [sc.alpha[p], sc.beta[p]],
+            touchdown,
+            c.input_xy,
+            c.swing_next,
+        ) {
+            omnicap_core::Successor::Cell(cell) => self
+                .problem
+                .grid()
+                .first_level_above(&cell, &self.levels, 0)
+                .is_none(),
+            _ => false,
+        }
     }
 
     /// Landings per block: as many as fit BLOCK pairs with every CoP choice.
