@@ -101,3 +101,49 @@ fn the_cop_stays_on_the_rectangle() {
     assert!(stepped > 8, "{stepped}");
     assert!(beyond_disk > 100, "{beyond_disk}");
 }
+
+/// With the capsule P0 the robot may rest in double support; every CoP
+/// lies in the hull of both soles (on the support sole, or in double
+/// support at the hull point nearest the ICP), and some runs rest in the
+/// hull outside either sole.
+#[test]
+fn capsule_rests_in_the_hull_of_both_soles() {
+    let mut c = config(true);
+    c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+    let p = Problem::new(&c).unwrap();
+    let levels = Solve::new(&p).run().unwrap().into_levels();
+    let ctl = OmnicapStepper::new(
+        Controller::new(p.clone(), levels, ControllerOptions::default()).unwrap(),
+    );
+    let foot = *p.model().foot();
+    let opts = SimOptions {
+        record: true,
+        ..SimOptions::default()
+    };
+    let (mut captured, mut outside_soles) = (0, 0);
+    for k in 0..12 {
+        let phi = std::f64::consts::TAU * f64::from(k) / 12.0;
+        let push = Impulse {
+            time_s: 0.0,
+            delta_velocity_mps: [0.4 * phi.cos(), 0.4 * phi.sin()],
+        };
+        let r = simulate(&ctl, &InitialState::fig6(), &[push], &opts).unwrap();
+        captured += usize::from(r.captured);
+        for s in &r.trace {
+            let d = [s.cop[0] - s.right[0], s.cop[1] - s.right[1]];
+            let u = [s.left[0] - s.right[0], s.left[1] - s.right[1]];
+            let q = foot.hull_nearest(d, u);
+            assert!(
+                (q[0] - d[0]).abs() < 1e-12 && (q[1] - d[1]).abs() < 1e-12,
+                "CoP {d:?} outside the hull at t = {}",
+                s.t
+            );
+            let in_right = d[0].abs() <= L / 2.0 + 1e-12 && d[1].abs() <= W / 2.0 + 1e-12;
+            let e = [d[0] - u[0], d[1] - u[1]];
+            let in_left = e[0].abs() <= L / 2.0 + 1e-12 && e[1].abs() <= W / 2.0 + 1e-12;
+            outside_soles += usize::from(!in_right && !in_left);
+        }
+    }
+    assert!(captured >= 6, "{captured}");
+    assert!(outside_soles > 0, "{outside_soles}");
+}
