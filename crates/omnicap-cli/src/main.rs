@@ -511,22 +511,26 @@ fn compute(
     if json {
         print_json(
             w,
-            &json!({
-                "capturable_on_outer_face": on_face,
-                "config": config.name,
-                "grid": config.analysis.grid,
-                "zero_step": config.analysis.zero_step.as_str(),
-                "states": problem.grid().state_count(),
-                "inputs": problem.grid().input_count(),
-                "new_states_per_level": b.new_states_per_level(),
-                "basin_sizes": b.basin_sizes(),
-                "capturable": b.capturable(),
-                "converged_at": b.converged_at(),
-                "seconds": seconds,
-                "out": out,
-                "file_bytes": file_bytes,
-                "warnings": warnings,
-            }),
+            &with_balanced(
+                json!({
+                    "capturable_on_outer_face": on_face,
+                    "config": config.name,
+                    "grid": config.analysis.grid,
+                    "zero_step": config.analysis.zero_step.as_str(),
+                    "states": problem.grid().state_count(),
+                    "inputs": problem.grid().input_count(),
+                    "new_states_per_level": b.new_states_per_level(),
+                    "basin_sizes": b.basin_sizes(),
+                    "capturable": b.capturable(),
+                    "converged_at": b.converged_at(),
+                    "seconds": seconds,
+                    "out": out,
+                    "file_bytes": file_bytes,
+                    "warnings": warnings,
+                }),
+                problem.grid(),
+                b,
+            ),
         )
     } else {
         print_warnings(&warnings);
@@ -609,7 +613,28 @@ fn config_diff(old: &omnicap_core::Config, new: &omnicap_core::Config) -> String
     }
 }
 
+/// `value` with `"balanced"`, the balanced grid states' count (level 0, the
+/// ICP inside the sole, feet.md F3), added for a sole's grid (a disk's
+/// output keeps its keys).
+fn with_balanced(
+    mut value: serde_json::Value,
+    grid: &omnicap_core::Grid,
+    b: &omnicap_core::Basin,
+) -> serde_json::Value {
+    if grid.has_balanced_states() {
+        value["balanced"] = json!(b.balanced());
+    }
+    value
+}
+
 fn print_levels(w: &mut dyn Write, b: &omnicap_core::Basin) -> Result<()> {
+    if b.balanced() > 0 {
+        outln!(
+            w,
+            "  balanced (N = 0, the ICP inside the sole): {}",
+            b.balanced()
+        );
+    }
     if b.new_states_per_level().is_empty() {
         outln!(w, "  no capturable states (every level is empty)");
         return Ok(());
@@ -656,21 +681,25 @@ fn info(w: &mut dyn Write, file: &std::path::Path, verify: bool, json: bool) -> 
     if json {
         print_json(
             w,
-            &json!({
-                "file": file,
-                "file_bytes": file_bytes,
-                "format_version": omnicap_io::format_version_for(db.config()),
-                "config": db.config(),
-                "grid": {"m": grid.m(), "axes": axes},
-                "states": grid.state_count(),
-                "inputs": grid.input_count(),
-                "new_states_per_level": db.basin().new_states_per_level(),
-                "basin_sizes": db.basin().basin_sizes(),
-                "capturable": db.basin().capturable(),
-                "converged_at": db.basin().converged_at(),
-                "verified_states": verified,
-                "warnings": warnings,
-            }),
+            &with_balanced(
+                json!({
+                    "file": file,
+                    "file_bytes": file_bytes,
+                    "format_version": omnicap_io::format_version_for(db.config()),
+                    "config": db.config(),
+                    "grid": {"m": grid.m(), "axes": axes},
+                    "states": grid.state_count(),
+                    "inputs": grid.input_count(),
+                    "new_states_per_level": db.basin().new_states_per_level(),
+                    "basin_sizes": db.basin().basin_sizes(),
+                    "capturable": db.basin().capturable(),
+                    "converged_at": db.basin().converged_at(),
+                    "verified_states": verified,
+                    "warnings": warnings,
+                }),
+                grid,
+                db.basin(),
+            ),
         )
     } else {
         print_warnings(&warnings);
@@ -812,25 +841,36 @@ fn export(
         let problem = db.problem()?;
         omnicap_io::npy::write_npz(npz, problem.grid(), db.levels())?;
     }
+    let balanced = db.problem()?.grid().has_balanced_states();
     if json {
-        print_json(
-            w,
-            &json!({
-                "npy": npy,
-                "npz": npz,
-                "npz_arrays": npz.map(|_| omnicap_io::npy::NPZ_ARRAYS),
-                "shape": shape,
-                "dtype": "uint8",
-                "axes": ["r_cp", "theta_cp", "r_sw", "theta_sw"],
-                "not_capturable": 255,
-            }),
-        )
+        let mut v = json!({
+            "npy": npy,
+            "npz": npz,
+            "npz_arrays": npz.map(|_| omnicap_io::npy::NPZ_ARRAYS),
+            "shape": shape,
+            "dtype": "uint8",
+            "axes": ["r_cp", "theta_cp", "r_sw", "theta_sw"],
+            "not_capturable": 255,
+        });
+        if balanced {
+            v["balanced_level"] = json!(0);
+            v["balanced"] = json!(db.basin().balanced());
+        }
+        print_json(w, &v)
     } else {
         for p in [npy, npz].into_iter().flatten() {
             outln!(
                 w,
-                "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable)",
-                p.display()
+                "wrote {} (uint8, shape {shape:?}, axes r_cp, theta_cp, r_sw, theta_sw; 255 = not capturable{})",
+                p.display(),
+                if balanced {
+                    format!(
+                        "; 0 = balanced, the ICP inside the sole ({} states)",
+                        db.basin().balanced()
+                    )
+                } else {
+                    String::new()
+                }
             );
         }
         if npz.is_some() {

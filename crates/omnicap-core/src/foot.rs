@@ -17,7 +17,8 @@
 use crate::numerics::radius;
 
 /// The shape of a support foot, centred at the foot position, in the
-/// support frame (m). The disk is the only shape so far.
+/// support frame (m): the paper's disk, or the sole rectangle of feet.md
+/// F1 (model.md section 11).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum FootShape {
@@ -27,12 +28,27 @@ pub enum FootShape {
         /// w, m (> 0).
         radius_m: f64,
     },
+    /// The sole rectangle `{ (x, y) : |x| <= length_m / 2, |y| <= width_m / 2 }`
+    /// (feet.md F1; `[robot.sole]`), along the support frame's axes (the
+    /// feet do not turn; the rectangle is symmetric under the left foot's
+    /// mirror).
+    Sole {
+        /// L: along the foot (support frame x), m (> 0).
+        length_m: f64,
+        /// W: across the foot (y), m (> 0).
+        width_m: f64,
+    },
 }
 
 impl FootShape {
     /// The disk of radius `radius_m`.
     pub const fn disk(radius_m: f64) -> Self {
         FootShape::Disk { radius_m }
+    }
+
+    /// The sole rectangle `length_m` x `width_m`.
+    pub const fn sole(length_m: f64, width_m: f64) -> Self {
+        FootShape::Sole { length_m, width_m }
     }
 
     /// The point of S nearest `icp` (both support frame, m): the paper's
@@ -50,6 +66,11 @@ impl FootShape {
                     [icp[0] * s, icp[1] * s]
                 }
             }
+            // F2: (clamp(x, -L/2, L/2), clamp(y, -W/2, W/2))
+            FootShape::Sole { length_m, width_m } => {
+                let (hx, hy) = (0.5 * length_m, 0.5 * width_m);
+                [icp[0].clamp(-hx, hx), icp[1].clamp(-hy, hy)]
+            }
         }
     }
 
@@ -63,6 +84,7 @@ impl FootShape {
                 let r = r_m.min(w);
                 [r * cos_theta, r * sin_theta]
             }
+            FootShape::Sole { .. } => self.nearest_cop([r_m * cos_theta, r_m * sin_theta]),
         }
     }
 
@@ -73,6 +95,10 @@ impl FootShape {
     pub fn contains(&self, icp: [f64; 2]) -> bool {
         match *self {
             FootShape::Disk { radius_m: w } => radius(icp) < w,
+            // F3: |x| < L/2 and |y| < W/2
+            FootShape::Sole { length_m, width_m } => {
+                icp[0].abs() < 0.5 * length_m && icp[1].abs() < 0.5 * width_m
+            }
         }
     }
 
@@ -84,6 +110,7 @@ impl FootShape {
         let _ = theta_rad;
         match *self {
             FootShape::Disk { radius_m: w } => r_m < w,
+            FootShape::Sole { .. } => self.contains([r_m * theta_rad.cos(), r_m * theta_rad.sin()]),
         }
     }
 
@@ -93,6 +120,8 @@ impl FootShape {
     pub fn inner_radius_m(&self) -> f64 {
         match *self {
             FootShape::Disk { radius_m } => radius_m,
+            // F1: w_in = min(L, W) / 2
+            FootShape::Sole { length_m, width_m } => 0.5 * length_m.min(width_m),
         }
     }
 
@@ -103,17 +132,155 @@ impl FootShape {
     pub fn outer_radius_m(&self) -> f64 {
         match *self {
             FootShape::Disk { radius_m } => radius_m,
+            // the corner
+            FootShape::Sole { length_m, width_m } => radius([0.5 * length_m, 0.5 * width_m]),
         }
     }
 
     /// The distance from the foot position to where the ray at angle
     /// `direction_rad` (from +x of the support frame) leaves S, m: E1's CoP
-    /// choices sit at fractions of it. Disk: w in every direction.
+    /// choices sit at fractions of it. Disk: w in every direction. Sole:
+    /// `min(L / (2 |cos phi|), W / (2 |sin phi|))` (a zero component
+    /// bounds nothing).
     #[inline]
     pub fn boundary_distance_m(&self, direction_rad: f64) -> f64 {
-        let _ = direction_rad;
         match *self {
             FootShape::Disk { radius_m } => radius_m,
+            FootShape::Sole { length_m, width_m } => {
+                let (c, s) = (direction_rad.cos().abs(), direction_rad.sin().abs());
+                let along = if c > 0.0 {
+                    0.5 * length_m / c
+                } else {
+                    f64::INFINITY
+                };
+                let across = if s > 0.0 {
+                    0.5 * width_m / s
+                } else {
+                    f64::INFINITY
+                };
+                along.min(across)
+            }
+        }
+    }
+
+    /// w of the formulas that hold for a disk only (eq. 10's radial form,
+    /// the capsule of two disks, the solver's word rule): the disk's
+    /// radius. A sole's paths take its own formulas (the 2-D touchdown
+    /// [`crate::Model::sole_touchdown_xy`], [`FootShape::hull_contains`]);
+    /// for it this is its inner radius w_in, the grid's length scale (F1).
+    #[inline]
+    pub(crate) fn radial_radius_m(&self) -> f64 {
+        match *self {
+            FootShape::Disk { radius_m } => radius_m,
+            FootShape::Sole { .. } => self.inner_radius_m(),
+        }
+    }
+
+    /// Whether `p` lies strictly inside the convex hull of this shape
+    /// centred at the origin and a copy centred at `u` (both in one
+    /// frame, m): the capsule P0 of two feet (model.md section 4 for the
+    /// disk, feet.md F3 for the sole). Sole: the hull of two translated
+    /// rectangles is the segment `[0, u]` plus the rectangle, whose interior
+    /// is `{ p : exists t in [0, 1], |p_x - t u_x| < L/2, |p_y - t u_y| <
+    /// W/2 }`; each axis bounds `t` to an open interval, and the test is
+    /// that their intersection meets `[0, 1]` (at `t = 0` the test is
+    /// exact: the signs of the divisions decide). Disk: within w of the
+    /// segment.
+    pub fn hull_contains(&self, p: [f64; 2], u: [f64; 2]) -> bool {
+        self.hull_part_contains(p, u, 1.0)
+    }
+
+    /// [`FootShape::hull_contains`] for the part of the hull swept by the
+    /// shape's centre over `t in [0, t_max]` of the segment `[0, u]`: the
+    /// test is exact at the shape at the origin. The open hull is the union
+    /// of its two halves (`t_max = 1/2`) seen from either end (an interior
+    /// point has an open interval of admissible `t`), which is how the
+    /// sole's capsule P0 is tested: each half in the frame of the foot it
+    /// starts from ([`crate::Model::in_zero_step`]).
+    pub fn hull_part_contains(&self, p: [f64; 2], u: [f64; 2], t_max: f64) -> bool {
+        match *self {
+            FootShape::Disk { radius_m: w } => {
+                let uu = u[0] * u[0] + u[1] * u[1];
+                let t = if uu > 0.0 {
+                    ((p[0] * u[0] + p[1] * u[1]) / uu).clamp(0.0, t_max)
+                } else {
+                    0.0
+                };
+                radius([p[0] - t * u[0], p[1] - t * u[1]]) < w
+            }
+            FootShape::Sole { length_m, width_m } => {
+                if p[0].is_nan() || p[1].is_nan() {
+                    return false;
+                }
+                let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+                for (k, h) in [(0, 0.5 * length_m), (1, 0.5 * width_m)] {
+                    if u[k] == 0.0 {
+                        if p[k].abs() >= h {
+                            return false;
+                        }
+                        continue;
+                    }
+                    let (a, b) = ((p[k] - h) / u[k], (p[k] + h) / u[k]);
+                    let (a, b) = if u[k] > 0.0 { (a, b) } else { (b, a) };
+                    lo = lo.max(a);
+                    hi = hi.min(b);
+                }
+                lo < hi && lo < t_max && hi > 0.0
+            }
+        }
+    }
+
+    /// The point nearest `p` of the closed convex hull of this shape at the
+    /// origin and a copy at `u` (one frame, m): `p` itself when it lies in
+    /// it. The double-support CoP (feet.md F3, E2's rule). Disk: about the
+    /// segment point nearest `p`, `w` towards `p`. Sole: the hull is a
+    /// convex polygon whose edges lie on the two rectangles' edges and on
+    /// the four segments joining their corresponding corners; all twelve
+    /// lie in the hull, so the nearest of their nearest points is the
+    /// hull's.
+    pub fn hull_nearest(&self, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
+        match *self {
+            FootShape::Disk { radius_m: w } => {
+                let uu = u[0] * u[0] + u[1] * u[1];
+                let along = p[0] * u[0] + p[1] * u[1];
+                let c = if along <= 0.0 || uu == 0.0 {
+                    [0.0, 0.0]
+                } else if along >= uu {
+                    u
+                } else {
+                    let k = along / uu;
+                    [k * u[0], k * u[1]]
+                };
+                let d = [p[0] - c[0], p[1] - c[1]];
+                let r = radius(d);
+                if r <= w {
+                    p
+                } else {
+                    [c[0] + d[0] * (w / r), c[1] + d[1] * (w / r)]
+                }
+            }
+            FootShape::Sole { length_m, width_m } => {
+                let (hx, hy) = (0.5 * length_m, 0.5 * width_m);
+                if closed_sweep_contains(p, u, hx, hy) {
+                    return p;
+                }
+                let corners = [[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]];
+                let mut best = (f64::INFINITY, p);
+                let mut visit = |a: [f64; 2], b: [f64; 2]| {
+                    let q = nearest_on_segment(p, a, b);
+                    let d = radius([p[0] - q[0], p[1] - q[1]]);
+                    if d < best.0 {
+                        best = (d, q);
+                    }
+                };
+                for k in 0..4 {
+                    let (a, b) = (corners[k], corners[(k + 1) % 4]);
+                    visit(a, b);
+                    visit([a[0] + u[0], a[1] + u[1]], [b[0] + u[0], b[1] + u[1]]);
+                    visit(a, [a[0] + u[0], a[1] + u[1]]);
+                }
+                best.1
+            }
         }
     }
 
@@ -126,11 +293,195 @@ impl FootShape {
     }
 }
 
+/// Whether `p` lies in the closed rectangle of half extents `(hx, hy)`
+/// swept along `[0, u]`: some `t in [0, 1]` with `|p - t u| <= (hx, hy)`.
+fn closed_sweep_contains(p: [f64; 2], u: [f64; 2], hx: f64, hy: f64) -> bool {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for (k, h) in [(0, hx), (1, hy)] {
+        if u[k] == 0.0 {
+            if p[k].abs() > h || p[k].is_nan() {
+                return false;
+            }
+            continue;
+        }
+        let (a, b) = ((p[k] - h) / u[k], (p[k] + h) / u[k]);
+        let (a, b) = if u[k] > 0.0 { (a, b) } else { (b, a) };
+        lo = lo.max(a);
+        hi = hi.min(b);
+    }
+    lo <= hi
+}
+
+/// The point of the segment `[a, b]` nearest `p`.
+fn nearest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let dd = d[0] * d[0] + d[1] * d[1];
+    if dd == 0.0 {
+        return a;
+    }
+    let t = (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / dd).clamp(0.0, 1.0);
+    [a[0] + t * d[0], a[1] + t * d[1]]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     const DISK: FootShape = FootShape::disk(0.04);
+    /// The MuJoCo humanoid's sole, 0.10 x 0.08 m.
+    const SOLE: FootShape = FootShape::sole(0.10, 0.08);
+
+    #[test]
+    fn sole_nearest_cop_clamps_each_axis() {
+        // inside: the ICP itself
+        assert_eq!(SOLE.nearest_cop([0.01, -0.03]), [0.01, -0.03]);
+        // beyond the front edge, within the width: onto the edge
+        assert_eq!(SOLE.nearest_cop([0.2, 0.01]), [0.05, 0.01]);
+        // beyond a corner: the corner
+        assert_eq!(SOLE.nearest_cop([-0.3, 0.5]), [-0.05, 0.04]);
+        assert_eq!(SOLE.nearest_cop([0.07, -0.06]), [0.05, -0.04]);
+        // beside: onto the side, x kept
+        assert_eq!(SOLE.nearest_cop([0.02, -0.1]), [0.02, -0.04]);
+        // along a ray: the Cartesian point clamped
+        assert_eq!(SOLE.nearest_cop_along(0.2, 1.0, 0.0), [0.05, 0.0]);
+        assert_eq!(SOLE.nearest_cop_along(0.2, 0.0, -1.0), [0.0, -0.04]);
+    }
+
+    #[test]
+    fn sole_contains_is_strict_on_each_edge() {
+        assert!(SOLE.contains([0.0, 0.0]));
+        assert!(SOLE.contains([0.049, 0.039]));
+        assert!(SOLE.contains([-0.049, -0.039]));
+        // on the edges and corners: outside
+        assert!(!SOLE.contains([0.05, 0.0]));
+        assert!(!SOLE.contains([-0.05, 0.0]));
+        assert!(!SOLE.contains([0.0, 0.04]));
+        assert!(!SOLE.contains([0.0, -0.04]));
+        assert!(!SOLE.contains([0.05, 0.04]));
+        assert!(SOLE.contains([0.05f64.next_down(), 0.04f64.next_down()]));
+        // outside the inscribed disk but inside the sole (the fore-aft
+        // support the disk throws away)
+        assert!(SOLE.contains([0.045, 0.0]));
+        assert!(!DISK.contains([0.045, 0.0]));
+        assert!(!SOLE.contains([f64::NAN, 0.0]));
+        assert!(SOLE.contains_polar(0.045, 0.0));
+        assert!(!SOLE.contains_polar(0.045, std::f64::consts::FRAC_PI_2));
+    }
+
+    #[test]
+    fn sole_radii_and_boundary() {
+        // w_in = min(L, W) / 2, w_out = |(L/2, W/2)| = sqrt(0.0041)
+        assert_eq!(SOLE.inner_radius_m(), 0.04);
+        assert!((SOLE.outer_radius_m() - 0.0041f64.sqrt()).abs() < 1e-17);
+        assert_eq!(FootShape::sole(0.06, 0.127).inner_radius_m(), 0.03);
+        // along the axes: the half extents
+        assert_eq!(SOLE.boundary_distance_m(0.0), 0.05);
+        assert!((SOLE.boundary_distance_m(std::f64::consts::FRAC_PI_2) - 0.04).abs() < 1e-17);
+        assert!((SOLE.boundary_distance_m(std::f64::consts::PI) - 0.05).abs() < 1e-17);
+        // 45 degrees: the side y = 0.04 is met first, at 0.04 sqrt 2
+        let d = SOLE.boundary_distance_m(std::f64::consts::FRAC_PI_4);
+        assert!((d - 0.04 * 2f64.sqrt()).abs() < 1e-16, "{d}");
+        // towards the corner: the corner
+        let corner = 0.04f64.atan2(0.05);
+        assert!((SOLE.boundary_distance_m(corner) - SOLE.outer_radius_m()).abs() < 1e-16);
+        let [x, y] = SOLE.boundary_point(0.3);
+        assert!((x - 0.05).abs() < 1e-16 && y.abs() < 0.04, "{x} {y}");
+        // every boundary point is on the rim: not inside, inside just nearer
+        for k in 0..64 {
+            let phi = std::f64::consts::TAU * f64::from(k) / 64.0;
+            let [x, y] = SOLE.boundary_point(phi);
+            assert!(
+                !SOLE.contains([x * (1.0 + 1e-12), y * (1.0 + 1e-12)]),
+                "{phi}"
+            );
+            assert!(
+                SOLE.contains([x * (1.0 - 1e-12), y * (1.0 - 1e-12)]),
+                "{phi}"
+            );
+        }
+    }
+
+    /// The hull of two soles: strict, the corridor between them included,
+    /// the corners' cut-off triangles of a diagonal pair excluded.
+    #[test]
+    fn sole_hull_of_two_soles() {
+        let u = [0.0, 0.1];
+        // inside the first, the second and between them
+        assert!(SOLE.hull_contains([0.0, 0.0], u));
+        assert!(SOLE.hull_contains([0.049, 0.1], u));
+        assert!(SOLE.hull_contains([-0.049, 0.05], u));
+        // the sides: open
+        assert!(!SOLE.hull_contains([0.05, 0.05], u));
+        assert!(!SOLE.hull_contains([0.0, -0.04], u));
+        assert!(!SOLE.hull_contains([0.0, 0.14], u));
+        assert!(SOLE.hull_contains([0.0, 0.14f64.next_down()], u));
+        // a diagonal pair: (0.1, 0.1); the hull's edge from the first's
+        // corner (0.05, -0.04) to the second's (0.15, 0.06) is the line
+        // y = x - 0.09: below it outside, above inside
+        let d = [0.1, 0.1];
+        assert!(SOLE.hull_contains([0.1, 0.0205], d));
+        assert!(!SOLE.hull_contains([0.1, 0.0095], d));
+        assert!(!SOLE.hull_contains([0.1, 0.2], d));
+        assert!(!SOLE.hull_contains([f64::NAN, 0.0], d));
+        // the disk's capsule
+        assert!(DISK.hull_contains([0.03, 0.05], u));
+        assert!(!DISK.hull_contains([0.045, 0.05], u));
+    }
+
+    /// The hull's nearest point: inside (closed) the point itself; beside a
+    /// sole's side onto it; in the corridor's side onto the bridging edge;
+    /// beyond the diagonal pair's bridging edge onto it, perpendicularly.
+    #[test]
+    fn sole_hull_nearest_point() {
+        let u = [0.0, 0.1];
+        assert_eq!(SOLE.hull_nearest([0.01, 0.07], u), [0.01, 0.07]);
+        assert_eq!(SOLE.hull_nearest([0.05, 0.05], u), [0.05, 0.05]);
+        let q = SOLE.hull_nearest([0.08, 0.05], u);
+        assert!(
+            (q[0] - 0.05).abs() < 1e-17 && (q[1] - 0.05).abs() < 1e-17,
+            "{q:?}"
+        );
+        let q = SOLE.hull_nearest([0.0, -0.1], u);
+        assert!(q[0].abs() < 1e-17 && (q[1] + 0.04).abs() < 1e-17, "{q:?}");
+        let q = SOLE.hull_nearest([0.2, 0.3], u);
+        assert!(
+            (q[0] - 0.05).abs() < 1e-17 && (q[1] - 0.14).abs() < 1e-17,
+            "{q:?}"
+        );
+        // the diagonal pair (0.1, 0.1): the edge y = x - 0.09 from (0.05,
+        // -0.04) to (0.15, 0.06); (0.12, -0.01) lies 0.04 / sqrt 2 from it,
+        // its foot (0.10, 0.01)
+        let q = SOLE.hull_nearest([0.12, -0.01], [0.1, 0.1]);
+        assert!(
+            (q[0] - 0.1).abs() < 1e-15 && (q[1] - 0.01).abs() < 1e-15,
+            "{q:?}"
+        );
+        // the disk: w towards the point from the segment
+        let q = DISK.hull_nearest([0.1, 0.05], u);
+        assert!(
+            (q[0] - 0.04).abs() < 1e-17 && (q[1] - 0.05).abs() < 1e-17,
+            "{q:?}"
+        );
+        // every nearest point lies in the closed hull, and no sampled hull
+        // point is nearer
+        for k in 0..40 {
+            let phi = std::f64::consts::TAU * f64::from(k) / 40.0;
+            let p = [0.05 + 0.2 * phi.cos(), 0.05 + 0.2 * phi.sin()];
+            let d = [0.08, 0.1];
+            let q = SOLE.hull_nearest(p, d);
+            let dq = radius([p[0] - q[0], p[1] - q[1]]);
+            for i in 0..=20 {
+                for j in 0..=20 {
+                    let t = f64::from(i) / 20.0;
+                    let s = [
+                        t * d[0] + 0.05 * (f64::from(j) / 10.0 - 1.0),
+                        t * d[1] + 0.04 * (f64::from((j * 7) % 21) / 10.0 - 1.0),
+                    ];
+                    assert!(radius([p[0] - s[0], p[1] - s[1]]) >= dq - 1e-15, "{p:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn disk_nearest_cop_is_the_icp_inside_and_the_rim_point_outside() {
