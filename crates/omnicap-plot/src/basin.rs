@@ -12,7 +12,7 @@ use crate::render::{
     Chart, EMPTY_BBOX, Figure, LegendEntry, Mark, Metrics, Scene, arc, cross, finite, include,
     sector,
 };
-use crate::style::{NOT_CAPTURABLE_RGB, Size, level_rgb, rgb};
+use crate::style::{BALANCED_RGB, NOT_CAPTURABLE_RGB, Size, level_rgb, rgb};
 
 /// Data of a basin map: levels N(x) on the `(r_cp, theta_cp)` grid at one
 /// swing-foot grid point.
@@ -31,7 +31,9 @@ pub struct BasinFigure {
     /// theta_cp axis values, rad, strictly increasing.
     pub theta_cp: Vec<f64>,
     /// Levels, `levels[i_r * theta_cp.len() + i_theta]`: `1..=254` a level,
-    /// [`UNCAPTURABLE`] (255) not capturable (light grey); 0 is rejected.
+    /// [`UNCAPTURABLE`] (255) not capturable (light grey); 0, a balanced
+    /// state (the ICP inside the support sole, model.md section 11), only
+    /// with a sole ([`Geometry::sole_m`]), drawn in [`crate::BALANCED_RGB`].
     pub levels: Vec<u8>,
     /// The fixed swing foot, drawn as a black cross.
     pub swing: Polar,
@@ -119,10 +121,10 @@ impl BasinFigure {
                 ),
             ));
         }
-        if self.levels.contains(&0) {
+        if self.geometry.sole_m.is_none() && self.levels.contains(&0) {
             return Err(PlotError::data(
                 "levels",
-                "level 0 is not a state level (levels are 1..=254, 255 = not capturable)",
+                "level 0 (balanced) is a state level of a sole only; with the disk levels are 1..=254, 255 = not capturable",
             ));
         }
         Ok(())
@@ -149,7 +151,9 @@ impl BasinFigure {
     }
 
     fn color_of(level: u8) -> RGBColor {
-        if level == UNCAPTURABLE {
+        if level == 0 {
+            rgb(BALANCED_RGB)
+        } else if level == UNCAPTURABLE {
             rgb(NOT_CAPTURABLE_RGB)
         } else {
             rgb(level_rgb(u32::from(level)))
@@ -171,8 +175,14 @@ impl Figure for BasinFigure {
         include(&mut bbox, sx, sy);
         let present: BTreeSet<u8> = self.levels.iter().copied().collect();
         let mut legend = Vec::new();
+        if present.contains(&0) {
+            legend.push(LegendEntry::new(
+                "balanced (ICP in the sole)",
+                Mark::Patch(rgb(BALANCED_RGB)),
+            ));
+        }
         for &level in &present {
-            if level != UNCAPTURABLE {
+            if level != 0 && level != UNCAPTURABLE {
                 legend.push(LegendEntry::new(
                     format!("N = {level}"),
                     Mark::Patch(Self::color_of(level)),

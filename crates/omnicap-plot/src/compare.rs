@@ -91,7 +91,7 @@ impl PanelFigure for RegionComparison {
         }
         let first = &self.panels[0].figure;
         let mut legend = first.geometry.legend(true);
-        legend.extend(swing_icp_legend());
+        legend.extend(swing_icp_legend(&first.geometry));
         if self
             .panels
             .iter()

@@ -114,17 +114,16 @@ impl Figure for ConventionalFigure {
             return Err(PlotError::data("radii", format!("must be >= 0, got {r}")));
         }
         let centres = self.centres()?;
-        let w = self.geometry.foot_radius_m;
         let mut bbox = EMPTY_BBOX;
         self.geometry.include_in(&mut bbox);
-        include_swing_icp(&mut bbox, w, swing, icp);
+        include_swing_icp(&mut bbox, &self.geometry, swing, icp);
         let r_max = self.radii.iter().copied().fold(0.0, f64::max);
         for &(x, y) in &centres {
             include(&mut bbox, x - r_max, y - r_max);
             include(&mut bbox, x + r_max, y + r_max);
         }
         let mut legend = self.geometry.legend(false);
-        legend.extend(swing_icp_legend());
+        legend.extend(swing_icp_legend(&self.geometry));
         legend.push(LegendEntry::new(
             "ICP at touchdown",
             Mark::Dot(rgb(TOUCHDOWN_RGB)),
@@ -165,7 +164,7 @@ impl Figure for ConventionalFigure {
         draw_swing_and_icp(
             chart,
             m,
-            self.geometry.foot_radius_m,
+            &self.geometry,
             xy("swing", self.swing)?,
             xy("icp", self.icp)?,
         )?;

@@ -1,20 +1,29 @@
 //! The robot geometry every figure draws: support foot and admissible fan.
+//!
+//! The support foot is the paper's disk of radius w (Fig. 1), or the sole
+//! rectangle `|x| <= L / 2, |y| <= W / 2` of model.md section 11 when the
+//! configuration has `[robot.sole]` ([`Geometry::sole_m`]).
 
-use omnicap_core::{Model, Polar};
+use omnicap_core::{FootShape, Model, Polar};
 use plotters::prelude::*;
 
 use crate::error::{PlotError, Result};
 use crate::render::{
-    Chart, LegendEntry, Mark, Metrics, arc, cross, dashed_circle, disk, fill, finite, include,
-    outline, sector,
+    Chart, LegendEntry, Mark, Metrics, arc, cross, dashed_circle, dashed_polygon, disk, fill,
+    finite, include, outline, sector,
 };
 use crate::style::{FAN_FILL_RGB, SUPPORT_FOOT_RGB, rgb};
 
 /// Support foot and admissible landing fan (eq. 19), support frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geometry {
-    /// w: foot disk radius, m.
+    /// w: foot disk radius, m (for a sole, the radius of the disk holding
+    /// it, `|(L, W)| / 2`; the sole is drawn from [`Geometry::sole_m`]).
     pub foot_radius_m: f64,
+    /// The sole rectangle `[L, W]` (length along x, width along y of the
+    /// support frame, m) of model.md section 11, centred at the foot
+    /// position; `None` for the paper's disk.
+    pub sole_m: Option<[f64; 2]>,
     /// r_f,min, m.
     pub step_length_min_m: f64,
     /// r_f,max, m.
@@ -33,6 +42,10 @@ impl Geometry {
         Geometry {
             // the drawn foot: the disk holding the model's foot shape
             foot_radius_m: model.foot().outer_radius_m(),
+            sole_m: match *model.foot() {
+                FootShape::Sole { length_m, width_m } => Some([length_m, width_m]),
+                _ => None,
+            },
             step_length_min_m: r0,
             step_length_max_m: r1,
             step_angle_min_rad: t0,
@@ -58,6 +71,15 @@ impl Geometry {
                 "geometry.foot_radius_m",
                 format!("must be > 0, got {}", self.foot_radius_m),
             ));
+        }
+        if let Some(sole) = self.sole_m {
+            finite("geometry.sole_m", &sole)?;
+            if !(sole[0] > 0.0 && sole[1] > 0.0) {
+                return Err(PlotError::data(
+                    "geometry.sole_m",
+                    format!("length and width must be > 0, got {sole:?}"),
+                ));
+            }
         }
         if !(self.step_length_min_m >= 0.0 && self.step_length_min_m < self.step_length_max_m) {
             return Err(PlotError::data(
@@ -97,6 +119,12 @@ impl Geometry {
         for (x, y) in self.fan() {
             include(bbox, x, y);
         }
+        if let Some(sole) = self.sole_m {
+            for (x, y) in sole_corners((0.0, 0.0), sole) {
+                include(bbox, x, y);
+            }
+            return;
+        }
         for (x, y) in arc(
             (0.0, 0.0),
             self.foot_radius_m,
@@ -122,12 +150,18 @@ impl Geometry {
         self.draw_foot(chart, m)
     }
 
-    /// Draws the support foot disk at the origin.
+    /// Draws the support foot at the origin: the sole rectangle, or the
+    /// disk.
     pub(crate) fn draw_foot<DB: DrawingBackend>(
         &self,
         chart: &mut Chart<'_, DB>,
         m: &Metrics,
     ) -> Result<()> {
+        if let Some(sole) = self.sole_m {
+            let corners = sole_corners((0.0, 0.0), sole);
+            fill(chart, corners.clone(), rgb(SUPPORT_FOOT_RGB))?;
+            return outline(chart, corners, BLACK.stroke_width(m.stroke));
+        }
         disk(
             chart,
             (0.0, 0.0),
@@ -146,9 +180,30 @@ impl Geometry {
         };
         vec![
             LegendEntry::new("admissible landing", Mark::Patch(fan)),
-            LegendEntry::new("support foot", Mark::Patch(rgb(SUPPORT_FOOT_RGB))),
+            LegendEntry::new(self.foot_label(), Mark::Patch(rgb(SUPPORT_FOOT_RGB))),
         ]
     }
+
+    /// The support foot's legend label: "support foot" for the disk,
+    /// "support sole 0.10 x 0.08 m" for a sole.
+    pub(crate) fn foot_label(&self) -> String {
+        match self.sole_m {
+            Some([l, w]) => format!("support sole {l:.2} x {w:.2} m"),
+            None => "support foot".into(),
+        }
+    }
+}
+
+/// The corners of the sole `[L, W]` centred at `c`, counter-clockwise from
+/// `(c_x + L / 2, c_y + W / 2)`.
+pub(crate) fn sole_corners(c: (f64, f64), sole: [f64; 2]) -> Vec<(f64, f64)> {
+    let (hx, hy) = (0.5 * sole[0], 0.5 * sole[1]);
+    vec![
+        (c.0 + hx, c.1 + hy),
+        (c.0 - hx, c.1 + hy),
+        (c.0 - hx, c.1 - hy),
+        (c.0 + hx, c.1 - hy),
+    ]
 }
 
 /// Validates a point and returns it in Cartesian form.
@@ -158,15 +213,25 @@ pub(crate) fn xy(field: &'static str, p: Polar) -> Result<(f64, f64)> {
     Ok((x, y))
 }
 
-/// The swing foot cross and the ICP dashed circle of radius `w`.
+/// The swing foot cross and, about the ICP, the dashed outline of a foot
+/// centred there (the landings that put the ICP in the new foot, P0): the
+/// circle of radius w, or the sole rectangle.
 pub(crate) fn draw_swing_and_icp<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     m: &Metrics,
-    w: f64,
+    geometry: &Geometry,
     swing: (f64, f64),
     icp: (f64, f64),
 ) -> Result<()> {
-    dashed_circle(chart, icp, w, BLACK.stroke_width(m.stroke))?;
+    match geometry.sole_m {
+        Some(sole) => dashed_polygon(chart, sole_corners(icp, sole), BLACK.stroke_width(m.stroke))?,
+        None => dashed_circle(
+            chart,
+            icp,
+            geometry.foot_radius_m,
+            BLACK.stroke_width(m.stroke),
+        )?,
+    }
     chart
         .draw_series(std::iter::once(Circle::new(
             icp,
@@ -178,16 +243,29 @@ pub(crate) fn draw_swing_and_icp<DB: DrawingBackend>(
 }
 
 /// Legend rows of the swing foot and the ICP.
-pub(crate) fn swing_icp_legend() -> Vec<LegendEntry> {
+pub(crate) fn swing_icp_legend(geometry: &Geometry) -> Vec<LegendEntry> {
+    let icp = match geometry.sole_m {
+        Some(_) => Mark::DashedBox(BLACK),
+        None => Mark::DashedRing(BLACK),
+    };
     vec![
         LegendEntry::new("swing foot", Mark::Cross(BLACK)),
-        LegendEntry::new("ICP", Mark::DashedRing(BLACK)),
+        LegendEntry::new("ICP", icp),
     ]
 }
 
-/// Grows `bbox` by the swing point and the ICP circle.
-pub(crate) fn include_swing_icp(bbox: &mut [f64; 4], w: f64, swing: (f64, f64), icp: (f64, f64)) {
+/// Grows `bbox` by the swing point and the foot outline about the ICP.
+pub(crate) fn include_swing_icp(
+    bbox: &mut [f64; 4],
+    geometry: &Geometry,
+    swing: (f64, f64),
+    icp: (f64, f64),
+) {
     include(bbox, swing.0, swing.1);
-    include(bbox, icp.0 - w, icp.1 - w);
-    include(bbox, icp.0 + w, icp.1 + w);
+    let (hx, hy) = match geometry.sole_m {
+        Some(sole) => (0.5 * sole[0], 0.5 * sole[1]),
+        None => (geometry.foot_radius_m, geometry.foot_radius_m),
+    };
+    include(bbox, icp.0 - hx, icp.1 - hy);
+    include(bbox, icp.0 + hx, icp.1 + hy);
 }

@@ -52,7 +52,7 @@ pub use growth::{BasinGrowthFigure, GrowthSeries};
 pub use region::{ChosenStep, RegionFigure};
 pub use render::{encode_png_rgb, svg_to_png};
 pub use style::{
-    BACKGROUND_RGB, CHOSEN_COP_RGB, COP_CHOICE_RGB, FAN_FILL_RGB, FONT_FAMILY, LEVEL_PALETTE,
-    NOT_CAPTURABLE_RGB, SERIES_PALETTE, SUPPORT_FOOT_RGB, Size, TAU_S, TOUCHDOWN_RGB, ensure_font,
-    level_rgb,
+    BACKGROUND_RGB, BALANCED_RGB, CHOSEN_COP_RGB, COP_CHOICE_RGB, FAN_FILL_RGB, FONT_FAMILY,
+    LEVEL_PALETTE, NOT_CAPTURABLE_RGB, SERIES_PALETTE, SUPPORT_FOOT_RGB, Size, TAU_S,
+    TOUCHDOWN_RGB, ensure_font, level_rgb,
 };

@@ -155,10 +155,9 @@ impl Figure for RegionFigure {
         let icp = xy("icp", self.icp)?;
         let swing = xy("swing", self.swing)?;
         let by_level = self.checked_inputs()?;
-        let w = self.geometry.foot_radius_m;
         let mut bbox = EMPTY_BBOX;
         self.geometry.include_in(&mut bbox);
-        include_swing_icp(&mut bbox, w, swing, icp);
+        include_swing_icp(&mut bbox, &self.geometry, swing, icp);
         for pts in by_level.values() {
             for &(x, y) in pts {
                 include(&mut bbox, x, y);
@@ -173,7 +172,7 @@ impl Figure for RegionFigure {
             include(&mut bbox, u.0, u.1);
         }
         let mut legend = self.geometry.legend(true);
-        legend.extend(swing_icp_legend());
+        legend.extend(swing_icp_legend(&self.geometry));
         legend.extend(self.cop_legend()?);
         if !self.touchdown_icps.is_empty() {
             legend.push(LegendEntry::new(
@@ -206,7 +205,7 @@ impl Figure for RegionFigure {
         draw_swing_and_icp(
             chart,
             m,
-            self.geometry.foot_radius_m,
+            &self.geometry,
             xy("swing", self.swing)?,
             xy("icp", self.icp)?,
         )?;

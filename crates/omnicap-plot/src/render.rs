@@ -50,6 +50,8 @@ pub(crate) enum Mark {
     Ring(RGBColor),
     /// A dashed circle outline.
     DashedRing(RGBColor),
+    /// A dashed square outline (a sole about the ICP).
+    DashedBox(RGBColor),
     /// A cross.
     Cross(RGBColor),
     /// A filled square with an outline.
@@ -530,6 +532,25 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                         .drawing()?;
                 }
             }
+            Mark::DashedBox(c) => {
+                // two dashes per side, the corners drawn
+                let q = half / 2;
+                let (l, r, t, b) = (cx - half, cx + half, y - half, y + half);
+                let dashes = [
+                    [(l, t), (l + q, t)],
+                    [(r - q, t), (r, t)],
+                    [(r, t), (r, t + q)],
+                    [(r, b - q), (r, b)],
+                    [(r, b), (r - q, b)],
+                    [(l + q, b), (l, b)],
+                    [(l, b), (l, b - q)],
+                    [(l, t + q), (l, t)],
+                ];
+                for d in dashes {
+                    area.draw(&PathElement::new(d.to_vec(), c.stroke_width(m.stroke)))
+                        .drawing()?;
+                }
+            }
             Mark::OpenDot(c) => {
                 let r = m.marker.max(half / 2);
                 area.draw(&Circle::new((cx, y), r, WHITE.filled()))
@@ -635,6 +656,36 @@ pub(crate) fn dashed_circle<DB: DrawingBackend>(
         let t1 = TAU * f64::from(k + 1) / f64::from(n);
         PathElement::new(arc(c, r, t0, t1, TAU / 360.0), style)
     });
+    chart.draw_series(dashes).drawing()?;
+    Ok(())
+}
+
+/// A dashed closed polygon: each side cut into dashes and gaps of about
+/// 1/24 of the perimeter each (as [`dashed_circle`]'s), a dash at every
+/// corner.
+pub(crate) fn dashed_polygon<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    pts: Vec<(f64, f64)>,
+    style: ShapeStyle,
+) -> Result<()> {
+    let n = pts.len();
+    let sides: Vec<((f64, f64), (f64, f64))> = (0..n).map(|k| (pts[k], pts[(k + 1) % n])).collect();
+    let perimeter: f64 = sides
+        .iter()
+        .map(|&(a, b)| (b.0 - a.0).hypot(b.1 - a.1))
+        .sum();
+    let mut dashes = Vec::new();
+    for &(a, b) in &sides {
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
+        // an odd number of pieces: dash, gap, ..., dash
+        let pieces = 2 * ((len / perimeter * 24.0 / 2.0).round() as usize).max(1) + 1;
+        let at = |t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        for k in (0..pieces).step_by(2) {
+            let t0 = k as f64 / pieces as f64;
+            let t1 = (k + 1) as f64 / pieces as f64;
+            dashes.push(PathElement::new(vec![at(t0), at(t1)], style));
+        }
+    }
     chart.draw_series(dashes).drawing()?;
     Ok(())
 }

@@ -78,6 +78,10 @@ pub const SERIES_PALETTE: [(u8, u8, u8); 8] = [
 ];
 /// Fill of the support foot disk.
 pub const SUPPORT_FOOT_RGB: (u8, u8, u8) = (128, 128, 128);
+/// Colour of balanced cells in the basin map (level 0: the ICP inside the
+/// support sole, model.md section 11): Paul Tol's muted "sand", apart
+/// from the foot's grey drawn over the sole and from the level colours.
+pub const BALANCED_RGB: (u8, u8, u8) = (221, 204, 119);
 /// Fill of the admissible landing fan.
 pub const FAN_FILL_RGB: (u8, u8, u8) = (244, 244, 244);
 /// Colour of not-capturable cells in the basin map.

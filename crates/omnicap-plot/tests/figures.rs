@@ -474,6 +474,7 @@ fn hand_built_region_figure() {
         title: "hand".into(),
         geometry: Geometry {
             foot_radius_m: 0.04,
+            sole_m: None,
             step_length_min_m: 0.09,
             step_length_max_m: 0.22,
             step_angle_min_rad: 20f64.to_radians(),
@@ -616,4 +617,129 @@ fn dump_for_inspection() {
         c52.to_svg(size).unwrap(),
         c52.to_png(size).unwrap(),
     );
+}
+
+// ---------------------------------------------------------------------------
+// The sole rectangle (model.md section 11).
+
+/// The preset with the sole 0.10 x 0.08 m at M = 8, solved once.
+fn solved_sole() -> &'static (Problem, Vec<u8>) {
+    static SOLVED: OnceLock<(Problem, Vec<u8>)> = OnceLock::new();
+    SOLVED.get_or_init(|| {
+        let mut config = Config::nao_paper();
+        config.analysis.grid = 8;
+        config.robot.foot_radius_m = 0.0;
+        config.robot.sole = Some(omnicap_core::SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
+        let problem = Problem::new(&config).unwrap();
+        let basin = Solve::new(&problem).run().unwrap();
+        (problem, basin.into_levels())
+    })
+}
+
+/// The `points` of every `<polygon>` filled with `rgb`, as pixel pairs.
+fn polygons_filled(svg: &str, rgb: (u8, u8, u8)) -> Vec<Vec<(i32, i32)>> {
+    let fill = format!("fill=\"#{:02X}{:02X}{:02X}\"", rgb.0, rgb.1, rgb.2);
+    svg.split("<polygon")
+        .skip(1)
+        .filter_map(|p| {
+            let tag = &p[..p.find('>')?];
+            if !tag.to_uppercase().contains(&fill.to_uppercase()) {
+                return None;
+            }
+            let start = tag.find("points=\"")? + "points=\"".len();
+            let end = start + tag[start..].find('"')?;
+            Some(
+                tag[start..end]
+                    .split_whitespace()
+                    .map(|xy| {
+                        let (x, y) = xy.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn sole_region_figure_draws_the_rectangle_not_the_disk() {
+    let (problem, levels) = solved_sole();
+    let fig = RegionFigure::from_table(problem, levels, &case1_state(), "sole").unwrap();
+    assert_eq!(fig.geometry.sole_m, Some([0.10, 0.08]));
+    let size = Size::default();
+    let svg = fig.to_svg(size).unwrap();
+    let feet = polygons_filled(&svg, SUPPORT_FOOT_RGB);
+    assert_eq!(feet.len(), 1, "one support foot polygon: {feet:?}");
+    let corners: Vec<(i32, i32)> = [(0.05, 0.04), (-0.05, 0.04), (-0.05, -0.04), (0.05, -0.04)]
+        .iter()
+        .map(|&(x, y)| fig.pixel_of(size, x, y).unwrap())
+        .collect();
+    assert_eq!(feet[0].len(), 4, "a rectangle, not the disk's polygon");
+    for (got, want) in feet[0].iter().zip(&corners) {
+        assert!(
+            (got.0 - want.0).abs() <= 1 && (got.1 - want.1).abs() <= 1,
+            "corner {got:?} vs {want:?}"
+        );
+    }
+    assert!(has_text(&svg, "support sole 0.10 x 0.08 m"));
+    assert!(!has_text(&svg, "support foot"));
+}
+
+#[test]
+fn disk_region_figure_keeps_the_disk() {
+    let fig = region_figure(&case1_state());
+    assert_eq!(fig.geometry.sole_m, None);
+    let svg = fig.to_svg(Size::default()).unwrap();
+    let feet = polygons_filled(&svg, SUPPORT_FOOT_RGB);
+    assert_eq!(feet.len(), 1);
+    assert!(
+        feet[0].len() > 100,
+        "the disk's polygon: {} points",
+        feet[0].len()
+    );
+    assert!(has_text(&svg, "support foot"));
+}
+
+#[test]
+fn sole_basin_map_draws_balanced_cells_and_the_rectangle() {
+    let (problem, levels) = solved_sole();
+    let fig = BasinFigure::from_table(problem, levels, [4, 4], "sole").unwrap();
+    assert!(fig.levels.contains(&0), "balanced states in the slice");
+    let size = Size::default();
+    let svg = fig.to_svg(size).unwrap();
+    assert!(has_text(&svg, "balanced (ICP in the sole)"));
+    assert!(!polygons_filled(&svg, omnicap_plot::BALANCED_RGB).is_empty());
+    let feet = polygons_filled(&svg, SUPPORT_FOOT_RGB);
+    assert_eq!(feet.len(), 1);
+    assert_eq!(feet[0].len(), 4);
+    assert_eq!(feet[0][0], fig.pixel_of(size, 0.05, 0.04).unwrap());
+    // a disk's map has no balanced level: 0 stays an error there
+    let mut disk = fig.clone();
+    disk.geometry.sole_m = None;
+    assert!(matches!(
+        disk.to_svg(size),
+        Err(PlotError::InvalidData {
+            field: "levels",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn sole_geometry_is_validated() {
+    let (problem, levels) = solved_sole();
+    let mut fig = RegionFigure::from_table(problem, levels, &case1_state(), "").unwrap();
+    fig.geometry.sole_m = Some([0.1, -0.08]);
+    assert!(matches!(
+        fig.to_svg(Size::default()),
+        Err(PlotError::InvalidData {
+            field: "geometry.sole_m",
+            ..
+        })
+    ));
+    fig.geometry.sole_m = Some([f64::NAN, 0.08]);
+    assert!(fig.to_svg(Size::default()).is_err());
 }
