@@ -4,7 +4,13 @@
 //! Models (same robot, same grid): `paper` (the paper's), `capsule` (the
 //! paper's with the capsule P0, so that E2's effect is told apart from its
 //! P0's), `cop` (E1: R x K CoP choices), `ds` (E2: double support T_ds,
-//! capsule P0) and `cop+ds` (both). Per model: |P_1|, |P_inf|, the level N
+//! capsule P0), `cop+ds` (both) and, when asked, `sole` (the paper's model
+//! with each foot the sole rectangle of model.md section 11: `--sole LxW`,
+//! else the configuration's `[robot.sole]`, else 0.10 x 0.08 m). The other
+//! rows keep the paper's disk foot: the configuration's `foot_radius_m`,
+//! or, for a configuration with `[robot.sole]`, the sole's inscribed disk
+//! (w = min(L, W) / 2, the grid's length scale), so that the table sets
+//! the disk against the sole on the same grid. Per model: |P_1|, |P_inf|, the level N
 //! at which the basin converged, the solve time, the solver's peak heap, the
 //! decision latency (exact lookup, the random situations of `omnicap bench
 //! query`, `omnicap_sim::latency`), and the push sweep of `omnicap sweep`
@@ -26,7 +32,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_control::{Controller, ControllerOptions, Lookup};
-use omnicap_core::{Config, Problem, ZeroStep};
+use omnicap_core::{Config, Problem, SoleConfig, ZeroStep};
 use omnicap_sim::{
     InitialState, LatencyStats, OmnicapStepper, StepController, SweepOptions, plot, push_sweep,
 };
@@ -135,16 +141,44 @@ pub enum ModelKind {
     Ds,
     /// E1 + E2.
     CopDs,
+    /// The paper's model with the sole rectangle (model.md section 11).
+    Sole,
 }
 
 /// Every model, in table order.
-pub const ALL_MODELS: [ModelKind; 5] = [
+pub const ALL_MODELS: [ModelKind; 6] = [
     ModelKind::Paper,
     ModelKind::Capsule,
     ModelKind::Cop,
     ModelKind::Ds,
     ModelKind::CopDs,
+    ModelKind::Sole,
 ];
+
+/// The sole of the `sole` row when neither `--sole` nor the configuration
+/// gives one: the MuJoCo humanoid's, m (feet.md F5's first row).
+pub const DEFAULT_SOLE_M: [f64; 2] = [0.10, 0.08];
+
+/// Parses `--sole LxW` (m, both > 0).
+fn parse_sole(s: &str) -> Result<[f64; 2], String> {
+    let bad =
+        |why: String| format!("--sole {s:?}: {why} (expected LENGTHxWIDTH in m, e.g. 0.10x0.08)");
+    let (l, w) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| bad("needs LxW".into()))?;
+    let n = |t: &str| -> Result<f64, String> {
+        let v: f64 = t
+            .trim()
+            .parse()
+            .map_err(|e| bad(format!("bad length {t:?}: {e}")))?;
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(bad(format!("{t:?} must be a length > 0")))
+        }
+    };
+    Ok([n(l)?, n(w)?])
+}
 
 impl ModelKind {
     /// The name on the command line and in the outputs.
@@ -155,14 +189,25 @@ impl ModelKind {
             ModelKind::Cop => "cop",
             ModelKind::Ds => "ds",
             ModelKind::CopDs => "cop+ds",
+            ModelKind::Sole => "sole",
         }
     }
 
     /// `base` with this model's zero-step set, CoP grid and double support.
     pub fn config(self, base: &Config, ext: &Extensions) -> Config {
         let mut c = base.clone();
+        // the foot: the sole row's rectangle, every other row the paper's disk
+        if self == ModelKind::Sole {
+            c.robot.foot_radius_m = 0.0;
+            c.robot.sole = Some(SoleConfig {
+                length_m: ext.sole_m[0],
+                width_m: ext.sole_m[1],
+            });
+        } else if let Some(sole) = c.robot.sole.take() {
+            c.robot.foot_radius_m = 0.5 * sole.length_m.min(sole.width_m);
+        }
         let (cop, ds) = match self {
-            ModelKind::Paper | ModelKind::Capsule => (false, false),
+            ModelKind::Paper | ModelKind::Capsule | ModelKind::Sole => (false, false),
             ModelKind::Cop => (true, false),
             ModelKind::Ds => (false, true),
             ModelKind::CopDs => (true, true),
@@ -205,6 +250,8 @@ pub struct Extensions {
     pub cop_directions: u32,
     /// E2 T_ds, s.
     pub double_support_s: f64,
+    /// The `sole` row's sole `[L, W]`, m.
+    pub sole_m: [f64; 2],
 }
 
 /// `omnicap compare-models` arguments.
@@ -229,7 +276,13 @@ pub struct CompareModelsArgs {
     /// Double-support time T_ds of the E2 models [s].
     #[arg(long, value_name = "SECONDS", default_value_t = 0.05)]
     pub double_support: f64,
-    /// The models to compare, comma separated (paper, capsule, cop, ds, cop+ds).
+    /// The sole LENGTHxWIDTH [m] of the `sole` model (default: the
+    /// configuration's [robot.sole], else 0.10x0.08).
+    #[arg(long, value_name = "LxW", value_parser = parse_sole)]
+    pub sole: Option<[f64; 2]>,
+    /// The models to compare, comma separated (paper, capsule, cop, ds,
+    /// cop+ds, sole). Every model but `sole` has the paper's disk foot (a
+    /// configuration with [robot.sole]: its inscribed disk).
     #[arg(
         long,
         value_delimiter = ',',
@@ -279,6 +332,10 @@ pub struct ModelRow {
     pub cop_directions: u32,
     /// T_ds, s.
     pub double_support_s: f64,
+    /// The foot, e.g. `disk 0.04 m`, `sole 0.10 x 0.08 m`.
+    pub foot: String,
+    /// The sole `[L, W]`, m (`null` for the disk).
+    pub sole_m: Option<[f64; 2]>,
     /// Inputs per state (landings x CoP choices).
     pub inputs: u64,
     /// |P_1|.
@@ -330,17 +387,18 @@ fn markdown(grid: u32, ext: &Extensions, rows: &[ModelRow], sweep: &SweepOptions
         sweep.tolerance_mps
     );
     s.push_str(
-        "| model | P0 | R x K | T_ds [s] | inputs | \\|P_1\\| | \\|P_inf\\| | N | solve [s] | peak heap [MB] | p50 [us] | p99 [us] | best p99 [us] | mean dv [m/s] | min dv [m/s] |\n",
+        "| model | P0 | R x K | T_ds [s] | foot | inputs | \\|P_1\\| | \\|P_inf\\| | N | solve [s] | peak heap [MB] | p50 [us] | p99 [us] | best p99 [us] | mean dv [m/s] | min dv [m/s] |\n",
     );
-    s.push_str("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    s.push_str("|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
         s.push_str(&format!(
-            "| {} | {} | {} x {} | {} | {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} |\n",
+            "| {} | {} | {} x {} | {} | {} | {} | {} | {} | {} | {:.3} | {:.1} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} |\n",
             r.model,
             r.zero_step,
             r.cop_rings,
             r.cop_directions,
             r.double_support_s,
+            r.foot,
             r.inputs,
             r.p1_states,
             r.p_inf_states,
@@ -355,6 +413,24 @@ fn markdown(grid: u32, ext: &Extensions, rows: &[ModelRow], sweep: &SweepOptions
         ));
     }
     s
+}
+
+/// The foot of a row: `disk 0.04 m` or `sole 0.10 x 0.08 m`.
+fn foot_label(config: &Config) -> String {
+    match config.robot.sole {
+        Some(s) => format!("sole {} x {} m", metres(s.length_m), metres(s.width_m)),
+        None => format!("disk {} m", metres(config.robot.foot_radius_m)),
+    }
+}
+
+/// A length with two decimals (`0.10`), or all it needs (`0.127`).
+fn metres(v: f64) -> String {
+    let two = format!("{v:.2}");
+    if two.parse::<f64>() == Ok(v) {
+        two
+    } else {
+        format!("{v}")
+    }
 }
 
 struct Solved {
@@ -396,6 +472,10 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
         cop_rings: args.cop_rings,
         cop_directions: args.cop_directions,
         double_support_s: args.double_support,
+        sole_m: args
+            .sole
+            .or_else(|| base.robot.sole.map(|s| [s.length_m, s.width_m]))
+            .unwrap_or(DEFAULT_SOLE_M),
     };
     let options = ControllerOptions {
         lookup: Lookup::Exact,
@@ -427,6 +507,8 @@ pub fn run(args: &CompareModelsArgs) -> Result<()> {
                 cop_rings: cop.rings,
                 cop_directions: cop.directions,
                 double_support_s: config.robot.double_support_s,
+                foot: foot_label(&config),
+                sole_m: config.robot.sole.map(|s| [s.length_m, s.width_m]),
                 inputs: problem.grid().input_count() as u64 * (cop.rings * cop.directions) as u64,
                 p1_states: basin.basin_sizes().first().copied().unwrap_or(0),
                 p_inf_states: basin.capturable(),
@@ -561,6 +643,7 @@ mod tests {
             cop_rings: 2,
             cop_directions: 8,
             double_support_s: 0.05,
+            sole_m: [0.127, 0.078],
         };
         let got: Vec<_> = ALL_MODELS
             .iter()
@@ -584,11 +667,65 @@ mod tests {
                 (Disk, 2, 8, 0.0),
                 (Capsule, 1, 1, 0.05),
                 (Capsule, 2, 8, 0.05),
+                (Disk, 1, 1, 0.0),
             ]
+        );
+        // every row but `sole` has the disk, `sole` the extensions' sole
+        for m in ALL_MODELS {
+            let c = m.config(&base, &ext);
+            if m == ModelKind::Sole {
+                assert_eq!(c.robot.foot_radius_m, 0.0);
+                assert_eq!(
+                    c.robot.sole,
+                    Some(SoleConfig {
+                        length_m: 0.127,
+                        width_m: 0.078
+                    })
+                );
+                assert_eq!(foot_label(&c), "sole 0.127 x 0.078 m");
+            } else {
+                assert_eq!((c.robot.sole, c.robot.foot_radius_m), (None, 0.04));
+                assert_eq!(foot_label(&c), "disk 0.04 m");
+            }
+        }
+        // a base with a sole: the disk rows take its inscribed disk
+        let mut soled = Config::nao_paper();
+        soled.robot.foot_radius_m = 0.0;
+        soled.robot.sole = Some(SoleConfig {
+            length_m: 0.10,
+            width_m: 0.07,
+        });
+        let paper = ModelKind::Paper.config(&soled, &ext);
+        assert_eq!((paper.robot.sole, paper.robot.foot_radius_m), (None, 0.035));
+        Problem::new(&paper).unwrap();
+        assert_eq!(
+            ModelKind::Sole.config(&soled, &ext).robot.sole,
+            ModelKind::Sole.config(&base, &ext).robot.sole
         );
         assert!(ModelKind::Paper.config(&base, &ext).is_paper_model());
         for m in ALL_MODELS {
             assert_eq!(m.name().parse::<ModelKind>().unwrap(), m);
         }
+    }
+
+    #[test]
+    fn sole_flag_parses_and_refuses_by_name() {
+        assert_eq!(parse_sole("0.10x0.08"), Ok([0.10, 0.08]));
+        assert_eq!(parse_sole("0.127X0.078"), Ok([0.127, 0.078]));
+        for bad in [
+            "",
+            "0.1",
+            "0.1x",
+            "x0.08",
+            "0x0.08",
+            "-0.1x0.08",
+            "nanx0.08",
+            "0.1xinf",
+        ] {
+            let e = parse_sole(bad).unwrap_err();
+            assert!(e.contains("--sole"), "{bad:?}: {e}");
+        }
+        assert_eq!(metres(0.1), "0.10");
+        assert_eq!(metres(0.127), "0.127");
     }
 }
