@@ -10,7 +10,7 @@ use anyhow::{Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use omnicap_control::{Controller, ControllerOptions, Outcome};
 use omnicap_core::conventional::Conventional;
-use omnicap_core::{Polar, Problem, State, UNCAPTURABLE};
+use omnicap_core::{FootShape, Polar, Problem, State, UNCAPTURABLE};
 use omnicap_plot::{
     BasinFigure, BasinGrowthFigure, ChosenStep, ConventionalFigure, GrowthSeries, RegionComparison,
     RegionFigure, RegionPanel, Size, TAU_S,
@@ -621,6 +621,14 @@ pub fn figures(a: &FiguresArgs) -> Result<()> {
     let start = Instant::now();
     let db = a.db.database(a.json)?;
     let problem = db.problem()?;
+    // Fig. 5 and the report's comparison are the conventional analysis's
+    // (eq. 29), which holds for a disk foot (model.md section 11): refused
+    // before any file is written
+    if let FootShape::Sole { length_m, width_m } = *problem.model().foot() {
+        anyhow::bail!(
+            "figures: the configuration has [robot.sole] ({length_m} x {width_m} m), and Fig. 5 and the report compare with the conventional analysis (eq. 29), which holds for a disk foot only; draw the sole's figures with `omnicap plot region` and `omnicap plot basin`, compare it with the disk with `omnicap compare-models --models paper,sole`"
+        );
+    }
     let levels = db.levels();
     let dir = &a.out;
     crate::create_out_dir("--out", dir)?;

@@ -540,3 +540,46 @@ fn plot_basin_growth_draws_each_model() {
     assert!(e.contains("--cop-rings") && e.contains("--models"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// With `[robot.sole]` `figures` is refused by name before it writes
+/// anything: Fig. 5 and the comparison are eq. 29's, a disk's only.
+#[test]
+fn figures_refuses_a_sole_before_writing() {
+    let dir = std::env::temp_dir().join(format!("omnicap-figures-sole-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = dir.with_extension("toml");
+    let mut config = omnicap_core::Config::nao_paper();
+    config.analysis.grid = 6;
+    config.robot.foot_radius_m = 0.0;
+    config.robot.sole = Some(omnicap_core::SoleConfig {
+        length_m: 0.10,
+        width_m: 0.08,
+    });
+    std::fs::write(&cfg, omnicap_io::render_config(&config)).unwrap();
+    let args = FiguresArgs {
+        db: DbArgs {
+            db: None,
+            robot: RobotArgs {
+                config: Some(cfg.clone()),
+                ..RobotArgs::default()
+            },
+        },
+        out: dir.clone(),
+        size: Size::new(640, 480),
+        study: StudyArgs {
+            tau_s: PAPER_TAU_S.to_vec(),
+            population: Population::Basin,
+            reference: Reference::Icp,
+            refine: 1,
+            threads: None,
+        },
+        json: true,
+    };
+    let e = figures(&args).unwrap_err().to_string();
+    assert!(
+        e.contains("[robot.sole]") && e.contains("plot region"),
+        "{e}"
+    );
+    assert!(!dir.exists(), "nothing written");
+    let _ = std::fs::remove_file(&cfg);
+}
