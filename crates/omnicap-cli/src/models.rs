@@ -39,6 +39,7 @@ use omnicap_sim::{
 use serde::Serialize;
 use serde_json::json;
 
+use crate::figures::extended::metres;
 use crate::robot::RobotArgs;
 
 /// The system allocator, counting the bytes live and their peak while
@@ -157,7 +158,7 @@ pub const ALL_MODELS: [ModelKind; 6] = [
 
 /// The sole of the `sole` row when neither `--sole` nor the configuration
 /// gives one: the MuJoCo humanoid's, m (feet.md F5's first row).
-pub const DEFAULT_SOLE_M: [f64; 2] = [0.10, 0.08];
+pub const DEFAULT_SOLE_M: [f64; 2] = crate::figures::extended::DEFAULT_SOLE_M;
 
 /// Parses `--sole LxW` (m, both > 0).
 fn parse_sole(s: &str) -> Result<[f64; 2], String> {
@@ -420,16 +421,6 @@ fn foot_label(config: &Config) -> String {
     match config.robot.sole {
         Some(s) => format!("sole {} x {} m", metres(s.length_m), metres(s.width_m)),
         None => format!("disk {} m", metres(config.robot.foot_radius_m)),
-    }
-}
-
-/// A length with two decimals (`0.10`), or all it needs (`0.127`).
-fn metres(v: f64) -> String {
-    let two = format!("{v:.2}");
-    if two.parse::<f64>() == Ok(v) {
-        two
-    } else {
-        format!("{v}")
     }
 }
 

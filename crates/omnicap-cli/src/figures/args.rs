@@ -281,9 +281,10 @@ pub struct PlotRegionArgs {
     pub refine: u32,
     /// Also draw the regions of these models, one panel each beside the
     /// database's (same axes and colours): MODEL,... of `paper`, `capsule`,
-    /// `cop[:RxK]` (E1, default 2x8), `ds[:SECONDS]` (E2, default 0.05) and
-    /// `+`-joined parts, e.g. `--compare cop,cop+ds`. Each is the
-    /// database's robot and grid, solved once and cached.
+    /// `cop[:RxK]` (E1, default 2x8), `ds[:SECONDS]` (E2, default 0.05),
+    /// `sole[:LxW]` (the sole rectangle, default the robot's, else
+    /// 0.10x0.08) and `+`-joined parts, e.g. `--compare cop,cop+ds`. Each
+    /// is the database's robot and grid, solved once and cached.
     #[arg(long, value_delimiter = ',', value_name = "MODEL,...")]
     pub compare: Vec<ModelSpec>,
     /// The reference landing of the drawn decision (chosen landing and
@@ -305,8 +306,9 @@ pub struct PlotBasinGrowthArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// The models, one curve each: MODEL,... of `paper`, `capsule`,
-    /// `cop[:RxK]` (E1, default 2x8), `ds[:SECONDS]` (E2, default 0.05) and
-    /// `+`-joined parts. Each is solved once and cached.
+    /// `cop[:RxK]` (E1, default 2x8), `ds[:SECONDS]` (E2, default 0.05),
+    /// `sole[:LxW]` (the sole rectangle, default the robot's, else
+    /// 0.10x0.08) and `+`-joined parts. Each is solved once and cached.
     #[arg(long, value_delimiter = ',', value_name = "MODEL,...", default_value = DEFAULT_GROWTH_MODELS)]
     pub models: Vec<ModelSpec>,
     /// Title (default: the robot and grid; at most 200 characters).

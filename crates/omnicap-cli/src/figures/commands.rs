@@ -345,7 +345,8 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
             "give the state: --state R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG, or --com, --com-vel, --support, --support-pos and --swing"
         ),
     };
-    super::args::check_distinct("--compare", &a.compare, Some(ModelSpec::of(db.config())))?;
+    let compare: Vec<ModelSpec> = a.compare.iter().map(|s| s.resolve(db.config())).collect();
+    super::args::check_distinct("--compare", &compare, Some(ModelSpec::of(db.config())))?;
     let panels_n = 1 + a.compare.len();
     if panels_n > omnicap_plot::MAX_PANELS {
         bail!(
@@ -368,7 +369,7 @@ fn plot_region(a: &PlotRegionArgs) -> Result<()> {
             label: ModelSpec::of(db.config()).label(),
             figure: fig.clone(),
         }];
-        for spec in &a.compare {
+        for spec in &compare {
             let config = spec.apply(db.config())?;
             let other = crate::solve::cached_database(&config, a.out.json)?;
             let p = other.problem()?;
@@ -446,7 +447,9 @@ fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
             set.join(", ")
         );
     }
-    super::args::check_distinct("--models", &a.models, None)?;
+    let base = a.robot.config()?;
+    let models: Vec<ModelSpec> = a.models.iter().map(|s| s.resolve(&base)).collect();
+    super::args::check_distinct("--models", &models, None)?;
     if a.models.is_empty() || a.models.len() > omnicap_plot::SERIES_PALETTE.len() {
         bail!(
             "--models: 1..={} models, got {}",
@@ -454,10 +457,9 @@ fn plot_basin_growth(a: &PlotBasinGrowthArgs) -> Result<()> {
             a.models.len()
         );
     }
-    let base = a.robot.config()?;
     let mut series = Vec::new();
     let mut rows = Vec::new();
-    for spec in &a.models {
+    for spec in &models {
         let config = spec.apply(&base)?;
         let start = Instant::now();
         let db = crate::solve::cached_database(&config, a.out.json)?;

@@ -1,25 +1,32 @@
 //! The models the extended-model figures compare (model.md section 10, E5): the
 //! paper's, the capsule P0, E1 (CoP choices), E2 (double support) and
-//! E1 + E2, each derived from one base configuration (its robot, domain
-//! and grid).
+//! E1 + E2, and the sole rectangle of model.md section 11 (`sole[:LxW]`),
+//! each derived from one base configuration (its robot, domain and grid).
 
 use std::fmt;
 use std::str::FromStr;
 
 use anyhow::Result;
-use omnicap_core::{Config, Problem, ZeroStep};
+use omnicap_core::{Config, Problem, SoleConfig, ZeroStep};
 
 /// E1's CoP grid when `cop` is given without one (model.md section 10, E5: R = 2, K = 8).
 pub const DEFAULT_COP: (u32, u32) = (2, 8);
 /// E2's double-support time when `ds` is given without one (E5: 0.05 s).
 pub const DEFAULT_DOUBLE_SUPPORT_S: f64 = 0.05;
+/// The sole of `sole` when the base configuration has none: the MuJoCo
+/// humanoid's, m (feet.md F5's first row).
+pub const DEFAULT_SOLE_M: [f64; 2] = [0.10, 0.08];
 /// The models of `plot basin-growth` by default.
 pub const DEFAULT_GROWTH_MODELS: &str = "paper,capsule,cop,ds,cop+ds";
 
 /// One model: `paper`, `capsule`, or `+`-joined parts `cop[:RxK]`,
-/// `ds[:SECONDS]` and `capsule` (e.g. `cop:3x12+ds:0.1`). `ds` implies the
-/// capsule P0 (E2 needs it); without `ds` or `capsule` the P0 is the
-/// paper's disk.
+/// `ds[:SECONDS]`, `capsule` and `sole[:LxW]` (e.g. `cop:3x12+ds:0.1`,
+/// `sole:0.127x0.078+capsule`). `ds` implies the capsule P0 (E2 needs it);
+/// without `ds` or `capsule` the P0 is the paper's disk. Without `sole`
+/// the foot is the paper's disk: the base's, or, for a base with
+/// `[robot.sole]`, that sole's inscribed disk (w = min(L, W) / 2, the
+/// grid's length scale); `sole` alone is the base's sole, else
+/// [`DEFAULT_SOLE_M`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelSpec {
     /// E1: CoP rings R and directions K (`None`: the paper's CoP).
@@ -29,6 +36,10 @@ pub struct ModelSpec {
     /// The capsule P0 without E2 (E2 implies it and keeps this false, so
     /// that each model has one spelling).
     pub capsule: bool,
+    /// The sole rectangle `[L, W]`, m (`None`: the disk; `Some(None)`:
+    /// `sole` without a size, the base's sole or [`DEFAULT_SOLE_M`], which
+    /// [`ModelSpec::resolve`] fills in).
+    pub sole: Option<Option<[f64; 2]>>,
 }
 
 impl ModelSpec {
@@ -37,6 +48,7 @@ impl ModelSpec {
         cop: None,
         double_support_s: None,
         capsule: false,
+        sole: None,
     };
 
     /// The model a configuration uses.
@@ -48,7 +60,19 @@ impl ModelSpec {
             double_support_s: (t != 0.0).then_some(t),
             // E2 implies the capsule: one spelling per model
             capsule: config.analysis.zero_step == ZeroStep::Capsule && t == 0.0,
+            sole: config.robot.sole.map(|s| Some([s.length_m, s.width_m])),
         }
+    }
+
+    /// This model with `sole` given a size: the base's sole, else
+    /// [`DEFAULT_SOLE_M`] (so that equal models compare equal).
+    pub fn resolve(&self, base: &Config) -> Self {
+        let mut spec = *self;
+        if spec.sole == Some(None) {
+            let sole = base.robot.sole.map(|s| [s.length_m, s.width_m]);
+            spec.sole = Some(Some(sole.unwrap_or(DEFAULT_SOLE_M)));
+        }
+        spec
     }
 
     /// `base` with this model's P0, CoP choices and double support (robot,
@@ -64,6 +88,17 @@ impl ModelSpec {
         c.analysis.cop.rings = r;
         c.analysis.cop.directions = k;
         c.robot.double_support_s = self.double_support_s.unwrap_or(0.0);
+        match self.resolve(base).sole {
+            Some(Some([length_m, width_m])) => {
+                c.robot.foot_radius_m = 0.0;
+                c.robot.sole = Some(SoleConfig { length_m, width_m });
+            }
+            _ => {
+                if let Some(s) = c.robot.sole.take() {
+                    c.robot.foot_radius_m = 0.5 * s.length_m.min(s.width_m);
+                }
+            }
+        }
         Problem::new(&c).map_err(|e| {
             anyhow::anyhow!("model {self}: {}", omnicap_core::error::display_chain(&e))
         })?;
@@ -71,8 +106,28 @@ impl ModelSpec {
     }
 
     /// The label of figures and reports, e.g. `paper`, `capsule P0`,
-    /// `E1 (R = 2, K = 8)`, `E2 (0.05 s double support)`, `E1 + E2 (...)`.
+    /// `E1 (R = 2, K = 8)`, `E2 (0.05 s double support)`, `E1 + E2 (...)`,
+    /// `sole 0.10 x 0.08 m`, `capsule P0, sole 0.10 x 0.08 m`.
     pub fn label(&self) -> String {
+        let model = self.disk_label();
+        match self.sole {
+            None => model,
+            Some(sole) => {
+                let sole = match sole {
+                    Some([l, w]) => format!("sole {} x {} m", metres(l), metres(w)),
+                    None => "sole".into(),
+                };
+                if model == "paper" {
+                    sole
+                } else {
+                    format!("{model}, {sole}")
+                }
+            }
+        }
+    }
+
+    /// [`ModelSpec::label`] without the sole.
+    fn disk_label(&self) -> String {
         let capsule = self.capsule || self.double_support_s.is_some();
         match (self.cop, self.double_support_s) {
             (None, None) if capsule => "capsule P0".into(),
@@ -87,6 +142,16 @@ impl ModelSpec {
     }
 }
 
+/// A length with two decimals (`0.10`), or all it needs (`0.127`).
+pub fn metres(v: f64) -> String {
+    let two = format!("{v:.2}");
+    if two.parse::<f64>() == Ok(v) {
+        two
+    } else {
+        format!("{v}")
+    }
+}
+
 /// The command-line form, which [`FromStr`] reads back.
 impl fmt::Display for ModelSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -98,6 +163,11 @@ impl fmt::Display for ModelSpec {
             parts.push(format!("ds:{t}"));
         } else if self.capsule {
             parts.push("capsule".into());
+        }
+        match self.sole {
+            Some(Some([l, w])) => parts.push(format!("sole:{l}x{w}")),
+            Some(None) => parts.push("sole".into()),
+            None => {}
         }
         if parts.is_empty() {
             parts.push("paper".into());
@@ -117,7 +187,7 @@ impl FromStr for ModelSpec {
         let mut spec = ModelSpec::PAPER;
         let bad = |part: &str, why: &str| {
             format!(
-                "model {s:?}: {part:?} {why} (models: paper, capsule, cop[:RxK], ds[:SECONDS], joined by +, e.g. cop:2x8+ds:0.05)"
+                "model {s:?}: {part:?} {why} (models: paper, capsule, cop[:RxK], ds[:SECONDS], sole[:LxW], joined by +, e.g. cop:2x8+ds:0.05)"
             )
         };
         for part in s.split('+').map(str::trim) {
@@ -155,7 +225,28 @@ impl FromStr for ModelSpec {
                     spec.double_support_s = Some(t);
                 }
                 ("capsule", None) if !spec.capsule => spec.capsule = true,
-                ("cop" | "ds" | "capsule", _) => return Err(bad(part, "is given twice")),
+                ("sole", v) if spec.sole.is_none() => {
+                    spec.sole = Some(match v {
+                        None => None,
+                        Some(v) => {
+                            let (l, w) = v
+                                .split_once(['x', 'X'])
+                                .ok_or_else(|| bad(part, "needs LxW in m, e.g. sole:0.10x0.08"))?;
+                            let n = |t: &str| {
+                                let x = t.trim().parse::<f64>().map_err(|e| {
+                                    bad(part, &format!("has a bad length {t:?}: {e}"))
+                                })?;
+                                if x.is_finite() && x > 0.0 {
+                                    Ok(x)
+                                } else {
+                                    Err(bad(part, "needs lengths > 0 m"))
+                                }
+                            };
+                            Some([n(l)?, n(w)?])
+                        }
+                    });
+                }
+                ("cop" | "ds" | "capsule" | "sole", _) => return Err(bad(part, "is given twice")),
                 _ => return Err(bad(part, "is not a model part")),
             }
         }
@@ -204,6 +295,48 @@ mod tests {
         assert!(p.is_paper_model() && p.analysis.zero_step == ZeroStep::Disk);
         assert_eq!(ModelSpec::of(&p), ModelSpec::PAPER);
         // the core's validation names the field
+        // the sole: its own size, the base's, the default; the disk rows of a
+        // sole base take its inscribed disk
+        let sole: ModelSpec = "sole:0.127x0.078".parse().unwrap();
+        assert_eq!(sole.sole, Some(Some([0.127, 0.078])));
+        assert_eq!(sole.to_string(), "sole:0.127x0.078");
+        assert_eq!(sole.label(), "sole 0.127 x 0.078 m");
+        let c = sole.apply(&base).unwrap();
+        assert_eq!(c.robot.foot_radius_m, 0.0);
+        assert_eq!(
+            c.robot.sole.map(|s| (s.length_m, s.width_m)),
+            Some((0.127, 0.078))
+        );
+        assert_eq!(ModelSpec::of(&c), sole);
+        let plain: ModelSpec = "sole".parse().unwrap();
+        assert_eq!(plain.to_string().parse::<ModelSpec>().unwrap(), plain);
+        assert_eq!(plain.resolve(&base).sole, Some(Some(DEFAULT_SOLE_M)));
+        assert_eq!(plain.resolve(&base).label(), "sole 0.10 x 0.08 m");
+        assert_eq!(plain.resolve(&c), sole);
+        let p = ModelSpec::PAPER.apply(&c).unwrap();
+        assert_eq!((p.robot.sole, p.robot.foot_radius_m), (None, 0.039));
+        let caps_sole: ModelSpec = "capsule+sole:0.1x0.08".parse().unwrap();
+        assert_eq!(caps_sole.label(), "capsule P0, sole 0.10 x 0.08 m");
+        assert_eq!(
+            caps_sole.apply(&base).unwrap().analysis.zero_step,
+            ZeroStep::Capsule
+        );
+        for bad in [
+            "sole:0.1",
+            "sole:0x0.08",
+            "sole:-1x1",
+            "sole+sole",
+            "sole:nanx1",
+        ] {
+            assert!(bad.parse::<ModelSpec>().is_err(), "{bad:?}");
+        }
+        // E1 with a sole: the core's refusal, by name
+        let e = "cop+sole"
+            .parse::<ModelSpec>()
+            .unwrap()
+            .apply(&base)
+            .unwrap_err();
+        assert!(e.to_string().contains("analysis.cop"), "{e}");
         let e = "cop:0x8"
             .parse::<ModelSpec>()
             .unwrap()

@@ -5,7 +5,7 @@
 //! * [`args`]: the clap arguments and their value parsers;
 //! * [`commands`]: the command bodies (figures drawn, results printed);
 //! * [`extended`]: the models the extended-model figures compare (paper,
-//!   capsule P0, E1, E2, E1 + E2) and their command-line form;
+//!   capsule P0, E1, E2, E1 + E2, the sole) and their command-line form;
 //! * [`report`]: the typed report of `omnicap figures`
 //!   ([`omnicap_study::FiguresReport`]) built from the results and written
 //!   as `report.json` and `report.md`.
