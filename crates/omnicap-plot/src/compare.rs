@@ -92,6 +92,19 @@ impl PanelFigure for RegionComparison {
         let first = &self.panels[0].figure;
         let mut legend = first.geometry.legend(true);
         legend.extend(swing_icp_legend(&first.geometry));
+        // panels of different feet (a disk beside a sole): the panel titles
+        // name each model's foot, the legend the foot in general
+        if self
+            .panels
+            .iter()
+            .any(|p| p.figure.geometry.sole_m != first.geometry.sole_m)
+        {
+            for entry in &mut legend {
+                if entry.label == first.geometry.foot_label() {
+                    entry.label = "support foot".into();
+                }
+            }
+        }
         if self
             .panels
             .iter()

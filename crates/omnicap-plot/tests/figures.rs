@@ -743,3 +743,38 @@ fn sole_geometry_is_validated() {
     fig.geometry.sole_m = Some([f64::NAN, 0.08]);
     assert!(fig.to_svg(Size::default()).is_err());
 }
+
+#[test]
+fn comparison_of_a_sole_and_the_disk_labels_the_foot_in_general() {
+    let (problem, levels) = solved_sole();
+    let sole = RegionFigure::from_table(problem, levels, &case1_state(), "").unwrap();
+    let disk = region_figure(&case1_state());
+    let panels = |a: &RegionFigure, b: &RegionFigure| omnicap_plot::RegionComparison {
+        title: "t".into(),
+        panels: vec![
+            omnicap_plot::RegionPanel {
+                label: "a".into(),
+                figure: a.clone(),
+            },
+            omnicap_plot::RegionPanel {
+                label: "b".into(),
+                figure: b.clone(),
+            },
+        ],
+    };
+    let size = Size::new(1520, 640);
+    let mixed = panels(&sole, &disk).to_svg(size).unwrap();
+    assert!(has_text(&mixed, "support foot"));
+    assert!(!has_text(&mixed, "support sole 0.10 x 0.08 m"));
+    // one rectangle and one disk polygon
+    let mut n: Vec<usize> = polygons_filled(&mixed, SUPPORT_FOOT_RGB)
+        .iter()
+        .map(Vec::len)
+        .collect();
+    n.sort_unstable();
+    assert_eq!(n.len(), 2);
+    assert_eq!(n[0], 4);
+    assert!(n[1] > 100);
+    let soles = panels(&sole, &sole).to_svg(size).unwrap();
+    assert!(has_text(&soles, "support sole 0.10 x 0.08 m"));
+}
