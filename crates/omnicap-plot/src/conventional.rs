@@ -24,7 +24,8 @@ pub struct ConventionalFigure {
     pub title: String,
     /// Support foot and admissible fan.
     pub geometry: Geometry,
-    /// The current ICP, drawn as a dashed circle of radius w.
+    /// The current ICP, drawn as a dashed circle of radius w (a sole: the
+    /// dashed sole rectangle centred on it).
     pub icp: Polar,
     /// The swing foot, drawn as a black cross.
     pub swing: Polar,

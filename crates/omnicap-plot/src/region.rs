@@ -32,7 +32,9 @@ pub struct RegionFigure {
     pub title: String,
     /// Support foot and admissible fan.
     pub geometry: Geometry,
-    /// The ICP `(r_cp, theta_cp)`, drawn as a dashed circle of radius w.
+    /// The ICP `(r_cp, theta_cp)`, drawn as a dashed circle of radius w (a
+    /// sole: the dashed sole rectangle centred on it, the landings that put
+    /// the ICP inside the new sole).
     pub icp: Polar,
     /// The swing foot `(r_sw, theta_sw)`, drawn as a black cross.
     pub swing: Polar,
