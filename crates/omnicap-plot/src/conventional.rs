@@ -24,7 +24,8 @@ pub struct ConventionalFigure {
     pub title: String,
     /// Support foot and admissible fan.
     pub geometry: Geometry,
-    /// The current ICP, drawn as a dashed circle of radius w.
+    /// The current ICP, drawn as a dashed circle of radius w (a sole: the
+    /// dashed sole rectangle centred on it).
     pub icp: Polar,
     /// The swing foot, drawn as a black cross.
     pub swing: Polar,
@@ -114,17 +115,16 @@ impl Figure for ConventionalFigure {
             return Err(PlotError::data("radii", format!("must be >= 0, got {r}")));
         }
         let centres = self.centres()?;
-        let w = self.geometry.foot_radius_m;
         let mut bbox = EMPTY_BBOX;
         self.geometry.include_in(&mut bbox);
-        include_swing_icp(&mut bbox, w, swing, icp);
+        include_swing_icp(&mut bbox, &self.geometry, swing, icp);
         let r_max = self.radii.iter().copied().fold(0.0, f64::max);
         for &(x, y) in &centres {
             include(&mut bbox, x - r_max, y - r_max);
             include(&mut bbox, x + r_max, y + r_max);
         }
         let mut legend = self.geometry.legend(false);
-        legend.extend(swing_icp_legend());
+        legend.extend(swing_icp_legend(&self.geometry));
         legend.push(LegendEntry::new(
             "ICP at touchdown",
             Mark::Dot(rgb(TOUCHDOWN_RGB)),
@@ -162,7 +162,7 @@ impl Figure for ConventionalFigure {
                 circle(chart, c, r, color.stroke_width(2 * m.stroke))?;
             }
         }
-        draw_icp(chart, m, self.geometry.foot_radius_m, xy("icp", self.icp)?)?;
+        draw_icp(chart, m, &self.geometry, xy("icp", self.icp)?)?;
         // the swing cross above the rings, the touchdown ICP above the
         // cross (they are often close: Fig. 5(a))
         cross(chart, xy("swing", self.swing)?, m)?;

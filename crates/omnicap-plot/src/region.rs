@@ -32,7 +32,9 @@ pub struct RegionFigure {
     pub title: String,
     /// Support foot and admissible fan.
     pub geometry: Geometry,
-    /// The ICP `(r_cp, theta_cp)`, drawn as a dashed circle of radius w.
+    /// The ICP `(r_cp, theta_cp)`, drawn as a dashed circle of radius w (a
+    /// sole: the dashed sole rectangle centred on it, the landings that put
+    /// the ICP inside the new sole).
     pub icp: Polar,
     /// The swing foot `(r_sw, theta_sw)`, drawn as a black cross above the
     /// other marks.
@@ -156,10 +158,9 @@ impl Figure for RegionFigure {
         let icp = xy("icp", self.icp)?;
         let swing = xy("swing", self.swing)?;
         let by_level = self.checked_inputs()?;
-        let w = self.geometry.foot_radius_m;
         let mut bbox = EMPTY_BBOX;
         self.geometry.include_in(&mut bbox);
-        include_swing_icp(&mut bbox, w, swing, icp);
+        include_swing_icp(&mut bbox, &self.geometry, swing, icp);
         for pts in by_level.values() {
             for &(x, y) in pts {
                 include(&mut bbox, x, y);
@@ -174,7 +175,7 @@ impl Figure for RegionFigure {
             include(&mut bbox, u.0, u.1);
         }
         let mut legend = self.geometry.legend(true);
-        legend.extend(swing_icp_legend());
+        legend.extend(swing_icp_legend(&self.geometry));
         legend.extend(self.cop_legend()?);
         if !self.touchdown_icps.is_empty() {
             legend.push(LegendEntry::new(
@@ -205,7 +206,7 @@ impl Figure for RegionFigure {
         // the swing cross above them (its hollow centre keeps an input at
         // the swing foot itself visible: paper Fig. 4, Case 3), then the
         // touchdown ICPs and the chosen step.
-        draw_icp(chart, m, self.geometry.foot_radius_m, xy("icp", self.icp)?)?;
+        draw_icp(chart, m, &self.geometry, xy("icp", self.icp)?)?;
         let all: Vec<(f64, f64)> = by_level.values().flatten().copied().collect();
         halos(chart, &all, m)?;
         for (&level, pts) in &by_level {

@@ -48,6 +48,7 @@ fn geometry() -> Geometry {
         step_length_max_m: 0.22,
         step_angle_min_rad: (-20f64).to_radians(),
         step_angle_max_rad: 200f64.to_radians(),
+        sole_m: None,
     }
 }
 

@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::{Result, bail};
 use omnicap_control::{Controller, ControllerOptions, Outcome};
 use omnicap_core::conventional::Conventional;
-use omnicap_core::{Polar, Problem, State, UNCAPTURABLE};
+use omnicap_core::{FootShape, Polar, Problem, State, UNCAPTURABLE};
 use omnicap_plot::{
     BasinFigure, BasinGrowthFigure, ChosenStep, ConventionalFigure, GrowthSeries, RegionComparison,
     RegionFigure, RegionPanel, Size, TAU_S,
@@ -332,7 +332,8 @@ fn plot_region(w: &mut dyn Write, a: &PlotRegionArgs) -> Result<()> {
             "give the state: --state R_CP,THETA_CP_DEG,R_SW,THETA_SW_DEG, or --com, --com-vel, --support, --support-pos and --swing"
         ),
     };
-    super::args::check_distinct("--compare", &a.compare, Some(ModelSpec::of(db.config())))?;
+    let compare: Vec<ModelSpec> = a.compare.iter().map(|s| s.resolve(db.config())).collect();
+    super::args::check_distinct("--compare", &compare, Some(ModelSpec::of(db.config())))?;
     let panels_n = 1 + a.compare.len();
     if panels_n > omnicap_plot::MAX_PANELS {
         bail!(
@@ -355,7 +356,7 @@ fn plot_region(w: &mut dyn Write, a: &PlotRegionArgs) -> Result<()> {
             label: ModelSpec::of(db.config()).label(),
             figure: fig.clone(),
         }];
-        for spec in &a.compare {
+        for spec in &compare {
             let config = spec.apply(db.config())?;
             let other = crate::solve::cached_database_noted(&config, a.out.json)?;
             let p = other.problem()?;
@@ -437,7 +438,9 @@ fn plot_basin_growth(w: &mut dyn Write, a: &PlotBasinGrowthArgs) -> Result<()> {
             set.join(", ")
         );
     }
-    super::args::check_distinct("--models", &a.models, None)?;
+    let base = a.robot.config()?;
+    let models: Vec<ModelSpec> = a.models.iter().map(|s| s.resolve(&base)).collect();
+    super::args::check_distinct("--models", &models, None)?;
     if a.models.is_empty() || a.models.len() > omnicap_plot::SERIES_PALETTE.len() {
         bail!(
             "--models: 1..={} models, got {}",
@@ -445,10 +448,9 @@ fn plot_basin_growth(w: &mut dyn Write, a: &PlotBasinGrowthArgs) -> Result<()> {
             a.models.len()
         );
     }
-    let base = a.robot.config()?;
     let mut series = Vec::new();
     let mut rows = Vec::new();
-    for spec in &a.models {
+    for spec in &models {
         let config = spec.apply(&base)?;
         let start = Instant::now();
         let db = crate::solve::cached_database_noted(&config, a.out.json)?;
@@ -625,6 +627,14 @@ pub fn figures(w: &mut dyn Write, a: &FiguresArgs) -> Result<()> {
     let start = Instant::now();
     let db = a.db.database(a.json)?;
     let problem = db.problem()?;
+    // Fig. 5 and the report's comparison are the conventional analysis's
+    // (eq. 29), which holds for a disk foot (model.md section 11): refused
+    // before any file is written
+    if let FootShape::Sole { length_m, width_m } = *problem.model().foot() {
+        anyhow::bail!(
+            "figures: the configuration has [robot.sole] ({length_m} x {width_m} m), and Fig. 5 and the report compare with the conventional analysis (eq. 29), which holds for a disk foot only; draw the sole's figures with `omnicap plot region` and `omnicap plot basin`, compare it with the disk with `omnicap compare-models --models paper,sole`"
+        );
+    }
     let levels = db.levels();
     let dir = &a.out;
     crate::create_out_dir("--out", dir)?;
