@@ -538,7 +538,7 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
     mujoco.mj_kinematics(m, d0)
     for leg in legs.values():
         jids = [mujoco.mj_name2id(m, J, jn) for jn in leg.joints]
-        top = min(jids, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j))
+        top = topmost_joint(m, jids)
         fb = mujoco.mj_name2id(m, B, leg.foot_body)
         sole = d0.xpos[fb] + d0.xmat[fb].reshape(3, 3) @ leg.sole_site_pos
         leg.length_m = float(np.linalg.norm(sole - d0.xanchor[top]))
@@ -551,7 +551,7 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
     top_anchor = {}
     for s, leg in legs.items():
         jids = [mujoco.mj_name2id(m, J, jn) for jn in leg.joints]
-        top = min(jids, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j))
+        top = topmost_joint(m, jids)
         top_anchor[s] = d.xanchor[top].copy()
     root_to_hip = round(float(root_pos[2] - 0.5 * (top_anchor["left"][2] + top_anchor["right"][2])), 4)
     stance = round(float(abs((root_mat.T @ (sole_w["left"] - sole_w["right"]))[1])), 4)
@@ -630,6 +630,12 @@ def _depth(m: mujoco.MjModel, b: int) -> int:
         b = int(m.body_parentid[b])
         n += 1
     return n
+
+
+def topmost_joint(m: mujoco.MjModel, joints) -> int:
+    """The joint of ``joints`` nearest the tree's root (the least body depth;
+    ties by joint id): a leg's first joint below the trunk."""
+    return min(joints, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j))
 
 
 def _model_name(m: mujoco.MjModel) -> str:

@@ -38,7 +38,7 @@ _IK_WEIGHTS = np.array([1.0, 1.0, 3.0, 0.3, 0.3, 0.3])
 _IK_DAMPING = 1e-6 * np.eye(6)
 
 
-from .description import RobotDescription, RobotModelError, build_model, describe, load_overrides  # noqa: E402
+from .description import RobotDescription, RobotModelError, build_model, describe, load_overrides, topmost_joint  # noqa: E402
 
 
 @dataclass
@@ -57,14 +57,6 @@ class Leg:
     geoms: tuple = ()  # every sole geom: contact and load are summed over them
     axis_signs: np.ndarray = None  # +1 / -1 per joint (description.ROLES)
     anchors_body: tuple = ()  # joint ids, per role
-
-
-def _depth(m: mujoco.MjModel, b: int) -> int:
-    n = 0
-    while b > 0:
-        b = int(m.body_parentid[b])
-        n += 1
-    return n
 
 
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
@@ -108,7 +100,7 @@ class Robot:
             geoms = tuple(_id(m, mujoco.mjtObj.mjOBJ_GEOM, g) if not g.startswith("#") else int(g[1:]) for g in ld.sole_geoms)
             joints = [_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ld.joints]
             acts = [next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j) for j in joints]
-            top = min(joints, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j))
+            top = topmost_joint(m, joints)
             self.legs[side] = Leg(
                 side=side,
                 site=site,
@@ -124,7 +116,7 @@ class Robot:
                 axis_signs=np.array(ld.axis_signs, dtype=float),
                 anchors_body=tuple(joints),
             )
-        self.hip_joint = {s: min(leg.anchors_body, key=lambda j: (_depth(m, int(m.jnt_bodyid[j])), j)) for s, leg in self.legs.items()}
+        self.hip_joint = {s: topmost_joint(m, leg.anchors_body) for s, leg in self.legs.items()}
         d0 = mujoco.MjData(m)
         mujoco.mj_kinematics(m, d0)
         for side, leg in self.legs.items():
