@@ -161,26 +161,17 @@ fn solve_planned(
 /// intact, computed (and cached) otherwise: `omnicap_io::cache`, shared
 /// with the Python package (`$OMNICAP_CACHE_DIR`, else
 /// `$XDG_CACHE_HOME/omnicap`, else `~/.cache/omnicap`; one file per
-/// configuration text, version and format).
-pub fn cached_database(config: &Config, quiet: bool) -> Result<Database> {
+/// configuration text, version and format). On a miss (no file, or one
+/// that is unusable) it says first, unless `quiet`, that the database is
+/// solved now: the first `query` on a configuration solves it before it
+/// answers.
+pub fn cached_database_noted(config: &Config, quiet: bool) -> Result<Database> {
     let (db, _) = omnicap_io::cache::load_or_solve(config, || -> Result<Database> {
+        crate::progress::note(quiet, &cache_miss_text(config));
         let (basin, _) = solve_with_progress(config, quiet)?;
         Ok(Database::new(config.clone(), basin)?)
     })?;
     Ok(db)
-}
-
-/// [`cached_database`], saying first (unless `quiet`) when the database
-/// is not in the cache yet and is solved now: the first `query` on a
-/// configuration solves it before it answers.
-pub fn cached_database_noted(config: &Config, quiet: bool) -> Result<Database> {
-    crate::progress::note(quiet || cached(config), &cache_miss_text(config));
-    cached_database(config, quiet)
-}
-
-/// Whether the cache holds a file for `config` (not checked further).
-fn cached(config: &Config) -> bool {
-    omnicap_io::cache::path_for(config).is_some_and(|p| p.exists())
 }
 
 /// The line [`cached_database_noted`] prints on a cache miss.

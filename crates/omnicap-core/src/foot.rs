@@ -209,23 +209,8 @@ impl FootShape {
                 radius([p[0] - t * u[0], p[1] - t * u[1]]) < w
             }
             FootShape::Sole { length_m, width_m } => {
-                if p[0].is_nan() || p[1].is_nan() {
-                    return false;
-                }
-                let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-                for (k, h) in [(0, 0.5 * length_m), (1, 0.5 * width_m)] {
-                    if u[k] == 0.0 {
-                        if p[k].abs() >= h {
-                            return false;
-                        }
-                        continue;
-                    }
-                    let (a, b) = ((p[k] - h) / u[k], (p[k] + h) / u[k]);
-                    let (a, b) = if u[k] > 0.0 { (a, b) } else { (b, a) };
-                    lo = lo.max(a);
-                    hi = hi.min(b);
-                }
-                lo < hi && lo < t_max && hi > 0.0
+                sweep_interval(p, u, [0.5 * length_m, 0.5 * width_m], true)
+                    .is_some_and(|(lo, hi)| lo < hi && lo < t_max && hi > 0.0)
             }
         }
     }
@@ -296,20 +281,31 @@ impl FootShape {
 /// Whether `p` lies in the closed rectangle of half extents `(hx, hy)`
 /// swept along `[0, u]`: some `t in [0, 1]` with `|p - t u| <= (hx, hy)`.
 fn closed_sweep_contains(p: [f64; 2], u: [f64; 2], hx: f64, hy: f64) -> bool {
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for (k, h) in [(0, hx), (1, hy)] {
+    sweep_interval(p, u, [hx, hy], false).is_some_and(|(lo, hi)| lo.max(0.0) <= hi.min(1.0))
+}
+
+/// The parameters `t` with `|p - t u| <= h` on both axes (`< h` when
+/// `strict`), as the interval `(lo, hi)` of the slabs' intersection
+/// (unbounded where `u` is 0 on an axis that holds `p`); `None` when an
+/// axis with `u = 0` excludes `p`, or `p` is NaN.
+fn sweep_interval(p: [f64; 2], u: [f64; 2], h: [f64; 2], strict: bool) -> Option<(f64, f64)> {
+    if p[0].is_nan() || p[1].is_nan() {
+        return None;
+    }
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for k in 0..2 {
         if u[k] == 0.0 {
-            if p[k].abs() > h || p[k].is_nan() {
-                return false;
+            if p[k].abs() > h[k] || (strict && p[k].abs() == h[k]) {
+                return None;
             }
             continue;
         }
-        let (a, b) = ((p[k] - h) / u[k], (p[k] + h) / u[k]);
+        let (a, b) = ((p[k] - h[k]) / u[k], (p[k] + h[k]) / u[k]);
         let (a, b) = if u[k] > 0.0 { (a, b) } else { (b, a) };
         lo = lo.max(a);
         hi = hi.min(b);
     }
-    lo <= hi
+    Some((lo, hi))
 }
 
 /// The point of the segment `[a, b]` nearest `p`.
@@ -330,6 +326,27 @@ mod tests {
     const DISK: FootShape = FootShape::disk(0.04);
     /// The MuJoCo humanoid's sole, 0.10 x 0.08 m.
     const SOLE: FootShape = FootShape::sole(0.10, 0.08);
+
+    /// The swept rectangle is closed (its rim counts), the hull halves are
+    /// open, and a NaN point lies in neither (the closed test once let a
+    /// NaN through on a diagonal sweep, where `f64::max` skips the NaN).
+    #[test]
+    fn sweeps_are_closed_or_open_and_refuse_nan() {
+        let u = [0.1, 0.1];
+        assert!(closed_sweep_contains([0.05, 0.04], u, 0.05, 0.04));
+        assert!(closed_sweep_contains([0.1, 0.1], u, 0.05, 0.04));
+        assert!(!closed_sweep_contains([0.2, 0.0], u, 0.05, 0.04));
+        assert!(!closed_sweep_contains([f64::NAN, f64::NAN], u, 0.05, 0.04));
+        assert!(!closed_sweep_contains(
+            [f64::NAN, 0.0],
+            [0.1, 0.0],
+            0.05,
+            0.04
+        ));
+        assert!(!SOLE.hull_part_contains([0.05, 0.0], [0.0, 0.1], 1.0));
+        assert!(SOLE.hull_part_contains([0.0499, 0.0], [0.0, 0.1], 1.0));
+        assert!(!SOLE.hull_part_contains([f64::NAN, f64::NAN], u, 1.0));
+    }
 
     #[test]
     fn sole_nearest_cop_clamps_each_axis() {

@@ -18,6 +18,40 @@ use crate::problem::{Problem, Successor};
 
 pub use crate::numerics::{ATAN2_APPROX_MARGIN_RAD, atan2_approx};
 
+/// The reset-ICP row of a sole (feet.md F2), the one kernel behind both
+/// [`Problem::reset_icps`] and the solver's sole rows: with the CoP `cop`
+/// held at the sole point nearest the start ICP `icp` (support frame),
+/// the touchdown ICP `(x, y) = cop + (icp - cop) growth[i]`, written to
+/// `r_hat` and `across`, and its reset `alpha = x - ux`, `beta = uy - y`,
+/// `r2 = alpha^2 + beta^2`. Branch-free; the shortest input sets the length.
+#[inline(always)]
+pub(crate) fn reset_row_sole(
+    cop: [f64; 2],
+    icp: [f64; 2],
+    growth: impl Iterator<Item = f64>,
+    ux: &[f64],
+    uy: &[f64],
+    out: ResetSlices<'_>,
+) {
+    let ResetSlices {
+        r_hat,
+        across,
+        alpha,
+        beta,
+        r2,
+    } = out;
+    let lanes = growth
+        .zip(ux.iter().zip(uy))
+        .zip(r_hat.iter_mut().zip(across.iter_mut()))
+        .zip(alpha.iter_mut().zip(beta.iter_mut().zip(r2.iter_mut())));
+    for (((g, (&ux, &uy)), (tx, ty)), (a, (b, rr))) in lanes {
+        let x = cop[0] + (icp[0] - cop[0]) * g;
+        let y = cop[1] + (icp[1] - cop[1]) * g;
+        let (al, be) = (x - ux, uy - y);
+        [*tx, *ty, *a, *b, *rr] = [x, y, al, be, al * al + be * be];
+    }
+}
+
 /// The reset-ICP row (eqs. 10-15), the one kernel behind both
 /// [`Problem::reset_icps`] and the solver's rows: for landing points
 /// `(ux[i], uy[i])` with ICP growth `growth[i] = exp(omega0 tau_i)`,
@@ -439,24 +473,14 @@ impl crate::simd::Kernel for ResetIcps<'_> {
             // feet.md F2: the touchdown ICP (x, y) in r_hat and across
             let x = self.x;
             let icp = [x.r_cp * x.cos_theta, x.r_cp * x.sin_theta];
-            let cop = sole.nearest_cop(icp);
-            let ResetSlices {
-                r_hat,
-                across,
-                alpha,
-                beta,
-                r2,
-            } = self.out;
-            let lanes = growths
-                .zip(self.ux.iter().zip(self.uy))
-                .zip(r_hat.iter_mut().zip(across.iter_mut()))
-                .zip(alpha.iter_mut().zip(beta.iter_mut().zip(r2.iter_mut())));
-            for (((g, (&ux, &uy)), (tx, ty)), (a, (b, rr))) in lanes {
-                let px = cop[0] + (icp[0] - cop[0]) * g;
-                let py = cop[1] + (icp[1] - cop[1]) * g;
-                let (al, be) = (px - ux, uy - py);
-                [*tx, *ty, *a, *b, *rr] = [px, py, al, be, al * al + be * be];
-            }
+            reset_row_sole(
+                sole.nearest_cop(icp),
+                icp,
+                growths,
+                self.ux,
+                self.uy,
+                self.out,
+            );
             return;
         }
         reset_row(

@@ -574,11 +574,12 @@ class Walker:
             self.q[other], _ = r.leg_ik(other, t_des, tquat, np.array([fo[0], fo[1], 0.5 * dz]), 0.0, self.q[other], iters=self.ik_iters)
         for s in (sup, other):
             ctrl[r.legs[s].act] = self.q[s]
+        # the ground force that puts the CoP at cop: F = (m omega0^2 (c - p), m g)
+        f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
         if self.gravity_ff:
-            self._feedforward(com, cop, sup, other)
+            self._feedforward(com, cop, sup, other, f)
         if self.torso_hold is None:
             # balance layer: stance ankle torques for the CoP
-            f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
             if (self.icp_ref is not None or self.ds_hold) and self.other_pos is not None:
                 # double support: the measured sole loads lambda_i split the force; the
                 # soles' CoPs p_i = s_i + delta with delta = p - sum lambda_i s_i
@@ -607,7 +608,7 @@ class Walker:
                 target = self.support_pos + np.array([min(max(rel[0], -hx), hx), min(max(rel[1], -hy), hy)])
                 self._ankle(sup, target, f)
 
-    def _feedforward(self, com, cop, sup: str, other: str) -> None:
+    def _feedforward(self, com, cop, sup: str, other: str, f) -> None:
         """Leg servo targets offset by tau_ff / kp (the stance ankles' are then set by
         the ankle law), tau_ff the static torques
         that carry the ground force: tau_ff = g_leg(q) - J(p)^T F (MuJoCo's qfrc_bias
@@ -618,7 +619,6 @@ class Walker:
         J^+ a* from the planned sole acceleration a* (the swing profile's second
         difference: planned, not measured, so that it does not feed back)."""
         r, m, d = self.r, self.r.model, self.r.data
-        f = np.array([r.mass_kg * self.omega**2 * (com[0] - cop[0]), r.mass_kg * self.omega**2 * (com[1] - cop[1]), r.mass_kg * self.g])
         loads = {}
         if self.swing is not None or self.hold is not None:
             loads[sup] = (np.array([cop[0], cop[1], 0.0]), f)

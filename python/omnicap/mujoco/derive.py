@@ -44,12 +44,11 @@ import numpy as np
 
 from .robot import UPRIGHT, Robot, RobotModelError
 
-from .description import REF_LEG_LENGTH_M, REF_LIFT_M, REF_ROOT_HEIGHT_M
+from .description import REF_LEG_LENGTH_M, REF_ROOT_HEIGHT_M
 
 # the in-house humanoid's sizes; another robot's come from its description
 # (``Robot.desc``: scaled by leg length, or its standing keyframe)
 HIP_HEIGHT_M = REF_ROOT_HEIGHT_M  # standing hip height of the humanoid (knees bent ~50 deg)
-LIFT_M = REF_LIFT_M
 
 
 def sole_collision_r_min(a: float, b: float, th_min: float, th_max: float, clearance: float = 0.005) -> float:
@@ -299,7 +298,7 @@ def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional
         rows.append((dist, best))
         if not landed and failed is not None:
             failed.append(dist)
-    leg_m = min(leg.length_m for leg in robot.legs.values())
+    leg_m = robot.desc.leg_length_m
     # without back-EMF damping in the model no torque-speed line bounds the sole's
     # speed: 10 leg lengths per second then caps the fit (a flat fit)
     v_cap = leg_m * leg_no_load_speed_radps(robot)

@@ -52,11 +52,11 @@ class Leg:
     act: np.ndarray  # actuator ids
     lower: np.ndarray  # joint limits [rad]
     upper: np.ndarray
-    hip_body: int = 0  # body of the hip yaw joint
+    hip_joint: int = 0  # the topmost leg joint (its anchor: the hip)
     length_m: float = 0.0  # topmost leg joint to sole site, leg straight [m]
     geoms: tuple = ()  # every sole geom: contact and load are summed over them
     axis_signs: np.ndarray = None  # +1 / -1 per joint (description.ROLES)
-    anchors_body: tuple = ()  # joint ids, per role
+    joints: tuple = ()  # joint ids, per role (description.ROLES)
 
 
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
@@ -100,7 +100,6 @@ class Robot:
             geoms = tuple(_id(m, mujoco.mjtObj.mjOBJ_GEOM, g) if not g.startswith("#") else int(g[1:]) for g in ld.sole_geoms)
             joints = [_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ld.joints]
             acts = [next(a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and int(m.actuator_trnid[a][0]) == j) for j in joints]
-            top = topmost_joint(m, joints)
             self.legs[side] = Leg(
                 side=side,
                 site=site,
@@ -111,17 +110,13 @@ class Robot:
                 act=np.array(acts),
                 lower=np.array([r[0] for r in ld.ranges_rad]),
                 upper=np.array([r[1] for r in ld.ranges_rad]),
-                hip_body=int(m.jnt_bodyid[top]),
+                hip_joint=topmost_joint(m, joints),
+                length_m=ld.length_m,
                 geoms=geoms,
                 axis_signs=np.array(ld.axis_signs, dtype=float),
-                anchors_body=tuple(joints),
+                joints=tuple(joints),
             )
-        self.hip_joint = {s: topmost_joint(m, leg.anchors_body) for s, leg in self.legs.items()}
-        d0 = mujoco.MjData(m)
-        mujoco.mj_kinematics(m, d0)
-        for side, leg in self.legs.items():
-            hip = d0.xanchor[self.hip_joint[side]]
-            leg.length_m = float(np.linalg.norm(d0.site_xpos[leg.site] - hip))
+        self.hip_joint = {s: leg.hip_joint for s, leg in self.legs.items()}
         self.floor_geoms = {
             g for g in range(m.ngeom) if m.geom_bodyid[g] == 0 and m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE
         }

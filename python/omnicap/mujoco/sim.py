@@ -21,7 +21,6 @@ PAPER_FORCE_N = (-650.0, -350.0)
 PAPER_DURATION_S = 0.001
 PAPER_MASS_KG = 2.498
 PAPER_EXCHANGES_S = [0.16, 0.37]
-CONTROL_DT_S = 0.001  # the in-house humanoid's control period (others: the description's)
 
 
 def make_robot(model=None, robot=None) -> Robot:
@@ -63,7 +62,10 @@ def load_config(omnicap_mod, path: Optional[Path] = None, model=None, robot=None
     """The configuration: the TOML at ``path`` when given; else the in-house
     humanoid's stored one (``model/humanoid.toml``, ``derive`` writes it) for the
     default model; else the one derived from ``model`` (``derive.derive``), cached
-    per model file in the omnicap cache directory (``config_cache_path``)."""
+    per model file in the omnicap cache directory (``config_cache_path``).
+    A ``Config`` given as ``path`` is returned as it is."""
+    if path is not None and not isinstance(path, (str, os.PathLike)):
+        return path
     if path is not None:
         return omnicap_mod.Config.load(path)
     if _is_default_model(model) and robot is None:
@@ -115,7 +117,7 @@ def stand(seconds: float, omnicap_mod, model=None, robot=None, config=None) -> d
     if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_RUN_S):
         raise ValueError(f"`seconds`: must be finite, > 0 and at most {MAX_RUN_S:g} s, got {seconds}")
     robot_obj = make_robot(model, robot)
-    cfg = config if (config is not None and not isinstance(config, (str, os.PathLike))) else load_config(omnicap_mod, config, model, robot, robot_obj)
+    cfg = load_config(omnicap_mod, config, model, robot, robot_obj)
     robot = robot_obj
     w = Walker(robot, cfg, None, robot.desc.root_height_m)
     half = 0.5 * robot.desc.stance_width_m
@@ -270,7 +272,7 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
         if not (math.isfinite(x) and (x >= 0.0 if lo_ok else x > 0.0) and x <= MAX_RUN_S):
             raise ValueError(f"`{name}`: must be finite, {'>=' if lo_ok else '>'} 0 and at most {MAX_RUN_S:g} s, got {x}")
     robot_obj = make_robot(model, robot)
-    cfg = config if (config is not None and not isinstance(config, (str, os.PathLike))) else load_config(omnicap_mod, config, model, robot, robot_obj)
+    cfg = load_config(omnicap_mod, config, model, robot, robot_obj)
     robot = robot_obj
     db = derive.database(cfg, omnicap_mod)
     planner = make_planner(controller, cfg, db, omnicap_mod, tau_s, reference)
@@ -406,7 +408,7 @@ def push_table(omnicap_mod, model=None, robot=None, config=None, fractions=(0.1,
     push's ``lipm``); and the pushes the ankles alone (``none``) hold that a
     stepping controller lets fall."""
     robot_obj = make_robot(model, robot)
-    cfg = config if (config is not None and not isinstance(config, (str, os.PathLike))) else load_config(omnicap_mod, config, model, robot, robot_obj)
+    cfg = load_config(omnicap_mod, config, model, robot, robot_obj)
     scale = math.sqrt(cfg.robot.gravity_mps2 * cfg.robot.com_height_m)
     rows = []
     for k in range(directions):

@@ -221,22 +221,21 @@ impl<'p> Sweeper<'p> {
     /// section 3.3), in a branch-free loop.
     #[inline(always)]
     fn sole_row(&self, foot: &crate::FootShape, icp: [f64; 2], growth: &[f64], row: &mut Row) {
-        let cop = foot.nearest_cop(icp);
-        let lanes = growth
-            .iter()
-            .zip(self.ux.iter().zip(&self.uy))
-            .zip(row.r_hat.iter_mut().zip(&mut row.across))
-            .zip(
-                row.alpha
-                    .iter_mut()
-                    .zip(row.beta.iter_mut().zip(&mut row.r2)),
-            );
-        for (((&g, (&ux, &uy)), (tx, ty)), (alpha, (beta, r2))) in lanes {
-            let x = cop[0] + (icp[0] - cop[0]) * g;
-            let y = cop[1] + (icp[1] - cop[1]) * g;
-            let (a, b) = (x - ux, uy - y);
-            [*tx, *ty, *alpha, *beta, *r2] = [x, y, a, b, a * a + b * b];
-        }
+        let out = crate::kernel::ResetSlices {
+            r_hat: &mut row.r_hat,
+            across: &mut row.across,
+            alpha: &mut row.alpha,
+            beta: &mut row.beta,
+            r2: &mut row.r2,
+        };
+        crate::kernel::reset_row_sole(
+            foot.nearest_cop(icp),
+            icp,
+            growth.iter().copied(),
+            &self.ux,
+            &self.uy,
+            out,
+        );
     }
 
     /// From a row's reset ICPs: their angles in theta_cp cells and the
