@@ -237,7 +237,18 @@ class Model:
         """sqrt(g / z0) [1/s]."""
     @property
     def foot_radius_m(self) -> float:
-        """w [m]."""
+        """w [m]; with a sole its inner radius min(length_m, width_m) / 2."""
+    @property
+    def sole_m(self) -> Optional[tuple[float, float]]:
+        """(length_m, width_m) of the sole rectangle (``[robot.sole]``), None for a disk foot."""
+    def foot_contains(self, icp: _Point) -> bool:
+        """Whether icp (relative to the foot) lies strictly inside the support foot (P0, balanced)."""
+    def nearest_cop(self, icp: _Point) -> tuple[float, float]:
+        """The support foot's point nearest icp (relative to the foot): the paper's CoP [m]."""
+    def hull_contains(self, p: _Point, other: _Point) -> bool:
+        """Whether p lies strictly inside the hull of the foot at 0 and a copy at ``other`` (capsule P0)."""
+    def hull_nearest(self, p: _Point, other: _Point) -> tuple[float, float]:
+        """The point of that closed hull nearest p (p itself inside): the double-support CoP [m]."""
     @property
     def step_length_range_m(self) -> tuple[float, float]:
         """(r_f,min, r_f,max) [m]."""
@@ -249,7 +260,7 @@ class Model:
     def step_duration_s(self, swing: _Point, landing: _Point) -> float:
         """eq. 7: |landing - swing| / v_max + dt_min [s]."""
     def touchdown_icp(self, icp: _Point, tau_s: float) -> tuple[float, float]:
-        """eq. 10: the ICP after tau_s [s] with the CoP at the support-disk point nearest it [m]."""
+        """eq. 10: the ICP after tau_s [s] with the CoP at the support foot's point nearest it [m]."""
     def is_admissible(self, p: _Point) -> bool:
         """Whether p lies in the landing fan (eq. 19)."""
     def nearest_admissible(self, p: _Point) -> tuple[float, float]:

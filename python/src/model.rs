@@ -6,6 +6,7 @@
 //! fixed-point search of the one-step and conventional steppers, so that
 //! the LIPM simulator and the multibody one plan the same landings.
 
+use omnicap_core::FootShape;
 use omnicap_sim::{ConventionalStepper, OneStepStepper};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -54,10 +55,58 @@ impl Model {
         self.inner.omega0()
     }
 
-    /// w: the foot radius [m].
+    /// w: the disk foot's radius; with a sole, its inner radius
+    /// min(length_m, width_m) / 2 (the grid's length scale, feet.md F1) [m].
     #[getter]
     fn foot_radius_m(&self) -> f64 {
         self.inner.foot_radius_m()
+    }
+
+    /// `(length_m, width_m)` of each foot's sole rectangle (`[robot.sole]`,
+    /// feet.md F1: centred at the foot position, x along the foot), or
+    /// `None` for a disk foot.
+    #[getter]
+    fn sole_m(&self) -> Option<(f64, f64)> {
+        match *self.inner.foot() {
+            FootShape::Sole { length_m, width_m } => Some((length_m, width_m)),
+            _ => None,
+        }
+    }
+
+    /// Whether the ICP `icp` (relative to the foot position) lies strictly
+    /// inside the support foot: `|icp| < w` for a disk, `|x| < L/2` and
+    /// `|y| < W/2` for a sole (P0 of eq. 21; a balanced ICP).
+    fn foot_contains(&self, icp: &Bound<'_, PyAny>) -> PyResult<bool> {
+        Ok(self.inner.foot().contains(finite_point("icp", icp)?))
+    }
+
+    /// The point of the support foot nearest `icp` (relative to the foot
+    /// position): the paper's CoP during a step, `icp` itself inside the
+    /// foot (disk: `w` towards the ICP; sole: the ICP clamped to the
+    /// rectangle, feet.md F2).
+    fn nearest_cop(&self, icp: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
+        let [x, y] = self.inner.foot().nearest_cop(finite_point("icp", icp)?);
+        Ok((x, y))
+    }
+
+    /// Whether `p` lies strictly inside the convex hull of the foot at the
+    /// origin and a copy at `other` (both relative to the first foot): the
+    /// capsule P0 of both feet (model.md section 4; feet.md F3).
+    fn hull_contains(&self, p: &Bound<'_, PyAny>, other: &Bound<'_, PyAny>) -> PyResult<bool> {
+        Ok(self
+            .inner
+            .foot()
+            .hull_contains(finite_point("p", p)?, finite_point("other", other)?))
+    }
+
+    /// The point of that closed hull nearest `p` (`p` itself inside): the
+    /// double-support CoP (feet.md F3).
+    fn hull_nearest(&self, p: &Bound<'_, PyAny>, other: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
+        let [x, y] = self
+            .inner
+            .foot()
+            .hull_nearest(finite_point("p", p)?, finite_point("other", other)?);
+        Ok((x, y))
     }
 
     /// (r_f,min, r_f,max): the landing distances [m].
@@ -95,8 +144,8 @@ impl Model {
     }
 
     /// eq. 10: the ICP after `tau_s` [s] of single support with the CoP at
-    /// the point of the support disk nearest the ICP (the ICP itself inside
-    /// the disk, where it stays).
+    /// the point of the support foot nearest the ICP (the ICP itself inside
+    /// the foot, where it stays; with a sole in 2-D, feet.md F2).
     fn touchdown_icp(&self, icp: &Bound<'_, PyAny>, tau_s: TauArg) -> PyResult<(f64, f64)> {
         let tau = finite_time("tau_s", tau_s.0)?;
         let [x, y] =

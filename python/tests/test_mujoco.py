@@ -27,7 +27,9 @@ def test_stored_config_is_the_derived_one():
     rb = cfg.robot
     r = Robot()
     a, b = r.sole_half_size_m("right")
-    assert rb.foot_radius_m == pytest.approx(min(a, b))
+    # the sole model (docs/model.md section 11): the sole geoms' box, centred at the foot
+    assert rb.sole is not None and (rb.sole.length_m, rb.sole.width_m) == (round(2 * a, 4), round(2 * b, 4)) == (0.1, 0.08)
+    assert cfg.model().foot_radius_m == pytest.approx(min(a, b))
     assert rb.step_length_min_m == pytest.approx(derive.sole_collision_r_min(a, b, math.radians(rb.theta_f_min_deg), math.radians(rb.theta_f_max_deg)), abs=1e-4)
     reach = derive.reach_m(r, math.radians(rb.theta_f_min_deg), derive.HIP_HEIGHT_M)
     assert rb.step_length_max_m == pytest.approx(math.floor(reach * 1000) / 1000, abs=2e-3)
@@ -60,8 +62,9 @@ def test_fig6_push_is_beyond_this_robot():
     # with the servos' torque-speed line enforced the steps take 0.155 s + d / 0.7 m/s
     # (derived); the paper's push (-0.26, -0.14) m/s, back and outward over the support
     # sole, then has no capture region: omnicap predicts no N, the LIPM falls, and so
-    # does the humanoid (the ankles alone hold 0.2 m/s in that direction)
-    r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=2.0)
+    # does the humanoid (the ankles alone hold 0.2 m/s in that direction). With the
+    # disk model (the paper's): with the sole the LIPM recovers it (docs/mujoco)
+    r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=2.0, config=sim.load_config(omnicap, foot="disk"))
     assert r["predicted_steps"] is None
     assert not r["lipm"]["captured"]
     assert not r["captured"] and r["failure"] == "fell"
@@ -151,7 +154,7 @@ def test_p0_membership_follows_the_configuration():
 
     from omnicap.mujoco.control import Walker
 
-    cfg = sim.load_config(omnicap)
+    cfg = sim.load_config(omnicap, foot="disk")
     robot = Robot()
     w = Walker(robot, cfg, None, derive.HIP_HEIGHT_M)
     w.place([0.0, 0.0], {"left": np.array([0.0, 0.05, 0.0]), "right": np.array([0.0, -0.05, 0.0])}, "right", True)
@@ -214,7 +217,7 @@ def test_capture_point_reference_leaves_margin_in_the_new_support_disk():
 
     from omnicap.mujoco.planners import OmnicapPlanner, OneStepPlanner
 
-    cfg = sim.load_config(omnicap)
+    cfg = sim.load_config(omnicap, foot="disk")
     db = derive.database(cfg, omnicap)
     model = OneStepPlanner(cfg)
     for vel in ((0.2, 0.3), (-0.2, 0.3)):  # ICP to the left of the right sole: one step
@@ -266,7 +269,7 @@ def test_double_support_lifts_off_t_ds_after_each_touchdown():
     # extended model E2 (capsule P0, T_ds = 0.05 s): both soles stay down T_ds after a
     # touchdown before the next lift-off. E2 predicts 1 step (the LIPM takes 1); the
     # humanoid takes 2 (its ICP after the first touchdown lies 1-2 cm off the model's)
-    cfg = sim.model_config(omnicap, zero_step="capsule", double_support_s=0.05)
+    cfg = sim.model_config(omnicap, zero_step="capsule", double_support_s=0.05, foot="disk")
     r = sim.push(E2_DV, omnicap, controller="exact", duration_s=1.5, config=cfg)
     assert r["model"]["double_support_s"] == 0.05 and r["model"]["zero_step"] == "capsule"
     assert r["captured"] and r["predicted_steps"] == 1 and r["steps"] == 2
@@ -275,13 +278,13 @@ def test_double_support_lifts_off_t_ds_after_each_touchdown():
     for touchdown, lift_off in zip(r["support_exchanges_s"], r["lift_offs_s"][1:]):
         assert 0.05 - 1e-9 <= lift_off - touchdown <= 0.05 + 0.0015  # to the 1 ms control tick
     # the paper's model lifts off at the touchdown's tick
-    p = sim.push(E2_DV, omnicap, controller="exact", duration_s=1.5)
+    p = sim.push(E2_DV, omnicap, controller="exact", duration_s=1.5, config=sim.load_config(omnicap, foot="disk"))
     assert p["lift_offs_s"][1] - p["support_exchanges_s"][0] < 0.0015
 
 
 def test_cop_push_holds_the_decided_cop_and_recovers():
     # extended model E1 (R = 2, K = 8): a push whose decisions hold CoPs other than the paper's
-    cfg = sim.model_config(omnicap, cop_rings=2, cop_directions=8)
+    cfg = sim.model_config(omnicap, cop_rings=2, cop_directions=8, foot="disk")
     r = sim.push((0.212, 0.212), omnicap, controller="exact", duration_s=1.5, config=cfg)
     assert r["held_cops"] and r["captured"]
     # the first step's CoP lies in the right sole's disk, not at the paper's point
@@ -299,7 +302,7 @@ def test_held_cop_feeds_back_the_icp_deviation_from_its_prediction():
     from omnicap.mujoco import derive
     from omnicap.mujoco.control import Swing, Walker
 
-    cfg = sim.load_config(omnicap)
+    cfg = sim.load_config(omnicap, foot="disk")
     w = Walker(Robot(), cfg, None, derive.HIP_HEIGHT_M)
     w.place([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}, "right", False)
     cop, icp0 = np.array([-0.01, -0.03]), np.array([-0.05, -0.02])
@@ -373,7 +376,7 @@ def test_conventional_planner_aims_at_the_icp_of_the_step_time_it_takes():
     # assumed tau_s (before: the ICP tau_s ahead, 0.32 s, while the step took 0.15-0.3 s)
     from omnicap.mujoco.planners import ConventionalPlanner, OneStepPlanner
 
-    cfg = sim.load_config(omnicap)
+    cfg = sim.load_config(omnicap, foot="disk")
     rb = cfg.robot
     omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
     one = OneStepPlanner(cfg)

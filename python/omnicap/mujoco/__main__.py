@@ -186,6 +186,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         if config:
             p.add_argument("--config", metavar="PATH.toml", default=None, help="the omnicap configuration (default: derived from the model, cached per model file)")
 
+    def foot_arg(p: argparse.ArgumentParser, default: Optional[str] = None) -> None:
+        p.add_argument(
+            "--foot",
+            choices=sim.FEET,
+            default=default,
+            help="the foot model: the sole rectangle measured from the model, or the disk inscribed in it (the paper's)" + ("" if default else "; default: the configuration's"),
+        )
+
     p = sub.add_parser("check", help="print the robot description read from the model and every warning")
     model_args(p, config=False)
     p.add_argument("--json", action="store_true")
@@ -209,6 +217,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         p.add_argument("--cop-rings", type=_int_in(1, 64), default=1, metavar="R", help="extended model E1: CoP rings (default 1, the paper's)")
         p.add_argument("--cop-directions", type=_int_in(1, 256), default=1, metavar="K", help="extended model E1: CoP directions per ring (default 1, the paper's)")
         p.add_argument("--double-support", type=_seconds(False, hi=10.0), default=0.0, metavar="SECONDS", help="extended model E2: double-support time after each touchdown (default 0, the paper's; needs --zero-step capsule)")
+        foot_arg(p)
         p.add_argument("--json", action="store_true")
     p = sub.add_parser("sweep", help="largest recoverable push per direction for each controller and push point, and the LIPM's")
     model_args(p)
@@ -219,10 +228,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--jobs", type=_int_in(1, 1024), default=1, help="worker processes, at most the directions and the cores (the directions are split; results do not depend on it)")
     p.add_argument("--seconds", type=_seconds(True, hi=60.0), default=1.0, help=f"simulated time after each push [s], extended until at rest (up to {sim.REST_CAP_S:g} s more)")
     p.add_argument("--out", default="mujoco-sweep", help="directory for sweep.json and sweep.svg (checked before the sweep)")
+    foot_arg(p)
     p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
     model_args(p, config=False)
     p.add_argument("--out", default=None, help="where to write the TOML (default ./humanoid.toml for the in-house humanoid, else ./<model file's stem>.toml; the package's own is model/humanoid.toml)")
+    foot_arg(p, "sole")
     p.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     for opt in ("model", "robot", "config"):
@@ -264,7 +275,7 @@ def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
         _print(sim.stand(a.seconds, omnicap, model=model, robot=robot, config=config), a.json)
     elif a.cmd in ("push", "fig6"):
         try:
-            cfg = sim.model_config(omnicap, a.zero_step, a.cop_rings, a.cop_directions, a.double_support, model=model, robot=robot, config=config)
+            cfg = sim.model_config(omnicap, a.zero_step, a.cop_rings, a.cop_directions, a.double_support, model=model, robot=robot, config=config, foot=a.foot)
         except (ValueError, TypeError) as e:
             ap.error(str(e))
         render = None
@@ -306,7 +317,7 @@ def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
             left = el / done * (total - done)
             print(f"  direction {row['direction_deg']:.0f} deg done ({done}/{total}), {el / 60:.1f} min elapsed, about {left / 60:.1f} min left", file=sys.stderr, flush=True)
 
-        r = sim.sweep(a.directions, omnicap, controllers=tuple(ctls), iters=a.iterations, jobs=jobs, duration_s=a.seconds, push_points=tuple(pts), progress=progress, model=model, robot=robot, config=config)
+        r = sim.sweep(a.directions, omnicap, controllers=tuple(ctls), iters=a.iterations, jobs=jobs, duration_s=a.seconds, push_points=tuple(pts), progress=progress, model=model, robot=robot, config=config, foot=a.foot)
         (out / "sweep.json").write_text(json.dumps(r, indent=2), encoding="utf-8")
         (out / "sweep.svg").write_text(sim.polar_svg(r), encoding="utf-8")
         (out / "sweep.partial.json").unlink(missing_ok=True)
@@ -328,7 +339,7 @@ def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
                 why = f"cannot write {out}: {e.strerror or e}"
         if why is not None:
             ap.error(f"`--out`: {why}")
-        cfg, how = derive_mod.derive(sim.make_robot(model, robot), omnicap)
+        cfg, how = derive_mod.derive(sim.make_robot(model, robot), omnicap, foot=a.foot)
         with open(out, "w", encoding="utf-8") as f:
             f.write(cfg.to_toml())
         print(f"wrote {out.resolve()}", file=sys.stderr)

@@ -69,6 +69,7 @@ import mujoco
 import numpy as np
 
 from .robot import UPRIGHT, Robot, cross3
+from .support import SupportShape
 
 OTHER = {"left": "right", "right": "left"}
 
@@ -176,7 +177,10 @@ class Walker:
     ) -> None:
         self.r = robot
         rb = config.robot
-        self.w = rb.foot_radius_m
+        # each foot's support region: the disk of radius w or the sole rectangle
+        # (``[robot.sole]``), as the configuration's model has it
+        self.foot = SupportShape(config.model())
+        self.w = self.foot.w
         self.omega = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
         self.g = rb.gravity_mps2
         self.planner = planner
@@ -308,40 +312,26 @@ class Walker:
             # fed back, c + (1 + k_icp / omega0) (icp - pred), so that the deviation
             # decays as e^(-k_icp t); clipped to the disk
             pred = sw.cop + (sw.icp0 - sw.cop) * math.exp(self.omega * (self.t_s - sw.t0_s))
-            p = sw.cop - self.support_pos + (1.0 + self.k_icp / self.omega) * (icp - pred)
-            rp = float(np.hypot(*p))
-            if rp > self.w:
-                p *= self.w / rp
-            return self.support_pos + p
+            p = sw.cop + (1.0 + self.k_icp / self.omega) * (icp - pred)
+            return self.foot.nearest(p, self.support_pos)
         return self._feedback_cop(icp)
 
     def _feedback_cop(self, icp: np.ndarray) -> np.ndarray:
         """The CoP of the balance layer's own rule (no decided CoP held)."""
-        rel = icp - self.support_pos
-        r = float(np.hypot(*rel))
         if self.ds_hold and self.other_pos is not None:
-            # E2: the point of the two soles' capsule nearest the ICP
-            a, ab = self.support_pos, self.other_pos - self.support_pos
-            k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-            c = a + k * ab
-            dc = float(np.hypot(*(icp - c)))
-            return c + (icp - c) * (self.w / dc) if dc > self.w else icp.copy()
+            # E2: the point of the two soles' hull nearest the ICP (the capsule of
+            # two disks)
+            return self.foot.hull_nearest(icp, self.support_pos, self.other_pos)
         if self.icp_ref is not None and self.other_pos is not None:
-            # double support: ICP feedback towards icp_ref, CoP in the hull of both disks
+            # double support: ICP feedback towards icp_ref, CoP in the hull of both feet
             p = icp + self.k_icp / self.omega * (icp - self.icp_ref)
-            a, ab = self.support_pos, self.other_pos - self.support_pos
-            k = float(np.clip(np.dot(p - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-            c = a + k * ab
-            dc = float(np.hypot(*(p - c)))
-            return c + (p - c) * (self.w / dc) if dc > self.w else p
-        elif r >= self.w:
-            return self.support_pos + self.w * rel / r
-        else:
-            p = rel + self.k_icp / self.omega * rel
-        rp = float(np.hypot(*p))
-        if rp > self.w:
-            p *= self.w / rp
-        return self.support_pos + p
+            return self.foot.hull_nearest(p, self.support_pos, self.other_pos)
+        if not self.foot.contains(icp, self.support_pos):
+            # the ICP outside the support foot: the foot's point nearest it
+            return self.foot.nearest(icp, self.support_pos)
+        # inside: ICP feedback towards the sole's centre, clipped to the foot
+        rel = icp - self.support_pos
+        return self.foot.nearest(self.support_pos + rel + self.k_icp / self.omega * rel, self.support_pos)
 
     def _swing_target(self, t: float) -> np.ndarray:
         sw = self.swing
@@ -428,7 +418,6 @@ class Walker:
         icp = com[:2] + vel[:2] / self.omega
         # this tick's measurement, for the caller (CoM [m], its velocity [m/s], ICP xy [m])
         self.last_com, self.last_vel, self.last_icp = com, vel, icp
-        r_cp = float(np.hypot(*(icp - self.support_pos)))
 
         if self.swing is not None:
             sw = self.swing
@@ -450,7 +439,6 @@ class Walker:
                 self.double = True
                 self.torso_hold = None
                 self.com_ref = None
-                r_cp = float(np.hypot(*(icp - self.support_pos)))
             elif s < self.replan_until and self.planner is not None:
                 pred = sw.cop + (sw.icp0 - sw.cop) * math.exp(self.omega * (t - sw.t0_s))
                 if float(np.hypot(*(icp - pred))) > self.replan_tol_m:
@@ -463,14 +451,11 @@ class Walker:
             a = self.support_pos
             b = self.other_pos if self.other_pos is not None else r.sole_pos(OTHER[self.support])[:2]
             ab = b - a
-            k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-            # P0 as the configuration's analysis has it (model.md section 4):
-            # "disk", the ICP within w of the new support; "capsule", within w
-            # of the segment joining both soles
-            # at the touchdown; once inside, both soles hold it in their hull
+            # P0 as the configuration's analysis has it (model.md section 4,
+            # docs/model.md section 11 for a sole): "disk", the ICP inside the new
+            # support foot; "capsule", inside the hull of both feet, at the touchdown; once inside, both soles hold it in their hull
             disk = self.zero_step == "disk" and not self.ds_captured
-            d_p0 = float(np.hypot(*(icp - a))) if disk else float(np.hypot(*(icp - (a + k * ab))))
-            if d_p0 < self.w:
+            if self.foot.contains(icp, a) if disk else self.foot.hull_contains(icp, a, b):
                 self.ds_captured = True
                 # the ICP is held where P0 caught it: the new support's centre
                 # ("disk"), or the midpoint between the soles ("capsule")
@@ -488,7 +473,7 @@ class Walker:
         # E2: after a touchdown both soles stay down for T_ds, the CoP at the
         # capsule point nearest the ICP, unless P0 caught the ICP before
         self.ds_hold = self.swing is None and self.ds_until_s is not None and t < self.ds_until_s and self.icp_ref is None and self.torso_hold is None
-        if self.swing is None and r_cp >= self.w and self.torso_hold is None and self.icp_ref is None and not self.ds_hold:
+        if self.swing is None and not self.foot.contains(icp, self.support_pos) and self.torso_hold is None and self.icp_ref is None and not self.ds_hold:
             self._plan(t, com, vel, icp)
 
         cop = self._cop(icp)
@@ -587,10 +572,7 @@ class Walker:
                 fz = np.array([r.sole_normal_force_n(sup), r.sole_normal_force_n(other)])
                 lam = fz / fz.sum() if fz.sum() > 1e-6 else np.array([0.5, 0.5])
                 centres = (self.support_pos, self.other_pos)
-                delta = cop - (lam[0] * centres[0] + lam[1] * centres[1])
-                nd = float(np.hypot(*delta))
-                if nd > self.w:
-                    delta *= self.w / nd
+                delta = self.foot.clip_offset(cop - (lam[0] * centres[0] + lam[1] * centres[1]))
                 for side, c, l in zip((sup, other), centres, lam):
                     self._ankle(side, c + delta, l * f)
             else:

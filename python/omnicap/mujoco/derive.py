@@ -1,6 +1,12 @@
 """The omnicap configuration of a biped, derived from its MJCF.
 
-- w (foot radius): the inscribed disk of the sole box, min(half x, half y).
+- the foot: the sole rectangle ``[robot.sole]`` (``foot="sole"``, the
+  default; docs/model.md section 11): length_m x width_m of the bounding box
+  of the sole's collision geoms in the robot's heading frame (``sole_m``),
+  centred at the foot position (the sole site, placed at the box's centre;
+  a model's own site off that centre by more than 1 mm is refused); or
+  (``foot="disk"``, the paper's model) w, the inscribed disk of that box,
+  min(half x, half y).
 - z0 (CoM height): the whole-body CoM height of the standing pose (upright
   torso at the standing hip height, CoM above the support sole).
 - r_f,min: the smallest centre distance at which the two sole boxes cannot
@@ -315,12 +321,50 @@ def measure_swing(robot: Robot, provisional, distances=None, tau_max_s: Optional
     return v, dt_min, rows
 
 
-def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
-    """The omnicap Config of ``robot`` and a dict of how each value came about."""
+# the largest distance of a model's own sole site from the sole box's centre that
+# the sole model accepts as "centred at the foot position" (feet.md F1)
+SOLE_CENTRE_TOL_M = 1e-3
+FEET = ("sole", "disk")
+
+
+def sole_m(robot: Robot) -> tuple:
+    """(length_m, width_m): the sole rectangle, the bounding box of the sole's
+    collision geoms in the robot's heading frame (both feet: they must agree
+    within 1 mm), rounded to 0.1 mm. ``RobotModelError`` where the feet differ or
+    a model's own sole site lies off the box's centre (the sole model centres
+    the rectangle at the foot position): the error says which."""
+    sizes = {}
+    for side in ("right", "left"):
+        leg = robot.desc.legs[side]
+        off = float(np.hypot(*leg.sole_centre_offset_m))
+        if off > SOLE_CENTRE_TOL_M:
+            raise RobotModelError(
+                f"{robot.desc.model_path}: the model's own site {leg.sole_site!r} lies {off * 1000:.1f} mm from the centre of the {side} sole's "
+                f"collision geoms; the sole model centres the rectangle at the foot position: move the site to the sole's centre, or remove it "
+                "(the site is then placed there), or derive the disk model (`--foot disk`)"
+            )
+        a, b = robot.sole_half_size_m(side)
+        sizes[side] = (2.0 * a, 2.0 * b)
+    (lr, wr), (ll, wl) = sizes["right"], sizes["left"]
+    if abs(lr - ll) > SOLE_CENTRE_TOL_M or abs(wr - wl) > SOLE_CENTRE_TOL_M:
+        raise RobotModelError(
+            f"{robot.desc.model_path}: the soles differ ({lr:.4f} x {wr:.4f} m right, {ll:.4f} x {wl:.4f} m left); "
+            "the model gives both feet one sole: give [legs.left] / [legs.right] sole_geoms naming matching geoms, or derive the disk model (`--foot disk`)"
+        )
+    return (round(lr, 4), round(wr, 4))
+
+
+def derive(robot: Robot, omnicap_mod, grid: int = 20, foot: str = "sole") -> tuple[object, dict]:
+    """The omnicap Config of ``robot`` and a dict of how each value came about;
+    ``foot``: ``"sole"`` (the sole rectangle, ``[robot.sole]``) or ``"disk"``
+    (its inscribed disk, ``robot.foot_radius_m``)."""
     from .control import Walker
 
+    if foot not in FEET:
+        raise ValueError(f"`foot`: expected one of {', '.join(FEET)}, got {foot!r}")
     a, b = robot.sole_half_size_m("right")
     w = min(a, b)
+    sole = sole_m(robot) if foot == "sole" else None
     provisional = omnicap_mod.Config.preset("nao-paper")
     desc = robot.desc
     walker = Walker(robot, provisional, None, desc.root_height_m)
@@ -390,7 +434,10 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
     cfg = provisional.copy()
     cfg.name = desc.name
     rb = cfg.robot
-    rb.foot_radius_m = round(w, 6)
+    if sole is not None:
+        rb.sole = sole
+    else:
+        rb.foot_radius_m = round(w, 6)
     rb.com_height_m = round(z0, 4)
     # set in the order that keeps min < max at every assignment (each setter checks it)
     if round(r_min, 4) >= rb.step_length_max_m:
@@ -420,6 +467,7 @@ def derive(robot: Robot, omnicap_mod, grid: int = 20) -> tuple[object, dict]:
         "physics_substeps": desc.substeps,
         "control_period_s": desc.control_period_s,
         "sole_half_size_m": [a, b],
+        "foot": {"sole_m": list(sole)} if sole is not None else {"disk_radius_m": round(w, 6)},
         "standing_com_height_m": z0,
         "reach_m_by_theta_deg": {f"{math.degrees(t):.1f}": r for t, r in zip(thetas, reach)},
         "swing_fastest_s_by_distance_m": {f"{d:.3f}": t for d, t in rows},

@@ -119,6 +119,10 @@ class LegDescription:
     torque_max_nm: list
     torque_sources: list
     length_m: float = 0.0
+    # the sole rectangle's centre relative to the sole site, in the robot's
+    # heading frame, xy [m]: 0 where the site is placed (at the centre); a
+    # model's own site may sit elsewhere (``derive`` refuses the sole model then)
+    sole_centre_offset_m: tuple = (0.0, 0.0)
 
 
 @dataclass
@@ -461,8 +465,11 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
         centre_w = d.xpos[foot] + ryaw @ np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, zmin - d.xpos[foot][2]])
         site_name = f"{side}_sole"
         sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, site_name)
+        centre_off = (0.0, 0.0)
         if sid >= 0 and int(m.site_bodyid[sid]) == foot:
             site_pos, site_quat, own = m.site_pos[sid].copy(), m.site_quat[sid].copy(), site_name
+            off = ryaw.T @ (centre_w - (d.xpos[foot] + fmat @ site_pos))
+            centre_off = (float(off[0]), float(off[1]))
         else:
             own = None
             site_pos = fmat.T @ (centre_w - d.xpos[foot])
@@ -518,7 +525,7 @@ def describe(xml_path: "str | os.PathLike[str]", overrides: Optional[dict] = Non
                 tsrc.append("given")
             else:
                 raise RobotModelError(f"leg joint {jn!r} ({side} {r}) has no torque limit (neither its actuator's `forcerange` nor the joint's `actuatorfrcrange`); give `[torque_limits_nm] {jn} = N_m` in the robot TOML")
-        legs[side] = LegDescription(side, _name(m, B, foot), [_name(m, G, g) for g in geoms], own, np.asarray(site_pos, float), np.asarray(site_quat, float), half, [_name(m, J, j) for j in jids], signs, ranges, rsrc, tmax, tsrc)
+        legs[side] = LegDescription(side, _name(m, B, foot), [_name(m, G, g) for g in geoms], own, np.asarray(site_pos, float), np.asarray(site_quat, float), half, [_name(m, J, j) for j in jids], signs, ranges, rsrc, tmax, tsrc, sole_centre_offset_m=centre_off)
     # timestep and control period
     cp = ov.get("control_period_s")
     ts = float(m.opt.timestep)

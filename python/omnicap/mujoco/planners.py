@@ -12,6 +12,7 @@ from typing import Optional
 import numpy as np
 
 from .control import Plan
+from .support import SupportShape
 
 CONTROLLERS = ("exact", "nearest-grid", "one-step", "conventional", "none")
 REFERENCES = ("capture-point", "nominal")
@@ -72,13 +73,13 @@ class _ModelPlanner:
 
     def __init__(self, config) -> None:
         self.model = config.model()
-        self.w = self.model.foot_radius_m
+        self.foot = SupportShape(self.model)
         self.omega = self.model.omega0
         self.r_min, self.r_max = self.model.step_length_range_m
         self.th_min, self.th_max = self.model.step_angle_range_rad
 
     def icp_predicted(self, icp, tau: float) -> np.ndarray:
-        """ICP after tau with the CoP at the nearest support-disk point (eqs. 10-11)."""
+        """ICP after tau with the CoP at the support foot's point nearest it (eqs. 10-11; a sole's in 2-D)."""
         return np.array(self.model.touchdown_icp(icp, tau))
 
     def clip_to_fan(self, p) -> np.ndarray:
@@ -104,7 +105,7 @@ class OneStepPlanner(_ModelPlanner):
 
     def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
         icp, sw = self.support_parts(com, com_vel, support, support_pos, swing)
-        if float(np.hypot(*icp)) < self.w:
+        if self.foot.contains(icp, np.zeros(2)):
             return Plan(None, 0.0, None)
         u = self.model.one_step_landing(icp, sw)
         return Plan(_to_world(u, support, support_pos), self.tau(sw, u), None)
@@ -133,7 +134,7 @@ class ConventionalPlanner(_ModelPlanner):
 
     def plan(self, com, com_vel, support, support_pos, swing, reference) -> Plan:
         icp, sw = self.support_parts(com, com_vel, support, support_pos, swing)
-        if float(np.hypot(*icp)) < self.w:
+        if self.foot.contains(icp, np.zeros(2)):
             return Plan(None, 0.0, None)
         u = self.model.conventional_landing(icp, sw, self.tau_s)
         return Plan(_to_world(u, support, support_pos), self.step_time(sw, u), None)

@@ -15,6 +15,7 @@ from . import derive
 from .control import Walker
 from .planners import make_planner
 from .robot import HUMANOID_XML, Robot, cross3
+from .support import SupportShape
 
 CONFIG_TOML = HUMANOID_XML.with_suffix(".toml")
 PAPER_FORCE_N = (-650.0, -350.0)
@@ -58,12 +59,53 @@ def config_cache_path(model, robot=None) -> Path:
     return derive.cache_dir() / f"mujoco-config-{model_hash(model, extra)}.toml"
 
 
-def load_config(omnicap_mod, path: Optional[Path] = None, model=None, robot=None, robot_obj: Optional[Robot] = None):
+FEET = ("sole", "disk")
+
+
+def with_foot(omnicap_mod, cfg, foot: Optional[str], robot_obj: Optional[Robot] = None):
+    """``cfg`` with each foot modelled as ``foot``: ``"sole"``, the sole rectangle
+    measured from the model (``derive.sole_m``; kept where the configuration has
+    one); ``"disk"``, the disk inscribed in the configuration's sole, radius
+    min(L, W) / 2 (a disk configuration is kept); None: as it is. Everything else
+    stays: the sole-against-disk comparison changes the foot model only."""
+    if foot is None:
+        return cfg
+    if foot not in FEET:
+        raise ValueError(f"`foot`: expected one of {', '.join(FEET)}, got {foot!r}")
+    sole = cfg.robot.sole
+    if foot == "sole":
+        if sole is not None:
+            return cfg
+        out = cfg.copy()
+        out.robot.sole = derive.sole_m(robot_obj if robot_obj is not None else make_robot())
+        return out
+    if sole is None:
+        return cfg
+    w = round(0.5 * min(sole.length_m, sole.width_m), 6)
+    text = cfg.to_toml()
+    start = text.index("[robot.sole]")
+    end = text.index("\n[", start + 1) + 1
+    text = text[:start] + text[end:]
+    text = text.replace("[robot]\n", f"[robot]\n# w: radius of the disk that approximates each foot [m]\nfoot_radius_m = {w!r}\n", 1)
+    return omnicap_mod.Config.from_toml(text)
+
+
+def foot_of(cfg) -> dict:
+    """The configuration's foot model, for the JSON: the sole rectangle [m], or the disk's radius [m]."""
+    s = cfg.robot.sole
+    return {"sole_m": [s.length_m, s.width_m]} if s is not None else {"disk_radius_m": cfg.robot.foot_radius_m}
+
+
+def load_config(omnicap_mod, path: Optional[Path] = None, model=None, robot=None, robot_obj: Optional[Robot] = None, foot: Optional[str] = None):
     """The configuration: the TOML at ``path`` when given; else the in-house
     humanoid's stored one (``model/humanoid.toml``, ``derive`` writes it) for the
     default model; else the one derived from ``model`` (``derive.derive``), cached
     per model file in the omnicap cache directory (``config_cache_path``).
-    A ``Config`` given as ``path`` is returned as it is."""
+    A ``Config`` given as ``path`` is returned as it is. ``foot``: the foot model
+    (``with_foot``), else the configuration's."""
+    if foot is not None:
+        cfg = load_config(omnicap_mod, path, model, robot, robot_obj)
+        return with_foot(omnicap_mod, cfg, foot, robot_obj if robot_obj is not None else make_robot(model, robot))
     if path is not None and not isinstance(path, (str, os.PathLike)):
         return path
     if path is not None:
@@ -85,12 +127,12 @@ def load_config(omnicap_mod, path: Optional[Path] = None, model=None, robot=None
     return cfg
 
 
-def model_config(omnicap_mod, zero_step: Optional[str] = None, cop_rings: int = 1, cop_directions: int = 1, double_support_s: float = 0.0, model=None, robot=None, config: Optional[Path] = None):
+def model_config(omnicap_mod, zero_step: Optional[str] = None, cop_rings: int = 1, cop_directions: int = 1, double_support_s: float = 0.0, model=None, robot=None, config: Optional[Path] = None, foot: Optional[str] = None):
     """The derived configuration (``load_config``) with the analysis' options: the
-    zero-step set and the extended model's CoP choices (E1) and double-support
-    time (E2, which needs ``zero_step="capsule"``); ``ValueError`` naming the field
-    when invalid."""
-    cfg = load_config(omnicap_mod, config, model, robot)
+    foot model (``with_foot``), the zero-step set and the extended model's CoP
+    choices (E1) and double-support time (E2, which needs ``zero_step="capsule"``);
+    ``ValueError`` naming the field when invalid."""
+    cfg = load_config(omnicap_mod, config, model, robot, foot=foot)
     if zero_step is not None:
         cfg.analysis.zero_step = zero_step
     cfg.analysis.cop.rings = cop_rings
@@ -238,17 +280,16 @@ def apply_push(robot: Robot, force, push_at: str, com) -> None:
 
 def in_p0(walker: Walker, robot: Robot, icp) -> bool:
     """The ICP in the configuration's zero-step set P0 for the soles on the floor:
-    ``disk``, within w of a grounded sole; ``capsule``, within w of the segment
-    joining both (both down), else of the support sole."""
-    w = walker.w
+    ``disk``, inside a grounded foot (within w of its centre, or inside its sole
+    rectangle); ``capsule``, inside the hull of both (both down), else inside the
+    support foot."""
+    foot = walker.foot
     if walker.swing is not None or walker.hold is not None:
-        return float(np.hypot(*(icp - walker.support_pos))) < w
+        return foot.contains(icp, walker.support_pos)
     a, b = robot.sole_pos("right")[:2], robot.sole_pos("left")[:2]
     if walker.zero_step == "capsule":
-        ab = b - a
-        k = float(np.clip(np.dot(icp - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-        return float(np.hypot(*(icp - (a + k * ab)))) < w
-    return min(float(np.hypot(*(icp - a))), float(np.hypot(*(icp - b)))) < w
+        return foot.hull_contains(icp, a, b)
+    return foot.contains(icp, a) or foot.contains(icp, b)
 
 
 def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration_s: float = 3.0, tau_s: float = 0.32, settle_s: float = 0.5, render_dir: Optional[Path] = None, reference: str = "capture-point", config=None, push_at: str = "torso", rest_cap_s: float = REST_CAP_S, max_steps: int = MAX_STEPS, model=None, robot=None) -> dict:
@@ -397,6 +438,7 @@ def push(dv, omnicap_mod, controller: str = "exact", at_s: float = 0.0, duration
             "cop_rings": cfg.analysis.cop.rings,
             "cop_directions": cfg.analysis.cop.directions,
             "double_support_s": cfg.robot.double_support_s,
+            "foot": foot_of(cfg),
         },
     }
 
@@ -498,11 +540,11 @@ def _sweep_direction(args) -> dict:
     """One direction of ``sweep``: per push point and controller the scan and
     bisection with every humanoid run's outcome, and the LIPM's."""
     k, directions, controllers, push_points, iters, dv_max_mps, duration_s, tau_s, *rest = args
-    model, robot, config = rest if rest else (None, None, None)
+    model, robot, config, foot = rest if rest else (None, None, None, None)
     import omnicap as omnicap_mod
 
     cpu0 = time.process_time()
-    cfg = load_config(omnicap_mod, config, model, robot)
+    cfg = load_config(omnicap_mod, config, model, robot, foot=foot)
     db = derive.database(cfg, omnicap_mod)
     robot_obj = make_robot(model, robot)
     mass = robot_obj.mass_kg
@@ -533,19 +575,29 @@ def _on_grid(mag: float) -> bool:
     return GRID_MIN_MPS - 1e-9 <= mag <= GRID_MAX_MPS + 1e-9 and abs(mag / SCAN_STEP_MPS - round(mag / SCAN_STEP_MPS)) < 1e-6
 
 
-def predicted_n(run: dict, omega0: float, w: float) -> Optional[int]:
+def predicted_n(run: dict, ankle_limit_mps: float) -> Optional[int]:
     """omnicap's N for a sweep run: the decision's, or 0 where the push leaves the
-    ICP inside the support disk (|dv| / omega0 < w: no decision is needed)."""
-    if run["predicted_steps"] is None and run["steps"] == 0 and run["dv_mps"] / omega0 < w:
+    ICP inside the support foot (|dv| below the ankles' limit in its direction,
+    ``SupportShape.ankle_limit_mps``: w omega0 for the disk; no decision is needed)."""
+    if run["predicted_steps"] is None and run["steps"] == 0 and run["dv_mps"] < ankle_limit_mps:
         return 0
     return run["predicted_steps"]
 
 
-def summarize(rows: list, controllers, push_points, omega0: Optional[float] = None, w: Optional[float] = None) -> dict:
+def summarize(rows: list, controllers, push_points, omega0: Optional[float] = None, w: Optional[float] = None, foot: Optional[SupportShape] = None) -> dict:
     """The sweep's figures per push point: mean largest recoverable |dv| per
     controller, the humanoid/LIPM ratio for exact, exact against the baselines,
     and on the fixed grid how often omnicap's predicted N equals the steps taken,
-    and whether a push the ankles alone hold makes omnicap fall."""
+    and whether a push the ankles alone hold makes omnicap fall. With ``omega0``
+    a push that leaves the ICP in the support foot predicts N = 0: the foot is
+    ``foot`` (its ankle limit per direction), else the disk of radius ``w``."""
+
+    def n_of(x, direction_deg: float) -> Optional[int]:
+        if not omega0:
+            return x["predicted_steps"]
+        lim = foot.ankle_limit_mps(omega0, math.radians(direction_deg)) if foot is not None else (w or 0.0) * omega0
+        return predicted_n(x, lim)
+
     out: dict = {}
     lipm_exact = [r["lipm"]["exact"]["max_dv_mps"] for r in rows] if "exact" in controllers else []
     for at in push_points:
@@ -559,10 +611,10 @@ def summarize(rows: list, controllers, push_points, omega0: Optional[float] = No
             for base in ("one-step", "conventional", "nearest-grid"):
                 if base in controllers:
                     s[f"exact_at_least_{base}_directions"] = sum(1 for r in rows if r["humanoid"][at]["exact"]["max_dv_mps"] >= r["humanoid"][at][base]["max_dv_mps"] - 1e-9)
-            grid = [x for r in rows for x in r["runs"][at]["exact"] if _on_grid(x["dv_mps"])]
-            rec = [x for x in grid if x["captured"]]
-            s["grid_exact"] = {"pushes": len(grid), "recovered": len(rec), "predicted_equals_taken": sum(1 for x in rec if (predicted_n(x, omega0, w) if omega0 else x["predicted_steps"]) == x["steps"])}
-            s["grid_exact"]["by_steps_taken"] = {str(n): [sum(1 for x in rec if x["steps"] == n), sum(1 for x in rec if x["steps"] == n and (predicted_n(x, omega0, w) if omega0 else x["predicted_steps"]) == n)] for n in sorted({x["steps"] for x in rec})}
+            grid = [(x, r["direction_deg"]) for r in rows for x in r["runs"][at]["exact"] if _on_grid(x["dv_mps"])]
+            rec = [(x, d) for x, d in grid if x["captured"]]
+            s["grid_exact"] = {"pushes": len(grid), "recovered": len(rec), "predicted_equals_taken": sum(1 for x, d in rec if n_of(x, d) == x["steps"])}
+            s["grid_exact"]["by_steps_taken"] = {str(n): [sum(1 for x, _ in rec if x["steps"] == n), sum(1 for x, d in rec if x["steps"] == n and n_of(x, d) == n)] for n in sorted({x["steps"] for x, _ in rec})}
             if "none" in controllers:
                 bad = []
                 for r in rows:
@@ -580,7 +632,7 @@ def sweep_jobs(jobs: int, directions: int) -> int:
     return max(1, min(jobs, directions, os.cpu_count() or 1))
 
 
-def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 3, dv_max_mps: float = 0.8, duration_s: float = 1.0, tau_s: float = 0.32, jobs: int = 1, push_points=PUSH_POINTS, progress=None, model=None, robot=None, config=None) -> dict:
+def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "one-step", "conventional", "none"), iters: int = 3, dv_max_mps: float = 0.8, duration_s: float = 1.0, tau_s: float = 0.32, jobs: int = 1, push_points=PUSH_POINTS, progress=None, model=None, robot=None, config=None, foot: Optional[str] = None) -> dict:
     """Per push direction (CoM velocity change at angle 2 pi k / directions from +x),
     the largest recoverable |dv| [m/s] for each controller on the humanoid, for
     each push point, and omnicap's LIPM simulator's for the same configuration
@@ -589,16 +641,18 @@ def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "o
     ``REST_CAP_S``). Deterministic: every run is, and the worker processes
     (``sweep_jobs``) only split the directions. ``progress(done, total, row)``
     is called as each direction finishes. ``model``/``robot``/``config``: paths of the
-    MJCF, the robot TOML and the configuration TOML (they reach the workers)."""
+    MJCF, the robot TOML and the configuration TOML (they reach the workers);
+    ``foot``: the foot model (``with_foot``: ``"sole"`` or ``"disk"``), else the
+    configuration's."""
     wall = time.perf_counter()
-    cfg = load_config(omnicap_mod, config, model, robot)  # derived and cached once, before the workers
+    cfg = load_config(omnicap_mod, config, model, robot, foot=foot)  # derived and cached once, before the workers
     derive.database(cfg, omnicap_mod)  # solved and cached once, before the workers load it
     # the eight directions at multiples of 45 degrees first (where the count allows),
     # so that a sweep cut short still covers the compass
     stride = directions // 8 if directions % 8 == 0 and directions >= 8 else 1
     order = sorted(range(directions), key=lambda k: (k % stride != 0, k))
     paths = tuple(None if x is None else (x if isinstance(x, dict) else str(x)) for x in (model, robot, config))
-    work = [(k, directions, tuple(controllers), tuple(push_points), iters, dv_max_mps, duration_s, tau_s, *paths) for k in order]
+    work = [(k, directions, tuple(controllers), tuple(push_points), iters, dv_max_mps, duration_s, tau_s, *paths, foot) for k in order]
     n_jobs = sweep_jobs(jobs, directions)
     rows: list = [None] * directions
     done = 0
@@ -630,8 +684,9 @@ def sweep(directions: int, omnicap_mod, controllers=("exact", "nearest-grid", "o
         "push_points": list(push_points),
         "controllers": list(controllers),
         "rows": rows,
-        "summary": summarize(rows, controllers, push_points, math.sqrt(cfg.robot.gravity_mps2 / cfg.robot.com_height_m), cfg.robot.foot_radius_m),
+        "summary": summarize(rows, controllers, push_points, math.sqrt(cfg.robot.gravity_mps2 / cfg.robot.com_height_m), foot=SupportShape(cfg.model())),
         "config": cfg.name,
+        "foot": foot_of(cfg),
         "jobs": n_jobs,
         "elapsed_s": time.perf_counter() - wall,
         "cpu_s": sum(r["cpu_s"] for r in rows),
