@@ -642,3 +642,116 @@ def test_polar_plot_shows_coinciding_curves():
     assert "humanoid conventional, push at torso (= one-step)" in svg
     assert "humanoid exact, push at torso (=" not in svg
     assert svg.count('stroke-width="4.4"') == 1 and 'stroke="#ff7f0e" stroke-width="4.4"' in svg
+
+
+# -- the sole model (docs/model.md section 11) ---------------------------------
+
+
+def test_support_shape_is_the_configurations_foot():
+    import numpy as np
+
+    from omnicap.mujoco.support import SupportShape
+
+    sole = SupportShape(sim.load_config(omnicap).model())
+    disk = SupportShape(sim.load_config(omnicap, foot="disk").model())
+    assert sole.sole_m == (0.1, 0.08) and disk.sole_m is None and disk.w == pytest.approx(0.04)
+    s = np.array([0.3, -0.2])  # a sole centre in the world
+    # 4.5 cm ahead of the centre: in the 10 cm sole, outside the 4 cm disk
+    ahead = s + np.array([0.045, 0.0])
+    assert sole.contains(ahead, s) and not disk.contains(ahead, s)
+    assert sole.nearest(s + np.array([0.08, 0.06]), s) == pytest.approx(s + np.array([0.05, 0.04]))
+    assert disk.nearest(s + np.array([0.08, 0.06]), s) == pytest.approx(s + np.array([0.032, 0.024]))
+    # the hull of two soles side by side 0.1 m apart: the bridge between them is in it
+    b = s + np.array([0.0, 0.1])
+    assert sole.hull_contains(s + np.array([0.049, 0.05]), s, b) and not disk.hull_contains(s + np.array([0.049, 0.05]), s, b)
+    assert sole.hull_nearest(s + np.array([0.07, 0.05]), s, b) == pytest.approx(s + np.array([0.05, 0.05]))
+    # the ankles' limit in the LIPM: w omega0 for the disk, the sole's edge distance otherwise
+    assert disk.ankle_limit_mps(6.0, 0.7) == pytest.approx(0.24)
+    assert sole.ankle_limit_mps(6.0, 0.0) == pytest.approx(0.30) and sole.ankle_limit_mps(6.0, math.pi / 2) == pytest.approx(0.24)
+    assert sole.ankle_limit_mps(6.0, math.atan2(0.04, 0.05)) == pytest.approx(6.0 * math.hypot(0.05, 0.04))
+
+
+def test_with_foot_changes_the_foot_model_only():
+    sole = sim.load_config(omnicap)
+    disk = sim.load_config(omnicap, foot="disk")
+    assert disk.robot.sole is None and disk.robot.foot_radius_m == 0.04
+    assert sim.load_config(omnicap, foot="sole") == sole
+    # the disk's and back: the same configuration
+    assert sim.with_foot(omnicap, disk, "sole", Robot()) == sole
+    assert sim.foot_of(sole) == {"sole_m": [0.1, 0.08]} and sim.foot_of(disk) == {"disk_radius_m": 0.04}
+    for key in ("com_height_m", "swing_speed_mps", "min_step_duration_s", "step_length_min_m", "step_length_max_m", "theta_f_min_deg"):
+        assert getattr(disk.robot, key) == getattr(sole.robot, key), key
+    assert disk.analysis.icp_max_m == sole.analysis.icp_max_m and disk.analysis.grid == sole.analysis.grid
+    with pytest.raises(ValueError, match="foot"):
+        sim.with_foot(omnicap, sole, "ellipse")
+
+
+def test_p0_membership_with_the_sole():
+    import numpy as np
+
+    from omnicap.mujoco.control import Walker
+
+    cfg = sim.load_config(omnicap)
+    robot = Robot()
+    w = Walker(robot, cfg, None, derive.HIP_HEIGHT_M)
+    w.place([0.0, 0.0], {"left": np.array([0.0, 0.05, 0.0]), "right": np.array([0.0, -0.05, 0.0])}, "right", True)
+    a = robot.sole_pos("right")[:2]
+    w.zero_step = "disk"
+    # 4.5 cm ahead of a sole: in its rectangle (the disk model's P0 misses it)
+    assert sim.in_p0(w, robot, a + np.array([0.045, 0.0]))
+    assert not sim.in_p0(w, robot, a + np.array([0.055, 0.0]))
+    w.zero_step = "capsule"
+    # beside the bridge between the soles, 4.5 cm ahead: in the hull of both rectangles
+    assert sim.in_p0(w, robot, np.array([a[0] + 0.045, 0.0])) and not sim.in_p0(w, robot, np.array([a[0] + 0.055, 0.0]))
+
+
+def test_held_cop_is_clipped_to_the_sole():
+    import numpy as np
+
+    from omnicap.mujoco.control import Swing, Walker
+
+    w = Walker(Robot(), sim.load_config(omnicap), None, derive.HIP_HEIGHT_M)
+    w.place([0.0, 0.0], {"right": np.zeros(3), "left": np.array([0.0, 0.10, 0.02])}, "right", False)
+    cop, icp0 = np.array([-0.01, -0.03]), np.array([-0.05, -0.02])
+    w.swing = Swing(0.0, np.array([0.0, 0.10, 0.02]), np.array([-0.12, 0.05]), 0.15, icp0, cop, held=True)
+    w.t_s = 0.04
+    pred = cop + (icp0 - cop) * math.exp(w.omega * 0.04)
+    far = w._cop(pred + np.array([0.3, 0.3])) - w.support_pos  # past the sole's corner
+    assert far == pytest.approx([0.05, 0.04])
+    # the balance layer's own rule: the sole's point nearest an ICP outside it
+    w.swing = None
+    assert w._feedback_cop(w.support_pos + np.array([0.08, 0.01])) - w.support_pos == pytest.approx([0.05, 0.01])
+
+
+def test_a_push_the_ankles_hold_takes_no_step_with_the_sole():
+    # 0.27 m/s backward through the CoM: the ICP 4.5 cm behind the sole's centre, inside
+    # the 10 cm sole but outside the 4 cm disk; the ankles alone hold it. The disk model
+    # steps (and falls, measured: 5 steps); the sole model calls it balanced and takes
+    # no step
+    dv = (-0.27, 0.0)
+    none = sim.push(dv, omnicap, controller="none", duration_s=1.5, push_at="com")
+    sole = sim.push(dv, omnicap, controller="exact", duration_s=1.5, push_at="com")
+    disk = sim.push(dv, omnicap, controller="exact", duration_s=1.5, push_at="com", config=sim.load_config(omnicap, foot="disk"))
+    assert none["captured"] and none["steps"] == 0
+    assert sole["captured"] and sole["steps"] == 0 and sole["model"]["foot"] == {"sole_m": [0.1, 0.08]}
+    assert disk["steps"] >= 1 and disk["model"]["foot"] == {"disk_radius_m": 0.04}
+
+
+def test_derive_refuses_a_sole_site_off_the_sole_centre(tmp_path):
+    text = (sim.HUMANOID_XML).read_text(encoding="utf-8")
+    import re
+
+    # move the right sole's own site 5 mm forward
+    m = re.search(r'<site name="right_sole"[^>]*pos="([^"]+)"', text)
+    assert m is not None
+    x, y, z = (float(v) for v in m.group(1).split())
+    moved = text[: m.start(1)] + f"{x + 0.005} {y} {z}" + text[m.end(1) :]
+    p = tmp_path / "humanoid.xml"
+    p.write_text(moved, encoding="utf-8")
+    for asset in sim.HUMANOID_XML.parent.iterdir():
+        if asset.name != "humanoid.xml" and asset.is_file():
+            (tmp_path / asset.name).write_bytes(asset.read_bytes())
+    robot = Robot(p)
+    with pytest.raises(RobotModelError, match="right_sole.*5.0 mm.*--foot disk"):
+        derive.sole_m(robot)
+    assert derive.sole_m(Robot()) == (0.1, 0.08)

@@ -341,7 +341,10 @@ def test_shared_robots_derive():
     t1 = sim.make_robot(_shared("booster_t1"))
     cfg, how = derive.derive(t1, omnicap)
     rb = cfg.robot
-    assert rb.foot_radius_m == pytest.approx(0.05, abs=1e-4)
+    # the sole model: the sole geoms' box, 0.223 x 0.100 m (its inscribed disk, 5 cm)
+    assert (rb.sole.length_m, rb.sole.width_m) == pytest.approx((0.223, 0.1), abs=1e-4)
+    assert cfg.model().foot_radius_m == pytest.approx(0.05, abs=1e-4)
+    assert how["foot"] == {"sole_m": [rb.sole.length_m, rb.sole.width_m]}
     # z0 at the crouch: within 5 % of the keyframe's standing CoM height
     assert rb.com_height_m == pytest.approx(t1.desc.standing_com_height_m, rel=0.05)
     assert rb.step_length_min_m < rb.step_length_max_m  # long feet: set in a valid order
@@ -362,7 +365,7 @@ def test_sweep_workers_get_the_model(tmp_path):
     cfg = tmp_path / "cfg.toml"
     cfg.write_text(omnicap.Config.preset("nao-paper").to_toml())
     with pytest.raises(RobotModelError, match="missing.xml"):
-        sim._sweep_direction((0, 8, ("none",), ("torso",), 0, 0.1, 0.5, 0.32, str(missing), None, str(cfg)))
+        sim._sweep_direction((0, 8, ("none",), ("torso",), 0, 0.1, 0.5, 0.32, str(missing), None, str(cfg), None))
 
 
 @pytest.mark.parametrize(
