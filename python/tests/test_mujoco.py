@@ -755,3 +755,52 @@ def test_derive_refuses_a_sole_site_off_the_sole_centre(tmp_path):
     with pytest.raises(RobotModelError, match="right_sole.*5.0 mm.*--foot disk"):
         derive.sole_m(robot)
     assert derive.sole_m(Robot()) == (0.1, 0.08)
+
+
+def _fake_sweep(foot: dict, exact_runs: list, none_runs: list, exact_max: float) -> dict:
+    """A one-direction (0 deg), one-push-point sweep result of the given runs."""
+    def hum(mx):
+        return {"max_dv_mps": mx, "monotonic": True}
+
+    return {
+        "directions": 1, "push_points": ["com"], "grid_mps": [0.1, 0.6, 0.05], "duration_s": 1.0, "iterations": 3,
+        "controllers": ["exact", "none"], "foot": foot,
+        "rows": [{"direction_deg": 0.0, "humanoid": {"com": {"exact": hum(exact_max), "none": hum(0.25)}}, "lipm": {"exact": {"max_dv_mps": exact_max + 0.1}}, "runs": {"com": {"exact": exact_runs, "none": none_runs}}}],
+    }
+
+
+def test_compare_feet_counts_the_grid_by_hand(tmp_path, capsys):
+    import json
+
+    def run(mag, captured, steps, predicted):
+        return {"dv_mps": mag, "captured": captured, "steps": steps, "predicted_steps": predicted, "failure": None if captured else "fell"}
+
+    # the ankles hold 0.1-0.25 m/s; omega0 = 5.94/s: the disk's limit 0.238 m/s, the
+    # sole's at 0 deg 0.05 * 5.94 = 0.297 m/s
+    none = [run(m, m <= 0.25 + 1e-9, 0, None) for m in (0.1, 0.15, 0.2, 0.25, 0.3)]
+    # sole: no step up to 0.25 (N = 0 by the sole's limit), 0.3 in 1 step predicted 1
+    sole = [run(0.1, True, 0, None), run(0.15, True, 0, None), run(0.2, True, 0, None), run(0.25, True, 0, None), run(0.3, True, 1, 1), run(0.31, True, 1, 1)]
+    # disk: 0.25 is outside its limit: it steps there (predicted 1, took 2) and falls at 0.3
+    disk = [run(0.1, True, 0, None), run(0.15, True, 0, None), run(0.2, True, 0, None), run(0.25, True, 2, 1), run(0.3, False, 3, 2)]
+    s = _fake_sweep({"sole_m": [0.1, 0.08]}, sole, none, 0.3)
+    d = _fake_sweep({"disk_radius_m": 0.04}, disk, none, 0.25)
+    c = sim.compare_feet(omnicap, s, d)["summary"]["com"]
+    # 0.31 is off the 0.05 m/s grid: not counted
+    assert c["sole"] == {"mean_exact_mps": 0.3, "grid_pushes": 5, "grid_recovered": 5, "predicted_equals_taken": 5, "ankles_hold": 4, "ankles_hold_exact_steps": 0, "ankles_hold_exact_steps_at": [], "ankles_hold_exact_falls": 0}
+    assert c["disk"] == {"mean_exact_mps": 0.25, "grid_pushes": 5, "grid_recovered": 4, "predicted_equals_taken": 3, "ankles_hold": 4, "ankles_hold_exact_steps": 1, "ankles_hold_exact_steps_at": [[0.0, 0.25]], "ankles_hold_exact_falls": 0}
+    with pytest.raises(ValueError, match="directions"):
+        sim.compare_feet(omnicap, s, {**d, "directions": 2})
+    with pytest.raises(ValueError, match="none"):
+        sim.compare_feet(omnicap, s, {**d, "controllers": ["exact"]})
+    with pytest.raises(ValueError, match="a sole sweep and a disk sweep"):
+        sim.compare_feet(omnicap, d, s)
+    # the command: markdown, or JSON
+    (tmp_path / "s.json").write_text(json.dumps(s))
+    (tmp_path / "d.json").write_text(json.dumps(d))
+    assert main(["compare-feet", str(tmp_path / "s.json"), str(tmp_path / "d.json")]) == 0
+    out = capsys.readouterr().out
+    assert "| com | sole | 5 of 5 | 5 of 5 (100 %) | 4 | 0 | 0 |" in out and "| 0 | 0.300 | 0.250 | 0.250 | 0.400 | 0.350 |" in out
+    (tmp_path / "bad.json").write_text("{}")
+    with pytest.raises(SystemExit):
+        main(["compare-feet", str(tmp_path / "bad.json"), str(tmp_path / "d.json")])
+    assert "not a sweep" in capsys.readouterr().err

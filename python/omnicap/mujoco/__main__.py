@@ -24,7 +24,7 @@ from . import sim
 from .description import RobotModelError
 from .planners import CONTROLLERS, REFERENCES
 
-COMMANDS = ("check", "stand", "push", "fig6", "sweep", "derive")
+COMMANDS = ("check", "stand", "push", "fig6", "sweep", "compare-feet", "derive")
 HELP_TEXT = """omnicap on a multibody biped in MuJoCo.
 
 commands:
@@ -33,6 +33,7 @@ commands:
   push     push the robot standing on its right foot
   fig6     the paper's Fig. 6 push, scaled to the mass
   sweep    largest recoverable push per direction, per controller, and the LIPM's
+  compare-feet  the sole model against the disk: two sweeps' sweep.json
   derive   derive the omnicap configuration from the model and write the TOML
 
 every command takes --model PATH.xml (default: the in-house humanoid),
@@ -230,6 +231,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--out", default="mujoco-sweep", help="directory for sweep.json and sweep.svg (checked before the sweep)")
     foot_arg(p)
     p.add_argument("--json", action="store_true")
+    p = sub.add_parser("compare-feet", help="the sole model against the disk, from a --foot sole and a --foot disk sweep's sweep.json")
+    p.add_argument("sole", metavar="SOLE.json", help="sweep.json of `sweep --foot sole` (exact and none among its controllers)")
+    p.add_argument("disk", metavar="DISK.json", help="sweep.json of `sweep --foot disk` on the same directions and push points")
+    p.add_argument("--json", action="store_true")
     p = sub.add_parser("derive", help="derive the configuration from the model and write the TOML")
     model_args(p, config=False)
     p.add_argument("--out", default=None, help="where to write the TOML (default ./humanoid.toml for the in-house humanoid, else ./<model file's stem>.toml; the package's own is model/humanoid.toml)")
@@ -248,7 +253,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
 
 def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
-    model, robot = a.model, a.robot
+    model, robot = getattr(a, "model", None), getattr(a, "robot", None)
     config = getattr(a, "config", None)
     if a.cmd == "check":
         from .description import load
@@ -270,6 +275,22 @@ def _run(ap: argparse.ArgumentParser, a: argparse.Namespace) -> int:
                         print(f"  - {w}")
                 else:
                     print(f"{k}: {_fmt(v)}")
+        return 0
+    if a.cmd == "compare-feet":
+        runs = []
+        for opt in ("sole", "disk"):
+            path = Path(getattr(a, opt))
+            try:
+                runs.append(json.loads(path.read_text(encoding="utf-8")))
+            except (OSError, ValueError) as e:
+                ap.error(f"`{opt.upper()}.json`: cannot read {path} as a sweep's JSON: {e}")
+        try:
+            c = sim.compare_feet(omnicap, *runs)
+        except (KeyError, TypeError) as e:
+            ap.error(f"not a sweep's JSON: no {e}")
+        except ValueError as e:
+            ap.error(str(e))
+        print(json.dumps(c, indent=2) if a.json else sim.compare_feet_markdown(c))
         return 0
     if a.cmd == "stand":
         _print(sim.stand(a.seconds, omnicap, model=model, robot=robot, config=config), a.json)

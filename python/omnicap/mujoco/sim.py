@@ -627,6 +627,107 @@ def summarize(rows: list, controllers, push_points, omega0: Optional[float] = No
     return out
 
 
+def _foot_shape(omnicap_mod, foot: dict, base_cfg) -> SupportShape:
+    """The SupportShape of a sweep's ``foot`` entry (``foot_of``) on ``base_cfg``."""
+    cfg = base_cfg.copy()
+    if "sole_m" in foot:
+        cfg.robot.sole = tuple(foot["sole_m"])
+        return SupportShape(cfg.model())
+    return SupportShape(with_foot(omnicap_mod, cfg, "disk").model())
+
+
+def compare_feet(omnicap_mod, sole: dict, disk: dict) -> dict:
+    """The sole model against the disk on the same pushes: two ``sweep`` results
+    (the same directions and push points; ``exact`` and ``none`` in both), per
+    push point and direction the largest push exact recovers with each foot, the
+    ankles' (``none``) and the LIPM's, and on the fixed push grid per foot how
+    often the predicted N equals the steps taken, and, of the grid pushes the
+    ankles alone hold, how many exact steps on and how many it lets fall.
+    ``ValueError`` naming what differs when the sweeps do not match."""
+    for name, r in (("sole", sole), ("disk", disk)):
+        for key in ("directions", "push_points", "controllers", "rows", "foot"):
+            if not isinstance(r, dict) or key not in r:
+                raise ValueError(f"the {name} file is not a sweep's JSON: no `{key}`")
+    for key in ("directions", "push_points", "grid_mps", "duration_s", "iterations"):
+        if sole.get(key) != disk.get(key):
+            raise ValueError(f"the sweeps differ in `{key}`: {sole.get(key)!r} (sole) against {disk.get(key)!r} (disk)")
+    for name, r in (("sole", sole), ("disk", disk)):
+        missing = [c for c in ("exact", "none") if c not in r["controllers"]]
+        if missing:
+            raise ValueError(f"the {name} sweep has no {', '.join(missing)} runs (give `--controllers exact,none`)")
+    if "sole_m" not in sole.get("foot", {}) or "disk_radius_m" not in disk.get("foot", {}):
+        raise ValueError(f"expected a sole sweep and a disk sweep, got feet {sole.get('foot')!r} and {disk.get('foot')!r}")
+    base = omnicap_mod.Config.load(CONFIG_TOML)
+    rb = base.robot
+    omega0 = math.sqrt(rb.gravity_mps2 / rb.com_height_m)
+    shapes = {"sole": _foot_shape(omnicap_mod, sole["foot"], base), "disk": _foot_shape(omnicap_mod, disk["foot"], base)}
+    out: dict = {"foot": {"sole": sole["foot"], "disk": disk["foot"]}, "push_points": list(sole["push_points"]), "directions": []}
+    for rs, rd in zip(sole["rows"], disk["rows"]):
+        d = {"direction_deg": rs["direction_deg"], "lipm_exact_mps": {"sole": rs["lipm"]["exact"]["max_dv_mps"], "disk": rd["lipm"]["exact"]["max_dv_mps"]}}
+        for at in sole["push_points"]:
+            d[at] = {"exact_mps": {"sole": rs["humanoid"][at]["exact"]["max_dv_mps"], "disk": rd["humanoid"][at]["exact"]["max_dv_mps"]}, "none_mps": rs["humanoid"][at]["none"]["max_dv_mps"]}
+        out["directions"].append(d)
+    summary: dict = {}
+    for at in sole["push_points"]:
+        summary[at] = {}
+        for name, r in (("sole", sole), ("disk", disk)):
+            shape = shapes[name]
+            grid = held = stepped = fell = match = rec = 0
+            stepped_at: list = []
+            for row in r["rows"]:
+                lim = shape.ankle_limit_mps(omega0, math.radians(row["direction_deg"]))
+                ankles = {x["dv_mps"] for x in row["runs"][at]["none"] if x["captured"] and _on_grid(x["dv_mps"])}
+                for x in row["runs"][at]["exact"]:
+                    if not _on_grid(x["dv_mps"]):
+                        continue
+                    grid += 1
+                    if x["captured"]:
+                        rec += 1
+                        match += predicted_n(x, lim) == x["steps"]
+                    if x["dv_mps"] in ankles:
+                        held += 1
+                        if x["steps"] > 0:
+                            stepped += 1
+                            stepped_at.append([row["direction_deg"], x["dv_mps"]])
+                        if not x["captured"]:
+                            fell += 1
+            summary[at][name] = {
+                "mean_exact_mps": sum(d[at]["exact_mps"][name] for d in out["directions"]) / len(out["directions"]),
+                "grid_pushes": grid,
+                "grid_recovered": rec,
+                "predicted_equals_taken": match,
+                "ankles_hold": held,
+                "ankles_hold_exact_steps": stepped,
+                "ankles_hold_exact_steps_at": stepped_at,
+                "ankles_hold_exact_falls": fell,
+            }
+        summary[at]["mean_none_mps"] = sum(d[at]["none_mps"] for d in out["directions"]) / len(out["directions"])
+    summary["lipm_mean_exact_mps"] = {name: sum(d["lipm_exact_mps"][name] for d in out["directions"]) / len(out["directions"]) for name in ("sole", "disk")}
+    out["summary"] = summary
+    return out
+
+
+def compare_feet_markdown(c: dict) -> str:
+    """``compare_feet``'s tables, as docs/mujoco/README.md shows them."""
+    lines = []
+    pts = c["push_points"]
+    head = "| direction (deg) | " + " | ".join(f"{at}: sole | {at}: disk | {at}: ankles" for at in pts) + " | LIPM sole | LIPM disk |"
+    lines += [head, "|---" * (1 + 3 * len(pts) + 2) + "|"]
+    for d in c["directions"]:
+        cells = [f"{d[at]['exact_mps']['sole']:.3f} | {d[at]['exact_mps']['disk']:.3f} | {d[at]['none_mps']:.3f}" for at in pts]
+        lines.append(f"| {d['direction_deg']:.0f} | " + " | ".join(cells) + f" | {d['lipm_exact_mps']['sole']:.3f} | {d['lipm_exact_mps']['disk']:.3f} |")
+    s = c["summary"]
+    cells = [f"**{s[at]['sole']['mean_exact_mps']:.3f}** | **{s[at]['disk']['mean_exact_mps']:.3f}** | {s[at]['mean_none_mps']:.3f}" for at in pts]
+    lines.append("| mean | " + " | ".join(cells) + f" | {s['lipm_mean_exact_mps']['sole']:.3f} | {s['lipm_mean_exact_mps']['disk']:.3f} |")
+    lines += ["", "| push at | foot | grid pushes recovered | predicted N = steps taken | grid pushes the ankles hold | of those, exact steps | of those, exact falls |", "|---|---|---|---|---|---|---|"]
+    for at in pts:
+        for name in ("sole", "disk"):
+            x = s[at][name]
+            pct = f" ({100.0 * x['predicted_equals_taken'] / x['grid_recovered']:.0f} %)" if x["grid_recovered"] else ""
+            lines.append(f"| {at} | {name} | {x['grid_recovered']} of {x['grid_pushes']} | {x['predicted_equals_taken']} of {x['grid_recovered']}{pct} | {x['ankles_hold']} | {x['ankles_hold_exact_steps']} | {x['ankles_hold_exact_falls']} |")
+    return "\n".join(lines)
+
+
 def sweep_jobs(jobs: int, directions: int) -> int:
     """Worker processes used: min(jobs, directions, the machine's cores)."""
     return max(1, min(jobs, directions, os.cpu_count() or 1))
