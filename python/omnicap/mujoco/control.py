@@ -6,10 +6,13 @@ Each control tick (``Walker.tick``):
    the root), the ICP xi = c + c_dot / omega0 (eq. 2, omega0 = sqrt(g / z0)),
    and the sole poses;
 2. plan (``Planner``: omnicap's ``Controller.decide`` or a baseline) when the
-   ICP leaves the support disk |xi - s| >= w, and re-plan during a step only
+   ICP leaves the support foot S (``SupportShape``: the configuration's foot,
+   the sole rectangle |x| < L/2, |y| < W/2 about the sole's centre with
+   ``[robot.sole]``, else the disk |xi - s| < w), and re-plan during a step only
    when the measured ICP leaves the prediction
    xi(t) = p + (xi_0 - p) exp(omega0 (t - t_0)) by more than ``replan_tol_m``
-   (p: the CoP, the support-disk point nearest the ICP, eqs. 10-11). A
+   (p: the CoP, the point of S nearest the ICP, eqs. 10-11; in 2-D for a
+   sole, docs/model.md section 11). A
    re-plan keeps the elapsed swing time t_e, as omnicap's LIPM simulator does:
    the planner sees the lift-off (swing sole at its lift-off point, ICP
    p + (xi - p) e^(-omega0 t_e)); its duration tau' counts from the lift-off;
@@ -31,18 +34,19 @@ Each control tick (``Walker.tick``):
    sole flat, so a sole landed on an edge is flattened), which exerts the
    torque tau putting the CoP at p*: tau_j = -((p* - a) x F) . axis_j with
    F = (m omega0^2 (c - p), m g) and a the ankle. p is the decided CoP: the
-   support-disk point nearest the ICP while the ICP is outside the disk (the
-   model's CoP; with the extended model E1 the decision's CoP c held for the
-   step, c + (1 + k_icp / omega0) (xi - xi_pred)), else the ICP feedback
-   p = xi + k_xi / omega0 (xi - s), clipped to the disk. The real sole's
+   point of S nearest the ICP while the ICP is outside S (the model's CoP;
+   with the extended model E1 the decision's CoP c held for the step,
+   c + (1 + k_icp / omega0) (xi - xi_pred)), else the ICP feedback
+   p = xi + k_xi / omega0 (xi - s), clipped to S: with the sole model
+   anywhere on the sole's rectangle. The real sole's
    measured CoP p_m (the contact forces' centre) is fed back:
    p* = p + e, e_dot = k_cop (p - p_m) (|e| <= 2 cm), p* clipped to the sole's
    rectangle, so that the CoP the ground delivers is the decided one
    despite the model's force and the servos' lag;
 6. after a touchdown: no further step once the ICP is in the configuration's
-   P0 (model.md section 4; ``zero_step = "disk"``: within w of the new
-   support; ``"capsule"``: of the segment joining both soles), and from then
-   on while it stays in the hull of both disks. The CoP
+   P0 (model.md section 4; ``zero_step = "disk"``: inside the new support
+   foot; ``"capsule"``: inside the hull of both feet), and from then
+   on while it stays in that hull. The CoP
    p = xi + k_xi / omega0 (xi - m) (m: the new support's centre for "disk",
    the soles' midpoint for "capsule", or ``ds_ref``), clipped to the hull,
    is split over the soles by their measured normal forces lambda_i:
@@ -80,8 +84,8 @@ class Plan:
     tau_s: float
     predicted_steps: Optional[int]
     # the CoP to hold during the step, world xy [m] (extended model E1); None:
-    # the balance layer's own rule (the paper's point, the support disk's
-    # nearest the ICP, while the ICP is outside the disk)
+    # the balance layer's own rule (the paper's point, the support foot's
+    # nearest the ICP, while the ICP is outside the foot)
     cop: Optional[np.ndarray] = None
     # T_ds: both soles stay down this long after the touchdown (extended model E2) [s]
     double_support_s: float = 0.0
@@ -307,10 +311,10 @@ class Walker:
     def _cop(self, icp: np.ndarray) -> np.ndarray:
         sw = self.swing
         if sw is not None and sw.held:
-            # E1: the decided CoP c (inside the support disk), held for the step,
+            # E1: the decided CoP c (inside the support foot), held for the step,
             # with the ICP's deviation from its prediction c + (icp0 - c) e^(omega0 t)
             # fed back, c + (1 + k_icp / omega0) (icp - pred), so that the deviation
-            # decays as e^(-k_icp t); clipped to the disk
+            # decays as e^(-k_icp t); clipped to the foot
             pred = sw.cop + (sw.icp0 - sw.cop) * math.exp(self.omega * (self.t_s - sw.t0_s))
             p = sw.cop + (1.0 + self.k_icp / self.omega) * (icp - pred)
             return self.foot.nearest(p, self.support_pos)
@@ -568,7 +572,7 @@ class Walker:
             if (self.icp_ref is not None or self.ds_hold) and self.other_pos is not None:
                 # double support: the measured sole loads lambda_i split the force; the
                 # soles' CoPs p_i = s_i + delta with delta = p - sum lambda_i s_i
-                # (clipped to each disk) give sum lambda_i p_i = p
+                # (clipped to each foot) give sum lambda_i p_i = p
                 fz = np.array([r.sole_normal_force_n(sup), r.sole_normal_force_n(other)])
                 lam = fz / fz.sum() if fz.sum() > 1e-6 else np.array([0.5, 0.5])
                 centres = (self.support_pos, self.other_pos)
