@@ -68,6 +68,12 @@ def test_fig6_push_is_beyond_this_robot():
     assert r["predicted_steps"] is None
     assert not r["lipm"]["captured"]
     assert not r["captured"] and r["failure"] == "fell"
+    # the sole model: the ICP the push gives, (-4.4, -2.4) cm, lies inside the 10 x 8 cm
+    # sole: balanced, N = 0; through the CoM (the LIPM's push) the ankles hold it with no
+    # step, as the LIPM does
+    r = sim.push(sim.fig6_dv(Robot().mass_kg), omnicap, controller="exact", duration_s=1.5, push_at="com")
+    assert r["lipm"]["captured"] and r["lipm"]["steps"] == 0
+    assert r["captured"] and r["steps"] == 0 and r["predicted_steps"] == 0
 
 
 def test_one_step_push_recovered_at_rest_in_the_predicted_step():
@@ -786,8 +792,11 @@ def test_compare_feet_counts_the_grid_by_hand(tmp_path, capsys):
     d = _fake_sweep({"disk_radius_m": 0.04}, disk, none, 0.25)
     c = sim.compare_feet(omnicap, s, d)["summary"]["com"]
     # 0.31 is off the 0.05 m/s grid: not counted
-    assert c["sole"] == {"mean_exact_mps": 0.3, "grid_pushes": 5, "grid_recovered": 5, "predicted_equals_taken": 5, "ankles_hold": 4, "ankles_hold_exact_steps": 0, "ankles_hold_exact_steps_at": [], "ankles_hold_exact_falls": 0}
-    assert c["disk"] == {"mean_exact_mps": 0.25, "grid_pushes": 5, "grid_recovered": 4, "predicted_equals_taken": 3, "ankles_hold": 4, "ankles_hold_exact_steps": 1, "ankles_hold_exact_steps_at": [[0.0, 0.25]], "ankles_hold_exact_falls": 0}
+    assert c["sole"] == {"mean_exact_mps": 0.3, "mean_none_mps": 0.25, "grid_pushes": 5, "grid_recovered": 5, "predicted_equals_taken": 5, "ankles_hold": 4, "ankles_hold_exact_steps": 0, "ankles_hold_exact_steps_at": [], "ankles_hold_exact_falls": 0}
+    assert c["disk"] == {"mean_exact_mps": 0.25, "mean_none_mps": 0.25, "grid_pushes": 5, "grid_recovered": 4, "predicted_equals_taken": 3, "ankles_hold": 4, "ankles_hold_exact_steps": 1, "ankles_hold_exact_steps_at": [[0.0, 0.25]], "ankles_hold_exact_falls": 0}
+    # of the 4 grid pushes the sole's ankles hold the disk model steps on one (0.25) and
+    # lets none fall
+    assert sim.compare_feet(omnicap, s, d)["summary"]["com"]["sole_ankles_hold"] == {"pushes": 4, "disk_exact_steps": 1, "disk_exact_falls": 0}
     with pytest.raises(ValueError, match="directions"):
         sim.compare_feet(omnicap, s, {**d, "directions": 2})
     with pytest.raises(ValueError, match="none"):
@@ -799,7 +808,7 @@ def test_compare_feet_counts_the_grid_by_hand(tmp_path, capsys):
     (tmp_path / "d.json").write_text(json.dumps(d))
     assert main(["compare-feet", str(tmp_path / "s.json"), str(tmp_path / "d.json")]) == 0
     out = capsys.readouterr().out
-    assert "| com | sole | 5 of 5 | 5 of 5 (100 %) | 4 | 0 | 0 |" in out and "| 0 | 0.300 | 0.250 | 0.250 | 0.400 | 0.350 |" in out
+    assert "| com | sole | 5 of 5 | 5 of 5 (100 %) | 4 | 0 | 0 |" in out and "| 0 | 0.300 | 0.250 | 0.250 | 0.250 | 0.400 | 0.350 |" in out
     (tmp_path / "bad.json").write_text("{}")
     with pytest.raises(SystemExit):
         main(["compare-feet", str(tmp_path / "bad.json"), str(tmp_path / "d.json")])

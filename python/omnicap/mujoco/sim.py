@@ -665,7 +665,9 @@ def compare_feet(omnicap_mod, sole: dict, disk: dict) -> dict:
     for rs, rd in zip(sole["rows"], disk["rows"]):
         d = {"direction_deg": rs["direction_deg"], "lipm_exact_mps": {"sole": rs["lipm"]["exact"]["max_dv_mps"], "disk": rd["lipm"]["exact"]["max_dv_mps"]}}
         for at in sole["push_points"]:
-            d[at] = {"exact_mps": {"sole": rs["humanoid"][at]["exact"]["max_dv_mps"], "disk": rd["humanoid"][at]["exact"]["max_dv_mps"]}, "none_mps": rs["humanoid"][at]["none"]["max_dv_mps"]}
+            # (the ankles' balance layer keeps its CoP on the foot model too: the disk's
+            # ankles hold less than the sole's)
+            d[at] = {r: {"sole": rs["humanoid"][at][c]["max_dv_mps"], "disk": rd["humanoid"][at][c]["max_dv_mps"]} for r, c in (("exact_mps", "exact"), ("none_mps", "none"))}
         out["directions"].append(d)
     summary: dict = {}
     for at in sole["push_points"]:
@@ -701,7 +703,19 @@ def compare_feet(omnicap_mod, sole: dict, disk: dict) -> dict:
                 "ankles_hold_exact_steps_at": stepped_at,
                 "ankles_hold_exact_falls": fell,
             }
-        summary[at]["mean_none_mps"] = sum(d[at]["none_mps"] for d in out["directions"]) / len(out["directions"])
+        for name in ("sole", "disk"):
+            summary[at][name]["mean_none_mps"] = sum(d[at]["none_mps"][name] for d in out["directions"]) / len(out["directions"])
+        # what the disk throws away: the grid pushes the real sole's ankles hold (the
+        # sole sweep's ``none``) on which the disk model steps, and lets fall
+        held_by_sole = steps = falls = 0
+        for rs, rd in zip(sole["rows"], disk["rows"]):
+            ankles = {x["dv_mps"] for x in rs["runs"][at]["none"] if x["captured"] and _on_grid(x["dv_mps"])}
+            for x in rd["runs"][at]["exact"]:
+                if _on_grid(x["dv_mps"]) and x["dv_mps"] in ankles:
+                    held_by_sole += 1
+                    steps += x["steps"] > 0
+                    falls += not x["captured"]
+        summary[at]["sole_ankles_hold"] = {"pushes": held_by_sole, "disk_exact_steps": steps, "disk_exact_falls": falls}
     summary["lipm_mean_exact_mps"] = {name: sum(d["lipm_exact_mps"][name] for d in out["directions"]) / len(out["directions"]) for name in ("sole", "disk")}
     out["summary"] = summary
     return out
@@ -711,13 +725,13 @@ def compare_feet_markdown(c: dict) -> str:
     """``compare_feet``'s tables, as docs/mujoco/README.md shows them."""
     lines = []
     pts = c["push_points"]
-    head = "| direction (deg) | " + " | ".join(f"{at}: sole | {at}: disk | {at}: ankles" for at in pts) + " | LIPM sole | LIPM disk |"
-    lines += [head, "|---" * (1 + 3 * len(pts) + 2) + "|"]
+    head = "| direction (deg) | " + " | ".join(f"{at}: exact, sole | {at}: exact, disk | {at}: ankles, sole | {at}: ankles, disk" for at in pts) + " | LIPM exact, sole | LIPM exact, disk |"
+    lines += [head, "|---" * (1 + 4 * len(pts) + 2) + "|"]
     for d in c["directions"]:
-        cells = [f"{d[at]['exact_mps']['sole']:.3f} | {d[at]['exact_mps']['disk']:.3f} | {d[at]['none_mps']:.3f}" for at in pts]
+        cells = [f"{d[at]['exact_mps']['sole']:.3f} | {d[at]['exact_mps']['disk']:.3f} | {d[at]['none_mps']['sole']:.3f} | {d[at]['none_mps']['disk']:.3f}" for at in pts]
         lines.append(f"| {d['direction_deg']:.0f} | " + " | ".join(cells) + f" | {d['lipm_exact_mps']['sole']:.3f} | {d['lipm_exact_mps']['disk']:.3f} |")
     s = c["summary"]
-    cells = [f"**{s[at]['sole']['mean_exact_mps']:.3f}** | **{s[at]['disk']['mean_exact_mps']:.3f}** | {s[at]['mean_none_mps']:.3f}" for at in pts]
+    cells = [f"**{s[at]['sole']['mean_exact_mps']:.3f}** | **{s[at]['disk']['mean_exact_mps']:.3f}** | {s[at]['sole']['mean_none_mps']:.3f} | {s[at]['disk']['mean_none_mps']:.3f}" for at in pts]
     lines.append("| mean | " + " | ".join(cells) + f" | {s['lipm_mean_exact_mps']['sole']:.3f} | {s['lipm_mean_exact_mps']['disk']:.3f} |")
     lines += ["", "| push at | foot | grid pushes recovered | predicted N = steps taken | grid pushes the ankles hold | of those, exact steps | of those, exact falls |", "|---|---|---|---|---|---|---|"]
     for at in pts:
@@ -725,6 +739,10 @@ def compare_feet_markdown(c: dict) -> str:
             x = s[at][name]
             pct = f" ({100.0 * x['predicted_equals_taken'] / x['grid_recovered']:.0f} %)" if x["grid_recovered"] else ""
             lines.append(f"| {at} | {name} | {x['grid_recovered']} of {x['grid_pushes']} | {x['predicted_equals_taken']} of {x['grid_recovered']}{pct} | {x['ankles_hold']} | {x['ankles_hold_exact_steps']} | {x['ankles_hold_exact_falls']} |")
+    lines += ["", "| push at | grid pushes the sole's ankles hold | the disk model steps on | and lets fall |", "|---|---|---|---|"]
+    for at in pts:
+        x = s[at]["sole_ankles_hold"]
+        lines.append(f"| {at} | {x['pushes']} | {x['disk_exact_steps']} | {x['disk_exact_falls']} |")
     return "\n".join(lines)
 
 
@@ -816,7 +834,11 @@ def polar_svg(result: dict, size: int = 520) -> str:
     for frac in (0.25, 0.5, 0.75, 1.0):
         out.append(f'<circle cx="{cx}" cy="{cy}" r="{frac * rmax * scale:.1f}" fill="none" stroke="#ccc"/>')
         # drawn over the curves (below), haloed so that they stay readable
-        ring_labels.append(f'<text x="{cx + 3}" y="{cy + frac * rmax * scale - 3:.1f}" fill="#555" paint-order="stroke" stroke="white" stroke-width="3">{frac * rmax:.2f} m/s</text>')
+        # a white halo drawn as its own text under the label (``paint-order`` is not
+        # honoured by every SVG renderer: some then paint the white stroke over the text)
+        at = f'x="{cx + 3}" y="{cy + frac * rmax * scale - 3:.1f}"'
+        ring_labels.append(f'<text {at} fill="white" stroke="white" stroke-width="3">{frac * rmax:.2f} m/s</text>')
+        ring_labels.append(f'<text {at} fill="#555">{frac * rmax:.2f} m/s</text>')
     for deg in range(0, 360, 45):
         th = math.radians(deg)
         x, y = cx + rmax * scale * math.cos(th), cy - rmax * scale * math.sin(th)
