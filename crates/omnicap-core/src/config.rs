@@ -706,26 +706,26 @@ mod tests {
         assert!(text.contains("0.19") && text.contains("sole"), "{text}");
         narrow.analysis.icp_max_m = 0.2;
         narrow.check().unwrap();
-        // the problem takes a sole, but not with E1's choices or E2's
-        // double support yet (model.md section 11)
+        // the problem takes a sole with E1's choices and E2's double
+        // support too (model.md section 11.1); E2 still asks for the
+        // capsule P0, naming both fields
         crate::Problem::new(&c).unwrap();
         let mut cop = c.clone();
         cop.analysis.cop = CopConfig {
             rings: 2,
             directions: 8,
         };
-        assert_eq!(
-            field_of(crate::Problem::new(&cop).unwrap_err()),
-            "analysis.cop"
-        );
+        assert_eq!(crate::Problem::new(&cop).unwrap().model().cop_choices().len(), 16);
         let mut ds = c.clone();
-        ds.analysis.zero_step = ZeroStep::Capsule;
         ds.robot.double_support_s = 0.05;
+        let text = ds.check().unwrap_err().to_string();
+        assert!(
+            text.contains("robot.double_support_s") && text.contains("zero_step"),
+            "{text}"
+        );
+        ds.analysis.zero_step = ZeroStep::Capsule;
         ds.check().unwrap();
-        let e = crate::Problem::new(&ds).unwrap_err();
-        let text = e.to_string();
-        assert_eq!(field_of(e), "robot.double_support_s");
-        assert!(text.contains("robot.sole"), "{text}");
+        assert_eq!(crate::Problem::new(&ds).unwrap().model().double_support_s(), 0.05);
     }
 
     #[test]

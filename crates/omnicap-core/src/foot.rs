@@ -273,8 +273,42 @@ impl FootShape {
     /// [`FootShape::boundary_distance_m`] times `(cos, sin)`.
     #[inline]
     pub fn boundary_point(&self, direction_rad: f64) -> [f64; 2] {
-        let d = self.boundary_distance_m(direction_rad);
-        [d * direction_rad.cos(), d * direction_rad.sin()]
+        let (c, s) = (direction_rad.cos(), direction_rad.sin());
+        match *self {
+            FootShape::Disk { radius_m } => [radius_m * c, radius_m * s],
+            FootShape::Sole { .. } => self.boundary_point_toward([c, s]),
+        }
+    }
+
+    /// The point where the ray from the foot position along `direction`
+    /// (support frame; any length > 0) leaves S, m: b(phi) of feet.md F2
+    /// for `direction = (cos phi, sin phi)`, the form E1's CoP choices on a
+    /// sole take (the direction turned from theta_cp's by a product, no
+    /// trigonometry). Disk: `w direction / |direction|`. Sole: `d
+    /// direction` with `d = min(L / (2 |dx|), W / (2 |dy|))` (a zero
+    /// component bounds nothing), so that the point lies on S's boundary
+    /// whatever the direction's length.
+    #[inline]
+    pub fn boundary_point_toward(&self, direction: [f64; 2]) -> [f64; 2] {
+        let [dx, dy] = direction;
+        let d = match *self {
+            FootShape::Disk { radius_m } => radius_m / radius(direction),
+            FootShape::Sole { length_m, width_m } => {
+                let (c, s) = (dx.abs(), dy.abs());
+                let along = if c > 0.0 {
+                    0.5 * length_m / c
+                } else {
+                    f64::INFINITY
+                };
+                let across = if s > 0.0 {
+                    0.5 * width_m / s
+                } else {
+                    f64::INFINITY
+                };
+                along.min(across)
+            }
+        };
+        [d * dx, d * dy]
     }
 }
 

@@ -254,8 +254,9 @@ impl Problem {
     pub fn candidate_successor_cop(&self, x: &StateParts, c: &Candidate, cop: usize) -> Successor {
         let model = self.model();
         if model.has_sole() {
-            // a sole has the one CoP choice (Problem::new)
-            return self.candidate_successor(x, c);
+            let td = self.candidate_touchdown_xy_cop(x, self.candidate_duration_s(x, c), cop);
+            let icp = [td[0] - c.input_xy[0], c.input_xy[1] - td[1]];
+            return self.classify_reset(icp, TouchdownIcp::from_xy(td), c.input_xy, c.swing_next);
         }
         let tau = self.candidate_duration_s(x, c);
         let (a, b) = model.touchdown_ab(x.r_cp, model.growth(tau), cop);
@@ -324,9 +325,41 @@ impl Problem {
     #[doc(hidden)]
     #[inline]
     pub fn candidate_touchdown_xy(&self, x: &StateParts, tau: f64) -> [f64; 2] {
+        self.candidate_touchdown_xy_cop(x, tau, 0)
+    }
+
+    /// [`Problem::candidate_touchdown_xy`] with CoP choice `cop` held (E1
+    /// on a sole, [`crate::Model::sole_cop_xy`]; 0 is the paper's): what
+    /// the solver's sole rows and [`Problem::reset_icps_cop_rows`] hold,
+    /// bit for bit.
+    #[doc(hidden)]
+    #[inline]
+    pub fn candidate_touchdown_xy_cop(&self, x: &StateParts, tau: f64, cop: usize) -> [f64; 2] {
         let model = self.model();
         let icp = [x.r_cp * x.cos_theta, x.r_cp * x.sin_theta];
-        model.sole_touchdown_xy(icp, model.growth(tau))
+        let held = model.sole_cop_xy(icp, x.cos_theta, x.sin_theta, cop);
+        crate::Model::held_cop_icp(held, icp, model.growth(tau))
+    }
+
+    /// [`Problem::candidate_reset_icp`] with CoP choice `cop` (E1; 0 is
+    /// the paper's): the reset ICP of that pair, bit for bit the row
+    /// [`Problem::reset_icps_cop_rows`] writes.
+    #[doc(hidden)]
+    #[inline]
+    pub fn candidate_reset_icp_cop(
+        &self,
+        x: &StateParts,
+        c: &Candidate,
+        tau: f64,
+        cop: usize,
+    ) -> [f64; 2] {
+        let model = self.model();
+        if model.has_sole() {
+            let td = self.candidate_touchdown_xy_cop(x, tau, cop);
+            return [td[0] - c.input_xy[0], c.input_xy[1] - td[1]];
+        }
+        let (a, b) = model.touchdown_ab(x.r_cp, model.growth(tau), cop);
+        crate::Model::reset_icp_ab(a, b, x.cos_theta, x.sin_theta, c.input_xy)
     }
 
     /// Step duration tau (eq. 7) from the state's swing foot to `c`, s.
@@ -385,7 +418,8 @@ impl Problem {
     /// that the choices share one evaluation of `exp`: row q of the
     /// outputs, `q * len..(q + 1) * len` for `len` landings (the shortest
     /// of `growth`, `ux` and `uy`), receives choice q's touchdown ICP `(a,
-    /// b)` in the state's ICP frame in `r_hat` and `across`; rows past the
+    /// b)` in the state's ICP frame in `r_hat` and `across` (for a sole its
+    /// Cartesian `(x, y)`, [`Problem::touchdown_of`]); rows past the
     /// outputs' length are not written. Bit for bit
     /// [`Problem::candidate_successor_cop`]'s numbers.
     #[doc(hidden)]
@@ -525,6 +559,20 @@ fn reset_row_of_choice(
     out: ResetSlices<'_>,
 ) {
     let model = problem.model();
+    if model.has_sole() {
+        // feet.md F2: choice cop's CoP, the touchdown ICP (x, y) in r_hat
+        // and across
+        let icp = [x.r_cp * x.cos_theta, x.r_cp * x.sin_theta];
+        reset_row_sole(
+            model.sole_cop_xy(icp, x.cos_theta, x.sin_theta, cop),
+            icp,
+            growth.iter().copied(),
+            ux,
+            uy,
+            out,
+        );
+        return;
+    }
     match model.cop_choices().get(cop).filter(|_| cop > 0) {
         Some(&choice) => reset_row_cop(
             x.r_cp,

@@ -268,6 +268,10 @@ pub struct Model {
     pub(crate) t_ds: f64,
     /// exp(omega0 T_ds).
     pub(crate) ds_growth: f64,
+    /// Per CoP choice (input order): `(i / R, cos phi_j, sin phi_j)` with
+    /// `phi_j = 2 pi j / K`, from which a sole's choices are placed for
+    /// each theta_cp ([`Model::sole_cop_xy`]).
+    pub(crate) cop_turns: Vec<[f64; 3]>,
 }
 
 /// The CoP choices of E1 in input order: the paper's (i = R, j = 0) first,
@@ -275,6 +279,24 @@ pub struct Model {
 /// b(phi_j)`, b the point where the ray at phi_j leaves the foot
 /// ([`FootShape::boundary_distance_m`]; the disk's is w in every direction,
 /// so the choices do not depend on theta_cp).
+/// `(i / R, cos phi_j, sin phi_j)` of each CoP choice of [`cop_choices`],
+/// in the same order (`(1, 1, 0)` for the paper's).
+fn cop_turns(rings: u32, directions: u32) -> Vec<[f64; 3]> {
+    let mut out = Vec::with_capacity(rings as usize * directions as usize);
+    for i in (1..=rings).rev() {
+        for j in 0..directions {
+            let phi = std::f64::consts::TAU * f64::from(j) / f64::from(directions);
+            let fraction = f64::from(i) / f64::from(rings);
+            out.push(if j == 0 {
+                [fraction, 1.0, 0.0]
+            } else {
+                [fraction, phi.cos(), phi.sin()]
+            });
+        }
+    }
+    out
+}
+
 fn cop_choices(foot: &FootShape, rings: u32, directions: u32) -> Vec<CopChoice> {
     let mut out = Vec::with_capacity(rings as usize * directions as usize);
     for i in (1..=rings).rev() {
@@ -320,6 +342,7 @@ impl Model {
             cop_directions: c.analysis.cop.directions,
             t_ds: r.double_support_s,
             ds_growth: exp((r.gravity_mps2 / r.com_height_m).sqrt() * r.double_support_s),
+            cop_turns: cop_turns(c.analysis.cop.rings, c.analysis.cop.directions),
         }
     }
 
@@ -382,6 +405,9 @@ impl Model {
     /// frame, m. The paper's choice is the point of the disk nearest the
     /// ICP (the ICP itself when `r_cp <= w`).
     pub fn cop_point(&self, r_cp: f64, cos_theta: f64, sin_theta: f64, cop: usize) -> [f64; 2] {
+        if self.has_sole() {
+            return self.sole_cop_xy([r_cp * cos_theta, r_cp * sin_theta], cos_theta, sin_theta, cop);
+        }
         match self.cop.get(cop) {
             Some(c) if cop > 0 => [
                 c.along_m * cos_theta - c.across_m * sin_theta,
@@ -399,9 +425,18 @@ impl Model {
     /// nearest `t` and `d = t - p`, `q = p + w d / |d|`, so the lift-off ICP
     /// is `p + d (w + (|d| - w) e_ds) / |d|` (eq. 10 about the segment).
     /// Returns `(q, lift-off ICP)`.
+    ///
+    /// A sole (feet.md F3): q is the point of the hull of both soles
+    /// nearest the touchdown ICP ([`FootShape::hull_nearest`]), and the
+    /// lift-off ICP `q + (t - q) e_ds` per axis (the ICP itself, exactly,
+    /// when it lies in the closed hull).
     #[inline]
     pub fn double_support(&self, td: TouchdownIcp, u_xy: [f64; 2]) -> ([f64; 2], [f64; 2]) {
         let t = td.xy();
+        if self.has_sole() {
+            let q = self.foot.hull_nearest(t, u_xy);
+            return (q, Self::held_cop_icp(q, t, self.ds_growth));
+        }
         let [ux, uy] = u_xy;
         let uu = ux * ux + uy * uy;
         let along = t[0] * ux + t[1] * uy;
@@ -435,11 +470,53 @@ impl Model {
     /// paths keep eq. 10.
     #[inline(always)]
     pub fn sole_touchdown_xy(&self, icp_xy: [f64; 2], growth: f64) -> [f64; 2] {
-        let c = self.foot.nearest_cop(icp_xy);
+        Self::held_cop_icp(self.foot.nearest_cop(icp_xy), icp_xy, growth)
+    }
+
+    /// The ICP after holding the CoP `cop` (any frame, m) for a phase of
+    /// ICP growth `growth` from `icp`: `cop + (icp - cop) growth`, per
+    /// axis in this order of operations (eq. 4; `icp` itself when it is
+    /// the CoP). The one form of a sole's touchdown (every CoP choice, the
+    /// solver's rows and the controller's blocks) and of its lift-off
+    /// after double support.
+    #[inline(always)]
+    pub fn held_cop_icp(cop: [f64; 2], icp: [f64; 2], growth: f64) -> [f64; 2] {
         [
-            c[0] + (icp_xy[0] - c[0]) * growth,
-            c[1] + (icp_xy[1] - c[1]) * growth,
+            cop[0] + (icp[0] - cop[0]) * growth,
+            cop[1] + (icp[1] - cop[1]) * growth,
         ]
+    }
+
+    /// The CoP of choice `cop` on a sole (feet.md F2), support frame, m,
+    /// for the start ICP `icp_xy` in direction `(cos_theta, sin_theta)`:
+    /// the paper's choice (`cop = 0`, or out of range) is the sole point
+    /// nearest the ICP ([`FootShape::nearest_cop`]); choice (i, j) is `(i
+    /// / R) b(theta_cp + 2 pi j / K)`, b the point where the ray from the
+    /// sole's centre leaves it ([`FootShape::boundary_point_toward`] of the
+    /// direction turned by `phi_j`: `(c cos phi_j - s sin phi_j, s cos
+    /// phi_j + c sin phi_j)`, for `j = 0` the ICP's own). Unlike the disk's,
+    /// the choices turn with theta_cp and change their distance with it.
+    /// For a disk this is the disk's choice point too (up to rounding; the
+    /// disk's paths keep [`Model::cop_point`]'s own form).
+    #[inline]
+    pub fn sole_cop_xy(
+        &self,
+        icp_xy: [f64; 2],
+        cos_theta: f64,
+        sin_theta: f64,
+        cop: usize,
+    ) -> [f64; 2] {
+        match self.cop_turns.get(cop).filter(|_| cop > 0) {
+            Some(&[fraction, cp, sp]) => {
+                let dir = [
+                    cos_theta * cp - sin_theta * sp,
+                    sin_theta * cp + cos_theta * sp,
+                ];
+                let b = self.foot.boundary_point_toward(dir);
+                [fraction * b[0], fraction * b[1]]
+            }
+            None => self.foot.nearest_cop(icp_xy),
+        }
     }
 
     /// Whether the paths of this model take a sole's 2-D touchdown
@@ -682,7 +759,7 @@ impl Model {
     /// T_ds > 0, the double support after touchdown (E2).
     pub fn step_with(&self, x: &State, u: Polar, cop: usize) -> Step {
         if self.has_sole() {
-            return self.step_sole(x, u);
+            return self.step_sole(x, u, cop);
         }
         let duration_s = self.step_duration_s(x.swing, u);
         let (c, s) = (x.icp.theta.cos(), x.icp.theta.sin());
@@ -722,23 +799,34 @@ impl Model {
         }
     }
 
-    /// [`Model::step_with`] for a sole (feet.md F2; one CoP choice and no
-    /// double support, as [`crate::Problem::new`] requires): the CoP at the
-    /// sole point nearest the ICP, the 2-D touchdown
-    /// [`Model::sole_touchdown_xy`], the reset of model.md section 3.3.
-    fn step_sole(&self, x: &State, u: Polar) -> Step {
+    /// [`Model::step_with`] for a sole (feet.md F2-F3): the CoP of choice
+    /// `cop` ([`Model::sole_cop_xy`]; the paper's is the sole point nearest
+    /// the ICP), the 2-D touchdown `c + (icp - c) e` ([`Model::held_cop_icp`]),
+    /// with double support (T_ds > 0) after a touchdown outside P0 the CoP
+    /// held at the hull point nearest the touchdown ICP
+    /// ([`Model::double_support`]), and the reset of model.md section 3.3.
+    fn step_sole(&self, x: &State, u: Polar, cop: usize) -> Step {
         let duration_s = self.step_duration_s(x.swing, u);
-        let icp_xy = x.icp.to_xy();
-        let td = self.sole_touchdown_xy(icp_xy, self.growth(duration_s));
+        let (c, s) = (x.icp.theta.cos(), x.icp.theta.sin());
+        let icp_xy = [x.icp.r * c, x.icp.r * s];
+        let cop_xy = self.sole_cop_xy(icp_xy, c, s, cop);
+        let td = Self::held_cop_icp(cop_xy, icp_xy, self.growth(duration_s));
         let u_xy = u.to_xy();
-        let icp_next_xy = [td[0] - u_xy[0], u_xy[1] - td[1]];
+        let icp_touchdown_next_xy = [td[0] - u_xy[0], u_xy[1] - td[1]];
         let touchdown = TouchdownIcp::from_xy(td);
+        let (double_support_cop_xy, icp_next_xy) =
+            if self.t_ds > 0.0 && !self.in_zero_step(icp_touchdown_next_xy, touchdown, u_xy) {
+                let (q, lo) = self.double_support(touchdown, u_xy);
+                (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
+            } else {
+                (None, icp_touchdown_next_xy)
+            };
         Step {
             duration_s,
-            cop_xy: self.foot.nearest_cop(icp_xy),
+            cop_xy,
             icp_at_touchdown: touchdown.polar(),
-            icp_touchdown_next_xy: icp_next_xy,
-            double_support_cop_xy: None,
+            icp_touchdown_next_xy,
+            double_support_cop_xy,
             icp_next_xy,
             next: State {
                 icp: Polar::new(

@@ -76,25 +76,6 @@ impl Problem {
     /// field), then builds the model and the grid.
     pub fn new(config: &Config) -> Result<Self> {
         config.check()?;
-        if config.robot.sole.is_some() {
-            // feet.md F2 reads E1's choices on the rectangle and F3 E2's
-            // hull; neither is modelled yet (model.md section 11): refuse
-            // rather than solve the disk's formulas for a rectangle
-            if config.analysis.cop.rings * config.analysis.cop.directions > 1 {
-                return Err(CoreError::invalid(
-                    "analysis.cop",
-                    "CoP choices (rings, directions other than 1, 1) are not modelled with \
-                     [robot.sole] yet; set rings = directions = 1 or give robot.foot_radius_m",
-                ));
-            }
-            if config.robot.double_support_s > 0.0 {
-                return Err(CoreError::invalid(
-                    "robot.double_support_s",
-                    "double support is not modelled with [robot.sole] yet; set it to 0 or give \
-                     robot.foot_radius_m",
-                ));
-            }
-        }
         let model = Model::new_unchecked(config);
         let grid = Grid::new(&model, config.analysis.grid);
         Ok(Problem {

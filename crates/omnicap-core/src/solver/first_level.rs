@@ -60,8 +60,10 @@ impl<'p> Sweeper<'p> {
         let captured = match self.kind {
             RowKind::Words { .. } => self.level_one_words(row, codes),
             RowKind::Paper => self.level_one_slots(row, codes),
-            RowKind::Sole { .. } => self.level_one_sole(row, codes),
-            RowKind::Choices { count } => self.level_one_by_landing(row, count, codes),
+            RowKind::Sole { count: 1, .. } => self.level_one_sole(row, codes),
+            RowKind::Choices { count } | RowKind::Sole { count, .. } => {
+                self.level_one_by_landing(row, count, codes)
+            }
         };
         if captured {
             return 1;
@@ -148,10 +150,14 @@ impl<'p> Sweeper<'p> {
         false
     }
 
-    /// [`RowKind::Choices`] with `choices` CoP choices: whether a slot
-    /// reaches P0, the codes of the others landing by landing.
+    /// [`RowKind::Choices`] with `choices` CoP choices (and
+    /// [`RowKind::Sole`] with more than one): whether a slot reaches P0
+    /// (for a sole, or a surrounding set of balanced states only, L = 1 +
+    /// 0), the codes of the others landing by landing.
     #[inline]
     fn level_one_by_landing(&self, row: &Row, choices: usize, codes: Codes<'_>) -> bool {
+        let sole = matches!(self.kind, RowKind::Sole { .. });
+        let grid = self.problem.grid();
         // landing-major, so that codes come in increasing landing order
         // and several CoP choices leading to one surrounding set are
         // deduplicated among the landing's own (no sort)
@@ -166,6 +172,9 @@ impl<'p> Sweeper<'p> {
                     Successor::Captured => return true,
                     Successor::Outside => {}
                     Successor::Cell(c) => {
+                        if sole && grid.first_level_above(&c, &self.balanced, 0).is_none() {
+                            return true;
+                        }
                         let key = code_key(j, c);
                         if codes.keep
                             && !codes.scratch[first..].contains(&key)

@@ -166,8 +166,13 @@ impl<'p> Sweeper<'p> {
             v.resize(len, 0.0);
         }
         let n = self.inputs;
-        if let RowKind::Sole { foot } = self.kind {
-            self.sole_row(&foot, [r_cp * c, r_cp * s], growth, row);
+        if let RowKind::Sole { count, .. } = self.kind {
+            let icp = [r_cp * c, r_cp * s];
+            for q in 0..count {
+                // choice 0: the sole point nearest the ICP
+                let cop = model.sole_cop_xy(icp, c, s, q);
+                self.sole_row(cop, icp, growth, q * n..(q + 1) * n, row);
+            }
             self.finish_row(row);
             return;
         }
@@ -215,21 +220,29 @@ impl<'p> Sweeper<'p> {
         self.finish_row(row);
     }
 
-    /// [`RowKind::Sole`] rows (the sizes set by the caller): the touchdown
-    /// ICP `c + (icp - c) g` of [`crate::Model::sole_touchdown_xy`] in
-    /// `r_hat` (x) and `across` (y), bit for bit, and its reset (model.md
-    /// section 3.3), in a branch-free loop.
+    /// One CoP choice's part `slots` of a [`RowKind::Sole`] row (the
+    /// sizes set by the caller), the CoP held at `cop`: the touchdown ICP
+    /// `cop + (icp - cop) g` of [`crate::Model::held_cop_icp`] in `r_hat`
+    /// (x) and `across` (y), bit for bit, and its reset (model.md section
+    /// 3.3), in a branch-free loop.
     #[inline(always)]
-    fn sole_row(&self, foot: &crate::FootShape, icp: [f64; 2], growth: &[f64], row: &mut Row) {
+    fn sole_row(
+        &self,
+        cop: [f64; 2],
+        icp: [f64; 2],
+        growth: &[f64],
+        slots: std::ops::Range<usize>,
+        row: &mut Row,
+    ) {
         let out = crate::kernel::ResetSlices {
-            r_hat: &mut row.r_hat,
-            across: &mut row.across,
-            alpha: &mut row.alpha,
-            beta: &mut row.beta,
-            r2: &mut row.r2,
+            r_hat: &mut row.r_hat[slots.clone()],
+            across: &mut row.across[slots.clone()],
+            alpha: &mut row.alpha[slots.clone()],
+            beta: &mut row.beta[slots.clone()],
+            r2: &mut row.r2[slots],
         };
         crate::kernel::reset_row_sole(
-            foot.nearest_cop(icp),
+            cop,
             icp,
             growth.iter().copied(),
             &self.ux,
@@ -248,9 +261,9 @@ impl<'p> Sweeper<'p> {
             // E1's rows are classified sparsely (landing by landing, the
             // first capture ends the state): their angles are formed where
             // needed, and they keep no slot list
-            RowKind::Choices { .. } => return,
+            kind if kind.by_landing() => return,
             RowKind::Words { foot_m } => Some(foot_m),
-            RowKind::Paper | RowKind::Sole { .. } => None,
+            _ => None,
         };
         row.theta.extend_from_slice(&row.alpha);
         crate::kernel::theta_cells_body(
@@ -370,9 +383,10 @@ impl<'p> Sweeper<'p> {
     #[inline]
     pub(super) fn successor(&self, row: &Row, k: usize) -> Successor {
         // (no division for the paper's single choice: this is the hot path)
-        let j = match self.kind {
-            RowKind::Choices { .. } => k % self.inputs,
-            RowKind::Words { .. } | RowKind::Paper | RowKind::Sole { .. } => k,
+        let j = if self.kind.by_landing() {
+            k % self.inputs
+        } else {
+            k
         };
         let r2 = row.r2[k];
         if r2 > self.dead_r2[j] {
@@ -407,7 +421,7 @@ impl<'p> Sweeper<'p> {
     #[inline]
     pub(super) fn candidates<'r>(&'r self, row: &'r Row) -> impl Iterator<Item = usize> + 'r {
         // E1's rows keep no slot list ([`Sweeper::finish_row`]): filtered here
-        let many = matches!(self.kind, RowKind::Choices { .. }).then(|| {
+        let many = self.kind.by_landing().then(|| {
             row.r2
                 .iter()
                 .enumerate()

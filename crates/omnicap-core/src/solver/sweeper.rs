@@ -25,15 +25,20 @@ pub(super) enum RowKind {
     /// slot list, the slots with `r2 <= dead_r2`, and each slot's angle
     /// in theta_cp cells.
     Paper,
-    /// A sole (feet.md F2-F3): one CoP choice (the sole point nearest the
-    /// ICP), the 2-D touchdown [`crate::Model::sole_touchdown_xy`] held as
-    /// Cartesian `(x, y)` in the row's `r_hat` and `across`, any P0; read
-    /// like [`RowKind::Paper`] rows (a slot list and angles), with the
-    /// balanced states at level 0 and a surrounding set of balanced states
-    /// counting as level 1.
+    /// A sole (feet.md F2-F3): `count` CoP choices per landing (one, the
+    /// sole point nearest the ICP, unless E1's are asked for:
+    /// [`crate::Model::sole_cop_xy`]), the 2-D touchdown
+    /// [`crate::Model::held_cop_icp`] held as Cartesian `(x, y)` in the
+    /// row's `r_hat` and `across`, any P0 and double support; with one
+    /// choice read like [`RowKind::Paper`] rows (a slot list and angles),
+    /// with more like [`RowKind::Choices`] rows (slot `q * inputs + j`,
+    /// landing by landing), with the balanced states at level 0 and a
+    /// surrounding set of balanced states counting as level 1.
     Sole {
         /// The sole.
         foot: FootShape,
+        /// CoP choices per landing (>= 1).
+        count: usize,
     },
     /// E1: `count` (> 1) CoP choices per landing, slot `q * inputs + j`;
     /// no slot list or angles (classified sparsely, landing by landing).
@@ -49,9 +54,7 @@ impl RowKind {
         let model = problem.model();
         let count = model.cop_choices().len();
         if let sole @ FootShape::Sole { .. } = *model.foot() {
-            // Problem::new: one CoP choice, no double support
-            debug_assert_eq!(count, 1);
-            return RowKind::Sole { foot: sole };
+            return RowKind::Sole { foot: sole, count };
         }
         if count > 1 {
             return RowKind::Choices { count };
@@ -72,9 +75,16 @@ impl RowKind {
     #[inline]
     pub(super) fn choices(self) -> usize {
         match self {
-            RowKind::Words { .. } | RowKind::Paper | RowKind::Sole { .. } => 1,
-            RowKind::Choices { count } => count,
+            RowKind::Words { .. } | RowKind::Paper => 1,
+            RowKind::Choices { count } | RowKind::Sole { count, .. } => count,
         }
+    }
+
+    /// Whether rows of this kind are read landing by landing (several CoP
+    /// choices per landing: no slot list or angles, slot `q * inputs + j`).
+    #[inline]
+    pub(super) fn by_landing(self) -> bool {
+        self.choices() > 1
     }
 }
 
