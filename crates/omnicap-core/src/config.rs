@@ -715,7 +715,14 @@ mod tests {
             rings: 2,
             directions: 8,
         };
-        assert_eq!(crate::Problem::new(&cop).unwrap().model().cop_choices().len(), 16);
+        assert_eq!(
+            crate::Problem::new(&cop)
+                .unwrap()
+                .model()
+                .cop_choices()
+                .len(),
+            16
+        );
         let mut ds = c.clone();
         ds.robot.double_support_s = 0.05;
         let text = ds.check().unwrap_err().to_string();
@@ -725,7 +732,10 @@ mod tests {
         );
         ds.analysis.zero_step = ZeroStep::Capsule;
         ds.check().unwrap();
-        assert_eq!(crate::Problem::new(&ds).unwrap().model().double_support_s(), 0.05);
+        assert_eq!(
+            crate::Problem::new(&ds).unwrap().model().double_support_s(),
+            0.05
+        );
     }
 
     #[test]

@@ -452,6 +452,51 @@ mod tests {
         }
     }
 
+    /// b(phi) of feet.md F2 on the 0.10 x 0.08 sole (L/2 = 0.05, W/2 =
+    /// 0.04) by hand, on each edge and at a corner: the ray along `(dx,
+    /// dy)` meets x = +-0.05 at `0.05 / |dx|` and y = +-0.04 at `0.04 /
+    /// |dy|`, the nearer counts; the direction's length does not matter.
+    #[test]
+    fn sole_boundary_point_on_each_edge_and_at_a_corner() {
+        let cases = [
+            // front edge x = 0.05: (1, 0.5) meets it at t = 0.05 (y = 0.025)
+            ([1.0, 0.5], [0.05, 0.025]),
+            ([2.0, 1.0], [0.05, 0.025]),
+            ([1.0, 0.0], [0.05, 0.0]),
+            // back edge x = -0.05: (-2, 1) at t = 0.025, y = 0.025
+            ([-2.0, 1.0], [-0.05, 0.025]),
+            // the +y side: (1, 1) at t = min(0.05, 0.04) = 0.04
+            ([1.0, 1.0], [0.04, 0.04]),
+            ([0.0, 1.0], [0.0, 0.04]),
+            // the -y side: (-1, -2) at t = min(0.05, 0.02) = 0.02
+            ([-1.0, -2.0], [-0.02, -0.04]),
+            ([0.0, -3.0], [0.0, -0.04]),
+            // the corners: (5, 4) at t = 0.01 on both
+            ([5.0, 4.0], [0.05, 0.04]),
+            ([-0.5, -0.4], [-0.05, -0.04]),
+            ([0.05, -0.04], [0.05, -0.04]),
+        ];
+        for (dir, want) in cases {
+            let got = SOLE.boundary_point_toward(dir);
+            assert!(
+                (got[0] - want[0]).abs() < 1e-17 && (got[1] - want[1]).abs() < 1e-17,
+                "{dir:?}: {got:?} vs {want:?}"
+            );
+        }
+        // the angle form is the same point
+        let phi = 0.5f64.atan2(1.0);
+        assert_eq!(
+            SOLE.boundary_point(phi),
+            SOLE.boundary_point_toward([phi.cos(), phi.sin()])
+        );
+        // the disk: w along the direction, whatever its length
+        let got = DISK.boundary_point_toward([3.0, 4.0]);
+        assert!(
+            (got[0] - 0.024).abs() < 1e-17 && (got[1] - 0.032).abs() < 1e-17,
+            "{got:?}"
+        );
+    }
+
     /// The hull of two soles: strict, the corridor between them included,
     /// the corners' cut-off triangles of a diagonal pair excluded.
     #[test]

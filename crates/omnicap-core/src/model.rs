@@ -406,7 +406,12 @@ impl Model {
     /// ICP (the ICP itself when `r_cp <= w`).
     pub fn cop_point(&self, r_cp: f64, cos_theta: f64, sin_theta: f64, cop: usize) -> [f64; 2] {
         if self.has_sole() {
-            return self.sole_cop_xy([r_cp * cos_theta, r_cp * sin_theta], cos_theta, sin_theta, cop);
+            return self.sole_cop_xy(
+                [r_cp * cos_theta, r_cp * sin_theta],
+                cos_theta,
+                sin_theta,
+                cop,
+            );
         }
         match self.cop.get(cop) {
             Some(c) if cop > 0 => [
@@ -1166,6 +1171,148 @@ mod tests {
             // out of range means the paper's too
             assert_eq!(m.step_with(&x, Polar::new(0.1, PI / 2.0), 99), s);
         }
+    }
+
+    fn sole_model(rings: u32, directions: u32, t_ds: f64) -> Model {
+        let mut c = Config::nao_paper();
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(crate::config::SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
+        c.analysis.cop = crate::config::CopConfig { rings, directions };
+        if t_ds > 0.0 {
+            c.analysis.zero_step = ZeroStep::Capsule;
+            c.robot.double_support_s = t_ds;
+        }
+        crate::Problem::new(&c).unwrap().model().clone()
+    }
+
+    fn near2(a: [f64; 2], b: [f64; 2], tol: f64) {
+        assert!(
+            (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol,
+            "{a:?} vs {b:?}"
+        );
+    }
+
+    /// E1 on the 0.10 x 0.08 sole by hand (feet.md F2), R = 2, K = 4: the
+    /// paper's choice is the sole point nearest the ICP, the others `(i /
+    /// R) b(theta_cp + j 90 deg)`. Along +x (ICP (0.06, 0)) the four
+    /// directions meet the edges' midpoints; at theta_cp = 45 deg (ICP
+    /// 0.1 (cos, sin)) the nearest point is the corner (0.05, 0.04) but the
+    /// rays at 45, 135, 225, 315 deg leave through the long sides at
+    /// (+-0.04, +-0.04), so ring 1 toward the ICP is (0.02, 0.02), not half
+    /// the corner.
+    #[test]
+    fn sole_cop_choices_by_hand() {
+        let m = sole_model(2, 4, 0.0);
+        assert_eq!(m.cop_choices().len(), 8);
+        let along_x = [
+            [0.05, 0.0],
+            [0.0, 0.04],
+            [-0.05, 0.0],
+            [0.0, -0.04],
+            [0.025, 0.0],
+            [0.0, 0.02],
+            [-0.025, 0.0],
+            [0.0, -0.02],
+        ];
+        for (q, want) in along_x.iter().enumerate() {
+            near2(m.cop_point(0.06, 1.0, 0.0, q), *want, 1e-17);
+        }
+        let (c, s) = (
+            std::f64::consts::FRAC_PI_4.cos(),
+            std::f64::consts::FRAC_PI_4.sin(),
+        );
+        let diagonal = [
+            [0.05, 0.04],
+            [-0.04, 0.04],
+            [-0.04, -0.04],
+            [0.04, -0.04],
+            [0.02, 0.02],
+            [-0.02, 0.02],
+            [-0.02, -0.02],
+            [0.02, -0.02],
+        ];
+        for (q, want) in diagonal.iter().enumerate() {
+            near2(m.cop_point(0.1, c, s, q), *want, 1e-16);
+        }
+        // the paper's choice with the ICP inside the sole: the ICP itself
+        assert_eq!(m.cop_point(0.03, 0.6, 0.8, 0), [0.03 * 0.6, 0.03 * 0.8]);
+        // the touchdown ICP c + (icp - c) e in 2-D: from (0.06, 0) with the
+        // CoP at (0, 0.04), (0.06 e, 0.04 - 0.04 e)
+        let x = State::new(0.06, 0.0, 0.1, PI / 2.0);
+        let u = Polar::new(0.1, PI / 2.0);
+        let st = m.step_with(&x, u, 1);
+        let e = m.growth(st.duration_s);
+        assert_eq!(st.cop_xy, m.cop_point(0.06, 1.0, 0.0, 1));
+        near2(st.touchdown().xy(), [0.06 * e, 0.04 - 0.04 * e], 1e-15);
+        // reset to the new sole at (0, 0.1): (x - 0, 0.1 - y)
+        near2(st.icp_next_xy, [0.06 * e, 0.1 - 0.04 + 0.04 * e], 1e-15);
+        // the paper's choice: the nearest point (0.05, 0), x only grows
+        let st = m.step_with(&x, u, 0);
+        near2(st.touchdown().xy(), [0.05 + 0.01 * e, 0.0], 1e-15);
+        // the disk reads as before: R = 2, K = 4 at w = 0.04 do not turn
+        // with theta_cp
+        let mut d = Config::nao_paper();
+        d.analysis.cop = crate::config::CopConfig {
+            rings: 2,
+            directions: 4,
+        };
+        let disk = crate::Problem::new(&d).unwrap().model().clone();
+        near2(disk.cop_point(0.1, c, s, 4), [0.02 * c, 0.02 * s], 1e-17);
+    }
+
+    /// E2 with the sole by hand (feet.md F3): the CoP held at the point of
+    /// the soles' hull nearest the touchdown ICP t, lift-off `q + (t - q)
+    /// e_ds`. New sole at u = (0, 0.2): the hull is x in [-0.05, 0.05], y
+    /// in [-0.04, 0.24]. Inside it: no motion; beside the old sole's side,
+    /// in the bridge between the soles, beyond the new sole's corner; and a
+    /// diagonal pair u = (0.1, 0.1), whose bridging edge y = x - 0.09 runs
+    /// from (0.05, -0.04) to (0.15, 0.06).
+    #[test]
+    fn sole_double_support_by_hand() {
+        let m = sole_model(1, 1, 0.05);
+        let e = m.double_support_growth();
+        close(e, (5.718_391_382_198_319f64 * 0.05).exp(), 1e-15);
+        let u = [0.0, 0.2];
+        let ds = |t: [f64; 2], u: [f64; 2]| {
+            m.double_support(TouchdownIcp::from_polar(Polar::from_xy(t[0], t[1])), u)
+        };
+        // inside the hull, between the soles: q = t, no motion
+        let (q, lo) = ds([0.01, 0.1], u);
+        near2(q, [0.01, 0.1], 1e-15);
+        assert_eq!(q, lo);
+        // beside the old sole's +x side
+        let (q, lo) = ds([0.08, 0.0], u);
+        near2(q, [0.05, 0.0], 1e-15);
+        near2(lo, [0.05 + 0.03 * e, 0.0], 1e-15);
+        // beside the bridge (no sole under it)
+        let (q, lo) = ds([-0.09, 0.1], u);
+        near2(q, [-0.05, 0.1], 1e-15);
+        near2(lo, [-0.05 - 0.04 * e, 0.1], 1e-15);
+        // beyond the new sole's corner (0.05, 0.24)
+        let (q, lo) = ds([0.08, 0.27], u);
+        near2(q, [0.05, 0.24], 1e-15);
+        near2(lo, [0.05 + 0.03 * e, 0.24 + 0.03 * e], 1e-15);
+        // the diagonal pair: (0.12, -0.01) onto the bridging edge at (0.10, 0.01)
+        let (q, lo) = ds([0.12, -0.01], [0.1, 0.1]);
+        near2(q, [0.1, 0.01], 1e-15);
+        near2(lo, [0.1 + 0.02 * e, 0.01 - 0.02 * e], 1e-15);
+        // a step: the touchdown outside P0 is followed by the double
+        // support, whose CoP is the hull point; the state is the lift-off's
+        let x = State::new(0.06, 0.0, 0.2, PI / 2.0);
+        let st = m.step_with(&x, Polar::new(0.2, PI / 2.0), 0);
+        let t = st.touchdown().xy();
+        let q = st.double_support_cop_xy.unwrap();
+        near2(q, [0.05, t[1]], 1e-15);
+        let lo = [q[0] + (t[0] - q[0]) * e, q[1] + (t[1] - q[1]) * e];
+        near2(st.icp_next_xy, [lo[0], 0.2 - lo[1]], 1e-15);
+        // a touchdown in the hull: captured, no double support
+        let x = State::new(0.041, PI / 2.0 - 0.1, 0.2, PI / 2.0);
+        let st = m.step_with(&x, Polar::new(0.2, PI / 2.0), 0);
+        assert!(m.captures_with(&x, Polar::new(0.2, PI / 2.0), 0));
+        assert_eq!(st.double_support_cop_xy, None);
     }
 
     #[test]

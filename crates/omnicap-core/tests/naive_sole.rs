@@ -3,7 +3,11 @@
 //! and strict inside test; the grid of model.md section 5 is
 //! `common::NaiveGrid` with the r_cp axis from w_in), checking on the way
 //! that [`FootShape`]'s nearest CoP and inside test are the spec's, and
-//! for the disk that the solver's counts are the naive ones.
+//! for the disk that the solver's counts are the naive ones; and E1's CoP
+//! choices on the rectangle (feet.md F2) and E2's double support with the
+//! CoP at the point of the soles' hull nearest the ICP (F3), each written
+//! here in its own way (the ray's exit by intersecting the four edges, the
+//! hull as a polygon from its eight corners).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -53,6 +57,32 @@ impl Foot {
         }
     }
 
+    /// F2: b(phi), where the ray from the centre at angle `phi` leaves the
+    /// foot: the nearest hit of the ray with the four edges of the sole
+    /// (each edge a segment), or w along it for the disk.
+    fn exit(self, phi: f64) -> [f64; 2] {
+        let d = [phi.cos(), phi.sin()];
+        match self {
+            Foot::Disk(w) => [w * d[0], w * d[1]],
+            Foot::Sole(l, w) => {
+                let (hx, hy) = (l / 2.0, w / 2.0);
+                let mut best = f64::INFINITY;
+                // x = +-hx with |y| <= hy, y = +-hy with |x| <= hx
+                for (axis, h, other) in [(0, hx, hy), (0, -hx, hy), (1, hy, hx), (1, -hy, hx)] {
+                    if d[axis] == 0.0 {
+                        continue;
+                    }
+                    let t = h / d[axis];
+                    let along = t * d[1 - axis];
+                    if t > 0.0 && along.abs() <= other * (1.0 + 1e-12) && t < best {
+                        best = t;
+                    }
+                }
+                [best * d[0], best * d[1]]
+            }
+        }
+    }
+
     /// F3: strictly inside.
     fn inside(self, p: [f64; 2]) -> bool {
         match self {
@@ -62,12 +92,8 @@ impl Foot {
     }
 }
 
-/// Strictly inside the convex hull of `pts` (monotone chain, then every
-/// edge turning left of the point).
-fn strictly_inside_hull(mut pts: Vec<[f64; 2]>, p: [f64; 2]) -> bool {
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
-        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-    };
+/// The convex hull of `pts`, counter-clockwise (monotone chain).
+fn hull_of(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     pts.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let mut hull: Vec<[f64; 2]> = Vec::new();
     for pass in 0..2 {
@@ -87,7 +113,42 @@ fn strictly_inside_hull(mut pts: Vec<[f64; 2]>, p: [f64; 2]) -> bool {
         }
         hull.pop();
     }
+    hull
+}
+
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Strictly inside the convex hull of `pts` (every edge turning left of
+/// the point).
+fn strictly_inside_hull(pts: Vec<[f64; 2]>, p: [f64; 2]) -> bool {
+    let hull = hull_of(pts);
     (0..hull.len()).all(|i| cross(hull[i], hull[(i + 1) % hull.len()], p) > 0.0)
+}
+
+/// The point of the closed convex hull of `pts` nearest `p`: `p` when no
+/// edge has it on its right, else the nearest of the edges' nearest
+/// points.
+fn nearest_in_hull(pts: Vec<[f64; 2]>, p: [f64; 2]) -> [f64; 2] {
+    let hull = hull_of(pts);
+    let n = hull.len();
+    if (0..n).all(|i| cross(hull[i], hull[(i + 1) % n], p) >= 0.0) {
+        return p;
+    }
+    let mut best = (f64::INFINITY, p);
+    for i in 0..n {
+        let (a, b) = (hull[i], hull[(i + 1) % n]);
+        let ab = [b[0] - a[0], b[1] - a[1]];
+        let t = (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / (ab[0] * ab[0] + ab[1] * ab[1]))
+            .clamp(0.0, 1.0);
+        let q = [a[0] + t * ab[0], a[1] + t * ab[1]];
+        let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+        if d < best.0 {
+            best = (d, q);
+        }
+    }
+    best.1
 }
 
 struct Naive {
@@ -97,6 +158,11 @@ struct Naive {
     omega0: f64,
     v: f64,
     dt: f64,
+    /// E1: R, K.
+    rings: u32,
+    dirs: u32,
+    /// E2: omega0 T_ds, 0 without double support.
+    ds_exponent: f64,
     grid: NaiveGrid,
 }
 
@@ -112,6 +178,9 @@ impl Naive {
             omega0: (r.gravity_mps2 / r.com_height_m).sqrt(),
             v: r.swing_speed_mps,
             dt: r.min_step_duration_s,
+            rings: c.analysis.cop.rings,
+            dirs: c.analysis.cop.directions,
+            ds_exponent: (r.gravity_mps2 / r.com_height_m).sqrt() * r.double_support_s,
             grid,
         }
     }
@@ -120,24 +189,41 @@ impl Naive {
         [r * t.cos(), r * t.sin()]
     }
 
-    /// f(x, u) in Cartesian form (F2) and P0 (F3, zero_step "disk"): in
-    /// P0, or the next state.
-    fn step(&self, x: [f64; 4], u: [f64; 2]) -> (bool, [f64; 4]) {
+    /// f(x, u) with CoP choice (i, j) of E1 (F2: (R, 0) is the nearest
+    /// point, the others `(i / R) b(theta_cp + 2 pi j / K)`) and, with
+    /// T_ds > 0, E2's double support after a touchdown outside P0.
+    fn step(&self, x: [f64; 4], u: [f64; 2], i: u32, j: u32) -> (bool, [f64; 4]) {
         let icp = Self::xy(x[0], x[1]);
         let swing = Self::xy(x[2], x[3]);
         let land = Self::xy(u[0], u[1]);
         let tau = (swing[0] - land[0]).hypot(swing[1] - land[1]) / self.v + self.dt;
         let e = (self.omega0 * tau).exp();
-        let c = self.foot.nearest(icp);
-        let got = self.shape.nearest_cop(icp);
-        assert!(
-            (got[0] - c[0]).abs() <= 1e-15 && (got[1] - c[1]).abs() <= 1e-15,
-            "nearest CoP of {icp:?}: {got:?}, the spec's {c:?}"
-        );
-        let td = [c[0] + (icp[0] - c[0]) * e, c[1] + (icp[1] - c[1]) * e];
+        let c = if i == self.rings && j == 0 {
+            let c = self.foot.nearest(icp);
+            let got = self.shape.nearest_cop(icp);
+            assert!(
+                (got[0] - c[0]).abs() <= 1e-15 && (got[1] - c[1]).abs() <= 1e-15,
+                "nearest CoP of {icp:?}: {got:?}, the spec's {c:?}"
+            );
+            c
+        } else {
+            let b = self
+                .foot
+                .exit(x[1] + TAU * f64::from(j) / f64::from(self.dirs));
+            let k = f64::from(i) / f64::from(self.rings);
+            [k * b[0], k * b[1]]
+        };
+        let mut td = [c[0] + (icp[0] - c[0]) * e, c[1] + (icp[1] - c[1]) * e];
         // translate to the landing and mirror
-        let next = [td[0] - land[0], land[1] - td[1]];
+        let mut next = [td[0] - land[0], land[1] - td[1]];
         let in_p0 = self.foot.inside(next) || (self.capsule && self.in_hull(td, land));
+        if !in_p0 && self.ds_exponent > 0.0 {
+            // E2: the CoP held at the hull point nearest the touchdown ICP
+            let q = nearest_in_hull(self.corners(land), td);
+            let g = self.ds_exponent.exp();
+            td = [q[0] + (td[0] - q[0]) * g, q[1] + (td[1] - q[1]) * g];
+            next = [td[0] - land[0], land[1] - td[1]];
+        }
         let theta = next[1].atan2(next[0]).rem_euclid(TAU);
         (in_p0, [next[0].hypot(next[1]), theta, u[0], PI - u[1]])
     }
@@ -145,6 +231,12 @@ impl Naive {
     /// F3's capsule: `p` (old support frame) strictly inside the hull of
     /// both soles, the old one at the origin and the new one at `land`.
     fn in_hull(&self, p: [f64; 2], land: [f64; 2]) -> bool {
+        strictly_inside_hull(self.corners(land), p)
+    }
+
+    /// The eight corners of both soles, the old one at the origin and the
+    /// new one at `land`.
+    fn corners(&self, land: [f64; 2]) -> Vec<[f64; 2]> {
         let Foot::Sole(l, w) = self.foot else {
             unreachable!("the naive capsule is for soles")
         };
@@ -154,7 +246,7 @@ impl Naive {
                 corners.push([centre[0] + sx * l / 2.0, centre[1] + sy * w / 2.0]);
             }
         }
-        strictly_inside_hull(corners, p)
+        corners
     }
 
     /// Level 0 for the balanced states (the ICP inside the support foot),
@@ -179,12 +271,15 @@ impl Naive {
                 if prev[idx] != INF {
                     continue;
                 }
+                let choices = (1..=self.rings).flat_map(|i| (0..self.dirs).map(move |j| (i, j)));
                 let ok = inputs.iter().any(|u| {
-                    let (p0, next) = self.step(*x, *u);
-                    p0 || self
-                        .grid
-                        .surrounding(next)
-                        .is_some_and(|b| b.iter().all(|&i| prev[i] < big_n))
+                    choices.clone().any(|(i, j)| {
+                        let (p0, next) = self.step(*x, *u, i, j);
+                        p0 || self
+                            .grid
+                            .surrounding(next)
+                            .is_some_and(|b| b.iter().all(|&i| prev[i] < big_n))
+                    })
                 });
                 if ok {
                     level[idx] = big_n;
@@ -298,4 +393,75 @@ fn solver_equals_naive_sole_level_by_level() {
             }
         }
     }
+}
+
+/// E1 on a sole (feet.md F2) and E2 with a sole (F3): the solver's tables
+/// equal the naive ones entry by entry at M = 6..8, for E1 (R = 2, K = 4,
+/// both P0s), E2 (T_ds = 0.05 s, the capsule P0) and both together; the
+/// streaming path (no code cache) too at M = 8.
+#[test]
+fn solver_equals_naive_sole_with_cop_choices_and_double_support() {
+    let (l, w) = (0.10, 0.08);
+    let cases = [
+        (2, 4, 0.0, ZeroStep::Disk),
+        (2, 4, 0.0, ZeroStep::Capsule),
+        (1, 1, 0.05, ZeroStep::Capsule),
+        (2, 4, 0.05, ZeroStep::Capsule),
+    ];
+    for (rings, dirs, t_ds, zero_step) in cases {
+        for m in 6..=8 {
+            let mut c = sole_config(m, l, w, zero_step);
+            c.analysis.cop.rings = rings;
+            c.analysis.cop.directions = dirs;
+            c.robot.double_support_s = t_ds;
+            let naive = Naive::new(&c, Foot::Sole(l, w)).solve();
+            let problem = Problem::new(&c).unwrap();
+            let basin = Solve::new(&problem).run().unwrap();
+            let what = format!("R {rings} K {dirs} T_ds {t_ds} {zero_step:?} M = {m}");
+            let diff: Vec<usize> = (0..naive.len())
+                .filter(|&i| naive[i] != basin.levels()[i])
+                .collect();
+            assert!(
+                diff.is_empty(),
+                "{what}: {} states differ, e.g. {:?}",
+                diff.len(),
+                diff.iter()
+                    .take(3)
+                    .map(|&i| (problem.grid().state(i), naive[i], basin.levels()[i]))
+                    .collect::<Vec<_>>()
+            );
+            assert!(basin.capturable() > basin.balanced(), "{what}");
+            if m == 8 {
+                let streaming = Solve::new(&problem).cache_budget_bytes(0).run().unwrap();
+                assert_eq!(streaming, basin, "{what}: streaming");
+            }
+        }
+    }
+}
+
+/// The choices widen the basin and double support narrows it, against the
+/// sole's paper model (the naive tables, so each comparison is of the
+/// spec's models): E1's |P_N| are at least the paper's at every level, and
+/// some are larger; E2's |P_1| differ from the capsule P0's without it.
+#[test]
+fn sole_choices_and_double_support_change_the_basin() {
+    let (l, w) = (0.10, 0.08);
+    let base = sole_config(7, l, w, ZeroStep::Capsule);
+    let paper = table(&Naive::new(&base, Foot::Sole(l, w)).solve());
+    let mut e1 = base.clone();
+    e1.analysis.cop.rings = 2;
+    e1.analysis.cop.directions = 4;
+    let e1 = table(&Naive::new(&e1, Foot::Sole(l, w)).solve());
+    assert!(
+        e1.iter().zip(&paper).all(|(a, b)| a >= b),
+        "{e1:?} {paper:?}"
+    );
+    assert!(
+        e1.iter().zip(&paper).any(|(a, b)| a > b),
+        "{e1:?} {paper:?}"
+    );
+    let mut e2 = base.clone();
+    e2.robot.double_support_s = 0.05;
+    let e2 = table(&Naive::new(&e2, Foot::Sole(l, w)).solve());
+    assert_ne!(e2, paper);
 }

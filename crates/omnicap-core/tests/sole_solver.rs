@@ -310,3 +310,79 @@ fn fixed_point_on_a_fine_radius_axis() {
     }
     assert!(b.capturable() > b.balanced());
 }
+
+/// E1 (R = 2, K = 4) and E2 (T_ds = 0.05 s, capsule P0) with a sole.
+fn sole_extended(m: u32, rings: u32, directions: u32, t_ds: f64) -> Config {
+    let mut c = sole(m, 0.10, 0.08, ZeroStep::Capsule);
+    c.analysis.cop.rings = rings;
+    c.analysis.cop.directions = directions;
+    c.robot.double_support_s = t_ds;
+    c
+}
+
+/// Mirror symmetry (model.md section 6.4) with E1's choices on the sole
+/// (the choice at theta_cp + phi_j mirrors to the one at pi - theta_cp -
+/// phi_j, choice K - j) and with E2's hull, which the mirror maps onto
+/// itself.
+#[test]
+fn sole_mirror_symmetry_with_choices_and_double_support() {
+    let m = 10u32;
+    for (rings, dirs, t_ds) in [(2, 4, 0.0), (1, 1, 0.05), (2, 4, 0.05)] {
+        let (p, b) = solve(&sole_extended(m, rings, dirs, t_ds));
+        let grid = p.grid();
+        let mut off_diagonal = 0;
+        for idx in 0..grid.state_count() {
+            let [a, bb, c, d] = grid.state_coords(idx);
+            let b_m = (m / 2 + m - bb % m) % m;
+            let mirrored = grid.state_index([a, b_m, c, m - d]);
+            assert_eq!(
+                b.levels()[idx],
+                b.levels()[mirrored],
+                "R {rings} K {dirs} T_ds {t_ds} {:?}",
+                [a, bb, c, d]
+            );
+            off_diagonal += (mirrored != idx && b.levels()[idx] != UNCAPTURABLE) as usize;
+        }
+        assert!(off_diagonal > 1000, "{off_diagonal}");
+    }
+}
+
+/// 1, 2 and 4 threads, with and without the code cache, give one table
+/// with E1 and E2 on a sole; each model's table is the fixed point of L
+/// over its (landing, choice) inputs.
+#[test]
+fn sole_extended_bit_identical_for_1_2_4_threads_and_the_fixed_point() {
+    for (rings, dirs, t_ds) in [(2, 4, 0.0), (1, 1, 0.05), (2, 4, 0.05)] {
+        let p = Problem::new(&sole_extended(8, rings, dirs, t_ds)).unwrap();
+        let run = |threads: usize, budget: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| Solve::new(&p).cache_budget_bytes(budget).run().unwrap())
+        };
+        let reference = run(1, usize::MAX);
+        for threads in [2, 4] {
+            assert_eq!(run(threads, usize::MAX), reference, "{threads} threads");
+        }
+        assert_eq!(run(2, 0), reference);
+        assert!(reference.converged_at() >= 2 && reference.balanced() > 0);
+        let grid = p.grid();
+        let choices = p.model().cop_choices().len();
+        for idx in 0..grid.state_count() {
+            if reference.levels()[idx] == 0 {
+                continue;
+            }
+            let x = grid.state(idx);
+            let best = (0..grid.input_count())
+                .flat_map(|j| (0..choices).map(move |q| (j, q)))
+                .map(|(j, q)| p.input_level_cop(reference.levels(), &x, grid.input(j), q))
+                .min();
+            assert_eq!(
+                best,
+                Some(reference.levels()[idx]),
+                "R {rings} K {dirs} T_ds {t_ds} state {idx}"
+            );
+        }
+    }
+}

@@ -241,14 +241,7 @@ impl<'p> Sweeper<'p> {
             beta: &mut row.beta[slots.clone()],
             r2: &mut row.r2[slots],
         };
-        crate::kernel::reset_row_sole(
-            cop,
-            icp,
-            growth.iter().copied(),
-            &self.ux,
-            &self.uy,
-            out,
-        );
+        crate::kernel::reset_row_sole(cop, icp, growth.iter().copied(), &self.ux, &self.uy, out);
     }
 
     /// From a row's reset ICPs: their angles in theta_cp cells and the
