@@ -640,7 +640,7 @@ mod tests {
                 }
                 let tau = p.candidate_duration_s(&true_parts, c);
                 let icp = if p.model().has_sole() {
-                    p.candidate_reset_icp(&true_parts, c, tau)
+                    p.candidate_reset_icp_cop(&true_parts, c, tau, q)
                 } else {
                     let (a, b) =
                         p.model()
@@ -865,15 +865,27 @@ mod tests {
     /// only then), the decision is the brute force's rule (exact and
     /// nearest-grid lookups, both P0s, refine 1 and 2, references on the
     /// foot for ties), the level-1 steps through balanced grid states
-    /// included, and the reported CoP is the sole point nearest the ICP.
+    /// included, and the reported CoP is the sole point nearest the ICP;
+    /// with E1's choices on the sole (R = 2, K = 3) and E2's double
+    /// support (T_ds = 0.05 s) too, the CoP then the chosen one's
+    /// (`(i / R) b(theta_cp + 2 pi j / K)`, on or inside the sole).
     #[test]
     fn sole_decides_as_the_brute_force() {
         use crate::decision::Outcome;
         use rand::{Rng, SeedableRng};
-        for zero_step in [ZeroStep::Disk, ZeroStep::Capsule] {
+        let cases = [
+            (ZeroStep::Disk, 1, 1, 0.0),
+            (ZeroStep::Capsule, 1, 1, 0.0),
+            (ZeroStep::Disk, 2, 3, 0.0),
+            (ZeroStep::Capsule, 1, 1, 0.05),
+            (ZeroStep::Capsule, 2, 3, 0.05),
+        ];
+        for (zero_step, rings, directions, t_ds) in cases {
             let mut c = Config::nao_paper();
             c.analysis.grid = 8;
             c.analysis.zero_step = zero_step;
+            c.analysis.cop = CopConfig { rings, directions };
+            c.robot.double_support_s = t_ds;
             c.robot.foot_radius_m = 0.0;
             c.robot.sole = Some(omnicap_core::SoleConfig {
                 length_m: 0.10,
@@ -884,6 +896,8 @@ mod tests {
             let m = p.model();
             let (r_min, r_max) = m.step_length_range_m();
             let (t_min, t_max) = m.step_angle_range_rad();
+            // decisions that take a CoP choice other than the paper's
+            let mut seen_choices = 0;
             for lookup in [Lookup::Exact, Lookup::NearestGrid] {
                 for refine in [1, 2] {
                     let options = ControllerOptions { lookup, refine };
@@ -923,12 +937,23 @@ mod tests {
                             Outcome::NotCapturable { best_effort } => (UNCAPTURABLE, best_effort),
                             other => panic!("{other:?}"),
                         };
+                        let choices = m.cop_choices().len();
                         assert_eq!(
-                            (got_level, landing.candidate),
+                            (got_level, landing.candidate * choices + landing.cop_choice),
                             (level, input),
-                            "{zero_step:?} {lookup:?} refine {refine} state {x:?}"
+                            "{zero_step:?} R {rings} K {directions} T_ds {t_ds} {lookup:?} \
+                             refine {refine} state {x:?}"
                         );
-                        let want_cop = m.foot().nearest_cop(x.icp.to_xy());
+                        assert_eq!(landing.double_support_s, t_ds);
+                        let want_cop = if landing.cop_choice == 0 {
+                            m.foot().nearest_cop(x.icp.to_xy())
+                        } else {
+                            seen_choices += 1;
+                            let (cos, sin) = (x.icp.theta.cos(), x.icp.theta.sin());
+                            m.sole_cop_xy(x.icp.to_xy(), cos, sin, landing.cop_choice)
+                        };
+                        let [cx, cy] = landing.cop_support;
+                        assert!(cx.abs() <= 0.05 + 1e-15 && cy.abs() <= 0.04 + 1e-15);
                         assert!(
                             (landing.cop_support[0] - want_cop[0]).abs() < 1e-15
                                 && (landing.cop_support[1] - want_cop[1]).abs() < 1e-15,
@@ -944,6 +969,7 @@ mod tests {
                     assert!(seen.iter().all(|&s| s > 0), "{lookup:?} {seen:?}");
                 }
             }
+            assert_eq!(seen_choices > 0, rings > 1, "R {rings} T_ds {t_ds}: {seen_choices}");
         }
     }
 
