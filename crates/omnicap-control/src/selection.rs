@@ -969,7 +969,11 @@ mod tests {
                     assert!(seen.iter().all(|&s| s > 0), "{lookup:?} {seen:?}");
                 }
             }
-            assert_eq!(seen_choices > 0, rings > 1, "R {rings} T_ds {t_ds}: {seen_choices}");
+            assert_eq!(
+                seen_choices > 0,
+                rings > 1,
+                "R {rings} T_ds {t_ds}: {seen_choices}"
+            );
         }
     }
 

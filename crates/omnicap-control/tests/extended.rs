@@ -15,7 +15,27 @@ use omnicap_core::{Config, Problem, Solve, UNCAPTURABLE, ZeroStep};
 use rand::SeedableRng;
 
 fn extended(m: u32, rings: u32, directions: u32, t_ds: f64) -> (Problem, Vec<u8>) {
+    extended_on(Config::nao_paper(), m, rings, directions, t_ds)
+}
+
+/// [`extended`] on the 0.10 x 0.08 m sole (feet.md F2-F3).
+fn extended_sole(m: u32, rings: u32, directions: u32, t_ds: f64) -> (Problem, Vec<u8>) {
     let mut c = Config::nao_paper();
+    c.robot.foot_radius_m = 0.0;
+    c.robot.sole = Some(omnicap_core::SoleConfig {
+        length_m: 0.10,
+        width_m: 0.08,
+    });
+    extended_on(c, m, rings, directions, t_ds)
+}
+
+fn extended_on(
+    mut c: Config,
+    m: u32,
+    rings: u32,
+    directions: u32,
+    t_ds: f64,
+) -> (Problem, Vec<u8>) {
     c.analysis.grid = m;
     c.analysis.cop = CopConfig { rings, directions };
     c.robot.double_support_s = t_ds;
@@ -36,7 +56,12 @@ fn brute_force(
     let (x, _, reference) = ctl.state_of(s);
     let p = ctl.problem();
     let model = p.model();
-    if x.icp.r < model.foot_radius_m() {
+    let balanced = if model.has_sole() {
+        model.foot().contains(x.icp.to_xy())
+    } else {
+        x.icp.r < model.foot_radius_m()
+    };
+    if balanced {
         return (OutcomeKind::Balanced, None, None, Some(0));
     }
     let lookup = match ctl.options().lookup {
@@ -119,7 +144,14 @@ fn check_against_brute_force(p: &Problem, levels: &[u8], lookup: Lookup, refine:
             let (x, _, _) = ctl.state_of(&s);
             let cop = model.cop_point(x.icp.r, x.icp.theta.cos(), x.icp.theta.sin(), l.cop_choice);
             assert_eq!(l.cop_support, cop);
-            assert!(cop[0].hypot(cop[1]) <= model.foot_radius_m() * (1.0 + 1e-12));
+            let in_foot = match *model.foot() {
+                omnicap_core::FootShape::Sole { length_m, width_m } => {
+                    cop[0].abs() <= 0.5 * length_m * (1.0 + 1e-12)
+                        && cop[1].abs() <= 0.5 * width_m * (1.0 + 1e-12)
+                }
+                _ => cop[0].hypot(cop[1]) <= model.foot_radius_m() * (1.0 + 1e-12),
+            };
+            assert!(in_foot, "{cop:?}");
             let world = l.cop_world.unwrap();
             let (dx, dy) = (
                 world[0] - s.support_world.0[0],
@@ -201,4 +233,21 @@ fn paper_cop_wins_ties() {
         }
     }
     assert!(checked > 10, "{checked}");
+}
+
+/// E1's choices on a sole (R = 2, K = 4: 8 choices on the rectangle), E2's
+/// double support with the soles' hull and both together: the decisions,
+/// CoPs (on the sole) and regions are the brute force's.
+#[test]
+fn sole_e1_e2_decisions_equal_brute_force() {
+    let (p, levels) = extended_sole(10, 2, 4, 0.0);
+    for (lookup, refine) in [(Lookup::Exact, 1), (Lookup::NearestGrid, 2)] {
+        check_against_brute_force(&p, &levels, lookup, refine, 21);
+    }
+    let (p, levels) = extended_sole(10, 1, 1, 0.05);
+    check_against_brute_force(&p, &levels, Lookup::Exact, 1, 22);
+    let (p, levels) = extended_sole(10, 2, 4, 0.05);
+    for (lookup, refine) in [(Lookup::Exact, 1), (Lookup::NearestGrid, 1)] {
+        check_against_brute_force(&p, &levels, lookup, refine, 23);
+    }
 }
