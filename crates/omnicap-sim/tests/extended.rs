@@ -1,7 +1,10 @@
 //! The simulator on the extended models (model.md section 10, E4): it holds the
 //! decided CoP (E1), simulates the double support (E2) and counts capture
 //! with the analysis's P0, so that the controller's predicted step counts
-//! hold in simulation for E1, E2 and E1 + E2 as they do for the paper.
+//! hold in simulation for E1, E2 and E1 + E2 as they do for the paper,
+//! with the paper's disk and with the sole rectangle (model.md section 11:
+//! E1's choices on the rectangle, E2's CoP at the soles' hull point
+//! nearest the ICP).
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -21,18 +24,29 @@ enum Ext {
     Cop,
     Ds,
     CopDs,
+    /// The same on the 0.10 x 0.08 m sole.
+    SoleCop,
+    SoleDs,
+    SoleCopDs,
 }
 
 fn config(ext: Ext) -> Config {
     let mut c = Config::nao_paper();
     c.analysis.grid = M;
-    if matches!(ext, Ext::Cop | Ext::CopDs) {
+    if matches!(ext, Ext::Cop | Ext::CopDs | Ext::SoleCop | Ext::SoleCopDs) {
         c.analysis.cop.rings = 2;
         c.analysis.cop.directions = 8;
     }
-    if matches!(ext, Ext::Ds | Ext::CopDs) {
+    if matches!(ext, Ext::Ds | Ext::CopDs | Ext::SoleDs | Ext::SoleCopDs) {
         c.analysis.zero_step = ZeroStep::Capsule;
         c.robot.double_support_s = 0.05;
+    }
+    if matches!(ext, Ext::SoleCop | Ext::SoleDs | Ext::SoleCopDs) {
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(omnicap_core::SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
     }
     c
 }
@@ -106,7 +120,14 @@ fn states(ctl: &OmnicapStepper) -> impl Iterator<Item = InitialState> + '_ {
 /// needs more steps than predicted, and most take exactly N.
 #[test]
 fn predictions_hold_for_the_extended_models() {
-    for ext in [Ext::Cop, Ext::Ds, Ext::CopDs] {
+    for ext in [
+        Ext::Cop,
+        Ext::Ds,
+        Ext::CopDs,
+        Ext::SoleCop,
+        Ext::SoleDs,
+        Ext::SoleCopDs,
+    ] {
         let ctl = stepper(ext);
         let opts = CheckOptions {
             samples: 150,
@@ -130,7 +151,13 @@ fn predictions_hold_for_the_extended_models() {
 /// point in world xy).
 #[test]
 fn the_decided_cop_is_held() {
-    let ctl = stepper(Ext::Cop);
+    for ext in [Ext::Cop, Ext::SoleCop] {
+        decided_cop_is_held(ext);
+    }
+}
+
+fn decided_cop_is_held(ext: Ext) {
+    let ctl = stepper(ext);
     let model = ctl.model().clone();
     let mut tested = 0;
     for init in states(&ctl) {
@@ -167,7 +194,7 @@ fn the_decided_cop_is_held() {
     }
     assert!(
         tested >= 3,
-        "only {tested} states with a non-paper capturing CoP"
+        "{ext:?}: only {tested} states with a non-paper capturing CoP"
     );
 }
 
@@ -178,7 +205,7 @@ fn the_decided_cop_is_held() {
 #[test]
 fn double_support_follows_the_step_map() {
     let t_ds = 0.05;
-    for ext in [Ext::Ds, Ext::CopDs] {
+    for ext in [Ext::Ds, Ext::CopDs, Ext::SoleDs, Ext::SoleCopDs] {
         let ctl = stepper(ext);
         let model = ctl.model().clone();
         let mut tested = 0;
@@ -279,7 +306,13 @@ fn capsule_touchdown_is_a_capture() {
 /// mirrored landings at the same times.
 #[test]
 fn extended_runs_are_mirror_symmetric() {
-    let ctl = stepper(Ext::CopDs);
+    for ext in [Ext::CopDs, Ext::SoleCopDs] {
+        runs_are_mirror_symmetric(ext);
+    }
+}
+
+fn runs_are_mirror_symmetric(ext: Ext) {
+    let ctl = stepper(ext);
     let init = InitialState::fig6();
     let imp = [Impulse {
         time_s: 0.0,
