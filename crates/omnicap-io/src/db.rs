@@ -664,6 +664,46 @@ mod tests {
         }
     }
 
+    /// A sole with E1's CoP choices and E2's double support (model.md
+    /// section 11.1) is written as version 3 too, and round-trips through
+    /// bytes and a file with its `[analysis.cop]`, `double_support_s` and
+    /// `[robot.sole]`; the loaded configuration solves to the stored table.
+    #[test]
+    fn sole_with_cop_choices_and_double_support_round_trips_as_version_3() {
+        for (rings, directions, t_ds) in [(2, 4, 0.0), (1, 1, 0.05), (2, 4, 0.05)] {
+            let mut c = Config::nao_paper();
+            c.analysis.grid = 6;
+            c.analysis.cop = omnicap_core::config::CopConfig { rings, directions };
+            if t_ds > 0.0 {
+                c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+                c.robot.double_support_s = t_ds;
+            }
+            c.robot.foot_radius_m = 0.0;
+            c.robot.sole = Some(omnicap_core::SoleConfig {
+                length_m: 0.10,
+                width_m: 0.08,
+            });
+            let p = Problem::new(&c).unwrap();
+            let db = Database::new(c.clone(), Solve::new(&p).run().unwrap()).unwrap();
+            assert!(db.basin().balanced() > 0);
+            let bytes = db.to_bytes();
+            assert_eq!(u32_at(&bytes, 8), SOLE_FORMAT_VERSION);
+            let back = Database::from_bytes(&bytes).unwrap();
+            assert_eq!(back, db);
+            assert_eq!(back.config().analysis.cop.rings, rings);
+            assert_eq!(back.config().robot.double_support_s, t_ds);
+            assert_eq!(back.config().robot.sole, c.robot.sole);
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("sole-ext.ocdb");
+            db.save(&path).unwrap();
+            let loaded = Database::load(&path).unwrap();
+            assert_eq!(loaded, db);
+            assert_eq!(loaded.to_bytes(), bytes);
+            let again = Problem::new(loaded.config()).unwrap();
+            assert_eq!(Solve::new(&again).run().unwrap().levels(), db.levels());
+        }
+    }
+
     /// A file written by the build before the extended model (committed
     /// fixture, M = 4, disk) still loads, as the paper's model.
     #[test]
