@@ -60,6 +60,7 @@ prop_compose! {
         rings in 1u32..4,
         directions in 1u32..6,
         t_ds in prop_oneof![Just(0.0), 1e-6f64..0.5],
+        sole in proptest::option::of((0.01f64..0.2, 0.01f64..0.2)),
     ) -> Config {
         let mut c = Config::nao_paper();
         c.name = name;
@@ -78,6 +79,12 @@ prop_compose! {
         c.analysis.zero_step = if capsule || t_ds > 0.0 { ZeroStep::Capsule } else { ZeroStep::Disk };
         c.analysis.cop = omnicap_core::config::CopConfig { rings, directions };
         c.robot.double_support_s = t_ds;
+        // a sole (format version 3), with every extended key above too
+        if let Some((length_m, width_m)) = sole {
+            c.robot.foot_radius_m = 0.0;
+            c.robot.sole = Some(omnicap_core::SoleConfig { length_m, width_m });
+            c.analysis.icp_max_m = 0.5 * length_m.min(width_m) + icp_extra;
+        }
         c
     }
 }
