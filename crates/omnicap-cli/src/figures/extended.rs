@@ -330,13 +330,25 @@ mod tests {
         ] {
             assert!(bad.parse::<ModelSpec>().is_err(), "{bad:?}");
         }
-        // E1 with a sole: the core's refusal, by name
-        let e = "cop+sole"
+        // E1 and E2 with a sole (model.md section 11.1): the choices on the
+        // rectangle, the double support in the soles' hull
+        let cop_sole: ModelSpec = "cop+sole".parse().unwrap();
+        let c = cop_sole.apply(&base).unwrap();
+        assert_eq!(
+            (c.analysis.cop.rings, c.analysis.cop.directions),
+            DEFAULT_COP
+        );
+        assert_eq!(c.robot.sole.map(|s| s.length_m), Some(DEFAULT_SOLE_M[0]));
+        assert_eq!(cop_sole.label(), "E1 (R = 2, K = 8), sole");
+        assert_eq!(ModelSpec::of(&c), cop_sole.resolve(&base));
+        let c = "ds+sole"
             .parse::<ModelSpec>()
             .unwrap()
             .apply(&base)
-            .unwrap_err();
-        assert!(e.to_string().contains("analysis.cop"), "{e}");
+            .unwrap();
+        assert_eq!(c.analysis.zero_step, ZeroStep::Capsule);
+        assert_eq!(c.robot.double_support_s, DEFAULT_DOUBLE_SUPPORT_S);
+        assert!(c.robot.sole.is_some());
         let e = "cop:0x8"
             .parse::<ModelSpec>()
             .unwrap()

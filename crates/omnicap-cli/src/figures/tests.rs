@@ -502,8 +502,8 @@ fn plot_region_compare_draws_a_panel_per_model() {
 }
 
 /// `plot basin-growth`: one curve per model with its |P_1| and |P_inf| in
-/// the legend, the numbers of an independent solve; robot flags the models
-/// set are refused.
+/// the legend, the numbers of an independent solve (E1 and E2 on the sole
+/// too, model.md section 11.1); robot flags the models set are refused.
 #[test]
 fn plot_basin_growth_draws_each_model() {
     let dir = std::env::temp_dir().join(format!("omnicap-plot-growth-{}", std::process::id()));
@@ -514,14 +514,14 @@ fn plot_basin_growth_draws_each_model() {
         "--grid",
         "5",
         "--models",
-        "paper,capsule,cop:2x2,ds,cop:2x2+ds",
+        "paper,capsule,cop:2x2,ds,cop:2x2+ds,cop:2x2+sole,ds+sole,cop:2x2+ds+sole",
         "--out",
         svg.to_str().unwrap(),
         "--json",
     ])
     .unwrap();
     let printed: Value = serde_json::from_str(&printed).unwrap();
-    assert_eq!(printed["models"].as_array().unwrap().len(), 5);
+    assert_eq!(printed["models"].as_array().unwrap().len(), 8);
     let text = std::fs::read_to_string(&svg).unwrap();
     for (spec, label) in [
         ("paper", "paper"),
@@ -529,6 +529,12 @@ fn plot_basin_growth_draws_each_model() {
         ("cop:2x2", "E1 (R = 2, K = 2)"),
         ("ds", "E2 (0.05 s double support)"),
         ("cop:2x2+ds", "E1 + E2 (R = 2, K = 2, 0.05 s)"),
+        ("cop:2x2+sole", "E1 (R = 2, K = 2), sole 0.10 x 0.08 m"),
+        ("ds+sole", "E2 (0.05 s double support), sole 0.10 x 0.08 m"),
+        (
+            "cop:2x2+ds+sole",
+            "E1 + E2 (R = 2, K = 2, 0.05 s), sole 0.10 x 0.08 m",
+        ),
     ] {
         let mut c = omnicap_core::Config::nao_paper();
         c.analysis.grid = 5;
