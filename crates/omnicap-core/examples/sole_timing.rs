@@ -1,7 +1,9 @@
 //! The sole solve against the disk solve in one run (the target: a
 //! sole solve at M = 20 within 3x the disk's), medians of `runs` solves
 //! each, interleaved:
-//! `cargo run --release -p omnicap-core --example sole_timing -- [M] [runs] [length_m width_m]`.
+//! `cargo run --release -p omnicap-core --example sole_timing -- [M] [runs] [length_m width_m]
+//! [rings directions double_support_s]` (the last three set E1 and E2 on
+//! both, the capsule P0 with double support).
 use omnicap_core::{Config, Problem, SoleConfig, Solve};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -12,6 +14,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (length_m, width_m) = (arg(3).unwrap_or(0.10), arg(4).unwrap_or(0.08));
     let mut disk = Config::nao_paper();
     disk.analysis.grid = m;
+    disk.analysis.cop.rings = arg(5).map_or(1, |v| v as u32);
+    disk.analysis.cop.directions = arg(6).map_or(1, |v| v as u32);
+    disk.robot.double_support_s = arg(7).unwrap_or(0.0);
+    if disk.robot.double_support_s > 0.0 {
+        disk.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
+    }
     let mut sole = disk.clone();
     sole.robot.foot_radius_m = 0.0;
     sole.robot.sole = Some(SoleConfig { length_m, width_m });
@@ -32,7 +40,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (d, s) = (median(&mut seconds[0]), median(&mut seconds[1]));
     let sizes = Solve::new(&problems[1]).run()?;
     println!(
-        "M={m} runs={runs} disk {d:.3} s, sole {length_m} x {width_m} {s:.3} s (median), ratio {:.2}; sole balanced={} |P_N|={:?}",
+        "M={m} runs={runs} cop {:?} T_ds {} disk {d:.3} s, sole {length_m} x {width_m} {s:.3} s (median), ratio {:.2}; sole balanced={} |P_N|={:?}",
+        problems[0].model().cop_grid(),
+        problems[0].model().double_support_s(),
         s / d,
         sizes.balanced(),
         sizes.basin_sizes()
