@@ -214,15 +214,28 @@ mod tests {
     }
 
     /// The capsule CoP is the model's double-support CoP (old support
-    /// frame, mirrored for a left foot), and the ICP itself inside.
+    /// frame, mirrored for a left foot), and the ICP itself inside: for
+    /// the disk's capsule and for the hull of two soles (E2 with a sole,
+    /// model.md section 11.5).
     #[test]
     fn capsule_cop_is_the_models() {
-        use omnicap_control::{Side, SupportFrame};
-        use omnicap_core::{Config, Polar, Problem, TouchdownIcp};
+        use omnicap_core::{Config, SoleConfig};
         let mut c = Config::nao_paper();
         c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
         c.robot.double_support_s = 0.05;
-        let p = Problem::new(&c).unwrap_or_else(|e| panic!("{e}"));
+        capsule_cop_is_the_models_for(&c);
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
+        capsule_cop_is_the_models_for(&c);
+    }
+
+    fn capsule_cop_is_the_models_for(c: &omnicap_core::Config) {
+        use omnicap_control::{Side, SupportFrame};
+        use omnicap_core::{Polar, Problem, TouchdownIcp};
+        let p = Problem::new(c).unwrap_or_else(|e| panic!("{e}"));
         let m = p.model();
         for side in [Side::Right, Side::Left] {
             let old = SupportFrame {
