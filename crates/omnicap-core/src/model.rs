@@ -170,7 +170,9 @@ impl TouchdownIcp {
 /// direction at the start of the step: the CoP is held at
 /// `along (cos theta_cp, sin theta_cp) + across (-sin theta_cp, cos theta_cp)`,
 /// i.e. at `w (i / R) (cos(theta_cp + phi_j), sin(theta_cp + phi_j))` with
-/// `phi_j = 2 pi j / K`.
+/// `phi_j = 2 pi j / K`. That is the disk's; a sole's choice (i, j) sits at
+/// `(i / R) b(theta_cp + phi_j)` and depends on theta_cp
+/// ([`Model::sole_cop_xy`]), so `along_m` and `across_m` are not its.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CopChoice {
     /// Ring i, 1..=R (R is the paper's radius w).
@@ -403,7 +405,8 @@ impl Model {
     /// The CoP of choice `cop` held during a step that starts with the ICP
     /// at distance `r_cp` in direction `(cos_theta, sin_theta)`, support
     /// frame, m. The paper's choice is the point of the disk nearest the
-    /// ICP (the ICP itself when `r_cp <= w`).
+    /// ICP (the ICP itself when `r_cp <= w`). A sole's: [`Model::sole_cop_xy`]
+    /// of the ICP `(r_cp cos, r_cp sin)`.
     pub fn cop_point(&self, r_cp: f64, cos_theta: f64, sin_theta: f64, cop: usize) -> [f64; 2] {
         if self.has_sole() {
             return self.sole_cop_xy(
