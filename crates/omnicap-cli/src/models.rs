@@ -6,8 +6,9 @@
 //! P0's), `cop` (E1: R x K CoP choices), `ds` (E2: double support T_ds,
 //! capsule P0), `cop+ds` (both) and, when asked, `sole` (the paper's model
 //! with each foot the sole rectangle of model.md section 11: `--sole LxW`,
-//! else the configuration's `[robot.sole]`, else 0.10 x 0.08 m). The other
-//! rows keep the paper's disk foot: the configuration's `foot_radius_m`,
+//! else the configuration's `[robot.sole]`, else 0.10 x 0.08 m), and
+//! `sole+cop`, `sole+ds`, `sole+cop+ds` (E1, E2 and both on that sole,
+//! model.md section 11.5). The other rows keep the paper's disk foot: the configuration's `foot_radius_m`,
 //! or, for a configuration with `[robot.sole]`, the sole's inscribed disk
 //! (w = min(L, W) / 2, the grid's length scale), so that the table sets
 //! the disk against the sole on the same grid. Per model: |P_1|, |P_inf|, the level N
@@ -143,16 +144,25 @@ pub enum ModelKind {
     CopDs,
     /// The paper's model with the sole rectangle (model.md section 11).
     Sole,
+    /// E1 on the sole (its choices on the rectangle, model.md section 11.5).
+    SoleCop,
+    /// E2 on the sole (the CoP in the soles' hull, capsule P0).
+    SoleDs,
+    /// E1 + E2 on the sole.
+    SoleCopDs,
 }
 
 /// Every model, in table order.
-pub const ALL_MODELS: [ModelKind; 6] = [
+pub const ALL_MODELS: [ModelKind; 9] = [
     ModelKind::Paper,
     ModelKind::Capsule,
     ModelKind::Cop,
     ModelKind::Ds,
     ModelKind::CopDs,
     ModelKind::Sole,
+    ModelKind::SoleCop,
+    ModelKind::SoleDs,
+    ModelKind::SoleCopDs,
 ];
 
 /// The sole of the `sole` row when neither `--sole` nor the configuration
@@ -190,14 +200,21 @@ impl ModelKind {
             ModelKind::Ds => "ds",
             ModelKind::CopDs => "cop+ds",
             ModelKind::Sole => "sole",
+            ModelKind::SoleCop => "sole+cop",
+            ModelKind::SoleDs => "sole+ds",
+            ModelKind::SoleCopDs => "sole+cop+ds",
         }
     }
 
     /// `base` with this model's zero-step set, CoP grid and double support.
     pub fn config(self, base: &Config, ext: &Extensions) -> Config {
         let mut c = base.clone();
-        // the foot: the sole row's rectangle, every other row the paper's disk
-        if self == ModelKind::Sole {
+        // the foot: the sole rows' rectangle, every other row the paper's disk
+        let sole = matches!(
+            self,
+            ModelKind::Sole | ModelKind::SoleCop | ModelKind::SoleDs | ModelKind::SoleCopDs
+        );
+        if sole {
             c.robot.foot_radius_m = 0.0;
             c.robot.sole = Some(SoleConfig {
                 length_m: ext.sole_m[0],
@@ -208,9 +225,9 @@ impl ModelKind {
         }
         let (cop, ds) = match self {
             ModelKind::Paper | ModelKind::Capsule | ModelKind::Sole => (false, false),
-            ModelKind::Cop => (true, false),
-            ModelKind::Ds => (false, true),
-            ModelKind::CopDs => (true, true),
+            ModelKind::Cop | ModelKind::SoleCop => (true, false),
+            ModelKind::Ds | ModelKind::SoleDs => (false, true),
+            ModelKind::CopDs | ModelKind::SoleCopDs => (true, true),
         };
         // E2 needs the capsule P0 (model.md section 10, E2); E1 alone keeps the disk
         c.analysis.zero_step = if ds || self == ModelKind::Capsule {
@@ -276,13 +293,14 @@ pub struct CompareModelsArgs {
     /// Double-support time T_ds of the E2 models [s].
     #[arg(long, value_name = "SECONDS", default_value_t = 0.05)]
     pub double_support: f64,
-    /// The sole LENGTHxWIDTH [m] of the `sole` model (default: the
+    /// The sole LENGTHxWIDTH [m] of the `sole` models (default: the
     /// configuration's [robot.sole], else 0.10x0.08).
     #[arg(long, value_name = "LxW", value_parser = parse_sole)]
     pub sole: Option<[f64; 2]>,
     /// The models to compare, comma separated (paper, capsule, cop, ds,
-    /// cop+ds, sole). Every model but `sole` has the paper's disk foot (a
-    /// configuration with [robot.sole]: its inscribed disk).
+    /// cop+ds, sole, sole+cop, sole+ds, sole+cop+ds). Every model but the
+    /// `sole` ones has the paper's disk foot (a configuration with
+    /// [robot.sole]: its inscribed disk).
     #[arg(
         long,
         value_delimiter = ',',
@@ -662,12 +680,15 @@ mod tests {
                 (Capsule, 1, 1, 0.05),
                 (Capsule, 2, 8, 0.05),
                 (Disk, 1, 1, 0.0),
+                (Disk, 2, 8, 0.0),
+                (Capsule, 1, 1, 0.05),
+                (Capsule, 2, 8, 0.05),
             ]
         );
-        // every row but `sole` has the disk, `sole` the extensions' sole
+        // every row but the `sole` ones has the disk, those the extensions' sole
         for m in ALL_MODELS {
             let c = m.config(&base, &ext);
-            if m == ModelKind::Sole {
+            if m.name().starts_with("sole") {
                 assert_eq!(c.robot.foot_radius_m, 0.0);
                 assert_eq!(
                     c.robot.sole,
