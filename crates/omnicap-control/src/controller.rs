@@ -37,6 +37,12 @@ pub struct Controller {
     pub(crate) options: ControllerOptions,
     /// CoP choices per landing (E1; 1 for the paper's model).
     pub(crate) choices: usize,
+    /// A sole's: a step into a surrounding set of balanced grid states only
+    /// has r_cp'^2 below it (the sole's outer radius widened by the on-grid
+    /// tolerance); a reset ICP at touchdown at or beyond it leads into no
+    /// such set, nor does the lift-off ICP of double support, which lies at
+    /// least as far from the new foot (model.md section 11.5). 0 for a disk.
+    pub(crate) balanced_r2: f64,
 }
 
 impl Controller {
@@ -77,6 +83,7 @@ impl Controller {
             .collect();
         Ok(Controller {
             choices: problem.model().cop_choices().len(),
+            balanced_r2,
             p0_outer_r2,
             live_r2,
             top_level,

@@ -361,7 +361,9 @@ impl Controller {
                 let v = sc.p0[j];
                 let (i, q) = unpack_slot(v);
                 let (p, k) = (q * b.len + i, start + i);
-                if in_p0(&sc, p, k) || (sole && self.balanced_set(parts, &sc, p, k)) {
+                if in_p0(&sc, p, k)
+                    || (sole && sc.r2[p] < self.balanced_r2 && self.balanced_set(parts, &sc, p, k))
+                {
                     let (d2, input) = (dist2_of(k), k * b.choices + q);
                     if d2 < best1.0 || (d2 == best1.0 && input < best1.1) {
                         best1 = (d2, input);
