@@ -220,9 +220,10 @@ impl FootShape {
     /// it. The double-support CoP (feet.md F3, E2's rule). Disk: about the
     /// segment point nearest `p`, `w` towards `p`. Sole: the hull is a
     /// convex polygon whose edges lie on the two rectangles' edges and on
-    /// the four segments joining their corresponding corners; all twelve
-    /// lie in the hull, so the nearest of their nearest points is the
-    /// hull's.
+    /// the four segments joining their corresponding corners; the two
+    /// rectangles and the four segments lie in the hull and cover its
+    /// boundary, so for `p` outside it the nearest of their nearest points
+    /// (a rectangle's: the clamp) is the hull's.
     pub fn hull_nearest(&self, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
         match *self {
             FootShape::Disk { radius_m: w } => {
@@ -249,22 +250,27 @@ impl FootShape {
                 if closed_sweep_contains(p, u, hx, hy) {
                     return p;
                 }
-                let corners = [[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]];
-                let mut best = (f64::INFINITY, p);
-                let mut visit = |a: [f64; 2], b: [f64; 2]| {
-                    let q = nearest_on_segment(p, a, b);
-                    let d = radius([p[0] - q[0], p[1] - q[1]]);
-                    if d < best.0 {
-                        best = (d, q);
-                    }
+                let d2 = |q: [f64; 2]| {
+                    let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+                    dx * dx + dy * dy
                 };
-                for k in 0..4 {
-                    let (a, b) = (corners[k], corners[(k + 1) % 4]);
-                    visit(a, b);
-                    visit([a[0] + u[0], a[1] + u[1]], [b[0] + u[0], b[1] + u[1]]);
-                    visit(a, [a[0] + u[0], a[1] + u[1]]);
+                // the two soles (their nearest points: the clamps)
+                let old = [p[0].clamp(-hx, hx), p[1].clamp(-hy, hy)];
+                let new = [
+                    u[0] + (p[0] - u[0]).clamp(-hx, hx),
+                    u[1] + (p[1] - u[1]).clamp(-hy, hy),
+                ];
+                let mut best = if d2(new) < d2(old) { new } else { old };
+                let mut best_d2 = d2(best);
+                // the four segments joining corresponding corners
+                for c in [[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]] {
+                    let q = nearest_on_segment(p, c, [c[0] + u[0], c[1] + u[1]]);
+                    let dq = d2(q);
+                    if dq < best_d2 {
+                        (best, best_d2) = (q, dq);
+                    }
                 }
-                best.1
+                best
             }
         }
     }
