@@ -50,9 +50,9 @@ def test_bad_soles_are_refused_by_name_and_leave_the_config():
     # the sole and the disk radius both: both named
     with pytest.raises(ValueError, match="robot.foot_radius_m"):
         c.robot.foot_radius_m = 0.04
-    # E1's choices are not modelled with a sole yet
-    with pytest.raises(ValueError, match="analysis.cop"):
-        c.analysis.cop.rings = 2
+    # E1's choices work with a sole (model.md section 11.5)
+    c.analysis.cop.rings = 2
+    assert c.analysis.cop.rings == 2
 
 
 def test_sole_toml_round_trip():
