@@ -220,9 +220,10 @@ impl FootShape {
     /// it. The double-support CoP (feet.md F3, E2's rule). Disk: about the
     /// segment point nearest `p`, `w` towards `p`. Sole: the hull is a
     /// convex polygon whose edges lie on the two rectangles' edges and on
-    /// the four segments joining their corresponding corners; all twelve
-    /// lie in the hull, so the nearest of their nearest points is the
-    /// hull's.
+    /// the four segments joining their corresponding corners; the two
+    /// rectangles and the four segments lie in the hull and cover its
+    /// boundary, so for `p` outside it the nearest of their nearest points
+    /// (a rectangle's: the clamp) is the hull's.
     pub fn hull_nearest(&self, p: [f64; 2], u: [f64; 2]) -> [f64; 2] {
         match *self {
             FootShape::Disk { radius_m: w } => {
@@ -249,22 +250,27 @@ impl FootShape {
                 if closed_sweep_contains(p, u, hx, hy) {
                     return p;
                 }
-                let corners = [[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]];
-                let mut best = (f64::INFINITY, p);
-                let mut visit = |a: [f64; 2], b: [f64; 2]| {
-                    let q = nearest_on_segment(p, a, b);
-                    let d = radius([p[0] - q[0], p[1] - q[1]]);
-                    if d < best.0 {
-                        best = (d, q);
-                    }
+                let d2 = |q: [f64; 2]| {
+                    let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+                    dx * dx + dy * dy
                 };
-                for k in 0..4 {
-                    let (a, b) = (corners[k], corners[(k + 1) % 4]);
-                    visit(a, b);
-                    visit([a[0] + u[0], a[1] + u[1]], [b[0] + u[0], b[1] + u[1]]);
-                    visit(a, [a[0] + u[0], a[1] + u[1]]);
+                // the two soles (their nearest points: the clamps)
+                let old = [p[0].clamp(-hx, hx), p[1].clamp(-hy, hy)];
+                let new = [
+                    u[0] + (p[0] - u[0]).clamp(-hx, hx),
+                    u[1] + (p[1] - u[1]).clamp(-hy, hy),
+                ];
+                let mut best = if d2(new) < d2(old) { new } else { old };
+                let mut best_d2 = d2(best);
+                // the four segments joining corresponding corners
+                for c in [[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]] {
+                    let q = nearest_on_segment(p, c, [c[0] + u[0], c[1] + u[1]]);
+                    let dq = d2(q);
+                    if dq < best_d2 {
+                        (best, best_d2) = (q, dq);
+                    }
                 }
-                best.1
+                best
             }
         }
     }
@@ -273,8 +279,42 @@ impl FootShape {
     /// [`FootShape::boundary_distance_m`] times `(cos, sin)`.
     #[inline]
     pub fn boundary_point(&self, direction_rad: f64) -> [f64; 2] {
-        let d = self.boundary_distance_m(direction_rad);
-        [d * direction_rad.cos(), d * direction_rad.sin()]
+        let (c, s) = (direction_rad.cos(), direction_rad.sin());
+        match *self {
+            FootShape::Disk { radius_m } => [radius_m * c, radius_m * s],
+            FootShape::Sole { .. } => self.boundary_point_toward([c, s]),
+        }
+    }
+
+    /// The point where the ray from the foot position along `direction`
+    /// (support frame; any length > 0) leaves S, m: b(phi) of feet.md F2
+    /// for `direction = (cos phi, sin phi)`, the form E1's CoP choices on a
+    /// sole take (the direction turned from theta_cp's by a product, no
+    /// trigonometry). Disk: `w direction / |direction|`. Sole: `d
+    /// direction` with `d = min(L / (2 |dx|), W / (2 |dy|))` (a zero
+    /// component bounds nothing), so that the point lies on S's boundary
+    /// whatever the direction's length.
+    #[inline]
+    pub fn boundary_point_toward(&self, direction: [f64; 2]) -> [f64; 2] {
+        let [dx, dy] = direction;
+        let d = match *self {
+            FootShape::Disk { radius_m } => radius_m / radius(direction),
+            FootShape::Sole { length_m, width_m } => {
+                let (c, s) = (dx.abs(), dy.abs());
+                let along = if c > 0.0 {
+                    0.5 * length_m / c
+                } else {
+                    f64::INFINITY
+                };
+                let across = if s > 0.0 {
+                    0.5 * width_m / s
+                } else {
+                    f64::INFINITY
+                };
+                along.min(across)
+            }
+        };
+        [d * dx, d * dy]
     }
 }
 
@@ -416,6 +456,51 @@ mod tests {
                 "{phi}"
             );
         }
+    }
+
+    /// b(phi) of feet.md F2 on the 0.10 x 0.08 sole (L/2 = 0.05, W/2 =
+    /// 0.04) by hand, on each edge and at a corner: the ray along `(dx,
+    /// dy)` meets x = +-0.05 at `0.05 / |dx|` and y = +-0.04 at `0.04 /
+    /// |dy|`, the nearer counts; the direction's length does not matter.
+    #[test]
+    fn sole_boundary_point_on_each_edge_and_at_a_corner() {
+        let cases = [
+            // front edge x = 0.05: (1, 0.5) meets it at t = 0.05 (y = 0.025)
+            ([1.0, 0.5], [0.05, 0.025]),
+            ([2.0, 1.0], [0.05, 0.025]),
+            ([1.0, 0.0], [0.05, 0.0]),
+            // back edge x = -0.05: (-2, 1) at t = 0.025, y = 0.025
+            ([-2.0, 1.0], [-0.05, 0.025]),
+            // the +y side: (1, 1) at t = min(0.05, 0.04) = 0.04
+            ([1.0, 1.0], [0.04, 0.04]),
+            ([0.0, 1.0], [0.0, 0.04]),
+            // the -y side: (-1, -2) at t = min(0.05, 0.02) = 0.02
+            ([-1.0, -2.0], [-0.02, -0.04]),
+            ([0.0, -3.0], [0.0, -0.04]),
+            // the corners: (5, 4) at t = 0.01 on both
+            ([5.0, 4.0], [0.05, 0.04]),
+            ([-0.5, -0.4], [-0.05, -0.04]),
+            ([0.05, -0.04], [0.05, -0.04]),
+        ];
+        for (dir, want) in cases {
+            let got = SOLE.boundary_point_toward(dir);
+            assert!(
+                (got[0] - want[0]).abs() < 1e-17 && (got[1] - want[1]).abs() < 1e-17,
+                "{dir:?}: {got:?} vs {want:?}"
+            );
+        }
+        // the angle form is the same point
+        let phi = 0.5f64.atan2(1.0);
+        assert_eq!(
+            SOLE.boundary_point(phi),
+            SOLE.boundary_point_toward([phi.cos(), phi.sin()])
+        );
+        // the disk: w along the direction, whatever its length
+        let got = DISK.boundary_point_toward([3.0, 4.0]);
+        assert!(
+            (got[0] - 0.024).abs() < 1e-17 && (got[1] - 0.032).abs() < 1e-17,
+            "{got:?}"
+        );
     }
 
     /// The hull of two soles: strict, the corridor between them included,

@@ -170,7 +170,9 @@ impl TouchdownIcp {
 /// direction at the start of the step: the CoP is held at
 /// `along (cos theta_cp, sin theta_cp) + across (-sin theta_cp, cos theta_cp)`,
 /// i.e. at `w (i / R) (cos(theta_cp + phi_j), sin(theta_cp + phi_j))` with
-/// `phi_j = 2 pi j / K`.
+/// `phi_j = 2 pi j / K`. That is the disk's; a sole's choice (i, j) sits at
+/// `(i / R) b(theta_cp + phi_j)` and depends on theta_cp
+/// ([`Model::sole_cop_xy`]), so `along_m` and `across_m` are not its.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CopChoice {
     /// Ring i, 1..=R (R is the paper's radius w).
@@ -268,6 +270,10 @@ pub struct Model {
     pub(crate) t_ds: f64,
     /// exp(omega0 T_ds).
     pub(crate) ds_growth: f64,
+    /// Per CoP choice (input order): `(i / R, cos phi_j, sin phi_j)` with
+    /// `phi_j = 2 pi j / K`, from which a sole's choices are placed for
+    /// each theta_cp ([`Model::sole_cop_xy`]).
+    pub(crate) cop_turns: Vec<[f64; 3]>,
 }
 
 /// The CoP choices of E1 in input order: the paper's (i = R, j = 0) first,
@@ -275,6 +281,24 @@ pub struct Model {
 /// b(phi_j)`, b the point where the ray at phi_j leaves the foot
 /// ([`FootShape::boundary_distance_m`]; the disk's is w in every direction,
 /// so the choices do not depend on theta_cp).
+/// `(i / R, cos phi_j, sin phi_j)` of each CoP choice of [`cop_choices`],
+/// in the same order (`(1, 1, 0)` for the paper's).
+fn cop_turns(rings: u32, directions: u32) -> Vec<[f64; 3]> {
+    let mut out = Vec::with_capacity(rings as usize * directions as usize);
+    for i in (1..=rings).rev() {
+        for j in 0..directions {
+            let phi = std::f64::consts::TAU * f64::from(j) / f64::from(directions);
+            let fraction = f64::from(i) / f64::from(rings);
+            out.push(if j == 0 {
+                [fraction, 1.0, 0.0]
+            } else {
+                [fraction, phi.cos(), phi.sin()]
+            });
+        }
+    }
+    out
+}
+
 fn cop_choices(foot: &FootShape, rings: u32, directions: u32) -> Vec<CopChoice> {
     let mut out = Vec::with_capacity(rings as usize * directions as usize);
     for i in (1..=rings).rev() {
@@ -320,6 +344,7 @@ impl Model {
             cop_directions: c.analysis.cop.directions,
             t_ds: r.double_support_s,
             ds_growth: exp((r.gravity_mps2 / r.com_height_m).sqrt() * r.double_support_s),
+            cop_turns: cop_turns(c.analysis.cop.rings, c.analysis.cop.directions),
         }
     }
 
@@ -380,8 +405,17 @@ impl Model {
     /// The CoP of choice `cop` held during a step that starts with the ICP
     /// at distance `r_cp` in direction `(cos_theta, sin_theta)`, support
     /// frame, m. The paper's choice is the point of the disk nearest the
-    /// ICP (the ICP itself when `r_cp <= w`).
+    /// ICP (the ICP itself when `r_cp <= w`). A sole's: [`Model::sole_cop_xy`]
+    /// of the ICP `(r_cp cos, r_cp sin)`.
     pub fn cop_point(&self, r_cp: f64, cos_theta: f64, sin_theta: f64, cop: usize) -> [f64; 2] {
+        if self.has_sole() {
+            return self.sole_cop_xy(
+                [r_cp * cos_theta, r_cp * sin_theta],
+                cos_theta,
+                sin_theta,
+                cop,
+            );
+        }
         match self.cop.get(cop) {
             Some(c) if cop > 0 => [
                 c.along_m * cos_theta - c.across_m * sin_theta,
@@ -399,9 +433,18 @@ impl Model {
     /// nearest `t` and `d = t - p`, `q = p + w d / |d|`, so the lift-off ICP
     /// is `p + d (w + (|d| - w) e_ds) / |d|` (eq. 10 about the segment).
     /// Returns `(q, lift-off ICP)`.
+    ///
+    /// A sole (feet.md F3): q is the point of the hull of both soles
+    /// nearest the touchdown ICP ([`FootShape::hull_nearest`]), and the
+    /// lift-off ICP `q + (t - q) e_ds` per axis (the ICP itself, exactly,
+    /// when it lies in the closed hull).
     #[inline]
     pub fn double_support(&self, td: TouchdownIcp, u_xy: [f64; 2]) -> ([f64; 2], [f64; 2]) {
         let t = td.xy();
+        if self.has_sole() {
+            let q = self.foot.hull_nearest(t, u_xy);
+            return (q, Self::held_cop_icp(q, t, self.ds_growth));
+        }
         let [ux, uy] = u_xy;
         let uu = ux * ux + uy * uy;
         let along = t[0] * ux + t[1] * uy;
@@ -435,11 +478,53 @@ impl Model {
     /// paths keep eq. 10.
     #[inline(always)]
     pub fn sole_touchdown_xy(&self, icp_xy: [f64; 2], growth: f64) -> [f64; 2] {
-        let c = self.foot.nearest_cop(icp_xy);
+        Self::held_cop_icp(self.foot.nearest_cop(icp_xy), icp_xy, growth)
+    }
+
+    /// The ICP after holding the CoP `cop` (any frame, m) for a phase of
+    /// ICP growth `growth` from `icp`: `cop + (icp - cop) growth`, per
+    /// axis in this order of operations (eq. 4; `icp` itself when it is
+    /// the CoP). The one form of a sole's touchdown (every CoP choice, the
+    /// solver's rows and the controller's blocks) and of its lift-off
+    /// after double support.
+    #[inline(always)]
+    pub fn held_cop_icp(cop: [f64; 2], icp: [f64; 2], growth: f64) -> [f64; 2] {
         [
-            c[0] + (icp_xy[0] - c[0]) * growth,
-            c[1] + (icp_xy[1] - c[1]) * growth,
+            cop[0] + (icp[0] - cop[0]) * growth,
+            cop[1] + (icp[1] - cop[1]) * growth,
         ]
+    }
+
+    /// The CoP of choice `cop` on a sole (feet.md F2), support frame, m,
+    /// for the start ICP `icp_xy` in direction `(cos_theta, sin_theta)`:
+    /// the paper's choice (`cop = 0`, or out of range) is the sole point
+    /// nearest the ICP ([`FootShape::nearest_cop`]); choice (i, j) is `(i
+    /// / R) b(theta_cp + 2 pi j / K)`, b the point where the ray from the
+    /// sole's centre leaves it ([`FootShape::boundary_point_toward`] of the
+    /// direction turned by `phi_j`: `(c cos phi_j - s sin phi_j, s cos
+    /// phi_j + c sin phi_j)`, for `j = 0` the ICP's own). Unlike the disk's,
+    /// the choices turn with theta_cp and change their distance with it.
+    /// For a disk this is the disk's choice point too (up to rounding; the
+    /// disk's paths keep [`Model::cop_point`]'s own form).
+    #[inline]
+    pub fn sole_cop_xy(
+        &self,
+        icp_xy: [f64; 2],
+        cos_theta: f64,
+        sin_theta: f64,
+        cop: usize,
+    ) -> [f64; 2] {
+        match self.cop_turns.get(cop).filter(|_| cop > 0) {
+            Some(&[fraction, cp, sp]) => {
+                let dir = [
+                    cos_theta * cp - sin_theta * sp,
+                    sin_theta * cp + cos_theta * sp,
+                ];
+                let b = self.foot.boundary_point_toward(dir);
+                [fraction * b[0], fraction * b[1]]
+            }
+            None => self.foot.nearest_cop(icp_xy),
+        }
     }
 
     /// Whether the paths of this model take a sole's 2-D touchdown
@@ -682,7 +767,7 @@ impl Model {
     /// T_ds > 0, the double support after touchdown (E2).
     pub fn step_with(&self, x: &State, u: Polar, cop: usize) -> Step {
         if self.has_sole() {
-            return self.step_sole(x, u);
+            return self.step_sole(x, u, cop);
         }
         let duration_s = self.step_duration_s(x.swing, u);
         let (c, s) = (x.icp.theta.cos(), x.icp.theta.sin());
@@ -722,23 +807,34 @@ impl Model {
         }
     }
 
-    /// [`Model::step_with`] for a sole (feet.md F2; one CoP choice and no
-    /// double support, as [`crate::Problem::new`] requires): the CoP at the
-    /// sole point nearest the ICP, the 2-D touchdown
-    /// [`Model::sole_touchdown_xy`], the reset of model.md section 3.3.
-    fn step_sole(&self, x: &State, u: Polar) -> Step {
+    /// [`Model::step_with`] for a sole (feet.md F2-F3): the CoP of choice
+    /// `cop` ([`Model::sole_cop_xy`]; the paper's is the sole point nearest
+    /// the ICP), the 2-D touchdown `c + (icp - c) e` ([`Model::held_cop_icp`]),
+    /// with double support (T_ds > 0) after a touchdown outside P0 the CoP
+    /// held at the hull point nearest the touchdown ICP
+    /// ([`Model::double_support`]), and the reset of model.md section 3.3.
+    fn step_sole(&self, x: &State, u: Polar, cop: usize) -> Step {
         let duration_s = self.step_duration_s(x.swing, u);
-        let icp_xy = x.icp.to_xy();
-        let td = self.sole_touchdown_xy(icp_xy, self.growth(duration_s));
+        let (c, s) = (x.icp.theta.cos(), x.icp.theta.sin());
+        let icp_xy = [x.icp.r * c, x.icp.r * s];
+        let cop_xy = self.sole_cop_xy(icp_xy, c, s, cop);
+        let td = Self::held_cop_icp(cop_xy, icp_xy, self.growth(duration_s));
         let u_xy = u.to_xy();
-        let icp_next_xy = [td[0] - u_xy[0], u_xy[1] - td[1]];
+        let icp_touchdown_next_xy = [td[0] - u_xy[0], u_xy[1] - td[1]];
         let touchdown = TouchdownIcp::from_xy(td);
+        let (double_support_cop_xy, icp_next_xy) =
+            if self.t_ds > 0.0 && !self.in_zero_step(icp_touchdown_next_xy, touchdown, u_xy) {
+                let (q, lo) = self.double_support(touchdown, u_xy);
+                (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
+            } else {
+                (None, icp_touchdown_next_xy)
+            };
         Step {
             duration_s,
-            cop_xy: self.foot.nearest_cop(icp_xy),
+            cop_xy,
             icp_at_touchdown: touchdown.polar(),
-            icp_touchdown_next_xy: icp_next_xy,
-            double_support_cop_xy: None,
+            icp_touchdown_next_xy,
+            double_support_cop_xy,
             icp_next_xy,
             next: State {
                 icp: Polar::new(
@@ -1078,6 +1174,148 @@ mod tests {
             // out of range means the paper's too
             assert_eq!(m.step_with(&x, Polar::new(0.1, PI / 2.0), 99), s);
         }
+    }
+
+    fn sole_model(rings: u32, directions: u32, t_ds: f64) -> Model {
+        let mut c = Config::nao_paper();
+        c.robot.foot_radius_m = 0.0;
+        c.robot.sole = Some(crate::config::SoleConfig {
+            length_m: 0.10,
+            width_m: 0.08,
+        });
+        c.analysis.cop = crate::config::CopConfig { rings, directions };
+        if t_ds > 0.0 {
+            c.analysis.zero_step = ZeroStep::Capsule;
+            c.robot.double_support_s = t_ds;
+        }
+        crate::Problem::new(&c).unwrap().model().clone()
+    }
+
+    fn near2(a: [f64; 2], b: [f64; 2], tol: f64) {
+        assert!(
+            (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol,
+            "{a:?} vs {b:?}"
+        );
+    }
+
+    /// E1 on the 0.10 x 0.08 sole by hand (feet.md F2), R = 2, K = 4: the
+    /// paper's choice is the sole point nearest the ICP, the others `(i /
+    /// R) b(theta_cp + j 90 deg)`. Along +x (ICP (0.06, 0)) the four
+    /// directions meet the edges' midpoints; at theta_cp = 45 deg (ICP
+    /// 0.1 (cos, sin)) the nearest point is the corner (0.05, 0.04) but the
+    /// rays at 45, 135, 225, 315 deg leave through the long sides at
+    /// (+-0.04, +-0.04), so ring 1 toward the ICP is (0.02, 0.02), not half
+    /// the corner.
+    #[test]
+    fn sole_cop_choices_by_hand() {
+        let m = sole_model(2, 4, 0.0);
+        assert_eq!(m.cop_choices().len(), 8);
+        let along_x = [
+            [0.05, 0.0],
+            [0.0, 0.04],
+            [-0.05, 0.0],
+            [0.0, -0.04],
+            [0.025, 0.0],
+            [0.0, 0.02],
+            [-0.025, 0.0],
+            [0.0, -0.02],
+        ];
+        for (q, want) in along_x.iter().enumerate() {
+            near2(m.cop_point(0.06, 1.0, 0.0, q), *want, 1e-17);
+        }
+        let (c, s) = (
+            std::f64::consts::FRAC_PI_4.cos(),
+            std::f64::consts::FRAC_PI_4.sin(),
+        );
+        let diagonal = [
+            [0.05, 0.04],
+            [-0.04, 0.04],
+            [-0.04, -0.04],
+            [0.04, -0.04],
+            [0.02, 0.02],
+            [-0.02, 0.02],
+            [-0.02, -0.02],
+            [0.02, -0.02],
+        ];
+        for (q, want) in diagonal.iter().enumerate() {
+            near2(m.cop_point(0.1, c, s, q), *want, 1e-16);
+        }
+        // the paper's choice with the ICP inside the sole: the ICP itself
+        assert_eq!(m.cop_point(0.03, 0.6, 0.8, 0), [0.03 * 0.6, 0.03 * 0.8]);
+        // the touchdown ICP c + (icp - c) e in 2-D: from (0.06, 0) with the
+        // CoP at (0, 0.04), (0.06 e, 0.04 - 0.04 e)
+        let x = State::new(0.06, 0.0, 0.1, PI / 2.0);
+        let u = Polar::new(0.1, PI / 2.0);
+        let st = m.step_with(&x, u, 1);
+        let e = m.growth(st.duration_s);
+        assert_eq!(st.cop_xy, m.cop_point(0.06, 1.0, 0.0, 1));
+        near2(st.touchdown().xy(), [0.06 * e, 0.04 - 0.04 * e], 1e-15);
+        // reset to the new sole at (0, 0.1): (x - 0, 0.1 - y)
+        near2(st.icp_next_xy, [0.06 * e, 0.1 - 0.04 + 0.04 * e], 1e-15);
+        // the paper's choice: the nearest point (0.05, 0), x only grows
+        let st = m.step_with(&x, u, 0);
+        near2(st.touchdown().xy(), [0.05 + 0.01 * e, 0.0], 1e-15);
+        // the disk reads as before: R = 2, K = 4 at w = 0.04 do not turn
+        // with theta_cp
+        let mut d = Config::nao_paper();
+        d.analysis.cop = crate::config::CopConfig {
+            rings: 2,
+            directions: 4,
+        };
+        let disk = crate::Problem::new(&d).unwrap().model().clone();
+        near2(disk.cop_point(0.1, c, s, 4), [0.02 * c, 0.02 * s], 1e-17);
+    }
+
+    /// E2 with the sole by hand (feet.md F3): the CoP held at the point of
+    /// the soles' hull nearest the touchdown ICP t, lift-off `q + (t - q)
+    /// e_ds`. New sole at u = (0, 0.2): the hull is x in [-0.05, 0.05], y
+    /// in [-0.04, 0.24]. Inside it: no motion; beside the old sole's side,
+    /// in the bridge between the soles, beyond the new sole's corner; and a
+    /// diagonal pair u = (0.1, 0.1), whose bridging edge y = x - 0.09 runs
+    /// from (0.05, -0.04) to (0.15, 0.06).
+    #[test]
+    fn sole_double_support_by_hand() {
+        let m = sole_model(1, 1, 0.05);
+        let e = m.double_support_growth();
+        close(e, (5.718_391_382_198_319f64 * 0.05).exp(), 1e-15);
+        let u = [0.0, 0.2];
+        let ds = |t: [f64; 2], u: [f64; 2]| {
+            m.double_support(TouchdownIcp::from_polar(Polar::from_xy(t[0], t[1])), u)
+        };
+        // inside the hull, between the soles: q = t, no motion
+        let (q, lo) = ds([0.01, 0.1], u);
+        near2(q, [0.01, 0.1], 1e-15);
+        assert_eq!(q, lo);
+        // beside the old sole's +x side
+        let (q, lo) = ds([0.08, 0.0], u);
+        near2(q, [0.05, 0.0], 1e-15);
+        near2(lo, [0.05 + 0.03 * e, 0.0], 1e-15);
+        // beside the bridge (no sole under it)
+        let (q, lo) = ds([-0.09, 0.1], u);
+        near2(q, [-0.05, 0.1], 1e-15);
+        near2(lo, [-0.05 - 0.04 * e, 0.1], 1e-15);
+        // beyond the new sole's corner (0.05, 0.24)
+        let (q, lo) = ds([0.08, 0.27], u);
+        near2(q, [0.05, 0.24], 1e-15);
+        near2(lo, [0.05 + 0.03 * e, 0.24 + 0.03 * e], 1e-15);
+        // the diagonal pair: (0.12, -0.01) onto the bridging edge at (0.10, 0.01)
+        let (q, lo) = ds([0.12, -0.01], [0.1, 0.1]);
+        near2(q, [0.1, 0.01], 1e-15);
+        near2(lo, [0.1 + 0.02 * e, 0.01 - 0.02 * e], 1e-15);
+        // a step: the touchdown outside P0 is followed by the double
+        // support, whose CoP is the hull point; the state is the lift-off's
+        let x = State::new(0.06, 0.0, 0.2, PI / 2.0);
+        let st = m.step_with(&x, Polar::new(0.2, PI / 2.0), 0);
+        let t = st.touchdown().xy();
+        let q = st.double_support_cop_xy.unwrap();
+        near2(q, [0.05, t[1]], 1e-15);
+        let lo = [q[0] + (t[0] - q[0]) * e, q[1] + (t[1] - q[1]) * e];
+        near2(st.icp_next_xy, [lo[0], 0.2 - lo[1]], 1e-15);
+        // a touchdown in the hull: captured, no double support
+        let x = State::new(0.041, PI / 2.0 - 0.1, 0.2, PI / 2.0);
+        let st = m.step_with(&x, Polar::new(0.2, PI / 2.0), 0);
+        assert!(m.captures_with(&x, Polar::new(0.2, PI / 2.0), 0));
+        assert_eq!(st.double_support_cop_xy, None);
     }
 
     #[test]
