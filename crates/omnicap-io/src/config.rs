@@ -214,109 +214,32 @@ fn cop_text(cop: &omnicap_core::config::CopConfig) -> String {
     )
 }
 
-/// The renderer before [`ROBOT_FIELDS`] generated the `[robot]` table,
-/// kept to check that the generated text is the same byte for byte (it is
-/// the database's CONF section and the cache key). It rendered a
-/// configuration as a commented TOML file for users to start from; [`parse_config`] reads it back to an equal [`Config`] (for every
-/// configuration that validates, whatever characters its `name` holds:
-/// every value is written by the `toml` serializer, only the comments and
-/// the layout are fixed text).
-#[cfg(test)]
-fn old_render_config(c: &Config) -> String {
-    let r = &c.robot;
-    let a = &c.analysis;
-    let name = match &c.name {
-        Some(n) => format!("name = {}\n\n", value(n.as_str())),
-        None => String::new(),
-    };
-    format!(
-        r#"# omnicap robot and analysis configuration.
-# Symbols refer to the paper "Omni-directional Fall Avoidance of Bipedal
-# Robots with Variable Stride Length and Step Duration" (Table I).
-# Every key is required except `name` and `analysis.zero_step`.
-
-{name}[robot]
-# w: radius of the disk that approximates each foot [m]
-foot_radius_m = {w}
-# z0: constant height of the centre of mass [m]
-com_height_m = {z0}
-# g: gravitational acceleration [m/s^2]
-gravity_mps2 = {g}
-# v_max: swing foot speed; step duration tau = dist / v_max + dt_min (eq. 7) [m/s]
-swing_speed_mps = {v}
-# dt_min: minimum step duration (lift-off, acceleration, landing) [s]
-min_step_duration_s = {dt}
-# r_f,min: smallest landing distance from the support foot (self-collision) [m]
-step_length_min_m = {rmin}
-# r_f,max: largest landing distance from the support foot [m]
-step_length_max_m = {rmax}
-# theta_f,min / theta_f,max: landing directions, counter-clockwise from +x,
-# in the support frame mirrored so that the swing foot is on the +y side [deg]
-theta_f_min_deg = {tmin}
-theta_f_max_deg = {tmax}
-{ds}
-[analysis]
-# r_cp,max: largest ICP distance from the support foot in the state domain
-# (eq. 26); it must contain the whole capture basin [m]
-icp_max_m = {icp}
-# M: grid resolution, intervals per axis (eq. 27); (M+1)^4 states, (M+1)^2 inputs
-grid = {m}
-# zero-step set P0: "disk" (the paper's eq. 21, r_cp' < w) or "capsule"
-# (ICP within w of the segment joining both feet, as the authors' code does)
-zero_step = {zs}
-{cop}"#,
-        w = value(r.foot_radius_m),
-        z0 = value(r.com_height_m),
-        g = value(r.gravity_mps2),
-        v = value(r.swing_speed_mps),
-        dt = value(r.min_step_duration_s),
-        rmin = value(r.step_length_min_m),
-        rmax = value(r.step_length_max_m),
-        tmin = value(r.theta_f_min_deg),
-        tmax = value(r.theta_f_max_deg),
-        icp = value(a.icp_max_m),
-        m = value(i64::from(a.grid)),
-        zs = value(a.zero_step.as_str()),
-        ds = old_double_support_text(r.double_support_s),
-        cop = cop_text(&a.cop),
-    )
-}
-
-/// The optional `robot.double_support_s` line (extended model E2), empty
-/// for the paper's 0 so that paper configurations render as before.
-#[cfg(test)]
-fn old_double_support_text(t_ds: f64) -> String {
-    if t_ds == 0.0 {
-        return String::new();
-    }
-    format!(
-        "# T_ds: both feet stay down this long after each touchdown, the CoP at the\n\
-         # double-support point nearest the ICP (extended model E2; optional, default 0;\n\
-         # needs analysis.zero_step = \"capsule\") [s]\n\
-         double_support_s = {}\n",
-        value(t_ds)
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The table-generated TOML is the hand-written one, for the paper's
-    /// model and with every optional key set.
+    /// The table-generated TOML is, byte for byte, the text pinned in
+    /// `tests/data/` (written by the hand-made renderer that
+    /// [`ROBOT_FIELDS`] replaced): it is the database's CONF section and
+    /// the cache key, so a reordered key or an edited comment fails here.
+    /// The paper's model (with its name) and every optional key set.
     #[test]
-    fn the_generated_template_is_the_hand_written_one() {
+    fn the_generated_template_is_the_pinned_text() {
         let mut c = Config::nao_paper();
-        assert_eq!(render_config(&c), old_render_config(&c));
+        assert_eq!(
+            render_config(&c),
+            include_str!("../tests/data/render-nao-paper.toml")
+        );
         c.name = None;
-        assert_eq!(render_config(&c), old_render_config(&c));
         c.robot.double_support_s = 0.05;
         c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
         c.analysis.cop.rings = 2;
         c.analysis.cop.directions = 3;
         c.robot.swing_speed_mps = 0.123456789;
-        assert_eq!(render_config(&c), old_render_config(&c));
-        assert!(render_config(&c).contains("double_support_s = 0.05\n"));
+        assert_eq!(
+            render_config(&c),
+            include_str!("../tests/data/render-extended.toml")
+        );
     }
 
     /// Every key of the Rust struct is in the table, in the serializer's
