@@ -59,7 +59,7 @@ pub use geometry::Geometry;
 pub use growth::{BasinGrowthFigure, GrowthSeries};
 pub use overlap::{
     Coincidence, SAME_VALUE_REL, Stripes, coincidences, coinciding_groups, join_wrapped,
-    same_value, sector_offsets,
+    same_value, sector_offsets, stripe_swatch,
 };
 pub use region::{ChosenStep, RegionFigure};
 pub use render::{encode_png_rgb, svg_to_png};

@@ -183,6 +183,28 @@ impl Stripes {
     }
 }
 
+/// The legend's sample of `members` coinciding curves: the line from `x0`
+/// to `x1` (px) cut into dashes of `(x1 - x0) / (2 members)` px (at least
+/// 2, the last one cut at `x1`) that take the members' colours in turn, as
+/// `(start, end, member)`; none for no members. The one swatch of every
+/// legend that lists equal curves (omnicap-plot's legend panel,
+/// omnicap-sim's sweep polar plot).
+pub fn stripe_swatch(x0: i32, x1: i32, members: usize) -> Vec<(i32, i32, usize)> {
+    let mut out = Vec::new();
+    if members == 0 {
+        return out;
+    }
+    let twice = i32::try_from(members).unwrap_or(i32::MAX).saturating_mul(2);
+    let dash = ((x1 - x0) / twice).max(2);
+    let mut x = x0;
+    while x < x1 {
+        let end = (x + dash).min(x1);
+        out.push((x, end, out.len() % members));
+        x = end;
+    }
+    out
+}
+
 /// Sector `j` of `n` of a disk of radius `r_px` about the origin, from the
 /// top clockwise, as a polygon in pixel offsets (for a marker shared by `n`
 /// coinciding series: one sector in each one's colour). With `n = 1`, the
@@ -255,6 +277,30 @@ pub(crate) fn ranges(points: &[usize], offset: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The legend's swatch tiles its line with dashes in the members'
+    /// colours in turn: the plot legend's 24 px for 3 curves (dashes of
+    /// 4 px), the sweep legend's 28 px for 2 (7 px), the least dash 2 px,
+    /// nothing for no curves.
+    #[test]
+    fn the_swatch_tiles_its_line_in_turn() {
+        let three = stripe_swatch(10, 34, 3);
+        assert_eq!(three.len(), 6);
+        assert_eq!(three[0], (10, 14, 0));
+        assert_eq!(three[4], (26, 30, 1));
+        assert_eq!(three[5], (30, 34, 2));
+        for w in three.windows(2) {
+            assert_eq!(w[0].1, w[1].0, "{three:?}");
+        }
+        assert_eq!(
+            stripe_swatch(12, 40, 2),
+            [(12, 19, 0), (19, 26, 1), (26, 33, 0), (33, 40, 1)]
+        );
+        let many = stripe_swatch(0, 5, 9);
+        assert_eq!(many, [(0, 2, 0), (2, 4, 1), (4, 5, 2)]);
+        assert!(stripe_swatch(0, 28, 0).is_empty());
+        assert!(stripe_swatch(28, 0, 2).is_empty());
+    }
 
     #[test]
     fn same_value_is_equality_up_to_rounding() {

@@ -593,21 +593,13 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
             }
             Mark::Blank => {}
             Mark::Stripes(colors) => {
-                let k = colors.len().max(1) as i32;
-                let dash = (mark_w / (2 * k)).max(2);
                 let (x0, x1) = (cx - mark_w / 2, cx + mark_w / 2);
-                let mut x = x0;
-                let mut j = 0usize;
-                while x < x1 && !colors.is_empty() {
-                    let end = (x + dash).min(x1);
-                    let c = colors[j % colors.len()];
+                for (a, b, j) in crate::overlap::stripe_swatch(x0, x1, colors.len()) {
                     area.draw(&PathElement::new(
-                        [(x, y), (end, y)],
-                        c.stroke_width(2 * m.stroke),
+                        [(a, y), (b, y)],
+                        colors[j].stroke_width(2 * m.stroke),
                     ))
                     .drawing()?;
-                    x = end;
-                    j += 1;
                 }
             }
             Mark::Patch(c) => {

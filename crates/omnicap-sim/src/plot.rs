@@ -139,19 +139,12 @@ fn legend_panel<DB: DrawingBackend>(
         match *glyph {
             Glyph::Blank => {}
             Glyph::Stripes(ref colors) => {
-                let n = colors.len().max(1) as i32;
-                let dash = (28 / (2 * n)).max(2);
-                let mut x = x0 + 2;
-                let mut j = 0usize;
-                while x < x0 + 30 && !colors.is_empty() {
-                    let end = (x + dash).min(x0 + 30);
+                for (a, b, j) in omnicap_plot::stripe_swatch(x0 + 2, x0 + 30, colors.len()) {
                     area.draw(&PathElement::new(
-                        [(x, y), (end, y)],
-                        colors[j % colors.len()].stroke_width(CURVE_W),
+                        [(a, y), (b, y)],
+                        colors[j].stroke_width(CURVE_W),
                     ))
                     .plot()?;
-                    x = end;
-                    j += 1;
                 }
             }
             Glyph::Line(c, w) => area
