@@ -477,11 +477,8 @@ pub fn run(w: &mut dyn std::io::Write, args: &CompareModelsArgs) -> Result<()> {
     for &kind in &models {
         let config = kind.config(&base, &ext);
         let problem = Problem::new(&config).with_context(|| format!("model {}", kind.name()))?;
-        if !args.json {
-            eprintln!("{}: solving M = {}", kind.name(), config.analysis.grid);
-        }
         let before = CountingAlloc::reset_peak();
-        let (basin, solve_s) = crate::solve::solve_with_progress(&config, args.json)?;
+        let (basin, solve_s) = crate::solve::solve_named(&config, kind.name(), args.json)?;
         let peak = (CountingAlloc::peak() - before).max(0);
         let warnings = crate::basin_warnings(&problem, &basin);
         let levels = basin.levels().to_vec();

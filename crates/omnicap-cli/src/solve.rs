@@ -101,14 +101,47 @@ pub fn estimate_text(problem: &Problem, est: &omnicap_core::budget::SolveEstimat
     )
 }
 
-/// Says a solve is long before it starts: a warning above
-/// [`WARN_SOLVE_S`] (also under `--json`), a line above [`NOTE_SOLVE_S`]
-/// unless `quiet`.
-fn announce_solve(problem: &Problem, est: &omnicap_core::budget::SolveEstimate, quiet: bool) {
+/// How a solve says, before it starts, what it is.
+#[derive(Debug, Clone, Copy)]
+enum Announce<'a> {
+    /// Not at all (the caller reports the solves itself).
+    Never,
+    /// Only a long solve: a line from [`NOTE_SOLVE_S`], a warning above
+    /// [`WARN_SOLVE_S`].
+    Long,
+    /// Always, the line or warning starting with this name
+    /// (`cop: solving M = 20 (...)`).
+    Named(&'a str),
+}
+
+/// What a solve says before it starts.
+#[derive(Debug, PartialEq)]
+enum Notice {
+    /// A line on stderr, unless quiet.
+    Line(String),
+    /// A warning, also under `--json`.
+    Warning(String),
+}
+
+/// The one notice of a solve (none for [`Announce::Never`], or a short
+/// solve announced only when [`Announce::Long`]).
+fn solve_notice(
+    problem: &Problem,
+    est: &omnicap_core::budget::SolveEstimate,
+    announce: Announce<'_>,
+) -> Option<Notice> {
+    let name = match announce {
+        Announce::Never => return None,
+        Announce::Long => String::new(),
+        Announce::Named(n) => format!("{n}: "),
+    };
+    let text = estimate_text(problem, est);
     if est.seconds > WARN_SOLVE_S {
-        tracing::warn!("long solve: {}", estimate_text(problem, est));
-    } else if est.seconds >= NOTE_SOLVE_S {
-        crate::progress::note(quiet, &format!("solving {}", estimate_text(problem, est)));
+        Some(Notice::Warning(format!("{name}long solve: {text}")))
+    } else if est.seconds >= NOTE_SOLVE_S || matches!(announce, Announce::Named(_)) {
+        Some(Notice::Line(format!("{name}solving {text}")))
+    } else {
+        None
     }
 }
 
@@ -127,25 +160,35 @@ pub fn solve_with_budget(
     budget: &BudgetArgs,
     quiet: bool,
 ) -> Result<(Basin, f64)> {
-    solve_planned(config, budget, quiet, true)
+    solve_planned(config, budget, quiet, Announce::Long)
+}
+
+/// [`solve_with_progress`] of one of several named solves: its one line
+/// says which and what it is, whatever its length (`compare-models`:
+/// `cop: solving M = 20 (194481 states x 441 inputs x 16 CoP choices):
+/// ...`).
+pub fn solve_named(config: &Config, name: &str, quiet: bool) -> Result<(Basin, f64)> {
+    solve_planned(config, &BudgetArgs::default(), quiet, Announce::Named(name))
 }
 
 /// [`solve_with_progress`] with neither bars nor the long-solve line and
 /// warning (for callers that report the solves themselves: `bench solve`).
 pub fn solve_silently(config: &Config) -> Result<(Basin, f64)> {
-    solve_planned(config, &BudgetArgs::default(), true, false)
+    solve_planned(config, &BudgetArgs::default(), true, Announce::Never)
 }
 
 fn solve_planned(
     config: &Config,
     budget: &BudgetArgs,
     quiet: bool,
-    announce: bool,
+    announce: Announce<'_>,
 ) -> Result<(Basin, f64)> {
     let problem = Problem::new(config)?;
     let (options, est) = plan_solve(&problem, budget)?;
-    if announce {
-        announce_solve(&problem, &est, quiet);
+    match solve_notice(&problem, &est, announce) {
+        Some(Notice::Warning(w)) => tracing::warn!("{w}"),
+        Some(Notice::Line(line)) => crate::progress::note(quiet, &line),
+        None => {}
     }
     let bars = omnicap_progress::SolveBars::new(!quiet, problem.grid().state_count() as u64);
     let on_event = |e: SolveEvent| bars.on_event(e);
@@ -199,5 +242,56 @@ mod tests {
         assert_eq!(parse_bytes("1"), Ok(1));
         assert_eq!(parse_bytes("1K"), Ok(1024));
         assert!(parse_bytes("0.5").unwrap_err().contains("at least 1 byte"));
+    }
+
+    /// One notice per solve: a named solve (`compare-models`) says which
+    /// with its estimate, short or long, in one line (it printed its own
+    /// `cop: solving M = 22` and then the solve's `solving M = 22 (...)`);
+    /// an unnamed one only when long; above [`WARN_SOLVE_S`] a warning.
+    #[test]
+    fn a_solve_says_once_what_it_is() {
+        let problem = Problem::new(&Config::nao_paper()).unwrap();
+        let (_, mut est) = omnicap_core::budget::plan(&problem, u64::MAX).unwrap();
+        let text = |s: f64| {
+            let mut e = est.clone();
+            e.seconds = s;
+            estimate_text(&problem, &e)
+        };
+        for (seconds, announce, want) in [
+            (
+                0.5,
+                Announce::Named("cop"),
+                Some(Notice::Line(format!("cop: solving {}", text(0.5)))),
+            ),
+            (
+                5.0,
+                Announce::Named("cop"),
+                Some(Notice::Line(format!("cop: solving {}", text(5.0)))),
+            ),
+            (
+                60.0,
+                Announce::Named("cop"),
+                Some(Notice::Warning(format!("cop: long solve: {}", text(60.0)))),
+            ),
+            (0.5, Announce::Long, None),
+            (
+                5.0,
+                Announce::Long,
+                Some(Notice::Line(format!("solving {}", text(5.0)))),
+            ),
+            (
+                60.0,
+                Announce::Long,
+                Some(Notice::Warning(format!("long solve: {}", text(60.0)))),
+            ),
+            (60.0, Announce::Never, None),
+        ] {
+            est.seconds = seconds;
+            assert_eq!(
+                solve_notice(&problem, &est, announce),
+                want,
+                "{seconds} s, {announce:?}"
+            );
+        }
     }
 }

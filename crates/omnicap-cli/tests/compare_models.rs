@@ -253,3 +253,45 @@ fn compare_models_sole_row() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--sole"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// One line on stderr per solve, naming the model with the solve's
+/// estimate (it printed `cop: solving M = 6` and then, for a solve
+/// estimated over 2 s, the solve's own `solving M = 6 (...)` again).
+#[test]
+fn compare_models_says_once_per_solve_what_it_solves() {
+    let d = std::env::temp_dir().join(format!("omnicap-cli-cmp-once-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let o = omnicap(&[
+        "compare-models",
+        "--models",
+        "paper,cop",
+        "--grid",
+        "6",
+        "--directions",
+        "2",
+        "--tolerance",
+        "0.05",
+        "--scan-step",
+        "0",
+        "--samples",
+        "50",
+        "--repeats",
+        "1",
+        "--threads",
+        "2",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let solving: Vec<&str> = stderr.lines().filter(|l| l.contains("solving")).collect();
+    assert_eq!(solving.len(), 2, "{stderr}");
+    for (line, model) in solving.iter().zip(["paper", "cop"]) {
+        assert!(
+            line.starts_with(&format!("{model}: solving M = 6 ("))
+                && line.ends_with(" of memory (estimated)"),
+            "{stderr}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
