@@ -7,13 +7,14 @@
 #   OMNICAP_BIN=target/release/omnicap scripts/run-readme.sh
 #   README_GRID=8 KEEP=1 scripts/run-readme.sh   # another grid; keep the directory
 #
-# The lines are the logical lines the README test reads
-# (crates/omnicap-cli/src/readme.rs: `\` continues a line, `#` starting a
-# word begins a comment), those starting with `omnicap` or
-# `cargo run --release --` (run as `omnicap`). Each is run by bash in the
-# directory (redirections and all), with `omnicap` on PATH and
-# OMNICAP_CACHE_DIR in the directory, after these changes for the small
-# grid (README_GRID, default 6):
+# The lines are those the README test checks, printed by the one extractor
+# (crates/omnicap-cli/src/readme_lines.rs, through
+# `cargo run -p omnicap-cli --example readme_lines -- README.md`: logical
+# lines, `\` continues a line, `#` starting a word begins a comment; those
+# running `omnicap` or `cargo run --release -- ...`, run as `omnicap`).
+# Each is run by bash in the directory (redirections and all), with
+# `omnicap` on PATH and OMNICAP_CACHE_DIR in the directory, after these
+# changes for the small grid (README_GRID, default 6):
 #   - `--grid N` becomes `--grid G`, `--grids ...` becomes `--grids 4,G`;
 #   - a command that takes `--grid` (its --help says so) and has neither
 #     `--grid` nor `--db` gets `--grid G` after its subcommand;
@@ -44,49 +45,16 @@ ln -s "$bin" "$work/bin/omnicap"
 cp -r "$root/scenarios" "$work/scenarios"
 export PATH="$work/bin:$PATH" OMNICAP_CACHE_DIR="$work/cache"
 
-# the command lines, one per line, rewritten for the small grid
-python3 - "$readme" "$grid" > "$work/.logs/lines" <<'PY'
+# the command lines, one per line (the README test's extractor), then
+# rewritten for the small grid
+(cd "$root" && cargo run -p omnicap-cli --locked --quiet --example readme_lines -- "$readme") \
+  > "$work/.logs/commands"
+python3 - "$work/.logs/commands" "$grid" > "$work/.logs/lines" <<'PY'
 import re
 import subprocess
 import sys
 
-readme, grid = sys.argv[1], sys.argv[2]
-
-
-def strip_comment(line):
-    """`line` up to a `#` that starts a word outside quotes."""
-    quote, prev_space = None, True
-    for i, c in enumerate(line):
-        if quote is None and c in "'\"":
-            quote = c
-        elif quote is not None and c == quote:
-            quote = None
-        elif quote is None and c == "#" and prev_space:
-            return line[:i]
-        prev_space = c.isspace()
-    return line
-
-
-def shell_lines(text):
-    out, in_sh, pending = [], False, None
-    for line in text.splitlines():
-        t = line.lstrip()
-        if t.startswith("```"):
-            in_sh = not in_sh and t in ("```sh", "```bash")
-            continue
-        if not in_sh:
-            continue
-        code = strip_comment(line).rstrip()
-        joined = (pending or "") + code.rstrip("\\") + " "
-        if code.endswith("\\"):
-            pending = joined
-        else:
-            pending = None
-            if joined.strip():
-                out.append(" ".join(joined.split()))
-    return out
-
-
+commands, grid = sys.argv[1], sys.argv[2]
 help_cache = {}
 
 
@@ -110,12 +78,7 @@ def subcommand(words):
     return sub
 
 
-for line in shell_lines(open(readme, encoding="utf-8").read()):
-    m = re.match(r"^cargo run --release -- (.*)$", line)
-    if m:
-        line = "omnicap " + m.group(1)
-    if not line.startswith("omnicap "):
-        continue
+for line in open(commands, encoding="utf-8").read().splitlines():
     line = re.sub(r"--grid(=|\s+)\d+", "--grid " + grid, line)
     line = re.sub(r"--grids(=|\s+)[\d,]+", "--grids 4," + grid, line)
     line = line.replace("-m20-", "-m%s-" % grid)

@@ -31,6 +31,8 @@ mod progress;
 mod query;
 #[cfg(test)]
 mod readme;
+#[cfg(test)]
+mod readme_lines;
 mod robot;
 mod sim;
 mod solve;
