@@ -212,7 +212,8 @@ def solve(
     with ``MemoryError`` (naming the estimate) a solve whose estimated peak memory exceeds it
     (None: half of MemAvailable, else 4 GiB, at most half of ``ulimit -v``/``-d``; as the CLI's
     ``--max-memory``). ``progress``: True
-    draws bars on stderr; a callable gets one event dict per level start, progress (coalesced,
+    draws bars on stderr (where stderr is not a terminal, once the solve has run 2 s, a line per
+    level and one every 10 s within a level); a callable gets one event dict per level start, progress (coalesced,
     about every 50 ms) and level end, on the calling thread; an exception it raises stops the
     solve. Ctrl-C (``KeyboardInterrupt``) stops the solve at the end of the current level."""
 

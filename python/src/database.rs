@@ -131,7 +131,9 @@ impl Database {
 /// `ulimit -v` / `ulimit -d`). The fixed tables are checked first, so a grid
 /// far too large is refused at once.
 ///
-/// `progress`: `True` draws one bar per level on stderr; a callable is
+/// `progress`: `True` draws one bar per level on stderr (where stderr is
+/// not a terminal, once the solve has run 2 s, a line per level and one
+/// every 10 s within a level: `omnicap_progress::SolveBars`); a callable is
 /// called on the calling thread with one dict per event: `{"event":
 /// "level-started", "level", "pending"}`, `{"event": "progress", "level",
 /// "done", "total"}` (coalesced: at most one per check, about every 50

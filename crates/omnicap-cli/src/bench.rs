@@ -146,11 +146,11 @@ fn bench_solve(
         .iter()
         .flat_map(|p| std::iter::repeat_n(p.3, runs))
         .collect();
-    let progress = crate::progress::Progress::weighted(json, &weights, "bench solve", "runs");
+    let progress = omnicap_progress::Progress::weighted(json, &weights, "bench solve", "runs");
     progress.note(&format!(
         "bench solve: {} runs, {} in all (estimated)",
         weights.len(),
-        crate::progress::about(weights.iter().sum::<f64>())
+        omnicap_progress::about(weights.iter().sum::<f64>())
     ));
     let mut done = 0;
     for (m, config, estimate, _) in planned {

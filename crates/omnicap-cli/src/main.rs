@@ -27,7 +27,6 @@ macro_rules! out {
 mod bench;
 mod figures;
 mod models;
-mod progress;
 mod query;
 #[cfg(test)]
 mod readme;

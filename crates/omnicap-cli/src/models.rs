@@ -483,7 +483,7 @@ pub fn run(w: &mut dyn std::io::Write, args: &CompareModelsArgs) -> Result<()> {
         let warnings = crate::basin_warnings(&problem, &basin);
         let levels = basin.levels().to_vec();
         let ctl = Controller::new(problem.clone(), levels.clone(), options)?;
-        crate::progress::note(
+        omnicap_progress::note(
             args.json,
             &format!(
                 "{}: timing {} decisions x {} calls (one thread)",
@@ -533,7 +533,7 @@ pub fn run(w: &mut dyn std::io::Write, args: &CompareModelsArgs) -> Result<()> {
         .collect::<std::result::Result<_, _>>()?;
     let controllers: Vec<&dyn StepController> =
         steppers.iter().map(|s| s as &dyn StepController).collect();
-    let bar = crate::progress::Progress::new(
+    let bar = omnicap_progress::Progress::new(
         args.json,
         controllers.len() as u64 * u64::from(sweep.directions),
         "push sweep",

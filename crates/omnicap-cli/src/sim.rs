@@ -323,7 +323,8 @@ pub fn run_sweep(w: &mut dyn Write, args: &SweepArgs) -> Result<()> {
     let one = OneStepStepper::new(model);
     let controllers: [&dyn StepController; 4] = [&exact, &grid, &conv, &one];
     let total = controllers.len() as u64 * u64::from(opts.directions);
-    let bar = crate::progress::Progress::new(args.json, total, "sweep", "directions x controllers");
+    let bar =
+        omnicap_progress::Progress::new(args.json, total, "sweep", "directions x controllers");
     let start = std::time::Instant::now();
     let initial = omnicap_sim::InitialState::fig6();
     let rep = push_sweep(&initial, &controllers, &opts, &|done, _| {

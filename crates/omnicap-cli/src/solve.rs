@@ -96,7 +96,7 @@ pub fn estimate_text(problem: &Problem, est: &omnicap_core::budget::SolveEstimat
         } else {
             String::new()
         },
-        crate::progress::about(est.seconds),
+        omnicap_progress::about(est.seconds),
         omnicap_core::budget::bytes_text(est.peak_bytes)
     )
 }
@@ -187,7 +187,7 @@ fn solve_planned(
     let (options, est) = plan_solve(&problem, budget)?;
     match solve_notice(&problem, &est, announce) {
         Some(Notice::Warning(w)) => tracing::warn!("{w}"),
-        Some(Notice::Line(line)) => crate::progress::note(quiet, &line),
+        Some(Notice::Line(line)) => omnicap_progress::note(quiet, &line),
         None => {}
     }
     let bars = omnicap_progress::SolveBars::new(!quiet, problem.grid().state_count() as u64);
@@ -210,7 +210,7 @@ fn solve_planned(
 /// answers.
 pub fn cached_database_noted(config: &Config, quiet: bool) -> Result<Database> {
     let (db, _) = omnicap_io::cache::load_or_solve(config, || -> Result<Database> {
-        crate::progress::note(quiet, &cache_miss_text(config));
+        omnicap_progress::note(quiet, &cache_miss_text(config));
         let (basin, _) = solve_with_progress(config, quiet)?;
         Ok(Database::new(config.clone(), basin)?)
     })?;

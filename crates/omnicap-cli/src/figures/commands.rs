@@ -151,7 +151,7 @@ fn run_compare(
 ) -> Result<(Comparison, f64)> {
     let options = study.options();
     let total = omnicap_study::population_states(problem, levels, options.population).len() as u64;
-    let pb = crate::progress::Progress::new(quiet, total, "compare", "states");
+    let pb = omnicap_progress::Progress::new(quiet, total, "compare", "states");
     let start = Instant::now();
     let c = omnicap_study::compare(problem, levels, &options, &|done, _| pb.set_position(done))?;
     pb.finish();

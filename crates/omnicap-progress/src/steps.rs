@@ -1,41 +1,22 @@
-//! Progress of the long steps on stderr, so that no step runs for more
-//! than a few seconds in silence.
+//! Progress of a front end's long steps on stderr (the CLI's sweeps,
+//! benchmarks, comparisons), so that no step runs for more than a few
+//! seconds in silence.
 //!
 //! On a terminal a step shows an indicatif bar (with the time left); into
 //! a pipe or a file, where indicatif draws nothing, a step that lasts more
 //! than [`PLAIN_FIRST_S`] seconds prints a line then and one every
 //! [`PLAIN_EVERY_S`] seconds after, with what is done and about how long
-//! is left (shorter steps print nothing). `--json` hides both, as
-//! it hides the solver's bars. [`note`] prints one line saying what is
-//! happening (the same on a terminal and in a pipe).
+//! is left (shorter steps print nothing; [`crate::lines`]). `--json` hides
+//! both, as it hides the solver's bars. [`note`] prints one line saying
+//! what is happening (the same on a terminal and in a pipe).
 
 use std::io::{IsTerminal as _, Write};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-/// Seconds into a step before its first progress line where stderr is not
-/// a terminal.
-pub const PLAIN_FIRST_S: f64 = 2.0;
-
-/// Seconds between two progress lines where stderr is not a terminal.
-pub const PLAIN_EVERY_S: f64 = 10.0;
-
-/// A duration for a person: `under a second`, `about 40 s`, `about 6 min`
-/// (estimates are rough; their digits would promise more).
-pub fn about(seconds: f64) -> String {
-    if !seconds.is_finite() {
-        "an unknown time".into()
-    } else if seconds < 1.0 {
-        "under a second".into()
-    } else if seconds < 120.0 {
-        format!("about {seconds:.0} s")
-    } else {
-        format!("about {:.0} min", seconds / 60.0)
-    }
-}
+use crate::lines::{Lines, PLAIN_EVERY_S, PLAIN_FIRST_S, progress_line};
 
 /// Prints one line about what is happening on stderr, unless `quiet`.
 pub fn note(quiet: bool, line: &str) {
@@ -65,11 +46,7 @@ const BAR_SCALE: f64 = 10_000.0;
 struct Plain {
     label: String,
     unit: String,
-    start: Instant,
-    every: Duration,
-    /// Time into the step when the next line is due.
-    next: Mutex<Duration>,
-    out: Mutex<Box<dyn Write + Send>>,
+    lines: Lines,
 }
 
 impl Progress {
@@ -154,7 +131,7 @@ impl Progress {
         total: u64,
         label: &str,
         unit: &str,
-        [first, every]: [Duration; 2],
+        first_every: [Duration; 2],
         out: Box<dyn Write + Send>,
     ) -> Self {
         Self {
@@ -162,10 +139,7 @@ impl Progress {
             plain: Some(Plain {
                 label: label.to_string(),
                 unit: unit.to_string(),
-                start: Instant::now(),
-                every,
-                next: Mutex::new(first),
-                out: Mutex::new(out),
+                lines: Lines::new(first_every, out),
             }),
             cum: None,
             total,
@@ -213,12 +187,7 @@ impl Progress {
     /// One line on stderr above the bar (or between the lines).
     pub fn note(&self, line: &str) {
         match &self.plain {
-            Some(p) => {
-                if let Ok(mut out) = p.out.lock() {
-                    // a failed write to stderr leaves nothing to report it to
-                    let _ = writeln!(out, "{line}");
-                }
-            }
+            Some(p) => p.lines.write(line),
             None if !self.bar.is_hidden() => self.bar.println(line),
             None => {}
         }
@@ -239,26 +208,20 @@ impl Plain {
     /// A line `label: done/total unit, T s, about L left` when one is due
     /// (`fraction`: the part of the work done, for the time left).
     fn report(&self, done: u64, total: u64, fraction: f64) {
-        let into = self.start.elapsed();
-        let Ok(mut next) = self.next.lock() else {
+        if done == 0 || fraction <= 0.0 {
+            return;
+        }
+        let Some(elapsed) = self.lines.due() else {
             return;
         };
-        if into < *next || done == 0 || fraction <= 0.0 {
-            return;
-        }
-        *next = into + self.every;
-        drop(next);
-        let elapsed = into.as_secs_f64();
-        let left = elapsed * (1.0 - fraction).max(0.0) / fraction;
-        if let Ok(mut out) = self.out.lock() {
-            let _ = writeln!(
-                out,
-                "{}: {done}/{total} {}, {elapsed:.0} s, {} left",
-                self.label,
-                self.unit,
-                about(left)
-            );
-        }
+        self.lines.write(&progress_line(
+            &self.label,
+            done,
+            total,
+            &self.unit,
+            elapsed,
+            fraction,
+        ));
     }
 }
 
@@ -266,25 +229,7 @@ impl Plain {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use std::sync::Arc;
-
-    /// A writer into a shared buffer.
-    #[derive(Clone, Default)]
-    struct Shared(Arc<Mutex<Vec<u8>>>);
-    impl Write for Shared {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.0.lock().unwrap().extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-    impl Shared {
-        fn text(&self) -> String {
-            String::from_utf8(self.0.lock().unwrap().clone()).unwrap()
-        }
-    }
+    use crate::lines::Shared;
 
     /// Into a pipe a step says how far it is and about how long is left,
     /// once it has run `first`, then at most once per `every`.
@@ -360,14 +305,6 @@ mod tests {
         // weights that are all zero or not finite: units count alike
         let q = Progress::weighted(true, &[0.0, f64::NAN], "", "");
         assert!(q.cum.is_none());
-    }
-
-    #[test]
-    fn durations_read_as_estimates() {
-        assert_eq!(about(0.2), "under a second");
-        assert_eq!(about(3.4), "about 3 s");
-        assert_eq!(about(400.0), "about 7 min");
-        assert_eq!(about(f64::NAN), "an unknown time");
     }
 
     /// `--json` (quiet): nothing at all.
