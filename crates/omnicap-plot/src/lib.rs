@@ -62,7 +62,7 @@ pub use overlap::{
     same_value, sector_offsets, stripe_swatch,
 };
 pub use region::{ChosenStep, RegionFigure};
-pub use render::{encode_png_rgb, svg_to_png};
+pub use render::{dashed_ring_px, encode_png_rgb, svg_to_png};
 pub use style::{
     BACKGROUND_RGB, BALANCED_RGB, CHOSEN_COP_RGB, COP_CHOICE_RGB, FAN_FILL_RGB, FONT_FAMILY,
     LEVEL_PALETTE, NOT_CAPTURABLE_RGB, SERIES_PALETTE, SUPPORT_FOOT_RGB, Size, TAU_S,

@@ -523,18 +523,8 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                 .draw(&Circle::new((cx, y), half, c.stroke_width(2 * m.stroke)))
                 .drawing()?,
             Mark::DashedRing(c) => {
-                let n = 12;
-                for k in (0..n).step_by(2) {
-                    let pts: Vec<(i32, i32)> = (0..=3)
-                        .map(|s| {
-                            let t = TAU * (f64::from(k) + f64::from(s) / 3.0) / f64::from(n);
-                            (
-                                cx + (f64::from(half) * t.cos()).round() as i32,
-                                y + (f64::from(half) * t.sin()).round() as i32,
-                            )
-                        })
-                        .collect();
-                    area.draw(&PathElement::new(pts, c.stroke_width(m.stroke)))
+                for dash in dashed_ring_px((cx, y), half) {
+                    area.draw(&PathElement::new(dash, c.stroke_width(m.stroke)))
                         .drawing()?;
                 }
                 area.draw(&Circle::new((cx, y), icp_dot_px(m), c.filled()))
@@ -618,6 +608,28 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
         y += row;
     }
     Ok(())
+}
+
+/// The legend's dashed circle (a planned footprint, the ICP's disk) of
+/// radius `r_px` about `center` (px): six dashes, each a twelfth of the
+/// circle from angle 0 on (every other twelfth), as four points. The one
+/// dashed-ring sample of every legend (omnicap-plot's legend panel,
+/// omnicap-sim's top view).
+pub fn dashed_ring_px(center: (i32, i32), r_px: i32) -> Vec<[(i32, i32); 4]> {
+    let n = 12;
+    let r = f64::from(r_px);
+    (0..n)
+        .step_by(2)
+        .map(|k| {
+            [0, 1, 2, 3].map(|s| {
+                let t = TAU * (f64::from(k) + f64::from(s) / 3.0) / f64::from(n);
+                (
+                    center.0 + (r * t.cos()).round() as i32,
+                    center.1 + (r * t.sin()).round() as i32,
+                )
+            })
+        })
+        .collect()
 }
 
 // ---------------------------------------------------------------------------
@@ -866,4 +878,26 @@ pub fn encode_png_rgb(width: u32, height: u32, pixels: &[u8]) -> Result<Vec<u8>>
         writer.finish().map_err(|e| PlotError::Png(e.to_string()))?;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Six dashes, every other twelfth of the circle from angle 0 (y down:
+    /// the first turns clockwise on the page), each on the circle.
+    #[test]
+    fn the_dashed_ring_is_every_other_twelfth() {
+        let dashes = dashed_ring_px((100, 50), 9);
+        assert_eq!(dashes.len(), 6);
+        assert_eq!(dashes[0][0], (109, 50));
+        assert_eq!(dashes[3][0], (91, 50));
+        // the first dash ends a twelfth on, at 30 degrees (9 sin 30 deg
+        // is just under 4.5 in floating point)
+        assert_eq!(dashes[0][3], (108, 54));
+        for p in dashes.iter().flatten() {
+            let r = f64::from(p.0 - 100).hypot(f64::from(p.1 - 50));
+            assert!((r - 9.0).abs() <= 0.75, "{p:?} at {r}");
+        }
+    }
 }

@@ -158,18 +158,8 @@ fn legend_panel<DB: DrawingBackend>(
                 .draw(&Circle::new((cx, y), 8, c.stroke_width(w)))
                 .plot()?,
             Glyph::DashedRing(c) => {
-                for k in (0..12).step_by(2) {
-                    let pts: Vec<(i32, i32)> = (0..=3)
-                        .map(|j| {
-                            let t =
-                                std::f64::consts::TAU * (f64::from(k) + f64::from(j) / 3.0) / 12.0;
-                            (
-                                cx + (9.0 * t.cos()).round() as i32,
-                                y + (9.0 * t.sin()).round() as i32,
-                            )
-                        })
-                        .collect();
-                    area.draw(&PathElement::new(pts, c.stroke_width(2)))
+                for dash in omnicap_plot::dashed_ring_px((cx, y), 9) {
+                    area.draw(&PathElement::new(dash, c.stroke_width(2)))
                         .plot()?;
                 }
             }
