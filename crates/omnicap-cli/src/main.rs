@@ -27,10 +27,11 @@ macro_rules! out {
 mod bench;
 mod figures;
 mod models;
-mod progress;
 mod query;
 #[cfg(test)]
 mod readme;
+#[cfg(test)]
+mod readme_lines;
 mod robot;
 mod sim;
 mod solve;

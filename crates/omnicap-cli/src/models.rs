@@ -495,16 +495,13 @@ pub fn run(w: &mut dyn std::io::Write, args: &CompareModelsArgs) -> Result<()> {
     for &kind in &models {
         let config = kind.config(&base, &ext);
         let problem = Problem::new(&config).with_context(|| format!("model {}", kind.name()))?;
-        if !args.json {
-            eprintln!("{}: solving M = {}", kind.name(), config.analysis.grid);
-        }
         let before = CountingAlloc::reset_peak();
-        let (basin, solve_s) = crate::solve::solve_with_progress(&config, args.json)?;
+        let (basin, solve_s) = crate::solve::solve_named(&config, kind.name(), args.json)?;
         let peak = (CountingAlloc::peak() - before).max(0);
         let warnings = crate::basin_warnings(&problem, &basin);
         let levels = basin.levels().to_vec();
         let ctl = Controller::new(problem.clone(), levels.clone(), options)?;
-        crate::progress::note(
+        omnicap_progress::note(
             args.json,
             &format!(
                 "{}: timing {} decisions x {} calls (one thread)",
@@ -554,7 +551,7 @@ pub fn run(w: &mut dyn std::io::Write, args: &CompareModelsArgs) -> Result<()> {
         .collect::<std::result::Result<_, _>>()?;
     let controllers: Vec<&dyn StepController> =
         steppers.iter().map(|s| s as &dyn StepController).collect();
-    let bar = crate::progress::Progress::new(
+    let bar = omnicap_progress::Progress::new(
         args.json,
         controllers.len() as u64 * u64::from(sweep.directions),
         "push sweep",
