@@ -302,6 +302,23 @@ def test_cop_push_holds_the_decided_cop_and_recovers():
     assert r["lipm"]["captured"] and r["lipm"]["steps"] == r["predicted_steps"]
 
 
+def test_extended_model_runs_on_the_sole():
+    # E1 and E2 with the sole (docs/model.md section 11.5): the held CoP is a choice on
+    # the sole's rectangle, (i / R) b(phi), not the paper's point (the ICP clamped to the
+    # sole); E2's push is recovered in the one step predicted
+    cfg = sim.model_config(omnicap, cop_rings=2, cop_directions=8)
+    assert cfg.robot.sole is not None
+    r = sim.push((0.212, 0.212), omnicap, controller="exact", duration_s=1.5, config=cfg)
+    assert r["captured"] and r["held_cops"] and r["model"]["foot"] == {"sole_m": [0.1, 0.08]}
+    c = r["held_cops"][0]
+    assert abs(c[0]) <= 0.05 + 1e-9 and abs(c[1]) <= 0.04 + 1e-9  # on the right sole (at the origin)
+    # ring 1 of 2: half way to where its ray leaves the rectangle, here its top edge
+    assert c[1] == pytest.approx(0.02, abs=1e-9)
+    e2 = sim.model_config(omnicap, zero_step="capsule", double_support_s=0.05)
+    r = sim.push(E2_DV, omnicap, controller="exact", duration_s=1.5, config=e2)
+    assert r["captured"] and r["predicted_steps"] == 1 and r["steps"] == 1
+
+
 def test_held_cop_feeds_back_the_icp_deviation_from_its_prediction():
     import numpy as np
 
