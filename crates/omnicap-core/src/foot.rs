@@ -146,20 +146,12 @@ impl FootShape {
     pub fn boundary_distance_m(&self, direction_rad: f64) -> f64 {
         match *self {
             FootShape::Disk { radius_m } => radius_m,
-            FootShape::Sole { length_m, width_m } => {
-                let (c, s) = (direction_rad.cos().abs(), direction_rad.sin().abs());
-                let along = if c > 0.0 {
-                    0.5 * length_m / c
-                } else {
-                    f64::INFINITY
-                };
-                let across = if s > 0.0 {
-                    0.5 * width_m / s
-                } else {
-                    f64::INFINITY
-                };
-                along.min(across)
-            }
+            FootShape::Sole { length_m, width_m } => sole_exit_scale(
+                length_m,
+                width_m,
+                direction_rad.cos().abs(),
+                direction_rad.sin().abs(),
+            ),
         }
     }
 
@@ -300,22 +292,31 @@ impl FootShape {
         let d = match *self {
             FootShape::Disk { radius_m } => radius_m / radius(direction),
             FootShape::Sole { length_m, width_m } => {
-                let (c, s) = (dx.abs(), dy.abs());
-                let along = if c > 0.0 {
-                    0.5 * length_m / c
-                } else {
-                    f64::INFINITY
-                };
-                let across = if s > 0.0 {
-                    0.5 * width_m / s
-                } else {
-                    f64::INFINITY
-                };
-                along.min(across)
+                sole_exit_scale(length_m, width_m, dx.abs(), dy.abs())
             }
         };
         [d * dx, d * dy]
     }
+}
+
+/// The scale `t` at which the ray `t (c, s)` from the centre of the sole
+/// `length_m` x `width_m` leaves it, for `c, s >= 0` (a direction's
+/// absolute components): `min(L / (2 c), W / (2 s))`, a zero component
+/// bounding nothing. With `(c, s) = (|cos phi|, |sin phi|)` it is the exit
+/// distance along `phi`.
+#[inline]
+fn sole_exit_scale(length_m: f64, width_m: f64, c: f64, s: f64) -> f64 {
+    let along = if c > 0.0 {
+        0.5 * length_m / c
+    } else {
+        f64::INFINITY
+    };
+    let across = if s > 0.0 {
+        0.5 * width_m / s
+    } else {
+        f64::INFINITY
+    };
+    along.min(across)
 }
 
 /// Whether `p` lies in the closed rectangle of half extents `(hx, hy)`

@@ -775,14 +775,8 @@ impl Model {
         let touchdown = TouchdownIcp::from_rotated(a, b, c, s);
         let u_xy = u.to_xy();
         let icp_touchdown_next_xy = Self::reset_icp_ab(a, b, c, s, u_xy);
-        // E2: the double support follows a touchdown outside P0 only
         let (double_support_cop_xy, icp_next_xy) =
-            if self.t_ds > 0.0 && !self.in_zero_step(icp_touchdown_next_xy, touchdown, u_xy) {
-                let (q, lo) = self.double_support(touchdown, u_xy);
-                (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
-            } else {
-                (None, icp_touchdown_next_xy)
-            };
+            self.after_touchdown(icp_touchdown_next_xy, touchdown, u_xy);
         let next = State {
             icp: Polar::new(
                 radius(icp_next_xy),
@@ -807,6 +801,26 @@ impl Model {
         }
     }
 
+    /// E2 after a touchdown: the double support follows a touchdown outside
+    /// P0 only. Returns the double-support CoP (`None` without one) and the
+    /// ICP at lift-off in the next support frame: the touchdown ICP
+    /// `icp_touchdown_next_xy` itself without double support, else the
+    /// lift-off of [`Model::double_support`] reset to the landing `u_xy`.
+    #[inline]
+    fn after_touchdown(
+        &self,
+        icp_touchdown_next_xy: [f64; 2],
+        touchdown: TouchdownIcp,
+        u_xy: [f64; 2],
+    ) -> (Option<[f64; 2]>, [f64; 2]) {
+        if self.t_ds > 0.0 && !self.in_zero_step(icp_touchdown_next_xy, touchdown, u_xy) {
+            let (q, lo) = self.double_support(touchdown, u_xy);
+            (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
+        } else {
+            (None, icp_touchdown_next_xy)
+        }
+    }
+
     /// [`Model::step_with`] for a sole (feet.md F2-F3): the CoP of choice
     /// `cop` ([`Model::sole_cop_xy`]; the paper's is the sole point nearest
     /// the ICP), the 2-D touchdown `c + (icp - c) e` ([`Model::held_cop_icp`]),
@@ -823,12 +837,7 @@ impl Model {
         let icp_touchdown_next_xy = [td[0] - u_xy[0], u_xy[1] - td[1]];
         let touchdown = TouchdownIcp::from_xy(td);
         let (double_support_cop_xy, icp_next_xy) =
-            if self.t_ds > 0.0 && !self.in_zero_step(icp_touchdown_next_xy, touchdown, u_xy) {
-                let (q, lo) = self.double_support(touchdown, u_xy);
-                (Some(q), [lo[0] - u_xy[0], u_xy[1] - lo[1]])
-            } else {
-                (None, icp_touchdown_next_xy)
-            };
+            self.after_touchdown(icp_touchdown_next_xy, touchdown, u_xy);
         Step {
             duration_s,
             cop_xy,

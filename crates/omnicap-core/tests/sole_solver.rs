@@ -268,21 +268,24 @@ fn sole_mirror_symmetry() {
     assert!(off_diagonal > 1000, "{off_diagonal}");
 }
 
+/// The solve of `p` on a pool of `threads` threads with a code cache of
+/// `budget` bytes (0: none).
+fn solve_on(p: &Problem, threads: usize, budget: usize) -> omnicap_core::Basin {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| Solve::new(p).cache_budget_bytes(budget).run().unwrap())
+}
+
 #[test]
 fn sole_bit_identical_for_1_2_4_threads_and_without_cache() {
     let p = Problem::new(&sole(12, 0.127, 0.078, ZeroStep::Disk)).unwrap();
-    let run = |threads: usize, budget: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| Solve::new(&p).cache_budget_bytes(budget).run().unwrap())
-    };
-    let reference = run(1, usize::MAX);
+    let reference = solve_on(&p, 1, usize::MAX);
     for threads in [2, 4] {
-        assert_eq!(run(threads, usize::MAX), reference);
+        assert_eq!(solve_on(&p, threads, usize::MAX), reference);
     }
-    assert_eq!(run(2, 0), reference);
+    assert_eq!(solve_on(&p, 2, 0), reference);
     assert!(reference.converged_at() >= 2 && reference.balanced() > 0);
 }
 
@@ -354,18 +357,15 @@ fn sole_mirror_symmetry_with_choices_and_double_support() {
 fn sole_extended_bit_identical_for_1_2_4_threads_and_the_fixed_point() {
     for (rings, dirs, t_ds) in [(2, 4, 0.0), (1, 1, 0.05), (2, 4, 0.05)] {
         let p = Problem::new(&sole_extended(8, rings, dirs, t_ds)).unwrap();
-        let run = |threads: usize, budget: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| Solve::new(&p).cache_budget_bytes(budget).run().unwrap())
-        };
-        let reference = run(1, usize::MAX);
+        let reference = solve_on(&p, 1, usize::MAX);
         for threads in [2, 4] {
-            assert_eq!(run(threads, usize::MAX), reference, "{threads} threads");
+            assert_eq!(
+                solve_on(&p, threads, usize::MAX),
+                reference,
+                "{threads} threads"
+            );
         }
-        assert_eq!(run(2, 0), reference);
+        assert_eq!(solve_on(&p, 2, 0), reference);
         assert!(reference.converged_at() >= 2 && reference.balanced() > 0);
         let grid = p.grid();
         let choices = p.model().cop_choices().len();
