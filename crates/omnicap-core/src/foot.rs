@@ -572,15 +572,25 @@ mod tests {
             let p = [0.05 + 0.2 * phi.cos(), 0.05 + 0.2 * phi.sin()];
             let d = [0.08, 0.1];
             let q = SOLE.hull_nearest(p, d);
+            // in the closed hull (to rounding: the sole grown by 1e-12 m)
+            assert!(
+                closed_sweep_contains(q, d, 0.05 + 1e-12, 0.04 + 1e-12),
+                "{p:?} {q:?}"
+            );
             let dq = radius([p[0] - q[0], p[1] - q[1]]);
+            // the boundaries of the sole swept along [0, d], 5 mm apart
             for i in 0..=20 {
                 for j in 0..=20 {
-                    let t = f64::from(i) / 20.0;
-                    let s = [
-                        t * d[0] + 0.05 * (f64::from(j) / 10.0 - 1.0),
-                        t * d[1] + 0.04 * (f64::from((j * 7) % 21) / 10.0 - 1.0),
-                    ];
-                    assert!(radius([p[0] - s[0], p[1] - s[1]]) >= dq - 1e-15, "{p:?}");
+                    let (t, f) = (f64::from(i) / 20.0, f64::from(j) / 10.0 - 1.0);
+                    let (cx, cy) = (t * d[0], t * d[1]);
+                    for s in [
+                        [cx + 0.05 * f, cy + 0.04],
+                        [cx + 0.05 * f, cy - 0.04],
+                        [cx + 0.05, cy + 0.04 * f],
+                        [cx - 0.05, cy + 0.04 * f],
+                    ] {
+                        assert!(radius([p[0] - s[0], p[1] - s[1]]) >= dq - 1e-15, "{p:?}");
+                    }
                 }
             }
         }
