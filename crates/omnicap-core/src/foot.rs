@@ -302,21 +302,11 @@ impl FootShape {
 /// The scale `t` at which the ray `t (c, s)` from the centre of the sole
 /// `length_m` x `width_m` leaves it, for `c, s >= 0` (a direction's
 /// absolute components): `min(L / (2 c), W / (2 s))`, a zero component
-/// bounding nothing. With `(c, s) = (|cos phi|, |sin phi|)` it is the exit
-/// distance along `phi`.
+/// bounding nothing (`L / (2 * +0.0)` is `+inf`). With
+/// `(c, s) = (|cos phi|, |sin phi|)` it is the exit distance along `phi`.
 #[inline]
 fn sole_exit_scale(length_m: f64, width_m: f64, c: f64, s: f64) -> f64 {
-    let along = if c > 0.0 {
-        0.5 * length_m / c
-    } else {
-        f64::INFINITY
-    };
-    let across = if s > 0.0 {
-        0.5 * width_m / s
-    } else {
-        f64::INFINITY
-    };
-    along.min(across)
+    (0.5 * length_m / c).min(0.5 * width_m / s)
 }
 
 /// Whether `p` lies in the closed rectangle of half extents `(hx, hy)`
