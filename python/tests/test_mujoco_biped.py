@@ -250,7 +250,7 @@ def test_help_lists_every_command_without_markup(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])
     out = capsys.readouterr().out
-    for c in ("check", "stand", "push", "fig6", "sweep", "derive", "--model"):
+    for c in ("check", "stand", "push", "fig6", "sweep", "compare-feet", "derive", "--model", "--foot"):
         assert c in out
     assert "``" not in out
 

@@ -28,18 +28,20 @@ COMMANDS = ("check", "stand", "push", "fig6", "sweep", "compare-feet", "derive")
 HELP_TEXT = """omnicap on a multibody biped in MuJoCo.
 
 commands:
-  check    print the robot description read from the model and every warning
-  stand    stand in double support, no push
-  push     push the robot standing on its right foot
-  fig6     the paper's Fig. 6 push, scaled to the mass
-  sweep    largest recoverable push per direction, per controller, and the LIPM's
+  check         print the robot description read from the model and every warning
+  stand         stand in double support, no push
+  push          push the robot standing on its right foot
+  fig6          the paper's Fig. 6 push, scaled to the mass
+  sweep         largest recoverable push per direction, per controller, and the LIPM's
   compare-feet  the sole model against the disk: two sweeps' sweep.json
-  derive   derive the omnicap configuration from the model and write the TOML
+  derive        derive the omnicap configuration from the model and write the TOML
 
-every command takes --model PATH.xml (default: the in-house humanoid),
+every command but compare-feet takes --model PATH.xml (default: the in-house humanoid),
 --robot PATH.toml (the robot description's overrides, see docs/mujoco/README.md)
 and, except check and derive, --config PATH.toml (default: derived from the
-model and cached per model file in the omnicap cache directory)."""
+model and cached per model file in the omnicap cache directory); push, fig6,
+sweep and derive take --foot sole|disk (the foot model: the sole rectangle
+measured from the model, or its inscribed disk, the paper's)."""
 
 # the longest run accepted (``--seconds``, ``--at``), as omnicap's LIPM simulator [s]
 MAX_SECONDS = sim.MAX_RUN_S
