@@ -1207,6 +1207,23 @@ mod tests {
         );
     }
 
+    /// The sole's touchdown ICP (feet.md F2) by hand, 0.10 x 0.08 sole,
+    /// growth e = 2: beside the +x side (ICP (0.08, 0.01): CoP (0.05,
+    /// 0.01), touchdown (0.05 + 0.03 * 2, 0.01)); beyond the corner (ICP
+    /// (0.07, -0.06): CoP (0.05, -0.04), touchdown (0.09, -0.08)); inside
+    /// (the ICP stays put, exactly).
+    #[test]
+    fn sole_touchdown_by_hand() {
+        let m = sole_model(1, 1, 0.0);
+        near2(m.sole_touchdown_xy([0.08, 0.01], 2.0), [0.11, 0.01], 1e-15);
+        near2(
+            m.sole_touchdown_xy([0.07, -0.06], 2.0),
+            [0.09, -0.08],
+            1e-15,
+        );
+        assert_eq!(m.sole_touchdown_xy([0.01, -0.02], 2.0), [0.01, -0.02]);
+    }
+
     /// E1 on the 0.10 x 0.08 sole by hand (feet.md F2), R = 2, K = 4: the
     /// paper's choice is the sole point nearest the ICP, the others `(i /
     /// R) b(theta_cp + j 90 deg)`. Along +x (ICP (0.06, 0)) the four
