@@ -1222,6 +1222,15 @@ mod tests {
             1e-15,
         );
         assert_eq!(m.sole_touchdown_xy([0.01, -0.02], 2.0), [0.01, -0.02]);
+        // the step map's reset to a landing off the y axis (model.md 3.3):
+        // (x_td - u_x, u_y - y_td), with the touchdown (0.05 + 0.01 e, 0)
+        let x = State::new(0.06, 0.0, 0.1, PI / 2.0);
+        let u = Polar::new(0.14, PI / 3.0);
+        let [ux, uy] = u.to_xy();
+        let st = m.step_with(&x, u, 0);
+        let e = m.growth(st.duration_s);
+        near2(st.icp_touchdown_next_xy, [0.05 + 0.01 * e - ux, uy], 1e-15);
+        near2(st.icp_next_xy, st.icp_touchdown_next_xy, 0.0);
     }
 
     /// E1 on the 0.10 x 0.08 sole by hand (feet.md F2), R = 2, K = 4: the
