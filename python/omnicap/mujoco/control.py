@@ -73,7 +73,7 @@ import mujoco
 import numpy as np
 
 from .robot import UPRIGHT, Robot, cross3
-from .support import SupportShape
+from .support import SupportShape, segment_fraction
 
 OTHER = {"left": "right", "right": "left"}
 
@@ -523,8 +523,7 @@ class Walker:
         # legs' lengths (foot-force difference control, Kajita et al. 2010)
         self.fdc_active = self.torso_hold is None and (self.icp_ref is not None or self.ds_hold) and self.other_pos is not None
         if self.fdc_active:
-            ab = self.other_pos - self.support_pos
-            lam_o = float(np.clip(np.dot(cop - self.support_pos, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+            lam_o = segment_fraction(cop, self.support_pos, self.other_pos)
             self.ff_lam_o = lam_o
             f_sup, f_oth = r.sole_normal_force_n(sup), r.sole_normal_force_n(OTHER[sup])
             total = f_sup + f_oth
@@ -617,9 +616,7 @@ class Walker:
             if self.fdc_active:
                 lam_o = self.ff_lam_o
             else:
-                a, b = r.sole_pos(sup)[:2], r.sole_pos(other)[:2]
-                ab = b - a
-                lam_o = float(np.clip(np.dot(com[:2] - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+                lam_o = segment_fraction(com[:2], r.sole_pos(sup)[:2], r.sole_pos(other)[:2])
             lam = np.array([1.0 - lam_o, lam_o])
             for side, l in zip((sup, other), lam):
                 p = r.sole_pos(side)

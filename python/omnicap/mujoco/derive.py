@@ -49,6 +49,7 @@ import mujoco
 import numpy as np
 
 from .robot import UPRIGHT, Robot, RobotModelError
+from .support import segment_fraction
 
 from .description import REF_LEG_LENGTH_M, REF_ROOT_HEIGHT_M
 
@@ -119,8 +120,7 @@ def double_support_torques(robot: Robot, theta: float, hip_height_m: float, r: f
     d.qvel[:] = 0.0
     mujoco.mj_forward(m, d)
     com = d.subtree_com[robot.root].copy()
-    ab = feet["left"][:2] - feet["right"][:2]
-    lam_left = float(np.clip(np.dot(com[:2] - feet["right"][:2], ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+    lam_left = segment_fraction(com[:2], feet["right"][:2], feet["left"][:2])
     weight = robot.mass_kg * float(-m.opt.gravity[2])
     jac = np.zeros((3, m.nv))
     out = {}

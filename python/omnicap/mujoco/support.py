@@ -20,6 +20,14 @@ from typing import Optional
 import numpy as np
 
 
+def segment_fraction(p, a, b) -> float:
+    """The position of p's projection along the segment from a to b, clipped
+    to [0, 1] (0 at a, 1 at b; 0 when a = b): the load fraction on b of a
+    point between two soles, and the capsule's nearest segment point."""
+    ab = b - a
+    return float(np.clip(np.dot(p - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+
+
 class SupportShape:
     """Each foot's support region (world xy points [m])."""
 
@@ -63,18 +71,15 @@ class SupportShape:
         capsule P0, model.md section 4; for the sole, the hull of both
         rectangles, feet.md F3)."""
         if self.sole_m is None:
-            ab = b - a
-            k = float(np.clip(np.dot(p - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-            return float(np.hypot(*(p - (a + k * ab)))) < self.w
+            k = segment_fraction(p, a, b)
+            return float(np.hypot(*(p - (a + k * (b - a))))) < self.w
         return bool(self.model.hull_contains(p - a, b - a))
 
     def hull_nearest(self, p, a, b) -> np.ndarray:
         """The point of the closed hull of the feet at a and b nearest p (p
         itself inside): the double-support CoP (extended model E2; feet.md F3)."""
         if self.sole_m is None:
-            ab = b - a
-            k = float(np.clip(np.dot(p - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
-            c = a + k * ab
+            c = a + segment_fraction(p, a, b) * (b - a)
             dc = float(np.hypot(*(p - c)))
             return c + (p - c) * (self.w / dc) if dc > self.w else np.array(p, dtype=float)
         return a + np.array(self.model.hull_nearest(p - a, b - a))
