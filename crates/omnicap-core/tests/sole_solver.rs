@@ -256,16 +256,28 @@ fn basins_grow_with_the_sole() {
 fn sole_mirror_symmetry() {
     let m = 12u32;
     let (p, b) = solve(&sole(m, 0.10, 0.08, ZeroStep::Capsule));
+    assert_mirror_symmetric(&p, &b, m, "the paper's model");
+}
+
+/// Every grid state's level equals its mirror image's (theta_cp -> pi -
+/// theta_cp, theta_sw -> pi - theta_sw on the M-interval grid), with more
+/// than 1000 capturable states off the mirror's axis.
+fn assert_mirror_symmetric(p: &Problem, b: &omnicap_core::Basin, m: u32, what: &str) {
     let grid = p.grid();
     let mut off_diagonal = 0;
     for idx in 0..grid.state_count() {
         let [a, bb, c, d] = grid.state_coords(idx);
         let b_m = (m / 2 + m - bb % m) % m;
         let mirrored = grid.state_index([a, b_m, c, m - d]);
-        assert_eq!(b.levels()[idx], b.levels()[mirrored], "{:?}", [a, bb, c, d]);
+        assert_eq!(
+            b.levels()[idx],
+            b.levels()[mirrored],
+            "{what} {:?}",
+            [a, bb, c, d]
+        );
         off_diagonal += (mirrored != idx && b.levels()[idx] != UNCAPTURABLE) as usize;
     }
-    assert!(off_diagonal > 1000, "{off_diagonal}");
+    assert!(off_diagonal > 1000, "{what}: {off_diagonal}");
 }
 
 /// The solve of `p` on a pool of `threads` threads with a code cache of
@@ -332,21 +344,7 @@ fn sole_mirror_symmetry_with_choices_and_double_support() {
     let m = 10u32;
     for (rings, dirs, t_ds) in [(2, 4, 0.0), (1, 1, 0.05), (2, 4, 0.05)] {
         let (p, b) = solve(&sole_extended(m, rings, dirs, t_ds));
-        let grid = p.grid();
-        let mut off_diagonal = 0;
-        for idx in 0..grid.state_count() {
-            let [a, bb, c, d] = grid.state_coords(idx);
-            let b_m = (m / 2 + m - bb % m) % m;
-            let mirrored = grid.state_index([a, b_m, c, m - d]);
-            assert_eq!(
-                b.levels()[idx],
-                b.levels()[mirrored],
-                "R {rings} K {dirs} T_ds {t_ds} {:?}",
-                [a, bb, c, d]
-            );
-            off_diagonal += (mirrored != idx && b.levels()[idx] != UNCAPTURABLE) as usize;
-        }
-        assert!(off_diagonal > 1000, "{off_diagonal}");
+        assert_mirror_symmetric(&p, &b, m, &format!("R {rings} K {dirs} T_ds {t_ds}"));
     }
 }
 
