@@ -349,8 +349,7 @@ fn set_sole(parent: &Py<Config>, py: Python<'_>, value: &Bound<'_, PyAny>) -> Py
         (pair(l, "length_m")?, pair(w, "width_m")?)
     };
     write(parent, py, |c| {
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(omnicap_core::SoleConfig { length_m, width_m });
+        c.robot.set_sole(length_m, width_m);
         Ok(())
     })
 }

@@ -32,7 +32,7 @@ use std::sync::atomic::{AtomicBool, AtomicIsize, Ordering};
 use anyhow::{Context, Result};
 use clap::Args;
 use omnicap_control::{Controller, ControllerOptions, Lookup};
-use omnicap_core::{Config, Problem, SoleConfig, ZeroStep};
+use omnicap_core::{Config, Problem, ZeroStep};
 use omnicap_sim::{
     InitialState, LatencyStats, OmnicapStepper, StepController, SweepOptions, plot, push_sweep,
 };
@@ -215,11 +215,7 @@ impl ModelKind {
             ModelKind::Sole | ModelKind::SoleCop | ModelKind::SoleDs | ModelKind::SoleCopDs
         );
         if sole {
-            c.robot.foot_radius_m = 0.0;
-            c.robot.sole = Some(SoleConfig {
-                length_m: ext.sole_m[0],
-                width_m: ext.sole_m[1],
-            });
+            c.robot.set_sole(ext.sole_m[0], ext.sole_m[1]);
         } else if let Some(sole) = c.robot.sole.take() {
             c.robot.foot_radius_m = 0.5 * sole.length_m.min(sole.width_m);
         }
@@ -689,7 +685,7 @@ mod tests {
                 assert_eq!(c.robot.foot_radius_m, 0.0);
                 assert_eq!(
                     c.robot.sole,
-                    Some(SoleConfig {
+                    Some(omnicap_core::SoleConfig {
                         length_m: 0.127,
                         width_m: 0.078
                     })
@@ -702,11 +698,7 @@ mod tests {
         }
         // a base with a sole: the disk rows take its inscribed disk
         let mut soled = Config::nao_paper();
-        soled.robot.foot_radius_m = 0.0;
-        soled.robot.sole = Some(SoleConfig {
-            length_m: 0.10,
-            width_m: 0.07,
-        });
+        soled.robot.set_sole(0.10, 0.07);
         let paper = ModelKind::Paper.config(&soled, &ext);
         assert_eq!((paper.robot.sole, paper.robot.foot_radius_m), (None, 0.035));
         Problem::new(&paper).unwrap();

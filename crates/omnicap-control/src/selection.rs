@@ -888,11 +888,7 @@ mod tests {
             c.analysis.zero_step = zero_step;
             c.analysis.cop = CopConfig { rings, directions };
             c.robot.double_support_s = t_ds;
-            c.robot.foot_radius_m = 0.0;
-            c.robot.sole = Some(omnicap_core::SoleConfig {
-                length_m: 0.10,
-                width_m: 0.08,
-            });
+            c.robot.set_sole(0.10, 0.08);
             let p = Problem::new(&c).unwrap();
             let levels = Solve::new(&p).run().unwrap().into_levels();
             let m = p.model();
@@ -993,11 +989,7 @@ mod tests {
         let mut c = Config::nao_paper();
         c.analysis.grid = 10;
         c.analysis.icp_max_m = 0.06;
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(omnicap_core::SoleConfig {
-            length_m: 0.10,
-            width_m: 0.08,
-        });
+        c.robot.set_sole(0.10, 0.08);
         let p = Problem::new(&c).unwrap();
         let levels = Solve::new(&p).run().unwrap().into_levels();
         let ctl = Controller::new(p.clone(), levels.clone(), ControllerOptions::default()).unwrap();

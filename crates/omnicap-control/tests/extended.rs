@@ -21,11 +21,7 @@ fn extended(m: u32, rings: u32, directions: u32, t_ds: f64) -> (Problem, Vec<u8>
 /// [`extended`] on the 0.10 x 0.08 m sole (feet.md F2-F3).
 fn extended_sole(m: u32, rings: u32, directions: u32, t_ds: f64) -> (Problem, Vec<u8>) {
     let mut c = Config::nao_paper();
-    c.robot.foot_radius_m = 0.0;
-    c.robot.sole = Some(omnicap_core::SoleConfig {
-        length_m: 0.10,
-        width_m: 0.08,
-    });
+    c.robot.set_sole(0.10, 0.08);
     extended_on(c, m, rings, directions, t_ds)
 }
 

@@ -4,7 +4,7 @@
 //! `cargo run --release -p omnicap-core --example sole_timing -- [M] [runs] [length_m width_m]
 //! [rings directions double_support_s]` (the last three set E1 and E2 on
 //! both, the capsule P0 with double support).
-use omnicap_core::{Config, Problem, SoleConfig, Solve};
+use omnicap_core::{Config, Problem, Solve};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -21,8 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         disk.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
     }
     let mut sole = disk.clone();
-    sole.robot.foot_radius_m = 0.0;
-    sole.robot.sole = Some(SoleConfig { length_m, width_m });
+    sole.robot.set_sole(length_m, width_m);
     let problems = [Problem::new(&disk)?, Problem::new(&sole)?];
     let mut seconds = [Vec::new(), Vec::new()];
     for _ in 0..runs {

@@ -119,6 +119,15 @@ impl RobotConfig {
             None => crate::FootShape::disk(self.foot_radius_m),
         }
     }
+
+    /// Gives each foot the sole rectangle `length_m` x `width_m` (feet.md
+    /// F1): `[robot.sole]` set and `foot_radius_m` 0, not given (a
+    /// configuration holds one or the other). Checked with the rest by
+    /// [`Config::check`].
+    pub fn set_sole(&mut self, length_m: f64, width_m: f64) {
+        self.foot_radius_m = 0.0;
+        self.sole = Some(SoleConfig { length_m, width_m });
+    }
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -657,8 +666,7 @@ mod tests {
 
     fn with_sole(length_m: f64, width_m: f64) -> Config {
         let mut c = Config::nao_paper();
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(SoleConfig { length_m, width_m });
+        c.robot.set_sole(length_m, width_m);
         c
     }
 

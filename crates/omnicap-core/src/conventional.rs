@@ -315,11 +315,7 @@ mod tests {
     #[test]
     fn sole_is_refused_by_name() {
         let mut c = crate::Config::nao_paper();
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(crate::SoleConfig {
-            length_m: 0.10,
-            width_m: 0.08,
-        });
+        c.robot.set_sole(0.10, 0.08);
         let p = crate::Problem::new(&c).unwrap();
         let e = Conventional::new(p.model(), 0.32).unwrap_err();
         let text = e.to_string();

@@ -1187,11 +1187,7 @@ mod tests {
 
     fn sole_model(rings: u32, directions: u32, t_ds: f64) -> Model {
         let mut c = Config::nao_paper();
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(crate::config::SoleConfig {
-            length_m: 0.10,
-            width_m: 0.08,
-        });
+        c.robot.set_sole(0.10, 0.08);
         c.analysis.cop = crate::config::CopConfig { rings, directions };
         if t_ds > 0.0 {
             c.analysis.zero_step = ZeroStep::Capsule;

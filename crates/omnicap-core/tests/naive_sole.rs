@@ -14,7 +14,7 @@
 mod common;
 
 use common::{INF, NaiveGrid};
-use omnicap_core::{Config, FootShape, Problem, SoleConfig, Solve, ZeroStep, level_counts};
+use omnicap_core::{Config, FootShape, Problem, Solve, ZeroStep, level_counts};
 use std::f64::consts::{PI, TAU};
 
 /// The two feet of F5 (and the disk for the comparison row).
@@ -340,11 +340,7 @@ fn sole_config(m: u32, l: f64, w: f64, zero_step: ZeroStep) -> Config {
     let mut c = config();
     c.analysis.grid = m;
     c.analysis.zero_step = zero_step;
-    c.robot.foot_radius_m = 0.0;
-    c.robot.sole = Some(SoleConfig {
-        length_m: l,
-        width_m: w,
-    });
+    c.robot.set_sole(l, w);
     c
 }
 

@@ -6,16 +6,14 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use omnicap_core::{
-    Basin, Config, Polar, Problem, SoleConfig, Solve, State, Successor, TouchdownIcp, UNCAPTURABLE,
-    ZeroStep,
+    Basin, Config, Polar, Problem, Solve, State, Successor, TouchdownIcp, UNCAPTURABLE, ZeroStep,
 };
 
 fn sole(m: u32, length_m: f64, width_m: f64, zero_step: ZeroStep) -> Config {
     let mut c = Config::nao_paper();
     c.analysis.grid = m;
     c.analysis.zero_step = zero_step;
-    c.robot.foot_radius_m = 0.0;
-    c.robot.sole = Some(SoleConfig { length_m, width_m });
+    c.robot.set_sole(length_m, width_m);
     c
 }
 

@@ -403,11 +403,7 @@ mod tests {
     #[test]
     fn sole_renders_and_parses_back() {
         let mut c = Config::nao_paper();
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(omnicap_core::SoleConfig {
-            length_m: 0.127,
-            width_m: 0.078,
-        });
+        c.robot.set_sole(0.127, 0.078);
         let text = render_config(&c);
         assert!(
             text.contains("\n[robot.sole]\n") && text.contains("length_m = 0.127\n"),

@@ -598,11 +598,7 @@ mod tests {
         let mut c = Config::nao_paper();
         c.analysis.grid = 6;
         c.analysis.zero_step = zero_step;
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(omnicap_core::SoleConfig {
-            length_m: 0.127,
-            width_m: 0.078,
-        });
+        c.robot.set_sole(0.127, 0.078);
         let p = Problem::new(&c).unwrap();
         let basin = Solve::new(&p).run().unwrap();
         Database::new(c, basin).unwrap()
@@ -678,11 +674,7 @@ mod tests {
                 c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
                 c.robot.double_support_s = t_ds;
             }
-            c.robot.foot_radius_m = 0.0;
-            c.robot.sole = Some(omnicap_core::SoleConfig {
-                length_m: 0.10,
-                width_m: 0.08,
-            });
+            c.robot.set_sole(0.10, 0.08);
             let p = Problem::new(&c).unwrap();
             let db = Database::new(c.clone(), Solve::new(&p).run().unwrap()).unwrap();
             assert!(db.basin().balanced() > 0);

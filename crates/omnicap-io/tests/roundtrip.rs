@@ -81,8 +81,7 @@ prop_compose! {
         c.robot.double_support_s = t_ds;
         // a sole (format version 3), with every extended key above too
         if let Some((length_m, width_m)) = sole {
-            c.robot.foot_radius_m = 0.0;
-            c.robot.sole = Some(omnicap_core::SoleConfig { length_m, width_m });
+            c.robot.set_sole(length_m, width_m);
             c.analysis.icp_max_m = 0.5 * length_m.min(width_m) + icp_extra;
         }
         c

@@ -628,11 +628,7 @@ fn solved_sole() -> &'static (Problem, Vec<u8>) {
     SOLVED.get_or_init(|| {
         let mut config = Config::nao_paper();
         config.analysis.grid = 8;
-        config.robot.foot_radius_m = 0.0;
-        config.robot.sole = Some(omnicap_core::SoleConfig {
-            length_m: 0.10,
-            width_m: 0.08,
-        });
+        config.robot.set_sole(0.10, 0.08);
         let problem = Problem::new(&config).unwrap();
         let basin = Solve::new(&problem).run().unwrap();
         (problem, basin.into_levels())

@@ -219,16 +219,12 @@ mod tests {
     /// model.md section 11.5).
     #[test]
     fn capsule_cop_is_the_models() {
-        use omnicap_core::{Config, SoleConfig};
+        use omnicap_core::Config;
         let mut c = Config::nao_paper();
         c.analysis.zero_step = omnicap_core::ZeroStep::Capsule;
         c.robot.double_support_s = 0.05;
         capsule_cop_is_the_models_for(&c);
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(SoleConfig {
-            length_m: 0.10,
-            width_m: 0.08,
-        });
+        c.robot.set_sole(0.10, 0.08);
         capsule_cop_is_the_models_for(&c);
     }
 

@@ -42,11 +42,7 @@ fn config(ext: Ext) -> Config {
         c.robot.double_support_s = 0.05;
     }
     if matches!(ext, Ext::SoleCop | Ext::SoleDs | Ext::SoleCopDs) {
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(omnicap_core::SoleConfig {
-            length_m: 0.10,
-            width_m: 0.08,
-        });
+        c.robot.set_sole(0.10, 0.08);
     }
     c
 }

@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use omnicap_control::{Controller, ControllerOptions, Side};
-use omnicap_core::{Config, Problem, SoleConfig, Solve};
+use omnicap_core::{Config, Problem, Solve};
 use omnicap_sim::{
     ConventionalStepper, Impulse, InitialState, OmnicapStepper, SimOptions, simulate,
 };
@@ -16,11 +16,7 @@ fn config(sole: bool) -> Config {
     let mut c = Config::nao_paper();
     c.analysis.grid = 10;
     if sole {
-        c.robot.foot_radius_m = 0.0;
-        c.robot.sole = Some(SoleConfig {
-            length_m: L,
-            width_m: W,
-        });
+        c.robot.set_sole(L, W);
     }
     c
 }

@@ -7,7 +7,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use anyhow::Result;
-use omnicap_core::{Config, Problem, SoleConfig, ZeroStep};
+use omnicap_core::{Config, Problem, ZeroStep};
 
 /// E1's CoP grid when `cop` is given without one (model.md section 10, E5: R = 2, K = 8).
 pub const DEFAULT_COP: (u32, u32) = (2, 8);
@@ -90,8 +90,7 @@ impl ModelSpec {
         c.robot.double_support_s = self.double_support_s.unwrap_or(0.0);
         match self.resolve(base).sole {
             Some(Some([length_m, width_m])) => {
-                c.robot.foot_radius_m = 0.0;
-                c.robot.sole = Some(SoleConfig { length_m, width_m });
+                c.robot.set_sole(length_m, width_m);
             }
             _ => {
                 if let Some(s) = c.robot.sole.take() {

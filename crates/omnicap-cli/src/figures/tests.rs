@@ -578,11 +578,7 @@ fn figures_refuses_a_sole_before_writing() {
     let cfg = dir.with_extension("toml");
     let mut config = omnicap_core::Config::nao_paper();
     config.analysis.grid = 6;
-    config.robot.foot_radius_m = 0.0;
-    config.robot.sole = Some(omnicap_core::SoleConfig {
-        length_m: 0.10,
-        width_m: 0.08,
-    });
+    config.robot.set_sole(0.10, 0.08);
     std::fs::write(&cfg, omnicap_io::render_config(&config)).unwrap();
     let args = FiguresArgs {
         db: DbArgs {
