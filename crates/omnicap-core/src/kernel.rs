@@ -45,8 +45,7 @@ pub(crate) fn reset_row_sole(
         .zip(r_hat.iter_mut().zip(across.iter_mut()))
         .zip(alpha.iter_mut().zip(beta.iter_mut().zip(r2.iter_mut())));
     for (((g, (&ux, &uy)), (tx, ty)), (a, (b, rr))) in lanes {
-        let x = cop[0] + (icp[0] - cop[0]) * g;
-        let y = cop[1] + (icp[1] - cop[1]) * g;
+        let [x, y] = crate::Model::held_cop_icp(cop, icp, g);
         let (al, be) = (x - ux, uy - y);
         [*tx, *ty, *a, *b, *rr] = [x, y, al, be, al * al + be * be];
     }

@@ -49,11 +49,7 @@ impl Lipm {
 /// The ICP after `dt` seconds with the CoP fixed at `cop` (eq. 4).
 #[inline]
 pub fn icp_after(icp: [f64; 2], cop: [f64; 2], omega0: f64, dt: f64) -> [f64; 2] {
-    let e = (omega0 * dt).exp();
-    [
-        cop[0] + (icp[0] - cop[0]) * e,
-        cop[1] + (icp[1] - cop[1]) * e,
-    ]
+    omnicap_core::Model::held_cop_icp(cop, icp, (omega0 * dt).exp())
 }
 
 /// The CoP of a disk foot of radius `w` centred at `centre`: the point of the
