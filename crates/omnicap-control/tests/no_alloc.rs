@@ -51,7 +51,18 @@ fn decide_allocates_nothing() {
         directions: 4,
     };
     c.robot.double_support_s = 0.05;
-    let p = omnicap_core::Problem::new(&c).unwrap();
+    check_config(&c);
+    // the sole (feet.md): the paper's model, and E1 + E2 on it
+    let mut sole = omnicap_core::Config::nao_paper();
+    sole.analysis.grid = 8;
+    sole.robot.set_sole(0.10, 0.08);
+    check_config(&sole);
+    c.robot.set_sole(0.10, 0.08);
+    check_config(&c);
+}
+
+fn check_config(c: &omnicap_core::Config) {
+    let p = omnicap_core::Problem::new(c).unwrap();
     let levels = omnicap_core::Solve::new(&p).run().unwrap().into_levels();
     for lookup in [Lookup::Exact, Lookup::NearestGrid] {
         let options = omnicap_control::ControllerOptions { lookup, refine: 1 };
