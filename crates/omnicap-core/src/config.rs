@@ -123,7 +123,7 @@ impl RobotConfig {
     /// Gives each foot the sole rectangle `length_m` x `width_m` (feet.md
     /// F1): `[robot.sole]` set and `foot_radius_m` 0, not given (a
     /// configuration holds one or the other). Checked with the rest by
-    /// [`Config::check`].
+    /// [`crate::Problem::new`] (and every reader of a configuration).
     pub fn set_sole(&mut self, length_m: f64, width_m: f64) {
         self.foot_radius_m = 0.0;
         self.sole = Some(SoleConfig { length_m, width_m });
